@@ -1,0 +1,67 @@
+cmake_minimum_required(VERSION 3.25)
+project(Apprentice VERSION 0.1.0 DESCRIPTION "A workbench for learning from demonstration" LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(APPRENTICE_GUI "Build the workbench (GLFW window, EGL headless, Dear ImGui)" ON)
+option(APPRENTICE_TESTS "Build the tests" ON)
+option(APPRENTICE_BENCHMARKS "Build the benchmarks (Google Benchmark)" ON)
+option(APPRENTICE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+add_compile_options(-Wall -Wextra)
+if(APPRENTICE_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Threads REQUIRED)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3.10 REQUIRED)
+
+# engine/: mathematics only (Eigen, nlohmann-json); never GL, ImGui, Box2D or OMPL
+add_library(apprentice_engine STATIC
+  engine/assert.cpp
+  engine/json_io.cpp
+  engine/mdp.cpp
+  engine/policy.cpp
+  engine/rng.cpp
+  engine/solvers.cpp
+  engine/trajectory.cpp
+  engine/visitation.cpp
+)
+target_include_directories(apprentice_engine PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(apprentice_engine PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads)
+
+# tasks/: one folder per task, depending on engine/
+add_library(apprentice_tasks STATIC
+  tasks/gridworld/gridworld.cpp
+)
+target_link_libraries(apprentice_tasks PUBLIC apprentice_engine)
+
+# the one executable: batch subcommands always; the workbench when APPRENTICE_GUI is on
+add_library(apprentice_cli STATIC
+  cli/commands.cpp
+  cli/args.cpp
+)
+target_link_libraries(apprentice_cli PUBLIC apprentice_tasks)
+add_executable(apprentice cli/main.cpp)
+target_link_libraries(apprentice PRIVATE apprentice_cli)
+
+if(APPRENTICE_GUI)
+  add_subdirectory(gui)
+endif()
+
+if(APPRENTICE_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+if(APPRENTICE_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

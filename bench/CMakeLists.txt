@@ -1,0 +1,3 @@
+find_package(benchmark REQUIRED)
+add_executable(apprentice_bench solvers_bench.cpp)
+target_link_libraries(apprentice_bench PRIVATE apprentice_tasks benchmark::benchmark)

@@ -1,0 +1,90 @@
+#pragma once
+// Dynamic-programming solvers on a TabularMdp (conventions in mdp.h).
+//
+// Stopping rule of the discounted iterative solvers: stop after the first sweep k whose Bellman
+// residual max_s |V_k(s) − V_{k−1}(s)| is below `tolerance` (strictly). Both the Jacobi and the
+// Gauss–Seidel sweeps are γ-contractions in the sup norm, so then ‖V_k − V*‖∞ ≤ γ·residual/(1−γ)
+// (reported as `error_bound`).
+
+#include <Eigen/Core>
+#include <stop_token>
+#include <vector>
+
+#include "engine/mdp.h"
+#include "engine/policy.h"
+
+namespace apprentice::engine {
+
+/// Jacobi: every state is backed up from the previous sweep's values (parallel over states).
+/// Gauss–Seidel: states are backed up in place, alternating forward and backward order, which
+/// usually needs fewer sweeps for the same residual.
+enum class SweepOrder { kJacobi, kGaussSeidel };
+
+struct ValueIterationOptions {
+  double tolerance = 1e-6;  ///< Bellman residual (sup norm) below which the solver stops
+  int max_sweeps = 1'000'000;
+  SweepOrder order = SweepOrder::kGaussSeidel;
+  int threads = 1;  ///< worker threads for Jacobi sweeps (Gauss–Seidel is sequential)
+  Eigen::VectorXd initial_values;  ///< warm start V_0; empty: zeros
+  /// Greedy ties: the lowest action id with Q(s, a) ≥ max_b Q(s, b) − tie_tolerance. Negative:
+  /// twice the error bound of the stopping rule, so exact ties are broken the same way every run.
+  double tie_tolerance = -1.0;
+  std::stop_token stop;  ///< polled between sweeps
+};
+
+struct ValueIterationResult {
+  Eigen::VectorXd values;  ///< V
+  PolicyTable q;           ///< Q(s, a), S × A (terminal rows hold r(s))
+  Policy greedy;           ///< deterministic, ties broken as in the options
+  int sweeps = 0;
+  double residual = 0.0;     ///< Bellman residual of the last sweep
+  double error_bound = 0.0;  ///< γ·residual/(1−γ) ≥ ‖V − V*‖∞
+  bool converged = false;
+  bool cancelled = false;
+};
+
+/// Optimal values and a greedy policy of the discounted MDP (γ < 1) under `reward`.
+ValueIterationResult SolveValueIteration(const TabularMdp& mdp, const Reward& reward,
+                                         const ValueIterationOptions& options = {});
+
+/// Soft (maximum causal entropy) value iteration: Q(s, a) = R(s, a) + γ Σ P V(s'),
+/// V(s) = log Σ_a exp Q(s, a) (max-shifted), π(a|s) = exp(Q(s, a) − V(s)). Same stopping rule.
+struct SoftValueIterationResult {
+  Eigen::VectorXd values;
+  PolicyTable q;
+  Policy policy;  ///< stochastic
+  int sweeps = 0;
+  double residual = 0.0;
+  double error_bound = 0.0;
+  bool converged = false;
+  bool cancelled = false;
+};
+SoftValueIterationResult SolveSoftValueIteration(const TabularMdp& mdp, const Reward& reward,
+                                                 const ValueIterationOptions& options = {});
+
+/// Backups of the finite-horizon solver.
+enum class Backup {
+  kMax,             ///< V_t(s) = max_a Q_t(s, a)
+  kSoftCausal,      ///< V_t(s) = log Σ_a exp Q_t(s, a), Q_t = R + γ E[V_{t+1}(s')]
+  kSoftOptimistic,  ///< Ziebart 2008 Alg. 1: Q_t = R + log E[exp(γ V_{t+1}(s'))] (non-causal)
+};
+
+/// Finite-horizon solution: values[t] for t = 0..H (values[H] = 0, or r(s) at terminals) and the
+/// policy acting at t = 0..H−1 (deterministic for kMax, else stochastic).
+struct FiniteHorizonResult {
+  std::vector<Eigen::VectorXd> values;
+  TimeVaryingPolicy policy;
+};
+/// H = horizon steps; reward collected at t = 0..H−1 with weight discount^t.
+FiniteHorizonResult SolveFiniteHorizon(const TabularMdp& mdp, const Reward& reward, int horizon,
+                                       Backup backup, double discount = 1.0);
+
+/// Exact policy evaluation: solves (I − γ P_π) V = R_π with a sparse LU factorisation
+/// (terminal rows: V(s) = r(s)). Requires γ < 1 or every policy path to end at a terminal.
+Result<Eigen::VectorXd> EvaluatePolicy(const TabularMdp& mdp, const Reward& reward,
+                                       const Policy& policy);
+
+/// Bellman residual max_s |(T V)(s) − V(s)| of the optimality operator (a test of any V).
+double BellmanResidual(const TabularMdp& mdp, const Reward& reward, const Eigen::VectorXd& values);
+
+}  // namespace apprentice::engine
