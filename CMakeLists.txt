@@ -46,15 +46,19 @@ target_link_libraries(apprentice_tasks PUBLIC apprentice_engine)
 
 # the one executable: batch subcommands always; the workbench when APPRENTICE_GUI is on
 add_library(apprentice_cli STATIC
-  cli/commands.cpp
   cli/args.cpp
+  cli/commands.cpp
+  cli/learn_commands.cpp
 )
 target_link_libraries(apprentice_cli PUBLIC apprentice_tasks)
 add_executable(apprentice cli/main.cpp)
 target_link_libraries(apprentice PRIVATE apprentice_cli)
 
 if(APPRENTICE_GUI)
+  # gui/CMakeLists.txt defines the library apprentice_gui (platform layer, renderer, views)
   add_subdirectory(gui)
+  target_link_libraries(apprentice PRIVATE apprentice_gui)
+  target_compile_definitions(apprentice PRIVATE APPRENTICE_WITH_GUI=1)
 endif()
 
 if(APPRENTICE_TESTS)

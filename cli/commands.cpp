@@ -10,6 +10,8 @@
 #include <sstream>
 
 #include "cli/args.h"
+#include "cli/command.h"
+#include "cli/learn_commands.h"
 #include "engine/json_io.h"
 #include "engine/solvers.h"
 #include "engine/trajectory.h"
@@ -23,21 +25,6 @@ using engine::Json;
 namespace gw = tasks::gridworld;
 
 constexpr const char* kVersionText = "apprentice 0.1.0";
-
-// A failed step: the message is printed as one line and the command exits with `code`.
-struct CommandError {
-  std::string message;
-  int code = 1;
-};
-
-template <typename T>
-T Unwrap(Result<T> r) {
-  if (!r) throw CommandError{r.error().message};
-  return std::move(r).value();
-}
-void Check(const Status& st) {
-  if (!st) throw CommandError{st.error().message};
-}
 
 double Seconds(std::chrono::steady_clock::time_point since) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
@@ -91,11 +78,6 @@ std::string AsciiMap(const gw::GridWorld& world, const engine::Policy* policy) {
 }
 
 // ---- subcommands ----
-struct Command {
-  CommandSpec spec;
-  std::function<int(const Args&, std::ostream& out, std::ostream& err)> run;
-};
-
 struct Loaded {
   gw::GridWorld world;
   engine::TabularMdp mdp;
@@ -330,8 +312,8 @@ int Demo(const Args& a, std::ostream& out, std::ostream& err) {
   return 0;
 }
 
-const std::map<std::string, Command>& Commands() {
-  static const std::map<std::string, Command> commands{
+std::map<std::string, Command> FoundationCommands() {
+  return {
       {"generate",
        {CommandSpec("apprentice generate gridworld --preset NAME [options] --out FILE",
                     "Writes a gridworld scenario. Presets: abbeel-ng (Abbeel & Ng 2004: size×size "
@@ -382,6 +364,14 @@ const std::map<std::string, Command>& Commands() {
                     {{"out", "DIR", "output folder", "out/demo"}}),
         Demo}},
   };
+}
+
+const std::map<std::string, Command>& Commands() {
+  static const std::map<std::string, Command> commands = [] {
+    std::map<std::string, Command> all = FoundationCommands();
+    AddLearnCommands(all);
+    return all;
+  }();
   return commands;
 }
 

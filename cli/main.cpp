@@ -5,8 +5,23 @@
 #include <vector>
 
 #include "cli/commands.h"
+#ifdef APPRENTICE_WITH_GUI
+#include "gui/workbench_main.h"
+#endif
 
 int main(int argc, char** argv) {
   std::vector<std::string> args(argv + 1, argv + argc);
+  const bool has_gui_query = args.size() == 1 && args[0] == "--has-gui";
+#ifdef APPRENTICE_WITH_GUI
+  if (has_gui_query) return 0;
+  if (!apprentice::cli::IsBatchInvocation(args)) return apprentice::gui::RunWorkbench(args);
+#else
+  if (has_gui_query) return 1;
+  if (args.empty()) {
+    std::cerr << "apprentice: this build has no workbench (configured with APPRENTICE_GUI=OFF); "
+                 "batch commands only, see apprentice --help\n";
+    return 2;
+  }
+#endif
   return apprentice::cli::RunCli(args, std::cout, std::cerr);
 }

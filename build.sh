@@ -1,0 +1,81 @@
+#!/usr/bin/env bash
+# Apprentice's one entry point on a fresh Debian 12 machine:
+#   ./build.sh run    install packages, build (Release), run the workbench (or the headless demo)
+#   ./build.sh test   install packages, build, run every test through ctest, then the
+#                     non-GUI tests again under AddressSanitizer + UndefinedBehaviorSanitizer
+#   ./build.sh bench  install packages, build, run the benchmarks (see README "Speed")
+# Each step is skipped when it has nothing to do, so a second run is fast.
+set -euo pipefail
+cd "$(dirname "$0")"
+
+PACKAGES=(
+  build-essential cmake ninja-build pkg-config
+  libeigen3-dev nlohmann-json3-dev libgtest-dev libbenchmark-dev
+  libimgui-dev libstb-dev libglfw3-dev libegl-dev libopengl-dev libgl-dev libgl1-mesa-dri libegl-mesa0
+  libbox2d-dev libompl-dev
+  xvfb xauth fonts-dejavu-core
+)
+
+say() { printf '[build.sh] %s\n' "$*" >&2; }
+
+install_packages() {
+  local missing=()
+  for p in "${PACKAGES[@]}"; do
+    [ "$(dpkg-query -W -f='${db:Status-Status}' "$p" 2>/dev/null)" = installed ] || missing+=("$p")
+  done
+  [ ${#missing[@]} -eq 0 ] && return 0
+  say "installing ${#missing[@]} Debian packages: ${missing[*]}"
+  local sudo=()
+  [ "$(id -u)" -eq 0 ] || sudo=(sudo)
+  "${sudo[@]}" env DEBIAN_FRONTEND=noninteractive apt-get update -qq
+  "${sudo[@]}" env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "${missing[@]}"
+}
+
+# configure (once) and build a folder: build_dir NAME cmake-args...
+build_dir() {
+  local dir=$1
+  shift
+  if [ ! -f "$dir/CMakeCache.txt" ]; then
+    say "configuring $dir"
+    cmake -S . -B "$dir" -G Ninja "$@" >/dev/null
+  fi
+  say "building $dir"
+  cmake --build "$dir" -- -j"$(nproc)"
+}
+
+main_build() { build_dir build -DCMAKE_BUILD_TYPE=Release; }
+
+cmd=${1:-}
+case "$cmd" in
+  run)
+    install_packages
+    main_build
+    shift
+    if [ -x build/apprentice ] && build/apprentice --has-gui >/dev/null 2>&1 && [ -n "${DISPLAY:-}" ]; then
+      exec build/apprentice "$@"
+    fi
+    say "no display (or no GUI build): running the headless demo"
+    exec build/apprentice demo --out out/demo "$@"
+    ;;
+  test)
+    install_packages
+    main_build
+    say "running the test suite"
+    ctest --test-dir build --output-on-failure -j"$(nproc)"
+    build_dir build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DAPPRENTICE_SANITIZE=ON \
+      -DAPPRENTICE_GUI=OFF -DAPPRENTICE_BENCHMARKS=OFF
+    say "running the non-GUI tests under AddressSanitizer + UndefinedBehaviorSanitizer"
+    ASAN_OPTIONS=detect_leaks=1:abort_on_error=0 UBSAN_OPTIONS=print_stacktrace=1 \
+      ctest --test-dir build-asan --output-on-failure -j"$(nproc)"
+    ;;
+  bench)
+    install_packages
+    main_build
+    shift
+    exec bench/run.sh "$@"
+    ;;
+  *)
+    sed -n '2,7p' "$0" | sed 's/^# \{0,1\}//'
+    exit 2
+    ;;
+esac

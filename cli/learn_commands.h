@@ -1,0 +1,14 @@
+#pragma once
+// The learning subcommands (`learn`, `evaluate`), kept apart from the foundation's commands.
+
+#include <map>
+#include <string>
+
+#include "cli/command.h"
+
+namespace apprentice::cli {
+
+/// Adds the learning subcommands to `commands`.
+void AddLearnCommands(std::map<std::string, Command>& commands);
+
+}  // namespace apprentice::cli
