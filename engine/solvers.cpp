@@ -3,7 +3,10 @@
 #include <Eigen/SparseLU>
 #include <algorithm>
 #include <cmath>
+#include <barrier>
 #include <limits>
+#include <thread>
+#include <unordered_map>
 
 #include "engine/assert.h"
 #include "engine/numeric.h"
@@ -13,13 +16,22 @@ namespace {
 
 constexpr int kMaxInlineSuccessors = 64;
 
-// Q(s, ·) = R(s, ·) + γ Σ_j P(succ_j | s, ·) v(succ_j) for a non-terminal state, written to q[0..A).
-inline void BackupQ(const Transitions& t, const Reward& r, double gamma, const double* v, StateId s,
-                    double* q) {
-  const auto succ = t.Successors(s);
-  const int n = static_cast<int>(succ.size());
-  const int A = t.num_actions();
-  const double* block = t.Block(s);
+// Q(s, ·) for one state whose action count kA and successor count kN are known at compile time,
+// so the two small loops unroll (the common gridworld shapes).
+template <int kA, int kN>
+inline void BackupFixed(const StateId* succ, const double* block, const double* v, double rs,
+                        const double* rsa, double gamma, double* q) {
+  double vs[kN];
+  for (int j = 0; j < kN; ++j) vs[j] = v[succ[j]];
+  for (int a = 0; a < kA; ++a) {
+    double acc = 0.0;
+    for (int j = 0; j < kN; ++j) acc += block[a * kN + j] * vs[j];
+    q[a] = rs + (rsa ? rsa[a] : 0.0) + gamma * acc;
+  }
+}
+
+inline void BackupGeneric(const StateId* succ, int n, const double* block, int A, const double* v,
+                          double rs, const double* rsa, double gamma, double* q) {
   double local[kMaxInlineSuccessors];
   std::vector<double> wide;
   double* vs = local;
@@ -28,8 +40,6 @@ inline void BackupQ(const Transitions& t, const Reward& r, double gamma, const d
     vs = wide.data();
   }
   for (int j = 0; j < n; ++j) vs[j] = v[succ[j]];
-  const double rs = r.state[s];
-  const double* rsa = r.state_action.size() ? r.state_action.data() + int64_t{s} * A : nullptr;
   for (int a = 0; a < A; ++a) {
     const double* p = block + a * n;
     double acc = 0.0;
@@ -38,18 +48,46 @@ inline void BackupQ(const Transitions& t, const Reward& r, double gamma, const d
   }
 }
 
-struct HardMax {
-  double operator()(const double* q, int n) const { return *std::max_element(q, q + n); }
-};
-struct SoftMax {
-  double operator()(const double* q, int n) const { return LogSumExp(q, n); }
-};
-
-// residual ← max(residual, |change|), except that a NaN sticks (std::max would drop it)
-inline void Track(double& residual, double change) {
-  const double d = std::abs(change);
-  if (d > residual || d != d) residual = d;
+template <int kA>
+inline bool BackupDispatch(const StateId* succ, int n, const double* block, const double* v,
+                           double rs, const double* rsa, double gamma, double* q) {
+  switch (n) {
+    case 1: BackupFixed<kA, 1>(succ, block, v, rs, rsa, gamma, q); return true;
+    case 2: BackupFixed<kA, 2>(succ, block, v, rs, rsa, gamma, q); return true;
+    case 3: BackupFixed<kA, 3>(succ, block, v, rs, rsa, gamma, q); return true;
+    case 4: BackupFixed<kA, 4>(succ, block, v, rs, rsa, gamma, q); return true;
+    case 5: BackupFixed<kA, 5>(succ, block, v, rs, rsa, gamma, q); return true;
+    case 6: BackupFixed<kA, 6>(succ, block, v, rs, rsa, gamma, q); return true;
+    default: return false;
+  }
 }
+
+// Q(s, ·) = R(s, ·) + γ Σ_j P(succ_j | s, ·) v(succ_j) for a non-terminal state, written to q[0..A).
+inline void BackupQ(const Transitions& t, const Reward& r, double gamma, const double* v, StateId s,
+                    double* q) {
+  const auto succ = t.Successors(s);
+  const int n = static_cast<int>(succ.size());
+  const int A = t.num_actions();
+  const double* block = t.Block(s);
+  const double rs = r.state[s];
+  const double* rsa = r.state_action.size() ? r.state_action.data() + int64_t{s} * A : nullptr;
+  if (A == 4 && BackupDispatch<4>(succ.data(), n, block, v, rs, rsa, gamma, q)) return;
+  if (A == 5 && BackupDispatch<5>(succ.data(), n, block, v, rs, rsa, gamma, q)) return;
+  BackupGeneric(succ.data(), n, block, A, v, rs, rsa, gamma, q);
+}
+
+// max |change| over a sweep, where a NaN anywhere makes the result NaN (a bare std::max would
+// drop it); branch-free, so it adds no dependency stall to the sweep
+struct Residual {
+  double max = 0.0;
+  bool nan = false;
+  void Add(double change) {
+    const double d = std::abs(change);
+    max = max < d ? d : max;
+    nan |= d != d;
+  }
+  double Value() const { return nan ? std::numeric_limits<double>::quiet_NaN() : max; }
+};
 
 struct SweepStats {
   int sweeps = 0;
@@ -58,53 +96,378 @@ struct SweepStats {
   bool cancelled = false;
 };
 
-// Runs sweeps of V(s) ← combine_a Q(s, a) until the stopping rule in solvers.h holds.
-template <typename Combine>
+// A padded (ELLPACK) copy of the transitions used by the sweeps: every state has exactly `width`
+// successor slots (missing ones repeat the state itself with probability 0), so the kernel is a
+// branch-free loop whose trip counts are compile-time constants for the common shapes. Built once
+// per solve in O(S·width); the shared probability blocks stay shared.
+struct SweepLayout {
+  int width = 0;  // 0: a state has more than kMaxPaddedWidth successors (use the generic path)
+  std::vector<StateId> successors;  // S × width
+  std::vector<int32_t> block;       // S: id of the state's probability block
+  std::vector<double> blocks;       // width × A per block id (successor-major, so the backup
+                                    // vectorises across actions)
+  // When every block is "an intended successor, else random" — P(·|s, a) = keep·δ_{t(a)} + floor
+  // with the same floor vector for every action (ε-random-action noise, as in the gridworlds;
+  // keep = 1 − ε, Σ floor = ε) — a backup needs one dot product per state instead of one per
+  // action: Q(s, a) = R(s, a) + γ (keep·V(succ_{t(a)}) + floor·V(succ)).
+  bool noisy_targets = false;
+  std::vector<double> floor;    // width per block id
+  std::vector<double> keep;     // per block id
+  std::vector<int32_t> target;  // A per block id: slot of the intended successor
+};
+constexpr int kMaxPaddedWidth = 6;
+
+// Writes the noisy-target form of one padded block (width × A, successor-major) if it has one.
+bool NoisyTargetForm(const double* block, int width, int A, double* floor, double* keep,
+                     int32_t* target) {
+  constexpr double kTolerance = 1e-15;
+  double noise = 0.0;
+  for (int j = 0; j < width; ++j) {
+    double m = block[j * A];
+    for (int a = 1; a < A; ++a) m = std::min(m, block[j * A + a]);
+    floor[j] = m;
+    noise += m;
+  }
+  *keep = 1.0 - noise;
+  for (int a = 0; a < A; ++a) {
+    target[a] = -1;
+    for (int j = 0; j < width; ++j) {
+      const double extra = block[j * A + a] - floor[j];
+      if (extra <= kTolerance) continue;
+      if (target[a] >= 0 || std::abs(extra - *keep) > kTolerance) return false;
+      target[a] = j;
+    }
+    if (target[a] < 0) {
+      if (*keep > kTolerance) return false;
+      target[a] = 0;  // pure noise: keep = 0, any slot
+    }
+  }
+  return true;
+}
+
+SweepLayout MakeSweepLayout(const Transitions& t) {
+  SweepLayout l;
+  const int S = t.num_states();
+  const int A = t.num_actions();
+  int width = 1;
+  for (StateId s = 0; s < S; ++s) width = std::max(width, static_cast<int>(t.Successors(s).size()));
+  if (width > kMaxPaddedWidth) return l;
+  l.width = width;
+  l.successors.resize(static_cast<size_t>(S) * width);
+  l.block.resize(S);
+  std::unordered_map<const double*, int32_t> remap;  // original block → block id
+  for (StateId s = 0; s < S; ++s) {
+    const auto succ = t.Successors(s);
+    const int n = static_cast<int>(succ.size());
+    for (int j = 0; j < width; ++j) l.successors[static_cast<size_t>(s) * width + j] = j < n ? succ[j] : s;
+    auto [it, inserted] = remap.try_emplace(t.Block(s), static_cast<int32_t>(remap.size()));
+    if (inserted) {
+      for (int j = 0; j < width; ++j)
+        for (int a = 0; a < A; ++a) l.blocks.push_back(j < n ? t.Block(s)[a * n + j] : 0.0);
+    }
+    l.block[s] = it->second;
+  }
+  const int num_blocks = static_cast<int>(remap.size());
+  l.floor.resize(static_cast<size_t>(num_blocks) * width);
+  l.keep.resize(num_blocks);
+  l.target.resize(static_cast<size_t>(num_blocks) * A);
+  l.noisy_targets = true;
+  for (int b = 0; b < num_blocks && l.noisy_targets; ++b)
+    l.noisy_targets = NoisyTargetForm(l.blocks.data() + static_cast<size_t>(b) * width * A, width, A,
+                                      l.floor.data() + static_cast<size_t>(b) * width, &l.keep[b],
+                                      l.target.data() + static_cast<size_t>(b) * A);
+  return l;
+}
+
+// What one sweep over a range of states reads and writes. v_out may alias v_in (Gauss–Seidel).
+struct SweepContext {
+  const SweepLayout* layout;
+  const Transitions* transitions;
+  const double* state_reward;
+  const double* state_action_reward;  // null when the reward has none
+  const uint8_t* terminal;            // null when the MDP has none
+  double gamma;
+  const double* v_in;
+  double* v_out;
+};
+
+template <int kA>
+inline double CombineMax(const double* q) {
+  double m = q[0];
+  for (int a = 1; a < kA; ++a) m = q[a] > m ? q[a] : m;
+  return m;
+}
+
+template <int kA>
+inline double CombineSoft(const double* q) {
+  const double m = CombineMax<kA>(q);
+  if (!std::isfinite(m)) return m;
+  double sum = 0.0;
+  for (int a = 0; a < kA; ++a) sum += std::exp(q[a] - m);
+  return m + std::log(sum);
+}
+
+// Soft sweeps spend their time in exp and log, so they work in chunks: Q of kChunk states into
+// one array, then Eigen's vectorised exp and log over the whole chunk.
+constexpr int kSoftChunk = 256;
+
+template <int kA, typename QFn>
+double SoftSweepChunked(const SweepContext& c, StateId begin, StateId end, QFn&& q_of) {
+  alignas(64) double q[kSoftChunk * kA];
+  alignas(64) double m[kSoftChunk];
+  Residual residual;
+  for (StateId chunk = begin; chunk < end; chunk += kSoftChunk) {
+    const int n = std::min<StateId>(kSoftChunk, end - chunk);
+    for (int i = 0; i < n; ++i) {
+      double* qs = q + i * kA;
+      q_of(chunk + i, qs);
+      m[i] = CombineMax<kA>(qs);
+      const double shift = std::isfinite(m[i]) ? m[i] : 0.0;
+      for (int a = 0; a < kA; ++a) qs[a] -= shift;
+    }
+    Eigen::Map<Eigen::ArrayXd> all(q, int64_t{n} * kA);
+    all = all.exp();
+    for (int i = 0; i < n; ++i) {
+      double sum = 0.0;
+      for (int a = 0; a < kA; ++a) sum += q[i * kA + a];
+      m[i] = std::isfinite(m[i]) ? m[i] + std::log(sum) : m[i];
+    }
+    for (int i = 0; i < n; ++i) {
+      const StateId s = chunk + i;
+      const double value = c.terminal && c.terminal[s] ? c.v_in[s] : m[i];
+      residual.Add(value - c.v_in[s]);
+      c.v_out[s] = value;
+    }
+  }
+  return residual.Value();
+}
+
+// the fixed-shape kernel: kA actions, kW successor slots per state
+template <int kA, int kW, bool kSoft>
+double SweepFixed(const SweepContext& c, StateId begin, StateId end) {
+  const StateId* succ_all = c.layout->successors.data();
+  const int32_t* block_of = c.layout->block.data();
+  const double* blocks = c.layout->blocks.data();
+  Residual residual;
+  for (StateId s = begin; s < end; ++s) {
+    if (c.terminal && c.terminal[s]) {
+      c.v_out[s] = c.v_in[s];
+      continue;
+    }
+    const StateId* succ = succ_all + static_cast<size_t>(s) * kW;
+    const double* p = blocks + static_cast<size_t>(block_of[s]) * (kW * kA);
+    Eigen::Matrix<double, kW, 1> vs;
+    for (int j = 0; j < kW; ++j) vs[j] = c.v_in[succ[j]];
+    const double rs = c.state_reward[s];
+    const double* rsa = c.state_action_reward ? c.state_action_reward + static_cast<size_t>(s) * kA : nullptr;
+    // kA × kW probabilities (column j: successor j under every action) times the kW values
+    Eigen::Matrix<double, kA, 1> acc =
+        (Eigen::Map<const Eigen::Matrix<double, kA, kW>>(p) * vs).eval();
+    double q[kA];
+    for (int a = 0; a < kA; ++a) q[a] = rs + (rsa ? rsa[a] : 0.0) + c.gamma * acc[a];
+    const double value = kSoft ? CombineSoft<kA>(q) : CombineMax<kA>(q);
+    residual.Add(value - c.v_in[s]);
+    c.v_out[s] = value;
+  }
+  return residual.Value();
+}
+
+// the noisy-target kernel (see SweepLayout): one dot product per state
+template <int kA, int kW, bool kSoft>
+inline double NoisyBackup(const SweepContext& c, StateId s) {
+  const SweepLayout& l = *c.layout;
+  const StateId* succ = l.successors.data() + static_cast<size_t>(s) * kW;
+  const int32_t b = l.block[s];
+  const double* floor = l.floor.data() + static_cast<size_t>(b) * kW;
+  const int32_t* target = l.target.data() + static_cast<size_t>(b) * kA;
+  double vs[kW];
+  for (int j = 0; j < kW; ++j) vs[j] = c.v_in[succ[j]];
+  // two interleaved partial sums: half the dependency chain of one running sum
+  double acc0 = 0.0, acc1 = 0.0;
+  for (int j = 0; j + 1 < kW; j += 2) {
+    acc0 += floor[j] * vs[j];
+    acc1 += floor[j + 1] * vs[j + 1];
+  }
+  if (kW % 2) acc0 += floor[kW - 1] * vs[kW - 1];
+  const double noise = acc0 + acc1;
+  const double keep = l.keep[b];
+  const double rs = c.state_reward[s];
+  if (!kSoft && !c.state_action_reward) {
+    // max_a Q(s, a) = R(s) + γ (keep · max_a V(succ_{t(a)}) + noise)
+    double best = vs[target[0]];
+    for (int a = 1; a < kA; ++a) best = std::max(best, vs[target[a]]);
+    return rs + c.gamma * (keep * best + noise);
+  }
+  const double* rsa = c.state_action_reward ? c.state_action_reward + static_cast<size_t>(s) * kA : nullptr;
+  double q[kA];
+  for (int a = 0; a < kA; ++a) q[a] = rs + (rsa ? rsa[a] : 0.0) + c.gamma * (keep * vs[target[a]] + noise);
+  return kSoft ? CombineSoft<kA>(q) : CombineMax<kA>(q);
+}
+
+template <int kA, int kW, bool kSoft>
+double SweepNoisy(const SweepContext& c, StateId begin, StateId end) {
+  if constexpr (kSoft) {
+    const SweepLayout& l = *c.layout;
+    return SoftSweepChunked<kA>(c, begin, end, [&](StateId s, double* q) {
+      const StateId* succ = l.successors.data() + static_cast<size_t>(s) * kW;
+      const int32_t b = l.block[s];
+      const double* floor = l.floor.data() + static_cast<size_t>(b) * kW;
+      const int32_t* target = l.target.data() + static_cast<size_t>(b) * kA;
+      double vs[kW];
+      double noise = 0.0;
+      for (int j = 0; j < kW; ++j) noise += floor[j] * (vs[j] = c.v_in[succ[j]]);
+      const double* rsa = c.state_action_reward ? c.state_action_reward + static_cast<size_t>(s) * kA : nullptr;
+      for (int a = 0; a < kA; ++a)
+        q[a] = c.state_reward[s] + (rsa ? rsa[a] : 0.0) + c.gamma * (l.keep[b] * vs[target[a]] + noise);
+    });
+  }
+  Residual residual;
+  for (StateId s = begin; s < end; ++s) {
+    if (c.terminal && c.terminal[s]) {
+      c.v_out[s] = c.v_in[s];
+      continue;
+    }
+    const double value = NoisyBackup<kA, kW, kSoft>(c, s);
+    residual.Add(value - c.v_in[s]);
+    c.v_out[s] = value;
+  }
+  return residual.Value();
+}
+
+// any shape, through the unpadded transitions
+template <bool kSoft>
+double SweepGeneric(const SweepContext& c, StateId begin, StateId end) {
+  const Transitions& t = *c.transitions;
+  const int A = t.num_actions();
+  std::vector<double> q(A), vs;
+  Residual residual;
+  for (StateId s = begin; s < end; ++s) {
+    if (c.terminal && c.terminal[s]) {
+      c.v_out[s] = c.v_in[s];
+      continue;
+    }
+    const auto succ = t.Successors(s);
+    const int n = static_cast<int>(succ.size());
+    const double* block = t.Block(s);
+    vs.resize(n);
+    for (int j = 0; j < n; ++j) vs[j] = c.v_in[succ[j]];
+    for (int a = 0; a < A; ++a) {
+      double acc = 0.0;
+      for (int j = 0; j < n; ++j) acc += block[a * n + j] * vs[j];
+      q[a] = c.state_reward[s] + (c.state_action_reward ? c.state_action_reward[int64_t{s} * A + a] : 0.0) +
+             c.gamma * acc;
+    }
+    const double value = kSoft ? LogSumExp(q.data(), A) : *std::max_element(q.begin(), q.end());
+    residual.Add(value - c.v_in[s]);
+    c.v_out[s] = value;
+  }
+  return residual.Value();
+}
+
+using SweepFn = double (*)(const SweepContext&, StateId, StateId);
+
+template <int kA, bool kSoft, bool kNoisy>
+SweepFn PickWidth(int width) {
+  switch (width) {
+#define APPRENTICE_WIDTH(W) \
+  case W: return kNoisy ? &SweepNoisy<kA, W, kSoft> : &SweepFixed<kA, W, kSoft>;
+    APPRENTICE_WIDTH(1) APPRENTICE_WIDTH(2) APPRENTICE_WIDTH(3)
+    APPRENTICE_WIDTH(4) APPRENTICE_WIDTH(5) APPRENTICE_WIDTH(6)
+#undef APPRENTICE_WIDTH
+    default: return &SweepGeneric<kSoft>;
+  }
+}
+
+template <bool kSoft>
+SweepFn PickSweep(const SweepLayout& layout, int num_actions) {
+  if (layout.width == 0) return &SweepGeneric<kSoft>;
+  const bool noisy = layout.noisy_targets;
+  switch (num_actions) {
+    case 2: return noisy ? PickWidth<2, kSoft, true>(layout.width) : PickWidth<2, kSoft, false>(layout.width);
+    case 3: return noisy ? PickWidth<3, kSoft, true>(layout.width) : PickWidth<3, kSoft, false>(layout.width);
+    case 4: return noisy ? PickWidth<4, kSoft, true>(layout.width) : PickWidth<4, kSoft, false>(layout.width);
+    case 5: return noisy ? PickWidth<5, kSoft, true>(layout.width) : PickWidth<5, kSoft, false>(layout.width);
+    default: return &SweepGeneric<kSoft>;
+  }
+}
+
+// Runs sweeps of V(s) ← combine_a Q(s, a) until the stopping rule in solvers.h holds. Jacobi
+// sweeps split the states over `threads` workers (the values are the same for any thread count:
+// every state is computed from the previous sweep alone).
+template <bool kSoft>
 SweepStats Iterate(const TabularMdp& mdp, const Reward& r, const ValueIterationOptions& options,
-                   Combine combine, Eigen::VectorXd& v) {
+                   Eigen::VectorXd& v) {
   const int S = mdp.num_states();
-  const int A = mdp.num_actions();
-  const Transitions& t = mdp.transitions;
-  const double gamma = mdp.gamma;
-  std::vector<double> q(A);
+  const SweepLayout layout = MakeSweepLayout(mdp.transitions);
+  const SweepFn sweep = PickSweep<kSoft>(layout, mdp.num_actions());
+  SweepContext context{&layout,
+                       &mdp.transitions,
+                       r.state.data(),
+                       r.state_action.size() ? r.state_action.data() : nullptr,
+                       mdp.terminal.empty() ? nullptr : mdp.terminal.data(),
+                       mdp.gamma,
+                       v.data(),
+                       v.data()};
   SweepStats stats;
+  const bool jacobi = options.order == SweepOrder::kJacobi;
   Eigen::VectorXd next;
-  if (options.order == SweepOrder::kJacobi) next.resize(S);
+  if (jacobi) next.resize(S);
+  int threads = options.threads > 0 ? options.threads
+                                    : (S >= 8192 ? static_cast<int>(std::thread::hardware_concurrency()) : 1);
+  threads = jacobi ? std::clamp(threads, 1, std::max(1, S / 1024)) : 1;
+
+  // workers 1..threads−1 each own a slice; the calling thread takes slice 0
+  std::vector<double> partial(threads, 0.0);
+  std::barrier sync(threads);
+  bool finished = false;
+  auto slice = [&](int w, StateId& b, StateId& e) {
+    b = static_cast<StateId>(int64_t{S} * w / threads);
+    e = static_cast<StateId>(int64_t{S} * (w + 1) / threads);
+  };
+  std::vector<std::jthread> workers;
+  for (int w = 1; w < threads; ++w)
+    workers.emplace_back([&, w] {
+      StateId b, e;
+      slice(w, b, e);
+      for (;;) {
+        sync.arrive_and_wait();  // sweep starts (or the solve ends)
+        if (finished) return;
+        partial[w] = sweep(context, b, e);
+        sync.arrive_and_wait();  // sweep done
+      }
+    });
 
   while (stats.sweeps < options.max_sweeps) {
     if (options.stop.stop_requested()) {
       stats.cancelled = true;
       break;
     }
-    double residual = 0.0;
-    if (options.order == SweepOrder::kGaussSeidel) {
-      const bool forward = stats.sweeps % 2 == 0;
-      for (int i = 0; i < S; ++i) {
-        const StateId s = forward ? i : S - 1 - i;
-        if (mdp.IsTerminal(s)) continue;
-        BackupQ(t, r, gamma, v.data(), s, q.data());
-        const double value = combine(q.data(), A);
-        Track(residual, value - v[s]);
-        v[s] = value;
-      }
+    context.v_in = v.data();
+    context.v_out = jacobi ? next.data() : v.data();
+    double residual;
+    if (threads > 1) {
+      sync.arrive_and_wait();
+      StateId b, e;
+      slice(0, b, e);
+      partial[0] = sweep(context, b, e);
+      sync.arrive_and_wait();
+      Residual all;
+      for (double p : partial) all.Add(p);
+      residual = all.Value();
     } else {
-      for (StateId s = 0; s < S; ++s) {
-        if (mdp.IsTerminal(s)) {
-          next[s] = v[s];
-          continue;
-        }
-        BackupQ(t, r, gamma, v.data(), s, q.data());
-        next[s] = combine(q.data(), A);
-        Track(residual, next[s] - v[s]);
-      }
-      v.swap(next);
+      residual = sweep(context, 0, S);
     }
+    if (jacobi) v.swap(next);
     ++stats.sweeps;
     stats.residual = residual;
     if (!(residual >= options.tolerance)) {  // also stops on NaN, reported by the caller
       stats.converged = std::isfinite(residual);
       break;
     }
+  }
+  if (threads > 1) {
+    finished = true;
+    sync.arrive_and_wait();
   }
   return stats;
 }
@@ -147,7 +510,7 @@ ValueIterationResult SolveValueIteration(const TabularMdp& mdp, const Reward& re
   APPRENTICE_ASSERT(mdp.gamma < 1.0);
   ValueIterationResult out;
   out.values = InitialValues(mdp, reward, options);
-  const SweepStats stats = Iterate(mdp, reward, options, HardMax{}, out.values);
+  const SweepStats stats = Iterate<false>(mdp, reward, options, out.values);
   out.sweeps = stats.sweeps;
   out.residual = stats.residual;
   out.converged = stats.converged;
@@ -171,7 +534,7 @@ SoftValueIterationResult SolveSoftValueIteration(const TabularMdp& mdp, const Re
   APPRENTICE_ASSERT(mdp.gamma < 1.0);
   SoftValueIterationResult out;
   out.values = InitialValues(mdp, reward, options);
-  const SweepStats stats = Iterate(mdp, reward, options, SoftMax{}, out.values);
+  const SweepStats stats = Iterate<true>(mdp, reward, options, out.values);
   out.sweeps = stats.sweeps;
   out.residual = stats.residual;
   out.converged = stats.converged;

@@ -15,16 +15,17 @@
 
 namespace apprentice::engine {
 
-/// Jacobi: every state is backed up from the previous sweep's values (parallel over states).
-/// Gauss–Seidel: states are backed up in place, alternating forward and backward order, which
-/// usually needs fewer sweeps for the same residual.
+/// Jacobi: every state is backed up from the previous sweep's values (parallel over states, and
+/// the same values for any number of threads). Gauss–Seidel: states are backed up in place in
+/// index order (sequential; fewer sweeps when values flow towards lower indices).
 enum class SweepOrder { kJacobi, kGaussSeidel };
 
 struct ValueIterationOptions {
   double tolerance = 1e-6;  ///< Bellman residual (sup norm) below which the solver stops
   int max_sweeps = 1'000'000;
-  SweepOrder order = SweepOrder::kGaussSeidel;
-  int threads = 1;  ///< worker threads for Jacobi sweeps (Gauss–Seidel is sequential)
+  SweepOrder order = SweepOrder::kJacobi;
+  /// Worker threads for Jacobi sweeps; 0: every hardware thread when S ≥ 8192, else one.
+  int threads = 0;
   Eigen::VectorXd initial_values;  ///< warm start V_0; empty: zeros
   /// Greedy ties: the lowest action id with Q(s, a) ≥ max_b Q(s, b) − tie_tolerance. Negative:
   /// twice the error bound of the stopping rule, so exact ties are broken the same way every run.
