@@ -27,6 +27,18 @@ inline void Check(const Status& st) {
   if (!st) throw CommandError{st.error().message};
 }
 
+/// An option's value as a number; a malformed value is a usage error (exit 2).
+inline long long IntArg(const Args& args, const std::string& name, long long lo, long long hi) {
+  Result<long long> r = args.GetInt(name, lo, hi);
+  if (!r) throw CommandError{r.error().message, 2};
+  return *r;
+}
+inline double DoubleArg(const Args& args, const std::string& name) {
+  Result<double> r = args.GetDouble(name);
+  if (!r) throw CommandError{r.error().message, 2};
+  return *r;
+}
+
 /// A subcommand: its declared options (parsing and --help) and its body. The body writes JSON to
 /// `out`, human progress to `err`, and throws CommandError on failure.
 struct Command {

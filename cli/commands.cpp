@@ -114,24 +114,24 @@ int Generate(const Args& a, std::ostream& out, std::ostream& err) {
   const std::string preset = a.Get("preset");
   gw::GridWorld world;
   if (preset == "abbeel-ng") {
-    const long long size = Unwrap(a.GetInt("size", 2, 4096));
-    const long long macro = Unwrap(a.GetInt("macro", 1, size));
-    world = gw::AbbeelNgWorld(static_cast<uint64_t>(Unwrap(a.GetInt("seed", 0, INT64_MAX))),
+    const long long size = IntArg(a, "size", 2, 4096);
+    const long long macro = IntArg(a, "macro", 1, size);
+    world = gw::AbbeelNgWorld(static_cast<uint64_t>(IntArg(a, "seed", 0, INT64_MAX)),
                               static_cast<int>(size), static_cast<int>(macro),
-                              Unwrap(a.GetDouble("slip")), Unwrap(a.GetDouble("gamma")));
+                              DoubleArg(a, "slip"), DoubleArg(a, "gamma"));
   } else if (preset == "toy-navigation") {
     world = gw::ToyNavigationWorld();
   } else if (preset == "empty") {
     world.name = "empty";
-    world.width = static_cast<int>(Unwrap(a.GetInt("size", 1, 4096)));
+    world.width = static_cast<int>(IntArg(a, "size", 1, 4096));
     world.height = world.width;
-    world.slip = Unwrap(a.GetDouble("slip"));
-    world.gamma = Unwrap(a.GetDouble("gamma"));
+    world.slip = DoubleArg(a, "slip");
+    world.gamma = DoubleArg(a, "gamma");
   } else {
     throw CommandError{"unknown --preset \"" + preset + "\" (abbeel-ng, toy-navigation, empty)", 2};
   }
-  if (a.Has("slip") && preset != "abbeel-ng") world.slip = Unwrap(a.GetDouble("slip"));
-  if (a.Has("gamma") && preset != "abbeel-ng") world.gamma = Unwrap(a.GetDouble("gamma"));
+  if (a.Has("slip") && preset != "abbeel-ng") world.slip = DoubleArg(a, "slip");
+  if (a.Has("gamma") && preset != "abbeel-ng") world.gamma = DoubleArg(a, "gamma");
   if (a.Has("name")) world.name = a.Get("name");
   Check(world.Validate());
   const std::string path = a.Get("out");
@@ -151,13 +151,13 @@ int Generate(const Args& a, std::ostream& out, std::ostream& err) {
 }
 
 int Demonstrate(const Args& a, std::ostream& out, std::ostream& err) {
+  const int count = static_cast<int>(IntArg(a, "count", 1, 1'000'000));
+  const uint64_t seed = static_cast<uint64_t>(IntArg(a, "seed", 0, INT64_MAX));
+  const int given_length = a.Has("length") ? static_cast<int>(IntArg(a, "length", 1, 10'000'000)) : 0;
   const std::string path = a.Get("scenario");
   Loaded l = LoadScenarioAndMdp(path);
   const Eigen::VectorXd w = TrueWeights(l.world, path);
-  const int count = static_cast<int>(Unwrap(a.GetInt("count", 1, 1'000'000)));
-  const uint64_t seed = static_cast<uint64_t>(Unwrap(a.GetInt("seed", 0, INT64_MAX)));
-  const int length = a.Has("length") ? static_cast<int>(Unwrap(a.GetInt("length", 1, 10'000'000)))
-                                     : engine::HorizonForTail(l.mdp.gamma, 0.01);
+  const int length = given_length ? given_length : engine::HorizonForTail(l.mdp.gamma, 0.01);
   const engine::ValueIterationResult expert = SolveExpert(l.mdp, w, 1e-8, err);
   gw::DemonstrationSet demos;
   demos.source = "expert";
@@ -213,12 +213,12 @@ Json SolutionJson(const gw::GridWorld& world, const engine::TabularMdp& mdp,
 }
 
 int Solve(const Args& a, std::ostream& out, std::ostream& err) {
+  const double tolerance = DoubleArg(a, "tolerance");
+  if (!(tolerance > 0.0)) throw CommandError{"--tolerance must be > 0", 2};
   const std::string path = a.Get("scenario");
   Loaded l = LoadScenarioAndMdp(path);
   const Eigen::VectorXd w = a.Has("weights") ? LoadWeights(a.Get("weights"), l.mdp.num_features())
                                              : TrueWeights(l.world, path);
-  const double tolerance = Unwrap(a.GetDouble("tolerance"));
-  if (!(tolerance > 0.0)) throw CommandError{"--tolerance must be > 0"};
   const engine::ValueIterationResult vi = SolveExpert(l.mdp, w, tolerance, err);
   const auto t0 = std::chrono::steady_clock::now();
   const Eigen::VectorXd mu = Unwrap(engine::FeatureExpectations(l.mdp, vi.greedy));

@@ -16,22 +16,14 @@ namespace {
 
 constexpr int kMaxInlineSuccessors = 64;
 
-// Q(s, ·) for one state whose action count kA and successor count kN are known at compile time,
-// so the two small loops unroll (the common gridworld shapes).
-template <int kA, int kN>
-inline void BackupFixed(const StateId* succ, const double* block, const double* v, double rs,
-                        const double* rsa, double gamma, double* q) {
-  double vs[kN];
-  for (int j = 0; j < kN; ++j) vs[j] = v[succ[j]];
-  for (int a = 0; a < kA; ++a) {
-    double acc = 0.0;
-    for (int j = 0; j < kN; ++j) acc += block[a * kN + j] * vs[j];
-    q[a] = rs + (rsa ? rsa[a] : 0.0) + gamma * acc;
-  }
-}
-
-inline void BackupGeneric(const StateId* succ, int n, const double* block, int A, const double* v,
-                          double rs, const double* rsa, double gamma, double* q) {
+// Q(s, ·) = R(s, ·) + γ Σ_j P(succ_j | s, ·) v(succ_j) for a non-terminal state, written to q[0..A),
+// from the unpadded transitions (any shape; the sweeps below have faster kernels).
+inline void BackupQ(const Transitions& t, const Reward& r, double gamma, const double* v, StateId s,
+                    double* q) {
+  const auto succ = t.Successors(s);
+  const int n = static_cast<int>(succ.size());
+  const int A = t.num_actions();
+  const double* block = t.Block(s);
   double local[kMaxInlineSuccessors];
   std::vector<double> wide;
   double* vs = local;
@@ -44,36 +36,8 @@ inline void BackupGeneric(const StateId* succ, int n, const double* block, int A
     const double* p = block + a * n;
     double acc = 0.0;
     for (int j = 0; j < n; ++j) acc += p[j] * vs[j];
-    q[a] = rs + (rsa ? rsa[a] : 0.0) + gamma * acc;
+    q[a] = r.At(s, a, A) + gamma * acc;
   }
-}
-
-template <int kA>
-inline bool BackupDispatch(const StateId* succ, int n, const double* block, const double* v,
-                           double rs, const double* rsa, double gamma, double* q) {
-  switch (n) {
-    case 1: BackupFixed<kA, 1>(succ, block, v, rs, rsa, gamma, q); return true;
-    case 2: BackupFixed<kA, 2>(succ, block, v, rs, rsa, gamma, q); return true;
-    case 3: BackupFixed<kA, 3>(succ, block, v, rs, rsa, gamma, q); return true;
-    case 4: BackupFixed<kA, 4>(succ, block, v, rs, rsa, gamma, q); return true;
-    case 5: BackupFixed<kA, 5>(succ, block, v, rs, rsa, gamma, q); return true;
-    case 6: BackupFixed<kA, 6>(succ, block, v, rs, rsa, gamma, q); return true;
-    default: return false;
-  }
-}
-
-// Q(s, ·) = R(s, ·) + γ Σ_j P(succ_j | s, ·) v(succ_j) for a non-terminal state, written to q[0..A).
-inline void BackupQ(const Transitions& t, const Reward& r, double gamma, const double* v, StateId s,
-                    double* q) {
-  const auto succ = t.Successors(s);
-  const int n = static_cast<int>(succ.size());
-  const int A = t.num_actions();
-  const double* block = t.Block(s);
-  const double rs = r.state[s];
-  const double* rsa = r.state_action.size() ? r.state_action.data() + int64_t{s} * A : nullptr;
-  if (A == 4 && BackupDispatch<4>(succ.data(), n, block, v, rs, rsa, gamma, q)) return;
-  if (A == 5 && BackupDispatch<5>(succ.data(), n, block, v, rs, rsa, gamma, q)) return;
-  BackupGeneric(succ.data(), n, block, A, v, rs, rsa, gamma, q);
 }
 
 // max |change| over a sweep, where a NaN anywhere makes the result NaN (a bare std::max would
@@ -183,6 +147,7 @@ SweepLayout MakeSweepLayout(const Transitions& t) {
 struct SweepContext {
   const SweepLayout* layout;
   const Transitions* transitions;
+  const Reward* reward;
   const double* state_reward;
   const double* state_action_reward;  // null when the reward has none
   const uint8_t* terminal;            // null when the MDP has none
@@ -337,26 +302,15 @@ double SweepNoisy(const SweepContext& c, StateId begin, StateId end) {
 // any shape, through the unpadded transitions
 template <bool kSoft>
 double SweepGeneric(const SweepContext& c, StateId begin, StateId end) {
-  const Transitions& t = *c.transitions;
-  const int A = t.num_actions();
-  std::vector<double> q(A), vs;
+  const int A = c.transitions->num_actions();
+  std::vector<double> q(A);
   Residual residual;
   for (StateId s = begin; s < end; ++s) {
     if (c.terminal && c.terminal[s]) {
       c.v_out[s] = c.v_in[s];
       continue;
     }
-    const auto succ = t.Successors(s);
-    const int n = static_cast<int>(succ.size());
-    const double* block = t.Block(s);
-    vs.resize(n);
-    for (int j = 0; j < n; ++j) vs[j] = c.v_in[succ[j]];
-    for (int a = 0; a < A; ++a) {
-      double acc = 0.0;
-      for (int j = 0; j < n; ++j) acc += block[a * n + j] * vs[j];
-      q[a] = c.state_reward[s] + (c.state_action_reward ? c.state_action_reward[int64_t{s} * A + a] : 0.0) +
-             c.gamma * acc;
-    }
+    BackupQ(*c.transitions, *c.reward, c.gamma, c.v_in, s, q.data());
     const double value = kSoft ? LogSumExp(q.data(), A) : *std::max_element(q.begin(), q.end());
     residual.Add(value - c.v_in[s]);
     c.v_out[s] = value;
@@ -402,6 +356,7 @@ SweepStats Iterate(const TabularMdp& mdp, const Reward& r, const ValueIterationO
   const SweepFn sweep = PickSweep<kSoft>(layout, mdp.num_actions());
   SweepContext context{&layout,
                        &mdp.transitions,
+                       &r,
                        r.state.data(),
                        r.state_action.size() ? r.state_action.data() : nullptr,
                        mdp.terminal.empty() ? nullptr : mdp.terminal.data(),

@@ -129,3 +129,67 @@ TEST(GridWorld, TerminalGoalIsExcludedFromUniformStarts) {
 
 }  // namespace
 }  // namespace apprentice::tasks::gridworld
+
+namespace apprentice::tasks::gridworld {
+namespace {
+
+// Gridworld blocks take the solvers' noisy-target fast path; these check it against the generic
+// computations (exact policy evaluation, and Q rebuilt by the unpadded backup).
+engine::TabularMdp SlipperyWorldWithGoal() {
+  GridWorld w;
+  w.width = 24;
+  w.height = 20;
+  w.slip = 0.3;
+  w.gamma = 0.97;
+  w.terrains = {{"a", 0}, {"b", 0}, {"c", 0}};
+  w.terrain.resize(w.NumCells());
+  for (int s = 0; s < w.NumCells(); ++s) w.terrain[s] = static_cast<uint8_t>((s * 7 + s / 5) % 3);
+  w.goal = Cell{20, 3};
+  return BuildMdp(w).value();
+}
+
+TEST(GridWorldSolvers, FastPathMatchesExactPolicyEvaluation) {
+  const engine::TabularMdp mdp = SlipperyWorldWithGoal();
+  const engine::Reward r = engine::LinearReward(mdp, Eigen::Vector3d(-0.3, 0.2, -1.0));
+  for (int threads : {1, 2}) {
+    engine::ValueIterationOptions o;
+    o.tolerance = 1e-11;
+    o.threads = threads;
+    const auto vi = engine::SolveValueIteration(mdp, r, o);
+    ASSERT_TRUE(vi.converged);
+    const auto exact = engine::EvaluatePolicy(mdp, r, vi.greedy);
+    ASSERT_TRUE(exact.ok());
+    EXPECT_LT((*exact - vi.values).cwiseAbs().maxCoeff(), 1e-8);
+    EXPECT_LT(engine::BellmanResidual(mdp, r, vi.values), 1e-9);
+  }
+}
+
+TEST(GridWorldSolvers, ThreadCountDoesNotChangeTheValues) {
+  const engine::TabularMdp mdp = SlipperyWorldWithGoal();
+  const engine::Reward r = engine::LinearReward(mdp, Eigen::Vector3d(0.5, -0.2, 0.1));
+  engine::ValueIterationOptions one, two;
+  one.threads = 1;
+  two.threads = 2;
+  const auto a = engine::SolveValueIteration(mdp, r, one);
+  const auto b = engine::SolveValueIteration(mdp, r, two);
+  EXPECT_EQ(a.sweeps, b.sweeps);
+  EXPECT_EQ(a.values, b.values);  // bit for bit
+}
+
+TEST(GridWorldSolvers, SoftFastPathIsASoftBellmanFixedPoint) {
+  const engine::TabularMdp mdp = SlipperyWorldWithGoal();
+  const engine::Reward r = engine::LinearReward(mdp, Eigen::Vector3d(-0.3, 0.2, -1.0));
+  engine::ValueIterationOptions o;
+  o.tolerance = 1e-11;
+  const auto soft = engine::SolveSoftValueIteration(mdp, r, o);
+  ASSERT_TRUE(soft.converged);
+  // soft.q is rebuilt by the generic (unpadded) backup from the final values
+  for (StateId s = 0; s < mdp.num_states(); ++s) {
+    if (mdp.IsTerminal(s)) continue;
+    const double lse = std::log(soft.q.row(s).array().exp().sum());
+    ASSERT_NEAR(lse, soft.values[s], 1e-8) << "state " << s;
+  }
+}
+
+}  // namespace
+}  // namespace apprentice::tasks::gridworld
