@@ -31,14 +31,15 @@ for n in sorted(rows):
           f"{ms(j2):8.1f}ms {ratio(j2)} {ms(gs):10.1f}ms {int(gs['sweeps']):>6}")
 
 print()
-print("Soft value iteration, time per sweep (ref: one MaxEnt backward pass, its own reward)")
-print(f"{'N^2':>6} {'ref ms/sweep':>13} {'ours ms/sweep':>14} {'x':>5}")
+print("Soft value iteration, time per sweep (ref: one MaxEnt backward pass on its own reward;"
+      " ours: the corner reward above)")
+print(f"{'N^2':>6} {'ref ms/sweep':>13} {'1 thread':>9} {'x':>5} {'2 threads':>10} {'x':>5}")
 for n in sorted(rows):
-    soft = rows[n].get("SoftValueIteration")
-    if not soft:
+    one, two = rows[n].get("SoftValueIteration"), rows[n].get("SoftValueIteration2Threads")
+    if not one:
         continue
-    ours_sweep = ms(soft) / soft["sweeps"]
     r = ref_soft.get(n)
-    ref_sweep = r["t_backward"] / r["sweeps_mean"] * 1e3 if r else None
-    print(f"{n:>4}^2 {ref_sweep if ref_sweep else float('nan'):13.4f} {ours_sweep:14.4f} "
-          f"{(ref_sweep / ours_sweep) if ref_sweep else float('nan'):5.1f}")
+    ref_sweep = r["t_backward"] / r["sweeps_mean"] * 1e3 if r else float("nan")
+    per = lambda b: ms(b) / b["sweeps"] if b else float("nan")
+    print(f"{n:>4}^2 {ref_sweep:13.4f} {per(one):9.4f} {ref_sweep / per(one):5.1f} "
+          f"{per(two):10.4f} {ref_sweep / per(two):5.1f}")

@@ -10,7 +10,7 @@ out=out/bench
 mkdir -p "$out"
 sizes="32 64 128 256 512"
 [ "${1:-}" = "--quick" ] && sizes="32 64 128"
-filter="BM_(ValueIteration(Jacobi|Jacobi2Threads|GaussSeidel)|SoftValueIteration)/($(echo $sizes | tr ' ' '|'))/"
+filter="BM_(ValueIteration(Jacobi|Jacobi2Threads|GaussSeidel)|SoftValueIteration(2Threads)?)/($(echo $sizes | tr ' ' '|'))/"
 echo "apprentice_bench ($filter), 3 repetitions, medians" >&2
 build/bench/apprentice_bench --benchmark_filter="$filter" --benchmark_repetitions=3 \
   --benchmark_report_aggregates_only=true --benchmark_format=json >"$out/solvers.json"

@@ -68,10 +68,11 @@ void BM_ValueIterationGaussSeidel(benchmark::State& s) {
   ValueIteration(s, engine::SweepOrder::kGaussSeidel, 1);
 }
 
-void BM_SoftValueIteration(benchmark::State& state) {
+void SoftValueIteration(benchmark::State& state, int threads) {
   const Problem& p = GetProblem(static_cast<int>(state.range(0)));
   engine::ValueIterationOptions o;
   o.tolerance = 1e-6;
+  o.threads = threads;
   int sweeps = 0;
   for (auto _ : state) {
     auto soft = engine::SolveSoftValueIteration(p.mdp, p.reward, o);
@@ -80,6 +81,8 @@ void BM_SoftValueIteration(benchmark::State& state) {
   }
   Report(state, p.mdp, sweeps);
 }
+void BM_SoftValueIteration(benchmark::State& s) { SoftValueIteration(s, 1); }
+void BM_SoftValueIteration2Threads(benchmark::State& s) { SoftValueIteration(s, 2); }
 
 // the forward pass of MaxEnt IRL: 2N steps of D_{t+1} = P_πᵀ D_t under a stochastic policy
 void BM_FiniteHorizonVisitation(benchmark::State& state) {
@@ -119,6 +122,7 @@ BENCHMARK(BM_ValueIterationJacobi)->GRID_SIZES->Unit(benchmark::kMillisecond)->M
 BENCHMARK(BM_ValueIterationJacobi2Threads)->GRID_SIZES->Unit(benchmark::kMillisecond)->MinTime(0.5)->UseRealTime();
 BENCHMARK(BM_ValueIterationGaussSeidel)->GRID_SIZES->Unit(benchmark::kMillisecond)->MinTime(0.5);
 BENCHMARK(BM_SoftValueIteration)->GRID_SIZES->Unit(benchmark::kMillisecond)->MinTime(0.5);
+BENCHMARK(BM_SoftValueIteration2Threads)->GRID_SIZES->Unit(benchmark::kMillisecond)->MinTime(0.5)->UseRealTime();
 BENCHMARK(BM_FiniteHorizonVisitation)->GRID_SIZES->Unit(benchmark::kMillisecond)->MinTime(0.5);
 BENCHMARK(BM_DiscountedVisitationExact)->Arg(32)->Arg(64)->Arg(128)->Arg(256)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_BuildGridworldMdp)->Arg(128)->Arg(512)->Unit(benchmark::kMillisecond);

@@ -78,6 +78,7 @@ struct SweepLayout {
   std::vector<double> floor;    // width per block id
   std::vector<double> keep;     // per block id
   std::vector<int32_t> target;  // A per block id: slot of the intended successor
+  double uniform_keep = std::numeric_limits<double>::quiet_NaN();  // keep, when every block shares it
 };
 constexpr int kMaxPaddedWidth = 6;
 
@@ -140,6 +141,8 @@ SweepLayout MakeSweepLayout(const Transitions& t) {
     l.noisy_targets = NoisyTargetForm(l.blocks.data() + static_cast<size_t>(b) * width * A, width, A,
                                       l.floor.data() + static_cast<size_t>(b) * width, &l.keep[b],
                                       l.target.data() + static_cast<size_t>(b) * A);
+  if (l.noisy_targets && std::all_of(l.keep.begin(), l.keep.end(), [&](double k) { return k == l.keep[0]; }))
+    l.uniform_keep = l.keep[0];
   return l;
 }
 
@@ -154,7 +157,19 @@ struct SweepContext {
   double gamma;
   const double* v_in;
   double* v_out;
+  // Soft sweeps with noisy targets, one keep and no state-action reward: log Σ_a exp Q(s, a)
+  // = R(s) + γ·noise(s) + shift + log Σ_a E(t_a) with E(s') = exp(γ·keep·V(s') − shift), so a
+  // sweep takes S exps (one per state, in a prepare pass) instead of S·A.
+  bool exp_ready = false;
+  double exp_shift = 0.0;
+  double* exp_values = nullptr;  // S
 };
+
+// the prepare pass of the soft sweep above, over a range of states
+void PrepareSoftExp(const SweepContext& c, StateId begin, StateId end) {
+  const double scale = c.gamma * c.layout->uniform_keep;
+  for (StateId s = begin; s < end; ++s) c.exp_values[s] = std::exp(scale * c.v_in[s] - c.exp_shift);
+}
 
 template <int kA>
 inline double CombineMax(const double* q) {
@@ -273,6 +288,26 @@ template <int kA, int kW, bool kSoft>
 double SweepNoisy(const SweepContext& c, StateId begin, StateId end) {
   if constexpr (kSoft) {
     const SweepLayout& l = *c.layout;
+    if (c.exp_ready) {
+      Residual residual;
+      for (StateId s = begin; s < end; ++s) {
+        if (c.terminal && c.terminal[s]) {
+          c.v_out[s] = c.v_in[s];
+          continue;
+        }
+        const StateId* succ = l.successors.data() + static_cast<size_t>(s) * kW;
+        const int32_t b = l.block[s];
+        const double* floor = l.floor.data() + static_cast<size_t>(b) * kW;
+        const int32_t* target = l.target.data() + static_cast<size_t>(b) * kA;
+        double noise = 0.0, sum = 0.0;
+        for (int j = 0; j < kW; ++j) noise += floor[j] * c.v_in[succ[j]];
+        for (int a = 0; a < kA; ++a) sum += c.exp_values[succ[target[a]]];
+        const double value = c.state_reward[s] + c.gamma * noise + c.exp_shift + std::log(sum);
+        residual.Add(value - c.v_in[s]);
+        c.v_out[s] = value;
+      }
+      return residual.Value();
+    }
     return SoftSweepChunked<kA>(c, begin, end, [&](StateId s, double* q) {
       const StateId* succ = l.successors.data() + static_cast<size_t>(s) * kW;
       const int32_t b = l.block[s];
@@ -363,6 +398,9 @@ SweepStats Iterate(const TabularMdp& mdp, const Reward& r, const ValueIterationO
                        mdp.gamma,
                        v.data(),
                        v.data()};
+  const bool shared_exp = kSoft && std::isfinite(layout.uniform_keep) && !context.state_action_reward;
+  std::vector<double> exp_values(shared_exp ? S : 0);
+  context.exp_values = exp_values.data();
   SweepStats stats;
   const bool jacobi = options.order == SweepOrder::kJacobi;
   Eigen::VectorXd next;
@@ -387,6 +425,10 @@ SweepStats Iterate(const TabularMdp& mdp, const Reward& r, const ValueIterationO
       for (;;) {
         sync.arrive_and_wait();  // sweep starts (or the solve ends)
         if (finished) return;
+        if (context.exp_ready) {
+          PrepareSoftExp(context, b, e);
+          sync.arrive_and_wait();  // every E(s') is ready
+        }
         partial[w] = sweep(context, b, e);
         sync.arrive_and_wait();  // sweep done
       }
@@ -399,17 +441,30 @@ SweepStats Iterate(const TabularMdp& mdp, const Reward& r, const ValueIterationO
     }
     context.v_in = v.data();
     context.v_out = jacobi ? next.data() : v.data();
+    // the shared exps need γ·keep·V to span less than ~600 (no underflow to 0 in any sum)
+    context.exp_ready = false;
+    if (shared_exp && jacobi) {
+      const double hi = v.maxCoeff() * mdp.gamma * layout.uniform_keep;
+      const double lo = v.minCoeff() * mdp.gamma * layout.uniform_keep;
+      context.exp_shift = hi;
+      context.exp_ready = std::isfinite(hi) && std::isfinite(lo) && hi - lo < 600.0;
+    }
     double residual;
     if (threads > 1) {
       sync.arrive_and_wait();
       StateId b, e;
       slice(0, b, e);
+      if (context.exp_ready) {
+        PrepareSoftExp(context, b, e);
+        sync.arrive_and_wait();
+      }
       partial[0] = sweep(context, b, e);
       sync.arrive_and_wait();
       Residual all;
       for (double p : partial) all.Add(p);
       residual = all.Value();
     } else {
+      if (context.exp_ready) PrepareSoftExp(context, 0, S);
       residual = sweep(context, 0, S);
     }
     if (jacobi) v.swap(next);

@@ -193,3 +193,28 @@ TEST(GridWorldSolvers, SoftFastPathIsASoftBellmanFixedPoint) {
 
 }  // namespace
 }  // namespace apprentice::tasks::gridworld
+
+namespace apprentice::tasks::gridworld {
+namespace {
+
+TEST(GridWorldSolvers, SoftFastPathHandlesRewardsSpanningHundreds) {
+  // values spanning more than the shared-exp range switch that sweep to per-state log-sum-exp
+  const engine::TabularMdp mdp = SlipperyWorldWithGoal();
+  for (double scale : {1.0, 40.0}) {
+    const engine::Reward r = engine::LinearReward(mdp, scale * Eigen::Vector3d(-0.3, 0.2, -1.0));
+    engine::ValueIterationOptions o;
+    o.tolerance = 1e-10;
+    const auto soft = engine::SolveSoftValueIteration(mdp, r, o);
+    ASSERT_TRUE(soft.converged) << scale;
+    ASSERT_TRUE(soft.values.allFinite());
+    for (StateId s = 0; s < mdp.num_states(); ++s) {
+      if (mdp.IsTerminal(s)) continue;
+      const double m = soft.q.row(s).maxCoeff();
+      const double lse = m + std::log((soft.q.row(s).array() - m).exp().sum());
+      ASSERT_NEAR(lse, soft.values[s], 1e-7 * (1 + std::abs(lse))) << "state " << s << " scale " << scale;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace apprentice::tasks::gridworld
