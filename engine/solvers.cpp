@@ -512,22 +512,28 @@ void CheckInputs(const TabularMdp& mdp, const Reward& r) {
                     r.state_action.size() == int64_t{mdp.num_states()} * mdp.num_actions());
 }
 
-}  // namespace
-
-ValueIterationResult SolveValueIteration(const TabularMdp& mdp, const Reward& reward,
-                                         const ValueIterationOptions& options) {
+// Sweeps to the stopping rule and fills everything IterativeSolve holds.
+template <bool kSoft>
+void Solve(const TabularMdp& mdp, const Reward& reward, const ValueIterationOptions& options,
+           IterativeSolve& out) {
   CheckInputs(mdp, reward);
   APPRENTICE_ASSERT(mdp.gamma < 1.0);
-  ValueIterationResult out;
   out.values = InitialValues(mdp, reward, options);
-  const SweepStats stats = Iterate<false>(mdp, reward, options, out.values);
+  const SweepStats stats = Iterate<kSoft>(mdp, reward, options, out.values);
   out.sweeps = stats.sweeps;
   out.residual = stats.residual;
   out.converged = stats.converged;
   out.cancelled = stats.cancelled;
   out.error_bound = mdp.gamma * stats.residual / (1.0 - mdp.gamma);
   out.q = AllQ(mdp, reward, out.values);
+}
 
+}  // namespace
+
+ValueIterationResult SolveValueIteration(const TabularMdp& mdp, const Reward& reward,
+                                         const ValueIterationOptions& options) {
+  ValueIterationResult out;
+  Solve<false>(mdp, reward, options, out);
   const double scale = out.values.size() ? out.values.cwiseAbs().maxCoeff() : 0.0;
   const double tie = options.tie_tolerance >= 0.0
                          ? options.tie_tolerance
@@ -540,17 +546,8 @@ ValueIterationResult SolveValueIteration(const TabularMdp& mdp, const Reward& re
 
 SoftValueIterationResult SolveSoftValueIteration(const TabularMdp& mdp, const Reward& reward,
                                                  const ValueIterationOptions& options) {
-  CheckInputs(mdp, reward);
-  APPRENTICE_ASSERT(mdp.gamma < 1.0);
   SoftValueIterationResult out;
-  out.values = InitialValues(mdp, reward, options);
-  const SweepStats stats = Iterate<true>(mdp, reward, options, out.values);
-  out.sweeps = stats.sweeps;
-  out.residual = stats.residual;
-  out.converged = stats.converged;
-  out.cancelled = stats.cancelled;
-  out.error_bound = mdp.gamma * stats.residual / (1.0 - mdp.gamma);
-  out.q = AllQ(mdp, reward, out.values);
+  Solve<true>(mdp, reward, options, out);
   out.policy = Policy::Stochastic(SoftmaxRows(out.q));
   return out;
 }

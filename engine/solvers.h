@@ -33,15 +33,19 @@ struct ValueIterationOptions {
   std::stop_token stop;  ///< polled between sweeps
 };
 
-struct ValueIterationResult {
+/// What an iterative discounted solve produced (shared by the hard and the soft solver).
+struct IterativeSolve {
   Eigen::VectorXd values;  ///< V
   PolicyTable q;           ///< Q(s, a), S × A (terminal rows hold r(s))
-  Policy greedy;           ///< deterministic, ties broken as in the options
   int sweeps = 0;
   double residual = 0.0;     ///< Bellman residual of the last sweep
   double error_bound = 0.0;  ///< γ·residual/(1−γ) ≥ ‖V − V*‖∞
   bool converged = false;
   bool cancelled = false;
+};
+
+struct ValueIterationResult : IterativeSolve {
+  Policy greedy;  ///< deterministic, ties broken as in the options
 };
 
 /// Optimal values and a greedy policy of the discounted MDP (γ < 1) under `reward`.
@@ -50,15 +54,8 @@ ValueIterationResult SolveValueIteration(const TabularMdp& mdp, const Reward& re
 
 /// Soft (maximum causal entropy) value iteration: Q(s, a) = R(s, a) + γ Σ P V(s'),
 /// V(s) = log Σ_a exp Q(s, a) (max-shifted), π(a|s) = exp(Q(s, a) − V(s)). Same stopping rule.
-struct SoftValueIterationResult {
-  Eigen::VectorXd values;
-  PolicyTable q;
+struct SoftValueIterationResult : IterativeSolve {
   Policy policy;  ///< stochastic
-  int sweeps = 0;
-  double residual = 0.0;
-  double error_bound = 0.0;
-  bool converged = false;
-  bool cancelled = false;
 };
 SoftValueIterationResult SolveSoftValueIteration(const TabularMdp& mdp, const Reward& reward,
                                                  const ValueIterationOptions& options = {});
