@@ -38,6 +38,15 @@ add_library(apprentice_engine STATIC
 target_include_directories(apprentice_engine PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(apprentice_engine PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads)
 
+# engine/learners/: the learners (Abbeel & Ng, MWAL, MMP, MaxEnt); engine-only dependencies
+add_library(apprentice_learners STATIC
+  engine/learners/learner.cpp
+  engine/learners/min_norm_point.cpp
+  engine/learners/tabular_planner.cpp
+  engine/learners/abbeel_ng.cpp
+)
+target_link_libraries(apprentice_learners PUBLIC apprentice_engine)
+
 # tasks/: one folder per task, depending on engine/
 add_library(apprentice_tasks STATIC
   tasks/gridworld/gridworld.cpp
@@ -50,7 +59,7 @@ add_library(apprentice_cli STATIC
   cli/commands.cpp
   cli/learn_commands.cpp
 )
-target_link_libraries(apprentice_cli PUBLIC apprentice_tasks)
+target_link_libraries(apprentice_cli PUBLIC apprentice_tasks apprentice_learners)
 add_executable(apprentice cli/main.cpp)
 target_link_libraries(apprentice PRIVATE apprentice_cli)
 

@@ -29,3 +29,11 @@ target_compile_definitions(cli_tests PRIVATE
   APPRENTICE_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
 add_dependencies(cli_tests apprentice)
 gtest_discover_tests(cli_tests DISCOVERY_TIMEOUT 60)
+
+# the learners: brute-force references, invariants on real runs (small worlds only)
+add_executable(learner_tests
+  engine/learners/min_norm_point_test.cpp
+  engine/learners/abbeel_ng_test.cpp
+)
+target_link_libraries(learner_tests PRIVATE apprentice_learners apprentice_tasks GTest::gtest_main)
+gtest_discover_tests(learner_tests DISCOVERY_TIMEOUT 60)
