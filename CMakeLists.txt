@@ -44,6 +44,7 @@ add_library(apprentice_learners STATIC
   engine/learners/min_norm_point.cpp
   engine/learners/tabular_planner.cpp
   engine/learners/abbeel_ng.cpp
+  engine/learners/results_io.cpp
 )
 target_link_libraries(apprentice_learners PUBLIC apprentice_engine)
 

@@ -1,0 +1,168 @@
+// End-to-end tests of `apprentice learn` and `apprentice evaluate` through the real executable.
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <sys/wait.h>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct ExecResult {
+  int code = -1;
+  std::string out;
+  std::string err;
+};
+
+std::string Slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+class LearnCli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("apprentice_learn_cli_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) +
+            "_" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  ExecResult Exec(const std::string& args) {
+    const fs::path out = dir_ / "stdout.txt", err = dir_ / "stderr.txt";
+    const std::string cmd = std::string("cd '") + dir_.string() + "' && '" + APPRENTICE_EXE + "' " + args +
+                            " > '" + out.string() + "' 2> '" + err.string() + "'";
+    ExecResult r;
+    const int status = std::system(cmd.c_str());
+    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    r.out = Slurp(out);
+    r.err = Slurp(err);
+    return r;
+  }
+
+  // a 16 × 16 Abbeel & Ng world (4 × 4 macro-cells) and 10 expert demonstrations
+  void MakeWorld(const std::string& name = "s.json", int seed = 1) {
+    ASSERT_EQ(Exec("generate gridworld --preset abbeel-ng --size 16 --macro 4 --seed " +
+                   std::to_string(seed) + " --out " + name).code, 0);
+    ASSERT_EQ(Exec("demonstrate --scenario " + name + " --count 10 --seed 2 --out d.json").code, 0);
+  }
+
+  fs::path dir_;
+};
+
+int CountLines(const std::string& text, const std::string& needle) {
+  int n = 0;
+  std::istringstream is(text);
+  for (std::string line; std::getline(is, line);)
+    if (line.find(needle) != std::string::npos) ++n;
+  return n;
+}
+
+TEST_F(LearnCli, ProjectionRunWritesAResultThatEvaluates) {
+  MakeWorld();
+  const ExecResult learn = Exec("learn --scenario s.json --demos d.json --algo projection --iterations 6 --out r.json");
+  ASSERT_EQ(learn.code, 0) << learn.err;
+  EXPECT_EQ(CountLines(learn.err, "projection iteration"), 7);  // iteration 0 (π(0)) + 6
+  const auto summary = nlohmann::json::parse(learn.out);
+  EXPECT_EQ(summary["written"], "r.json");
+  EXPECT_EQ(summary["algorithm"], "projection");
+  const auto result = nlohmann::json::parse(Slurp(dir_ / "r.json"));
+  EXPECT_EQ(result["format"], "apprentice.learning_result");
+  EXPECT_EQ(result["version"], 1);
+  EXPECT_EQ(result["iterations"].size(), 7u);
+  EXPECT_EQ(result["final"]["policies"].size(), 7u);
+  EXPECT_EQ(result["mu_expert"].size(), 16u);
+  double lambda_sum = 0.0;
+  for (double l : result["final"]["lambda"]) {
+    EXPECT_GE(l, 0.0);
+    lambda_sum += l;
+  }
+  EXPECT_NEAR(lambda_sum, 1.0, 1e-9);
+
+  const ExecResult eval = Exec("evaluate --scenario s.json --result r.json");
+  ASSERT_EQ(eval.code, 0) << eval.err;
+  const auto report = nlohmann::json::parse(eval.out);
+  const double ratio = report["value_ratio"];
+  EXPECT_GT(ratio, 0.8);
+  EXPECT_LT(ratio, 1.0 + 1e-9);  // the expert is optimal for the true weights
+  // the learner's own mixture distance and the evaluation's exact recomputation agree
+  EXPECT_NEAR(double(report["distance_to_demonstrations"]), double(summary["mix_distance"]), 1e-9);
+  EXPECT_GE(double(report["closest_single_distance_to_demonstrations"]),
+            double(report["distance_to_demonstrations"]) - 1e-12);
+}
+
+TEST_F(LearnCli, SameSeedSameResult) {
+  MakeWorld();
+  ASSERT_EQ(Exec("learn --scenario s.json --demos d.json --algo max-margin --iterations 4 --seed 7 --out a.json").code, 0);
+  const auto a = nlohmann::json::parse(Exec("learn --scenario s.json --demos d.json --algo max-margin "
+                                            "--iterations 4 --seed 7 --out b.json").out);
+  const auto ra = nlohmann::json::parse(Slurp(dir_ / "a.json"));
+  const auto rb = nlohmann::json::parse(Slurp(dir_ / "b.json"));
+  EXPECT_EQ(ra["final"]["weights"], rb["final"]["weights"]);
+  EXPECT_EQ(ra["final"]["lambda"], rb["final"]["lambda"]);
+  EXPECT_EQ(a["algorithm"], "max-margin");
+}
+
+TEST_F(LearnCli, BadInputGivesOneClearMessage) {
+  MakeWorld();
+  const std::string base = "learn --scenario s.json --demos d.json --out r.json ";
+  ExecResult r = Exec(base + "--algo projection --epsilon 0");
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.err.find("--epsilon must be > 0"), std::string::npos) << r.err;
+  r = Exec(base + "--algo projection --iterations 0");
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.err.find("--iterations must be at least 1"), std::string::npos) << r.err;
+  r = Exec(base + "--algo nope");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("unknown --algo"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir_ / "r.json"));
+
+  // demonstrations recorded in another scenario of the same size
+  ASSERT_EQ(Exec("generate gridworld --preset abbeel-ng --size 16 --macro 8 --seed 9 --out other.json").code, 0);
+  r = Exec("learn --scenario other.json --demos d.json --algo projection --out r.json");
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.err.find("another scenario"), std::string::npos) << r.err;
+
+  // no demonstrations at all
+  auto demos = nlohmann::json::parse(Slurp(dir_ / "d.json"));
+  demos["demonstrations"] = nlohmann::json::array();
+  std::ofstream(dir_ / "empty.json") << demos.dump();
+  r = Exec("learn --scenario s.json --demos empty.json --algo projection --out r.json");
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.err.find("no demonstrations"), std::string::npos) << r.err;
+}
+
+TEST_F(LearnCli, CorruptResultNamesFileAndPointer) {
+  MakeWorld();
+  ASSERT_EQ(Exec("learn --scenario s.json --demos d.json --algo projection --iterations 2 --out r.json").code, 0);
+  auto result = nlohmann::json::parse(Slurp(dir_ / "r.json"));
+  result["final"]["lambda"][1] = "x";
+  std::ofstream(dir_ / "bad.json") << result.dump();
+  ExecResult r = Exec("evaluate --scenario s.json --result bad.json");
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.err.find("bad.json: at /final/lambda/1: expected a number"), std::string::npos) << r.err;
+  result = nlohmann::json::parse(Slurp(dir_ / "r.json"));
+  result["version"] = 99;
+  std::ofstream(dir_ / "future.json") << result.dump();
+  r = Exec("evaluate --scenario s.json --result future.json");
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.err.find("future.json"), std::string::npos) << r.err;
+  // a result from another scenario
+  ASSERT_EQ(Exec("generate gridworld --preset abbeel-ng --size 16 --macro 8 --seed 9 --out other.json").code, 0);
+  r = Exec("evaluate --scenario other.json --result r.json");
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.err.find("another scenario"), std::string::npos) << r.err;
+}
+
+}  // namespace
