@@ -45,6 +45,7 @@ add_library(apprentice_learners STATIC
   engine/learners/tabular_planner.cpp
   engine/learners/abbeel_ng.cpp
   engine/learners/results_io.cpp
+  engine/learners/maxent.cpp
 )
 target_link_libraries(apprentice_learners PUBLIC apprentice_engine)
 

@@ -8,6 +8,7 @@
 
 #include "engine/json_io.h"
 #include "engine/learners/abbeel_ng.h"
+#include "engine/learners/maxent.h"
 #include "engine/learners/results_io.h"
 #include "engine/learners/tabular_planner.h"
 #include "engine/solvers.h"
@@ -65,6 +66,18 @@ void MakeLearner(const std::string& algo, const Args& a, Session& s) {
     o.max_iterations = iterations;
     o.seed = seed;
     s.learner = Unwrap(ln::AbbeelNgLearner::Create(*s.planner, s.estimate.mu, o));
+    return;
+  }
+  if (algo == "maxent" || algo == "maxcausalent") {
+    ln::MaxEntOptions o;
+    o.variant = algo == "maxent" ? ln::MaxEntVariant::kMaxEnt : ln::MaxEntVariant::kMaxCausalEnt;
+    o.optimizer = ln::MaxEntOptimizer::kAdam;
+    o.learning_rate = Unwrap(a.GetDouble("rate"));
+    o.gradient_tolerance = epsilon;
+    o.max_iterations = iterations;
+    s.options["rate"] = o.learning_rate;
+    s.options["optimizer"] = "adam";
+    s.learner = Unwrap(ln::MaxEntLearner::Create(s.mdp, s.demos.trajectories, o));
     return;
   }
   throw CommandError{"unknown --algo \"" + algo + "\" (" + kAlgorithms + ")", 2};
@@ -215,6 +228,7 @@ void AddLearnCommands(std::map<std::string, Command>& commands) {
                            {"epsilon", "E", "Abbeel & Ng: stop at margin t <= E; MaxEnt: stop at "
                                             "gradient norm <= E", "0.001"},
                            {"seed", "N", "seed (random initial policy, sampling)", "0"},
+                           {"rate", "R", "MaxEnt, MMP: step size (Adam for MaxEnt)", "0.1"},
                            {"out", "R", "result file to write", "", true}}),
               Learn});
   commands.emplace(

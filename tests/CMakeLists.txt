@@ -34,6 +34,8 @@ gtest_discover_tests(cli_tests DISCOVERY_TIMEOUT 60)
 add_executable(learner_tests
   engine/learners/min_norm_point_test.cpp
   engine/learners/abbeel_ng_test.cpp
+  engine/learners/maxent_test.cpp
 )
 target_link_libraries(learner_tests PRIVATE apprentice_learners apprentice_tasks GTest::gtest_main)
+target_include_directories(learner_tests PRIVATE ${PROJECT_SOURCE_DIR})
 gtest_discover_tests(learner_tests DISCOVERY_TIMEOUT 60)
