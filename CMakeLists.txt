@@ -46,6 +46,7 @@ add_library(apprentice_learners STATIC
   engine/learners/abbeel_ng.cpp
   engine/learners/results_io.cpp
   engine/learners/maxent.cpp
+  engine/learners/mmp.cpp
 )
 target_link_libraries(apprentice_learners PUBLIC apprentice_engine)
 

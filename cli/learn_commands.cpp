@@ -9,6 +9,7 @@
 #include "engine/json_io.h"
 #include "engine/learners/abbeel_ng.h"
 #include "engine/learners/maxent.h"
+#include "engine/learners/mmp.h"
 #include "engine/learners/results_io.h"
 #include "engine/learners/tabular_planner.h"
 #include "engine/solvers.h"
@@ -66,6 +67,18 @@ void MakeLearner(const std::string& algo, const Args& a, Session& s) {
     o.max_iterations = iterations;
     o.seed = seed;
     s.learner = Unwrap(ln::AbbeelNgLearner::Create(*s.planner, s.estimate.mu, o));
+    return;
+  }
+  if (algo == "mmp") {
+    ln::MmpOptions o;
+    o.rate = Unwrap(a.GetDouble("rate"));
+    o.regularization = Unwrap(a.GetDouble("lambda"));
+    o.max_iterations = iterations;
+    s.options["rate"] = o.rate;
+    s.options["lambda"] = o.regularization;
+    s.options["step_rule"] = "rate/sqrt(t)";
+    s.learner = Unwrap(ln::MmpLearner::Create(
+        {{s.planner.get(), s.estimate.mu, ln::OffPathLoss(s.mdp.num_states(), s.demos.trajectories), 1.0}}, o));
     return;
   }
   if (algo == "maxent" || algo == "maxcausalent") {
@@ -228,7 +241,8 @@ void AddLearnCommands(std::map<std::string, Command>& commands) {
                            {"epsilon", "E", "Abbeel & Ng: stop at margin t <= E; MaxEnt: stop at "
                                             "gradient norm <= E", "0.001"},
                            {"seed", "N", "seed (random initial policy, sampling)", "0"},
-                           {"rate", "R", "MaxEnt, MMP: step size (Adam for MaxEnt)", "0.1"},
+                           {"rate", "R", "MaxEnt: Adam step size; MMP: r in alpha_t = r/sqrt(t)", "0.1"},
+                           {"lambda", "L", "MMP: L2 regulariser (slack weight C = 1/L)", "0.01"},
                            {"out", "R", "result file to write", "", true}}),
               Learn});
   commands.emplace(

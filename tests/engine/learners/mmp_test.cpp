@@ -1,0 +1,121 @@
+#include "engine/learners/mmp.h"
+
+#include <gtest/gtest.h>
+
+#include "engine/learners/tabular_planner.h"
+#include "engine/rng.h"
+#include "engine/solvers.h"
+#include "engine/trajectory.h"
+#include "engine/visitation.h"
+#include "tasks/gridworld/gridworld.h"
+
+namespace apprentice::learners {
+namespace {
+
+namespace gw = tasks::gridworld;
+
+// A deterministic 6 × 6 map with three terrains, 2 × 2 macro-cell indicators and a terminal goal pad, starting at (0, 0); the
+// demonstration is the optimal path under w_true.
+struct Map {
+  gw::GridWorld grid;
+  engine::TabularMdp mdp;
+  engine::Trajectory demo;
+  Eigen::VectorXd mu;  // (1−γ) Σ γ^t φ(s_t) along the demo
+};
+
+const Eigen::VectorXd& TrueWeights() {
+  static const Eigen::VectorXd w = [] {
+    Eigen::VectorXd v = Eigen::VectorXd::Zero(13);  // terrains, then 3 × 3 macro-cells of 2 × 2
+    v.head(4) << -0.05, -0.3, -1.0, 2.0;
+    return v;
+  }();
+  return w;
+}
+
+Map MakeMap(uint64_t seed) {
+  Map m;
+  m.grid.width = m.grid.height = 6;
+  m.grid.gamma = 0.95;
+  m.grid.terrains = {{"road"}, {"grass"}, {"rock"}, {"goal"}};
+  m.grid.macro_cell = 2;  // 2 × 2 blocks tell paths apart that cross the same terrains
+  engine::Rng rng(seed);
+  m.grid.terrain.resize(36);
+  for (auto& t : m.grid.terrain) t = static_cast<uint8_t>(rng.UniformInt(3));
+  m.grid.goal = gw::Cell{5, 5};
+  m.grid.terrain[35] = 3;
+  m.grid.starts = {gw::Cell{0, 0}};
+  m.mdp = gw::BuildMdp(m.grid).value();
+  engine::ValueIterationOptions o;
+  o.tolerance = 1e-12;
+  const auto vi = engine::SolveValueIteration(m.mdp, engine::LinearReward(m.mdp, TrueWeights()), o);
+  m.demo = engine::SampleTrajectories(m.mdp, vi.greedy, 1, 100, 1)[0];
+  EXPECT_EQ(m.demo.states.back(), 35);  // it reaches the goal
+  m.mu = engine::FeatureExpectations(m.mdp, vi.greedy).value() * (1.0 - m.mdp.gamma);
+  return m;
+}
+
+TEST(Mmp, LearnedCostsMakeTheDemonstratedPathsOptimalOnceTheMarginIsMet) {
+  std::vector<Map> maps;
+  for (uint64_t seed : {1, 2}) maps.push_back(MakeMap(seed));
+  std::vector<std::unique_ptr<TabularPlanner>> planners;
+  std::vector<MmpWorld> worlds;
+  for (const Map& m : maps) {
+    planners.push_back(std::make_unique<TabularPlanner>(m.mdp));
+    worlds.push_back({planners.back().get(), m.mu, OffPathLoss(36, {m.demo}), 1.0});
+  }
+  MmpOptions o;
+  o.regularization = 1e-3;
+  o.rate = 50.0;
+  o.max_iterations = 500;
+  auto learner = MmpLearner::Create(worlds, o).value();
+  ASSERT_TRUE(RunToCompletion(*learner, {}).ok());
+  const auto& h = learner->History();
+
+  // hinges are never negative (the demonstration is a feasible flow with zero loss)
+  for (const auto& r : h) EXPECT_GE(r->Extra("hinge"), -1e-9);
+  // under the stated step rule the objective falls: best of the last 50 well below the start
+  double late_best = INFINITY;
+  for (size_t i = h.size() - 50; i < h.size(); ++i) late_best = std::min(late_best, h[i]->objective);
+  EXPECT_LT(late_best, 0.1 * h.front()->objective);
+
+  // the margin is met at some iteration, and there w makes each demonstrated path optimal: the
+  // greedy policy rolls out exactly the demonstration
+  int met = -1;
+  for (size_t i = 0; i < h.size() && met < 0; ++i)
+    if (h[i]->Extra("margins_met") == 1.0) met = static_cast<int>(i);
+  ASSERT_GE(met, 0) << "hinge at the end " << h.back()->Extra("hinge");
+  for (const Map& m : maps) {
+    engine::ValueIterationOptions vo;
+    vo.tolerance = 1e-12;
+    const auto vi = engine::SolveValueIteration(m.mdp, engine::LinearReward(m.mdp, h[met]->weights), vo);
+    const auto path = engine::SampleTrajectories(m.mdp, vi.greedy, 1, 100, 1)[0];
+    EXPECT_EQ(path.states, m.demo.states);
+  }
+  const LearnedResult learned = learner->Learned();
+  // the learner keeps the best w (the subgradient method is not monotone)
+  size_t best = 0;
+  for (size_t i = 0; i < h.size(); ++i)
+    if (h[i]->objective < h[best]->objective) best = i;
+  EXPECT_EQ(learned.weights, h[best]->weights);
+  ASSERT_EQ(learned.policies.size(), 1u);
+}
+
+TEST(Mmp, RejectsBadInput) {
+  const Map m = MakeMap(3);
+  TabularPlanner planner(m.mdp);
+  MmpOptions o;
+  EXPECT_FALSE(MmpLearner::Create({}, o).ok());
+  Eigen::VectorXd neg = OffPathLoss(36, {m.demo});
+  neg[0] = -1.0;
+  EXPECT_FALSE(MmpLearner::Create({{&planner, m.mu, neg, 1.0}}, o).ok());
+  EXPECT_FALSE(MmpLearner::Create({{&planner, Eigen::VectorXd::Zero(13), OffPathLoss(36, {m.demo}), 1.0}}, o).ok());
+  MmpOptions bad = o;
+  bad.rate = 0.0;
+  EXPECT_FALSE(MmpLearner::Create({{&planner, m.mu, OffPathLoss(36, {m.demo}), 1.0}}, bad).ok());
+  bad = o;
+  bad.max_iterations = 0;
+  EXPECT_FALSE(MmpLearner::Create({{&planner, m.mu, OffPathLoss(36, {m.demo}), 1.0}}, bad).ok());
+}
+
+}  // namespace
+}  // namespace apprentice::learners
