@@ -47,6 +47,7 @@ add_library(apprentice_learners STATIC
   engine/learners/results_io.cpp
   engine/learners/maxent.cpp
   engine/learners/mmp.cpp
+  engine/learners/mwal.cpp
 )
 target_link_libraries(apprentice_learners PUBLIC apprentice_engine)
 

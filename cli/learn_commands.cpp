@@ -10,6 +10,7 @@
 #include "engine/learners/abbeel_ng.h"
 #include "engine/learners/maxent.h"
 #include "engine/learners/mmp.h"
+#include "engine/learners/mwal.h"
 #include "engine/learners/results_io.h"
 #include "engine/learners/tabular_planner.h"
 #include "engine/solvers.h"
@@ -67,6 +68,12 @@ void MakeLearner(const std::string& algo, const Args& a, Session& s) {
     o.max_iterations = iterations;
     o.seed = seed;
     s.learner = Unwrap(ln::AbbeelNgLearner::Create(*s.planner, s.estimate.mu, o));
+    return;
+  }
+  if (algo == "mwal") {
+    ln::MwalOptions o;
+    o.iterations = iterations;
+    s.learner = Unwrap(ln::MwalLearner::Create(*s.planner, s.estimate.mu, o));
     return;
   }
   if (algo == "mmp") {

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -163,6 +164,29 @@ TEST_F(LearnCli, CorruptResultNamesFileAndPointer) {
   r = Exec("evaluate --scenario other.json --result r.json");
   EXPECT_NE(r.code, 0);
   EXPECT_NE(r.err.find("another scenario"), std::string::npos) << r.err;
+}
+
+}  // namespace
+
+namespace {
+
+TEST_F(LearnCli, EveryAlgorithmLearnsAndEvaluates) {
+  MakeWorld();
+  for (const std::string algo : {"max-margin", "projection", "mwal", "mmp", "maxent", "maxcausalent"}) {
+    SCOPED_TRACE(algo);
+    const ExecResult learn = Exec("learn --scenario s.json --demos d.json --algo " + algo +
+                                  " --iterations 3 --out r_" + algo + ".json");
+    ASSERT_EQ(learn.code, 0) << learn.err;
+    EXPECT_GE(CountLines(learn.err, algo + " iteration"), 3);
+    const auto summary = nlohmann::json::parse(learn.out);
+    EXPECT_EQ(summary["algorithm"], algo);
+    for (double w : summary["weights"]) EXPECT_TRUE(std::isfinite(w));
+    const ExecResult eval = Exec("evaluate --scenario s.json --result r_" + algo + ".json");
+    ASSERT_EQ(eval.code, 0) << eval.err;
+    const auto report = nlohmann::json::parse(eval.out);
+    EXPECT_LE(double(report["value_ratio"]), 1.0 + 1e-9);
+    EXPECT_GE(double(report["distance_to_expert"]), 0.0);
+  }
 }
 
 }  // namespace
