@@ -1,13 +1,145 @@
 #include "engine/learners/tabular_planner.h"
 
+#include <Eigen/IterativeLinearSolvers>
+#include <Eigen/SparseLU>
+#include <Eigen/SparseCore>
 #include <chrono>
 #include <cmath>
+
+#include "engine/numeric.h"
 
 #include "engine/rng.h"
 #include "engine/solvers.h"
 #include "engine/visitation.h"
 
 namespace apprentice::learners {
+namespace {
+
+using SparseRow = Eigen::SparseMatrix<double, Eigen::RowMajor>;
+
+// I − γ P_π for a deterministic policy (terminal rows: identity)
+SparseRow PolicyMatrix(const engine::TabularMdp& mdp, const std::vector<engine::ActionId>& pi) {
+  const int S = mdp.num_states();
+  std::vector<Eigen::Triplet<double>> triplets;
+  triplets.reserve(static_cast<size_t>(S) * 6);
+  for (engine::StateId s = 0; s < S; ++s) {
+    double diag = 1.0;
+    if (!mdp.IsTerminal(s)) {
+      const auto succ = mdp.transitions.Successors(s);
+      const int n = static_cast<int>(succ.size());
+      const double* p = mdp.transitions.Block(s) + pi[s] * n;
+      for (int j = 0; j < n; ++j) {
+        if (p[j] == 0.0) continue;
+        if (succ[j] == s) diag -= mdp.gamma * p[j];
+        else triplets.emplace_back(s, succ[j], -mdp.gamma * p[j]);
+      }
+    }
+    triplets.emplace_back(s, s, diag);
+  }
+  SparseRow m(S, S);
+  m.setFromTriplets(triplets.begin(), triplets.end());
+  return m;
+}
+
+template <typename Matrix>
+Result<Eigen::VectorXd> SolveLinear(const Matrix& m, const Eigen::VectorXd& b, const Eigen::VectorXd& guess,
+                                    double tolerance = 1e-13) {
+  Eigen::BiCGSTAB<Matrix> solver;
+  solver.setTolerance(tolerance);
+  solver.setMaxIterations(20'000);
+  solver.compute(m);
+  Eigen::VectorXd x;
+  if (guess.size() == b.size()) x = solver.solveWithGuess(b, guess);
+  else x = solver.solve(b);
+  if (solver.info() != Eigen::Success || !x.allFinite()) {
+    // fall back to a direct solve (never seen on gridworlds)
+    Eigen::SparseLU<Eigen::SparseMatrix<double>> lu;
+    const Eigen::SparseMatrix<double> col = m;
+    lu.compute(col);
+    if (lu.info() != Eigen::Success) return Error{"policy evaluation: the linear system is singular"};
+    x = lu.solve(b);
+    if (lu.info() != Eigen::Success || !x.allFinite()) return Error{"policy evaluation: the solve failed"};
+  }
+  return x;
+}
+
+// Q(s, a) = R(s, a) + γ Σ P V for one non-terminal state
+void StateQ(const engine::TabularMdp& mdp, const engine::Reward& r, const Eigen::VectorXd& v,
+            engine::StateId s, double* q) {
+  const auto succ = mdp.transitions.Successors(s);
+  const int n = static_cast<int>(succ.size());
+  const int A = mdp.num_actions();
+  const double* block = mdp.transitions.Block(s);
+  for (int a = 0; a < A; ++a) {
+    double acc = 0.0;
+    for (int j = 0; j < n; ++j) acc += block[a * n + j] * v[succ[j]];
+    q[a] = r.At(s, a, A) + mdp.gamma * acc;
+  }
+}
+
+struct PolicyIterationResult {
+  std::vector<engine::ActionId> policy;
+  Eigen::VectorXd values;
+  int evaluations = 0;
+  double residual = 0.0;  // Bellman optimality residual of the final values
+};
+
+// Howard's policy iteration; `tie` is the improvement threshold and the tie tolerance of the
+// final greedy pick (lowest action id within `tie` of the best, as in SolveValueIteration).
+Result<PolicyIterationResult> PolicyIteration(const engine::TabularMdp& mdp, const engine::Reward& r,
+                                              std::vector<engine::ActionId> pi, Eigen::VectorXd v,
+                                              double tie_rel, const std::stop_token& stop) {
+  const int S = mdp.num_states();
+  const int A = mdp.num_actions();
+  if (static_cast<int>(pi.size()) != S) pi.assign(S, 0);
+  Eigen::VectorXd rpi(S);
+  std::vector<double> q(A);
+  PolicyIterationResult out;
+  // evaluations are loose (relative residual 1e-7) while the policy changes, exact (1e-13) once
+  // it is stable; the improvement test then runs on exact values before PI may stop
+  bool exact = false;
+  for (int iter = 0; iter < 500; ++iter) {
+    if (stop.stop_requested()) return Error{"cancelled"};
+    for (engine::StateId s = 0; s < S; ++s) rpi[s] = mdp.IsTerminal(s) ? r.state[s] : r.At(s, pi[s], A);
+    Result<Eigen::VectorXd> sol = SolveLinear(PolicyMatrix(mdp, pi), rpi, v, exact ? 1e-13 : 1e-7);
+    if (!sol) return sol.error();
+    v = std::move(*sol);
+    ++out.evaluations;
+    const double tie = tie_rel * (1.0 + v.cwiseAbs().maxCoeff());
+    bool changed = false;
+    double residual = 0.0;
+    for (engine::StateId s = 0; s < S; ++s) {
+      if (mdp.IsTerminal(s)) continue;
+      StateQ(mdp, r, v, s, q.data());
+      const double best = *std::max_element(q.begin(), q.end());
+      residual = std::max(residual, best - v[s]);
+      if (q[pi[s]] < best - tie) {
+        pi[s] = engine::TieBrokenArgmax(Eigen::Map<const Eigen::VectorXd>(q.data(), A), tie);
+        changed = true;
+      }
+    }
+    out.residual = residual;
+    if (!changed && !exact) {
+      exact = true;  // confirm on exact values
+      continue;
+    }
+    if (changed) exact = false;
+    if (!changed) {
+      // the convention of every planner: the lowest action id within `tie` of the best
+      for (engine::StateId s = 0; s < S; ++s) {
+        if (mdp.IsTerminal(s)) continue;
+        StateQ(mdp, r, v, s, q.data());
+        pi[s] = engine::TieBrokenArgmax(Eigen::Map<const Eigen::VectorXd>(q.data(), A), tie);
+      }
+      out.policy = std::move(pi);
+      out.values = std::move(v);
+      return out;
+    }
+  }
+  return Error{"policy iteration did not settle within 500 improvements"};
+}
+
+}  // namespace
 
 TabularPlanner::TabularPlanner(const engine::TabularMdp& mdp, TabularPlannerOptions options)
     : mdp_(mdp), options_(options) {}
@@ -40,26 +172,44 @@ Result<BestResponse> TabularPlanner::SolveWith(const Eigen::VectorXd& w,
   if (state_loss) reward.state += *state_loss;
   Eigen::VectorXd& warm = state_loss ? warm_loss_ : warm_;
 
-  engine::ValueIterationOptions vi_options;
-  vi_options.tolerance = options_.tolerance;
-  vi_options.stop = stop;
-  if (options_.warm_start && warm.size() == mdp_.num_states()) vi_options.initial_values = warm;
-  engine::ValueIterationResult vi = engine::SolveValueIteration(mdp_, reward, vi_options);
-  if (vi.cancelled) return Error{"cancelled"};
-  if (!vi.converged) return Error{"value iteration did not converge (sweep budget or NaN reward)"};
-  warm = vi.values;
-
-  Result<Eigen::VectorXd> d = engine::DiscountedStateVisitation(mdp_, vi.greedy);
-  if (!d) return d.error();
-  const double s = options_.scale ? 1.0 - mdp_.gamma : 1.0;
+  std::vector<engine::ActionId>& warm_policy = state_loss ? warm_policy_loss_ : warm_policy_;
+  engine::Policy greedy;
+  Eigen::VectorXd values;
   BestResponse out;
-  out.mu = engine::FeatureExpectationsFromVisitation(mdp_, *d, vi.greedy) * s;
-  out.value = mdp_.initial.dot(vi.values) * s / factor;
+  if (options_.method == PlannerMethod::kPolicyIteration) {
+    Result<PolicyIterationResult> pi = PolicyIteration(mdp_, reward, warm_policy, warm, 1e-10, stop);
+    if (!pi) return pi.error();
+    out.stats.sweeps = pi->evaluations;
+    out.stats.residual = pi->residual;
+    warm_policy = pi->policy;
+    values = std::move(pi->values);
+    greedy = engine::Policy::Deterministic(std::move(pi->policy), mdp_.num_actions());
+  } else {
+    engine::ValueIterationOptions vi_options;
+    vi_options.tolerance = options_.tolerance;
+    vi_options.stop = stop;
+    if (options_.warm_start && warm.size() == mdp_.num_states()) vi_options.initial_values = warm;
+    engine::ValueIterationResult vi = engine::SolveValueIteration(mdp_, reward, vi_options);
+    if (vi.cancelled) return Error{"cancelled"};
+    if (!vi.converged) return Error{"value iteration did not converge (sweep budget or NaN reward)"};
+    out.stats.sweeps = vi.sweeps;
+    out.stats.residual = vi.residual;
+    values = std::move(vi.values);
+    greedy = std::move(vi.greedy);
+  }
+  if (options_.warm_start) warm = values;
+
+  // occupancy: (I − γP_πᵀ) d = D
+  Result<Eigen::VectorXd> d = SolveLinear(Eigen::SparseMatrix<double>(PolicyMatrix(mdp_, greedy.Actions()).transpose()),
+                                          mdp_.initial, warm_d_);
+  if (!d) return d.error();
+  warm_d_ = *d;
+  const double s = options_.scale ? 1.0 - mdp_.gamma : 1.0;
+  out.mu = engine::FeatureExpectationsFromVisitation(mdp_, *d, greedy) * s;
+  out.value = mdp_.initial.dot(values) * s / factor;
   if (state_loss) out.loss = state_loss->dot(*d) * s;
-  out.policy = std::make_shared<const engine::Policy>(std::move(vi.greedy));
-  out.stats.sweeps = vi.sweeps;
-  out.stats.residual = vi.residual;
-  out.stats.converged = vi.converged;
+  out.policy = std::make_shared<const engine::Policy>(std::move(greedy));
+  out.stats.converged = true;
   out.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;
 }

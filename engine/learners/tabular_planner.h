@@ -1,6 +1,7 @@
 #pragma once
-// The best response on a TabularMdp: value iteration (Gauss–Seidel, warm-started from the
-// previous call's values) and exact feature expectations of the greedy policy (sparse LU).
+// The best response on a TabularMdp: policy iteration (or value iteration), warm-started from the
+// previous call, and the greedy policy's feature expectations from its discounted occupancy
+// (BiCGSTAB on (I − γP_πᵀ)d = D to a relative residual of 1e-13).
 
 #include <Eigen/Core>
 #include <string>
@@ -11,8 +12,20 @@
 
 namespace apprentice::learners {
 
+/// How the planner solves for the optimal policy.
+enum class PlannerMethod {
+  /// Howard's policy iteration warm-started from the previous call's policy: exact evaluation of
+  /// each policy by BiCGSTAB on (I − γP_π)V = r_π (relative residual 1e-13), greedy improvement
+  /// that switches an action only when it gains more than the tie tolerance, until stable.
+  /// Converges in a handful of evaluations when w changes little between calls.
+  kPolicyIteration,
+  /// Gauss–Seidel value iteration warm-started from the previous call's values.
+  kValueIteration,
+};
+
 struct TabularPlannerOptions {
-  double tolerance = 1e-8;  ///< Bellman residual at which value iteration stops
+  PlannerMethod method = PlannerMethod::kPolicyIteration;
+  double tolerance = 1e-8;  ///< value iteration: Bellman residual at which it stops
   /// Multiply μ (and values, losses) by (1−γ): Abbeel & Ng's convention, μ ∈ [0, 1]^k.
   bool scale = true;
   /// Plan with w/‖w‖₂ (the greedy policy is invariant to positive scaling); keeps the tie
@@ -45,6 +58,8 @@ class TabularPlanner final : public Planner {
   TabularPlannerOptions options_;
   Eigen::VectorXd warm_;       // values of the last plain solve
   Eigen::VectorXd warm_loss_;  // values of the last loss-augmented solve
+  std::vector<engine::ActionId> warm_policy_, warm_policy_loss_;
+  Eigen::VectorXd warm_d_;     // the last occupancy (initial guess of the next solve)
 };
 
 }  // namespace apprentice::learners
