@@ -42,6 +42,7 @@ target_link_libraries(apprentice_engine PUBLIC Eigen3::Eigen nlohmann_json::nloh
 add_library(apprentice_learners STATIC
   engine/learners/learner.cpp
   engine/learners/min_norm_point.cpp
+  engine/learners/linear_solve.cpp
   engine/learners/tabular_planner.cpp
   engine/learners/abbeel_ng.cpp
   engine/learners/results_io.cpp

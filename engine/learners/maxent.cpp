@@ -1,10 +1,12 @@
 #include "engine/learners/maxent.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
 
 #include "engine/assert.h"
+#include "engine/learners/linear_solve.h"
 #include "engine/numeric.h"
 #include "engine/solvers.h"
 #include "engine/visitation.h"
@@ -31,6 +33,85 @@ double LogExpectExp(const engine::Transitions& t, engine::StateId s, int a, cons
   for (int j = 0; j < n; ++j)
     if (p[j] > 0.0) acc += p[j] * std::exp(z[succ[j]] - m);
   return m + std::log(acc);
+}
+
+struct SoftSolution {
+  Eigen::VectorXd values;
+  engine::Policy policy;
+  int sweeps = 0;
+  double residual = 0.0;
+};
+
+// Q(s, ·) from V for every state (terminal rows: r(s))
+void AllSoftQ(const engine::TabularMdp& mdp, const engine::Reward& r, const Eigen::VectorXd& v,
+              engine::PolicyTable& q) {
+  const int S = mdp.num_states();
+  const int A = mdp.num_actions();
+  q.resize(S, A);
+  for (engine::StateId s = 0; s < S; ++s) {
+    if (mdp.IsTerminal(s)) {
+      q.row(s).setConstant(r.state[s]);
+      continue;
+    }
+    const auto succ = mdp.transitions.Successors(s);
+    const int n = static_cast<int>(succ.size());
+    const double* block = mdp.transitions.Block(s);
+    for (int a = 0; a < A; ++a) {
+      double acc = 0.0;
+      for (int j = 0; j < n; ++j) acc += block[a * n + j] * v[succ[j]];
+      q(s, a) = r.At(s, a, A) + mdp.gamma * acc;
+    }
+  }
+}
+
+// soft policy iteration (see SoftSolver::kPolicyIteration)
+Result<SoftSolution> SoftPolicyIteration(const engine::TabularMdp& mdp, const engine::Reward& r,
+                                         const Eigen::VectorXd& warm, double tolerance,
+                                         const std::stop_token& stop) {
+  const int S = mdp.num_states();
+  const int A = mdp.num_actions();
+  Eigen::VectorXd v = warm.size() == S ? warm : Eigen::VectorXd::Zero(S);
+  for (engine::StateId s = 0; s < S; ++s)
+    if (mdp.IsTerminal(s)) v[s] = r.state[s];
+  engine::PolicyTable q;
+  AllSoftQ(mdp, r, v, q);
+  engine::Policy pi = engine::Policy::Stochastic(engine::SoftmaxRows(q));
+  Eigen::VectorXd b(S);
+  SoftSolution out;
+  for (int iter = 0; iter < 200; ++iter) {
+    if (stop.stop_requested()) return Error{"cancelled"};
+    for (engine::StateId s = 0; s < S; ++s) {
+      if (mdp.IsTerminal(s)) {
+        b[s] = r.state[s];
+        continue;
+      }
+      double acc = 0.0;
+      for (int a = 0; a < A; ++a) {
+        const double p = pi.Probability(s, a);
+        if (p > 0.0) acc += p * (r.At(s, a, A) - std::log(p));
+      }
+      b[s] = acc;
+    }
+    // accurate enough for the residual test: relative 1e-2·tol/(1 + ‖V‖∞), within [1e-15, 1e-10]
+    const double rel = std::clamp(1e-2 * tolerance / (1.0 + v.cwiseAbs().maxCoeff()), 1e-15, 1e-10);
+    Result<Eigen::VectorXd> sol = SolveSparse(PolicySystem(mdp, pi), b, v, rel);
+    if (!sol) return sol.error();
+    v = std::move(*sol);
+    ++out.sweeps;
+    AllSoftQ(mdp, r, v, q);
+    double residual = 0.0;
+    for (engine::StateId s = 0; s < S; ++s)
+      if (!mdp.IsTerminal(s)) residual = std::max(residual, std::abs(engine::LogSumExp(q.row(s).data(), A) - v[s]));
+    if (!std::isfinite(residual)) return Error{"soft policy iteration: the values are not finite"};
+    pi = engine::Policy::Stochastic(engine::SoftmaxRows(q));
+    out.residual = residual;
+    if (residual < tolerance) {
+      out.values = std::move(v);
+      out.policy = std::move(pi);
+      return out;
+    }
+  }
+  return Error{"soft policy iteration did not converge in 200 evaluations"};
 }
 
 }  // namespace
@@ -126,9 +207,20 @@ Result<MaxEntPass> MaxEntLearner::Pass(const Eigen::VectorXd& theta, const Eigen
     o.tolerance = options_.soft_vi_tolerance;
     o.stop = stop;
     if (warm.size() == S) o.initial_values = warm;
-    engine::SoftValueIterationResult soft = engine::SolveSoftValueIteration(mdp_, reward, o);
-    if (soft.cancelled) return Error{"cancelled"};
-    if (!soft.converged) return Error{"soft value iteration did not converge (NaN reward?)"};
+    SoftSolution soft;
+    if (options_.soft_solver == SoftSolver::kPolicyIteration) {
+      Result<SoftSolution> spi = SoftPolicyIteration(mdp_, reward, warm, options_.soft_vi_tolerance, stop);
+      if (!spi) return spi.error();
+      soft = std::move(*spi);
+    } else {
+      engine::SoftValueIterationResult svi = engine::SolveSoftValueIteration(mdp_, reward, o);
+      if (svi.cancelled) return Error{"cancelled"};
+      if (!svi.converged) return Error{"soft value iteration did not converge (NaN reward?)"};
+      soft.values = std::move(svi.values);
+      soft.policy = std::move(svi.policy);
+      soft.sweeps = svi.sweeps;
+      soft.residual = svi.residual;
+    }
     out.stats.sweeps = soft.sweeps;
     out.stats.residual = soft.residual;
     out.stats.converged = true;

@@ -39,6 +39,14 @@ enum class MaxEntVariant { kMaxEnt, kMaxCausalEnt };
 /// β₂ = 0.999, ε = 1e-8): θ ← θ + α m̂/(√v̂ + ε), robust to the features' scale.
 enum class MaxEntOptimizer { kGradientAscent, kAdam };
 
+/// How the causal variant solves the soft Bellman equation V = logsumexp_a (r + γ P V).
+enum class SoftSolver {
+  /// Soft policy iteration: evaluate π exactly ((I − γP_π)V = Σ_a π(r − log π), BiCGSTAB), then
+  /// π ← softmax(Q(V)); Newton-like, a handful of evaluations. Same stopping rule as soft VI.
+  kPolicyIteration,
+  kValueIteration,  ///< engine::SolveSoftValueIteration (Gauss–Seidel), warm-started
+};
+
 struct MaxEntOptions {
   MaxEntVariant variant = MaxEntVariant::kMaxCausalEnt;
   MaxEntOptimizer optimizer = MaxEntOptimizer::kAdam;
@@ -48,7 +56,8 @@ struct MaxEntOptions {
   int horizon = 0;            ///< kMaxEnt: T states per path; 0 = the longest demonstration
   bool require_terminal = false;  ///< kMaxEnt: only paths that end in a terminal state count
   int visitation_horizon = 0;     ///< kMaxCausalEnt: 0 = discounted occupancy; L > 0 see above
-  double soft_vi_tolerance = 1e-6;  ///< kMaxCausalEnt: soft VI residual
+  double soft_vi_tolerance = 1e-6;  ///< kMaxCausalEnt: soft Bellman residual max|TV − V|
+  SoftSolver soft_solver = SoftSolver::kPolicyIteration;
   Eigen::VectorXd initial_weights;  ///< empty: zeros
 };
 

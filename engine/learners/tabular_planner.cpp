@@ -1,11 +1,9 @@
 #include "engine/learners/tabular_planner.h"
 
-#include <Eigen/IterativeLinearSolvers>
-#include <Eigen/SparseLU>
-#include <Eigen/SparseCore>
 #include <chrono>
 #include <cmath>
 
+#include "engine/learners/linear_solve.h"
 #include "engine/numeric.h"
 
 #include "engine/rng.h"
@@ -14,54 +12,6 @@
 
 namespace apprentice::learners {
 namespace {
-
-using SparseRow = Eigen::SparseMatrix<double, Eigen::RowMajor>;
-
-// I − γ P_π for a deterministic policy (terminal rows: identity)
-SparseRow PolicyMatrix(const engine::TabularMdp& mdp, const std::vector<engine::ActionId>& pi) {
-  const int S = mdp.num_states();
-  std::vector<Eigen::Triplet<double>> triplets;
-  triplets.reserve(static_cast<size_t>(S) * 6);
-  for (engine::StateId s = 0; s < S; ++s) {
-    double diag = 1.0;
-    if (!mdp.IsTerminal(s)) {
-      const auto succ = mdp.transitions.Successors(s);
-      const int n = static_cast<int>(succ.size());
-      const double* p = mdp.transitions.Block(s) + pi[s] * n;
-      for (int j = 0; j < n; ++j) {
-        if (p[j] == 0.0) continue;
-        if (succ[j] == s) diag -= mdp.gamma * p[j];
-        else triplets.emplace_back(s, succ[j], -mdp.gamma * p[j]);
-      }
-    }
-    triplets.emplace_back(s, s, diag);
-  }
-  SparseRow m(S, S);
-  m.setFromTriplets(triplets.begin(), triplets.end());
-  return m;
-}
-
-template <typename Matrix>
-Result<Eigen::VectorXd> SolveLinear(const Matrix& m, const Eigen::VectorXd& b, const Eigen::VectorXd& guess,
-                                    double tolerance = 1e-13) {
-  Eigen::BiCGSTAB<Matrix> solver;
-  solver.setTolerance(tolerance);
-  solver.setMaxIterations(20'000);
-  solver.compute(m);
-  Eigen::VectorXd x;
-  if (guess.size() == b.size()) x = solver.solveWithGuess(b, guess);
-  else x = solver.solve(b);
-  if (solver.info() != Eigen::Success || !x.allFinite()) {
-    // fall back to a direct solve (never seen on gridworlds)
-    Eigen::SparseLU<Eigen::SparseMatrix<double>> lu;
-    const Eigen::SparseMatrix<double> col = m;
-    lu.compute(col);
-    if (lu.info() != Eigen::Success) return Error{"policy evaluation: the linear system is singular"};
-    x = lu.solve(b);
-    if (lu.info() != Eigen::Success || !x.allFinite()) return Error{"policy evaluation: the solve failed"};
-  }
-  return x;
-}
 
 // Q(s, a) = R(s, a) + γ Σ P V for one non-terminal state
 void StateQ(const engine::TabularMdp& mdp, const engine::Reward& r, const Eigen::VectorXd& v,
@@ -101,7 +51,8 @@ Result<PolicyIterationResult> PolicyIteration(const engine::TabularMdp& mdp, con
   for (int iter = 0; iter < 500; ++iter) {
     if (stop.stop_requested()) return Error{"cancelled"};
     for (engine::StateId s = 0; s < S; ++s) rpi[s] = mdp.IsTerminal(s) ? r.state[s] : r.At(s, pi[s], A);
-    Result<Eigen::VectorXd> sol = SolveLinear(PolicyMatrix(mdp, pi), rpi, v, exact ? 1e-13 : 1e-7);
+    Result<Eigen::VectorXd> sol =
+        SolveSparse(PolicySystem(mdp, engine::Policy::Deterministic(pi, A)), rpi, v, exact ? 1e-13 : 1e-7);
     if (!sol) return sol.error();
     v = std::move(*sol);
     ++out.evaluations;
@@ -200,8 +151,7 @@ Result<BestResponse> TabularPlanner::SolveWith(const Eigen::VectorXd& w,
   if (options_.warm_start) warm = values;
 
   // occupancy: (I − γP_πᵀ) d = D
-  Result<Eigen::VectorXd> d = SolveLinear(Eigen::SparseMatrix<double>(PolicyMatrix(mdp_, greedy.Actions()).transpose()),
-                                          mdp_.initial, warm_d_);
+  Result<Eigen::VectorXd> d = SolveSparse(PolicySystem(mdp_, greedy), mdp_.initial, warm_d_, 1e-13, true);
   if (!d) return d.error();
   warm_d_ = *d;
   const double s = options_.scale ? 1.0 - mdp_.gamma : 1.0;

@@ -232,3 +232,28 @@ TEST(MaxEnt, RejectsBadInputAndCancels) {
 
 }  // namespace
 }  // namespace apprentice::learners
+
+namespace apprentice::learners {
+namespace {
+
+TEST(MaxCausalEnt, SoftPolicyIterationMatchesSoftValueIteration) {
+  engine::TabularMdp mdp = engine::testing::RandomMdp(40, 3, 3, 4, 0.95, 8);
+  mdp.feature_names = {"a", "b", "c", "d"};
+  const auto demos = engine::SampleTrajectories(mdp, engine::Policy::Uniform(40, 3), 20, 50, 9);
+  MaxEntOptions pi_options, vi_options;
+  pi_options.soft_vi_tolerance = vi_options.soft_vi_tolerance = 1e-11;
+  vi_options.soft_solver = SoftSolver::kValueIteration;
+  auto a = MaxEntLearner::Create(mdp, demos, pi_options).value();
+  auto b = MaxEntLearner::Create(mdp, demos, vi_options).value();
+  for (uint64_t seed : {1, 2}) {
+    const Eigen::VectorXd theta = engine::testing::RandomVector(4, seed, -3.0, 3.0);
+    const MaxEntPass pa = a->Pass(theta, {}, {}).value();
+    const MaxEntPass pb = b->Pass(theta, {}, {}).value();
+    EXPECT_LT((pa.values - pb.values).cwiseAbs().maxCoeff(), 1e-8);
+    EXPECT_LT((pa.expected - pb.expected).cwiseAbs().maxCoeff(), 1e-9);
+    EXPECT_LT(pa.stats.sweeps, 30);  // Newton-like: a handful of evaluations
+  }
+}
+
+}  // namespace
+}  // namespace apprentice::learners

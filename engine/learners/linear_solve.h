@@ -1,0 +1,25 @@
+#pragma once
+// Sparse linear systems of a policy, shared by the planners: (I − γP_π) V = b (evaluation) and
+// (I − γP_πᵀ) d = D (occupancy), solved by BiCGSTAB warm-started from a guess, with a sparse LU
+// fallback. Terminal rows are the identity (V(s) = b(s); occupancy stops there).
+
+#include <Eigen/Core>
+#include <Eigen/SparseCore>
+
+#include "engine/mdp.h"
+#include "engine/policy.h"
+#include "engine/result.h"
+
+namespace apprentice::learners {
+
+/// I − γ P_π, row-major; `policy` may be deterministic or stochastic.
+Eigen::SparseMatrix<double, Eigen::RowMajor> PolicySystem(const engine::TabularMdp& mdp,
+                                                          const engine::Policy& policy);
+
+/// Solves m x = b (or mᵀ x = b when `transpose`) to a relative residual of `tolerance`, starting
+/// from `guess` when it has the right size.
+Result<Eigen::VectorXd> SolveSparse(const Eigen::SparseMatrix<double, Eigen::RowMajor>& m,
+                                    const Eigen::VectorXd& b, const Eigen::VectorXd& guess,
+                                    double tolerance, bool transpose = false);
+
+}  // namespace apprentice::learners
