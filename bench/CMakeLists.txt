@@ -1,3 +1,6 @@
 find_package(benchmark REQUIRED)
 add_executable(apprentice_bench solvers_bench.cpp)
 target_link_libraries(apprentice_bench PRIVATE apprentice_tasks benchmark::benchmark)
+
+add_executable(learners_bench learners_bench.cpp)
+target_link_libraries(learners_bench PRIVATE apprentice_learners apprentice_tasks benchmark::benchmark)

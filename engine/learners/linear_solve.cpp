@@ -2,6 +2,7 @@
 
 #include <Eigen/IterativeLinearSolvers>
 #include <Eigen/SparseLU>
+#include <algorithm>
 #include <vector>
 
 namespace apprentice::learners {
@@ -30,43 +31,49 @@ Result<Eigen::VectorXd> Solve(const Matrix& m, const Eigen::VectorXd& b, const E
 
 }  // namespace
 
-Eigen::SparseMatrix<double, Eigen::RowMajor> PolicySystem(const engine::TabularMdp& mdp,
-                                                          const engine::Policy& policy) {
+Eigen::SparseMatrix<double, Eigen::RowMajor> PolicyTransitions(const engine::TabularMdp& mdp,
+                                                               const engine::Policy& policy,
+                                                               double diagonal, double scale) {
   const int S = mdp.num_states();
   const int A = mdp.num_actions();
-  std::vector<Eigen::Triplet<double>> triplets;
-  triplets.reserve(static_cast<size_t>(S) * 6);
-  std::vector<double> row;
+  Eigen::SparseMatrix<double, Eigen::RowMajor> m(S, S);
+  Eigen::VectorXi per_row(S);
+  for (engine::StateId s = 0; s < S; ++s)
+    per_row[s] = mdp.IsTerminal(s) ? 1 : static_cast<int>(mdp.transitions.Successors(s).size()) + 1;
+  m.reserve(per_row);
+  std::vector<std::pair<engine::StateId, double>> row;
   for (engine::StateId s = 0; s < S; ++s) {
-    if (mdp.IsTerminal(s)) {
-      triplets.emplace_back(s, s, 1.0);
-      continue;
-    }
-    const auto succ = mdp.transitions.Successors(s);
-    const int n = static_cast<int>(succ.size());
-    const double* block = mdp.transitions.Block(s);
-    row.assign(n, 0.0);
-    if (policy.IsDeterministic()) {
-      const double* p = block + policy.Action(s) * n;
-      for (int j = 0; j < n; ++j) row[j] = p[j];
-    } else {
-      for (int a = 0; a < A; ++a) {
-        const double pa = policy.Probability(s, a);
-        if (pa == 0.0) continue;
-        for (int j = 0; j < n; ++j) row[j] += pa * block[a * n + j];
+    row.clear();
+    if (!mdp.IsTerminal(s)) {
+      const auto succ = mdp.transitions.Successors(s);
+      const int n = static_cast<int>(succ.size());
+      const double* block = mdp.transitions.Block(s);
+      for (int j = 0; j < n; ++j) {
+        double p = 0.0;
+        if (policy.IsDeterministic()) {
+          p = block[policy.Action(s) * n + j];
+        } else {
+          for (int a = 0; a < A; ++a) p += policy.Probability(s, a) * block[a * n + j];
+        }
+        if (p != 0.0) row.emplace_back(succ[j], scale * p);
       }
     }
-    double diag = 1.0;
-    for (int j = 0; j < n; ++j) {
-      if (row[j] == 0.0) continue;
-      if (succ[j] == s) diag -= mdp.gamma * row[j];
-      else triplets.emplace_back(s, succ[j], -mdp.gamma * row[j]);
+    if (diagonal != 0.0) row.emplace_back(s, diagonal);
+    std::sort(row.begin(), row.end());
+    // merge a self-loop with the diagonal, then insert in column order (fast: reserved, sorted)
+    for (size_t i = 0; i < row.size(); ++i) {
+      double v = row[i].second;
+      while (i + 1 < row.size() && row[i + 1].first == row[i].first) v += row[++i].second;
+      if (v != 0.0) m.insert(s, row[i].first) = v;
     }
-    triplets.emplace_back(s, s, diag);
   }
-  Eigen::SparseMatrix<double, Eigen::RowMajor> m(S, S);
-  m.setFromTriplets(triplets.begin(), triplets.end());
+  m.makeCompressed();
   return m;
+}
+
+Eigen::SparseMatrix<double, Eigen::RowMajor> PolicySystem(const engine::TabularMdp& mdp,
+                                                          const engine::Policy& policy) {
+  return PolicyTransitions(mdp, policy, 1.0, -mdp.gamma);
 }
 
 Result<Eigen::VectorXd> SolveSparse(const Eigen::SparseMatrix<double, Eigen::RowMajor>& m,

@@ -12,6 +12,13 @@
 
 namespace apprentice::learners {
 
+/// diagonal·I + scale·P_π, row-major (terminal rows: P_π = 0, so diagonal·I there); P_π alone
+/// with (0, 1).
+Eigen::SparseMatrix<double, Eigen::RowMajor> PolicyTransitions(const engine::TabularMdp& mdp,
+                                                               const engine::Policy& policy,
+                                                               double diagonal = 0.0,
+                                                               double scale = 1.0);
+
 /// I − γ P_π, row-major; `policy` may be deterministic or stochastic.
 Eigen::SparseMatrix<double, Eigen::RowMajor> PolicySystem(const engine::TabularMdp& mdp,
                                                           const engine::Policy& policy);

@@ -227,7 +227,14 @@ Result<MaxEntPass> MaxEntLearner::Pass(const Eigen::VectorXd& theta, const Eigen
     out.values = soft.values;
     out.log_partition = soft.values;
     if (options_.visitation_horizon > 0) {
-      out.visitation = engine::FiniteHorizonStateVisitation(mdp_, soft.policy, options_.visitation_horizon, start_);
+      // Σ_{t<L} D_t with D_{t+1} = P_πᵀ D_t (terminal rows of P_π are empty), as sparse products
+      const Eigen::SparseMatrix<double, Eigen::RowMajor> p = PolicyTransitions(mdp_, soft.policy);
+      Eigen::VectorXd dt = start_;
+      out.visitation = Eigen::VectorXd::Zero(S);
+      for (int t = 0; t < options_.visitation_horizon; ++t) {
+        out.visitation += dt;
+        if (t + 1 < options_.visitation_horizon) dt = p.transpose() * dt;
+      }
       out.expected = engine::FeatureExpectationsFromVisitation(mdp_, out.visitation, soft.policy);
     } else {
       engine::VisitationOptions vo;

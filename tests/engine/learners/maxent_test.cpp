@@ -6,6 +6,7 @@
 #include <functional>
 
 #include "engine/solvers.h"
+#include "engine/visitation.h"
 #include "engine/trajectory.h"
 #include "tasks/gridworld/gridworld.h"
 #include "tests/engine/test_mdps.h"
@@ -253,6 +254,15 @@ TEST(MaxCausalEnt, SoftPolicyIterationMatchesSoftValueIteration) {
     EXPECT_LT((pa.expected - pb.expected).cwiseAbs().maxCoeff(), 1e-9);
     EXPECT_LT(pa.stats.sweeps, 30);  // Newton-like: a handful of evaluations
   }
+  // the L-step forward pass (ref_irl.py's form) against the engine's visitation recursion
+  MaxEntOptions finite = pi_options;
+  finite.visitation_horizon = 7;
+  auto c = MaxEntLearner::Create(mdp, demos, finite).value();
+  const MaxEntPass pc = c->Pass(engine::testing::RandomVector(4, 3), {}, {}).value();
+  const Eigen::VectorXd reference =
+      engine::FiniteHorizonStateVisitation(mdp, pc.policy.steps[0], 7, c->Start());
+  EXPECT_LT((pc.visitation - reference).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_NEAR(pc.visitation.sum(), 7.0, 1e-12);
 }
 
 }  // namespace
