@@ -1,6 +1,8 @@
 #include "cli/learn_commands.h"
 
 #include <chrono>
+#include <filesystem>
+#include <fstream>
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -231,6 +233,194 @@ int Evaluate(const Args& a, std::ostream& out, std::ostream& err) {
   return 0;
 }
 
+
+// ---- apprentice reproduce abbeel-ng: Abbeel & Ng 2004 §4.1, Fig. 3 and Fig. 4 ----
+
+std::vector<int> ParseList(const std::string& text, const std::string& option) {
+  std::vector<int> out;
+  std::stringstream ss(text);
+  for (std::string item; std::getline(ss, item, ',');) {
+    char* end = nullptr;
+    const long v = std::strtol(item.c_str(), &end, 10);
+    if (item.empty() || *end != '\0' || v <= 0 || v > 10'000'000)
+      throw CommandError{"--" + option + " must be a comma-separated list of positive integers"};
+    out.push_back(static_cast<int>(v));
+  }
+  if (out.empty()) throw CommandError{"--" + option + " is empty"};
+  return out;
+}
+
+// (1−γ) E_D V^π under w (exact policy evaluation)
+double TrueValue(const engine::TabularMdp& mdp, const engine::Reward& r, const engine::Policy& pi) {
+  return (1.0 - mdp.gamma) * mdp.initial.dot(Unwrap(engine::EvaluatePolicy(mdp, r, pi)));
+}
+
+// the paper's baselines from demonstrations: "mimic the expert" (the demonstrated action where a
+// state was seen, else uniform), and per-macro-cell majority vote / empirical action frequencies
+// (unseen macro-cells: uniform)
+engine::Policy Baseline(const gw::GridWorld& world, const engine::TabularMdp& mdp,
+                        const std::vector<engine::Trajectory>& demos, const std::string& kind) {
+  const int S = mdp.num_states(), A = mdp.num_actions();
+  const int cells = kind == "mimic" ? S : world.MacroColumns() * world.MacroRows();
+  auto group = [&](engine::StateId s) {
+    if (kind == "mimic") return s;
+    const gw::Cell c = world.CellOf(s);
+    return (c.x / world.macro_cell) + world.MacroColumns() * (c.y / world.macro_cell);
+  };
+  Eigen::MatrixXd counts = Eigen::MatrixXd::Zero(cells, A);
+  for (const auto& d : demos)
+    for (size_t t = 0; t < d.actions.size() && t < d.states.size(); ++t) counts(group(d.states[t]), d.actions[t]) += 1.0;
+  engine::PolicyTable table(S, A);
+  for (engine::StateId s = 0; s < S; ++s) {
+    const auto row = counts.row(group(s));
+    const double total = row.sum();
+    if (total == 0.0) {
+      table.row(s).setConstant(1.0 / A);
+    } else if (kind == "macro-stochastic") {
+      table.row(s) = row / total;
+    } else {  // mimic (the majority action in that state) and macro-majority
+      Eigen::Index best = 0;
+      row.maxCoeff(&best);
+      table.row(s).setZero();
+      table(s, best) = 1.0;
+    }
+  }
+  return engine::Policy::Stochastic(std::move(table));
+}
+
+int ReproduceAbbeelNg(const Args& a, std::ostream& out, std::ostream& err) {
+  if (a.Positional().size() != 1 || a.Positional()[0] != "abbeel-ng")
+    throw CommandError{"reproduce needs an experiment: apprentice reproduce abbeel-ng [options]", 2};
+  const int size = static_cast<int>(Unwrap(a.GetInt("size", 4, 4096)));
+  const int macro = static_cast<int>(Unwrap(a.GetInt("macro", 1, size)));
+  const int runs = static_cast<int>(Unwrap(a.GetInt("runs", 1, 1000)));
+  const int iterations = static_cast<int>(Unwrap(a.GetInt("iterations", 1, 1000)));
+  const uint64_t seed = static_cast<uint64_t>(Unwrap(a.GetInt("seed", 0, INT64_MAX)));
+  const std::vector<int> counts = a.Get("trajectories") == "none" ? std::vector<int>{}
+                                                                   : ParseList(a.Get("trajectories"), "trajectories");
+  const int fig4_runs = static_cast<int>(Unwrap(a.GetInt("fig4-runs", 1, 1000)));
+  const std::filesystem::path dir = a.Get("out");
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw CommandError{dir.string() + ": cannot create the folder (" + ec.message() + ")"};
+  const auto t0 = std::chrono::steady_clock::now();
+
+  // Fig. 3: distance to μ_E against iterations, exact μ_E, both methods
+  std::ofstream fig3(dir / "fig3_distance.csv");
+  fig3 << "method,run,iteration,t,mix_distance,planner_seconds\n";
+  std::map<std::string, std::vector<std::vector<double>>> t_by_method, mix_by_method;
+  std::ofstream fig4(dir / "fig4_value_ratio.csv");
+  fig4 << "run,trajectories,method,value_ratio\n";
+  std::map<std::pair<int, std::string>, std::vector<double>> ratios;
+  const int max_runs = std::max(runs, counts.empty() ? 0 : fig4_runs);
+  for (int run = 0; run < max_runs; ++run) {
+    const gw::GridWorld world = gw::AbbeelNgWorld(seed + static_cast<uint64_t>(run), size, macro);
+    const engine::TabularMdp mdp = Unwrap(gw::BuildMdp(world));
+    const engine::Reward r_star = engine::LinearReward(mdp, world.true_weights);
+    engine::ValueIterationOptions vo;
+    vo.tolerance = 1e-10;
+    const engine::ValueIterationResult expert = engine::SolveValueIteration(mdp, r_star, vo);
+    const Eigen::VectorXd mu_e = Unwrap(engine::FeatureExpectations(mdp, expert.greedy)) * (1.0 - mdp.gamma);
+    const double expert_value = TrueValue(mdp, r_star, expert.greedy);
+    if (run < runs) {
+      for (const std::string method : {"max-margin", "projection"}) {
+        ln::TabularPlanner planner(mdp);
+        ln::AbbeelNgOptions o;
+        o.method = method == "max-margin" ? ln::AbbeelNgMethod::kMaxMargin : ln::AbbeelNgMethod::kProjection;
+        o.epsilon = 1e-12;
+        o.max_iterations = iterations;
+        o.seed = seed + 1000 + static_cast<uint64_t>(run);
+        auto learner = Unwrap(ln::AbbeelNgLearner::Create(planner, mu_e, o));
+        Check(ln::RunToCompletion(*learner, {}));
+        std::vector<double> ts, mixes;
+        for (const auto& rec : learner->History()) {
+          fig3 << method << "," << run << "," << rec->iteration << "," << rec->objective << ","
+               << rec->Extra("mix_distance") << "," << rec->planner.seconds << "\n";
+          ts.push_back(rec->objective);
+          mixes.push_back(rec->Extra("mix_distance"));
+        }
+        t_by_method[method].push_back(ts);
+        mix_by_method[method].push_back(mixes);
+        err << "fig3 run " << run << " " << method << ": t(" << iterations << ") = " << ts.back()
+            << ", mixture distance " << mixes.back() << "\n";
+      }
+    }
+    // Fig. 4: value of the learned mixture / the expert's, against the number of demonstrations
+    if (run < fig4_runs) {
+      for (int m : counts) {
+        const auto demos = engine::SampleTrajectories(mdp, expert.greedy, m, engine::HorizonForTail(mdp.gamma, 0.01),
+                                                      seed + 7919 * static_cast<uint64_t>(run + 1) + static_cast<uint64_t>(m));
+        engine::EmpiricalOptions eo;
+        eo.gamma = mdp.gamma;
+        eo.scale = true;
+        const Eigen::VectorXd mu_hat = Unwrap(engine::EmpiricalFeatureExpectations(mdp, demos, eo)).mu;
+        ln::TabularPlanner planner(mdp);
+        ln::AbbeelNgOptions o;
+        o.method = ln::AbbeelNgMethod::kProjection;
+        o.epsilon = 1e-12;
+        o.max_iterations = iterations;
+        o.seed = seed + 2000 + static_cast<uint64_t>(run);
+        auto learner = Unwrap(ln::AbbeelNgLearner::Create(planner, mu_hat, o));
+        Check(ln::RunToCompletion(*learner, {}));
+        const ln::LearnedResult learned = learner->Learned();
+        double value = 0.0;
+        for (size_t j = 0; j < learned.policies.size(); ++j)
+          value += learned.lambda[static_cast<Eigen::Index>(j)] * TrueValue(mdp, r_star, *learned.policies[j]);
+        std::vector<std::pair<std::string, double>> row{{"irl-projection", value / expert_value}};
+        for (const std::string kind : {"mimic", "macro-majority", "macro-stochastic"})
+          row.emplace_back(kind, TrueValue(mdp, r_star, Baseline(world, mdp, demos, kind)) / expert_value);
+        for (const auto& [method, ratio] : row) {
+          fig4 << run << "," << m << "," << method << "," << ratio << "\n";
+          ratios[{m, method}].push_back(ratio);
+        }
+        err << "fig4 run " << run << " m = " << m << ": irl " << row[0].second << ", mimic " << row[1].second
+            << ", majority " << row[2].second << ", stochastic " << row[3].second << "\n";
+      }
+    }
+  }
+
+  // means over runs
+  auto mean = [](const std::vector<double>& v) {
+    double s = 0.0;
+    for (double x : v) s += x;
+    return v.empty() ? 0.0 : s / static_cast<double>(v.size());
+  };
+  std::ofstream fig3_mean(dir / "fig3_mean.csv");
+  fig3_mean << "iteration,max_margin_t,max_margin_mix,projection_t,projection_mix\n";
+  Json fig3_json = Json::array();
+  for (int i = 0; i <= iterations && runs > 0; ++i) {
+    std::vector<double> c[4];
+    for (int r = 0; r < runs; ++r) {
+      const auto take = [&](const std::vector<double>& v) { return v[std::min<size_t>(i, v.size() - 1)]; };
+      c[0].push_back(take(t_by_method["max-margin"][r]));
+      c[1].push_back(take(mix_by_method["max-margin"][r]));
+      c[2].push_back(take(t_by_method["projection"][r]));
+      c[3].push_back(take(mix_by_method["projection"][r]));
+    }
+    fig3_mean << i << "," << mean(c[0]) << "," << mean(c[1]) << "," << mean(c[2]) << "," << mean(c[3]) << "\n";
+    fig3_json.push_back(Json{{"iteration", i}, {"max_margin_t", mean(c[0])}, {"max_margin_mix", mean(c[1])},
+                             {"projection_t", mean(c[2])}, {"projection_mix", mean(c[3])}});
+  }
+  std::ofstream fig4_mean(dir / "fig4_mean.csv");
+  fig4_mean << "trajectories,irl_projection,mimic,macro_majority,macro_stochastic\n";
+  Json fig4_json = Json::array();
+  for (int m : counts) {
+    const double v[4] = {mean(ratios[{m, "irl-projection"}]), mean(ratios[{m, "mimic"}]),
+                         mean(ratios[{m, "macro-majority"}]), mean(ratios[{m, "macro-stochastic"}])};
+    fig4_mean << m << "," << v[0] << "," << v[1] << "," << v[2] << "," << v[3] << "\n";
+    fig4_json.push_back(Json{{"trajectories", m}, {"irl_projection", v[0]}, {"mimic", v[1]},
+                             {"macro_majority", v[2]}, {"macro_stochastic", v[3]}});
+  }
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  Json summary{{"experiment", "abbeel-ng"}, {"size", size},   {"macro", macro},
+               {"runs", runs},              {"fig4_runs", fig4_runs}, {"iterations", iterations},
+               {"seed", seed},              {"scaled", true}, {"seconds", seconds},
+               {"fig3", fig3_json},         {"fig4", fig4_json}};
+  Check(engine::SaveJson((dir / "summary.json").string(), summary));
+  out << summary.dump() << "\n";
+  return 0;
+}
+
 }  // namespace
 
 void AddLearnCommands(std::map<std::string, Command>& commands) {
@@ -261,6 +451,24 @@ void AddLearnCommands(std::map<std::string, Command>& commands) {
                           {{"scenario", "S", "scenario file", "", true},
                            {"result", "R", "result file written by apprentice learn", "", true}}),
               Evaluate});
+  commands.emplace(
+      "reproduce",
+      Command{CommandSpec("apprentice reproduce abbeel-ng [--size N --macro M --runs R --iterations K "
+                          "--trajectories LIST --fig4-runs R4] --out DIR",
+                          "Reproduces Abbeel & Ng 2004 §4.1: Fig. 3 (distance to the expert's feature "
+                          "expectations against iterations, exact mu_E, max-margin and projection) and "
+                          "Fig. 4 (learned value / expert value against the number of demonstrations, "
+                          "with the mimic and per-macro-cell baselines). Writes CSV files and "
+                          "summary.json to DIR; mu scaled by (1 - gamma).",
+                          {{"size", "N", "cells per side", "128"},
+                           {"macro", "M", "macro-cell side", "16"},
+                           {"runs", "R", "random worlds for Fig. 3 (the paper: 40)", "5"},
+                           {"iterations", "K", "iterations per run (the paper: 30)", "30"},
+                           {"trajectories", "LIST", "Fig. 4 demonstration counts, or none", "1,3,10,30,100,300,1000"},
+                           {"fig4-runs", "R4", "random worlds for Fig. 4", "3"},
+                           {"seed", "S", "first world seed", "0"},
+                           {"out", "DIR", "output folder", "", true}}),
+              ReproduceAbbeelNg});
 }
 
 }  // namespace apprentice::cli

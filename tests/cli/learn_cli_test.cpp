@@ -190,3 +190,31 @@ TEST_F(LearnCli, EveryAlgorithmLearnsAndEvaluates) {
 }
 
 }  // namespace
+
+namespace {
+
+// The reduced Abbeel & Ng reproduction (32 × 32, 4 × 4 macro-cells, 2 worlds): Fig. 3's curves fall
+// and Fig. 4's IRL beats the baselines with few demonstrations.
+TEST_F(LearnCli, ReducedAbbeelNgReproduction) {
+  const ExecResult r = Exec("reproduce abbeel-ng --size 32 --macro 4 --runs 2 --iterations 12 "
+                            "--trajectories 1,100 --fig4-runs 2 --out rep");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto summary = nlohmann::json::parse(Slurp(dir_ / "rep" / "summary.json"));
+  const auto& fig3 = summary["fig3"];
+  ASSERT_EQ(fig3.size(), 13u);
+  for (size_t i = 2; i < fig3.size(); ++i)
+    for (const char* key : {"max_margin_t", "projection_t", "max_margin_mix", "projection_mix"})
+      EXPECT_LE(double(fig3[i][key]), double(fig3[i - 1][key]) + 1e-12) << key << " at " << i;
+  EXPECT_LT(double(fig3[12]["max_margin_t"]), 0.05 * double(fig3[1]["max_margin_t"]));
+  EXPECT_LT(double(fig3[12]["projection_mix"]), 0.05 * double(fig3[0]["projection_mix"]));
+  const auto& fig4 = summary["fig4"];
+  ASSERT_EQ(fig4.size(), 2u);
+  for (const char* baseline : {"mimic", "macro_majority", "macro_stochastic"})
+    EXPECT_GT(double(fig4[0]["irl_projection"]), double(fig4[0][baseline]) + 0.2) << baseline;
+  EXPECT_GT(double(fig4[1]["irl_projection"]), 0.9);
+  EXPECT_LE(double(fig4[1]["irl_projection"]), 1.0 + 1e-9);
+  EXPECT_TRUE(fs::exists(dir_ / "rep" / "fig3_distance.csv"));
+  EXPECT_TRUE(fs::exists(dir_ / "rep" / "fig4_value_ratio.csv"));
+}
+
+}  // namespace
