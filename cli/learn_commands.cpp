@@ -1,7 +1,474 @@
 #include "cli/learn_commands.h"
 
-namespace apprentice::cli {
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <sstream>
 
-void AddLearnCommands(std::map<std::string, Command>& /*commands*/) {}
+#include "engine/json_io.h"
+#include "engine/learners/abbeel_ng.h"
+#include "engine/learners/maxent.h"
+#include "engine/learners/mmp.h"
+#include "engine/learners/mwal.h"
+#include "engine/learners/results_io.h"
+#include "engine/learners/tabular_planner.h"
+#include "engine/solvers.h"
+#include "engine/trajectory.h"
+#include "engine/visitation.h"
+#include "tasks/gridworld/gridworld.h"
+
+namespace apprentice::cli {
+namespace {
+
+using engine::Json;
+namespace gw = tasks::gridworld;
+namespace ln = learners;
+
+Json VectorJson(const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); }
+
+std::string Hex(uint64_t v) {
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(v));
+  return buf;
+}
+
+const char* kAlgorithms = "max-margin, projection, mwal, mmp, maxent, maxcausalent";
+
+// Everything one learning run needs, kept alive for the learner's lifetime.
+struct Session {
+  gw::GridWorld world;
+  engine::TabularMdp mdp;
+  gw::DemonstrationSet demos;
+  engine::FeatureExpectationEstimate estimate;  // scaled by (1−γ)
+  std::unique_ptr<ln::Planner> planner;
+  std::unique_ptr<ln::Learner> learner;
+  Json options = Json::object();
+};
+
+Json EstimateJson(const engine::FeatureExpectationEstimate& e) {
+  return Json{{"count", e.count},           {"min_length", e.min_length},
+              {"max_length", e.max_length}, {"tail_horizon", e.tail_horizon},
+              {"truncated", e.truncated},   {"max_missing_tail_unscaled", e.max_missing_tail},
+              {"scaled", e.scaled}};
+}
+
+void MakeLearner(const std::string& algo, const Args& a, Session& s) {
+  const int iterations = static_cast<int>(Unwrap(a.GetInt("iterations", -1'000'000, 1'000'000)));
+  const double epsilon = Unwrap(a.GetDouble("epsilon"));
+  const uint64_t seed = static_cast<uint64_t>(Unwrap(a.GetInt("seed", 0, INT64_MAX)));
+  s.options = Json{{"iterations", iterations}, {"epsilon", epsilon}, {"seed", seed}};
+  if (iterations <= 0) throw CommandError{"--iterations must be at least 1 (got " + std::to_string(iterations) + ")"};
+  if (!(epsilon > 0.0)) throw CommandError{"--epsilon must be > 0 (got " + a.Get("epsilon") + ")"};
+  s.planner = std::make_unique<ln::TabularPlanner>(s.mdp);
+  if (algo == "max-margin" || algo == "projection") {
+    ln::AbbeelNgOptions o;
+    o.method = algo == "max-margin" ? ln::AbbeelNgMethod::kMaxMargin : ln::AbbeelNgMethod::kProjection;
+    o.epsilon = epsilon;
+    o.max_iterations = iterations;
+    o.seed = seed;
+    s.learner = Unwrap(ln::AbbeelNgLearner::Create(*s.planner, s.estimate.mu, o));
+    return;
+  }
+  if (algo == "mwal") {
+    ln::MwalOptions o;
+    o.iterations = iterations;
+    s.learner = Unwrap(ln::MwalLearner::Create(*s.planner, s.estimate.mu, o));
+    return;
+  }
+  if (algo == "mmp") {
+    ln::MmpOptions o;
+    o.rate = Unwrap(a.GetDouble("rate"));
+    o.regularization = Unwrap(a.GetDouble("lambda"));
+    o.max_iterations = iterations;
+    s.options["rate"] = o.rate;
+    s.options["lambda"] = o.regularization;
+    s.options["step_rule"] = "rate/sqrt(t)";
+    s.learner = Unwrap(ln::MmpLearner::Create(
+        {{s.planner.get(), s.estimate.mu, ln::OffPathLoss(s.mdp.num_states(), s.demos.trajectories), 1.0}}, o));
+    return;
+  }
+  if (algo == "maxent" || algo == "maxcausalent") {
+    ln::MaxEntOptions o;
+    o.variant = algo == "maxent" ? ln::MaxEntVariant::kMaxEnt : ln::MaxEntVariant::kMaxCausalEnt;
+    o.optimizer = ln::MaxEntOptimizer::kAdam;
+    o.learning_rate = Unwrap(a.GetDouble("rate"));
+    o.gradient_tolerance = epsilon;
+    o.max_iterations = iterations;
+    s.options["rate"] = o.learning_rate;
+    s.options["optimizer"] = "adam";
+    s.learner = Unwrap(ln::MaxEntLearner::Create(s.mdp, s.demos.trajectories, o));
+    return;
+  }
+  throw CommandError{"unknown --algo \"" + algo + "\" (" + kAlgorithms + ")", 2};
+}
+
+std::string ProgressLine(const std::string& algo, const ln::IterationRecord& r) {
+  std::ostringstream os;
+  os << algo << " iteration " << r.iteration << ": " << r.objective_name << " " << r.objective;
+  for (const auto& [k, v] : r.extras) os << ", " << k << " " << v;
+  if (r.planner.sweeps) os << ", planner " << r.planner.sweeps << " sweeps " << r.planner.seconds << " s";
+  os << ", " << r.seconds << " s" << (r.converged ? " (converged)" : "") << "\n";
+  return os.str();
+}
+
+int Learn(const Args& a, std::ostream& out, std::ostream& err) {
+  const auto t0 = std::chrono::steady_clock::now();
+  Session s;
+  const std::string scenario_path = a.Get("scenario");
+  const std::string demos_path = a.Get("demos");
+  s.world = Unwrap(gw::LoadScenario(scenario_path));
+  s.mdp = Unwrap(gw::BuildMdp(s.world));
+  std::string warning;
+  s.demos = Unwrap(gw::LoadDemonstrations(demos_path, s.world, &warning));
+  if (!warning.empty())
+    throw CommandError{warning + "; the demonstrations come from another scenario (regenerate them "
+                                 "with apprentice demonstrate)"};
+  if (s.demos.trajectories.empty()) throw CommandError{demos_path + ": holds no demonstrations"};
+  if (s.mdp.num_features() == 0) throw CommandError{scenario_path + ": the scenario has no features"};
+  engine::EmpiricalOptions eo;
+  eo.gamma = s.mdp.gamma;
+  eo.scale = true;
+  s.estimate = Unwrap(engine::EmpiricalFeatureExpectations(s.mdp, s.demos.trajectories, eo));
+  if (s.estimate.truncated)
+    err << "warning: " << s.estimate.truncated << " of " << s.estimate.count
+        << " demonstrations are shorter than " << s.estimate.tail_horizon
+        << " steps and do not end at a terminal state; mu_E is biased low by up to "
+        << s.estimate.max_missing_tail * (1.0 - s.mdp.gamma) << " per feature (scaled)\n";
+  const std::string algo = a.Get("algo");
+  MakeLearner(algo, a, s);
+
+  const std::string out_path = a.Get("out");
+  Check(ln::RunToCompletion(*s.learner, {}, [&](const ln::IterationRecord& r) {
+    err << ProgressLine(algo, r);
+  }));
+  ln::LearningRun run;
+  run.algorithm = s.learner->Name();
+  run.options = s.options;
+  run.scenario = s.world.name;
+  run.scenario_digest = Hex(gw::Digest(s.world));
+  run.feature_names = s.mdp.feature_names;
+  run.gamma = s.mdp.gamma;
+  run.scaled = true;
+  run.mu_expert = s.estimate.mu;
+  run.demonstrations = EstimateJson(s.estimate);
+  run.demonstrations["file"] = demos_path;
+  run.history = s.learner->History();
+  run.learned = s.learner->Learned();
+  run.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  Check(ln::SaveLearningRun(out_path, run));
+  const ln::IterationRecord& last = *run.history.back();
+  Json summary{{"written", out_path},
+               {"algorithm", run.algorithm},
+               {"iterations", static_cast<int>(run.history.size())},
+               {"converged", run.learned.converged},
+               {"objective_name", last.objective_name},
+               {"objective", last.objective},
+               {"weights", VectorJson(run.learned.weights)},
+               {"seconds", run.seconds}};
+  if (run.learned.lambda.size()) {
+    summary["mix_distance"] = (run.learned.mu_mix - run.mu_expert).norm();
+    summary["closest_single"] = run.learned.closest_single;
+  }
+  out << summary.dump() << "\n";
+  return 0;
+}
+
+int Evaluate(const Args& a, std::ostream& out, std::ostream& err) {
+  const std::string scenario_path = a.Get("scenario");
+  const std::string result_path = a.Get("result");
+  const gw::GridWorld world = Unwrap(gw::LoadScenario(scenario_path));
+  const engine::TabularMdp mdp = Unwrap(gw::BuildMdp(world));
+  const ln::LearningRun run = Unwrap(ln::LoadLearningRun(result_path));
+  if (run.scenario_digest != Hex(gw::Digest(world)))
+    throw CommandError{result_path + ": learned in another scenario (digest " + run.scenario_digest +
+                       ", " + scenario_path + " has " + Hex(gw::Digest(world)) + ")"};
+  if (run.feature_names != mdp.feature_names)
+    throw CommandError{result_path + ": its features differ from the scenario's"};
+  if (run.learned.policies.empty() || run.learned.lambda.size() == 0)
+    throw CommandError{result_path + ": holds no policy to evaluate"};
+  for (const auto& p : run.learned.policies)
+    if (p->num_states() != mdp.num_states() || p->num_actions() != mdp.num_actions())
+      throw CommandError{result_path + ": a policy does not match the scenario's states and actions"};
+  const double scale = 1.0 - mdp.gamma;
+
+  // exact feature expectations of the mixture (drawn once at t = 0): Σ λ_j μ(π_j)
+  Eigen::VectorXd mu_mix = Eigen::VectorXd::Zero(mdp.num_features());
+  for (size_t j = 0; j < run.learned.policies.size(); ++j)
+    mu_mix += run.learned.lambda[static_cast<Eigen::Index>(j)] *
+              Unwrap(engine::FeatureExpectations(mdp, *run.learned.policies[j])) * scale;
+  const int single = run.learned.closest_single >= 0 ? run.learned.closest_single : 0;
+  const Eigen::VectorXd mu_single =
+      Unwrap(engine::FeatureExpectations(mdp, *run.learned.policies[static_cast<size_t>(single)])) * scale;
+  Json report{{"scenario", scenario_path},
+              {"result", result_path},
+              {"algorithm", run.algorithm},
+              {"scaled", true},
+              {"components", static_cast<int>(run.learned.policies.size())},
+              {"distance_to_demonstrations", (mu_mix - run.mu_expert).norm()},
+              {"closest_single", single},
+              {"closest_single_distance_to_demonstrations", (mu_single - run.mu_expert).norm()}};
+  if (world.true_weights.size()) {
+    const Eigen::VectorXd& w = world.true_weights;
+    engine::ValueIterationOptions o;
+    o.tolerance = 1e-10;
+    const engine::Reward r = engine::LinearReward(mdp, w);
+    const engine::ValueIterationResult expert = engine::SolveValueIteration(mdp, r, o);
+    const Eigen::VectorXd mu_expert = Unwrap(engine::FeatureExpectations(mdp, expert.greedy)) * scale;
+    const double expert_value = w.dot(mu_expert);
+    const double learned_value = w.dot(mu_mix);
+    report["true_value_expert"] = expert_value;
+    report["true_value_learned"] = learned_value;
+    report["true_value_closest_single"] = w.dot(mu_single);
+    report["value_ratio"] = expert_value != 0.0 ? learned_value / expert_value : 0.0;
+    report["distance_to_expert"] = (mu_mix - mu_expert).norm();
+    err << "true value (scaled): learned mixture " << learned_value << ", expert " << expert_value
+        << ", feature-expectation distance to the expert " << (mu_mix - mu_expert).norm() << "\n";
+  } else {
+    err << "the scenario has no true weights: only feature-expectation distances are reported\n";
+  }
+  out << report.dump() << "\n";
+  return 0;
+}
+
+
+// ---- apprentice reproduce abbeel-ng: Abbeel & Ng 2004 §4.1, Fig. 3 and Fig. 4 ----
+
+std::vector<int> ParseList(const std::string& text, const std::string& option) {
+  std::vector<int> out;
+  std::stringstream ss(text);
+  for (std::string item; std::getline(ss, item, ',');) {
+    char* end = nullptr;
+    const long v = std::strtol(item.c_str(), &end, 10);
+    if (item.empty() || *end != '\0' || v <= 0 || v > 10'000'000)
+      throw CommandError{"--" + option + " must be a comma-separated list of positive integers"};
+    out.push_back(static_cast<int>(v));
+  }
+  if (out.empty()) throw CommandError{"--" + option + " is empty"};
+  return out;
+}
+
+// (1−γ) E_D V^π under w (exact policy evaluation)
+double TrueValue(const engine::TabularMdp& mdp, const engine::Reward& r, const engine::Policy& pi) {
+  return (1.0 - mdp.gamma) * mdp.initial.dot(Unwrap(engine::EvaluatePolicy(mdp, r, pi)));
+}
+
+// the paper's baselines from demonstrations: "mimic the expert" (the demonstrated action where a
+// state was seen, else uniform), and per-macro-cell majority vote / empirical action frequencies
+// (unseen macro-cells: uniform)
+engine::Policy Baseline(const gw::GridWorld& world, const engine::TabularMdp& mdp,
+                        const std::vector<engine::Trajectory>& demos, const std::string& kind) {
+  const int S = mdp.num_states(), A = mdp.num_actions();
+  const int cells = kind == "mimic" ? S : world.MacroColumns() * world.MacroRows();
+  auto group = [&](engine::StateId s) {
+    if (kind == "mimic") return s;
+    const gw::Cell c = world.CellOf(s);
+    return (c.x / world.macro_cell) + world.MacroColumns() * (c.y / world.macro_cell);
+  };
+  Eigen::MatrixXd counts = Eigen::MatrixXd::Zero(cells, A);
+  for (const auto& d : demos)
+    for (size_t t = 0; t < d.actions.size() && t < d.states.size(); ++t) counts(group(d.states[t]), d.actions[t]) += 1.0;
+  engine::PolicyTable table(S, A);
+  for (engine::StateId s = 0; s < S; ++s) {
+    const auto row = counts.row(group(s));
+    const double total = row.sum();
+    if (total == 0.0) {
+      table.row(s).setConstant(1.0 / A);
+    } else if (kind == "macro-stochastic") {
+      table.row(s) = row / total;
+    } else {  // mimic (the majority action in that state) and macro-majority
+      Eigen::Index best = 0;
+      row.maxCoeff(&best);
+      table.row(s).setZero();
+      table(s, best) = 1.0;
+    }
+  }
+  return engine::Policy::Stochastic(std::move(table));
+}
+
+int ReproduceAbbeelNg(const Args& a, std::ostream& out, std::ostream& err) {
+  if (a.Positional().size() != 1 || a.Positional()[0] != "abbeel-ng")
+    throw CommandError{"reproduce needs an experiment: apprentice reproduce abbeel-ng [options]", 2};
+  const int size = static_cast<int>(Unwrap(a.GetInt("size", 4, 4096)));
+  const int macro = static_cast<int>(Unwrap(a.GetInt("macro", 1, size)));
+  const int runs = static_cast<int>(Unwrap(a.GetInt("runs", 1, 1000)));
+  const int iterations = static_cast<int>(Unwrap(a.GetInt("iterations", 1, 1000)));
+  const uint64_t seed = static_cast<uint64_t>(Unwrap(a.GetInt("seed", 0, INT64_MAX)));
+  const std::vector<int> counts = a.Get("trajectories") == "none" ? std::vector<int>{}
+                                                                   : ParseList(a.Get("trajectories"), "trajectories");
+  const int fig4_runs = static_cast<int>(Unwrap(a.GetInt("fig4-runs", 1, 1000)));
+  const std::filesystem::path dir = a.Get("out");
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw CommandError{dir.string() + ": cannot create the folder (" + ec.message() + ")"};
+  const auto t0 = std::chrono::steady_clock::now();
+
+  // Fig. 3: distance to μ_E against iterations, exact μ_E, both methods
+  std::ofstream fig3(dir / "fig3_distance.csv");
+  fig3 << "method,run,iteration,t,mix_distance,planner_seconds\n";
+  std::map<std::string, std::vector<std::vector<double>>> t_by_method, mix_by_method;
+  std::ofstream fig4(dir / "fig4_value_ratio.csv");
+  fig4 << "run,trajectories,method,value_ratio\n";
+  std::map<std::pair<int, std::string>, std::vector<double>> ratios;
+  const int max_runs = std::max(runs, counts.empty() ? 0 : fig4_runs);
+  for (int run = 0; run < max_runs; ++run) {
+    const gw::GridWorld world = gw::AbbeelNgWorld(seed + static_cast<uint64_t>(run), size, macro);
+    const engine::TabularMdp mdp = Unwrap(gw::BuildMdp(world));
+    const engine::Reward r_star = engine::LinearReward(mdp, world.true_weights);
+    engine::ValueIterationOptions vo;
+    vo.tolerance = 1e-10;
+    const engine::ValueIterationResult expert = engine::SolveValueIteration(mdp, r_star, vo);
+    const Eigen::VectorXd mu_e = Unwrap(engine::FeatureExpectations(mdp, expert.greedy)) * (1.0 - mdp.gamma);
+    const double expert_value = TrueValue(mdp, r_star, expert.greedy);
+    if (run < runs) {
+      for (const std::string method : {"max-margin", "projection"}) {
+        ln::TabularPlanner planner(mdp);
+        ln::AbbeelNgOptions o;
+        o.method = method == "max-margin" ? ln::AbbeelNgMethod::kMaxMargin : ln::AbbeelNgMethod::kProjection;
+        o.epsilon = 1e-12;
+        o.max_iterations = iterations;
+        o.seed = seed + 1000 + static_cast<uint64_t>(run);
+        auto learner = Unwrap(ln::AbbeelNgLearner::Create(planner, mu_e, o));
+        Check(ln::RunToCompletion(*learner, {}));
+        std::vector<double> ts, mixes;
+        for (const auto& rec : learner->History()) {
+          fig3 << method << "," << run << "," << rec->iteration << "," << rec->objective << ","
+               << rec->Extra("mix_distance") << "," << rec->planner.seconds << "\n";
+          ts.push_back(rec->objective);
+          mixes.push_back(rec->Extra("mix_distance"));
+        }
+        t_by_method[method].push_back(ts);
+        mix_by_method[method].push_back(mixes);
+        err << "fig3 run " << run << " " << method << ": t(" << iterations << ") = " << ts.back()
+            << ", mixture distance " << mixes.back() << "\n";
+      }
+    }
+    // Fig. 4: value of the learned mixture / the expert's, against the number of demonstrations
+    if (run < fig4_runs) {
+      for (int m : counts) {
+        const auto demos = engine::SampleTrajectories(mdp, expert.greedy, m, engine::HorizonForTail(mdp.gamma, 0.01),
+                                                      seed + 7919 * static_cast<uint64_t>(run + 1) + static_cast<uint64_t>(m));
+        engine::EmpiricalOptions eo;
+        eo.gamma = mdp.gamma;
+        eo.scale = true;
+        const Eigen::VectorXd mu_hat = Unwrap(engine::EmpiricalFeatureExpectations(mdp, demos, eo)).mu;
+        ln::TabularPlanner planner(mdp);
+        ln::AbbeelNgOptions o;
+        o.method = ln::AbbeelNgMethod::kProjection;
+        o.epsilon = 1e-12;
+        o.max_iterations = iterations;
+        o.seed = seed + 2000 + static_cast<uint64_t>(run);
+        auto learner = Unwrap(ln::AbbeelNgLearner::Create(planner, mu_hat, o));
+        Check(ln::RunToCompletion(*learner, {}));
+        const ln::LearnedResult learned = learner->Learned();
+        double value = 0.0;
+        for (size_t j = 0; j < learned.policies.size(); ++j)
+          value += learned.lambda[static_cast<Eigen::Index>(j)] * TrueValue(mdp, r_star, *learned.policies[j]);
+        std::vector<std::pair<std::string, double>> row{{"irl-projection", value / expert_value}};
+        for (const std::string kind : {"mimic", "macro-majority", "macro-stochastic"})
+          row.emplace_back(kind, TrueValue(mdp, r_star, Baseline(world, mdp, demos, kind)) / expert_value);
+        for (const auto& [method, ratio] : row) {
+          fig4 << run << "," << m << "," << method << "," << ratio << "\n";
+          ratios[{m, method}].push_back(ratio);
+        }
+        err << "fig4 run " << run << " m = " << m << ": irl " << row[0].second << ", mimic " << row[1].second
+            << ", majority " << row[2].second << ", stochastic " << row[3].second << "\n";
+      }
+    }
+  }
+
+  // means over runs
+  auto mean = [](const std::vector<double>& v) {
+    double s = 0.0;
+    for (double x : v) s += x;
+    return v.empty() ? 0.0 : s / static_cast<double>(v.size());
+  };
+  std::ofstream fig3_mean(dir / "fig3_mean.csv");
+  fig3_mean << "iteration,max_margin_t,max_margin_mix,projection_t,projection_mix\n";
+  Json fig3_json = Json::array();
+  for (int i = 0; i <= iterations && runs > 0; ++i) {
+    std::vector<double> c[4];
+    for (int r = 0; r < runs; ++r) {
+      const auto take = [&](const std::vector<double>& v) { return v[std::min<size_t>(i, v.size() - 1)]; };
+      c[0].push_back(take(t_by_method["max-margin"][r]));
+      c[1].push_back(take(mix_by_method["max-margin"][r]));
+      c[2].push_back(take(t_by_method["projection"][r]));
+      c[3].push_back(take(mix_by_method["projection"][r]));
+    }
+    fig3_mean << i << "," << mean(c[0]) << "," << mean(c[1]) << "," << mean(c[2]) << "," << mean(c[3]) << "\n";
+    fig3_json.push_back(Json{{"iteration", i}, {"max_margin_t", mean(c[0])}, {"max_margin_mix", mean(c[1])},
+                             {"projection_t", mean(c[2])}, {"projection_mix", mean(c[3])}});
+  }
+  std::ofstream fig4_mean(dir / "fig4_mean.csv");
+  fig4_mean << "trajectories,irl_projection,mimic,macro_majority,macro_stochastic\n";
+  Json fig4_json = Json::array();
+  for (int m : counts) {
+    const double v[4] = {mean(ratios[{m, "irl-projection"}]), mean(ratios[{m, "mimic"}]),
+                         mean(ratios[{m, "macro-majority"}]), mean(ratios[{m, "macro-stochastic"}])};
+    fig4_mean << m << "," << v[0] << "," << v[1] << "," << v[2] << "," << v[3] << "\n";
+    fig4_json.push_back(Json{{"trajectories", m}, {"irl_projection", v[0]}, {"mimic", v[1]},
+                             {"macro_majority", v[2]}, {"macro_stochastic", v[3]}});
+  }
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  Json summary{{"experiment", "abbeel-ng"}, {"size", size},   {"macro", macro},
+               {"runs", runs},              {"fig4_runs", fig4_runs}, {"iterations", iterations},
+               {"seed", seed},              {"scaled", true}, {"seconds", seconds},
+               {"fig3", fig3_json},         {"fig4", fig4_json}};
+  Check(engine::SaveJson((dir / "summary.json").string(), summary));
+  out << summary.dump() << "\n";
+  return 0;
+}
+
+}  // namespace
+
+void AddLearnCommands(std::map<std::string, Command>& commands) {
+  commands.emplace(
+      "learn",
+      Command{CommandSpec("apprentice learn --scenario S --demos D --algo A [--iterations K] "
+                          "[--epsilon E] [--seed N] --out R",
+                          "Learns reward weights from demonstrations. One progress line per "
+                          "iteration on stderr, a JSON summary on stdout, the full run in R. "
+                          "Feature expectations are scaled by (1 - gamma) (Abbeel & Ng's units).",
+                          {{"scenario", "S", "scenario file", "", true},
+                           {"demos", "D", "demonstrations file (recorded in S)", "", true},
+                           {"algo", "A", kAlgorithms, "", true},
+                           {"iterations", "K", "iteration budget (planner calls)", "30"},
+                           {"epsilon", "E", "Abbeel & Ng: stop at margin t <= E; MaxEnt: stop at "
+                                            "gradient norm <= E", "0.001"},
+                           {"seed", "N", "seed (random initial policy, sampling)", "0"},
+                           {"rate", "R", "MaxEnt: Adam step size; MMP: r in alpha_t = r/sqrt(t)", "0.1"},
+                           {"lambda", "L", "MMP: L2 regulariser (slack weight C = 1/L)", "0.01"},
+                           {"out", "R", "result file to write", "", true}}),
+              Learn});
+  commands.emplace(
+      "evaluate",
+      Command{CommandSpec("apprentice evaluate --scenario S --result R",
+                          "Evaluates a learned (mixed) policy exactly: its feature-expectation "
+                          "distance to the demonstrations and, when S has true weights, its true "
+                          "value against the expert's (all scaled by 1 - gamma).",
+                          {{"scenario", "S", "scenario file", "", true},
+                           {"result", "R", "result file written by apprentice learn", "", true}}),
+              Evaluate});
+  commands.emplace(
+      "reproduce",
+      Command{CommandSpec("apprentice reproduce abbeel-ng [--size N --macro M --runs R --iterations K "
+                          "--trajectories LIST --fig4-runs R4] --out DIR",
+                          "Reproduces Abbeel & Ng 2004 §4.1: Fig. 3 (distance to the expert's feature "
+                          "expectations against iterations, exact mu_E, max-margin and projection) and "
+                          "Fig. 4 (learned value / expert value against the number of demonstrations, "
+                          "with the mimic and per-macro-cell baselines). Writes CSV files and "
+                          "summary.json to DIR; mu scaled by (1 - gamma).",
+                          {{"size", "N", "cells per side", "128"},
+                           {"macro", "M", "macro-cell side", "16"},
+                           {"runs", "R", "random worlds for Fig. 3 (the paper: 40)", "5"},
+                           {"iterations", "K", "iterations per run (the paper: 30)", "30"},
+                           {"trajectories", "LIST", "Fig. 4 demonstration counts, or none", "1,3,10,30,100,300,1000"},
+                           {"fig4-runs", "R4", "random worlds for Fig. 4", "3"},
+                           {"seed", "S", "first world seed", "0"},
+                           {"out", "DIR", "output folder", "", true}}),
+              ReproduceAbbeelNg});
+}
 
 }  // namespace apprentice::cli

@@ -22,10 +22,23 @@ target_compile_definitions(task_tests PRIVATE APPRENTICE_ASSETS_DIR="${PROJECT_S
 gtest_discover_tests(task_tests DISCOVERY_TIMEOUT 60)
 
 # the CLI, end to end through the real executable
-add_executable(cli_tests cli/cli_test.cpp)
+add_executable(cli_tests cli/cli_test.cpp cli/learn_cli_test.cpp)
 target_link_libraries(cli_tests PRIVATE apprentice_cli GTest::gtest_main)
 target_compile_definitions(cli_tests PRIVATE
   APPRENTICE_EXE="$<TARGET_FILE:apprentice>"
   APPRENTICE_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
 add_dependencies(cli_tests apprentice)
 gtest_discover_tests(cli_tests DISCOVERY_TIMEOUT 60)
+
+# the learners: brute-force references, invariants on real runs (small worlds only)
+add_executable(learner_tests
+  engine/learners/min_norm_point_test.cpp
+  engine/learners/abbeel_ng_test.cpp
+  engine/learners/maxent_test.cpp
+  engine/learners/mmp_test.cpp
+  engine/learners/mwal_test.cpp
+  engine/learners/tabular_planner_test.cpp
+)
+target_link_libraries(learner_tests PRIVATE apprentice_learners apprentice_tasks GTest::gtest_main)
+target_include_directories(learner_tests PRIVATE ${PROJECT_SOURCE_DIR})
+gtest_discover_tests(learner_tests DISCOVERY_TIMEOUT 60)
