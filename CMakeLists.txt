@@ -68,6 +68,10 @@ target_link_libraries(apprentice_cli PUBLIC apprentice_tasks apprentice_learners
 add_executable(apprentice cli/main.cpp)
 target_link_libraries(apprentice PRIVATE apprentice_cli)
 
+if(APPRENTICE_GUI AND NOT EXISTS ${PROJECT_SOURCE_DIR}/gui/CMakeLists.txt)
+  message(STATUS "gui/ is not in this tree yet: building without the workbench")
+  set(APPRENTICE_GUI OFF)
+endif()
 if(APPRENTICE_GUI)
   # gui/CMakeLists.txt defines the library apprentice_gui (platform layer, renderer, views)
   add_subdirectory(gui)

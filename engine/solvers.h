@@ -15,16 +15,17 @@
 
 namespace apprentice::engine {
 
-/// Jacobi: every state is backed up from the previous sweep's values (parallel over states).
-/// Gauss–Seidel: states are backed up in place, alternating forward and backward order, which
-/// usually needs fewer sweeps for the same residual.
+/// Jacobi: every state is backed up from the previous sweep's values (parallel over states, and
+/// the same values for any number of threads). Gauss–Seidel: states are backed up in place in
+/// index order (sequential; fewer sweeps when values flow towards lower indices).
 enum class SweepOrder { kJacobi, kGaussSeidel };
 
 struct ValueIterationOptions {
   double tolerance = 1e-6;  ///< Bellman residual (sup norm) below which the solver stops
   int max_sweeps = 1'000'000;
-  SweepOrder order = SweepOrder::kGaussSeidel;
-  int threads = 1;  ///< worker threads for Jacobi sweeps (Gauss–Seidel is sequential)
+  SweepOrder order = SweepOrder::kJacobi;
+  /// Worker threads for Jacobi sweeps; 0: every hardware thread when S ≥ 8192, else one.
+  int threads = 0;
   Eigen::VectorXd initial_values;  ///< warm start V_0; empty: zeros
   /// Greedy ties: the lowest action id with Q(s, a) ≥ max_b Q(s, b) − tie_tolerance. Negative:
   /// twice the error bound of the stopping rule, so exact ties are broken the same way every run.
@@ -32,15 +33,19 @@ struct ValueIterationOptions {
   std::stop_token stop;  ///< polled between sweeps
 };
 
-struct ValueIterationResult {
+/// What an iterative discounted solve produced (shared by the hard and the soft solver).
+struct IterativeSolve {
   Eigen::VectorXd values;  ///< V
   PolicyTable q;           ///< Q(s, a), S × A (terminal rows hold r(s))
-  Policy greedy;           ///< deterministic, ties broken as in the options
   int sweeps = 0;
   double residual = 0.0;     ///< Bellman residual of the last sweep
   double error_bound = 0.0;  ///< γ·residual/(1−γ) ≥ ‖V − V*‖∞
   bool converged = false;
   bool cancelled = false;
+};
+
+struct ValueIterationResult : IterativeSolve {
+  Policy greedy;  ///< deterministic, ties broken as in the options
 };
 
 /// Optimal values and a greedy policy of the discounted MDP (γ < 1) under `reward`.
@@ -49,15 +54,8 @@ ValueIterationResult SolveValueIteration(const TabularMdp& mdp, const Reward& re
 
 /// Soft (maximum causal entropy) value iteration: Q(s, a) = R(s, a) + γ Σ P V(s'),
 /// V(s) = log Σ_a exp Q(s, a) (max-shifted), π(a|s) = exp(Q(s, a) − V(s)). Same stopping rule.
-struct SoftValueIterationResult {
-  Eigen::VectorXd values;
-  PolicyTable q;
+struct SoftValueIterationResult : IterativeSolve {
   Policy policy;  ///< stochastic
-  int sweeps = 0;
-  double residual = 0.0;
-  double error_bound = 0.0;
-  bool converged = false;
-  bool cancelled = false;
 };
 SoftValueIterationResult SolveSoftValueIteration(const TabularMdp& mdp, const Reward& reward,
                                                  const ValueIterationOptions& options = {});
