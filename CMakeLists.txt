@@ -13,11 +13,16 @@ option(APPRENTICE_GUI "Build the workbench (GLFW window, EGL headless, Dear ImGu
 option(APPRENTICE_TESTS "Build the tests" ON)
 option(APPRENTICE_BENCHMARKS "Build the benchmarks (Google Benchmark)" ON)
 option(APPRENTICE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(APPRENTICE_TSAN "Build with ThreadSanitizer (for the learner-thread tests)" OFF)
 
 add_compile_options(-Wall -Wextra)
 if(APPRENTICE_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)
+endif()
+if(APPRENTICE_TSAN)
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
 endif()
 
 find_package(Threads REQUIRED)
@@ -41,6 +46,7 @@ target_link_libraries(apprentice_engine PUBLIC Eigen3::Eigen nlohmann_json::nloh
 # engine/learners/: the learners (Abbeel & Ng, MWAL, MMP, MaxEnt); engine-only dependencies
 add_library(apprentice_learners STATIC
   engine/learners/learner.cpp
+  engine/learners/learner_runner.cpp
   engine/learners/min_norm_point.cpp
   engine/learners/linear_solve.cpp
   engine/learners/tabular_planner.cpp

@@ -3,6 +3,7 @@
 #   ./build.sh run    install packages, build (Release), run the workbench (or the headless demo)
 #   ./build.sh test   install packages, build, run every test through ctest, then the
 #                     non-GUI tests again under AddressSanitizer + UndefinedBehaviorSanitizer
+#                     and the learner-thread tests under ThreadSanitizer
 #   ./build.sh bench  install packages, build, run the benchmarks (see README "Speed")
 # Each step is skipped when it has nothing to do, so a second run is fast.
 set -euo pipefail
@@ -67,6 +68,13 @@ case "$cmd" in
     say "running the non-GUI tests under AddressSanitizer + UndefinedBehaviorSanitizer"
     ASAN_OPTIONS=detect_leaks=1:abort_on_error=0 UBSAN_OPTIONS=print_stacktrace=1 \
       ctest --test-dir build-asan --output-on-failure -j"$(nproc)"
+    if [ ! -f build-tsan/CMakeCache.txt ]; then
+      cmake -S . -B build-tsan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DAPPRENTICE_TSAN=ON \
+        -DAPPRENTICE_GUI=OFF -DAPPRENTICE_BENCHMARKS=OFF >/dev/null
+    fi
+    say "building and running the learner-thread tests under ThreadSanitizer"
+    cmake --build build-tsan --target runner_tests -- -j"$(nproc)"
+    TSAN_OPTIONS=halt_on_error=1 build-tsan/tests/runner_tests
     ;;
   bench)
     install_packages

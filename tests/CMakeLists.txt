@@ -42,3 +42,8 @@ add_executable(learner_tests
 target_link_libraries(learner_tests PRIVATE apprentice_learners apprentice_tasks GTest::gtest_main)
 target_include_directories(learner_tests PRIVATE ${PROJECT_SOURCE_DIR})
 gtest_discover_tests(learner_tests DISCOVERY_TIMEOUT 60)
+
+# the learner thread (also built and run under ThreadSanitizer by ./build.sh test)
+add_executable(runner_tests engine/learners/learner_runner_test.cpp)
+target_link_libraries(runner_tests PRIVATE apprentice_learners apprentice_tasks GTest::gtest_main)
+gtest_discover_tests(runner_tests DISCOVERY_TIMEOUT 60)
