@@ -41,6 +41,8 @@ target_link_libraries(apprentice_engine PUBLIC Eigen3::Eigen nlohmann_json::nloh
 # tasks/: one folder per task, depending on engine/
 add_library(apprentice_tasks STATIC
   tasks/gridworld/gridworld.cpp
+  tasks/gridworld/gridworld_draw.cpp
+  tasks/gridworld/gridworld_editor.cpp
 )
 target_link_libraries(apprentice_tasks PUBLIC apprentice_engine)
 

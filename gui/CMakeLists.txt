@@ -1,0 +1,41 @@
+# apprentice_gui: the workbench (platform layer, renderer, views, app, script runner).
+find_package(OpenGL REQUIRED COMPONENTS OpenGL EGL)  # OpenGL::OpenGL, OpenGL::EGL (GLVND)
+find_package(glfw3 3.3 REQUIRED)                     # target glfw
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)  # -limgui -lstb, include dirs
+
+# the UI font is embedded, so the binary runs from any folder and goldens do not depend on the machine
+set(APPRENTICE_FONT_FILE /usr/share/fonts/truetype/dejavu/DejaVuSans.ttf CACHE FILEPATH
+    "TrueType font embedded into the workbench (Debian package fonts-dejavu-core)")
+if(NOT EXISTS "${APPRENTICE_FONT_FILE}")
+  message(FATAL_ERROR "${APPRENTICE_FONT_FILE} not found: install fonts-dejavu-core (./build.sh does)")
+endif()
+set(font_source ${CMAKE_CURRENT_BINARY_DIR}/embedded_dejavu_sans.cpp)
+add_custom_command(
+  OUTPUT ${font_source}
+  COMMAND ${CMAKE_COMMAND} -DINPUT=${APPRENTICE_FONT_FILE} -DOUTPUT=${font_source} -DSYMBOL=kDejaVuSans
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/embed_file.cmake
+  DEPENDS ${APPRENTICE_FONT_FILE} ${CMAKE_CURRENT_SOURCE_DIR}/embed_file.cmake
+  COMMENT "Embedding ${APPRENTICE_FONT_FILE}"
+  VERBATIM)
+
+add_library(apprentice_gui STATIC
+  app.cpp
+  workspace.cpp
+  image_io.cpp
+  plan_worker.cpp
+  script.cpp
+  workbench_main.cpp
+  platform/egl_platform.cpp
+  platform/glfw_platform.cpp
+  platform/keys.cpp
+  render/draw_list_renderer.cpp
+  views/panels.cpp
+  views/plots.cpp
+  views/scene_view.cpp
+  ${font_source}
+)
+target_include_directories(apprentice_gui PUBLIC ${PROJECT_SOURCE_DIR} PRIVATE /usr/include/imgui/backends)
+target_link_libraries(apprentice_gui
+  PUBLIC apprentice_tasks
+  PRIVATE PkgConfig::IMGUI glfw OpenGL::OpenGL OpenGL::EGL Threads::Threads ${CMAKE_DL_LIBS})

@@ -1,0 +1,514 @@
+#include "gui/app.h"
+
+#include <imgui.h>
+#include <imgui_impl_opengl3.h>
+#include <imgui_stdlib.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+
+#include "gui/embedded_font.h"
+#include "gui/platform/gl.h"
+#include "gui/platform/keys.h"
+
+namespace apprentice::gui {
+
+namespace {
+
+constexpr float kBaseFontPixels = 20.0f;
+
+double NowSeconds() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+// Latin-1, Greek (γ, φ, μ), punctuation (·, …), arrows, maths operators, ⌫
+const ImWchar kGlyphRanges[] = {0x0020, 0x00FF, 0x0370, 0x03FF, 0x2000, 0x206F, 0x2190, 0x21FF,
+                                0x2200, 0x22FF, 0x2300, 0x23FF, 0x25A0, 0x25FF, 0};
+
+void ReportErrorThunk(void* app, const std::string& text) { static_cast<App*>(app)->ReportError(text); }
+
+bool Pressed(int key, bool repeat = false) { return ImGui::IsKeyPressed(key, repeat); }
+
+}  // namespace
+
+App::App(Platform& platform) : platform_(platform), panels_(MakePanelViews()) { start_seconds_ = NowSeconds(); }
+
+App::~App() {
+  renderer_.reset();
+  if (gl_ready_) ImGui_ImplOpenGL3_Shutdown();
+  if (imgui_ready_) {
+    platform_.ShutdownImGui();
+    ImGui::DestroyContext();
+  }
+}
+
+void App::LoadFonts() {
+  ImGuiIO& io = ImGui::GetIO();
+  io.Fonts->Clear();
+  ImFontConfig config;
+  config.FontDataOwnedByAtlas = false;  // the bytes are static
+  config.OversampleH = 2;
+  const float pixels = std::round(kBaseFontPixels * platform_.ContentScale() * settings_.font_scale);
+  io.Fonts->AddFontFromMemoryTTF(const_cast<unsigned char*>(kDejaVuSans), static_cast<int>(kDejaVuSansSize), pixels,
+                                 &config, kGlyphRanges);
+}
+
+Status App::Init() {
+  IMGUI_CHECKVERSION();
+  ImGui::CreateContext();
+  imgui_ready_ = true;
+  ImGuiIO& io = ImGui::GetIO();
+  io.IniFilename = nullptr;  // layouts are computed, so runs are reproducible
+  io.LogFilename = nullptr;
+  platform_.InitImGui();
+  LoadFonts();
+  if (!ImGui_ImplOpenGL3_Init("#version 330 core")) return Error{"the OpenGL 3 renderer did not start (is libGL.so.1 installed?)"};
+  gl_ready_ = true;
+  renderer_ = std::make_unique<DrawListRenderer>();
+  applied_ = settings_;
+  applied_.dark = !settings_.dark;  // force the first ApplySettings
+  ApplySettings();
+  return Status::Ok();
+}
+
+void App::ApplySettings() {
+  const bool fonts = settings_.font_scale != applied_.font_scale;
+  if (!fonts && settings_.dark == applied_.dark) return;
+  settings_.font_scale = std::clamp(settings_.font_scale, 0.5f, 3.0f);
+  ImGuiStyle style;
+  if (settings_.dark)
+    ImGui::StyleColorsDark(&style);
+  else
+    ImGui::StyleColorsLight(&style);
+  style.WindowRounding = 0.0f;
+  style.FrameRounding = 4.0f;
+  style.FrameBorderSize = settings_.dark ? 0.0f : 1.0f;
+  style.ItemSpacing = ImVec2(8, 6);
+  style.FramePadding = ImVec2(8, 4);
+  style.ScrollbarSize = 16.0f;
+  style.GrabMinSize = 14.0f;
+  if (!settings_.dark) {
+    style.Colors[ImGuiCol_WindowBg] = ImVec4(0.97f, 0.97f, 0.97f, 1.0f);
+    style.Colors[ImGuiCol_ChildBg] = ImVec4(0.97f, 0.97f, 0.97f, 1.0f);
+    style.Colors[ImGuiCol_Text] = ImVec4(0.05f, 0.05f, 0.05f, 1.0f);
+  }
+  style.ScaleAllSizes(platform_.ContentScale() * settings_.font_scale);
+  ImGui::GetStyle() = style;
+  if (fonts && gl_ready_) {
+    ImGui_ImplOpenGL3_DestroyFontsTexture();
+    LoadFonts();
+    ImGui_ImplOpenGL3_CreateFontsTexture();
+  }
+  applied_ = settings_;
+}
+
+void App::ReportError(const std::string& text) {
+  last_error_ = text;
+  ws_.Say(text, true);
+  error_text_ = text;
+  pending_popup_ = "Error";
+}
+
+void App::ConfirmDiscard(const std::string& what, std::function<void()> action) {
+  if (!ws_.Dirty()) {
+    action();
+    return;
+  }
+  confirm_what_ = what;
+  confirm_action_ = std::move(action);
+  pending_popup_ = "Unsaved changes";
+}
+
+bool App::Frame(const ScriptedInput* input) {
+  const double t0 = NowSeconds();
+  ApplySettings();
+  const bool keep_open = platform_.BeginFrame();
+  if (!keep_open) {
+    if (quit_confirmed_ || !ws_.Dirty()) return false;
+    platform_.CancelQuit();
+    if (!quit_requested_) {
+      quit_requested_ = true;
+      ConfirmDiscard("quit", [this] { quit_confirmed_ = true; });
+    }
+  }
+  ImGuiIO& io = ImGui::GetIO();
+  if (input) {
+    io.MousePos = ImVec2(input->mouse_x, input->mouse_y);
+    for (int b = 0; b < 3; ++b) io.MouseDown[b] = input->buttons[b];
+    io.MouseDown[3] = io.MouseDown[4] = false;
+    io.MouseWheel = input->wheel;
+    for (size_t k = 0; k < input->keys.size(); ++k) io.KeysDown[k] = input->keys[k];
+    io.KeyCtrl = input->ctrl || input->keys[keys::kLeftControl] || input->keys[keys::kRightControl];
+    io.KeyShift = input->shift || input->keys[keys::kLeftShift] || input->keys[keys::kRightShift];
+    io.KeyAlt = input->alt || input->keys[keys::kLeftAlt];
+    io.KeySuper = false;
+    if (!input->text.empty()) io.AddInputCharactersUTF8(input->text.c_str());
+  }
+  ImGui_ImplOpenGL3_NewFrame();
+  ImGui::NewFrame();
+  ws_.Tick(io.DeltaTime);
+  ws_.Update();
+  renderer_->BeginFrame();
+  BuildUi();
+  ImGui::Render();
+  const Int2 fb = platform_.FramebufferSize();
+  glViewport(0, 0, fb.x, fb.y);
+  if (settings_.dark)
+    glClearColor(0.10f, 0.10f, 0.12f, 1.0f);
+  else
+    glClearColor(0.94f, 0.94f, 0.94f, 1.0f);
+  glClear(GL_COLOR_BUFFER_BIT);
+  ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+  if (capture_) {
+    if (!platform_.ReadPixels(capture_)) last_error_ = "reading the frame back failed";
+    capture_ = nullptr;
+  }
+  platform_.EndFrame();
+  const double t1 = NowSeconds();
+  stats_.frame_ms.push_back((t1 - t0) * 1000.0);
+  if (stats_.frames == 0) stats_.startup_ms = (t1 - start_seconds_) * 1000.0;
+  ++stats_.frames;
+  if (quit_confirmed_) return false;
+  return true;
+}
+
+int App::RunInteractive() {
+  while (Frame(nullptr)) {
+    std::string title = "Apprentice — " + ws_.world().name + (ws_.Dirty() ? " •" : "");
+    static std::string last_title;
+    if (title != last_title) platform_.SetTitle(title), last_title = title;
+  }
+  return 0;
+}
+
+void App::BuildUi() {
+  ShowMenuBar();
+  ImGuiIO& io = ImGui::GetIO();
+  const float menu_h = ImGui::GetFrameHeight();
+  ImGui::SetNextWindowPos(ImVec2(0, menu_h));
+  ImGui::SetNextWindowSize(ImVec2(io.DisplaySize.x, io.DisplaySize.y - menu_h));
+  ImGui::PushStyleVar(ImGuiStyleVar_WindowPadding, ImVec2(6, 6));
+  ImGui::Begin("##host", nullptr,
+               ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoSavedSettings |
+                   ImGuiWindowFlags_NoBringToFrontOnFocus | ImGuiWindowFlags_NoScrollbar);
+  ImGui::PopStyleVar();
+  ViewContext ctx{ws_, *renderer_, settings_, &ReportErrorThunk, this};
+  const ImVec2 avail = ImGui::GetContentRegionAvail();
+  const float status_h = ImGui::GetFrameHeightWithSpacing();
+  const float panel_w = std::clamp(io.DisplaySize.x * 0.34f, 340.0f, 620.0f);
+  const float spacing = ImGui::GetStyle().ItemSpacing.x;
+  ImGui::PushStyleVar(ImGuiStyleVar_WindowPadding, ImVec2(0, 0));
+  ImGui::BeginChild("scene", ImVec2(avail.x - panel_w - spacing, avail.y - status_h), true,
+                    ImGuiWindowFlags_NoScrollbar | ImGuiWindowFlags_NoScrollWithMouse | ImGuiWindowFlags_NoMove);
+  ImGui::PopStyleVar();
+  scene_.Show(ctx);
+  ImGui::EndChild();
+  ImGui::SameLine();
+  ImGui::BeginChild("panel", ImVec2(panel_w, avail.y - status_h), true);
+  const bool force = ws_.TakeForcePanel();
+  if (ImGui::BeginTabBar("tabs")) {
+    for (auto& view : panels_) {
+      const ImGuiTabItemFlags flags = force && view->Tab() == ws_.panel() ? ImGuiTabItemFlags_SetSelected : 0;
+      if (ImGui::BeginTabItem(view->Title(), nullptr, flags)) {
+        view->Show(ctx);
+        ImGui::EndTabItem();
+      }
+    }
+    ImGui::EndTabBar();
+  }
+  ImGui::EndChild();
+  ShowStatusBar();
+  ImGui::End();
+  HandleShortcuts();
+  ShowHelp();
+  ShowPopups();
+}
+
+void App::ShowMenuBar() {
+  if (!ImGui::BeginMainMenuBar()) return;
+  if (ImGui::BeginMenu("File")) {
+    if (ImGui::BeginMenu("New from preset")) {
+      for (const Preset& p : Presets()) {
+        if (ImGui::MenuItem(p.label.c_str())) {
+          const std::string id = p.id;
+          ConfirmDiscard("open the preset " + id, [this, id] {
+            if (Status s = ws_.OpenPreset(id); !s) ReportError(s.error().message);
+          });
+        }
+      }
+      ImGui::EndMenu();
+    }
+    if (ImGui::MenuItem("Open scenario…", "Ctrl+O")) pending_popup_ = "Open scenario";
+    if (ImGui::BeginMenu("Open recent", !ws_.recent().empty())) {
+      for (const std::string& path : ws_.recent()) {
+        if (ImGui::MenuItem(path.c_str())) {
+          const std::string p = path;
+          ConfirmDiscard("open " + p, [this, p] {
+            if (Status s = ws_.OpenScenario(p); !s) ReportError(s.error().message);
+          });
+        }
+      }
+      ImGui::EndMenu();
+    }
+    if (ImGui::MenuItem("Save scenario", "Ctrl+S")) {
+      if (ws_.path().empty()) {
+        pending_popup_ = "Save scenario as";
+      } else if (Status s = ws_.SaveScenario(ws_.path()); !s) {
+        ReportError(s.error().message);
+      }
+    }
+    if (ImGui::MenuItem("Save scenario as…")) pending_popup_ = "Save scenario as";
+    ImGui::Separator();
+    if (ImGui::MenuItem("Open demonstrations…")) pending_popup_ = "Open demonstrations";
+    if (ImGui::MenuItem("Save demonstrations as…")) pending_popup_ = "Save demonstrations as";
+    if (!platform_.Headless()) {
+      ImGui::Separator();
+      if (ImGui::MenuItem("Quit")) ConfirmDiscard("quit", [this] { quit_confirmed_ = true; });
+    }
+    ImGui::EndMenu();
+  }
+  if (ImGui::BeginMenu("Edit")) {
+    const std::string undo = "Undo " + ws_.history().UndoLabel();
+    const std::string redo = "Redo " + ws_.history().RedoLabel();
+    if (ImGui::MenuItem(undo.c_str(), "Ctrl+Z", false, ws_.history().CanUndo())) ws_.Undo();
+    if (ImGui::MenuItem(redo.c_str(), "Ctrl+Y", false, ws_.history().CanRedo())) ws_.Redo();
+    ImGui::EndMenu();
+  }
+  if (ImGui::BeginMenu("View")) {
+    Overlays& o = ws_.overlays();
+    if (ImGui::MenuItem("Terrain", "T", o.fill == CellFill::kTerrain)) o.fill = CellFill::kTerrain;
+    if (ImGui::MenuItem("Reward heatmap", "W", o.fill == CellFill::kReward)) o.fill = CellFill::kReward;
+    if (ImGui::MenuItem("Value function", "V", o.fill == CellFill::kValue)) o.fill = CellFill::kValue;
+    ImGui::Separator();
+    ImGui::MenuItem("Greedy-policy arrows", "A", &o.arrows);
+    ImGui::MenuItem("Demonstrations", "M", &o.demos);
+    ImGui::MenuItem("Numbers in cells", "N", &o.numbers);
+    ImGui::Separator();
+    if (ImGui::MenuItem("Fit world", "0")) ws_.RequestFit();
+    if (ImGui::MenuItem("Dark theme", nullptr, settings_.dark)) settings_.dark = !settings_.dark;
+    if (ImGui::MenuItem("Larger text", "Ctrl+=")) settings_.font_scale = std::min(2.0f, settings_.font_scale + 0.25f);
+    if (ImGui::MenuItem("Smaller text", "Ctrl+-")) settings_.font_scale = std::max(0.75f, settings_.font_scale - 0.25f);
+    ImGui::EndMenu();
+  }
+  if (ImGui::BeginMenu("Help")) {
+    ImGui::MenuItem("Keyboard shortcuts", "F1", &settings_.show_help);
+    ImGui::EndMenu();
+  }
+  ImGui::EndMainMenuBar();
+}
+
+void App::ShowStatusBar() {
+  const gw::GridWorld& w = ws_.world();
+  std::string left;
+  if (auto c = ws_.hovered()) {
+    char buf[160];
+    const int t = w.TerrainAt(*c);
+    std::snprintf(buf, sizeof buf, "cell (%d, %d) · %s", c->x, c->y,
+                  t < static_cast<int>(w.terrains.size()) ? w.terrains[t].name.c_str() : "?");
+    left = buf;
+    const engine::StateId s = w.StateOf(*c);
+    if (ws_.rewards().size() == w.NumCells()) {
+      std::snprintf(buf, sizeof buf, " · r = %.2f", ws_.rewards()[s]);
+      left += buf;
+    }
+    if (auto plan = ws_.plan(); plan && plan->values.size() == w.NumCells()) {
+      std::snprintf(buf, sizeof buf, " · V = %.2f", plan->values[s]);
+      left += buf;
+    }
+  } else {
+    left = "tool: " + std::string(ToolName(ws_.tool()));
+  }
+  if (ws_.Dirty()) left += "  ·  unsaved";
+  ImGui::AlignTextToFramePadding();
+  ImGui::TextUnformatted(left.c_str());
+  const Message& m = ws_.message();
+  if (!m.text.empty()) {
+    ImGui::SameLine(0, 30);
+    if (m.error)
+      ImGui::TextColored(ImVec4(0.8f, 0.05f, 0.05f, 1.0f), "%s", m.text.c_str());
+    else
+      ImGui::TextDisabled("%s", m.text.c_str());
+  }
+}
+
+void App::HandleShortcuts() {
+  ImGuiIO& io = ImGui::GetIO();
+  if (io.WantTextInput || ModalOpen()) return;
+  if (io.KeyCtrl) {
+    if (Pressed('Z', true)) io.KeyShift ? (void)ws_.Redo() : (void)ws_.Undo();
+    if (Pressed('Y', true)) ws_.Redo();
+    if (Pressed('O')) pending_popup_ = "Open scenario";
+    if (Pressed('S')) {
+      if (ws_.path().empty())
+        pending_popup_ = "Save scenario as";
+      else if (Status s = ws_.SaveScenario(ws_.path()); !s)
+        ReportError(s.error().message);
+    }
+    if (Pressed('=')) settings_.font_scale = std::min(2.0f, settings_.font_scale + 0.25f);
+    if (Pressed('-')) settings_.font_scale = std::max(0.75f, settings_.font_scale - 0.25f);
+    return;
+  }
+  struct {
+    int key;
+    Tool tool;
+  } const tools[] = {{'D', Tool::kDemo}, {'B', Tool::kBrush}, {'R', Tool::kRect}, {'F', Tool::kFill},
+                     {'S', Tool::kStart}, {'G', Tool::kGoal}, {'H', Tool::kPan}};
+  for (const auto& t : tools)
+    if (Pressed(t.key)) ws_.SetTool(t.tool);
+  for (int k = 1; k <= 9; ++k)
+    if (Pressed('0' + k)) ws_.SetBrushTerrain(k - 1);
+  Overlays& o = ws_.overlays();
+  if (Pressed('T')) o.fill = CellFill::kTerrain;
+  if (Pressed('W')) o.fill = CellFill::kReward;
+  if (Pressed('V')) o.fill = CellFill::kValue;
+  if (Pressed('A')) o.arrows = !o.arrows;
+  if (Pressed('M')) o.demos = !o.demos;
+  if (Pressed('N')) o.numbers = !o.numbers;
+  if (Pressed('0')) ws_.RequestFit();
+  if (Pressed(keys::kF1)) settings_.show_help = !settings_.show_help;
+  if (Pressed(keys::kRight, true)) ws_.DriveDemo(0);
+  if (Pressed(keys::kUp, true)) ws_.DriveDemo(1);
+  if (Pressed(keys::kLeft, true)) ws_.DriveDemo(2);
+  if (Pressed(keys::kDown, true)) ws_.DriveDemo(3);
+  if (Pressed(keys::kEnter) || Pressed(keys::kKeypadEnter)) ws_.FinishDemo();
+  if (Pressed(keys::kEscape)) {
+    if (settings_.show_help)
+      settings_.show_help = false;
+    else
+      ws_.CancelDemo();
+  }
+  if (Pressed(keys::kBackspace, true)) ws_.PopDemoCell();
+  if (Pressed(keys::kDelete)) ws_.DeleteDemo(ws_.selected_demo());
+  if (Pressed(keys::kSpace)) ws_.SetPlaying(!ws_.playing());
+}
+
+void App::ShowHelp() {
+  if (!settings_.show_help) return;
+  ImGuiIO& io = ImGui::GetIO();
+  ImGui::SetNextWindowPos(ImVec2(io.DisplaySize.x * 0.5f, io.DisplaySize.y * 0.5f), ImGuiCond_Always, ImVec2(0.5f, 0.5f));
+  ImGui::SetNextWindowBgAlpha(0.97f);
+  if (ImGui::Begin("Keyboard shortcuts (F1 or Esc to close)", &settings_.show_help,
+                   ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoCollapse | ImGuiWindowFlags_NoSavedSettings)) {
+    static const char* const kRows[][2] = {
+        {"D  B  R  F  S  G  H", "tools: demonstrate, brush, rectangle, fill, start, goal, pan"},
+        {"1 … 9", "terrain to paint"},
+        {"← ↑ → ↓", "drive the demonstration one cell"},
+        {"Enter  /  Esc  /  Backspace", "finish  /  cancel  /  step back the demonstration"},
+        {"Delete  /  Space", "delete  /  replay the selected demonstration"},
+        {"T  W  V", "cells show terrain, reward heatmap, value function"},
+        {"A  M  N", "toggle policy arrows, demonstrations, numbers"},
+        {"wheel  /  right-drag  /  0", "zoom  /  pan  /  fit the world"},
+        {"Ctrl+Z  /  Ctrl+Y", "undo  /  redo"},
+        {"Ctrl+O  /  Ctrl+S", "open  /  save the scenario"},
+        {"Ctrl+=  /  Ctrl+-", "larger  /  smaller text"},
+    };
+    if (ImGui::BeginTable("keys", 2, ImGuiTableFlags_RowBg | ImGuiTableFlags_BordersInnerV)) {
+      for (const auto& row : kRows) {
+        ImGui::TableNextRow();
+        ImGui::TableNextColumn();
+        ImGui::TextUnformatted(row[0]);
+        ImGui::TableNextColumn();
+        ImGui::TextUnformatted(row[1]);
+      }
+      ImGui::EndTable();
+    }
+  }
+  ImGui::End();
+}
+
+void App::ShowPopups() {
+  if (!pending_popup_.empty()) {
+    if (pending_popup_.rfind("Open", 0) == 0 || pending_popup_.rfind("Save", 0) == 0) {
+      path_input_ = pending_popup_ == "Save scenario as" ? (ws_.path().empty() ? ws_.world().name + ".json" : ws_.path())
+                  : pending_popup_ == "Save demonstrations as" ? (ws_.demos_path().empty() ? ws_.world().name + ".demos.json" : ws_.demos_path())
+                                                                : std::string();
+      error_text_.clear();
+    }
+    ImGui::OpenPopup(pending_popup_.c_str());
+    pending_popup_.clear();
+  }
+  popup_open_ = false;
+  const ImVec2 center(ImGui::GetIO().DisplaySize.x * 0.5f, ImGui::GetIO().DisplaySize.y * 0.5f);
+  const float width = std::min(ImGui::GetIO().DisplaySize.x * 0.8f, ImGui::GetFontSize() * 34);
+  auto centered = [&] {
+    ImGui::SetNextWindowPos(center, ImGuiCond_Always, ImVec2(0.5f, 0.5f));
+    ImGui::SetNextWindowSize(ImVec2(width, 0));
+  };
+  centered();
+  if (ImGui::BeginPopupModal("Error", nullptr, ImGuiWindowFlags_NoSavedSettings)) {
+    popup_open_ = true;
+    ImGui::TextWrapped("%s", error_text_.c_str());
+    if (ImGui::Button("OK", ImVec2(120, 0)) || ImGui::IsKeyPressed(keys::kEnter)) ImGui::CloseCurrentPopup();
+    ImGui::EndPopup();
+  }
+  centered();
+  if (ImGui::BeginPopupModal("Unsaved changes", nullptr, ImGuiWindowFlags_NoSavedSettings)) {
+    popup_open_ = true;
+    ImGui::TextWrapped("\"%s\" has unsaved changes. Discard them and %s?", ws_.world().name.c_str(), confirm_what_.c_str());
+    if (ImGui::Button("Discard changes")) {
+      ImGui::CloseCurrentPopup();
+      auto action = std::move(confirm_action_);
+      confirm_action_ = nullptr;
+      if (action) action();
+    }
+    ImGui::SameLine();
+    if (ImGui::Button("Keep editing") || ImGui::IsKeyPressed(keys::kEscape)) {
+      confirm_action_ = nullptr;
+      quit_requested_ = false;
+      ImGui::CloseCurrentPopup();
+    }
+    ImGui::EndPopup();
+  }
+  for (const char* name : {"Open scenario", "Save scenario as", "Open demonstrations", "Save demonstrations as"}) {
+    centered();
+    if (!ImGui::BeginPopupModal(name, nullptr, ImGuiWindowFlags_NoSavedSettings)) continue;
+    popup_open_ = true;
+    const std::string n = name;
+    ImGui::TextUnformatted("File (JSON):");
+    ImGui::SetNextItemWidth(-1);
+    if (ImGui::IsWindowAppearing()) ImGui::SetKeyboardFocusHere();
+    const bool enter = ImGui::InputText("##path", &path_input_, ImGuiInputTextFlags_EnterReturnsTrue);
+    if (n == "Open scenario" && !ws_.recent().empty()) {
+      ImGui::TextDisabled("Recent:");
+      for (const std::string& r : ws_.recent())
+        if (ImGui::Selectable(r.c_str())) path_input_ = r;
+    }
+    if (!error_text_.empty()) ImGui::TextColored(ImVec4(0.8f, 0.05f, 0.05f, 1.0f), "%s", error_text_.c_str());
+    const bool ok = ImGui::Button(n.rfind("Open", 0) == 0 ? "Open" : "Save", ImVec2(120, 0)) || enter;
+    ImGui::SameLine();
+    if (ImGui::Button("Cancel", ImVec2(120, 0)) || ImGui::IsKeyPressed(keys::kEscape)) ImGui::CloseCurrentPopup();
+    if (ok) {
+      Status s;
+      if (n == "Open scenario") {
+        if (ws_.Dirty()) {
+          const std::string p = path_input_;
+          ImGui::CloseCurrentPopup();
+          ConfirmDiscard("open " + p, [this, p] {
+            if (Status r = ws_.OpenScenario(p); !r) ReportError(r.error().message);
+          });
+          ImGui::EndPopup();
+          continue;
+        }
+        s = ws_.OpenScenario(path_input_);
+      } else if (n == "Save scenario as") {
+        s = ws_.SaveScenario(path_input_);
+      } else if (n == "Open demonstrations") {
+        s = ws_.OpenDemonstrations(path_input_);
+      } else {
+        s = ws_.SaveDemonstrations(path_input_);
+      }
+      if (s) {
+        ImGui::CloseCurrentPopup();
+      } else {
+        error_text_ = s.error().message;  // the popup stays open: nothing is lost
+        ws_.Say(error_text_, true);
+        last_error_ = error_text_;
+      }
+    }
+    ImGui::EndPopup();
+  }
+}
+
+}  // namespace apprentice::gui

@@ -1,0 +1,107 @@
+#pragma once
+// The workbench application: one Platform, one ImGui context, the workspace and its views, and
+// the frame loop. The interactive loop and the script runner drive the same Frame(), so a
+// headless script exercises exactly what a person sees. UI (main) thread only.
+
+#include <array>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "engine/result.h"
+#include "gui/platform/platform.h"
+#include "gui/render/draw_list_renderer.h"
+#include "gui/views/view.h"
+#include "gui/workspace.h"
+
+namespace apprentice::gui {
+
+/// Input a script feeds the next frame instead of the platform's (positions in pixels of the
+/// framebuffer's logical size). Keys are indices as in gui/platform/keys.h.
+struct ScriptedInput {
+  float mouse_x = -1e6f;
+  float mouse_y = -1e6f;
+  std::array<bool, 3> buttons{};  ///< left, right, middle
+  float wheel = 0.0f;
+  std::array<bool, 512> keys{};
+  bool ctrl = false, shift = false, alt = false;
+  std::string text;  ///< characters typed this frame
+};
+
+/// Frame-time bookkeeping (milliseconds of CPU+GPU work per frame, glFinish included headless).
+struct FrameStats {
+  std::vector<double> frame_ms;
+  double startup_ms = 0.0;      ///< process start (or App construction) to the end of frame 1
+  int64_t frames = 0;
+};
+
+/// See the file comment.
+class App {
+ public:
+  /// `platform` must outlive the App.
+  explicit App(Platform& platform);
+  ~App();
+  App(const App&) = delete;
+  App& operator=(const App&) = delete;
+
+  /// Creates the ImGui context, loads the embedded font and the GL renderer backend.
+  Status Init();
+  /// Runs one frame. `input` (scripts) replaces the platform's mouse and keyboard state.
+  /// Returns false once the user asked to quit (window closed and no unsaved work kept it open).
+  bool Frame(const ScriptedInput* input = nullptr);
+  /// The interactive loop; returns the exit code.
+  int RunInteractive();
+
+  Workspace& workspace() { return ws_; }
+  UiSettings& settings() { return settings_; }
+  Platform& platform() { return platform_; }
+  const FrameStats& stats() const { return stats_; }
+  /// Captures the next rendered frame into `*out` (the pointer must stay valid until it ran).
+  void CaptureNextFrame(Image* out) { capture_ = out; }
+  /// The last error shown to the user (also in the status bar).
+  const std::string& last_error() const { return last_error_; }
+  /// Shows an error popup and remembers it.
+  void ReportError(const std::string& text);
+  /// Runs `action` now, or after the user confirmed discarding unsaved work.
+  void ConfirmDiscard(const std::string& what, std::function<void()> action);
+  /// True while a modal popup (error, confirm, file path) is open.
+  bool ModalOpen() const { return !pending_popup_.empty() || popup_open_; }
+  /// Sets the reference time for `stats().startup_ms` (default: App construction).
+  void SetStartTime(double steady_seconds) { start_seconds_ = steady_seconds; }
+
+ private:
+  void BuildUi();
+  void ShowMenuBar();
+  void ShowStatusBar();
+  void ShowHelp();
+  void ShowPopups();
+  void HandleShortcuts();
+  void ApplySettings();
+  void LoadFonts();
+
+  Platform& platform_;
+  Workspace ws_;
+  UiSettings settings_;
+  UiSettings applied_;
+  bool imgui_ready_ = false;
+  bool gl_ready_ = false;
+  std::unique_ptr<DrawListRenderer> renderer_;
+  SceneView scene_;
+  std::vector<std::unique_ptr<View>> panels_;
+  FrameStats stats_;
+  double start_seconds_ = 0.0;
+  Image* capture_ = nullptr;
+  std::string last_error_;
+  // popups
+  std::string pending_popup_;   // opened next frame: "error", "confirm", "open", "save", "open-demos", "save-demos"
+  bool popup_open_ = false;
+  std::string error_text_;
+  std::string confirm_what_;
+  std::function<void()> confirm_action_;
+  std::string path_input_;
+  bool quit_requested_ = false;
+  bool quit_confirmed_ = false;
+};
+
+}  // namespace apprentice::gui

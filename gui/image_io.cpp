@@ -1,0 +1,73 @@
+#include "gui/image_io.h"
+
+#include <stb_image.h>
+#include <stb_image_write.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+
+namespace apprentice::gui {
+
+Status WritePng(const std::string& path, const Image& image) {
+  if (image.width <= 0 || image.height <= 0 || image.rgba.size() != static_cast<size_t>(image.width) * image.height * 4)
+    return Error{"cannot write " + path + ": empty image"};
+  const std::string tmp = path + ".tmp";
+  if (!stbi_write_png(tmp.c_str(), image.width, image.height, 4, image.rgba.data(), image.width * 4)) {
+    std::remove(tmp.c_str());
+    return Error{"cannot write " + path + " (is the folder writable?)"};
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) {
+    std::remove(tmp.c_str());
+    return Error{"cannot write " + path + ": " + ec.message()};
+  }
+  return Status::Ok();
+}
+
+Result<Image> ReadPng(const std::string& path) {
+  int w = 0, h = 0, channels = 0;
+  unsigned char* data = stbi_load(path.c_str(), &w, &h, &channels, 4);
+  if (!data) return Error{"cannot read PNG " + path + ": " + (stbi_failure_reason() ? stbi_failure_reason() : "?")};
+  Image image;
+  image.width = w;
+  image.height = h;
+  image.rgba.assign(data, data + static_cast<size_t>(w) * h * 4);
+  stbi_image_free(data);
+  return image;
+}
+
+ImageDiff CompareImages(const Image& actual, const Image& expected, int threshold) {
+  ImageDiff d;
+  d.same_size = actual.width == expected.width && actual.height == expected.height &&
+                actual.rgba.size() == expected.rgba.size();
+  if (!d.same_size) {
+    d.fraction = 1.0;
+    return d;
+  }
+  d.diff.width = actual.width;
+  d.diff.height = actual.height;
+  d.diff.rgba.resize(actual.rgba.size());
+  const size_t pixels = static_cast<size_t>(actual.width) * actual.height;
+  for (size_t p = 0; p < pixels; ++p) {
+    int worst = 0;
+    for (int c = 0; c < 3; ++c)
+      worst = std::max(worst, std::abs(int(actual.rgba[p * 4 + c]) - int(expected.rgba[p * 4 + c])));
+    d.max_difference = std::max(d.max_difference, worst);
+    uint8_t* out = &d.diff.rgba[p * 4];
+    if (worst > threshold) {
+      ++d.differing;
+      out[0] = 255, out[1] = 0, out[2] = 255;
+    } else {
+      const int grey = (actual.rgba[p * 4] + actual.rgba[p * 4 + 1] + actual.rgba[p * 4 + 2]) / 3;
+      out[0] = out[1] = out[2] = static_cast<uint8_t>(128 + grey / 2);
+    }
+    out[3] = 255;
+  }
+  d.fraction = pixels ? static_cast<double>(d.differing) / pixels : 0.0;
+  return d;
+}
+
+}  // namespace apprentice::gui

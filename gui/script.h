@@ -1,0 +1,72 @@
+#pragma once
+// Scripted sessions (docs/workbench.md): a text file of input events (mouse and keys, in screen,
+// world or cell coordinates) and commands (open, tool, weights, overlay, screenshot, ...) run
+// through the same App::Frame a person drives. Writes PNG screenshots and a JSON report; any
+// error stops the script with its line number.
+
+#include <string>
+#include <vector>
+
+#include "engine/json_io.h"
+#include "engine/result.h"
+#include "gui/app.h"
+
+namespace apprentice::gui {
+
+/// One line of a script, split into words ("quoted words" keep their spaces).
+struct ScriptLine {
+  int number = 0;
+  std::vector<std::string> words;
+};
+
+/// Splits a script into lines of words, dropping blanks and # comments. Fails on an unclosed quote.
+Result<std::vector<ScriptLine>> ParseScript(const std::string& text, const std::string& name);
+
+/// Where a script reads and writes.
+struct ScriptOptions {
+  std::string script_path;  ///< relative input paths are resolved against its folder
+  std::string out_dir;      ///< screenshots, saved files and report.json go here (created)
+};
+
+/// Runs a script on `app`. UI thread only.
+class ScriptRunner {
+ public:
+  ScriptRunner(App& app, ScriptOptions options);
+  /// Runs every line; on failure the error is "FILE:LINE: message". The report is written either way.
+  Status Run(const std::vector<ScriptLine>& lines);
+  /// The report as JSON (also written to out_dir/report.json by Run).
+  engine::Json Report() const;
+
+ private:
+  Status Execute(const ScriptLine& line);
+  void Advance(int n);  // runs n frames with the scripted input
+  Status Frames(int n);  // Advance, as a Status for `return Frames(1);`
+  Status MoveTo(const std::vector<std::string>& w, size_t at, float* x, float* y) const;
+  Status Screenshot(const std::string& name, int line);
+  std::string InputPath(const std::string& p) const;
+  std::string OutputPath(const std::string& p) const;
+
+  App& app_;
+  ScriptOptions options_;
+  ScriptedInput input_;
+  struct Shot {
+    std::string name, file;
+    int line = 0;
+    int64_t frame = 0;
+  };
+  std::vector<Shot> shots_;
+  struct Bench {
+    int frames = 0;
+    double median_ms = 0, p99_ms = 0, max_ms = 0, mean_ms = 0;
+    int64_t uploads = 0;
+  };
+  std::vector<Bench> benches_;
+  std::string error_;
+  int error_line_ = 0;
+  int lines_run_ = 0;
+};
+
+/// Median and 99th percentile of `ms` (nearest-rank); zeros when empty.
+void Percentiles(std::vector<double> ms, double* median, double* p99, double* max);
+
+}  // namespace apprentice::gui

@@ -1,0 +1,58 @@
+#pragma once
+// Views are ImGui-only code over the workspace (STYLE.md §3): they never see GLFW or EGL. The side
+// panel is a list of Views (one tab each), so a later learner panel is one more View; it would read
+// its learner's newest immutable snapshot through the context each frame, never block on it.
+
+#include "gui/render/draw_list_renderer.h"
+#include "gui/workspace.h"
+
+namespace apprentice::gui {
+
+/// UI preferences every view may read (theme, font scale, help).
+struct UiSettings {
+  bool dark = false;
+  float font_scale = 1.0f;  ///< multiplies the 20 px base font (applied between frames)
+  bool show_help = false;   ///< the keyboard-shortcut overlay
+};
+
+/// What a view gets each frame. UI thread only.
+struct ViewContext {
+  Workspace& ws;
+  DrawListRenderer& renderer;
+  UiSettings& settings;
+  /// Reports an error to the user (status bar and a popup); views call it for failed actions.
+  void (*report_error)(void* app, const std::string& text);
+  void* app;
+  void Fail(const std::string& text) const { report_error(app, text); }
+};
+
+/// One panel of the workbench. UI thread only.
+class View {
+ public:
+  virtual ~View() = default;
+  /// The tab label.
+  virtual const char* Title() const = 0;
+  /// The tab this view is, for `panel NAME` in scripts (nullopt: not a side-panel tab).
+  virtual PanelTab Tab() const = 0;
+  /// ImGui calls only.
+  virtual void Show(ViewContext& ctx) = 0;
+};
+
+/// The side-panel views in tab order: Edit, Demos, Weights, View.
+std::vector<std::unique_ptr<View>> MakePanelViews();
+
+/// The scene: pan/zoom canvas, the task's drawing and overlays, tool input, legend.
+class SceneView {
+ public:
+  /// Fills the current window's remaining content region.
+  void Show(ViewContext& ctx);
+
+ private:
+  bool left_down_ = false;
+  bool fitted_ = false;
+};
+
+/// Shows a tooltip with `text` when the last item is hovered.
+void Tooltip(const char* text);
+
+}  // namespace apprentice::gui

@@ -1,0 +1,177 @@
+#include "gui/workbench_main.h"
+
+#include <time.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include "gui/app.h"
+#include "gui/platform/platform.h"
+#include "gui/script.h"
+
+namespace apprentice::gui {
+
+namespace {
+
+constexpr const char* kUsage =
+    "usage: apprentice                      open the workbench window (toy navigation world)\n"
+    "       apprentice SCENARIO.json        open the workbench on a scenario\n"
+    "       apprentice --headless --script FILE --out DIR [--size 1280x800] [--egl-device N] [--scale S]\n"
+    "                                       run a script off-screen (EGL), writing PNGs and DIR/report.json\n"
+    "       apprentice --script FILE --out DIR   the same script in a real window\n"
+    "       apprentice --help               batch subcommands (solve, features, ...)\n"
+    "The script format is in docs/workbench.md.\n";
+
+struct Options {
+  bool headless = false;
+  std::string script;
+  std::string out;
+  std::string open;
+  int width = 1280, height = 800;
+  int egl_device = -1;
+  float scale = 1.0f;
+};
+
+// seconds since this process started, on the steady clock's time base (for start-to-first-frame)
+double ProcessStartSteadySeconds() {
+  const double now = std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+  std::ifstream stat("/proc/self/stat");
+  std::string text((std::istreambuf_iterator<char>(stat)), std::istreambuf_iterator<char>());
+  const auto close = text.rfind(')');
+  if (close == std::string::npos) return now;
+  std::istringstream rest(text.substr(close + 2));
+  std::string field;
+  unsigned long long start_ticks = 0;
+  for (int i = 3; i <= 22 && rest >> field; ++i)
+    if (i == 22) start_ticks = std::stoull(field);
+  timespec boot{};
+  clock_gettime(CLOCK_BOOTTIME, &boot);
+  const double uptime = boot.tv_sec + boot.tv_nsec * 1e-9;
+  const double age = uptime - static_cast<double>(start_ticks) / sysconf(_SC_CLK_TCK);
+  return age >= 0 && age < 60 ? now - age : now;
+}
+
+bool ParseSize(const std::string& s, int* w, int* h) {
+  const auto x = s.find('x');
+  if (x == std::string::npos) return false;
+  try {
+    *w = std::stoi(s.substr(0, x));
+    *h = std::stoi(s.substr(x + 1));
+  } catch (...) {
+    return false;
+  }
+  return *w >= 16 && *h >= 16 && *w <= 8192 && *h <= 8192;
+}
+
+int Usage(const std::string& problem) {
+  std::cerr << "apprentice: " << problem << "\n" << kUsage;
+  return 2;
+}
+
+}  // namespace
+
+int RunWorkbench(const std::vector<std::string>& args) {
+  const double start = ProcessStartSteadySeconds();
+  Options o;
+  for (size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    auto value = [&](std::string* out) {
+      if (i + 1 >= args.size()) return false;
+      *out = args[++i];
+      return true;
+    };
+    std::string v;
+    if (a == "--headless") o.headless = true;
+    else if (a == "--script") { if (!value(&o.script)) return Usage("--script needs a file"); }
+    else if (a == "--out") { if (!value(&o.out)) return Usage("--out needs a folder"); }
+    else if (a == "--size") {
+      if (!value(&v) || !ParseSize(v, &o.width, &o.height)) return Usage("--size needs WxH, e.g. 1280x800");
+    } else if (a == "--egl-device") {
+      if (!value(&v)) return Usage("--egl-device needs a number");
+      try { o.egl_device = std::stoi(v); } catch (...) { return Usage("--egl-device needs a number"); }
+    } else if (a == "--scale") {
+      if (!value(&v)) return Usage("--scale needs a number");
+      try { o.scale = std::stof(v); } catch (...) { return Usage("--scale needs a number"); }
+      if (!(o.scale >= 0.5f && o.scale <= 4.0f)) return Usage("--scale must lie in [0.5, 4]");
+    } else if (!a.empty() && a[0] != '-' && o.open.empty()) o.open = a;
+    else return Usage("unknown option \"" + a + "\"");
+  }
+  if (o.headless && o.script.empty()) return Usage("--headless needs --script FILE (and --out DIR)");
+  if (!o.script.empty() && o.out.empty()) return Usage("--script needs --out DIR");
+
+  std::vector<ScriptLine> lines;
+  if (!o.script.empty()) {
+    std::ifstream in(o.script);
+    if (!in) {
+      std::cerr << "apprentice: cannot read the script " << o.script << "\n";
+      return 1;
+    }
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    Result<std::vector<ScriptLine>> parsed = ParseScript(text, o.script);
+    if (!parsed) {
+      std::cerr << "apprentice: " << parsed.error().message << "\n";
+      return 1;
+    }
+    lines = std::move(*parsed);
+  }
+
+  Result<std::unique_ptr<Platform>> platform = Error{""};
+  if (o.headless) {
+    HeadlessConfig config;
+    config.width = o.width;
+    config.height = o.height;
+    config.egl_device = o.egl_device;
+    config.scale = o.scale;
+    platform = MakeEglPlatform(config);
+    if (!platform) {
+      std::cerr << "apprentice: " << platform.error().message << "\n";
+      return 3;
+    }
+  } else {
+    if (!DisplayAvailable()) {
+      std::cerr << "apprentice: no display (DISPLAY is not set); run a script off-screen with "
+                   "apprentice --headless --script FILE --out DIR\n";
+      return 3;
+    }
+    WindowConfig config;
+    config.width = o.width;
+    config.height = o.height;
+    platform = MakeGlfwPlatform(config);
+    if (!platform) {
+      std::cerr << "apprentice: " << platform.error().message << "; try apprentice --headless --script FILE --out DIR\n";
+      return 3;
+    }
+  }
+
+  App app(**platform);
+  app.SetStartTime(start);
+  if (Status s = app.Init(); !s) {
+    std::cerr << "apprentice: " << s.error().message << "\n";
+    return 3;
+  }
+  if (!o.open.empty()) {
+    if (Status s = app.workspace().OpenScenario(o.open); !s) {
+      if (!o.script.empty()) {
+        std::cerr << "apprentice: " << s.error().message << "\n";
+        return 1;
+      }
+      app.ReportError(s.error().message);  // the window opens on the default world and says why
+    }
+  }
+  if (o.script.empty()) return app.RunInteractive();
+
+  ScriptRunner runner(app, {o.script, o.out});
+  const Status s = runner.Run(lines);
+  if (!s) {
+    std::cerr << "apprentice: " << s.error().message << "\n";
+    return 1;
+  }
+  std::cerr << "apprentice: ran " << o.script << " (" << app.stats().frames << " frames, " << (*platform)->Describe()
+            << "); screenshots and report.json in " << o.out << "\n";
+  return 0;
+}
+
+}  // namespace apprentice::gui
