@@ -341,13 +341,18 @@ Status ScriptRunner::Execute(const ScriptLine& line) {
     return Frames(1);
   }
   if (cmd == "drag") {
-    if (w.size() < 7) return Fail("usage: drag screen|world|cell X0 Y0 X1 Y1 [left|right|middle] [steps N]");
+    constexpr const char* kUsage = "usage: drag SPACE X0 Y0 [SPACE] X1 Y1 [left|right|middle] [steps N] (SPACE: screen, world or cell)";
+    if (w.size() < 6) return Fail(kUsage);
     float x0, y0, x1, y1;
     if (Status s = MoveTo(w, 1, &x0, &y0); !s) return s;
-    const std::vector<std::string> second{w[1], w[4], w[5]};
+    // the end point may name its own space: drag cell 0 0 screen 400 300
+    const bool end_space = w[4] == "screen" || w[4] == "world" || w[4] == "cell";
+    const size_t end = end_space ? 5 : 4;
+    if (w.size() < end + 2) return Fail(kUsage);
+    const std::vector<std::string> second{end_space ? w[4] : w[1], w[end], w[end + 1]};
     if (Status s = MoveTo(second, 0, &x1, &y1); !s) return s;
     int b = 0, steps = 8;
-    for (size_t i = 6; i < w.size(); ++i) {
+    for (size_t i = end + 2; i < w.size(); ++i) {
       if (ButtonIndex(w[i]) >= 0) b = ButtonIndex(w[i]);
       else if (w[i] == "steps" && i + 1 < w.size()) {
         Result<int> n = ToInt(w[++i]);
@@ -558,6 +563,10 @@ Json ScriptRunner::Report() const {
       p["start"] = CellJson(start);
       p["value_at_start"] = plan->values[world.StateOf(start)];
       p["greedy_at_start"] = gw::ActionNames()[plan->greedy.Action(world.StateOf(start))];
+      const engine::Trajectory greedy = gw::GreedyPath(world, plan->greedy, start, 2 * (world.width + world.height));
+      Json path = Json::array();
+      for (engine::StateId s : greedy.states) path.push_back(CellJson(world.CellOf(s)));
+      p["greedy_path"] = path;
       p["value_min"] = plan->values.minCoeff();
       p["value_max"] = plan->values.maxCoeff();
     }

@@ -29,3 +29,8 @@ target_compile_definitions(cli_tests PRIVATE
   APPRENTICE_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
 add_dependencies(cli_tests apprentice)
 gtest_discover_tests(cli_tests DISCOVERY_TIMEOUT 60)
+
+# the workbench: unit tests, headless screenshot tests (EGL) and a real window under Xvfb
+if(APPRENTICE_GUI)
+  add_subdirectory(gui)
+endif()

@@ -31,17 +31,21 @@ void DrawLegend(const ViewContext& ctx, const ImVec2& lo, const ImVec2& hi) {
   if (fill == CellFill::kTerrain) {
     const auto& terrains = ws.world().terrains;
     if (terrains.size() < 2) return;
-    float w = 0;
-    for (const auto& t : terrains) w = std::max(w, ImGui::CalcTextSize(t.name.c_str()).x);
+    // one row of swatches, so the legend stays below the world
     const float row = font * 1.3f;
-    const ImVec2 size(w + font * 1.2f + 3 * pad, row * terrains.size() + 2 * pad);
+    float w = pad;
+    for (const auto& t : terrains) w += font + pad * 0.6f + ImGui::CalcTextSize(t.name.c_str()).x + pad * 1.6f;
+    const ImVec2 size(w, row + 2 * pad);
     const ImVec2 p(lo.x + pad, hi.y - size.y - pad);
     dl->AddRectFilled(p, ImVec2(p.x + size.x, p.y + size.y), bg, 6.0f);
-    for (size_t i = 0; i < terrains.size(); ++i) {
-      const ImVec2 s(p.x + pad, p.y + pad + row * i + (row - font) * 0.5f);
-      dl->AddRectFilled(s, ImVec2(s.x + font, s.y + font), terrains[i].color);
-      dl->AddRect(s, ImVec2(s.x + font, s.y + font), fg);
-      dl->AddText(ImVec2(s.x + font + pad, p.y + pad + row * i + (row - font) * 0.5f), fg, terrains[i].name.c_str());
+    float x = p.x + pad;
+    const float y = p.y + pad + (row - font) * 0.5f;
+    for (const auto& t : terrains) {
+      dl->AddRectFilled(ImVec2(x, y), ImVec2(x + font, y + font), t.color);
+      dl->AddRect(ImVec2(x, y), ImVec2(x + font, y + font), fg);
+      x += font + pad * 0.6f;
+      dl->AddText(ImVec2(x, y), fg, t.name.c_str());
+      x += ImGui::CalcTextSize(t.name.c_str()).x + pad * 1.6f;
     }
     return;
   }

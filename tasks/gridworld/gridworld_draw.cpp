@@ -160,9 +160,11 @@ void DrawCellNumbers(const GridWorld& world, const Eigen::VectorXd& values,
 void DrawMarkers(const GridWorld& world, DrawList* out) {
   const bool every_cell = world.starts.empty();
   if (!every_cell) {
+    // a small disc in the cell's lower-left corner, leaving the centre to arrows, numbers and paths
     for (const Cell& c : world.starts) {
-      out->discs.push_back({CellCenter(c), 0.36f, PackRgba(255, 255, 255, 230), PackRgba(20, 20, 20), 2.0f});
-      out->texts.push_back({CellCenter(c), "S", PackRgba(20, 20, 20), 0.9f, true, 18.0f});
+      const Vec2 corner{c.x + 0.22f, c.y + 0.22f};
+      out->discs.push_back({corner, 0.19f, PackRgba(255, 255, 255, 235), PackRgba(20, 20, 20), 2.0f});
+      out->texts.push_back({corner, "S", PackRgba(20, 20, 20), 0.75f, true, 40.0f});
     }
   }
   if (world.goal) {

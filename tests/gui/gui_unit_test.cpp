@@ -1,0 +1,104 @@
+// Workbench pieces that need no GL context: the script parser, image comparison, the plan worker.
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+
+#include "gui/image_io.h"
+#include "gui/plan_worker.h"
+#include "gui/render/camera.h"
+#include "gui/script.h"
+#include "tasks/gridworld/gridworld.h"
+
+namespace apprentice::gui {
+namespace {
+
+TEST(Script, ParsesWordsQuotesAndComments) {
+  auto lines = ParseScript("# comment\n\nopen preset toy-navigation  # trailing\ntext \"a b\\\"c\"\n", "s.txt");
+  ASSERT_TRUE(lines.ok());
+  ASSERT_EQ(lines->size(), 2u);
+  EXPECT_EQ((*lines)[0].number, 3);
+  EXPECT_EQ((*lines)[0].words, (std::vector<std::string>{"open", "preset", "toy-navigation"}));
+  EXPECT_EQ((*lines)[1].words[1], "a b\"c");
+  auto bad = ParseScript("ok\ntext \"open\n", "s.txt");
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.error().message.find("s.txt:2"), std::string::npos);
+}
+
+TEST(Script, Percentiles) {
+  std::vector<double> ms;
+  for (int i = 1; i <= 100; ++i) ms.push_back(i);
+  double median, p99, max;
+  Percentiles(ms, &median, &p99, &max);
+  EXPECT_EQ(median, 50);
+  EXPECT_EQ(p99, 99);
+  EXPECT_EQ(max, 100);
+}
+
+TEST(Camera, RoundTripsAndZoomsAroundTheCursor) {
+  Camera2D c;
+  c.viewport = {10, 20, 800, 600};
+  c.Fit({0, 0}, {10, 7}, 20);
+  const Vec2 s = c.WorldToScreen({3, 4});
+  const Vec2 w = c.ScreenToWorld(s);
+  EXPECT_NEAR(w.x, 3, 1e-4);
+  EXPECT_NEAR(w.y, 4, 1e-4);
+  EXPECT_GT(c.WorldToScreen({0, 0}).y, c.WorldToScreen({0, 7}).y);  // y up in the world
+  c.ZoomAt(s, 2.0f);
+  const Vec2 after = c.ScreenToWorld(s);
+  EXPECT_NEAR(after.x, 3, 1e-4);
+  EXPECT_NEAR(after.y, 4, 1e-4);
+  c.FitWithMargins({0, 0}, {10, 10}, 0, 100, 0, 0);
+  EXPECT_NEAR(c.WorldToScreen({0, 10}).y, 120, 1e-3);  // the top margin is kept free
+}
+
+TEST(Images, CompareCountsPixelsOverTheThreshold) {
+  Image a;
+  a.width = 4, a.height = 2;
+  a.rgba.assign(32, 100);
+  Image b = a;
+  b.rgba[0] = 110;  // within 16
+  b.rgba[4 * 5 + 2] = 200;
+  const ImageDiff d = CompareImages(a, b, 16);
+  EXPECT_TRUE(d.same_size);
+  EXPECT_EQ(d.differing, 1);
+  EXPECT_DOUBLE_EQ(d.fraction, 1.0 / 8);
+  EXPECT_EQ(d.max_difference, 100);
+  EXPECT_EQ(d.diff.rgba[4 * 5], 255);  // magenta marks it
+  Image c = a;
+  c.width = 2, c.height = 4;  // same bytes, other shape
+  EXPECT_FALSE(CompareImages(a, c, 16).same_size);
+  EXPECT_DOUBLE_EQ(CompareImages(a, c, 16).fraction, 1.0);
+}
+
+TEST(PlanWorker, PublishesTheNewestRequestAndStopsQuickly) {
+  auto world = tasks::gridworld::AbbeelNgWorld(1, 64, 8);
+  auto mdp = std::make_shared<const engine::TabularMdp>(*tasks::gridworld::BuildMdp(world));
+  const auto t0 = std::chrono::steady_clock::now();
+  {
+    PlanWorker worker;
+    worker.Request(mdp, world.true_weights);
+    const uint64_t last = worker.Request(mdp, world.true_weights * 2.0);  // supersedes the first
+    ASSERT_TRUE(worker.WaitFor(last, std::chrono::seconds(60)));
+    auto plan = worker.Latest();
+    ASSERT_TRUE(plan);
+    EXPECT_EQ(plan->request, last);
+    EXPECT_TRUE(plan->converged);
+    EXPECT_EQ(plan->values.size(), world.NumCells());
+    EXPECT_DOUBLE_EQ(plan->weights[0], world.true_weights[0] * 2.0);
+    worker.Request(mdp, world.true_weights * 3.0);  // still solving when destroyed
+  }
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 30.0);
+}
+
+TEST(PlanWorker, RejectsMismatchedWeights) {
+  auto world = tasks::gridworld::ToyNavigationWorld();
+  auto mdp = std::make_shared<const engine::TabularMdp>(*tasks::gridworld::BuildMdp(world));
+  PlanWorker worker;
+  const uint64_t id = worker.Request(mdp, Eigen::VectorXd::Zero(2));
+  ASSERT_TRUE(worker.WaitFor(id, std::chrono::seconds(10)));
+  EXPECT_NE(worker.Latest()->status, "ok");
+}
+
+}  // namespace
+}  // namespace apprentice::gui

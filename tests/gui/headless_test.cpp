@@ -1,0 +1,204 @@
+// End-to-end workbench tests through the real executable: headless EGL sessions (screenshots
+// against tests/golden within a tolerance, semantic checks of the JSON report, script errors with
+// line numbers) and the GLFW window under xvfb-run. Nothing is skipped: no EGL, no Xvfb = failure.
+//
+// Tolerance: a pixel differs when a colour channel differs by more than kChannelThreshold (of 255);
+// a screenshot fails when more than kMaxDifferingFraction of its pixels differ. On failure the
+// actual image and a diff image (<name>.diff.png: differing pixels magenta) are left in the test's
+// output folder. APPRENTICE_UPDATE_GOLDENS=1 copies the actual screenshots over the goldens.
+
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <string>
+
+#include "gui/image_io.h"
+#include "tasks/gridworld/gridworld.h"
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+constexpr int kChannelThreshold = 24;
+constexpr double kMaxDifferingFraction = 0.002;
+
+const std::string kExe = APPRENTICE_EXE;
+const std::string kScripts = APPRENTICE_TEST_SCRIPTS;
+const std::string kGoldens = APPRENTICE_GOLDEN_DIR;
+
+struct RunResult {
+  int rc = -1;
+  std::string out;
+  std::string stderr_text;
+  json report;
+};
+
+std::string Slurp(const std::string& path) {
+  std::ifstream in(path);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+RunResult RunScript(const std::string& script, const std::string& name, const std::string& prefix = "",
+              const std::string& mode = "--headless") {
+  RunResult r;
+  r.out = (fs::path(APPRENTICE_TEST_OUT) / name).string();
+  fs::remove_all(r.out);
+  fs::create_directories(r.out);
+  const std::string err = r.out + "/stderr.txt";
+  const std::string cmd = prefix + "'" + kExe + "' " + mode + " --script '" + kScripts + "/" + script + "' --out '" +
+                          r.out + "' --size 1280x800 2>'" + err + "'";
+  const int status = std::system(cmd.c_str());
+  r.rc = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.stderr_text = Slurp(err);
+  if (fs::exists(r.out + "/report.json")) r.report = json::parse(Slurp(r.out + "/report.json"), nullptr, false);
+  return r;
+}
+
+std::set<std::pair<int, int>> Cells(const json& cells) {
+  std::set<std::pair<int, int>> out;
+  for (const json& c : cells) out.insert({c[0].get<int>(), c[1].get<int>()});
+  return out;
+}
+
+int RockCells(const json& cells) {
+  const auto world = apprentice::tasks::gridworld::ToyNavigationWorld();
+  int n = 0;
+  for (const json& c : cells) n += world.TerrainAt({c[0].get<int>(), c[1].get<int>()}) == 2;
+  return n;
+}
+
+void ExpectMatchesGolden(const std::string& actual_path, const std::string& name) {
+  SCOPED_TRACE(name);
+  const std::string golden = kGoldens + "/" + name + ".png";
+  if (std::getenv("APPRENTICE_UPDATE_GOLDENS")) {
+    fs::copy_file(actual_path, golden, fs::copy_options::overwrite_existing);
+    std::cerr << "updated " << golden << "\n";
+    return;
+  }
+  auto actual = apprentice::gui::ReadPng(actual_path);
+  ASSERT_TRUE(actual.ok()) << actual.error().message;
+  auto expected = apprentice::gui::ReadPng(golden);
+  ASSERT_TRUE(expected.ok()) << expected.error().message
+                             << " (create it: APPRENTICE_UPDATE_GOLDENS=1 ctest -R Goldens, then look at it)";
+  const auto diff = apprentice::gui::CompareImages(*actual, *expected, kChannelThreshold);
+  ASSERT_TRUE(diff.same_size) << actual->width << "x" << actual->height << " vs golden " << expected->width << "x"
+                              << expected->height;
+  if (diff.fraction > kMaxDifferingFraction) {
+    const std::string diff_path = fs::path(actual_path).replace_extension(".diff.png").string();
+    (void)apprentice::gui::WritePng(diff_path, diff.diff);
+    ADD_FAILURE() << diff.differing << " pixels (" << diff.fraction * 100 << " %) differ by more than "
+                  << kChannelThreshold << " (max " << diff.max_difference << "); allowed "
+                  << kMaxDifferingFraction * 100 << " %. Actual: " << actual_path << ", diff: " << diff_path;
+  }
+}
+
+TEST(Headless, SmokeRunWritesScreenshotAndReport) {
+  const RunResult r = RunScript("smoke.txt", "smoke");
+  ASSERT_EQ(r.rc, 0) << r.stderr_text << "\n(no EGL context is a failure, not a skip)";
+  ASSERT_TRUE(r.report.is_object());
+  EXPECT_EQ(r.report["format"], "apprentice.workbench-report");
+  EXPECT_TRUE(r.report["ok"].get<bool>());
+  EXPECT_EQ(r.report["size"], json::array({1280, 800}));
+  ASSERT_EQ(r.report["screenshots"].size(), 1u);
+  EXPECT_TRUE(fs::exists(r.out + "/smoke.png"));
+  EXPECT_TRUE(r.report["plan"]["converged"].get<bool>());
+  EXPECT_LT(r.report["timing"]["startup_ms"].get<double>(), 5000.0);
+}
+
+TEST(Headless, ScriptErrorsExitNonZeroWithTheLineNumber) {
+  const RunResult r = RunScript("error.txt", "error");
+  EXPECT_EQ(r.rc, 1);
+  EXPECT_NE(r.stderr_text.find("error.txt:3: unknown command \"no-such-command\""), std::string::npos) << r.stderr_text;
+  ASSERT_TRUE(r.report.is_object());  // the report is written even then
+  EXPECT_FALSE(r.report["ok"].get<bool>());
+  EXPECT_EQ(r.report["error"]["line"], 3);
+  EXPECT_TRUE(r.report["screenshots"].empty());
+}
+
+TEST(Headless, BadUsageAndMissingFiles) {
+  EXPECT_EQ(WEXITSTATUS(std::system(("'" + kExe + "' --headless 2>/dev/null").c_str())), 2);
+  EXPECT_EQ(WEXITSTATUS(std::system(("'" + kExe + "' --headless --script /nonexistent --out /tmp/x 2>/dev/null").c_str())), 1);
+  // no display: one line pointing at --headless, non-zero
+  const std::string out = (fs::path(APPRENTICE_TEST_OUT) / "nodisplay.txt").string();
+  const int status = std::system(("env -u DISPLAY -u WAYLAND_DISPLAY '" + kExe + "' 2>'" + out + "'").c_str());
+  EXPECT_NE(WEXITSTATUS(status), 0);
+  const std::string text = Slurp(out);
+  EXPECT_NE(text.find("--headless"), std::string::npos) << text;
+  EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 1) << text;
+}
+
+TEST(Goldens, EveryViewMatchesItsGolden) {
+  const RunResult r = RunScript("goldens.txt", "goldens");
+  ASSERT_EQ(r.rc, 0) << r.stderr_text;
+  ASSERT_GE(r.report["screenshots"].size(), 7u);
+  for (const json& shot : r.report["screenshots"]) ExpectMatchesGolden(shot["file"], shot["name"]);
+}
+
+TEST(Scripts, EditUndoRedoSave) {
+  const RunResult r = RunScript("edit.txt", "edit");
+  ASSERT_EQ(r.rc, 0) << r.stderr_text;
+  const json& counts = r.report["world"]["terrain_counts"];
+  // toy world: 15 path, 38 grass, 16 rocks, 1 goal; brush: 4 path -> rocks; rectangle: 6 grass -> path;
+  // the flood fill was undone
+  EXPECT_EQ(counts["path"], 15 - 4 + 6);
+  EXPECT_EQ(counts["grass"], 38 - 6);
+  EXPECT_EQ(counts["rocks"], 16 + 4);
+  EXPECT_EQ(r.report["undo_depth"], 4);  // brush, rectangle, start, goal
+  EXPECT_EQ(r.report["redo_depth"], 0);
+  EXPECT_FALSE(r.report["dirty"].get<bool>());
+  EXPECT_EQ(Cells(r.report["world"]["starts"]), (std::set<std::pair<int, int>>{{0, 3}, {5, 0}}));
+  EXPECT_EQ(r.report["world"]["goal"], json::array({8, 6}));
+  // the saved file holds the same world
+  auto saved = apprentice::tasks::gridworld::LoadScenario(r.out + "/edited.json");
+  ASSERT_TRUE(saved.ok()) << saved.error().message;
+  EXPECT_EQ(saved->TerrainAt({0, 0}), 2);
+  EXPECT_EQ(saved->TerrainAt({1, 6}), 0);
+  EXPECT_EQ(saved->starts.size(), 2u);
+}
+
+TEST(Scripts, DemonstrateAndReplan) {
+  const RunResult r = RunScript("demo.txt", "demo");
+  ASSERT_EQ(r.rc, 0) << r.stderr_text;
+  const json& demos = r.report["demonstrations"];
+  ASSERT_EQ(demos.size(), 3u);
+  // clicked: along shortest routes, reaching the goal, never on rocks
+  EXPECT_EQ(demos[0]["cells"].front(), json::array({0, 3}));
+  EXPECT_EQ(demos[0]["cells"].back(), json::array({9, 6}));
+  EXPECT_EQ(demos[0]["length"], 1 + 3 + 9 + 6);
+  EXPECT_EQ(RockCells(demos[0]["cells"]), 0);
+  // driven with the arrow keys, one cell taken back
+  EXPECT_EQ(demos[1]["cells"], json::parse("[[0,3],[0,4],[0,5],[0,6],[1,6]]"));
+  EXPECT_EQ(demos[1]["actions"], json::parse("[\"north\",\"north\",\"north\",\"east\"]"));
+  // the expert: greedy under the true weights, to the goal, avoiding the rocks
+  EXPECT_EQ(demos[2]["cells"].back(), json::array({9, 6}));
+  EXPECT_EQ(RockCells(demos[2]["cells"]), 0);
+  // the saved demonstrations load back into the toy world
+  const auto world = apprentice::tasks::gridworld::ToyNavigationWorld();
+  auto loaded = apprentice::tasks::gridworld::LoadDemonstrations(r.out + "/demos.json", world);
+  ASSERT_TRUE(loaded.ok()) << loaded.error().message;
+  EXPECT_EQ(loaded->trajectories.size(), 3u);
+  // what-if: rocks −1 and path −10 make the greedy route cross the rocks
+  const json& plan = r.report["plan"];
+  EXPECT_TRUE(plan["current"].get<bool>());
+  EXPECT_GT(RockCells(plan["greedy_path"]), 0);
+  EXPECT_EQ(plan["greedy_path"].back(), json::array({9, 6}));
+  EXPECT_DOUBLE_EQ(r.report["weights"]["what_if"][2].get<double>(), -1.0);
+}
+
+TEST(Window, GlfwUnderXvfbRunsTheSameScript) {
+  ASSERT_EQ(std::system("command -v xvfb-run >/dev/null 2>&1"), 0) << "xvfb-run is missing (package xvfb)";
+  const RunResult r = RunScript("window.txt", "window", "xvfb-run -a -s '-screen 0 1280x800x24' ", "");
+  ASSERT_EQ(r.rc, 0) << r.stderr_text;
+  ASSERT_TRUE(r.report.is_object());
+  EXPECT_EQ(r.report["platform"].get<std::string>().rfind("glfw", 0), 0u) << r.report["platform"];
+  ASSERT_EQ(r.report["screenshots"].size(), 1u);
+  // the window shows the same pixels as the off-screen golden
+  ExpectMatchesGolden(r.report["screenshots"][0]["file"], "toy-value-policy");
+}
+
+}  // namespace
