@@ -51,11 +51,17 @@ case "$cmd" in
     install_packages
     main_build
     shift
-    if [ -x build/apprentice ] && build/apprentice --has-gui >/dev/null 2>&1 && [ -n "${DISPLAY:-}" ]; then
+    if ! build/apprentice --has-gui >/dev/null 2>&1; then
+      say "this build has no workbench (APPRENTICE_GUI=OFF); batch commands only: build/apprentice --help"
+      exit 1
+    fi
+    if [ -n "${DISPLAY:-}${WAYLAND_DISPLAY:-}" ]; then
       exec build/apprentice "$@"
     fi
-    say "no display (or no GUI build): running the headless demo"
-    exec build/apprentice demo --out out/demo "$@"
+    say "no display: running the headless default script (assets/scripts/default.txt) through EGL"
+    build/apprentice --headless --script assets/scripts/default.txt --out out/demo "$@"
+    say "screenshots: $(pwd)/out/demo/*.png"
+    say "report:      $(pwd)/out/demo/report.json"
     ;;
   test)
     install_packages

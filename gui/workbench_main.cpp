@@ -4,10 +4,14 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdlib>
+#include <deque>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <sstream>
 
+#include "engine/json_io.h"
 #include "gui/app.h"
 #include "gui/platform/platform.h"
 #include "gui/script.h"
@@ -64,6 +68,37 @@ bool ParseSize(const std::string& s, int* w, int* h) {
     return false;
   }
   return *w >= 16 && *h >= 16 && *w <= 8192 && *h <= 8192;
+}
+
+// recent files live in $XDG_CONFIG_HOME/apprentice/recent.txt (or ~/.config/...), one path a line;
+// only the interactive window reads and writes them, so scripts and tests stay reproducible
+std::string RecentFilesPath() {
+  const char* xdg = std::getenv("XDG_CONFIG_HOME");
+  const char* home = std::getenv("HOME");
+  if (xdg && *xdg) return std::string(xdg) + "/apprentice/recent.txt";
+  if (home && *home) return std::string(home) + "/.config/apprentice/recent.txt";
+  return "";
+}
+
+std::deque<std::string> LoadRecent() {
+  std::deque<std::string> recent;
+  const std::string path = RecentFilesPath();
+  if (path.empty()) return recent;
+  std::ifstream in(path);
+  std::string line;
+  while (std::getline(in, line) && recent.size() < 8)
+    if (!line.empty()) recent.push_back(line);
+  return recent;
+}
+
+void SaveRecent(const std::deque<std::string>& recent) {
+  const std::string path = RecentFilesPath();
+  if (path.empty()) return;
+  std::error_code ec;
+  std::filesystem::create_directories(std::filesystem::path(path).parent_path(), ec);
+  std::string text;
+  for (const std::string& r : recent) text += r + "\n";
+  (void)engine::WriteFileAtomic(path, text);  // best effort: recent files are a convenience
 }
 
 int Usage(const std::string& problem) {
@@ -152,6 +187,7 @@ int RunWorkbench(const std::vector<std::string>& args) {
     std::cerr << "apprentice: " << s.error().message << "\n";
     return 3;
   }
+  if (!o.open.empty() && o.script.empty()) app.workspace().SetRecent(LoadRecent());
   if (!o.open.empty()) {
     if (Status s = app.workspace().OpenScenario(o.open); !s) {
       if (!o.script.empty()) {
@@ -161,7 +197,12 @@ int RunWorkbench(const std::vector<std::string>& args) {
       app.ReportError(s.error().message);  // the window opens on the default world and says why
     }
   }
-  if (o.script.empty()) return app.RunInteractive();
+  if (o.script.empty()) {
+    app.workspace().SetRecent(LoadRecent());
+    const int rc = app.RunInteractive();
+    SaveRecent(app.workspace().recent());
+    return rc;
+  }
 
   ScriptRunner runner(app, {o.script, o.out});
   const Status s = runner.Run(lines);
