@@ -475,7 +475,11 @@ void App::ShowPopups() {
       for (const std::string& r : ws_.recent())
         if (ImGui::Selectable(r.c_str())) path_input_ = r;
     }
-    if (!error_text_.empty()) ImGui::TextColored(ImVec4(0.8f, 0.05f, 0.05f, 1.0f), "%s", error_text_.c_str());
+    if (!error_text_.empty()) {
+      ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(0.8f, 0.05f, 0.05f, 1.0f));
+      ImGui::TextWrapped("%s", error_text_.c_str());
+      ImGui::PopStyleColor();
+    }
     const bool ok = ImGui::Button(n.rfind("Open", 0) == 0 ? "Open" : "Save", ImVec2(120, 0)) || enter;
     ImGui::SameLine();
     if (ImGui::Button("Cancel", ImVec2(120, 0)) || ImGui::IsKeyPressed(keys::kEscape)) ImGui::CloseCurrentPopup();

@@ -190,6 +190,15 @@ TEST(Scripts, DemonstrateAndReplan) {
   EXPECT_DOUBLE_EQ(r.report["weights"]["what_if"][2].get<double>(), -1.0);
 }
 
+TEST(Scripts, FileErrorsAndConfirm) {
+  const RunResult r = RunScript("files.txt", "files");
+  ASSERT_EQ(r.rc, 0) << r.stderr_text;
+  EXPECT_NE(r.report["last_error"].get<std::string>().find("/nonexistent-folder/toy.json"), std::string::npos);
+  EXPECT_EQ(r.report["world"]["name"], "abbeel-ng-32-seed1");  // discarded after confirming
+  EXPECT_FALSE(r.report["dirty"].get<bool>());
+  for (const json& shot : r.report["screenshots"]) ExpectMatchesGolden(shot["file"], shot["name"]);
+}
+
 TEST(Window, GlfwUnderXvfbRunsTheSameScript) {
   ASSERT_EQ(std::system("command -v xvfb-run >/dev/null 2>&1"), 0) << "xvfb-run is missing (package xvfb)";
   const RunResult r = RunScript("window.txt", "window", "xvfb-run -a -s '-screen 0 1280x800x24' ", "");
