@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <utility>
 
 #include "gui/embedded_font.h"
 #include "gui/platform/gl.h"
@@ -113,7 +114,7 @@ void App::ReportError(const std::string& text) {
 
 void App::ConfirmDiscard(const std::string& what, std::function<void()> action) {
   if (!ws_.Dirty()) {
-    action();
+    deferred_.push_back(std::move(action));
     return;
   }
   confirm_what_ = what;
@@ -166,6 +167,13 @@ bool App::Frame(const ScriptedInput* input) {
     capture_ = nullptr;
   }
   platform_.EndFrame();
+  for (const std::string& path : platform_.TakeDroppedFiles()) {
+    ConfirmDiscard("open " + path, [this, path] {
+      if (Status r = path.find(".demos") != std::string::npos ? ws_.OpenDemonstrations(path) : ws_.OpenScenario(path); !r)
+        ReportError(r.error().message);
+    });
+  }
+  for (auto& action : std::exchange(deferred_, {})) action();
   const double t1 = NowSeconds();
   stats_.frame_ms.push_back((t1 - t0) * 1000.0);
   if (stats_.frames == 0) stats_.startup_ms = (t1 - start_seconds_) * 1000.0;
@@ -197,7 +205,8 @@ void App::BuildUi() {
   ViewContext ctx{ws_, *renderer_, settings_, &ReportErrorThunk, this};
   const ImVec2 avail = ImGui::GetContentRegionAvail();
   const float status_h = ImGui::GetFrameHeightWithSpacing();
-  const float panel_w = std::clamp(io.DisplaySize.x * 0.34f, 340.0f, 620.0f);
+  const float ui_scale = platform_.ContentScale() * settings_.font_scale;
+  const float panel_w = std::clamp(io.DisplaySize.x * 0.34f, 340.0f * ui_scale, 620.0f * ui_scale);
   const float spacing = ImGui::GetStyle().ItemSpacing.x;
   ImGui::PushStyleVar(ImGuiStyleVar_WindowPadding, ImVec2(0, 0));
   ImGui::BeginChild("scene", ImVec2(avail.x - panel_w - spacing, avail.y - status_h), true,
@@ -449,9 +458,8 @@ void App::ShowPopups() {
     ImGui::TextWrapped("\"%s\" has unsaved changes. Discard them and %s?", ws_.world().name.c_str(), confirm_what_.c_str());
     if (ImGui::Button("Discard changes")) {
       ImGui::CloseCurrentPopup();
-      auto action = std::move(confirm_action_);
+      if (confirm_action_) deferred_.push_back(std::move(confirm_action_));
       confirm_action_ = nullptr;
-      if (action) action();
     }
     ImGui::SameLine();
     if (ImGui::Button("Keep editing") || ImGui::IsKeyPressed(keys::kEscape)) {

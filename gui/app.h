@@ -63,7 +63,8 @@ class App {
   const std::string& last_error() const { return last_error_; }
   /// Shows an error popup and remembers it.
   void ReportError(const std::string& text);
-  /// Runs `action` now, or after the user confirmed discarding unsaved work.
+  /// Runs `action` between frames (after EndFrame), at once or after the user confirmed discarding
+  /// unsaved work, so a frame never switches worlds half-way.
   void ConfirmDiscard(const std::string& what, std::function<void()> action);
   /// True while a modal popup (error, confirm, file path) is open.
   bool ModalOpen() const { return !pending_popup_.empty() || popup_open_; }
@@ -100,6 +101,7 @@ class App {
   std::string confirm_what_;
   std::function<void()> confirm_action_;
   std::string path_input_;
+  std::vector<std::function<void()>> deferred_;  // run after EndFrame: world switches, loads
   bool quit_requested_ = false;
   bool quit_confirmed_ = false;
 };

@@ -51,6 +51,8 @@ std::string StripPrefix(const std::string& name) {
 
 }  // namespace
 
+uint32_t DemoColor(int index, bool selected) { return selected ? kSelectedDemo : kDemoPalette[index % 6]; }
+
 const char* ToolName(Tool tool) {
   switch (tool) {
     case Tool::kPan: return "pan";
@@ -355,7 +357,7 @@ engine::DrawList Workspace::DynamicLayer() const {
       for (int i = 0; i < static_cast<int>(demos.size()); ++i) {
         const bool selected = i == selected_demo_;
         if (selected != (pass == 1)) continue;  // the selected one on top
-        const uint32_t color = selected ? kSelectedDemo : kDemoPalette[i % 6];
+        const uint32_t color = DemoColor(i, selected);
         gw::DrawTrajectory(w, demos[i], kWhite, selected ? 9.0f : 7.0f, &out);
         gw::DrawTrajectory(w, demos[i], color, selected ? 5.0f : 3.5f, &out);
       }

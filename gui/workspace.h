@@ -51,6 +51,9 @@ struct Message {
   bool error = false;
 };
 
+/// The colour demonstration `index` is drawn in (the selected one is always magenta).
+uint32_t DemoColor(int index, bool selected);
+
 /// Presets offered in File ▸ New: id (scripts) and label (menu).
 struct Preset {
   std::string id;

@@ -11,6 +11,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "gui/platform/keys.h"
 #include "gui/platform/platform.h"
@@ -19,6 +21,11 @@ namespace apprentice::gui {
 namespace {
 
 std::string g_last_glfw_error;
+std::vector<std::string> g_dropped;  // main thread only (GLFW calls back from glfwPollEvents)
+
+void OnDrop(GLFWwindow*, int count, const char** paths) {
+  for (int i = 0; i < count; ++i) g_dropped.emplace_back(paths[i]);
+}
 
 void OnGlfwError(int code, const char* description) {
   char buf[32];
@@ -56,6 +63,7 @@ class GlfwPlatform final : public Platform {
 
   void InitImGui() override {
     ImGui_ImplGlfw_InitForOpenGL(window_, true);
+    glfwSetDropCallback(window_, OnDrop);
     keys::InstallKeyMap();  // the same indices as the GLFW backend's own map
   }
   void ShutdownImGui() override { ImGui_ImplGlfw_Shutdown(); }
@@ -82,6 +90,7 @@ class GlfwPlatform final : public Platform {
   }
   std::string Describe() const override { return describe_; }
   bool Headless() const override { return false; }
+  std::vector<std::string> TakeDroppedFiles() override { return std::exchange(g_dropped, {}); }
   void SetTitle(const std::string& title) override { glfwSetWindowTitle(window_, title.c_str()); }
 
  private:

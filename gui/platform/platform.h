@@ -68,6 +68,8 @@ class Platform {
   virtual std::string Describe() const = 0;
   /// True for the off-screen platform (fixed DeltaTime, no real input).
   virtual bool Headless() const = 0;
+  /// Files dropped onto the window since the last call (drag-and-drop open; empty headless).
+  virtual std::vector<std::string> TakeDroppedFiles() { return {}; }
   /// Sets the window title (no-op headless).
   virtual void SetTitle(const std::string& title) { (void)title; }
 };

@@ -151,6 +151,12 @@ class DemosPanel final : public View {
       for (int i = 0; i < static_cast<int>(demos.size()); ++i) {
         char label[96];
         std::snprintf(label, sizeof label, "#%d   %zu cells, %zu moves", i + 1, demos[i].states.size(), demos[i].actions.size());
+        // a swatch in the colour the scene draws this demonstration in
+        const ImVec2 p = ImGui::GetCursorScreenPos();
+        const float h = ImGui::GetTextLineHeight();
+        ImGui::GetWindowDrawList()->AddRectFilled(ImVec2(p.x, p.y + h * 0.2f), ImVec2(p.x + h * 0.9f, p.y + h * 0.8f),
+                                                  DemoColor(i, ws.selected_demo() == i));
+        ImGui::SetCursorScreenPos(ImVec2(p.x + h * 1.2f, p.y));
         if (ImGui::Selectable(label, ws.selected_demo() == i)) ws.SelectDemo(i);
       }
       if (demos.empty()) ImGui::TextDisabled("none yet");

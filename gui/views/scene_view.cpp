@@ -51,7 +51,7 @@ void DrawLegend(const ViewContext& ctx, const ImVec2& lo, const ImVec2& hi) {
   }
   const gw::ColorScale& scale = ws.fill_scale();
   const char* caption = fill == CellFill::kReward ? "reward r(s) = w·φ(s)" : "value V*(s) under w";
-  const float bar_w = std::min(300.0f, (hi.x - lo.x) * 0.45f), bar_h = font * 0.9f;
+  const float bar_w = std::min(font * 15.0f, (hi.x - lo.x) * 0.45f), bar_h = font * 0.9f;
   const ImVec2 size(bar_w + 2 * pad + font * 2.0f, font * 3.4f + 2 * pad);
   const ImVec2 p(lo.x + pad, hi.y - size.y - pad);
   dl->AddRectFilled(p, ImVec2(p.x + size.x, p.y + size.y), bg, 6.0f);

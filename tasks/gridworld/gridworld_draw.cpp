@@ -160,11 +160,14 @@ void DrawCellNumbers(const GridWorld& world, const Eigen::VectorXd& values,
 void DrawMarkers(const GridWorld& world, DrawList* out) {
   const bool every_cell = world.starts.empty();
   if (!every_cell) {
-    // a small disc in the cell's lower-left corner, leaving the centre to arrows, numbers and paths
+    // an inset outline of the cell and a small "S" in its lower-left corner, leaving the centre to
+    // arrows, numbers and paths
     for (const Cell& c : world.starts) {
-      const Vec2 corner{c.x + 0.22f, c.y + 0.22f};
-      out->discs.push_back({corner, 0.19f, PackRgba(255, 255, 255, 235), PackRgba(20, 20, 20), 2.0f});
-      out->texts.push_back({corner, "S", PackRgba(20, 20, 20), 0.75f, true, 40.0f});
+      const float x0 = c.x + 0.06f, y0 = c.y + 0.06f, x1 = c.x + 0.94f, y1 = c.y + 0.94f;
+      out->polylines.push_back({{{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}}, PackRgba(20, 20, 20), 3.0f, true});
+      const Vec2 corner{c.x + 0.17f, c.y + 0.17f};
+      out->discs.push_back({corner, 0.135f, PackRgba(255, 255, 255, 240), PackRgba(20, 20, 20), 1.5f});
+      out->texts.push_back({corner, "S", PackRgba(20, 20, 20), 0.65f, true, 40.0f});
     }
   }
   if (world.goal) {
