@@ -154,12 +154,11 @@ bool App::Frame(const ScriptedInput* input) {
   renderer_->BeginFrame();
   BuildUi();
   ImGui::Render();
+  const double t_ui = NowSeconds();
   const Int2 fb = platform_.FramebufferSize();
   glViewport(0, 0, fb.x, fb.y);
-  if (settings_.dark)
-    glClearColor(0.10f, 0.10f, 0.12f, 1.0f);
-  else
-    glClearColor(0.94f, 0.94f, 0.94f, 1.0f);
+  const ImVec4 bg = ImGui::GetStyle().Colors[ImGuiCol_WindowBg];
+  glClearColor(bg.x, bg.y, bg.z, 1.0f);
   glClear(GL_COLOR_BUFFER_BIT);
   ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
   if (capture_) {
@@ -167,6 +166,7 @@ bool App::Frame(const ScriptedInput* input) {
     capture_ = nullptr;
   }
   platform_.EndFrame();
+  const double t_render = NowSeconds();
   for (const std::string& path : platform_.TakeDroppedFiles()) {
     ConfirmDiscard("open " + path, [this, path] {
       if (Status r = path.find(".demos") != std::string::npos ? ws_.OpenDemonstrations(path) : ws_.OpenScenario(path); !r)
@@ -176,6 +176,8 @@ bool App::Frame(const ScriptedInput* input) {
   for (auto& action : std::exchange(deferred_, {})) action();
   const double t1 = NowSeconds();
   stats_.frame_ms.push_back((t1 - t0) * 1000.0);
+  stats_.ui_ms.push_back((t_ui - t0) * 1000.0);
+  stats_.render_ms.push_back((t_render - t_ui) * 1000.0);
   if (stats_.frames == 0) stats_.startup_ms = (t1 - start_seconds_) * 1000.0;
   ++stats_.frames;
   if (quit_confirmed_) return false;
@@ -200,7 +202,8 @@ void App::BuildUi() {
   ImGui::PushStyleVar(ImGuiStyleVar_WindowPadding, ImVec2(6, 6));
   ImGui::Begin("##host", nullptr,
                ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoSavedSettings |
-                   ImGuiWindowFlags_NoBringToFrontOnFocus | ImGuiWindowFlags_NoScrollbar);
+                   ImGuiWindowFlags_NoBringToFrontOnFocus | ImGuiWindowFlags_NoScrollbar |
+                   ImGuiWindowFlags_NoBackground);  // glClear paints the same colour: one full-screen fill less
   ImGui::PopStyleVar();
   ViewContext ctx{ws_, *renderer_, settings_, &ReportErrorThunk, this};
   const ImVec2 avail = ImGui::GetContentRegionAvail();
@@ -210,7 +213,8 @@ void App::BuildUi() {
   const float spacing = ImGui::GetStyle().ItemSpacing.x;
   ImGui::PushStyleVar(ImGuiStyleVar_WindowPadding, ImVec2(0, 0));
   ImGui::BeginChild("scene", ImVec2(avail.x - panel_w - spacing, avail.y - status_h), true,
-                    ImGuiWindowFlags_NoScrollbar | ImGuiWindowFlags_NoScrollWithMouse | ImGuiWindowFlags_NoMove);
+                    ImGuiWindowFlags_NoScrollbar | ImGuiWindowFlags_NoScrollWithMouse | ImGuiWindowFlags_NoMove |
+                        ImGuiWindowFlags_NoBackground);  // the scene paints its own background
   ImGui::PopStyleVar();
   scene_.Show(ctx);
   ImGui::EndChild();

@@ -32,6 +32,8 @@ struct ScriptedInput {
 /// Frame-time bookkeeping (milliseconds of CPU+GPU work per frame, glFinish included headless).
 struct FrameStats {
   std::vector<double> frame_ms;
+  std::vector<double> ui_ms;      ///< of which building the UI (ImGui + draw lists, CPU)
+  std::vector<double> render_ms;  ///< of which rendering the draw data and finishing (GPU/llvmpipe)
   double startup_ms = 0.0;      ///< process start (or App construction) to the end of frame 1
   int64_t frames = 0;
 };

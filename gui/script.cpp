@@ -497,6 +497,11 @@ Status ScriptRunner::Execute(const ScriptLine& line) {
     double sum = 0;
     for (double x : ms) sum += x;
     b.mean_ms = sum / ms.size();
+    double unused1, unused2;
+    Percentiles(std::vector<double>(app_.stats().ui_ms.begin() + static_cast<std::ptrdiff_t>(first), app_.stats().ui_ms.end()),
+                &b.ui_median_ms, &unused1, &unused2);
+    Percentiles(std::vector<double>(app_.stats().render_ms.begin() + static_cast<std::ptrdiff_t>(first), app_.stats().render_ms.end()),
+                &b.render_median_ms, &unused1, &unused2);
     benches_.push_back(b);
     return Status::Ok();
   }
@@ -597,7 +602,8 @@ Json ScriptRunner::Report() const {
   timing["frame_ms_max"] = max;
   Json benches = Json::array();
   for (const Bench& b : benches_)
-    benches.push_back({{"frames", b.frames}, {"median_ms", b.median_ms}, {"p99_ms", b.p99_ms}, {"max_ms", b.max_ms}, {"mean_ms", b.mean_ms}});
+    benches.push_back({{"frames", b.frames}, {"median_ms", b.median_ms}, {"p99_ms", b.p99_ms}, {"max_ms", b.max_ms}, {"mean_ms", b.mean_ms},
+                       {"ui_median_ms", b.ui_median_ms}, {"render_median_ms", b.render_median_ms}});
   timing["bench"] = benches;
   r["timing"] = timing;
   return r;

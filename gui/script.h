@@ -57,7 +57,7 @@ class ScriptRunner {
   std::vector<Shot> shots_;
   struct Bench {
     int frames = 0;
-    double median_ms = 0, p99_ms = 0, max_ms = 0, mean_ms = 0;
+    double median_ms = 0, p99_ms = 0, max_ms = 0, mean_ms = 0, ui_median_ms = 0, render_median_ms = 0;
     int64_t uploads = 0;
   };
   std::vector<Bench> benches_;
