@@ -2,7 +2,7 @@
 find_package(OpenGL REQUIRED COMPONENTS OpenGL EGL)  # OpenGL::OpenGL, OpenGL::EGL (GLVND)
 find_package(glfw3 3.3 REQUIRED)                     # target glfw
 find_package(PkgConfig REQUIRED)
-pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)  # -limgui -lstb, include dirs
+pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET GLOBAL imgui)  # -limgui -lstb; GLOBAL: tests use it too
 
 # the UI font is embedded, so the binary runs from any folder and goldens do not depend on the machine
 set(APPRENTICE_FONT_FILE /usr/share/fonts/truetype/dejavu/DejaVuSans.ttf CACHE FILEPATH

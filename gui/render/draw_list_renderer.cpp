@@ -48,7 +48,8 @@ uint32_t DrawListRenderer::TextureFor(const engine::CellField& field) {
 void DrawListRenderer::Draw(const engine::DrawList& list, const Camera2D& camera, ImDrawList* out) {
   const float ppu = camera.pixels_per_unit;
   for (const engine::CellField& f : list.fields) {
-    if (f.width <= 0 || f.height <= 0 || f.colors.size() != static_cast<size_t>(f.width) * f.height) continue;
+    if (!gl_textures_ || f.width <= 0 || f.height <= 0 || f.colors.size() != static_cast<size_t>(f.width) * f.height)
+      continue;
     const uint32_t tex = TextureFor(f);
     const Vec2 top_left = camera.WorldToScreen({f.origin.x, f.origin.y + f.height});
     const Vec2 bottom_right = camera.WorldToScreen({f.origin.x + f.width, f.origin.y});

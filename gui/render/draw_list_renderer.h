@@ -17,7 +17,8 @@ namespace apprentice::gui {
 /// current; destroy it before the context.
 class DrawListRenderer {
  public:
-  DrawListRenderer() = default;
+  /// `gl_textures` false: cell fields are skipped (no GL context needed; null-backend smoke tests).
+  explicit DrawListRenderer(bool gl_textures = true) : gl_textures_(gl_textures) {}
   ~DrawListRenderer();
   DrawListRenderer(const DrawListRenderer&) = delete;
   DrawListRenderer& operator=(const DrawListRenderer&) = delete;
@@ -38,6 +39,7 @@ class DrawListRenderer {
   };
   uint32_t TextureFor(const engine::CellField& field);
 
+  bool gl_textures_ = true;
   std::vector<Slot> slots_;
   size_t next_slot_ = 0;
   int64_t uploads_ = 0;

@@ -1,0 +1,74 @@
+// STYLE.md §6.4: every view runs for 30 frames on ImGui's null backend (no GL, no window), over
+// every preset and overlay, with the pointer sweeping the scene and the tools in use.
+
+#include <gtest/gtest.h>
+#include <imgui.h>
+
+#include "gui/embedded_font.h"
+#include "gui/views/view.h"
+
+namespace apprentice::gui {
+namespace {
+
+void Fail(void*, const std::string& text) { ADD_FAILURE() << "a view reported: " << text; }
+
+TEST(Views, EveryViewRunsThirtyFramesOnTheNullBackend) {
+  ImGui::CreateContext();
+  ImGuiIO& io = ImGui::GetIO();
+  io.IniFilename = nullptr;
+  ImFontConfig config;
+  config.FontDataOwnedByAtlas = false;
+  io.Fonts->AddFontFromMemoryTTF(const_cast<unsigned char*>(kDejaVuSans), static_cast<int>(kDejaVuSansSize), 20.0f, &config);
+  unsigned char* pixels;
+  int w, h;
+  io.Fonts->GetTexDataAsRGBA32(&pixels, &w, &h);  // the null renderer: build the atlas, upload nothing
+  io.DisplaySize = ImVec2(1280, 800);
+  io.DeltaTime = 1.0f / 60.0f;
+  {
+    Workspace ws;
+    UiSettings settings;
+    DrawListRenderer renderer(/*gl_textures=*/false);
+    SceneView scene;
+    auto panels = MakePanelViews();
+    ASSERT_EQ(panels.size(), 4u);
+    const Tool tools[] = {Tool::kBrush, Tool::kRect, Tool::kFill, Tool::kStart, Tool::kGoal, Tool::kDemo, Tool::kPan};
+    for (const Preset& preset : Presets()) {
+      SCOPED_TRACE(preset.id);
+      ASSERT_TRUE(ws.OpenPreset(preset.id).ok());
+      ASSERT_TRUE(ws.WaitForPlan(60.0));
+      for (int frame = 0; frame < 30; ++frame) {
+        ws.overlays().fill = static_cast<CellFill>(frame % 3);
+        ws.overlays().arrows = frame % 2 == 0;
+        ws.overlays().numbers = frame % 4 < 2;
+        ws.SetTool(tools[frame % 7]);
+        io.MousePos = ImVec2(40.0f + frame * 25.0f, 120.0f + frame * 15.0f);
+        io.MouseDown[0] = frame % 3 == 1;
+        ImGui::NewFrame();
+        ws.Update();
+        renderer.BeginFrame();
+        ViewContext ctx{ws, renderer, settings, &Fail, nullptr};
+        ImGui::SetNextWindowPos(ImVec2(0, 0));
+        ImGui::SetNextWindowSize(ImVec2(840, 800));
+        ImGui::Begin("scene");
+        scene.Show(ctx);
+        ImGui::End();
+        ImGui::SetNextWindowPos(ImVec2(840, 0));
+        ImGui::SetNextWindowSize(ImVec2(440, 800));
+        ImGui::Begin("panels");
+        for (auto& view : panels) {
+          ImGui::PushID(view->Title());
+          view->Show(ctx);
+          ImGui::PopID();
+        }
+        ImGui::End();
+        ImGui::Render();
+        EXPECT_GT(ImGui::GetDrawData()->TotalVtxCount, 0);
+      }
+    }
+    EXPECT_TRUE(ws.Undo() || !ws.history().CanUndo());
+  }
+  ImGui::DestroyContext();
+}
+
+}  // namespace
+}  // namespace apprentice::gui
