@@ -1,5 +1,9 @@
 #include "gui/plan_worker.h"
 
+#include <sys/resource.h>
+#include <sys/syscall.h>
+#include <unistd.h>
+
 #include "engine/solvers.h"
 
 namespace apprentice::gui {
@@ -44,6 +48,8 @@ bool PlanWorker::Busy() const {
 }
 
 void PlanWorker::Loop(std::stop_token stop) {
+  // background work: let the UI (and the rasteriser's threads) win when cores are scarce
+  setpriority(PRIO_PROCESS, static_cast<id_t>(syscall(SYS_gettid)), 10);
   while (true) {
     Job job;
     std::stop_token cancel;

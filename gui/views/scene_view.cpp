@@ -130,7 +130,7 @@ void SceneView::Show(ViewContext& ctx) {
   ImDrawList* dl = ImGui::GetWindowDrawList();
   const ImVec2 hi(pos.x + size.x, pos.y + size.y);
   dl->PushClipRect(pos, hi, true);
-  dl->AddRectFilled(pos, hi, ctx.settings.dark ? IM_COL32(40, 42, 48, 255) : IM_COL32(236, 236, 236, 255));
+  // no background fill: the frame's clear colour shows through (llvmpipe pays for every pixel filled)
   ctx.renderer.Draw(ws.fill_layer(), camera, dl);
   if (ws.overlays().arrows) {
     const int stride = std::max(1, static_cast<int>(std::ceil(26.0f / camera.pixels_per_unit)));
@@ -148,7 +148,7 @@ void SceneView::Show(ViewContext& ctx) {
   if (ws.overlays().arrows) caption += " + greedy policy";
   if (ws.PlanPending() && (ws.overlays().fill == CellFill::kValue || ws.overlays().arrows)) caption += "  (planning…)";
   const ImVec2 cs = ImGui::CalcTextSize(caption.c_str());
-  const ImU32 caption_bg = ctx.settings.dark ? IM_COL32(40, 42, 48, 220) : IM_COL32(236, 236, 236, 220);
+  const ImU32 caption_bg = ImGui::GetColorU32(ImGuiCol_WindowBg, 0.85f);
   dl->AddRectFilled(ImVec2(pos.x + 6, pos.y + 4), ImVec2(pos.x + 14 + cs.x, pos.y + 8 + cs.y), caption_bg, 4.0f);
   dl->AddText(ImVec2(pos.x + 10, pos.y + 6), ImGui::GetColorU32(ImGuiCol_Text), caption.c_str());
   DrawLegend(ctx, pos, hi);
