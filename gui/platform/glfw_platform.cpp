@@ -52,9 +52,16 @@ class GlfwPlatform final : public Platform {
     if (!window_) return Error{"cannot create an OpenGL 3.3 window (" + g_last_glfw_error + ")"};
     glfwMakeContextCurrent(window_);
     glfwSwapInterval(1);
+    // fonts and widgets are sized in window coordinates: where the framebuffer already has more
+    // pixels than the window (macOS, Wayland), that part of the content scale is done by ImGui's
+    // DisplayFramebufferScale; on X11 (window coordinates = pixels) the content scale applies whole
     float xs = 1.0f, ys = 1.0f;
     glfwGetWindowContentScale(window_, &xs, &ys);
-    scale_ = std::max(1.0f, std::max(xs, ys));
+    int ww = 1, wh = 1, fw = 1, fh = 1;
+    glfwGetWindowSize(window_, &ww, &wh);
+    glfwGetFramebufferSize(window_, &fw, &fh);
+    const float fb_ratio = ww > 0 ? static_cast<float>(fw) / ww : 1.0f;
+    scale_ = std::max(1.0f, std::max(xs, ys) / std::max(1.0f, fb_ratio));
     const char* renderer = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
     const char* version = reinterpret_cast<const char*>(glGetString(GL_VERSION));
     describe_ = std::string("glfw, ") + (renderer ? renderer : "?") + ", " + (version ? version : "?");

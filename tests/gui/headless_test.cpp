@@ -110,6 +110,15 @@ TEST(Headless, SmokeRunWritesScreenshotAndReport) {
   EXPECT_LT(r.report["timing"]["startup_ms"].get<double>(), 5000.0);
 }
 
+TEST(Headless, EglDeviceSelection) {
+  const RunResult r = RunScript("smoke.txt", "device0", "", "--headless --egl-device 0");
+  ASSERT_EQ(r.rc, 0) << r.stderr_text;
+  EXPECT_EQ(r.report["platform"].get<std::string>().rfind("egl-device 0", 0), 0u) << r.report["platform"];
+  const RunResult bad = RunScript("smoke.txt", "device99", "", "--headless --egl-device 99");
+  EXPECT_EQ(bad.rc, 3);
+  EXPECT_NE(bad.stderr_text.find("--egl-device 99"), std::string::npos) << bad.stderr_text;
+}
+
 TEST(Headless, ScriptErrorsExitNonZeroWithTheLineNumber) {
   const RunResult r = RunScript("error.txt", "error");
   EXPECT_EQ(r.rc, 1);
