@@ -11,6 +11,7 @@
 #include <utility>
 
 #include "gui/embedded_font.h"
+#include "gui/image_io.h"
 #include "gui/platform/gl.h"
 #include "gui/platform/keys.h"
 
@@ -165,6 +166,17 @@ bool App::Frame(const ScriptedInput* input) {
     if (!platform_.ReadPixels(capture_)) last_error_ = "reading the frame back failed";
     capture_ = nullptr;
   }
+  if (!export_path_.empty() && !ModalOpen()) {
+    Image image;
+    const std::string path = std::exchange(export_path_, std::string());
+    if (!platform_.ReadPixels(&image)) {
+      ReportError("reading the frame back failed");
+    } else if (Status s = WritePng(path, image); !s) {
+      ReportError(s.error().message);
+    } else {
+      ws_.Say("exported " + path);
+    }
+  }
   platform_.EndFrame();
   const double t_render = NowSeconds();
   for (const std::string& path : platform_.TakeDroppedFiles()) {
@@ -276,6 +288,8 @@ void App::ShowMenuBar() {
     ImGui::Separator();
     if (ImGui::MenuItem("Open demonstrations…")) pending_popup_ = "Open demonstrations";
     if (ImGui::MenuItem("Save demonstrations as…")) pending_popup_ = "Save demonstrations as";
+    ImGui::Separator();
+    if (ImGui::MenuItem("Export screenshot…")) pending_popup_ = "Export screenshot";
     if (!platform_.Headless()) {
       ImGui::Separator();
       if (ImGui::MenuItem("Quit")) ConfirmDiscard("quit", [this] { quit_confirmed_ = true; });
@@ -342,7 +356,7 @@ void App::ShowStatusBar() {
     if (m.error)
       ImGui::TextColored(ImVec4(0.8f, 0.05f, 0.05f, 1.0f), "%s", m.text.c_str());
     else
-      ImGui::TextDisabled("%s", m.text.c_str());
+      ImGui::TextUnformatted(m.text.c_str());
   }
 }
 
@@ -433,8 +447,9 @@ void App::ShowHelp() {
 
 void App::ShowPopups() {
   if (!pending_popup_.empty()) {
-    if (pending_popup_.rfind("Open", 0) == 0 || pending_popup_.rfind("Save", 0) == 0) {
-      path_input_ = pending_popup_ == "Save scenario as" ? (ws_.path().empty() ? ws_.world().name + ".json" : ws_.path())
+    if (pending_popup_.rfind("Open", 0) == 0 || pending_popup_.rfind("Save", 0) == 0 || pending_popup_ == "Export screenshot") {
+      path_input_ = pending_popup_ == "Export screenshot" ? ws_.world().name + ".png"
+                  : pending_popup_ == "Save scenario as" ? (ws_.path().empty() ? ws_.world().name + ".json" : ws_.path())
                   : pending_popup_ == "Save demonstrations as" ? (ws_.demos_path().empty() ? ws_.world().name + ".demos.json" : ws_.demos_path())
                                                                 : std::string();
       error_text_.clear();
@@ -473,12 +488,13 @@ void App::ShowPopups() {
     }
     ImGui::EndPopup();
   }
-  for (const char* name : {"Open scenario", "Save scenario as", "Open demonstrations", "Save demonstrations as"}) {
+  for (const char* name : {"Open scenario", "Save scenario as", "Open demonstrations", "Save demonstrations as",
+                           "Export screenshot"}) {
     centered();
     if (!ImGui::BeginPopupModal(name, nullptr, ImGuiWindowFlags_NoSavedSettings)) continue;
     popup_open_ = true;
     const std::string n = name;
-    ImGui::TextUnformatted("File (JSON):");
+    ImGui::TextUnformatted(std::string(name) == "Export screenshot" ? "File (PNG):" : "File (JSON):");
     ImGui::SetNextItemWidth(-1);
     if (ImGui::IsWindowAppearing()) ImGui::SetKeyboardFocusHere();
     const bool enter = ImGui::InputText("##path", &path_input_, ImGuiInputTextFlags_EnterReturnsTrue);
@@ -510,6 +526,8 @@ void App::ShowPopups() {
         s = ws_.OpenScenario(path_input_);
       } else if (n == "Save scenario as") {
         s = ws_.SaveScenario(path_input_);
+      } else if (n == "Export screenshot") {
+        export_path_ = path_input_;  // written after the next frame is rendered, without this dialog
       } else if (n == "Open demonstrations") {
         s = ws_.OpenDemonstrations(path_input_);
       } else {

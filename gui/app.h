@@ -103,6 +103,7 @@ class App {
   std::string confirm_what_;
   std::function<void()> confirm_action_;
   std::string path_input_;
+  std::string export_path_;  // "Export screenshot": written once the dialog is gone
   std::vector<std::function<void()>> deferred_;  // run after EndFrame: world switches, loads
   bool quit_requested_ = false;
   bool quit_confirmed_ = false;

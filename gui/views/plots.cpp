@@ -103,7 +103,7 @@ void WeightBars(const char* id, const std::vector<std::string>& labels, const Ei
       const float yr = y_of(r);
       const ImVec2 a(cx + 1.0f, std::min(yr, zero)), b(cx + 1.0f + bar, std::max(yr, zero) + (r == 0 ? 1.0f : 0.0f));
       dl->AddRectFilled(a, b, IM_COL32(200, 200, 200, 255));
-      dl->AddRect(a, b, IM_COL32(30, 30, 30, 255), 0.0f, 0, 2.0f);
+      dl->AddRect(a, b, text, 0.0f, 0, 2.0f);  // the text colour: visible in both themes
     }
     if (group >= 56) {
       const std::string s = FormatValue(v);
@@ -127,7 +127,7 @@ void WeightBars(const char* id, const std::vector<std::string>& labels, const Ei
   lx += ImGui::CalcTextSize(values_name).x + font;
   if (has_ref) {
     dl->AddRectFilled(ImVec2(lx, ly + 3), ImVec2(lx + font * 0.8f, ly + 3 + font * 0.8f), IM_COL32(200, 200, 200, 255));
-    dl->AddRect(ImVec2(lx, ly + 3), ImVec2(lx + font * 0.8f, ly + 3 + font * 0.8f), IM_COL32(30, 30, 30, 255), 0, 0, 2.0f);
+    dl->AddRect(ImVec2(lx, ly + 3), ImVec2(lx + font * 0.8f, ly + 3 + font * 0.8f), text, 0, 0, 2.0f);
     lx += font * 0.8f + 6;
     dl->AddText(ImVec2(lx, ly), text, reference_name);
   }

@@ -50,7 +50,8 @@ RunResult RunScript(const std::string& script, const std::string& name, const st
   fs::remove_all(r.out);
   fs::create_directories(r.out);
   const std::string err = r.out + "/stderr.txt";
-  const std::string cmd = prefix + "'" + kExe + "' " + mode + " --script '" + kScripts + "/" + script + "' --out '" +
+  // run inside the output folder, so paths typed into the UI's file dialogs land there too
+  const std::string cmd = "cd '" + r.out + "' && " + prefix + "'" + kExe + "' " + mode + " --script '" + kScripts + "/" + script + "' --out '" +
                           r.out + "' --size 1280x800 2>'" + err + "'";
   const int status = std::system(cmd.c_str());
   r.rc = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
@@ -206,6 +207,18 @@ TEST(Scripts, FileErrorsAndConfirm) {
   EXPECT_EQ(r.report["world"]["name"], "abbeel-ng-32-seed1");  // discarded after confirming
   EXPECT_FALSE(r.report["dirty"].get<bool>());
   for (const json& shot : r.report["screenshots"]) ExpectMatchesGolden(shot["file"], shot["name"]);
+}
+
+TEST(Scripts, ExportScreenshotFromTheMenu) {
+  const RunResult r = RunScript("export.txt", "export");
+  ASSERT_EQ(r.rc, 0) << r.stderr_text;
+  auto exported = apprentice::gui::ReadPng(r.out + "/exported-by-menu.png");
+  ASSERT_TRUE(exported.ok()) << exported.error().message;
+  EXPECT_EQ(exported->width, 1280);
+  // the dialog is gone from the exported frame: it matches the plain screenshot taken afterwards
+  auto plain = apprentice::gui::ReadPng(r.out + "/after-export.png");
+  ASSERT_TRUE(plain.ok());
+  EXPECT_LT(apprentice::gui::CompareImages(*exported, *plain, kChannelThreshold).fraction, 0.01);
 }
 
 TEST(Window, GlfwUnderXvfbRunsTheSameScript) {
