@@ -37,6 +37,10 @@ void EditHistory::Push(EditCommand command) {
   redo_.clear();
   redo_revisions_.clear();
   revision_ = next_revision_++;
+  if (undo_.size() > kMaxUndo) {
+    undo_.erase(undo_.begin());
+    undo_revisions_.erase(undo_revisions_.begin());
+  }
 }
 
 bool EditHistory::Undo(Document* doc) {

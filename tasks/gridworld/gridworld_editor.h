@@ -35,8 +35,10 @@ struct EditCommand {
 /// `Revision() != revision_at_last_save`. Not thread safe (UI thread only).
 class EditHistory {
  public:
-  /// Records an applied edit (drops the redo branch). Edits that change nothing are ignored.
+  /// Records an applied edit (drops the redo branch). Edits that change nothing are ignored; the
+  /// oldest edits are forgotten beyond kMaxUndo.
   void Push(EditCommand command);
+  static constexpr size_t kMaxUndo = 500;
   bool CanUndo() const { return undo_.size() > 0; }
   bool CanRedo() const { return redo_.size() > 0; }
   /// Labels of the next undo / redo ("" when none).

@@ -88,6 +88,21 @@ TEST(Editor, HistoryUndoRedoAndRevisions) {
   EXPECT_NE(h.Revision(), painted);
 }
 
+TEST(Editor, HistoryIsBounded) {
+  Document doc{Small(), {}};
+  EditHistory h;
+  for (size_t i = 0; i < EditHistory::kMaxUndo + 10; ++i) {
+    Document before = doc;
+    PaintCell(&doc.world, {static_cast<int>(i % 5), 0}, static_cast<int>(i % 3 == 0 ? 1 : 2));
+    if (SameDocument(before, doc)) PaintCell(&doc.world, {static_cast<int>(i % 5), 0}, 0);
+    h.Push({"paint", before, doc});
+  }
+  EXPECT_EQ(h.UndoDepth(), EditHistory::kMaxUndo);
+  while (h.Undo(&doc)) {
+  }
+  EXPECT_EQ(h.RedoDepth(), EditHistory::kMaxUndo);
+}
+
 TEST(Demonstrate, ClicksExtendAlongShortestRoutes) {
   GridWorld w = Small();
   w.goal = Cell{4, 3};
