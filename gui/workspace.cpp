@@ -324,6 +324,7 @@ void Workspace::RebuildFill() {
     // keep the terrain's lines and border over the scalar colours
     fill_layer_.segments = terrain_layer_.segments;
     fill_layer_.polylines = terrain_layer_.polylines;
+    if (w.terrains.size() > 1) gw::DrawTerrainBoundaries(w, &fill_layer_);
   } else {
     fill_layer_ = terrain_layer_;
   }

@@ -123,6 +123,20 @@ void DrawTerrain(const GridWorld& world, uint64_t version, DrawList* out) {
   out->polylines.push_back(std::move(border));
 }
 
+void DrawTerrainBoundaries(const GridWorld& world, DrawList* out) {
+  const uint32_t dark = PackRgba(20, 20, 20, 220);
+  for (int y = 0; y < world.height; ++y) {
+    for (int x = 0; x < world.width; ++x) {
+      const int t = world.TerrainAt({x, y});
+      const float fx = static_cast<float>(x), fy = static_cast<float>(y);
+      if (x + 1 < world.width && world.TerrainAt({x + 1, y}) != t)
+        out->segments.push_back({{fx + 1, fy}, {fx + 1, fy + 1}, dark, 2.5f});
+      if (y + 1 < world.height && world.TerrainAt({x, y + 1}) != t)
+        out->segments.push_back({{fx, fy + 1}, {fx + 1, fy + 1}, dark, 2.5f});
+    }
+  }
+}
+
 void DrawScalarField(const GridWorld& world, const Eigen::VectorXd& values, const ColorScale& scale,
                      uint64_t version, DrawList* out) {
   if (values.size() != world.NumCells()) return;

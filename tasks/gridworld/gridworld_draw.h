@@ -36,6 +36,10 @@ uint32_t ContrastingText(uint32_t background);
 /// macro-cell boundaries when the world has them. `version` tags the field for caching.
 void DrawTerrain(const GridWorld& world, uint64_t version, engine::DrawList* out);
 
+/// Lines along the edges between cells of different terrain, so the terrain's regions stay
+/// visible under a reward or value heatmap.
+void DrawTerrainBoundaries(const GridWorld& world, engine::DrawList* out);
+
 /// One colour per cell from `values` (one per state) under `scale`.
 void DrawScalarField(const GridWorld& world, const Eigen::VectorXd& values, const ColorScale& scale,
                      uint64_t version, engine::DrawList* out);

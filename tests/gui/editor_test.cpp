@@ -3,12 +3,18 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "engine/solvers.h"
 #include "tasks/gridworld/gridworld_draw.h"
 #include "tasks/gridworld/gridworld_editor.h"
 
 namespace apprentice::tasks::gridworld {
 namespace {
+
+void EngineSegmentsAreUnitLength(const engine::DrawList& list) {
+  for (const auto& s : list.segments) EXPECT_FLOAT_EQ(std::abs(s.a.x - s.b.x) + std::abs(s.a.y - s.b.y), 1.0f);
+}
 
 GridWorld Small() {
   GridWorld w;
@@ -167,6 +173,15 @@ TEST(Draw, TerrainFieldMarkersAndArrows) {
   engine::DrawList sparse;
   DrawPolicyArrows(w, vi.greedy, 3, &sparse);
   EXPECT_LT(sparse.polygons.size(), 20u);
+}
+
+TEST(Draw, TerrainBoundariesOutlineTheRocks) {
+  engine::DrawList list;
+  DrawTerrainBoundaries(ToyNavigationWorld(), &list);
+  // the 4 × 4 rock block has 16 edges to grass; the path meets the grass along 9 + 5 edges
+  // (plus one more where the path column meets the goal); the goal meets grass once
+  EXPECT_GE(list.segments.size(), 16u);
+  EngineSegmentsAreUnitLength(list);
 }
 
 TEST(Draw, ColorScales) {

@@ -77,8 +77,13 @@ void ExpectMatchesGolden(const std::string& actual_path, const std::string& name
   SCOPED_TRACE(name);
   const std::string golden = kGoldens + "/" + name + ".png";
   if (std::getenv("APPRENTICE_UPDATE_GOLDENS")) {
-    fs::copy_file(actual_path, golden, fs::copy_options::overwrite_existing);
-    std::cerr << "updated " << golden << "\n";
+    // replace only goldens that no longer match, so timing text within tolerance causes no churn
+    auto a = apprentice::gui::ReadPng(actual_path);
+    auto e = apprentice::gui::ReadPng(golden);
+    if (!a.ok() || !e.ok() || apprentice::gui::CompareImages(*a, *e, kChannelThreshold).fraction > kMaxDifferingFraction) {
+      fs::copy_file(actual_path, golden, fs::copy_options::overwrite_existing);
+      std::cerr << "updated " << golden << "\n";
+    }
     return;
   }
   auto actual = apprentice::gui::ReadPng(actual_path);
