@@ -47,3 +47,8 @@ gtest_discover_tests(learner_tests DISCOVERY_TIMEOUT 60)
 add_executable(runner_tests engine/learners/learner_runner_test.cpp)
 target_link_libraries(runner_tests PRIVATE apprentice_learners apprentice_tasks GTest::gtest_main)
 gtest_discover_tests(runner_tests DISCOVERY_TIMEOUT 60)
+
+# the workbench: unit tests, headless screenshot tests (EGL) and a real window under Xvfb
+if(APPRENTICE_GUI)
+  add_subdirectory(gui)
+endif()
