@@ -130,6 +130,53 @@ void BM_MaxEnt2008_128_Horizon256_Run3(benchmark::State& state) {
 }
 BENCHMARK(BM_MaxEnt2008_128_Horizon256_Run3)->Unit(benchmark::kSecond)->Iterations(1);
 
+// ---- 512²: one Abbeel & Ng iteration (projection, the first RL call) and one causal MaxEnt
+// iteration, 32 × 32 macro-cells of 16 × 16 (k = 1024) ----
+const AbbeelNg& World512() {
+  static const AbbeelNg w = [] {
+    AbbeelNg a;
+    a.grid = gw::AbbeelNgWorld(1, 512, 16);
+    a.mdp = gw::BuildMdp(a.grid).value();
+    ln::TabularPlanner expert(a.mdp);
+    const auto br = expert.Solve(a.grid.true_weights, {}).value();
+    a.mu_expert = br.mu;
+    a.demos = engine::SampleTrajectories(a.mdp, *br.policy, 50, 512, 3);
+    return a;
+  }();
+  return w;
+}
+
+void BM_Projection512_FirstIteration(benchmark::State& state) {
+  const AbbeelNg& w = World512();
+  for (auto _ : state) {
+    state.PauseTiming();
+    ln::TabularPlanner planner(w.mdp);
+    ln::AbbeelNgOptions o;
+    o.epsilon = 1e-9;
+    auto learner = ln::AbbeelNgLearner::Create(planner, w.mu_expert, o).value();
+    if (!learner->Step({}).ok()) state.SkipWithError("π(0) failed");
+    state.ResumeTiming();
+    auto rec = learner->Step({});
+    if (!rec.ok()) state.SkipWithError("step failed");
+    else state.counters["evaluations"] = (*rec)->planner.sweeps;
+  }
+}
+BENCHMARK(BM_Projection512_FirstIteration)->Unit(benchmark::kSecond)->Iterations(1);
+
+void BM_MaxCausalEnt512_FirstIteration(benchmark::State& state) {
+  const AbbeelNg& w = World512();
+  for (auto _ : state) {
+    state.PauseTiming();
+    ln::MaxEntOptions o;
+    auto learner = ln::MaxEntLearner::Create(w.mdp, w.demos, o).value();
+    state.ResumeTiming();
+    auto rec = learner->Step({});
+    if (!rec.ok()) state.SkipWithError("step failed");
+    else state.counters["soft_evaluations"] = (*rec)->planner.sweeps;
+  }
+}
+BENCHMARK(BM_MaxCausalEnt512_FirstIteration)->Unit(benchmark::kSecond)->Iterations(1);
+
 // ---- ref_irl.py's problem: 128², slip 0.3, one-hot features, corner reward, γ = 0.99,
 // 50 demonstrations of 256 states, θ ~ U[0, 1], soft VI to 1e-6, 256-step visitation ----
 struct RefProblem {

@@ -109,7 +109,7 @@ std::string ProgressLine(const std::string& algo, const ln::IterationRecord& r) 
   std::ostringstream os;
   os << algo << " iteration " << r.iteration << ": " << r.objective_name << " " << r.objective;
   for (const auto& [k, v] : r.extras) os << ", " << k << " " << v;
-  if (r.planner.sweeps) os << ", planner " << r.planner.sweeps << " sweeps " << r.planner.seconds << " s";
+  if (r.planner.sweeps) os << ", planner " << r.planner.sweeps << " solves " << r.planner.seconds << " s";
   os << ", " << r.seconds << " s" << (r.converged ? " (converged)" : "") << "\n";
   return os.str();
 }

@@ -19,7 +19,7 @@ namespace apprentice::learners {
 
 /// What the planner (the "RL step") reported for one call. Thread contract: a value.
 struct PlannerStats {
-  int sweeps = 0;          ///< value-iteration sweeps (or planner expansions)
+  int sweeps = 0;          ///< value-iteration sweeps, or policy evaluations (policy iteration)
   double residual = 0.0;   ///< Bellman residual of the last sweep
   bool converged = false;
   double seconds = 0.0;    ///< wall time of the planning call, including μ evaluation
