@@ -45,14 +45,14 @@ Result<PolicyIterationResult> PolicyIteration(const engine::TabularMdp& mdp, con
   Eigen::VectorXd rpi(S);
   std::vector<double> q(A);
   PolicyIterationResult out;
-  // evaluations are loose (relative residual 1e-7) while the policy changes, exact (1e-13) once
+  // evaluations are loose (relative residual 1e-3) while the policy changes, exact (1e-13) once
   // it is stable; the improvement test then runs on exact values before PI may stop
   bool exact = false;
   for (int iter = 0; iter < 500; ++iter) {
     if (stop.stop_requested()) return Error{"cancelled"};
     for (engine::StateId s = 0; s < S; ++s) rpi[s] = mdp.IsTerminal(s) ? r.state[s] : r.At(s, pi[s], A);
     Result<Eigen::VectorXd> sol =
-        SolveSparse(PolicySystem(mdp, engine::Policy::Deterministic(pi, A)), rpi, v, exact ? 1e-13 : 1e-7);
+        SolveSparse(PolicySystem(mdp, engine::Policy::Deterministic(pi, A)), rpi, v, exact ? 1e-13 : 1e-3);
     if (!sol) return sol.error();
     v = std::move(*sol);
     ++out.evaluations;
