@@ -78,6 +78,7 @@ Result<SoftSolution> SoftPolicyIteration(const engine::TabularMdp& mdp, const en
   engine::Policy pi = engine::Policy::Stochastic(engine::SoftmaxRows(q));
   Eigen::VectorXd b(S);
   SoftSolution out;
+  double last_residual = std::numeric_limits<double>::infinity();
   for (int iter = 0; iter < 200; ++iter) {
     if (stop.stop_requested()) return Error{"cancelled"};
     for (engine::StateId s = 0; s < S; ++s) {
@@ -92,8 +93,10 @@ Result<SoftSolution> SoftPolicyIteration(const engine::TabularMdp& mdp, const en
       }
       b[s] = acc;
     }
-    // accurate enough for the residual test: relative 1e-2·tol/(1 + ‖V‖∞), within [1e-15, 1e-10]
-    const double rel = std::clamp(1e-2 * tolerance / (1.0 + v.cwiseAbs().maxCoeff()), 1e-15, 1e-10);
+    // inexact Newton: solve only as accurately as the last residual asks (relative
+    // 0.1·residual/(1 + ‖V‖∞), within [1e-15, 1e-3]); the stopping test below checks the V the
+    // solve returned, so looseness costs rounds, never correctness
+    const double rel = std::clamp(0.1 * std::min(last_residual, 1.0) / (1.0 + v.cwiseAbs().maxCoeff()), 1e-15, 1e-3);
     Result<Eigen::VectorXd> sol = SolveSparse(PolicySystem(mdp, pi), b, v, rel);
     if (!sol) return sol.error();
     v = std::move(*sol);
@@ -105,6 +108,7 @@ Result<SoftSolution> SoftPolicyIteration(const engine::TabularMdp& mdp, const en
     if (!std::isfinite(residual)) return Error{"soft policy iteration: the values are not finite"};
     pi = engine::Policy::Stochastic(engine::SoftmaxRows(q));
     out.residual = residual;
+    last_residual = residual;
     if (residual < tolerance) {
       out.values = std::move(v);
       out.policy = std::move(pi);
