@@ -45,19 +45,24 @@ Result<PolicyIterationResult> PolicyIteration(const engine::TabularMdp& mdp, con
   Eigen::VectorXd rpi(S);
   std::vector<double> q(A);
   PolicyIterationResult out;
-  // evaluations are loose (relative residual 1e-3) while the policy changes, exact (1e-13) once
-  // it is stable; the improvement test then runs on exact values before PI may stop
+  // evaluation accuracy follows the policy's motion: relative residual 1e-3 after a round that
+  // switched more than 1 % of the states (w moved far: values only need to point the way), 1e-7
+  // otherwise (small changes: loose values would cause spurious switches), and 1e-13 to confirm a
+  // stable policy; the improvement test runs on those exact values before PI may stop
   bool exact = false;
+  bool many_changes = false;
   for (int iter = 0; iter < 500; ++iter) {
     if (stop.stop_requested()) return Error{"cancelled"};
     for (engine::StateId s = 0; s < S; ++s) rpi[s] = mdp.IsTerminal(s) ? r.state[s] : r.At(s, pi[s], A);
     Result<Eigen::VectorXd> sol =
-        SolveSparse(PolicySystem(mdp, engine::Policy::Deterministic(pi, A)), rpi, v, exact ? 1e-13 : 1e-3);
+        SolveSparse(PolicySystem(mdp, engine::Policy::Deterministic(pi, A)), rpi, v,
+                    exact ? 1e-13 : (many_changes ? 1e-3 : 1e-7));
     if (!sol) return sol.error();
     v = std::move(*sol);
     ++out.evaluations;
     const double tie = tie_rel * (1.0 + v.cwiseAbs().maxCoeff());
     bool changed = false;
+    int switches = 0;
     double residual = 0.0;
     for (engine::StateId s = 0; s < S; ++s) {
       if (mdp.IsTerminal(s)) continue;
@@ -67,6 +72,7 @@ Result<PolicyIterationResult> PolicyIteration(const engine::TabularMdp& mdp, con
       if (q[pi[s]] < best - tie) {
         pi[s] = engine::TieBrokenArgmax(Eigen::Map<const Eigen::VectorXd>(q.data(), A), tie);
         changed = true;
+        ++switches;
       }
     }
     out.residual = residual;
@@ -75,6 +81,7 @@ Result<PolicyIterationResult> PolicyIteration(const engine::TabularMdp& mdp, con
       continue;
     }
     if (changed) exact = false;
+    many_changes = switches * 100 > S;
     if (!changed) {
       // the convention of every planner: the lowest action id within `tie` of the best
       for (engine::StateId s = 0; s < S; ++s) {

@@ -15,8 +15,8 @@ namespace apprentice::learners {
 /// How the planner solves for the optimal policy.
 enum class PlannerMethod {
   /// Howard's policy iteration warm-started from the previous call's policy: exact evaluation of
-  /// each policy by BiCGSTAB on (I − γP_π)V = r_π (relative residual 1e-3 while it changes, 1e-13
-  /// to confirm the last one), greedy improvement
+  /// each policy by BiCGSTAB on (I − γP_π)V = r_π (relative residual 1e-3 or 1e-7 while it changes,
+  /// 1e-13 to confirm the last one), greedy improvement
   /// that switches an action only when it gains more than the tie tolerance, until stable.
   /// Converges in a handful of evaluations when w changes little between calls.
   kPolicyIteration,
