@@ -63,6 +63,7 @@ add_library(apprentice_cli STATIC
   cli/args.cpp
   cli/commands.cpp
   cli/learn_commands.cpp
+  cli/png_plot.cpp
 )
 target_link_libraries(apprentice_cli PUBLIC apprentice_tasks apprentice_learners)
 add_executable(apprentice cli/main.cpp)

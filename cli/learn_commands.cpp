@@ -8,6 +8,7 @@
 #include <memory>
 #include <sstream>
 
+#include "cli/png_plot.h"
 #include "engine/json_io.h"
 #include "engine/learners/abbeel_ng.h"
 #include "engine/learners/maxent.h"
@@ -410,6 +411,50 @@ int ReproduceAbbeelNg(const Args& a, std::ostream& out, std::ostream& err) {
     fig4_mean << m << "," << v[0] << "," << v[1] << "," << v[2] << "," << v[3] << "\n";
     fig4_json.push_back(Json{{"trajectories", m}, {"irl_projection", v[0]}, {"mimic", v[1]},
                              {"macro_majority", v[2]}, {"macro_stochastic", v[3]}});
+  }
+  // the figures, drawn by Apprentice itself
+  if (runs > 0) {
+    PlotSpec p3;
+    p3.title = "Abbeel & Ng Fig. 3: distance to mu_E (" + std::to_string(size) + "x" + std::to_string(size) +
+               ", mean of " + std::to_string(runs) + " runs, scaled)";
+    p3.x_label = "iteration i";
+    p3.y_label = "||mu_E - mu||_2";
+    p3.log_y = true;
+    p3.legend_top = true;
+    const char* keys[4] = {"max_margin_t", "max_margin_mix", "projection_t", "projection_mix"};
+    const char* labels[4] = {"max-margin t(i)", "max-margin mixture", "projection t(i)", "projection mixture"};
+    const uint32_t colors[4] = {0xd62728, 0xff9896, 0x1f77b4, 0x9ec9e2};
+    for (int k = 0; k < 4; ++k) {
+      PlotSeries ser{labels[k], colors[k], {}, {}};
+      for (const auto& row : fig3_json) {
+        ser.x.push_back(row["iteration"].get<double>());
+        ser.y.push_back(row[keys[k]].get<double>());
+      }
+      p3.series.push_back(ser);
+    }
+    Check(WritePlotPng((dir / "fig3.png").string(), p3));
+  }
+  if (!counts.empty()) {
+    PlotSpec p4;
+    p4.title = "Abbeel & Ng Fig. 4: value / expert value (mean of " + std::to_string(fig4_runs) + " worlds)";
+    p4.x_label = "number of expert trajectories m";
+    p4.y_label = "value ratio";
+    p4.log_x = true;
+    p4.y_min = 0.0;
+    p4.y_max = 1.05;
+    const char* keys[4] = {"irl_projection", "mimic", "macro_majority", "macro_stochastic"};
+    const char* labels[4] = {"IRL (projection + mixing)", "mimic the expert", "macro-cell majority",
+                             "macro-cell stochastic"};
+    const uint32_t colors[4] = {0x1f77b4, 0x2ca02c, 0xd62728, 0x9467bd};
+    for (int k = 0; k < 4; ++k) {
+      PlotSeries ser{labels[k], colors[k], {}, {}};
+      for (const auto& row : fig4_json) {
+        ser.x.push_back(row["trajectories"].get<double>());
+        ser.y.push_back(row[keys[k]].get<double>());
+      }
+      p4.series.push_back(ser);
+    }
+    Check(WritePlotPng((dir / "fig4.png").string(), p4));
   }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   Json summary{{"experiment", "abbeel-ng"}, {"size", size},   {"macro", macro},

@@ -215,6 +215,11 @@ TEST_F(LearnCli, ReducedAbbeelNgReproduction) {
   EXPECT_LE(double(fig4[1]["irl_projection"]), 1.0 + 1e-9);
   EXPECT_TRUE(fs::exists(dir_ / "rep" / "fig3_distance.csv"));
   EXPECT_TRUE(fs::exists(dir_ / "rep" / "fig4_value_ratio.csv"));
+  for (const char* png : {"fig3.png", "fig4.png"}) {
+    const std::string bytes = Slurp(dir_ / "rep" / png);
+    ASSERT_GT(bytes.size(), 1000u) << png;
+    EXPECT_EQ(bytes.substr(1, 3), "PNG") << png;
+  }
 }
 
 }  // namespace
