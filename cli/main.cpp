@@ -14,7 +14,9 @@ int main(int argc, char** argv) {
   const bool has_gui_query = args.size() == 1 && args[0] == "--has-gui";
 #ifdef APPRENTICE_WITH_GUI
   if (has_gui_query) return 0;
-  if (!apprentice::cli::IsBatchInvocation(args)) return apprentice::gui::RunWorkbench(args);
+  // the workbench takes no arguments or options only ("--headless ..."); a word is a subcommand
+  const bool workbench = args.empty() || (args[0].rfind("--", 0) == 0 && !apprentice::cli::IsBatchInvocation(args));
+  if (workbench) return apprentice::gui::RunWorkbench(args);
 #else
   if (has_gui_query) return 1;
   if (args.empty()) {
