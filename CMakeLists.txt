@@ -58,6 +58,17 @@ add_library(apprentice_tasks STATIC
 )
 target_link_libraries(apprentice_tasks PUBLIC apprentice_engine)
 
+# tasks/parking_lot/: lot model, path features, Box2D car, OMPL planner, the learners' planner
+find_package(box2d REQUIRED)
+find_package(ompl REQUIRED)
+list(GET OMPL_LIBRARIES 0 APPRENTICE_OMPL_CORE_LIB)  # libompl.so only (see ../shared/TOOLCHAIN.md §3)
+add_library(apprentice_parking_lot STATIC
+  tasks/parking_lot/lot.cpp
+  tasks/parking_lot/features.cpp
+)
+target_include_directories(apprentice_parking_lot SYSTEM PUBLIC ${OMPL_INCLUDE_DIRS})
+target_link_libraries(apprentice_parking_lot PUBLIC apprentice_learners box2d::box2d ${APPRENTICE_OMPL_CORE_LIB})
+
 # the one executable: batch subcommands always; the workbench when APPRENTICE_GUI is on
 add_library(apprentice_cli STATIC
   cli/args.cpp
