@@ -65,6 +65,7 @@ list(GET OMPL_LIBRARIES 0 APPRENTICE_OMPL_CORE_LIB)  # libompl.so only (see ../s
 add_library(apprentice_parking_lot STATIC
   tasks/parking_lot/lot.cpp
   tasks/parking_lot/features.cpp
+  tasks/parking_lot/planner.cpp
 )
 target_include_directories(apprentice_parking_lot SYSTEM PUBLIC ${OMPL_INCLUDE_DIRS})
 target_link_libraries(apprentice_parking_lot PUBLIC apprentice_learners box2d::box2d ${APPRENTICE_OMPL_CORE_LIB})
