@@ -82,7 +82,8 @@ class FeatureObjective : public ob::OptimizationObjective {
     return ob::Cost(weights_.dot(map_.Compute(p)));
   }
   ob::Cost motionCostHeuristic(const ob::State* s1, const ob::State* s2) const override {
-    return ob::Cost(weights_[kLength] * space_.distance(s1, s2) / map_.scales().length);
+    // slightly below the true length term, so rounding never makes it inadmissible
+    return ob::Cost(0.999 * weights_[kLength] * space_.distance(s1, s2) / map_.scales().length);
   }
 
  private:

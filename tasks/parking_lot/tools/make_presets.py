@@ -41,11 +41,13 @@ def training():
     lanes = [lane([2.0, 9.0], [38.0, 9.0]), lane([36.5, 6.0], [36.5, 24.0]),
              lane([38.0, 21.0], [2.0, 21.0]), lane([3.5, 24.0], [3.5, 6.0])]
     (_, gx), = spots
+    sx = 5.0 + 2.8 * 3
     return lot("training", "40 x 30 m: two rows of parked cars, a central island, a one-way loop "
-               "(east along the south aisle, north, west along the north aisle, south); the goal is a "
-               "free spot in the north row, nose in.",
+               "(east along the south aisle, north, west along the north aisle, south); two goals: a "
+               "free spot in the north row and one in the south row behind the start, both nose in.",
                [[0, 0], [40, 0], [40, 30], [0, 30]], south + north + [island], lanes,
-               [4.0, 9.0, 0.0], [{"name": "north-6", "pose": [gx, 27.4, PI2]}])
+               [22.0, 9.0, 0.0], [{"name": "north-6", "pose": [gx, 27.4, PI2]},
+                                  {"name": "south-3", "pose": [round(sx, 3), 2.6, -PI2]}])
 
 
 def test_behind():

@@ -1,0 +1,128 @@
+#include "tasks/parking_lot/learning.h"
+
+#include <chrono>
+
+#include "engine/rng.h"
+
+namespace apprentice::tasks::parking {
+
+const std::vector<std::string>& StyleNames() {
+  static const std::vector<std::string> kNames{"nice", "sloppy", "reverse"};
+  return kNames;
+}
+
+Eigen::VectorXd StyleCost(const std::string& style) {
+  // length, reverse_length, cusps, curvature, curvature_change, proximity, misalignment, against_lane
+  Eigen::VectorXd c(kNumFeatures);
+  if (style == "nice") {
+    c << 1.0, 20.0, 2.0, 0.3, 0.3, 2.0, 2.0, 4.0;
+  } else if (style == "sloppy") {
+    c << 1.0, 3.0, 0.5, 0.0, 0.0, 0.0, 0.0, 0.0;
+  } else if (style == "reverse") {
+    c << 1.0, 0.2, 0.2, 0.2, 0.2, 3.0, 1.0, 0.0;
+  } else {
+    return {};
+  }
+  return c;
+}
+
+Result<std::vector<Demonstration>> RecordStyle(const LotPlanner& planner, const std::string& style,
+                                               const PlannerOptions& options) {
+  const Eigen::VectorXd c = StyleCost(style);
+  if (c.size() == 0) return Error{"unknown driving style \"" + style + "\" (nice, sloppy or reverse)"};
+  std::vector<Demonstration> demos;
+  for (int g = 0; g < static_cast<int>(planner.lot().goals.size()); ++g) {
+    PlannerOptions opt = options;
+    opt.goal = g;
+    Result<PlanResult> plan = planner.Plan(c, opt);
+    if (!plan) return plan.error();
+    if (plan->status != PlanStatus::kOk) return Error{style + ": " + plan->message};
+    demos.push_back(DriveAlong(planner.lot(), plan->path, style, g));
+  }
+  return demos;
+}
+
+Eigen::VectorXd DemonstrationFeatures(const FeatureMap& map, const std::vector<Demonstration>& demos) {
+  Eigen::VectorXd mu = Eigen::VectorXd::Zero(kNumFeatures);
+  for (const Demonstration& d : demos) mu += map.Compute(d.ToPath());
+  return demos.empty() ? mu : Eigen::VectorXd(mu / static_cast<double>(demos.size()));
+}
+
+Eigen::VectorXd CostFromReward(const Eigen::VectorXd& w, double length_floor) {
+  Eigen::VectorXd c = (-w).cwiseMax(0.0);
+  c[kLength] = std::max(c[kLength], length_floor);
+  return c;
+}
+
+ParkingLotPlanner::ParkingLotPlanner(const LotPlanner& planner, PlannerOptions options)
+    : planner_(planner), options_(options) {}
+
+const std::vector<std::string>& ParkingLotPlanner::FeatureNames() const { return parking::FeatureNames(); }
+
+Result<PlannedBehaviour> ParkingLotPlanner::PlanAll(const Eigen::VectorXd& c) const {
+  PlannedBehaviour b;
+  b.cost = c;
+  b.mu = Eigen::VectorXd::Zero(kNumFeatures);
+  for (int g = 0; g < static_cast<int>(planner_.lot().goals.size()); ++g) {
+    PlannerOptions opt = options_;
+    opt.goal = g;
+    Result<PlanResult> plan = planner_.Plan(c, opt);
+    if (!plan) return plan.error();
+    if (plan->status != PlanStatus::kOk) return Error{plan->message};
+    b.mu += plan->features;
+    b.plans.push_back(std::move(*plan));
+  }
+  b.mu /= static_cast<double>(b.plans.size());
+  return b;
+}
+
+Result<int> ParkingLotPlanner::Add(const Eigen::VectorXd& c) const {
+  Result<PlannedBehaviour> b = PlanAll(c);
+  if (!b) return b.error();
+  behaviours_.push_back(std::move(*b));
+  return static_cast<int>(behaviours_.size()) - 1;
+}
+
+Result<learners::BestResponse> ParkingLotPlanner::Solve(const Eigen::VectorXd& w, std::stop_token stop) {
+  if (stop.stop_requested()) return Error{"planning cancelled"};
+  if (w.size() != kNumFeatures) return Error{"reward weights of the wrong size for the parking lot"};
+  const auto started = std::chrono::steady_clock::now();
+  Result<int> index = Add(CostFromReward(w));
+  if (!index) return index.error();
+  const PlannedBehaviour& b = behaviours_[static_cast<size_t>(*index)];
+  learners::BestResponse out;
+  out.policy = std::make_shared<const engine::Policy>(engine::Policy::Deterministic({*index}, *index + 1));
+  out.mu = b.mu;
+  out.value = w.dot(b.mu);
+  for (const PlanResult& p : b.plans) out.stats.sweeps += p.iterations;
+  out.stats.converged = true;
+  out.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  return out;
+}
+
+Result<learners::BestResponse> ParkingLotPlanner::SolveLossAugmented(const Eigen::VectorXd&, const Eigen::VectorXd&,
+                                                                     std::stop_token) {
+  return Error{"Maximum Margin Planning is not offered for the parking lot yet (no loss-augmented planner)"};
+}
+
+Result<Eigen::VectorXd> ParkingLotPlanner::Evaluate(const engine::Policy& policy) {
+  if (policy.num_states() != 1 || !policy.IsDeterministic() || policy.Action(0) < 0 ||
+      policy.Action(0) >= static_cast<int>(behaviours_.size()))
+    return Error{last_error_.empty() ? "not a behaviour of this parking-lot planner" : last_error_};
+  return behaviours_[static_cast<size_t>(policy.Action(0))].mu;
+}
+
+engine::Policy ParkingLotPlanner::RandomBehaviour(uint64_t seed) const {
+  engine::Rng rng(seed);
+  Eigen::VectorXd c(kNumFeatures);
+  for (int k = 0; k < kNumFeatures; ++k) c[k] = rng.Uniform();
+  c[kLength] = std::max(c[kLength], 0.1);
+  Result<int> index = Add(c);
+  if (!index) {
+    last_error_ = "the random initial behaviour could not be planned: " + index.error().message;
+    return engine::Policy::Deterministic({0}, 1);  // Evaluate reports the failure
+  }
+  return engine::Policy::Deterministic({*index}, *index + 1);
+}
+
+}  // namespace apprentice::tasks::parking
