@@ -77,8 +77,9 @@ add_library(apprentice_cli STATIC
   cli/args.cpp
   cli/commands.cpp
   cli/learn_commands.cpp
+  cli/parking_commands.cpp
 )
-target_link_libraries(apprentice_cli PUBLIC apprentice_tasks apprentice_learners)
+target_link_libraries(apprentice_cli PUBLIC apprentice_tasks apprentice_learners apprentice_parking_lot)
 add_executable(apprentice cli/main.cpp)
 target_link_libraries(apprentice PRIVATE apprentice_cli)
 

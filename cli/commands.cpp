@@ -12,6 +12,7 @@
 #include "cli/args.h"
 #include "cli/command.h"
 #include "cli/learn_commands.h"
+#include "cli/parking_commands.h"
 #include "engine/json_io.h"
 #include "engine/solvers.h"
 #include "engine/trajectory.h"
@@ -370,6 +371,7 @@ const std::map<std::string, Command>& Commands() {
   static const std::map<std::string, Command> commands = [] {
     std::map<std::string, Command> all = FoundationCommands();
     AddLearnCommands(all);
+    AddParkingCommands(all);
     return all;
   }();
   return commands;

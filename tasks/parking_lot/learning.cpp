@@ -126,3 +126,54 @@ engine::Policy ParkingLotPlanner::RandomBehaviour(uint64_t seed) const {
 }
 
 }  // namespace apprentice::tasks::parking
+
+#include "engine/learners/abbeel_ng.h"
+
+namespace apprentice::tasks::parking {
+
+Result<StyleReport> LearnStyle(const LotPlanner& training, const std::string& style,
+                               const std::vector<Demonstration>& demos,
+                               const std::vector<const LotPlanner*>& tests,
+                               const StyleExperimentOptions& options) {
+  if (demos.empty()) return Error{style + ": no demonstrations"};
+  const auto started = std::chrono::steady_clock::now();
+  StyleReport report;
+  report.style = style;
+  report.mu_demo = DemonstrationFeatures(training.features(), demos);
+  ParkingLotPlanner planner(training, options.learn_planner);
+  learners::AbbeelNgOptions ang;
+  ang.method = learners::AbbeelNgMethod::kProjection;
+  ang.epsilon = options.epsilon;
+  ang.max_iterations = options.learner_iterations;
+  ang.seed = options.seed;
+  auto learner = learners::AbbeelNgLearner::Create(planner, report.mu_demo, ang);
+  if (!learner) return learner.error();
+  std::stop_source never;
+  if (Status st = learners::RunToCompletion(**learner, never.get_token()); !st)
+    return Error{style + ": learning failed: " + st.error().message};
+  const learners::LearnedResult learned = (*learner)->Learned();
+  report.iterations = static_cast<int>((*learner)->History().size()) - 1;
+  report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  if (learned.closest_single < 0) return Error{style + ": the learner found no behaviour"};
+  const auto& policy = learned.policies[static_cast<size_t>(learned.closest_single)];
+  const PlannedBehaviour& best = planner.Behaviours()[static_cast<size_t>(policy->Action(0))];
+  report.cost = best.cost;
+  report.mu_learned = best.mu;
+  report.distance = (report.mu_demo - best.mu).norm();
+  report.mix_distance = (report.mu_demo - learned.mu_mix).norm();
+  // the reward weights of that behaviour: the record of the iteration that planned it
+  report.weights = learned.weights;
+  for (const auto& rec : (*learner)->History())
+    if (rec->mu.size() && (rec->mu - best.mu).norm() == 0.0 && rec->weights.size()) report.weights = rec->weights;
+  for (const LotPlanner* test : tests) {
+    ParkingLotPlanner tp(*test, options.test_planner);
+    TestLotPlan t;
+    t.lot = test->lot().name;
+    t.learned = tp.PlanAll(report.cost);
+    t.expert = tp.PlanAll(StyleCost(style));
+    report.tests.push_back(std::move(t));
+  }
+  return report;
+}
+
+}  // namespace apprentice::tasks::parking

@@ -77,3 +77,44 @@ class ParkingLotPlanner final : public learners::Planner {
 };
 
 }  // namespace apprentice::tasks::parking
+
+namespace apprentice::tasks::parking {
+
+/// The style experiment's budget. Thread contract: a value.
+struct StyleExperimentOptions {
+  int learner_iterations = 20;     ///< Abbeel & Ng projection iterations after π(0)
+  double epsilon = 1e-3;           ///< the projection method's stopping margin
+  PlannerOptions learn_planner;    ///< the RL step's budget in the training lot
+  PlannerOptions test_planner;     ///< planning in the test lots
+  uint64_t seed = 1;               ///< π(0)'s random cost
+};
+
+/// One test lot's plan under the learned cost, beside the hidden style cost's own plan there.
+struct TestLotPlan {
+  std::string lot;
+  Result<PlannedBehaviour> learned{Error{"not planned"}};
+  Result<PlannedBehaviour> expert{Error{"not planned"}};
+};
+
+/// What learning one style produced. Thread contract: a value.
+struct StyleReport {
+  std::string style;
+  Eigen::VectorXd mu_demo;          ///< μ_E of the training-lot demonstrations
+  Eigen::VectorXd weights;          ///< the w of the behaviour closest to μ_E
+  Eigen::VectorXd cost;             ///< the planner cost of that behaviour
+  Eigen::VectorXd mu_learned;       ///< its μ in the training lot
+  double distance = 0.0;            ///< ‖μ_E − μ_learned‖
+  double mix_distance = 0.0;        ///< min over the mixture of the behaviours found
+  int iterations = 0;               ///< learner iterations run
+  double seconds = 0.0;             ///< the learning run's wall time
+  std::vector<TestLotPlan> tests;
+};
+
+/// Learns from `demos` (recorded in `training`'s lot) with Abbeel & Ng's projection method, then
+/// plans each test lot under the learned cost (and under the style's hidden cost, for reference).
+Result<StyleReport> LearnStyle(const LotPlanner& training, const std::string& style,
+                               const std::vector<Demonstration>& demos,
+                               const std::vector<const LotPlanner*>& tests,
+                               const StyleExperimentOptions& options);
+
+}  // namespace apprentice::tasks::parking
