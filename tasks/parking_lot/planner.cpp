@@ -174,21 +174,30 @@ Result<PlanResult> LotPlanner::Plan(const Eigen::VectorXd& c, const PlannerOptio
   ss.setPlanner(std::make_shared<og::BITstar>(si, "kBITstar"));
   ss.setup();
 
-  int count = 0;
-  const int limit = options.iterations;
-  ob::PlannerTerminationCondition ptc([&count, limit] { return ++count > limit; });
-  ob::PlannerStatus status = options.time_limit > 0
-                                 ? ss.solve(ob::plannerOrTerminationCondition(
-                                       ptc, ob::timedPlannerTerminationCondition(options.time_limit)))
-                                 : ss.solve(ptc);
+  // one budget of iterations; without an exact solution, up to `extra_budgets` more (BIT* goes on
+  // from its tree), all under the one wall-clock limit when there is one
+  int count = 0, used = 0;
+  int limit = options.iterations;
+  ob::PlannerTerminationCondition ptc([&count, &limit] { return ++count > limit; });
+  ob::PlannerTerminationCondition timed =
+      options.time_limit > 0 ? ob::timedPlannerTerminationCondition(options.time_limit)
+                             : ob::PlannerTerminationCondition([] { return false; });
+  ob::PlannerStatus status;
+  for (int budget = 0; budget <= options.extra_budgets; ++budget) {
+    count = 0;
+    status = ss.solve(ob::plannerOrTerminationCondition(ptc, timed));
+    used += std::min(count, limit);
+    if (status == ob::PlannerStatus::EXACT_SOLUTION || timed()) break;
+  }
 
   PlanResult out;
-  out.iterations = std::min(count, limit);
+  out.iterations = used;
   if (status != ob::PlannerStatus::EXACT_SOLUTION) {
     out.status = PlanStatus::kNoPath;
     out.message = "no collision-free path from the start to goal " + std::to_string(options.goal) +
-                  " within " + std::to_string(out.iterations) +
-                  " planner iterations (the goal may be unreachable: is the spot enclosed, or too "
+                  " within " + std::to_string(out.iterations) + " planner iterations" +
+                  (options.time_limit > 0 ? " or " + std::to_string(options.time_limit) + " s" : std::string()) +
+                  " (the goal may be unreachable: is the spot enclosed, or too "
                   "tight for the car's turning radius?)";
     out.seconds = Seconds(started);
     return out;

@@ -28,6 +28,7 @@ namespace apprentice::tasks::parking {
 /// Planning budget and sampling. Thread contract: a value.
 struct PlannerOptions {
   int iterations = 1500;        ///< BIT* iterations (the counting termination condition); > 0
+  int extra_budgets = 3;        ///< without an exact solution, go on for up to this many more budgets
   double time_limit = 0.0;      ///< > 0: also stop after this many seconds (not deterministic)
   uint32_t seed = 1;            ///< OMPL's global seed, set before anything is built; > 0
   double sample_step = 0.25;    ///< metres between feature samples along an edge; > 0
