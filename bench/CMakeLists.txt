@@ -1,3 +1,7 @@
 find_package(benchmark REQUIRED)
 add_executable(apprentice_bench solvers_bench.cpp)
 target_link_libraries(apprentice_bench PRIVATE apprentice_tasks benchmark::benchmark)
+
+add_executable(parking_lot_bench parking_lot_bench.cpp)
+target_link_libraries(parking_lot_bench PRIVATE apprentice_parking_lot benchmark::benchmark)
+target_compile_definitions(parking_lot_bench PRIVATE APPRENTICE_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
