@@ -59,6 +59,8 @@ class LotPlanner {
   /// Builds the collision checker and the distance field (resolution in metres).
   explicit LotPlanner(const Lot& lot, double field_resolution = 0.2);
   ~LotPlanner();
+  LotPlanner(const LotPlanner&) = delete;  // features_ points into checker_
+  LotPlanner& operator=(const LotPlanner&) = delete;
 
   /// A path from the lot's start to goal `options.goal` minimising c·φ(path) (every c_k ≥ 0,
   /// c_length > 0). Invalid input (a wrong-size or negative weight, a bad option, an invalid lot)

@@ -154,6 +154,22 @@ TEST(ParkingDemonstrations, ShippedStylesLoadAndDiffer) {
   EXPECT_GT(mu["sloppy"][kProximity], mu["nice"][kProximity]);
 }
 
+// determinism end to end: planning (seeded, iteration-bounded) and driving (Box2D) regenerate the
+// shipped recording bit for bit
+TEST(ParkingDemonstrations, ShippedRecordingRegeneratesBitIdentically) {
+  const Lot lot = *LoadLot(kAssets + "training.json");
+  const LotPlanner planner(lot);
+  PlannerOptions opt;
+  opt.iterations = 4000;  // parking-record's default
+  Result<std::vector<Demonstration>> fresh = RecordStyle(planner, "reverse", opt);
+  ASSERT_TRUE(fresh.ok()) << fresh.error().message;
+  const auto shipped = LoadDemonstrations(kAssets + "demos-reverse.json", lot);
+  ASSERT_TRUE(shipped.ok());
+  ASSERT_EQ(fresh->size(), shipped->size());
+  for (size_t i = 0; i < fresh->size(); ++i)
+    EXPECT_EQ(HashDemonstration((*fresh)[i]), HashDemonstration((*shipped)[i])) << "goal " << i;
+}
+
 TEST(ParkingDemonstrations, FilesRoundTripAndRejectLeavingTheLot) {
   const Lot lot = OpenLot(false);
   Demonstration d;
