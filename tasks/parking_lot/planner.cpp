@@ -69,7 +69,8 @@ class FeatureObjective : public ob::OptimizationObjective {
                    Eigen::VectorXd weights, double step)
       : ob::OptimizationObjective(si), space_(space), map_(map), weights_(std::move(weights)), step_(step) {
     description_ = "weighted path features";
-    // a lower bound: every feature is ≥ 0, and length ≥ the Reeds–Shepp distance
+    // a lower bound: every feature is ≥ 0, and length ≥ the straight-line distance (cheaper
+    // than the Reeds–Shepp distance, which costs trigonometry in every BIT* queue update)
     setCostToGoHeuristic([this](const ob::State* s, const ob::Goal* goal) {
       const auto* g = goal->as<ob::GoalState>();
       return motionCostHeuristic(s, g->getState());
@@ -83,7 +84,9 @@ class FeatureObjective : public ob::OptimizationObjective {
   }
   ob::Cost motionCostHeuristic(const ob::State* s1, const ob::State* s2) const override {
     // slightly below the true length term, so rounding never makes it inadmissible
-    return ob::Cost(0.999 * weights_[kLength] * space_.distance(s1, s2) / map_.scales().length);
+    const auto* a = s1->as<ob::SE2StateSpace::StateType>();
+    const auto* b = s2->as<ob::SE2StateSpace::StateType>();
+    return ob::Cost(0.999 * weights_[kLength] * std::hypot(a->getX() - b->getX(), a->getY() - b->getY()) / map_.scales().length);
   }
 
  private:

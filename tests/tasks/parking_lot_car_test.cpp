@@ -151,7 +151,7 @@ TEST(ParkingDemonstrations, ShippedStylesLoadAndDiffer) {
   EXPECT_EQ(mu["nice"][kReverseLength], 0.0);
   EXPECT_GT(mu["reverse"][kReverseLength], 0.02);
   EXPECT_GT(mu["nice"][kLength], mu["sloppy"][kLength]);
-  EXPECT_GT(mu["sloppy"][kProximity], mu["nice"][kProximity]);
+  EXPECT_GT(mu["sloppy"][kAgainstLane], 100 * mu["nice"][kAgainstLane]);  // backs up against the loop
 }
 
 // determinism end to end: planning (seeded, iteration-bounded) and driving (Box2D) regenerate the
