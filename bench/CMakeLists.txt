@@ -4,6 +4,7 @@ target_link_libraries(apprentice_bench PRIVATE apprentice_tasks benchmark::bench
 
 add_executable(learners_bench learners_bench.cpp)
 target_link_libraries(learners_bench PRIVATE apprentice_learners apprentice_tasks benchmark::benchmark)
+target_compile_definitions(learners_bench PRIVATE APPRENTICE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 add_executable(parking_lot_bench parking_lot_bench.cpp)
 target_link_libraries(parking_lot_bench PRIVATE apprentice_parking_lot benchmark::benchmark)
