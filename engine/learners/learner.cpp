@@ -2,6 +2,22 @@
 
 namespace apprentice::learners {
 
+LearnedResult SinglePolicyResult(Eigen::VectorXd weights, bool converged,
+                                 std::shared_ptr<const engine::Policy> policy,
+                                 const Eigen::VectorXd& mu) {
+  LearnedResult out;
+  out.weights = std::move(weights);
+  out.converged = converged;
+  if (policy) {
+    out.policies = {std::move(policy)};
+    out.policy_mu = {mu};
+    out.lambda = Eigen::VectorXd::Ones(1);
+    out.mu_mix = mu;
+    out.closest_single = 0;
+  }
+  return out;
+}
+
 Status RunToCompletion(Learner& learner, std::stop_token stop,
                        const std::function<void(const IterationRecord&)>& on_record) {
   while (!learner.Done()) {

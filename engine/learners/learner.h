@@ -61,6 +61,12 @@ struct LearnedResult {
   bool converged = false;
 };
 
+/// The result of a learner whose behaviour is one policy (MaxEnt, MMP): λ = (1), μ_mix = μ.
+/// `policy` may be null (nothing planned yet): then only the weights are set.
+LearnedResult SinglePolicyResult(Eigen::VectorXd weights, bool converged,
+                                 std::shared_ptr<const engine::Policy> policy,
+                                 const Eigen::VectorXd& mu);
+
 /// A stepwise learner. Thread contract: not thread safe; one thread (the learner thread) calls
 /// every method. Records it returns are immutable and may be handed to other threads.
 class Learner {

@@ -383,17 +383,7 @@ Result<std::shared_ptr<const IterationRecord>> MaxEntLearner::Step(std::stop_tok
 }
 
 LearnedResult MaxEntLearner::Learned() const {
-  LearnedResult out;
-  out.weights = last_theta_.size() ? last_theta_ : theta_;
-  out.converged = converged_;
-  if (last_policy_) {
-    out.policies = {last_policy_};
-    out.policy_mu = {last_mu_};
-    out.lambda = Eigen::VectorXd::Ones(1);
-    out.mu_mix = last_mu_;
-    out.closest_single = 0;
-  }
-  return out;
+  return SinglePolicyResult(last_theta_.size() ? last_theta_ : theta_, converged_, last_policy_, last_mu_);
 }
 
 }  // namespace apprentice::learners

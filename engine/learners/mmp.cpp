@@ -105,17 +105,7 @@ Result<std::shared_ptr<const IterationRecord>> MmpLearner::Step(std::stop_token 
 }
 
 LearnedResult MmpLearner::Learned() const {
-  LearnedResult out;
-  out.weights = best_w_.size() ? best_w_ : w_;
-  out.converged = margins_met_;
-  if (best_policy_) {
-    out.policies = {best_policy_};
-    out.policy_mu = {best_mu_};
-    out.lambda = Eigen::VectorXd::Ones(1);
-    out.mu_mix = best_mu_;
-    out.closest_single = 0;
-  }
-  return out;
+  return SinglePolicyResult(best_w_.size() ? best_w_ : w_, margins_met_, best_policy_, best_mu_);
 }
 
 }  // namespace apprentice::learners
