@@ -5,6 +5,7 @@
 #include <set>
 
 #include "engine/rng.h"
+#include "engine/hash.h"
 
 namespace apprentice::tasks::gridworld {
 
@@ -196,12 +197,9 @@ uint64_t Digest(const GridWorld& world) {
   j.erase("description");
   j["world"].erase("true_weights");
   const std::string text = j["world"].dump();
-  uint64_t h = 1469598103934665603ULL;  // FNV-1a
-  for (unsigned char c : text) {
-    h ^= c;
-    h *= 1099511628211ULL;
-  }
-  return h;
+  engine::Fnv1a hash;
+  hash.AddBytes(text);
+  return hash.Value();
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -7,6 +7,8 @@
 #include <cstring>
 #include <numbers>
 
+#include "engine/hash.h"
+
 namespace apprentice::tasks::parking {
 namespace {
 
@@ -264,18 +266,13 @@ Demonstration DriveAlong(const Lot& lot, const Path& reference, const std::strin
 }
 
 uint64_t HashDemonstration(const Demonstration& demo) {
-  uint64_t h = 1469598103934665603ull;
-  auto mix = [&](double d) {
-    uint64_t bits;
-    std::memcpy(&bits, &d, sizeof bits);
-    h = (h ^ bits) * 1099511628211ull;
-  };
+  engine::Fnv1a hash;
   for (const DemoSample& s : demo.samples) {
     for (double v : {s.t, s.pose.x, s.pose.y, s.pose.theta, s.speed, s.controls.throttle, s.controls.brake,
                      s.controls.steer, s.controls.reverse ? 1.0 : 0.0, s.collision ? 1.0 : 0.0})
-      mix(v);
+      hash.AddDouble(v);
   }
-  return h;
+  return hash.Value();
 }
 
 // ---- files ----

@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "engine/hash.h"
 #include "engine/visitation.h"
 #include "tests/engine/test_mdps.h"
 
@@ -74,17 +75,17 @@ TEST(SampleTrajectories, AreDeterministicForASeed) {
   const auto a = SampleTrajectories(mdp, pi, 5, 40, 99);
   const auto b = SampleTrajectories(mdp, pi, 5, 40, 99);
   const auto c = SampleTrajectories(mdp, pi, 5, 40, 100);
-  uint64_t ha = 1469598103934665603ULL, hc = ha;
+  engine::Fnv1a ha, hc;
   for (size_t i = 0; i < a.size(); ++i) {
     EXPECT_EQ(a[i].states, b[i].states);
     EXPECT_EQ(a[i].actions, b[i].actions);
-    for (StateId s : a[i].states) ha = (ha ^ static_cast<uint64_t>(s)) * 1099511628211ULL;
-    for (StateId s : c[i].states) hc = (hc ^ static_cast<uint64_t>(s)) * 1099511628211ULL;
+    for (StateId s : a[i].states) ha.AddWord(static_cast<uint64_t>(s));
+    for (StateId s : c[i].states) hc.AddWord(static_cast<uint64_t>(s));
   }
-  EXPECT_NE(ha, hc);
+  EXPECT_NE(ha.Value(), hc.Value());
   // determinism hash: the same streams on every build and platform (xoshiro256**, no std
   // distributions); a change here means saved seeds no longer reproduce old runs
-  EXPECT_EQ(ha, kExpectedRolloutHash);
+  EXPECT_EQ(ha.Value(), kExpectedRolloutHash);
 }
 
 TEST(SampleTrajectory, StopsAtATerminalState) {

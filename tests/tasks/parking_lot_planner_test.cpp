@@ -8,6 +8,7 @@
 #include <cstring>
 #include <numbers>
 
+#include "engine/hash.h"
 #include "tasks/parking_lot/planner.h"
 
 namespace apprentice::tasks::parking {
@@ -29,19 +30,10 @@ Eigen::VectorXd Weights(std::initializer_list<double> w) {
 }
 
 uint64_t HashPath(const Path& p) {
-  uint64_t h = 1469598103934665603ull;
-  auto mix = [&](double d) {
-    uint64_t bits;
-    std::memcpy(&bits, &d, sizeof bits);
-    h = (h ^ bits) * 1099511628211ull;
-  };
-  for (const PathSample& s : p) {
-    mix(s.pose.x);
-    mix(s.pose.y);
-    mix(s.pose.theta);
-    mix(s.reverse ? 1.0 : 0.0);
-  }
-  return h;
+  engine::Fnv1a hash;
+  for (const PathSample& s : p)
+    for (double v : {s.pose.x, s.pose.y, s.pose.theta, s.reverse ? 1.0 : 0.0}) hash.AddDouble(v);
+  return hash.Value();
 }
 
 TEST(ParkingPlanner, ReedsSheppCurveOfAStraightLine) {
