@@ -55,6 +55,7 @@ add_library(apprentice_learners STATIC
   engine/learners/maxent.cpp
   engine/learners/mmp.cpp
   engine/learners/mwal.cpp
+  engine/learners/metrics.cpp
 )
 target_link_libraries(apprentice_learners PUBLIC apprentice_engine)
 

@@ -32,6 +32,7 @@ add_library(apprentice_gui STATIC
   render/draw_list_renderer.cpp
   views/panels.cpp
   views/plots.cpp
+  views/learning_plots.cpp
   views/scene_view.cpp
   ${font_source}
 )

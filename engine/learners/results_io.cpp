@@ -171,4 +171,15 @@ Result<LearningRun> LoadLearningRun(const std::string& path) {
   return run;
 }
 
+// Placeholder until the CSV export lands.
+std::string IterationRecordsCsv(const std::vector<std::string>&, const Eigen::VectorXd&,
+                                const std::vector<std::shared_ptr<const IterationRecord>>&) {
+  return "iteration\n";
+}
+
+Status SaveIterationRecordsCsv(const std::string&, const std::vector<std::string>&, const Eigen::VectorXd&,
+                               const std::vector<std::shared_ptr<const IterationRecord>>&) {
+  return Error{"CSV export is not implemented yet"};
+}
+
 }  // namespace apprentice::learners

@@ -43,4 +43,15 @@ Result<LearningRun> LoadLearningRun(const std::string& path);
 /// One record as JSON (also the CLI's per-iteration progress object).
 engine::Json IterationRecordToJson(const IterationRecord& record);
 
+/// The iteration records as CSV, one row per iteration: iteration, objective name and value,
+/// ‖μ_E − μ_i‖, seconds, converged, the extras, then w_<feature>, mu_<feature>, mu_bar_<feature>
+/// columns (empty cells where a record has none). A header row names every column.
+std::string IterationRecordsCsv(const std::vector<std::string>& feature_names,
+                                const Eigen::VectorXd& mu_expert,
+                                const std::vector<std::shared_ptr<const IterationRecord>>& history);
+/// Writes IterationRecordsCsv atomically.
+Status SaveIterationRecordsCsv(const std::string& path, const std::vector<std::string>& feature_names,
+                               const Eigen::VectorXd& mu_expert,
+                               const std::vector<std::shared_ptr<const IterationRecord>>& history);
+
 }  // namespace apprentice::learners

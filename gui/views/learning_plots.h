@@ -1,0 +1,55 @@
+#pragma once
+// Live plots of a learning run, drawn with ImDrawList (ImPlot is not packaged in Debian): the
+// feature-space picture of apprenticeship learning (Abbeel & Ng 2004, Fig. 1/2: μ_E, every μ_i,
+// the projection method's μ̄ trail, the convex hull of the μ_i and the margin) and convergence
+// curves. Each plot draws its own small option row (feature choice / PCA, log scale) and fills the
+// content width and `height` pixels. ImGui calls only (UI thread); the histories are the learner
+// runner's immutable records, read without locking.
+
+#include <Eigen/Core>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "engine/learners/learner.h"
+
+namespace apprentice::gui {
+
+using RecordList = std::vector<std::shared_ptr<const learners::IterationRecord>>;
+
+/// What the feature-space plot shows; kept by the caller between frames.
+struct FeatureSpaceOptions {
+  bool pca = false;   ///< a 2-D PCA of all μ's (and μ_E) instead of two chosen features
+  int feature_x = 0;  ///< the two features shown when !pca
+  int feature_y = 1;
+  bool hull = true;   ///< the convex hull of the μ_i (projected)
+  bool trail = true;  ///< the μ̄ trail (records that carry mu_bar)
+  bool margin = true; ///< the distance from μ_E to the nearest point it is compared with
+};
+
+/// Feature space: μ_E as a star, μ_0..μ_selected as numbered dots (the selected one ringed), the μ̄
+/// trail, the hull, the margin. Only records up to and including index `selected` are drawn, so a
+/// timeline slider replays the picture; `selected` < 0 draws all of them.
+void FeatureSpacePlot(const char* id, const std::vector<std::string>& feature_names,
+                      const Eigen::VectorXd& mu_expert, const RecordList& history, int selected,
+                      FeatureSpaceOptions& options, float height);
+
+struct ConvergenceOptions {
+  bool log_scale = true;
+};
+
+/// One learning run on a convergence plot.
+struct RunSeries {
+  std::string label;             ///< e.g. the learner's name (legend)
+  const RecordList* history = nullptr;
+  Eigen::VectorXd mu_expert;     ///< for ‖μ_E − μ_i‖ and ‖μ_E − μ̄_i‖
+  unsigned int color = 0;        ///< ImU32; 0: a palette colour by index
+};
+
+/// Convergence against iteration: each run's objective (margin t_i, hinge, gradient norm, …, named
+/// by the records) and ‖μ_E − μ_i‖ (and ‖μ_E − μ̄_i‖ when present), linear or log scale, with a
+/// vertical line at iteration `selected` of the first run (< 0: none).
+void ConvergencePlot(const char* id, const std::vector<RunSeries>& runs, int selected,
+                     ConvergenceOptions& options, float height);
+
+}  // namespace apprentice::gui
