@@ -123,7 +123,9 @@ Status WritePlotPng(const std::string& path, const PlotSpec& spec) {
   }
   c.Line(left, bottom, right, bottom, ink, 2);
   c.Line(left, top, left, bottom, ink, 2);
-  c.Text(left, 16, spec.title, ink, 2);
+  // the title starts over the plot area, moved left as far as the margin when it would not fit
+  const double title_x = std::max(8.0, std::min<double>(left, spec.width - 8 - c.TextWidth(spec.title)));
+  c.Text(title_x, 16, spec.title, ink, 2);
   c.Text((left + right) / 2.0 - c.TextWidth(spec.x_label) / 2.0, spec.height - 30, spec.x_label, ink);
   c.Text(8, (top + bottom) / 2.0 + c.TextWidth(spec.y_label) / 2.0, spec.y_label, ink, 2, true);
 
