@@ -41,6 +41,8 @@ add_executable(learner_tests
 )
 target_link_libraries(learner_tests PRIVATE apprentice_learners apprentice_tasks GTest::gtest_main)
 target_include_directories(learner_tests PRIVATE ${PROJECT_SOURCE_DIR})
+# learned-behaviour metrics and the iteration-records CSV
+target_sources(learner_tests PRIVATE engine/learners/metrics_test.cpp engine/learners/results_io_csv_test.cpp)
 gtest_discover_tests(learner_tests DISCOVERY_TIMEOUT 60)
 
 # the learner thread (also built and run under ThreadSanitizer by ./build.sh test)

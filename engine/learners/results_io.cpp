@@ -1,5 +1,8 @@
 #include "engine/learners/results_io.h"
 
+#include <algorithm>
+#include <charconv>
+
 namespace apprentice::learners {
 namespace {
 
@@ -171,15 +174,78 @@ Result<LearningRun> LoadLearningRun(const std::string& path) {
   return run;
 }
 
-// Placeholder until the CSV export lands.
-std::string IterationRecordsCsv(const std::vector<std::string>&, const Eigen::VectorXd&,
-                                const std::vector<std::shared_ptr<const IterationRecord>>&) {
-  return "iteration\n";
+namespace {
+
+// RFC 4180: a field holding a comma, a quote or a line break is quoted, quotes doubled
+std::string CsvField(const std::string& text) {
+  if (text.find_first_of(",\"\r\n") == std::string::npos) return text;
+  std::string out = "\"";
+  for (char c : text) {
+    if (c == '"') out += '"';
+    out += c;
+  }
+  return out + '"';
 }
 
-Status SaveIterationRecordsCsv(const std::string&, const std::vector<std::string>&, const Eigen::VectorXd&,
-                               const std::vector<std::shared_ptr<const IterationRecord>>&) {
-  return Error{"CSV export is not implemented yet"};
+// the shortest text that reads back as the same double (std::to_chars round-trips exactly)
+void AppendNumber(std::string& out, double v) {
+  char buf[32];
+  const auto [end, ec] = std::to_chars(buf, buf + sizeof buf, v);
+  out.append(buf, ec == std::errc() ? end : buf);
+}
+
+// one cell per feature: the vector's values, or empty cells when it has none (or the wrong size)
+void AppendVector(std::string& row, const Eigen::VectorXd& v, size_t k) {
+  for (size_t i = 0; i < k; ++i) {
+    row += ',';
+    if (static_cast<size_t>(v.size()) == k) AppendNumber(row, v[static_cast<Eigen::Index>(i)]);
+  }
+}
+
+}  // namespace
+
+std::string IterationRecordsCsv(const std::vector<std::string>& feature_names, const Eigen::VectorXd& mu_expert,
+                                const std::vector<std::shared_ptr<const IterationRecord>>& history) {
+  // the extras' columns: every name any record carries, in order of first appearance
+  std::vector<std::string> extras;
+  for (const auto& r : history)
+    for (const auto& [name, value] : r->extras)
+      if (std::find(extras.begin(), extras.end(), name) == extras.end()) extras.push_back(name);
+  const size_t k = feature_names.size();
+  std::string csv = "iteration,objective_name,objective,mu_distance,seconds,converged";
+  for (const std::string& name : extras) csv += ',' + CsvField(name);
+  for (const char* prefix : {"w_", "mu_", "mu_bar_"})
+    for (const std::string& f : feature_names) csv += ',' + CsvField(prefix + f);
+  csv += '\n';
+  for (const auto& r : history) {
+    csv += std::to_string(r->iteration);
+    csv += ',' + CsvField(r->objective_name) + ',';
+    AppendNumber(csv, r->objective);
+    csv += ',';
+    if (r->mu.size() && r->mu.size() == mu_expert.size()) AppendNumber(csv, (mu_expert - r->mu).norm());
+    csv += ',';
+    AppendNumber(csv, r->seconds);
+    csv += r->converged ? ",1" : ",0";
+    for (const std::string& name : extras) {
+      csv += ',';
+      for (const auto& [key, value] : r->extras)
+        if (key == name) {
+          AppendNumber(csv, value);
+          break;
+        }
+    }
+    AppendVector(csv, r->weights, k);
+    AppendVector(csv, r->mu, k);
+    AppendVector(csv, r->mu_bar, k);
+    csv += '\n';
+  }
+  return csv;
+}
+
+Status SaveIterationRecordsCsv(const std::string& path, const std::vector<std::string>& feature_names,
+                               const Eigen::VectorXd& mu_expert,
+                               const std::vector<std::shared_ptr<const IterationRecord>>& history) {
+  return engine::WriteFileAtomic(path, IterationRecordsCsv(feature_names, mu_expert, history));
 }
 
 }  // namespace apprentice::learners

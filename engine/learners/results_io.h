@@ -43,9 +43,13 @@ Result<LearningRun> LoadLearningRun(const std::string& path);
 /// One record as JSON (also the CLI's per-iteration progress object).
 engine::Json IterationRecordToJson(const IterationRecord& record);
 
-/// The iteration records as CSV, one row per iteration: iteration, objective name and value,
-/// ‖μ_E − μ_i‖, seconds, converged, the extras, then w_<feature>, mu_<feature>, mu_bar_<feature>
-/// columns (empty cells where a record has none). A header row names every column.
+/// The iteration records as CSV, one row per iteration: iteration, objective_name, objective,
+/// mu_distance (‖μ_E − μ_i‖₂), seconds, converged (1/0), one column per extra (every name any
+/// record carries, in order of first appearance), then w_<feature>, mu_<feature>,
+/// mu_bar_<feature> columns; empty cells where a record has no such value. A header row names
+/// every column. Numbers are the shortest text that reads back as the same double
+/// (std::to_chars); fields holding a comma, quote or line break are quoted (RFC 4180); lines end
+/// with LF. An empty history gives the header alone.
 std::string IterationRecordsCsv(const std::vector<std::string>& feature_names,
                                 const Eigen::VectorXd& mu_expert,
                                 const std::vector<std::shared_ptr<const IterationRecord>>& history);
