@@ -12,6 +12,7 @@
 #include "engine/json_io.h"
 #include "engine/learners/abbeel_ng.h"
 #include "engine/learners/maxent.h"
+#include "engine/learners/metrics.h"
 #include "engine/learners/mmp.h"
 #include "engine/learners/mwal.h"
 #include "engine/learners/results_io.h"
@@ -160,6 +161,7 @@ int Learn(const Args& a, std::ostream& out, std::ostream& err) {
   run.learned = s.learner->Learned();
   run.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   Check(ln::SaveLearningRun(out_path, run));
+  if (a.Has("csv")) Check(ln::SaveIterationRecordsCsv(a.Get("csv"), run.feature_names, run.mu_expert, run.history));
   const ln::IterationRecord& last = *run.history.back();
   Json summary{{"written", out_path},
                {"algorithm", run.algorithm},
@@ -195,11 +197,11 @@ int Evaluate(const Args& a, std::ostream& out, std::ostream& err) {
       throw CommandError{result_path + ": a policy does not match the scenario's states and actions"};
   const double scale = 1.0 - mdp.gamma;
 
-  // exact feature expectations of the mixture (drawn once at t = 0): Σ λ_j μ(π_j)
-  Eigen::VectorXd mu_mix = Eigen::VectorXd::Zero(mdp.num_features());
-  for (size_t j = 0; j < run.learned.policies.size(); ++j)
-    mu_mix += run.learned.lambda[static_cast<Eigen::Index>(j)] *
-              Unwrap(engine::FeatureExpectations(mdp, *run.learned.policies[j])) * scale;
+  // exact feature expectations of the mixture (drawn once at t = 0), the distances and, with true
+  // weights, the value difference and the policy agreement (engine/learners/metrics.h)
+  auto metrics = ln::ComputeMetrics(mdp, run.mu_expert, run.learned, world.true_weights, /*scaled=*/true);
+  if (!metrics.ok()) throw CommandError{result_path + ": " + metrics.error().message};
+  const ln::LearnedMetrics& m = *metrics;
   const int single = run.learned.closest_single >= 0 ? run.learned.closest_single : 0;
   const Eigen::VectorXd mu_single =
       Unwrap(engine::FeatureExpectations(mdp, *run.learned.policies[static_cast<size_t>(single)])) * scale;
@@ -208,25 +210,22 @@ int Evaluate(const Args& a, std::ostream& out, std::ostream& err) {
               {"algorithm", run.algorithm},
               {"scaled", true},
               {"components", static_cast<int>(run.learned.policies.size())},
-              {"distance_to_demonstrations", (mu_mix - run.mu_expert).norm()},
+              {"distance_to_demonstrations", m.mu_distance_l2},
+              {"mu_distance_linf", m.mu_distance_linf},
               {"closest_single", single},
               {"closest_single_distance_to_demonstrations", (mu_single - run.mu_expert).norm()}};
-  if (world.true_weights.size()) {
+  if (m.has_truth) {
     const Eigen::VectorXd& w = world.true_weights;
-    engine::ValueIterationOptions o;
-    o.tolerance = 1e-10;
-    const engine::Reward r = engine::LinearReward(mdp, w);
-    const engine::ValueIterationResult expert = engine::SolveValueIteration(mdp, r, o);
-    const Eigen::VectorXd mu_expert = Unwrap(engine::FeatureExpectations(mdp, expert.greedy)) * scale;
-    const double expert_value = w.dot(mu_expert);
-    const double learned_value = w.dot(mu_mix);
-    report["true_value_expert"] = expert_value;
-    report["true_value_learned"] = learned_value;
+    report["true_value_expert"] = m.value_expert;
+    report["true_value_learned"] = m.value_learned;
     report["true_value_closest_single"] = w.dot(mu_single);
-    report["value_ratio"] = expert_value != 0.0 ? learned_value / expert_value : 0.0;
-    report["distance_to_expert"] = (mu_mix - mu_expert).norm();
-    err << "true value (scaled): learned mixture " << learned_value << ", expert " << expert_value
-        << ", feature-expectation distance to the expert " << (mu_mix - mu_expert).norm() << "\n";
+    report["value_ratio"] = m.value_expert != 0.0 ? m.value_learned / m.value_expert : 0.0;
+    report["value_difference"] = m.value_difference;
+    report["policy_agreement"] = m.policy_agreement;
+    report["distance_to_expert"] = (m.mu_mix - m.mu_optimal).norm();
+    err << "true value (scaled): learned mixture " << m.value_learned << ", expert " << m.value_expert
+        << ", feature-expectation distance to the expert " << (m.mu_mix - m.mu_optimal).norm()
+        << ", policy agreement " << m.policy_agreement << "\n";
   } else {
     err << "the scenario has no true weights: only feature-expectation distances are reported\n";
   }
@@ -485,7 +484,8 @@ void AddLearnCommands(std::map<std::string, Command>& commands) {
                            {"seed", "N", "seed (random initial policy, sampling)", "0"},
                            {"rate", "R", "MaxEnt: Adam step size; MMP: r in alpha_t = r/sqrt(t)", "0.1"},
                            {"lambda", "L", "MMP: L2 regulariser (slack weight C = 1/L)", "0.01"},
-                           {"out", "R", "result file to write", "", true}}),
+                           {"out", "R", "result file to write", "", true},
+                           {"csv", "FILE", "also write the iteration records as CSV"}}),
               Learn});
   commands.emplace(
       "evaluate",

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cmath>
 #include <cstdlib>
@@ -72,7 +73,8 @@ int CountLines(const std::string& text, const std::string& needle) {
 
 TEST_F(LearnCli, ProjectionRunWritesAResultThatEvaluates) {
   MakeWorld();
-  const ExecResult learn = Exec("learn --scenario s.json --demos d.json --algo projection --iterations 6 --out r.json");
+  const ExecResult learn =
+      Exec("learn --scenario s.json --demos d.json --algo projection --iterations 6 --out r.json --csv r.csv");
   ASSERT_EQ(learn.code, 0) << learn.err;
   EXPECT_EQ(CountLines(learn.err, "projection iteration"), 7);  // iteration 0 (π(0)) + 6
   const auto summary = nlohmann::json::parse(learn.out);
@@ -90,6 +92,11 @@ TEST_F(LearnCli, ProjectionRunWritesAResultThatEvaluates) {
     lambda_sum += l;
   }
   EXPECT_NEAR(lambda_sum, 1.0, 1e-9);
+  // the CSV: a header and one row per iteration, the margin column equal to the JSON's
+  const std::string csv = Slurp(dir_ / "r.csv");
+  EXPECT_EQ(csv.rfind("iteration,objective_name,objective,mu_distance,seconds,converged,", 0), 0u) << csv.substr(0, 200);
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 8);
+  EXPECT_NE(csv.find("\n6,margin,"), std::string::npos);
 
   const ExecResult eval = Exec("evaluate --scenario s.json --result r.json");
   ASSERT_EQ(eval.code, 0) << eval.err;
@@ -101,6 +108,16 @@ TEST_F(LearnCli, ProjectionRunWritesAResultThatEvaluates) {
   EXPECT_NEAR(double(report["distance_to_demonstrations"]), double(summary["mix_distance"]), 1e-9);
   EXPECT_GE(double(report["closest_single_distance_to_demonstrations"]),
             double(report["distance_to_demonstrations"]) - 1e-12);
+  // the learned-behaviour metrics: ‖·‖∞ between ‖·‖₂/√k and ‖·‖₂ (k = 16), the value difference
+  // is the value gap, the agreement a fraction
+  const double l2 = report["distance_to_demonstrations"], linf = report["mu_distance_linf"];
+  EXPECT_LE(linf, l2 + 1e-12);
+  EXPECT_GE(linf, l2 / 4.0 - 1e-12);
+  EXPECT_NEAR(double(report["value_difference"]),
+              double(report["true_value_expert"]) - double(report["true_value_learned"]), 1e-12);
+  EXPECT_GE(double(report["value_difference"]), -1e-9);
+  EXPECT_GE(double(report["policy_agreement"]), 0.0);
+  EXPECT_LE(double(report["policy_agreement"]), 1.0);
 }
 
 TEST_F(LearnCli, SameSeedSameResult) {
