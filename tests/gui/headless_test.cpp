@@ -2,10 +2,7 @@
 // against tests/golden within a tolerance, semantic checks of the JSON report, script errors with
 // line numbers) and the GLFW window under xvfb-run. Nothing is skipped: no EGL, no Xvfb = failure.
 //
-// Tolerance: a pixel differs when a colour channel differs by more than kChannelThreshold (of 255);
-// a screenshot fails when more than kMaxDifferingFraction of its pixels differ. On failure the
-// actual image and a diff image (<name>.diff.png: differing pixels magenta) are left in the test's
-// output folder. APPRENTICE_UPDATE_GOLDENS=1 copies the actual screenshots over the goldens.
+// Tolerance and golden updates (APPRENTICE_UPDATE_GOLDENS=1): golden.h.
 
 #include <gtest/gtest.h>
 
@@ -16,6 +13,7 @@
 #include <set>
 #include <string>
 
+#include "golden.h"
 #include "gui/image_io.h"
 #include "tasks/gridworld/gridworld.h"
 
@@ -24,8 +22,7 @@ using nlohmann::json;
 
 namespace {
 
-constexpr int kChannelThreshold = 24;
-constexpr double kMaxDifferingFraction = 0.002;
+using apprentice::gui::testing::kChannelThreshold;  // tolerances: golden.h
 
 const std::string kExe = APPRENTICE_EXE;
 const std::string kScripts = APPRENTICE_TEST_SCRIPTS;
@@ -74,33 +71,7 @@ int RockCells(const json& cells) {
 }
 
 void ExpectMatchesGolden(const std::string& actual_path, const std::string& name) {
-  SCOPED_TRACE(name);
-  const std::string golden = kGoldens + "/" + name + ".png";
-  if (std::getenv("APPRENTICE_UPDATE_GOLDENS")) {
-    // replace only goldens that no longer match, so timing text within tolerance causes no churn
-    auto a = apprentice::gui::ReadPng(actual_path);
-    auto e = apprentice::gui::ReadPng(golden);
-    if (!a.ok() || !e.ok() || apprentice::gui::CompareImages(*a, *e, kChannelThreshold).fraction > kMaxDifferingFraction) {
-      fs::copy_file(actual_path, golden, fs::copy_options::overwrite_existing);
-      std::cerr << "updated " << golden << "\n";
-    }
-    return;
-  }
-  auto actual = apprentice::gui::ReadPng(actual_path);
-  ASSERT_TRUE(actual.ok()) << actual.error().message;
-  auto expected = apprentice::gui::ReadPng(golden);
-  ASSERT_TRUE(expected.ok()) << expected.error().message
-                             << " (create it: APPRENTICE_UPDATE_GOLDENS=1 ctest -R Goldens, then look at it)";
-  const auto diff = apprentice::gui::CompareImages(*actual, *expected, kChannelThreshold);
-  ASSERT_TRUE(diff.same_size) << actual->width << "x" << actual->height << " vs golden " << expected->width << "x"
-                              << expected->height;
-  if (diff.fraction > kMaxDifferingFraction) {
-    const std::string diff_path = fs::path(actual_path).replace_extension(".diff.png").string();
-    (void)apprentice::gui::WritePng(diff_path, diff.diff);
-    ADD_FAILURE() << diff.differing << " pixels (" << diff.fraction * 100 << " %) differ by more than "
-                  << kChannelThreshold << " (max " << diff.max_difference << "); allowed "
-                  << kMaxDifferingFraction * 100 << " %. Actual: " << actual_path << ", diff: " << diff_path;
-  }
+  apprentice::gui::testing::ExpectMatchesGolden(actual_path, kGoldens, name);
 }
 
 TEST(Headless, SmokeRunWritesScreenshotAndReport) {
