@@ -32,6 +32,7 @@ add_library(apprentice_gui STATIC
   render/draw_list_renderer.cpp
   views/panels.cpp
   views/plots.cpp
+  views/plot_math.cpp
   views/learning_plots.cpp
   views/scene_view.cpp
   ${font_source}
@@ -40,3 +41,5 @@ target_include_directories(apprentice_gui PUBLIC ${PROJECT_SOURCE_DIR} PRIVATE /
 target_link_libraries(apprentice_gui
   PUBLIC apprentice_tasks
   PRIVATE PkgConfig::IMGUI glfw OpenGL::OpenGL OpenGL::EGL Threads::Threads ${CMAKE_DL_LIBS})
+# the learning plots: Wolfe's min-norm point for the margin to the hull (engine/learners)
+target_link_libraries(apprentice_gui PUBLIC apprentice_learners)

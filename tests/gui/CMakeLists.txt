@@ -2,6 +2,8 @@
 # (EGL off-screen, and GLFW under xvfb-run) and compare screenshots with tests/golden/*.png.
 add_executable(gui_unit_tests editor_test.cpp gui_unit_test.cpp views_smoke_test.cpp)
 target_link_libraries(gui_unit_tests PRIVATE apprentice_gui PkgConfig::IMGUI GTest::gtest_main)
+# the learning plots' mathematics (no GL)
+target_sources(gui_unit_tests PRIVATE plot_math_test.cpp)
 gtest_discover_tests(gui_unit_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(gui_headless_tests headless_test.cpp)
@@ -12,4 +14,17 @@ target_compile_definitions(gui_headless_tests PRIVATE
   APPRENTICE_GOLDEN_DIR="${PROJECT_SOURCE_DIR}/tests/golden"
   APPRENTICE_TEST_OUT="${CMAKE_CURRENT_BINARY_DIR}/out")
 add_dependencies(gui_headless_tests apprentice)
+target_sources(gui_headless_tests PRIVATE golden.cpp)  # the golden comparison (golden.h)
 gtest_discover_tests(gui_headless_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+
+# the learning plots on a real learning history (Abbeel & Ng on the 32 × 32 world), rendered
+# off-screen through EGL and compared with tests/golden/learning-plots-*.png
+find_package(OpenGL REQUIRED COMPONENTS OpenGL)
+add_executable(gui_plot_tests learning_plots_test.cpp golden.cpp)
+target_include_directories(gui_plot_tests PRIVATE /usr/include/imgui/backends)
+target_link_libraries(gui_plot_tests PRIVATE apprentice_gui PkgConfig::IMGUI OpenGL::OpenGL GTest::gtest_main)
+target_compile_definitions(gui_plot_tests PRIVATE
+  APPRENTICE_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets"
+  APPRENTICE_GOLDEN_DIR="${PROJECT_SOURCE_DIR}/tests/golden"
+  APPRENTICE_TEST_OUT="${CMAKE_CURRENT_BINARY_DIR}/out")
+gtest_discover_tests(gui_plot_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
