@@ -8,7 +8,6 @@
 #include <cstdio>
 #include <string>
 
-#include "engine/learners/min_norm_point.h"
 #include "gui/views/plot_math.h"
 
 namespace apprentice::gui {
@@ -76,7 +75,8 @@ float RichText(ImDrawList* dl, ImVec2 pos, ImU32 col, const std::string& s) {
   float x = pos.x, glyph_x0 = x, glyph_x1 = x;
   size_t i = 0;
   while (i < s.size()) {
-    if (s[i] == '_' && i + 1 < s.size()) {
+    if (s[i] == '\\' && i + 1 < s.size()) ++i;  // an escaped character stands for itself
+    else if (s[i] == '_' && i + 1 < s.size()) {
       size_t begin = i + 1, end;
       if (s[begin] == '{') {
         end = s.find('}', begin);
@@ -112,6 +112,16 @@ float RichText(ImDrawList* dl, ImVec2 pos, ImU32 col, const std::string& s) {
 }
 
 float RichWidth(const std::string& s) { return RichText(nullptr, ImVec2(0, 0), 0, s); }
+
+// data (feature names, run labels, objective names) inside a RichText label: '_' and '\\' literal
+std::string Escaped(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    if (c == '_' || c == '\\') out += '\\';
+    out += c;
+  }
+  return out;
+}
 
 std::string ShortLabel(const std::string& name) {
   const auto colon = name.find(':');
@@ -358,14 +368,10 @@ void FeatureSpacePlot(const char* id, const std::vector<std::string>& feature_na
     if (usable(history[last]->mu_bar)) {
       foot = history[last]->mu_bar, has_foot = true, foot_is_mu_bar = true;
     } else {
-      std::vector<int> cols;
+      std::vector<Eigen::VectorXd> mus;
       for (int i = 0; i <= last; ++i)
-        if (history[i] && usable(history[i]->mu)) cols.push_back(i);
-      if (!cols.empty()) {
-        Eigen::MatrixXd diffs(k, static_cast<Eigen::Index>(cols.size()));
-        for (size_t j = 0; j < cols.size(); ++j) diffs.col(static_cast<Eigen::Index>(j)) = mu_expert - history[cols[j]]->mu;
-        if (auto mnp = learners::MinNormPoint(diffs); mnp.ok()) foot = mu_expert - mnp->point, has_foot = true;
-      }
+        if (history[i] && usable(history[i]->mu)) mus.push_back(history[i]->mu);
+      if (auto nearest = pm::NearestHullPoint(mus, mu_expert); nearest.ok()) foot = *nearest, has_foot = true;
     }
   }
   const bool draw_margin = options.margin && has_foot;
@@ -404,8 +410,8 @@ void FeatureSpacePlot(const char* id, const std::vector<std::string>& feature_na
     std::snprintf(xlabel, sizeof xlabel, "PC1 (%.0f %% var)", e[0]);
     std::snprintf(ylabel, sizeof ylabel, "PC2 (%.0f %% var)", e[1]);
   } else {
-    std::snprintf(xlabel, sizeof xlabel, "μ %s", ShortLabel(names[fx]).c_str());
-    std::snprintf(ylabel, sizeof ylabel, "μ %s", ShortLabel(names[fy]).c_str());
+    std::snprintf(xlabel, sizeof xlabel, "μ %s", Escaped(ShortLabel(names[fx])).c_str());
+    std::snprintf(ylabel, sizeof ylabel, "μ %s", Escaped(ShortLabel(names[fy])).c_str());
   }
 
   // data range over the whole run (scrubbing the timeline keeps the view), equal aspect
@@ -645,6 +651,7 @@ void ConvergencePlot(const char* id, const std::vector<RunSeries>& runs, int sel
     int run;
     LineStyle style;
     std::vector<std::pair<double, double>> xy;  // iteration, value
+    bool same_as_objective = false;             // a ‖μ_E − μ̄_i‖ curve equal to its run's objective
   };
   std::vector<Curve> curves;
   std::vector<std::string> objective_names;
@@ -652,8 +659,8 @@ void ConvergencePlot(const char* id, const std::vector<RunSeries>& runs, int sel
   double x_lo = INFINITY, x_hi = -INFINITY;
   for (size_t r = 0; r < runs.size(); ++r) {
     if (!runs[r].history) continue;
-    Curve obj{static_cast<int>(r), LineStyle::kSolid, {}}, dmu{static_cast<int>(r), LineStyle::kDashed, {}},
-        dbar{static_cast<int>(r), LineStyle::kDotted, {}};
+    Curve obj{static_cast<int>(r), LineStyle::kSolid, {}, false}, dmu{static_cast<int>(r), LineStyle::kDashed, {}, false},
+        dbar{static_cast<int>(r), LineStyle::kDotted, {}, false};
     const Eigen::VectorXd& e = runs[r].mu_expert;
     for (const auto& rec : *runs[r].history) {
       if (!rec) continue;
@@ -666,16 +673,25 @@ void ConvergencePlot(const char* id, const std::vector<RunSeries>& runs, int sel
           std::find(objective_names.begin(), objective_names.end(), rec->objective_name) == objective_names.end())
         objective_names.push_back(rec->objective_name);
     }
-    // Abbeel & Ng's margin t(i) is ‖μ_E − μ̄‖ of the same record: one curve, named twice
-    const bool same = !dbar.xy.empty() && dbar.xy.size() == obj.xy.size() &&
-                      std::equal(dbar.xy.begin(), dbar.xy.end(), obj.xy.begin(), [](const auto& u, const auto& v) {
-                        return u.first == v.first && std::abs(u.second - v.second) <= 1e-9 * std::max(1.0, std::abs(v.second));
-                      });
-    if (same) dbar.xy.clear(), bar_is_objective = true;
-    any_mu |= !dmu.xy.empty(), any_bar |= !dbar.xy.empty();
+    // Abbeel & Ng's margin t(i) is ‖μ_E − μ̄‖ of the same record
+    dbar.same_as_objective = !dbar.xy.empty() && dbar.xy.size() == obj.xy.size() &&
+                             std::equal(dbar.xy.begin(), dbar.xy.end(), obj.xy.begin(), [](const auto& u, const auto& v) {
+                               return u.first == v.first &&
+                                      std::abs(u.second - v.second) <= 1e-9 * std::max(1.0, std::abs(v.second));
+                             });
+    any_mu |= !dmu.xy.empty();
     for (Curve* c : {&obj, &dmu, &dbar})
       if (!c->xy.empty()) curves.push_back(std::move(*c));
   }
+  // when every ‖μ_E − μ̄_i‖ curve is its run's objective, it is one curve named twice
+  bar_is_objective = std::any_of(curves.begin(), curves.end(), [](const Curve& c) { return c.style == LineStyle::kDotted; }) &&
+                     std::all_of(curves.begin(), curves.end(), [](const Curve& c) {
+                       return c.style != LineStyle::kDotted || c.same_as_objective;
+                     });
+  if (bar_is_objective)
+    curves.erase(std::remove_if(curves.begin(), curves.end(), [](const Curve& c) { return c.style == LineStyle::kDotted; }),
+                 curves.end());
+  any_bar = std::any_of(curves.begin(), curves.end(), [](const Curve& c) { return c.style == LineStyle::kDotted; });
   if (curves.empty()) {
     dl->AddRectFilled(origin, ImVec2(origin.x + width, origin.y + canvas_h), pal.plot_bg);
     dl->AddText(ImVec2(origin.x + 8, origin.y + 8), pal.faint, "convergence: no iterations yet");
@@ -711,13 +727,13 @@ void ConvergencePlot(const char* id, const std::vector<RunSeries>& runs, int sel
     for (size_t r = 0; r < runs.size(); ++r) {
       if (!runs[r].history) continue;
       const ImU32 c = color_of(static_cast<int>(r));
-      L.Item(font * 0.8f, runs[r].label.empty() ? "run " + std::to_string(r + 1) : runs[r].label, pal.text,
+      L.Item(font * 0.8f, runs[r].label.empty() ? "run " + std::to_string(r + 1) : Escaped(runs[r].label), pal.text,
              [&](ImVec2 a, ImVec2 b) { dl->AddRectFilled(ImVec2(a.x, a.y + 4), ImVec2(b.x, b.y - 4), c); });
     }
     std::string obj = "objective";
     if (!objective_names.empty()) {
       obj += " (";
-      for (size_t i = 0; i < objective_names.size(); ++i) obj += (i ? ", " : "") + objective_names[i];
+      for (size_t i = 0; i < objective_names.size(); ++i) obj += (i ? ", " : "") + Escaped(objective_names[i]);
       obj += ")";
     }
     if (bar_is_objective) obj += " = ‖μ_E − μ\xCC\x84_i‖";

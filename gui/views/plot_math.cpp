@@ -6,6 +6,8 @@
 #include <cstdio>
 #include <numeric>
 
+#include "engine/learners/min_norm_point.h"
+
 namespace apprentice::gui::plot {
 
 Range DataRange(const std::vector<double>& values) {
@@ -204,6 +206,18 @@ std::vector<int> ConvexHull(const std::vector<Eigen::Vector2d>& points) {
   hull.resize(h - 1);  // the last point repeats the first
   if (hull.size() == 2 && hull[0] == hull[1]) hull.resize(1);
   return hull;
+}
+
+Result<Eigen::VectorXd> NearestHullPoint(const std::vector<Eigen::VectorXd>& points, const Eigen::VectorXd& target) {
+  if (points.empty()) return Error{"the hull of no points"};
+  Eigen::MatrixXd diffs(target.size(), static_cast<Eigen::Index>(points.size()));
+  for (size_t j = 0; j < points.size(); ++j) {
+    if (points[j].size() != target.size()) return Error{"hull points of another size than the target"};
+    diffs.col(static_cast<Eigen::Index>(j)) = target - points[j];
+  }
+  auto mnp = learners::MinNormPoint(diffs);
+  if (!mnp.ok()) return mnp.error();
+  return Eigen::VectorXd(target - mnp->point);
 }
 
 }  // namespace apprentice::gui::plot

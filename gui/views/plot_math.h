@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "engine/result.h"
+
 namespace apprentice::gui::plot {
 
 /// A closed interval [lo, hi] of data values.
@@ -72,5 +74,10 @@ Pca2 FitPca2(const std::vector<Eigen::VectorXd>& points, const Eigen::VectorXd& 
 /// from the lowest-x (then lowest-y) point; collinear and duplicate points are dropped. Fewer than
 /// three distinct points give those points (0, 1 or 2 indices); all collinear gives the two ends.
 std::vector<int> ConvexHull(const std::vector<Eigen::Vector2d>& points);
+
+/// The point of conv{points} nearest to `target`, in full dimension (Wolfe's min-norm point of
+/// {target − p_j}, engine/learners/min_norm_point.h): the foot of the margin segment for learners
+/// whose records carry no μ̄. Fails on an empty set or points of another size.
+Result<Eigen::VectorXd> NearestHullPoint(const std::vector<Eigen::VectorXd>& points, const Eigen::VectorXd& target);
 
 }  // namespace apprentice::gui::plot

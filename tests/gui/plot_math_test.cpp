@@ -197,5 +197,24 @@ TEST(Ranges, DataRangePaddingAndEqualAspect) {
   EXPECT_EQ(SmallestPositive({0.0, -1.0}), 0.0);
 }
 
+TEST(NearestHullPoint, FullDimensionalFootOfTheMargin) {
+  // the unit square's corners in the z = 0 plane of R^3; the target above (2, 0.5, 1): the nearest
+  // hull point is the edge point (1, 0.5, 0), at distance √2
+  const std::vector<Eigen::VectorXd> square = {Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(1, 0, 0),
+                                               Eigen::Vector3d(1, 1, 0), Eigen::Vector3d(0, 1, 0)};
+  auto foot = NearestHullPoint(square, Eigen::Vector3d(2, 0.5, 1));
+  ASSERT_TRUE(foot.ok()) << foot.error().message;
+  EXPECT_NEAR((*foot - Eigen::Vector3d(1, 0.5, 0)).norm(), 0.0, 1e-9);
+  // above the interior: straight down; a single point: itself
+  foot = NearestHullPoint(square, Eigen::Vector3d(0.25, 0.75, -3));
+  ASSERT_TRUE(foot.ok());
+  EXPECT_NEAR((*foot - Eigen::Vector3d(0.25, 0.75, 0)).norm(), 0.0, 1e-9);
+  foot = NearestHullPoint({Eigen::Vector3d(1, 2, 3)}, Eigen::Vector3d(0, 0, 0));
+  ASSERT_TRUE(foot.ok());
+  EXPECT_EQ(*foot, Eigen::Vector3d(1, 2, 3));
+  EXPECT_FALSE(NearestHullPoint({}, Eigen::Vector3d(0, 0, 0)).ok());
+  EXPECT_FALSE(NearestHullPoint(square, Eigen::Vector2d(0, 0)).ok());
+}
+
 }  // namespace
 }  // namespace apprentice::gui::plot
