@@ -773,7 +773,11 @@ void ConvergencePlot(const char* id, const std::vector<RunSeries>& runs, int sel
   for (double v = std::ceil(x_lo / xstep) * xstep; v <= x_hi + 1e-9; v += xstep) xt.push_back(v);
   std::vector<std::string> xl;
   for (double v : xt) xl.push_back(pm::FormatTick(v, 1.0));
-  const auto x_of = [&](double v) { return static_cast<float>(p0.x + (v - x_lo) / (x_hi - x_lo) * (p1.x - p0.x)); };
+  // the first and last iterations sit 8 px inside the frame, so their markers show whole
+  const float inset = 8.0f;
+  const auto x_of = [&](double v) {
+    return static_cast<float>(p0.x + inset + (v - x_lo) / (x_hi - x_lo) * (p1.x - p0.x - 2.0f * inset));
+  };
   const auto y_axis = [&](double a) { return static_cast<float>(p1.y - (a - a_lo) / (a_hi - a_lo) * (p1.y - p0.y)); };
 
   Legend legend{dl, origin.x + 4.0f, origin.x + width - 4.0f, origin.y + 2.0f, origin.x + 4.0f, line, true};
@@ -830,7 +834,7 @@ void ConvergencePlot(const char* id, const std::vector<RunSeries>& runs, int sel
   if (hovered) {
     const ImVec2 m = ImGui::GetIO().MousePos;
     if (m.x >= p0.x && m.x <= p1.x && m.y >= p0.y && m.y <= p1.y) {
-      const double it = std::round(x_lo + (m.x - p0.x) / (p1.x - p0.x) * (x_hi - x_lo));
+      const double it = std::clamp(std::round(x_lo + (m.x - p0.x - inset) / (p1.x - p0.x - 2.0f * inset) * (x_hi - x_lo)), x_lo, x_hi);
       dl->AddLine(ImVec2(x_of(it), p0.y), ImVec2(x_of(it), p1.y), WithAlpha(pal.text, 90), 1.0f);
       std::string tip;
       char buf[200];

@@ -318,5 +318,67 @@ TEST_F(LearningPlots, HoveringShowsTooltips) {
   EXPECT_GT(found_convergence, 0) << "no tooltip over the convergence curves";
 }
 
+// degenerate inputs draw something sensible and never crash: no records, one record, one feature,
+// no features, a selection past the end, a missing history, objectives that are all zero (log
+// scale falls back to linear); the frame with one record is kept as edge-cases.png for a look
+TEST_F(LearningPlots, DegenerateInputsDraw) {
+  ApplyTheme(false);
+  auto one = std::make_shared<learners::IterationRecord>();
+  one->iteration = 0;
+  one->objective_name = "grad_norm";
+  one->objective = 0.0;
+  one->mu = Eigen::Vector2d(0.25, 0.5);
+  one->weights = Eigen::Vector2d(1, -1);
+  const RecordList single = {one};
+  const RecordList empty;
+  const Eigen::Vector2d mu_e(0.5, 0.5);
+  const fs::path out = fs::path(APPRENTICE_TEST_OUT) / "learning_plots";
+  fs::create_directories(out);
+  for (int frame = 0; frame < 6; ++frame) {
+    ASSERT_TRUE(platform_->BeginFrame());
+    ImGui::GetIO().MousePos = ImVec2(200.0f + frame * 40.0f, 200.0f + frame * 30.0f);
+    ImGui_ImplOpenGL3_NewFrame();
+    ImGui::NewFrame();
+    ImGui::SetNextWindowPos(ImVec2(0, 0));
+    ImGui::SetNextWindowSize(ImVec2(kWidth, kHeight));
+    ImGui::Begin("edge", nullptr, ImGuiWindowFlags_NoDecoration);
+    FeatureSpaceOptions fo;
+    fo.pca = frame % 2 == 1;
+    fo.feature_x = 7;  // out of range: clamped
+    ConvergenceOptions co;  // log scale, but nothing positive: linear
+    const std::vector<RunSeries> zero = {{"grad_norm_run", &single, mu_e, 0}, {"missing", nullptr, mu_e, 0}};
+    switch (frame) {
+      case 0:
+      case 1:
+        FeatureSpacePlot("a", {"f:a", "f:b"}, mu_e, single, 5, fo, 420.0f);
+        ConvergencePlot("b", zero, 0, co, 380.0f);
+        break;
+      case 2:
+        FeatureSpacePlot("a", {"x"}, Eigen::VectorXd::Constant(1, 0.3), empty, -1, fo, 420.0f);
+        ConvergencePlot("b", {}, -1, co, 380.0f);
+        break;
+      default:
+        FeatureSpacePlot("a", {}, Eigen::VectorXd(), empty, -1, fo, 420.0f);
+        ConvergencePlot("b", {{"empty", &empty, mu_e, 0}}, 3, co, 380.0f);
+        break;
+    }
+    if (frame < 2) {
+      EXPECT_EQ(fo.feature_x, 1) << "clamped to the last of 2 features";
+    }
+    ImGui::End();
+    ImGui::Render();
+    if (frame == 1 || frame == 2) {
+      glViewport(0, 0, kWidth, kHeight);
+      glClearColor(0.97f, 0.97f, 0.97f, 1.0f);
+      glClear(GL_COLOR_BUFFER_BIT);
+      ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+      Image image;
+      ASSERT_TRUE(platform_->ReadPixels(&image));
+      ASSERT_TRUE(WritePng((out / ("edge-cases-" + std::to_string(frame) + ".png")).string(), image).ok());
+    }
+    platform_->EndFrame();
+  }
+}
+
 }  // namespace
 }  // namespace apprentice::gui
