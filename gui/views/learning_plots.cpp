@@ -18,7 +18,7 @@ namespace {
 
 struct Palette {
   bool dark = false;
-  ImU32 text, faint, caption, plot_bg, grid, border;
+  ImU32 text, caption, plot_bg, grid, border;
   ImU32 expert, mu, trail, hull_fill, hull_line, margin;
   ImU32 series[6];
 };
@@ -28,7 +28,6 @@ Palette CurrentPalette() {
   Palette p;
   p.dark = 0.299f * wb.x + 0.587f * wb.y + 0.114f * wb.z < 0.5f;
   p.text = ImGui::GetColorU32(ImGuiCol_Text);
-  p.faint = ImGui::GetColorU32(ImGuiCol_TextDisabled);
   p.caption = p.dark ? IM_COL32(175, 175, 180, 255) : IM_COL32(80, 80, 85, 255);  // quieter, still readable
   if (p.dark) {
     p.plot_bg = IM_COL32(24, 24, 28, 255);
@@ -340,7 +339,7 @@ void FeatureSpacePlot(const char* id, const std::vector<std::string>& feature_na
   ImDrawList* dl = ImGui::GetWindowDrawList();
   const Palette pal = CurrentPalette();
   if (k == 0) {
-    dl->AddText(ImVec2(origin.x + 4, origin.y + 4), pal.faint, "feature space: no features");
+    dl->AddText(ImVec2(origin.x + 4, origin.y + 4), pal.caption, "feature space: no features");
     return;
   }
   const bool pca = options.pca || k < 2;
@@ -694,7 +693,7 @@ void ConvergencePlot(const char* id, const std::vector<RunSeries>& runs, int sel
   any_bar = std::any_of(curves.begin(), curves.end(), [](const Curve& c) { return c.style == LineStyle::kDotted; });
   if (curves.empty()) {
     dl->AddRectFilled(origin, ImVec2(origin.x + width, origin.y + canvas_h), pal.plot_bg);
-    dl->AddText(ImVec2(origin.x + 8, origin.y + 8), pal.faint, "convergence: no iterations yet");
+    dl->AddText(ImVec2(origin.x + 8, origin.y + 8), pal.caption, "convergence: no iterations yet");
     return;
   }
   if (!(x_hi > x_lo)) x_hi = x_lo + 1.0;
@@ -787,7 +786,7 @@ void ConvergencePlot(const char* id, const std::vector<RunSeries>& runs, int sel
   const float xw = ImGui::CalcTextSize("iteration").x;
   dl->AddText(ImVec2((p0.x + p1.x - xw) * 0.5f, p1.y + line * 1.05f), pal.text, "iteration");
   if (options.log_scale && !log_y)
-    dl->AddText(ImVec2(p1.x - ImGui::CalcTextSize("linear: no positive values").x, top_y - line), pal.faint,
+    dl->AddText(ImVec2(p1.x - ImGui::CalcTextSize("linear: no positive values").x, top_y - line), pal.caption,
                 "linear: no positive values");
   if (clamped) {
     const std::string note = "log scale: values ≤ 0 drawn at " + FormatLength(floor_value) + ", the smallest positive";

@@ -29,7 +29,11 @@ struct FeatureSpaceOptions {
 
 /// Feature space: μ_E as a star, μ_0..μ_selected as numbered dots (the selected one ringed), the μ̄
 /// trail, the hull, the margin. Only records up to and including index `selected` are drawn, so a
-/// timeline slider replays the picture; `selected` < 0 draws all of them.
+/// timeline slider replays the picture; `selected` < 0 draws all of them. The view (PCA axes, data
+/// range) is fitted to the whole history, so it stays put while `selected` moves. The margin runs
+/// from μ_E to the selected record's mu_bar, or — when it has none — to the nearest point of
+/// conv{μ_0..μ_selected} in full dimension; its length is the full-dimensional one. `height` covers
+/// the option row too. Hover: a dot's iteration, objective, μ_i and w_i; the star's μ_E.
 void FeatureSpacePlot(const char* id, const std::vector<std::string>& feature_names,
                       const Eigen::VectorXd& mu_expert, const RecordList& history, int selected,
                       FeatureSpaceOptions& options, float height);
@@ -47,8 +51,11 @@ struct RunSeries {
 };
 
 /// Convergence against iteration: each run's objective (margin t_i, hinge, gradient norm, …, named
-/// by the records) and ‖μ_E − μ_i‖ (and ‖μ_E − μ̄_i‖ when present), linear or log scale, with a
-/// vertical line at iteration `selected` of the first run (< 0: none).
+/// by the records) and ‖μ_E − μ_i‖ (and ‖μ_E − μ̄_i‖ when present; hidden when every run's equals
+/// its objective, as Abbeel & Ng's t_i does), linear or log-10 scale (values ≤ 0 drawn at the
+/// smallest positive value, with a note), with a vertical line at the iteration of record
+/// `selected` of the first run (< 0: none). `height` covers the option row too. Hover: every
+/// run's values at the iteration under the pointer.
 void ConvergencePlot(const char* id, const std::vector<RunSeries>& runs, int selected,
                      ConvergenceOptions& options, float height);
 
