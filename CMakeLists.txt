@@ -56,6 +56,7 @@ add_library(apprentice_learners STATIC
   engine/learners/mmp.cpp
   engine/learners/mwal.cpp
   engine/learners/metrics.cpp
+  engine/learners/registry.cpp
 )
 target_link_libraries(apprentice_learners PUBLIC apprentice_engine)
 

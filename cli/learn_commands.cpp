@@ -14,6 +14,7 @@
 #include "engine/learners/maxent.h"
 #include "engine/learners/mmp.h"
 #include "engine/learners/mwal.h"
+#include "engine/learners/registry.h"
 #include "engine/learners/results_io.h"
 #include "engine/learners/tabular_planner.h"
 #include "engine/solvers.h"
@@ -56,6 +57,8 @@ Json EstimateJson(const engine::FeatureExpectationEstimate& e) {
               {"scaled", e.scaled}};
 }
 
+// builds the learner through the registry (engine/learners/registry.h); the CLI keeps its own
+// option names and messages, and records the options the run used in the result file
 void MakeLearner(const std::string& algo, const Args& a, Session& s) {
   const int iterations = static_cast<int>(Unwrap(a.GetInt("iterations", -1'000'000, 1'000'000)));
   const double epsilon = Unwrap(a.GetDouble("epsilon"));
@@ -63,47 +66,40 @@ void MakeLearner(const std::string& algo, const Args& a, Session& s) {
   s.options = Json{{"iterations", iterations}, {"epsilon", epsilon}, {"seed", seed}};
   if (iterations <= 0) throw CommandError{"--iterations must be at least 1 (got " + std::to_string(iterations) + ")"};
   if (!(epsilon > 0.0)) throw CommandError{"--epsilon must be > 0 (got " + a.Get("epsilon") + ")"};
-  s.planner = std::make_unique<ln::TabularPlanner>(s.mdp);
-  if (algo == "max-margin" || algo == "projection") {
-    ln::AbbeelNgOptions o;
-    o.method = algo == "max-margin" ? ln::AbbeelNgMethod::kMaxMargin : ln::AbbeelNgMethod::kProjection;
-    o.epsilon = epsilon;
-    o.max_iterations = iterations;
-    o.seed = seed;
-    s.learner = Unwrap(ln::AbbeelNgLearner::Create(*s.planner, s.estimate.mu, o));
-    return;
-  }
-  if (algo == "mwal") {
-    ln::MwalOptions o;
-    o.iterations = iterations;
-    s.learner = Unwrap(ln::MwalLearner::Create(*s.planner, s.estimate.mu, o));
-    return;
+  const ln::LearnerInfo* info = ln::FindLearner(algo);
+  if (!info) throw CommandError{"unknown --algo \"" + algo + "\" (" + kAlgorithms + ")", 2};
+  ln::ParamValues values{{"iterations", iterations}};
+  if (info->Param("epsilon")) values["epsilon"] = epsilon;
+  if (info->Param("seed")) {
+    if (seed > 2147483647ull) throw CommandError{"--seed must be at most 2147483647"};
+    values["seed"] = static_cast<double>(seed);
   }
   if (algo == "mmp") {
-    ln::MmpOptions o;
-    o.rate = Unwrap(a.GetDouble("rate"));
-    o.regularization = Unwrap(a.GetDouble("lambda"));
-    o.max_iterations = iterations;
-    s.options["rate"] = o.rate;
-    s.options["lambda"] = o.regularization;
+    values["rate"] = Unwrap(a.GetDouble("rate"));
+    values["lambda"] = Unwrap(a.GetDouble("lambda"));
+    s.options["rate"] = values["rate"];
+    s.options["lambda"] = values["lambda"];
     s.options["step_rule"] = "rate/sqrt(t)";
-    s.learner = Unwrap(ln::MmpLearner::Create(
-        {{s.planner.get(), s.estimate.mu, ln::OffPathLoss(s.mdp.num_states(), s.demos.trajectories), 1.0}}, o));
-    return;
   }
   if (algo == "maxent" || algo == "maxcausalent") {
-    ln::MaxEntOptions o;
-    o.variant = algo == "maxent" ? ln::MaxEntVariant::kMaxEnt : ln::MaxEntVariant::kMaxCausalEnt;
-    o.optimizer = ln::MaxEntOptimizer::kAdam;
-    o.learning_rate = Unwrap(a.GetDouble("rate"));
-    o.gradient_tolerance = epsilon;
-    o.max_iterations = iterations;
-    s.options["rate"] = o.learning_rate;
+    values["rate"] = Unwrap(a.GetDouble("rate"));
+    s.options["rate"] = values["rate"];
     s.options["optimizer"] = "adam";
-    s.learner = Unwrap(ln::MaxEntLearner::Create(s.mdp, s.demos.trajectories, o));
-    return;
   }
-  throw CommandError{"unknown --algo \"" + algo + "\" (" + kAlgorithms + ")", 2};
+  if (a.Has("require-terminal")) {
+    if (algo != "maxent") throw CommandError{"--require-terminal applies to --algo maxent only"};
+    values["require_terminal"] = 1.0;
+    s.options["require_terminal"] = true;
+  }
+  s.planner = std::make_unique<ln::TabularPlanner>(s.mdp);
+  ln::LearningProblem problem;
+  problem.planner = s.planner.get();
+  problem.mu_expert = s.estimate.mu;
+  problem.demonstrations = &s.demos.trajectories;
+  problem.mdp = &s.mdp;
+  Result<std::unique_ptr<ln::Learner>> learner = ln::MakeLearner(algo, values, problem);
+  if (!learner) throw CommandError{learner.error().message};
+  s.learner = std::move(*learner);
 }
 
 std::string ProgressLine(const std::string& algo, const ln::IterationRecord& r) {
@@ -472,7 +468,7 @@ void AddLearnCommands(std::map<std::string, Command>& commands) {
   commands.emplace(
       "learn",
       Command{CommandSpec("apprentice learn --scenario S --demos D --algo A [--iterations K] "
-                          "[--epsilon E] [--seed N] --out R",
+                          "[--epsilon E] [--seed N] [--require-terminal] --out R",
                           "Learns reward weights from demonstrations. One progress line per "
                           "iteration on stderr, a JSON summary on stdout, the full run in R. "
                           "Feature expectations are scaled by (1 - gamma) (Abbeel & Ng's units).",
@@ -485,6 +481,8 @@ void AddLearnCommands(std::map<std::string, Command>& commands) {
                            {"seed", "N", "seed (random initial policy, sampling)", "0"},
                            {"rate", "R", "MaxEnt: Adam step size; MMP: r in alpha_t = r/sqrt(t)", "0.1"},
                            {"lambda", "L", "MMP: L2 regulariser (slack weight C = 1/L)", "0.01"},
+                           {"require-terminal", "", "MaxEnt: count only paths that end in a terminal "
+                                                    "state (Ziebart's goal-conditioned form)"},
                            {"out", "R", "result file to write", "", true}}),
               Learn});
   commands.emplace(

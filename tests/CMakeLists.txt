@@ -38,6 +38,7 @@ add_executable(learner_tests
   engine/learners/mmp_test.cpp
   engine/learners/mwal_test.cpp
   engine/learners/tabular_planner_test.cpp
+  engine/learners/registry_test.cpp
 )
 target_link_libraries(learner_tests PRIVATE apprentice_learners apprentice_tasks GTest::gtest_main)
 target_include_directories(learner_tests PRIVATE ${PROJECT_SOURCE_DIR})

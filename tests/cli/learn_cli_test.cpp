@@ -170,6 +170,26 @@ TEST_F(LearnCli, CorruptResultNamesFileAndPointer) {
 
 namespace {
 
+// --require-terminal reaches MaxEnt's require_terminal (through the learner registry): on the toy
+// world, whose goal is terminal, it changes the run and is recorded in the result's options
+TEST_F(LearnCli, RequireTerminalSetsMaxEntsGoalConditionedForm) {
+  ASSERT_EQ(Exec("generate gridworld --preset toy-navigation --out toy.json").code, 0);
+  ASSERT_EQ(Exec("demonstrate --scenario toy.json --count 3 --seed 2 --out d.json").code, 0);
+  const ExecResult free_paths = Exec("learn --scenario toy.json --demos d.json --algo maxent --iterations 3 --out a.json");
+  ASSERT_EQ(free_paths.code, 0) << free_paths.err;
+  const ExecResult goal_paths =
+      Exec("learn --scenario toy.json --demos d.json --algo maxent --iterations 3 --require-terminal --out b.json");
+  ASSERT_EQ(goal_paths.code, 0) << goal_paths.err;
+  const auto a = nlohmann::json::parse(Slurp(dir_ / "a.json"));
+  const auto b = nlohmann::json::parse(Slurp(dir_ / "b.json"));
+  EXPECT_FALSE(a["options"].contains("require_terminal"));
+  EXPECT_EQ(b["options"]["require_terminal"], true);
+  EXPECT_NE(a["iterations"][0]["mu"], b["iterations"][0]["mu"]);  // only goal-reaching paths count
+  const ExecResult wrong = Exec("learn --scenario toy.json --demos d.json --algo projection --require-terminal --out c.json");
+  EXPECT_NE(wrong.code, 0);
+  EXPECT_NE(wrong.err.find("--require-terminal applies to --algo maxent only"), std::string::npos) << wrong.err;
+}
+
 TEST_F(LearnCli, EveryAlgorithmLearnsAndEvaluates) {
   MakeWorld();
   for (const std::string algo : {"max-margin", "projection", "mwal", "mmp", "maxent", "maxcausalent"}) {
