@@ -21,6 +21,8 @@ add_custom_command(
 
 add_library(apprentice_gui STATIC
   app.cpp
+  autosave.cpp
+  learning.cpp
   workspace.cpp
   image_io.cpp
   plan_worker.cpp
@@ -32,11 +34,12 @@ add_library(apprentice_gui STATIC
   render/draw_list_renderer.cpp
   views/panels.cpp
   views/plots.cpp
+  views/learner_view.cpp
   views/learning_plots.cpp
   views/scene_view.cpp
   ${font_source}
 )
 target_include_directories(apprentice_gui PUBLIC ${PROJECT_SOURCE_DIR} PRIVATE /usr/include/imgui/backends)
 target_link_libraries(apprentice_gui
-  PUBLIC apprentice_tasks
+  PUBLIC apprentice_tasks apprentice_learners
   PRIVATE PkgConfig::IMGUI glfw OpenGL::OpenGL OpenGL::EGL Threads::Threads ${CMAKE_DL_LIBS})

@@ -25,9 +25,10 @@ double NowSeconds() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
-// Latin-1, Greek (γ, φ, μ), punctuation (·, …), arrows, maths operators, ⌫
-const ImWchar kGlyphRanges[] = {0x0020, 0x00FF, 0x0370, 0x03FF, 0x2000, 0x206F, 0x2190, 0x21FF,
-                                0x2200, 0x22FF, 0x2300, 0x23FF, 0x25A0, 0x25FF, 0};
+// Latin-1, combining marks (the bar of μ̄), Greek (γ, φ, μ), punctuation (·, …), sub- and
+// superscripts (‖·‖₂), arrows, maths operators, ⌫
+const ImWchar kGlyphRanges[] = {0x0020, 0x00FF, 0x0300, 0x036F, 0x0370, 0x03FF, 0x2000, 0x206F, 0x2070, 0x209F,
+                                0x2190, 0x21FF, 0x2200, 0x22FF, 0x2300, 0x23FF, 0x25A0, 0x25FF, 0};
 
 void ReportErrorThunk(void* app, const std::string& text) { static_cast<App*>(app)->ReportError(text); }
 
@@ -123,6 +124,18 @@ void App::ConfirmDiscard(const std::string& what, std::function<void()> action) 
   pending_popup_ = "Unsaved changes";
 }
 
+void App::EnableAutosave(const std::string& dir, double interval_seconds) {
+  autosaver_ = std::make_unique<Autosaver>(dir, interval_seconds);
+  if (auto found = ReadRecovery(dir)) {
+    if (found->ok()) {
+      recovery_ = std::move(found->value());
+      pending_popup_ = "Recover unsaved work";
+    } else {
+      ReportError("an autosave in " + dir + " could not be read (it is left there): " + found->error().message);
+    }
+  }
+}
+
 bool App::Frame(const ScriptedInput* input) {
   const double t0 = NowSeconds();
   ApplySettings();
@@ -186,6 +199,9 @@ bool App::Frame(const ScriptedInput* input) {
     });
   }
   for (auto& action : std::exchange(deferred_, {})) action();
+  if (autosaver_ && !recovery_) {
+    if (Status s = autosaver_->Tick(ws_, NowSeconds()); !s) ws_.Say(s.error().message, true);
+  }
   const double t1 = NowSeconds();
   stats_.frame_ms.push_back((t1 - t0) * 1000.0);
   stats_.ui_ms.push_back((t_ui - t0) * 1000.0);
@@ -202,6 +218,7 @@ int App::RunInteractive() {
     static std::string last_title;
     if (title != last_title) platform_.SetTitle(title), last_title = title;
   }
+  if (autosaver_) autosaver_->Clean();  // a clean exit: the work was saved or deliberately discarded
   return 0;
 }
 
@@ -290,6 +307,10 @@ void App::ShowMenuBar() {
     if (ImGui::MenuItem("Save demonstrations as…")) pending_popup_ = "Save demonstrations as";
     ImGui::Separator();
     if (ImGui::MenuItem("Export screenshot…")) pending_popup_ = "Export screenshot";
+    ImGui::Separator();
+    const bool has_records = !ws_.learning().records().empty();
+    if (ImGui::MenuItem("Export iteration records (CSV)…", nullptr, false, has_records)) pending_popup_ = "Export iteration records";
+    if (ImGui::MenuItem("Save learning result…", nullptr, false, has_records)) pending_popup_ = "Save learning result";
     if (!platform_.Headless()) {
       ImGui::Separator();
       if (ImGui::MenuItem("Quit")) ConfirmDiscard("quit", [this] { quit_confirmed_ = true; });
@@ -447,8 +468,10 @@ void App::ShowHelp() {
 
 void App::ShowPopups() {
   if (!pending_popup_.empty()) {
-    if (pending_popup_.rfind("Open", 0) == 0 || pending_popup_.rfind("Save", 0) == 0 || pending_popup_ == "Export screenshot") {
+    if (pending_popup_.rfind("Open", 0) == 0 || pending_popup_.rfind("Save", 0) == 0 || pending_popup_.rfind("Export", 0) == 0) {
       path_input_ = pending_popup_ == "Export screenshot" ? ws_.world().name + ".png"
+                  : pending_popup_ == "Export iteration records" ? ws_.world().name + ".iterations.csv"
+                  : pending_popup_ == "Save learning result" ? ws_.world().name + ".result.json"
                   : pending_popup_ == "Save scenario as" ? (ws_.path().empty() ? ws_.world().name + ".json" : ws_.path())
                   : pending_popup_ == "Save demonstrations as" ? (ws_.demos_path().empty() ? ws_.world().name + ".demos.json" : ws_.demos_path())
                                                                 : std::string();
@@ -488,13 +511,35 @@ void App::ShowPopups() {
     }
     ImGui::EndPopup();
   }
+  centered();
+  if (ImGui::BeginPopupModal("Recover unsaved work", nullptr, ImGuiWindowFlags_NoSavedSettings)) {
+    popup_open_ = true;
+    if (recovery_) {
+      ImGui::TextWrapped("The workbench did not exit cleanly. Recover unsaved work from %s?", recovery_->When().c_str());
+      ImGui::TextDisabled("%s · %zu demonstration(s)%s", recovery_->doc.world.name.c_str(),
+                          recovery_->doc.demos.trajectories.size(),
+                          recovery_->path.empty() ? "" : (" · " + recovery_->path).c_str());
+    }
+    if (ImGui::Button("Recover")) {
+      if (recovery_) ws_.OpenRecovered(std::move(recovery_->doc), recovery_->path);
+      recovery_.reset();
+      ImGui::CloseCurrentPopup();
+    }
+    ImGui::SameLine();
+    if (ImGui::Button("Discard it")) {
+      if (autosaver_) autosaver_->Clean();
+      recovery_.reset();
+      ImGui::CloseCurrentPopup();
+    }
+    ImGui::EndPopup();
+  }
   for (const char* name : {"Open scenario", "Save scenario as", "Open demonstrations", "Save demonstrations as",
-                           "Export screenshot"}) {
+                           "Export screenshot", "Export iteration records", "Save learning result"}) {
     centered();
     if (!ImGui::BeginPopupModal(name, nullptr, ImGuiWindowFlags_NoSavedSettings)) continue;
     popup_open_ = true;
     const std::string n = name;
-    ImGui::TextUnformatted(std::string(name) == "Export screenshot" ? "File (PNG):" : "File (JSON):");
+    ImGui::TextUnformatted(n == "Export screenshot" ? "File (PNG):" : n == "Export iteration records" ? "File (CSV):" : "File (JSON):");
     ImGui::SetNextItemWidth(-1);
     if (ImGui::IsWindowAppearing()) ImGui::SetKeyboardFocusHere();
     const bool enter = ImGui::InputText("##path", &path_input_, ImGuiInputTextFlags_EnterReturnsTrue);
@@ -528,6 +573,12 @@ void App::ShowPopups() {
         s = ws_.SaveScenario(path_input_);
       } else if (n == "Export screenshot") {
         export_path_ = path_input_;  // written after the next frame is rendered, without this dialog
+      } else if (n == "Export iteration records") {
+        s = ws_.ExportIterations(path_input_);
+        if (s) ws_.Say("exported the iteration records to " + path_input_);
+      } else if (n == "Save learning result") {
+        s = ws_.SaveLearningResult(path_input_);
+        if (s) ws_.Say("saved the learning result to " + path_input_);
       } else if (n == "Open demonstrations") {
         s = ws_.OpenDemonstrations(path_input_);
       } else {

@@ -6,10 +6,12 @@
 #include <array>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "engine/result.h"
+#include "gui/autosave.h"
 #include "gui/platform/platform.h"
 #include "gui/render/draw_list_renderer.h"
 #include "gui/views/view.h"
@@ -70,6 +72,9 @@ class App {
   void ConfirmDiscard(const std::string& what, std::function<void()> action);
   /// True while a modal popup (error, confirm, file path) is open.
   bool ModalOpen() const { return !pending_popup_.empty() || popup_open_; }
+  /// Turns autosave on (interactive runs): every `interval_seconds` while dirty, into `dir`; an
+  /// autosave left there by a crash is offered for recovery on the next frame.
+  void EnableAutosave(const std::string& dir, double interval_seconds);
   /// Sets the reference time for `stats().startup_ms` (default: App construction).
   void SetStartTime(double steady_seconds) { start_seconds_ = steady_seconds; }
 
@@ -107,6 +112,8 @@ class App {
   std::vector<std::function<void()>> deferred_;  // run after EndFrame: world switches, loads
   bool quit_requested_ = false;
   bool quit_confirmed_ = false;
+  std::unique_ptr<Autosaver> autosaver_;
+  std::optional<Recovery> recovery_;  // offered in the "Recover unsaved work" popup
 };
 
 }  // namespace apprentice::gui

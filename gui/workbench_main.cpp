@@ -199,6 +199,7 @@ int RunWorkbench(const std::vector<std::string>& args) {
   }
   if (o.script.empty()) {
     app.workspace().SetRecent(LoadRecent());
+    app.EnableAutosave(DefaultRecoveryDir(), 30.0);  // scripts never autosave: their runs are throwaway
     const int rc = app.RunInteractive();
     SaveRecent(app.workspace().recent());
     return rc;

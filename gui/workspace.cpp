@@ -3,9 +3,11 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <map>
 
+#include "engine/learners/results_io.h"
 #include "engine/solvers.h"
 
 namespace apprentice::gui {
@@ -128,6 +130,13 @@ Status Workspace::OpenPreset(const std::string& id) {
   return Status::Ok();
 }
 
+void Workspace::OpenRecovered(gw::Document doc, std::string path) {
+  Reset(std::move(doc), std::move(path));
+  saved_revision_ = -1;  // recovered work is unsaved until the user saves it
+  demos_path_.clear();
+  Say("recovered unsaved work" + (path_.empty() ? std::string() : " of " + path_) + ": save it to keep it");
+}
+
 Status Workspace::OpenScenario(const std::string& path) {
   Result<gw::GridWorld> world = gw::LoadScenario(path);
   if (!world) return world.error();
@@ -244,6 +253,9 @@ void Workspace::DocumentChanged() {
       break;
     }
   if (gw::Digest(doc_.world) != mdp_digest_) RebuildMdp();
+  const bool was_stale = learning_.stale();
+  learning_.DocumentChanged(document_version_);
+  if (learning_.stale() && !was_stale) Say("the world or the demonstrations changed: the learning run was stopped (press Run to learn again)");
 }
 
 void Workspace::RebuildMdp() {
@@ -289,6 +301,8 @@ bool Workspace::WaitForPlan(double seconds) {
 }
 
 void Workspace::Update() {
+  learning_.Update();
+  FollowLearner();
   plan_ = worker_.Latest();
   const uint64_t plan_id = plan_ ? plan_->request : 0;
   const bool overlays_changed = overlays_.fill != built_overlays_.fill || overlays_.numbers != built_overlays_.numbers ||
@@ -556,6 +570,7 @@ Status Workspace::SetWeights(const Eigen::VectorXd& weights) {
   if (weights.size() != static_cast<int>(feature_names().size()))
     return Error{"expected " + std::to_string(feature_names().size()) + " weights, got " + std::to_string(weights.size())};
   if (!weights.allFinite()) return Error{"weights must be finite numbers"};
+  UserSetWeights();
   weights_ = weights;
   RequestPlan();
   return Status::Ok();
@@ -576,14 +591,105 @@ Status Workspace::SetWeight(const std::string& feature, double value) {
 
 void Workspace::SetWeightAt(int index, double value) {
   if (index < 0 || index >= weights_.size() || !std::isfinite(value)) return;
+  UserSetWeights();
   weights_[index] = value;
   RequestPlan();
 }
 
 void Workspace::ResetWeights() {
   const int k = static_cast<int>(feature_names().size());
+  UserSetWeights();
   weights_ = HasTrueWeights() ? doc_.world.true_weights : Eigen::VectorXd::Zero(k);
   RequestPlan();
+}
+
+}  // namespace apprentice::gui
+
+namespace apprentice::gui {
+
+void Workspace::UserSetWeights() {
+  if (learning_.HasRun() && learning_.scene_follows()) {
+    learning_.SetSceneFollows(false);
+    Say("the scene shows the what-if weights now (Learn tab: \"Scene shows the learned weights\" to follow the timeline again)");
+  }
+}
+
+void Workspace::FollowLearner() {
+  if (!learning_.scene_follows()) return;
+  RecordPtr r = learning_.SelectedRecord();
+  if (!r || r == applied_record_ || r->weights.size() != weights_.size() || !r->weights.allFinite()) return;
+  applied_record_ = r;
+  weights_ = r->weights;
+  RequestPlan();
+}
+
+void Workspace::SetSceneFollowsLearner(bool on) {
+  learning_.SetSceneFollows(on);
+  applied_record_.reset();
+  FollowLearner();
+}
+
+std::string Workspace::WeightsSource() const {
+  if (learning_.scene_follows() && applied_record_ && learning_.run() && applied_record_->weights.size() == weights_.size() &&
+      applied_record_->weights == weights_)
+    return "the weights of iteration " + std::to_string(applied_record_->iteration);
+  return "the what-if weights";
+}
+
+Status Workspace::LearnRun() {
+  if (Status s = learning_.Run(doc_, mdp_, document_version_); !s) return s;
+  if (learning_.scene_follows() && overlays_.fill == CellFill::kTerrain) {
+    overlays_.fill = CellFill::kReward;  // what a teacher wants to see: the learned reward and its policy
+    overlays_.arrows = true;
+  }
+  applied_record_.reset();
+  Update();
+  return Status::Ok();
+}
+
+Status Workspace::LearnStep() {
+  if (Status s = learning_.Step(doc_, mdp_, document_version_); !s) return s;
+  applied_record_.reset();
+  Update();
+  return Status::Ok();
+}
+
+Status Workspace::LearnIterations(int n, double seconds) {
+  if (Status s = learning_.StepAndWait(n, seconds, doc_, mdp_, document_version_); !s) return s;
+  Update();
+  return Status::Ok();
+}
+
+Status Workspace::Compare(const std::vector<std::string>& ids) {
+  return learning_.StartCompare(ids, doc_, mdp_, document_version_);
+}
+
+Status Workspace::ExportIterations(const std::string& path) const {
+  const LearnerRun* run = learning_.run();
+  if (!run || learning_.records().empty()) return Error{"nothing to export: run a learner first (Learn tab)"};
+  return learners::SaveIterationRecordsCsv(path, run->feature_names, run->mu_expert, learning_.records());
+}
+
+Status Workspace::SaveLearningResult(const std::string& path) const {
+  const LearnerRun* run = learning_.run();
+  if (!run || !run->snapshot || learning_.records().empty()) return Error{"no learning result yet: run a learner first (Learn tab)"};
+  learners::LearningRun out;
+  out.algorithm = run->learner_id;
+  if (const learners::LearnerInfo* info = learners::FindLearner(run->learner_id))
+    out.options = learners::ParamsJson(*info, run->params);
+  out.scenario = doc_.world.name;
+  char digest[20];
+  std::snprintf(digest, sizeof digest, "%016llx", static_cast<unsigned long long>(gw::Digest(doc_.world)));
+  out.scenario_digest = learning_.stale() ? "" : digest;
+  out.feature_names = run->feature_names;
+  out.gamma = run->mdp ? run->mdp->gamma : 0.99;
+  out.scaled = run->scaled;
+  out.mu_expert = run->mu_expert;
+  out.demonstrations = engine::Json{{"count", run->demonstrations.size()}, {"source", "workbench"}};
+  out.history = learning_.records();
+  out.learned = run->snapshot->learned;
+  for (const RecordPtr& r : out.history) out.seconds += r->seconds;
+  return learners::SaveLearningRun(path, out);
 }
 
 }  // namespace apprentice::gui

@@ -15,6 +15,7 @@
 
 #include "engine/draw_list.h"
 #include "engine/mdp.h"
+#include "gui/learning.h"
 #include "gui/plan_worker.h"
 #include "gui/render/camera.h"
 #include "tasks/gridworld/gridworld.h"
@@ -30,7 +31,10 @@ enum class Tool { kPan, kBrush, kRect, kFill, kStart, kGoal, kDemo };
 /// What colours the cells.
 enum class CellFill { kTerrain, kReward, kValue };
 /// The side panel's tabs.
-enum class PanelTab { kEdit, kDemos, kWeights, kView };
+enum class PanelTab { kEdit, kDemos, kWeights, kLearn, kView };
+
+/// The Learn tab's inner tabs (kNone: leave the selection alone).
+enum class LearnTab { kNone, kParameters, kWeights, kPlots, kCompare };
 
 /// Name used by scripts and the UI ("brush", "rect", ...); ParseTool returns nullopt if unknown.
 const char* ToolName(Tool tool);
@@ -81,6 +85,9 @@ class Workspace {
   Status OpenScenario(const std::string& path);
   /// Saves the scenario atomically; on failure nothing is lost and the document stays unsaved.
   Status SaveScenario(const std::string& path);
+  /// Replaces the document by one recovered from an autosave; it stays unsaved (dirty) and
+  /// remembers `path` (the file it came from, "" for none).
+  void OpenRecovered(gw::Document doc, std::string path);
   /// Loads demonstrations recorded in this world (replacing the list, undoably).
   Status OpenDemonstrations(const std::string& path);
   Status SaveDemonstrations(const std::string& path);
@@ -165,6 +172,26 @@ class Workspace {
   /// Call once per frame: picks up new plans and rebuilds what depends on them.
   void Update();
 
+  // ---- learning (gui/learning.h): the learner panel, timeline, Teach, Compare ----
+  Learning& learning() { return learning_; }
+  const Learning& learning() const { return learning_; }
+  /// Run / Step on the current document (the first Run also shows the reward heatmap and arrows).
+  Status LearnRun();
+  Status LearnStep();
+  /// Scripts: exactly n more iterations, waiting for each.
+  Status LearnIterations(int n, double seconds);
+  Status Compare(const std::vector<std::string>& ids);
+  /// The scene's heatmap and arrows show the learned weights of the timeline's iteration (on) or
+  /// the what-if weights (off). Setting a what-if weight by hand turns it off while a run exists.
+  void SetSceneFollowsLearner(bool on);
+  /// What the scene's weights are, for captions: "the what-if weights" or "the weights of
+  /// iteration 7" (the learner's, at the timeline).
+  std::string WeightsSource() const;
+  /// The run's iteration records as CSV (learners::SaveIterationRecordsCsv).
+  Status ExportIterations(const std::string& path) const;
+  /// The run as a learning-result file (learners::SaveLearningRun).
+  Status SaveLearningResult(const std::string& path) const;
+
   // ---- view state ----
   Overlays& overlays() { return overlays_; }
   const Overlays& overlays() const { return overlays_; }
@@ -172,6 +199,10 @@ class Workspace {
   /// Sets the tab the side panel shows; `force_panel` makes the next frame select it.
   void SetPanel(PanelTab tab) { panel_ = tab, force_panel_ = true; }
   bool TakeForcePanel() { bool f = force_panel_; force_panel_ = false; return f; }
+  /// The Learn tab's inner tab a script asked for (selected on the next frame).
+  LearnTab learn_tab() const { return learn_tab_; }
+  void SetLearnTab(LearnTab tab) { learn_tab_ = tab, force_learn_tab_ = true; }
+  bool TakeForceLearnTab() { bool f = force_learn_tab_; force_learn_tab_ = false; return f; }
   Camera2D& camera() { return camera_; }
   /// Asks the scene view to fit the world on its next frame.
   void RequestFit() { fit_requested_ = true; }
@@ -197,6 +228,8 @@ class Workspace {
   void RebuildMdp();
   void RequestPlan();
   void RebuildFill();
+  void FollowLearner();
+  void UserSetWeights();
   void RememberRecent(const std::string& path);
   void Reset(gw::Document doc, std::string path);
 
@@ -226,10 +259,15 @@ class Workspace {
   uint64_t plan_request_ = 0;
   std::shared_ptr<const PlanSnapshot> plan_;
 
+  Learning learning_;
+  RecordPtr applied_record_;  // the learned record whose weights the scene shows
+
   Overlays overlays_;
   Overlays built_overlays_;
   PanelTab panel_ = PanelTab::kWeights;
   bool force_panel_ = true;
+  LearnTab learn_tab_ = LearnTab::kParameters;
+  bool force_learn_tab_ = false;
   Camera2D camera_;
   bool fit_requested_ = true;
   std::optional<gw::Cell> hovered_;

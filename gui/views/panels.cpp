@@ -1,5 +1,6 @@
 // The side-panel views: Edit (tools, terrain palette, resize, undo), Demos (laying, list, replay,
-// expert), Weights (what-if sliders and bars, plan status), View (overlays, theme, font scale).
+// expert), Weights (what-if sliders and bars, plan status), View (overlays, theme, font scale); the
+// Learn tab lives in learner_view.cpp.
 
 #include <imgui.h>
 #include <imgui_stdlib.h>
@@ -283,6 +284,7 @@ std::vector<std::unique_ptr<View>> MakePanelViews() {
   views.push_back(std::make_unique<EditPanel>());
   views.push_back(std::make_unique<DemosPanel>());
   views.push_back(std::make_unique<WeightsPanel>());
+  views.push_back(MakeLearnerView());
   views.push_back(std::make_unique<DisplayPanel>());
   return views;
 }

@@ -142,8 +142,8 @@ void SceneView::Show(ViewContext& ctx) {
   std::string caption = world.name + "  ·  " + std::to_string(world.width) + "×" + std::to_string(world.height);
   switch (ws.overlays().fill) {
     case CellFill::kTerrain: caption += "  ·  terrain"; break;
-    case CellFill::kReward: caption += "  ·  reward under the what-if weights"; break;
-    case CellFill::kValue: caption += "  ·  value under the what-if weights"; break;
+    case CellFill::kReward: caption += "  ·  reward under " + ws.WeightsSource(); break;
+    case CellFill::kValue: caption += "  ·  value under " + ws.WeightsSource(); break;
   }
   if (ws.overlays().arrows) caption += " + greedy policy";
   if (ws.PlanPending() && (ws.overlays().fill == CellFill::kValue || ws.overlays().arrows)) caption += "  (planning…)";

@@ -1,7 +1,8 @@
 #pragma once
 // Views are ImGui-only code over the workspace (STYLE.md §3): they never see GLFW or EGL. The side
-// panel is a list of Views (one tab each), so a later learner panel is one more View; it would read
-// its learner's newest immutable snapshot through the context each frame, never block on it.
+// panel is a list of Views (one tab each); the learner panel (learner_view.cpp) is one more View that
+// reads its learner's newest immutable snapshot through the workspace's Learning each frame and
+// never blocks on it.
 
 #include "gui/render/draw_list_renderer.h"
 #include "gui/workspace.h"
@@ -38,8 +39,10 @@ class View {
   virtual void Show(ViewContext& ctx) = 0;
 };
 
-/// The side-panel views in tab order: Edit, Demos, Weights, View.
+/// The side-panel views in tab order: Edit, Demos, Weights, Learn, View.
 std::vector<std::unique_ptr<View>> MakePanelViews();
+/// The Learn tab (gui/views/learner_view.cpp).
+std::unique_ptr<View> MakeLearnerView();
 
 /// The scene: pan/zoom canvas, the task's drawing and overlays, tool input, legend.
 class SceneView {

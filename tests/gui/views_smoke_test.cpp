@@ -30,12 +30,18 @@ TEST(Views, EveryViewRunsThirtyFramesOnTheNullBackend) {
     DrawListRenderer renderer(/*gl_textures=*/false);
     SceneView scene;
     auto panels = MakePanelViews();
-    ASSERT_EQ(panels.size(), 4u);
+    ASSERT_EQ(panels.size(), 5u);  // Edit, Demos, Weights, Learn, View
     const Tool tools[] = {Tool::kBrush, Tool::kRect, Tool::kFill, Tool::kStart, Tool::kGoal, Tool::kDemo, Tool::kPan};
     for (const Preset& preset : Presets()) {
       SCOPED_TRACE(preset.id);
       ASSERT_TRUE(ws.OpenPreset(preset.id).ok());
       ASSERT_TRUE(ws.WaitForPlan(60.0));
+      if (preset.id == "toy-navigation") {
+        // the Learn tab with a run on its timeline (Teach on: its explanation box too)
+        ASSERT_TRUE(ws.AddExpertDemo().ok());
+        ws.learning().SetTeach(true);
+        ASSERT_TRUE(ws.LearnIterations(3, 60.0).ok());
+      }
       for (int frame = 0; frame < 30; ++frame) {
         ws.overlays().fill = static_cast<CellFill>(frame % 3);
         ws.overlays().arrows = frame % 2 == 0;

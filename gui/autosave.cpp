@@ -1,0 +1,107 @@
+#include "gui/autosave.h"
+
+#include <chrono>
+#include <cstdlib>
+#include <ctime>
+#include <filesystem>
+
+#include "engine/json_io.h"
+#include "gui/workspace.h"
+
+namespace apprentice::gui {
+
+namespace fs = std::filesystem;
+namespace gw = tasks::gridworld;
+
+namespace {
+constexpr const char* kInfoFormat = "apprentice.recovery";
+}
+
+std::string DefaultRecoveryDir() {
+  const char* state = std::getenv("XDG_STATE_HOME");
+  fs::path base;
+  if (state && *state && fs::path(state).is_absolute()) {
+    base = state;
+  } else {
+    const char* home = std::getenv("HOME");
+    base = fs::path(home && *home ? home : "/tmp") / ".local" / "state";
+  }
+  return (base / "apprentice" / "recovery").string();
+}
+
+std::string Recovery::When() const {
+  const std::time_t t = static_cast<std::time_t>(saved_at);
+  std::tm tm{};
+  localtime_r(&t, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%d %H:%M", &tm);
+  return buf;
+}
+
+Status WriteRecovery(const std::string& dir, const gw::Document& doc, const std::string& path, int64_t unix_seconds) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) return Error{"autosave: cannot create " + dir + " (" + ec.message() + ")"};
+  const fs::path d(dir);
+  fs::remove(d / "info.json", ec);  // the marker goes first and comes back last
+  if (Status s = gw::SaveScenario((d / "scenario.json").string(), doc.world); !s) return Error{"autosave: " + s.error().message};
+  gw::DemonstrationSet demos = doc.demos;
+  demos.scenario_digest = gw::Digest(doc.world);
+  if (Status s = gw::SaveDemonstrations((d / "scenario.demos.json").string(), doc.world, demos); !s)
+    return Error{"autosave: " + s.error().message};
+  const engine::Json info{{"format", kInfoFormat}, {"version", 1}, {"saved_at", unix_seconds}, {"path", path}};
+  if (Status s = engine::SaveJson((d / "info.json").string(), info); !s) return Error{"autosave: " + s.error().message};
+  return Status::Ok();
+}
+
+std::optional<Result<Recovery>> ReadRecovery(const std::string& dir) {
+  const fs::path d(dir);
+  std::error_code ec;
+  if (!fs::exists(d / "info.json", ec)) return std::nullopt;
+  Recovery r;
+  Status st = engine::LoadJsonDocument((d / "info.json").string(), [&](const engine::JsonCursor& root) {
+    engine::CheckHeader(root, kInfoFormat, 1);
+    r.saved_at = root["saved_at"].Int(0, INT64_MAX);
+    r.path = root["path"].String();
+  });
+  if (!st) return Result<Recovery>(st.error());
+  Result<gw::GridWorld> world = gw::LoadScenario((d / "scenario.json").string());
+  if (!world) return Result<Recovery>(world.error());
+  r.doc.world = std::move(*world);
+  Result<gw::DemonstrationSet> demos = gw::LoadDemonstrations((d / "scenario.demos.json").string(), r.doc.world);
+  if (!demos) return Result<Recovery>(demos.error());
+  r.doc.demos = std::move(*demos);
+  return Result<Recovery>(std::move(r));
+}
+
+void RemoveRecovery(const std::string& dir) {
+  std::error_code ec;
+  const fs::path d(dir);
+  fs::remove(d / "info.json", ec);
+  fs::remove(d / "scenario.json", ec);
+  fs::remove(d / "scenario.demos.json", ec);
+  fs::remove(d, ec);  // only when empty
+}
+
+Status Autosaver::Tick(const Workspace& ws, double now_seconds) {
+  if (!ws.Dirty()) {
+    if (has_files_) RemoveRecovery(dir_), has_files_ = false;
+    return Status::Ok();
+  }
+  if (ws.document_version() == saved_version_ || now_seconds - last_save_ < interval_) return Status::Ok();
+  last_save_ = now_seconds;
+  const int64_t unix_now =
+      std::chrono::duration_cast<std::chrono::seconds>(std::chrono::system_clock::now().time_since_epoch()).count();
+  Status s = WriteRecovery(dir_, ws.doc(), ws.path(), unix_now);
+  if (!s) {
+    if (failed_) return Status::Ok();  // said once
+    failed_ = true;
+    return s;
+  }
+  failed_ = false;
+  has_files_ = true;
+  saved_version_ = ws.document_version();
+  return Status::Ok();
+}
+
+}  // namespace apprentice::gui

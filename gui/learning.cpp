@@ -1,0 +1,469 @@
+#include "gui/learning.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <numeric>
+
+#include "engine/learners/tabular_planner.h"
+
+namespace apprentice::gui {
+
+namespace ln = learners;
+
+namespace {
+
+std::string Short(const std::string& name) {
+  const auto colon = name.find(':');
+  return colon == std::string::npos ? name : name.substr(colon + 1);
+}
+
+std::string Num(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3g", v);
+  return buf;
+}
+
+std::chrono::milliseconds Millis(double seconds) {
+  return std::chrono::milliseconds(static_cast<int64_t>(std::max(0.0, seconds) * 1000.0));
+}
+
+}  // namespace
+
+std::string FormatVector(const std::vector<std::string>& names, const Eigen::VectorXd& v) {
+  if (v.size() == 0) return "(none)";
+  std::vector<int> order(static_cast<size_t>(v.size()));
+  std::iota(order.begin(), order.end(), 0);
+  const bool many = v.size() > 6;
+  if (many) {
+    std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return std::abs(v[a]) > std::abs(v[b]); });
+    order.resize(4);
+  }
+  std::string s;
+  for (int i : order) {
+    char buf[96];
+    if (i < static_cast<int>(names.size()))
+      std::snprintf(buf, sizeof buf, "%s %+.3g", Short(names[static_cast<size_t>(i)]).c_str(), v[i]);
+    else
+      std::snprintf(buf, sizeof buf, "#%d %+.3g", i, v[i]);
+    s += (s.empty() ? "" : ", ") + std::string(buf);
+  }
+  if (many) s += ", … (" + std::to_string(v.size() - 4) + " more)";
+  return s;
+}
+
+std::string ExplainIteration(const std::string& id, const ln::IterationRecord& r, const ln::IterationRecord* previous,
+                             const std::vector<std::string>& names, const Eigen::VectorXd& mu_expert) {
+  const std::string i = std::to_string(r.iteration);
+  const std::string w = FormatVector(names, r.weights);
+  const std::string mu = FormatVector(names, r.mu);
+  const std::string gap = r.mu.size() == mu_expert.size() && r.mu.size() ? Num((mu_expert - r.mu).norm()) : "?";
+  std::string s;
+  if (id == "max-margin" || id == "projection") {
+    if (r.iteration == 0)
+      return "Iteration 0: drew a random policy π(0) and computed its feature expectations μ(0) = (" + mu +
+             "). Its distance to the expert's μ_E is " + Num(r.objective) + ".";
+    if (id == "max-margin") {
+      s = "Solved the max-margin QP: the weights w = (" + w + ") with ‖w‖ ≤ 1 make the expert beat every policy found so far "
+          "by the largest margin, t = " + Num(r.objective) + ".";
+    } else {
+      const double c = r.Extra("c", -1.0);
+      s = c >= 0 ? "Projected μ_E onto the line from μ̄(" + std::to_string(r.iteration - 2) + ") to μ(" +
+                       std::to_string(r.iteration - 1) + "): μ̄ moved a fraction c = " + Num(c) + " of the way. "
+                 : "Started μ̄ at μ(0). ";
+      s += "The new weights point from μ̄ to the expert: w = μ_E − μ̄ = (" + w + "), and t = ‖μ_E − μ̄‖ = " +
+           Num(r.objective) + ".";
+    }
+    if (r.converged) return s + " t ≤ ε, so the learner stops: no policy is planned.";
+    return s + " Then the planner found the best policy under w: μ(" + i + ") = (" + mu + "). The best mixture of "
+               "the policies so far is " + Num(r.Extra("mix_distance")) + " from μ_E.";
+  }
+  if (id == "mwal") {
+    return "Round " + i + ": the feature weights w = (" + w + ") come from multiplicative updates. The planner found the "
+           "best policy under w, μ = (" + mu + "); each feature's weight is then multiplied by β^G (β = " +
+           Num(r.Extra("beta")) + "), so features on which the learner already beats the expert count less next round. "
+           "Worst feature gap of the average policy: " + Num(r.objective) + ".";
+  }
+  if (id == "mmp") {
+    return "Iteration " + i + ": planned with the loss-augmented reward w·φ + l (one unit of loss for every cell off the "
+           "demonstrations) under w = (" + w + "). The hinge — how much that plan beats the demonstration — is " +
+           Num(r.Extra("hinge")) + ". Took a subgradient step of size α = " + Num(r.Extra("alpha")) + " (‖g‖ = " +
+           Num(r.Extra("grad_norm")) + ") towards the demonstration's features.";
+  }
+  if (id == "maxent" || id == "maxcausalent") {
+    s = id == "maxent" ? "Visitation pass under θ = (" + w + "): the backward pass (partition function) and the "
+                         "forward pass (state visitation) give the expected features E[φ] = (" + mu + "). "
+                       : "Soft value iteration under θ = (" + w + ") gave a soft policy; its discounted visitation "
+                         "gives the expected features E[φ] = (" + mu + "). ";
+    s += "Gradient = μ_E − E[φ], ‖gradient‖ = " + Num(r.objective) + ".";
+    if (r.converged) return s + " It is below the tolerance: stop.";
+    return s + " Took a step of length " + Num(r.Extra("step")) + " along it.";
+  }
+  (void)previous;
+  return "Iteration " + i + ": " + r.objective_name + " = " + Num(r.objective) + ", w = (" + w + "), ‖μ_E − μ‖ = " + gap + ".";
+}
+
+Result<std::unique_ptr<LearnerRun>> BuildGridworldRun(const gw::Document& doc,
+                                                      std::shared_ptr<const engine::TabularMdp> mdp,
+                                                      const std::string& id, const ln::ParamValues& params,
+                                                      uint64_t document_version) {
+  const ln::LearnerInfo* info = ln::FindLearner(id);
+  if (!info) return Error{"unknown learner \"" + id + "\" (" + ln::LearnerIds() + ")"};
+  if (Status s = ln::CheckParams(*info, params); !s) return s.error();
+  if (!mdp) return Error{"the world has no valid MDP, so there is nothing to learn in"};
+  const auto& demos = doc.demos.trajectories;
+  if (demos.empty())
+    return Error{"no demonstrations to learn from: lay one with the Demonstrate tool (Demos tab) or add an expert demonstration"};
+  for (size_t k = 0; k < demos.size(); ++k)
+    if (demos[k].states.empty())
+      return Error{"demonstration " + std::to_string(k + 1) + " is empty: delete it (Demos tab) before learning"};
+  if (mdp->num_features() == 0) return Error{"the world has no features to learn weights for"};
+  engine::EmpiricalOptions eo;
+  eo.gamma = mdp->gamma;
+  eo.scale = true;
+  Result<engine::FeatureExpectationEstimate> estimate = engine::EmpiricalFeatureExpectations(*mdp, demos, eo);
+  if (!estimate) return Error{"the demonstrations do not fit the world: " + estimate.error().message};
+  auto run = std::make_unique<LearnerRun>();
+  run->learner_id = id;
+  run->params = params;
+  run->feature_names = mdp->feature_names;
+  run->mu_expert = estimate->mu;
+  run->scaled = true;
+  if (doc.world.true_weights.size() == mdp->num_features()) run->true_weights = doc.world.true_weights;
+  const ln::ParamSpec* it = info->Param("iterations");
+  auto found = params.find("iterations");
+  run->budget = static_cast<int>(found != params.end() ? found->second : it ? it->default_value : 0);
+  run->document_version = document_version;
+  run->mdp = std::move(mdp);
+  run->demonstrations = demos;
+  run->planner = std::make_unique<ln::TabularPlanner>(*run->mdp);
+  return run;
+}
+
+void StartRun(LearnerRun& run, std::unique_ptr<ln::Learner> learner, bool paused) {
+  if (!run.runner) run.runner = std::make_unique<ln::LearnerRunner>();
+  run.runner->Start(std::move(learner), paused);
+  run.snapshot = run.runner->Latest();
+}
+
+namespace {
+Result<std::unique_ptr<ln::Learner>> BuildLearner(const LearnerRun& run) {
+  ln::LearningProblem problem;
+  problem.planner = run.planner.get();
+  problem.mu_expert = run.mu_expert;
+  problem.mdp = run.mdp.get();
+  problem.demonstrations = &run.demonstrations;
+  return ln::MakeLearner(run.learner_id, run.params, problem);
+}
+}  // namespace
+
+Learning::Learning() : info_(&ln::Learners()[1]), params_(ln::DefaultParams(*info_)) {}  // projection
+
+Learning::~Learning() = default;  // the runs' runners join their threads
+
+Status Learning::SelectLearner(const std::string& id) {
+  const ln::LearnerInfo* info = ln::FindLearner(id);
+  if (!info) return Error{"unknown learner \"" + id + "\" (" + ln::LearnerIds() + ")"};
+  info_ = info;
+  params_ = ln::DefaultParams(*info_);
+  return Status::Ok();
+}
+
+Status Learning::SetParam(const std::string& name, double value) {
+  ln::ParamValues next = params_;
+  next[name] = value;
+  if (Status s = ln::CheckParams(*info_, next); !s) return s;
+  params_ = std::move(next);
+  return Status::Ok();
+}
+
+Status Learning::SetParamText(const std::string& name, const std::string& text) {
+  const ln::ParamSpec* spec = info_->Param(name);
+  if (!spec) return ln::CheckParams(*info_, {{name, 0.0}});  // names the parameters it has
+  Result<double> v = ln::ParseParam(*spec, text);
+  if (!v) return v.error();
+  return SetParam(name, *v);
+}
+
+bool Learning::Ended(ln::RunnerState s) {
+  return s == ln::RunnerState::kFinished || s == ln::RunnerState::kFailed || s == ln::RunnerState::kStopped;
+}
+
+Status Learning::EnsureRun(const gw::Document& doc, std::shared_ptr<const engine::TabularMdp> mdp, uint64_t version,
+                           bool paused) {
+  // a current, paused run with the same learner and parameters continues; anything else starts afresh
+  if (run_ && !stale_ && run_->learner_id == info_->id && run_->params == params_ && !Ended(state())) return Status::Ok();
+  Result<std::unique_ptr<LearnerRun>> run = BuildGridworldRun(doc, std::move(mdp), info_->id, params_, version);
+  if (!run) return run.error();
+  Result<std::unique_ptr<ln::Learner>> learner = BuildLearner(**run);
+  if (!learner) return learner.error();
+  Start(std::move(*run), std::move(*learner), paused);
+  return Status::Ok();
+}
+
+void Learning::Start(std::unique_ptr<LearnerRun> run, std::unique_ptr<ln::Learner> learner, bool paused) {
+  if (run_ && run_->runner) run_->runner->Stop();
+  run_ = std::move(run);
+  StartRun(*run_, std::move(learner), paused);
+  stale_ = false;
+  selected_ = -1;
+  follow_newest_ = true;
+  Update();
+}
+
+Status Learning::Run(const gw::Document& doc, std::shared_ptr<const engine::TabularMdp> mdp, uint64_t version) {
+  if (teach_) return Step(doc, std::move(mdp), version);
+  if (Status s = EnsureRun(doc, std::move(mdp), version, false); !s) return s;
+  run_->runner->Resume();
+  SelectLast();
+  return Status::Ok();
+}
+
+Status Learning::Step(const gw::Document& doc, std::shared_ptr<const engine::TabularMdp> mdp, uint64_t version) {
+  if (Status s = EnsureRun(doc, std::move(mdp), version, true); !s) return s;
+  run_->runner->StepOnce();
+  SelectLast();
+  return Status::Ok();
+}
+
+void Learning::Pause() {
+  if (run_ && run_->runner) run_->runner->Pause();
+}
+
+void Learning::Cancel() {
+  if (run_ && run_->runner) run_->runner->Stop();
+  for (auto& c : compare_)
+    if (c->runner) c->runner->Stop();
+  compare_learners_.clear();
+  compare_next_ = compare_.size();
+  Update();
+}
+
+void Learning::Reset() {
+  if (run_ && run_->runner) run_->runner->Stop();
+  run_.reset();
+  ClearCompare();
+  stale_ = false;
+  selected_ = -1;
+  follow_newest_ = true;
+  metrics_cache_.clear();
+}
+
+void Learning::SetTeach(bool on) {
+  teach_ = on;
+  if (on) Pause();
+}
+
+void Learning::Update() {
+  if (run_ && run_->runner) run_->snapshot = run_->runner->Latest();
+  const int n = static_cast<int>(records().size());
+  if (follow_newest_ || selected_ >= n) selected_ = n - 1;
+  // Compare: one run at a time, so the UI keeps a core
+  for (auto& c : compare_)
+    if (c->runner) c->snapshot = c->runner->Latest();
+  if (compare_next_ < compare_.size()) {
+    const bool busy = compare_next_ > 0 && compare_[compare_next_ - 1]->runner &&
+                      !Ended(compare_[compare_next_ - 1]->snapshot->state);
+    if (!busy) {
+      StartRun(*compare_[compare_next_], std::move(compare_learners_[compare_next_]), false);
+      ++compare_next_;
+    }
+  }
+}
+
+void Learning::DocumentChanged(uint64_t version) {
+  if (run_ && run_->document_version != version && !stale_) {
+    run_->runner->Stop();
+    stale_ = true;
+  }
+  for (auto& c : compare_)
+    if (c->document_version != version && c->runner) c->runner->Stop();
+  compare_learners_.clear();
+  compare_next_ = compare_.size();
+  Update();
+}
+
+ln::RunnerState Learning::state() const {
+  return run_ && run_->snapshot ? run_->snapshot->state : ln::RunnerState::kIdle;
+}
+
+const std::vector<RecordPtr>& Learning::records() const {
+  static const std::vector<RecordPtr> kNone;
+  return run_ && run_->snapshot ? run_->snapshot->history : kNone;
+}
+
+int Learning::selected() const { return std::min(selected_, static_cast<int>(records().size()) - 1); }
+
+void Learning::Select(int k) {
+  const int n = static_cast<int>(records().size());
+  if (n == 0) return;
+  selected_ = std::clamp(k, 0, n - 1);
+  // back at the newest iteration of a live run: follow it again
+  follow_newest_ = selected_ == n - 1 && !Ended(state());
+}
+
+void Learning::SelectLast() {
+  follow_newest_ = true;
+  selected_ = static_cast<int>(records().size()) - 1;
+}
+
+RecordPtr Learning::SelectedRecord() const {
+  const int k = selected();
+  return k >= 0 ? records()[static_cast<size_t>(k)] : nullptr;
+}
+
+Eigen::VectorXd Learning::SelectedWeights() const {
+  RecordPtr r = SelectedRecord();
+  return r ? r->weights : Eigen::VectorXd();
+}
+
+int Learning::IterationsDone() const {
+  if (!run_ || records().empty()) return 0;
+  const bool pi0 = run_->learner_id == "max-margin" || run_->learner_id == "projection";
+  return pi0 ? records().back()->iteration : static_cast<int>(records().size());
+}
+
+float Learning::Progress() const {
+  if (!run_ || run_->budget <= 0) return 0.0f;
+  if (state() == ln::RunnerState::kFinished) return 1.0f;
+  return std::clamp(static_cast<float>(IterationsDone()) / static_cast<float>(run_->budget), 0.0f, 1.0f);
+}
+
+std::string Learning::StatusLine() const {
+  if (!run_) return info_->id + ": not started — press Run";
+  if (stale_) return run_->learner_id + ": stale — the world or the demonstrations changed, so the run was stopped; press Run to learn again";
+  std::string s = run_->learner_id + ": " + ln::RunnerStateName(state());
+  if (state() == ln::RunnerState::kFailed && run_->snapshot) return s + " — " + run_->snapshot->status;
+  const auto& history = records();
+  if (history.empty()) return s + (state() == ln::RunnerState::kPaused ? " before the first iteration" : "");
+  const ln::IterationRecord& last = *history.back();
+  s += " · iteration " + std::to_string(last.iteration) + " · " + last.objective_name + " " + Num(last.objective);
+  if (last.converged) s += " (converged)";
+  return s;
+}
+
+std::string Learning::Explanation() const {
+  RecordPtr r = SelectedRecord();
+  if (!r || !run_) return "";
+  const int k = selected();
+  const ln::IterationRecord* prev = k > 0 ? records()[static_cast<size_t>(k - 1)].get() : nullptr;
+  return ExplainIteration(run_->learner_id, *r, prev, run_->feature_names, run_->mu_expert);
+}
+
+Result<ln::LearnedMetrics> Learning::Metrics(const LearnerRun& run) const {
+  if (!run.snapshot) return Error{"not started"};
+  if (run.snapshot->state == ln::RunnerState::kRunning || run.snapshot->state == ln::RunnerState::kIdle)
+    return Error{"computed when the run stops"};
+  if (!run.mdp) return Error{"this task has no tabular MDP to evaluate on"};
+  for (MetricsCache& c : metrics_cache_)
+    if (c.run == &run) {
+      if (c.version != run.snapshot->version) {
+        c.version = run.snapshot->version;
+        c.value = ln::ComputeMetrics(*run.mdp, run.mu_expert, run.snapshot->learned, run.true_weights, run.scaled);
+      }
+      return c.value;
+    }
+  metrics_cache_.push_back({&run, run.snapshot->version,
+                            ln::ComputeMetrics(*run.mdp, run.mu_expert, run.snapshot->learned, run.true_weights, run.scaled)});
+  return metrics_cache_.back().value;
+}
+
+Status Learning::StartCompare(const std::vector<std::string>& ids, const gw::Document& doc,
+                              std::shared_ptr<const engine::TabularMdp> mdp, uint64_t version) {
+  if (ids.empty()) return Error{"compare needs at least one learner (" + ln::LearnerIds() + ")"};
+  std::vector<std::unique_ptr<LearnerRun>> runs;
+  std::vector<std::unique_ptr<ln::Learner>> learners;
+  for (const std::string& id : ids) {
+    const ln::LearnerInfo* info = ln::FindLearner(id);
+    if (!info) return Error{"unknown learner \"" + id + "\" (" + ln::LearnerIds() + ")"};
+    const ln::ParamValues params = id == info_->id ? params_ : ln::DefaultParams(*info);
+    Result<std::unique_ptr<LearnerRun>> run = BuildGridworldRun(doc, mdp, id, params, version);
+    if (!run) return run.error();
+    Result<std::unique_ptr<ln::Learner>> learner = BuildLearner(**run);
+    if (!learner) return Error{id + ": " + learner.error().message};
+    runs.push_back(std::move(*run));
+    learners.push_back(std::move(*learner));
+  }
+  ClearCompare();
+  compare_ = std::move(runs);
+  compare_learners_ = std::move(learners);
+  compare_next_ = 0;
+  Update();
+  return Status::Ok();
+}
+
+bool Learning::CompareBusy() const {
+  if (compare_next_ < compare_.size()) return true;
+  for (const auto& c : compare_)
+    if (c->snapshot && !Ended(c->snapshot->state)) return true;
+  return false;
+}
+
+void Learning::ClearCompare() {
+  for (auto& c : compare_)
+    if (c->runner) c->runner->Stop();
+  std::erase_if(metrics_cache_, [&](const MetricsCache& m) {
+    return std::any_of(compare_.begin(), compare_.end(), [&](const auto& c) { return c.get() == m.run; });
+  });
+  compare_.clear();
+  compare_learners_.clear();
+  compare_next_ = 0;
+}
+
+Status Learning::StepAndWait(int n, double seconds, const gw::Document& doc,
+                             std::shared_ptr<const engine::TabularMdp> mdp, uint64_t version) {
+  if (n < 1) return Error{"learn N needs N ≥ 1"};
+  if (Status s = EnsureRun(doc, std::move(mdp), version, true); !s) return s;
+  const auto deadline = std::chrono::steady_clock::now() + Millis(seconds);
+  for (int i = 0; i < n; ++i) {
+    if (Ended(run_->runner->Latest()->state)) break;
+    const int64_t v = run_->runner->Latest()->version;
+    run_->runner->StepOnce();
+    auto snap = run_->runner->WaitForNewer(v, std::chrono::duration_cast<std::chrono::milliseconds>(
+                                                   deadline - std::chrono::steady_clock::now()));
+    if (snap->version <= v) return Error{"the learner did not finish an iteration within " + Num(seconds) + " s"};
+    if (snap->state == ln::RunnerState::kFailed) {
+      Update();
+      return Error{run_->learner_id + " " + snap->status};
+    }
+  }
+  SelectLast();
+  Update();
+  return Status::Ok();
+}
+
+Status Learning::WaitFinished(double seconds) {
+  if (!run_) return Error{"no learner has been started (learn run, learn N)"};
+  if (!Ended(state())) run_->runner->Resume();
+  const auto deadline = std::chrono::steady_clock::now() + Millis(seconds);
+  for (;;) {
+    auto snap = run_->runner->Latest();
+    if (Ended(snap->state)) break;
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
+    if (left.count() <= 0) return Error{run_->learner_id + " did not finish within " + Num(seconds) + " s"};
+    run_->runner->WaitForNewer(snap->version, left);
+  }
+  SelectLast();
+  Update();
+  if (state() == ln::RunnerState::kFailed) return Error{run_->learner_id + " " + run_->snapshot->status};
+  return Status::Ok();
+}
+
+Status Learning::WaitCompare(double seconds) {
+  const auto deadline = std::chrono::steady_clock::now() + Millis(seconds);
+  for (;;) {
+    Update();
+    if (!CompareBusy()) return Status::Ok();
+    if (std::chrono::steady_clock::now() >= deadline) return Error{"the comparison did not finish within " + Num(seconds) + " s"};
+    for (auto& c : compare_)
+      if (c->runner && c->snapshot && !Ended(c->snapshot->state)) c->runner->WaitForNewer(c->snapshot->version, std::chrono::milliseconds(200));
+  }
+}
+
+std::shared_ptr<const ln::LearnerSnapshot> Learning::WaitForNewer(int64_t version, double seconds) const {
+  if (!run_ || !run_->runner) return nullptr;
+  return run_->runner->WaitForNewer(version, Millis(seconds));
+}
+
+}  // namespace apprentice::gui

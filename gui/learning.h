@@ -1,0 +1,197 @@
+#pragma once
+// The workbench's learning session (no ImGui here): the chosen learner and its declared
+// parameters, the current run on a LearnerRunner (its own thread; the UI never waits on it), the
+// timeline's selected iteration, Teach mode, and Compare (several learners on the same
+// demonstrations, run one after another so the two cores stay free for the UI).
+//
+// A run is written against learners::Planner + μ_E (LearnerRun), so a task other than the
+// gridworld plugs in by building a LearnerRun; BuildGridworldRun does it for the gridworld.
+// Thread contract: UI thread only; the learner threads are reached only through their runners'
+// immutable snapshots.
+
+#include <Eigen/Core>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "engine/learners/learner.h"
+#include "engine/learners/learner_runner.h"
+#include "engine/learners/metrics.h"
+#include "engine/learners/planner.h"
+#include "engine/learners/registry.h"
+#include "engine/mdp.h"
+#include "engine/result.h"
+#include "engine/trajectory.h"
+#include "tasks/gridworld/gridworld_editor.h"
+
+namespace apprentice::gui {
+
+namespace gw = tasks::gridworld;
+using RecordPtr = std::shared_ptr<const learners::IterationRecord>;
+
+/// One learning run and everything its learner refers to, kept alive while its thread runs.
+/// Built on the UI thread; afterwards only `runner` touches the learner. Members are destroyed in
+/// reverse order, so the runner (declared last) joins its thread before the planner goes.
+struct LearnerRun {
+  std::string learner_id;
+  learners::ParamValues params;
+  std::vector<std::string> feature_names;
+  Eigen::VectorXd mu_expert;     ///< in the planner's scaling
+  bool scaled = true;            ///< μ multiplied by (1−γ)
+  Eigen::VectorXd true_weights;  ///< empty when unknown
+  int budget = 0;                ///< the iteration budget (for the progress bar)
+  uint64_t document_version = 0; ///< of the document it was built from
+  std::shared_ptr<const engine::TabularMdp> mdp;  ///< null for tasks without one
+  std::vector<engine::Trajectory> demonstrations;
+  std::unique_ptr<learners::Planner> planner;
+  /// The newest snapshot the UI has taken (never null once started).
+  std::shared_ptr<const learners::LearnerSnapshot> snapshot;
+  std::unique_ptr<learners::LearnerRunner> runner;  // last: joined first
+};
+
+/// Builds a run of learner `id` with `params` from a gridworld document: μ_E from its
+/// demonstrations (discounted, scaled by 1−γ), a TabularPlanner over `mdp`. Fails with a message
+/// a teacher can act on when there are no demonstrations, a demonstration is empty, the world has
+/// no MDP or a parameter is bad. The learner is not started.
+Result<std::unique_ptr<LearnerRun>> BuildGridworldRun(const gw::Document& doc,
+                                                      std::shared_ptr<const engine::TabularMdp> mdp,
+                                                      const std::string& id, const learners::ParamValues& params,
+                                                      uint64_t document_version);
+/// Starts `run` with `learner` on a new runner (paused: nothing runs until Resume/StepOnce).
+void StartRun(LearnerRun& run, std::unique_ptr<learners::Learner> learner, bool paused);
+
+/// A few plain-language sentences on what the learner did in `record` (Teach mode). `previous` is
+/// the record before it (null for the first).
+std::string ExplainIteration(const std::string& learner_id, const learners::IterationRecord& record,
+                             const learners::IterationRecord* previous,
+                             const std::vector<std::string>& feature_names, const Eigen::VectorXd& mu_expert);
+/// "path +0.12, grass −0.30, …" (the largest |v| first when there are more than six).
+std::string FormatVector(const std::vector<std::string>& names, const Eigen::VectorXd& v);
+
+/// See the file comment. UI thread only.
+class Learning {
+ public:
+  Learning();
+  ~Learning();
+  Learning(const Learning&) = delete;
+  Learning& operator=(const Learning&) = delete;
+
+  // ---- the learner and its parameters ----
+  const learners::LearnerInfo& info() const { return *info_; }
+  /// Picks a learner; its parameters go back to their defaults. Fails on an unknown id.
+  Status SelectLearner(const std::string& id);
+  const learners::ParamValues& params() const { return params_; }
+  /// Sets one parameter (checked against its declaration; a bad value changes nothing).
+  Status SetParam(const std::string& name, double value);
+  /// Parses `text` for the parameter, then SetParam.
+  Status SetParamText(const std::string& name, const std::string& text);
+
+  // ---- control: the document is the one the workspace holds now ----
+  /// Starts a new run (or resumes a paused, current one). In Teach mode it runs one iteration.
+  Status Run(const gw::Document& doc, std::shared_ptr<const engine::TabularMdp> mdp, uint64_t version);
+  /// One iteration (starting a paused run first when there is none or it is stale).
+  Status Step(const gw::Document& doc, std::shared_ptr<const engine::TabularMdp> mdp, uint64_t version);
+  void Pause();
+  /// Cancels the learner thread; the records so far stay on the timeline.
+  void Cancel();
+  /// Cancels and forgets the run (and the comparison).
+  void Reset();
+  /// Starts a run built elsewhere (other tasks, tests): stops the current one first.
+  void Start(std::unique_ptr<LearnerRun> run, std::unique_ptr<learners::Learner> learner, bool paused);
+
+  // ---- per frame ----
+  /// Takes every runner's newest snapshot (never blocks), moves the timeline along when it
+  /// follows the newest iteration, starts the next comparison run when one is done.
+  void Update();
+  /// The document changed (edit, undo, open): a run built from an older one is stopped and
+  /// marked stale.
+  void DocumentChanged(uint64_t version);
+
+  // ---- what the views read ----
+  bool HasRun() const { return run_ != nullptr; }
+  const LearnerRun* run() const { return run_.get(); }
+  learners::RunnerState state() const;
+  /// The run's records (empty without a run).
+  const std::vector<RecordPtr>& records() const;
+  int64_t version() const { return run_ && run_->snapshot ? run_->snapshot->version : 0; }
+  /// The timeline: index into records(), −1 when there are none.
+  int selected() const;
+  /// Moves the timeline (clamped); it stops following the newest unless k is the last.
+  void Select(int k);
+  /// Follows the newest iteration again.
+  void SelectLast();
+  bool follows_newest() const { return follow_newest_; }
+  /// The record at the timeline, or null.
+  RecordPtr SelectedRecord() const;
+  /// Learned weights at the selected iteration (empty when none).
+  Eigen::VectorXd SelectedWeights() const;
+  /// One line for the status: "projection: running, iteration 7 of 30 — margin 0.0123".
+  std::string StatusLine() const;
+  /// True when the document changed under the run (it was stopped).
+  bool stale() const { return stale_; }
+  /// Iterations done against the budget: the last record's number for Abbeel & Ng (whose
+  /// iteration 0 is the random π(0), before the budget's RL calls), else the number of records.
+  int IterationsDone() const;
+  /// IterationsDone() / the budget, in [0, 1].
+  float Progress() const;
+  /// The Teach explanation of the selected iteration ("" without one).
+  std::string Explanation() const;
+  /// Metrics of a run's learned result (ComputeMetrics); computed once the run has stopped
+  /// moving, cached per snapshot; an Error says why there are none.
+  Result<learners::LearnedMetrics> Metrics(const LearnerRun& run) const;
+
+  // ---- Teach mode and the scene ----
+  bool teach() const { return teach_; }
+  void SetTeach(bool on);
+  /// The scene (reward heatmap, policy arrows) shows the learned weights of the selected
+  /// iteration instead of the hand-set what-if weights.
+  bool scene_follows() const { return scene_follows_; }
+  void SetSceneFollows(bool on) { scene_follows_ = on; }
+
+  // ---- Compare ----
+  /// Builds one run per learner id (each with its default parameters, the current learner with
+  /// the form's) on the current demonstrations and runs them one after another.
+  Status StartCompare(const std::vector<std::string>& ids, const gw::Document& doc,
+                      std::shared_ptr<const engine::TabularMdp> mdp, uint64_t version);
+  const std::vector<std::unique_ptr<LearnerRun>>& compare() const { return compare_; }
+  /// True while a comparison run is still to start or running.
+  bool CompareBusy() const;
+  void ClearCompare();
+
+  // ---- scripts and tests (these block; never call them from a frame) ----
+  /// Runs exactly `n` more iterations (fewer when the learner ends), waiting for each; the run is
+  /// paused afterwards. Fails on a timeout or when the learner fails.
+  Status StepAndWait(int n, double seconds, const gw::Document& doc, std::shared_ptr<const engine::TabularMdp> mdp,
+                     uint64_t version);
+  /// Runs until the learner ends (finished, failed, stopped) or `seconds` pass.
+  Status WaitFinished(double seconds);
+  /// Waits until every comparison run has ended.
+  Status WaitCompare(double seconds);
+  /// The runner's WaitForNewer (tests of "one frame" latency).
+  std::shared_ptr<const learners::LearnerSnapshot> WaitForNewer(int64_t version, double seconds) const;
+
+ private:
+  Status EnsureRun(const gw::Document& doc, std::shared_ptr<const engine::TabularMdp> mdp, uint64_t version,
+                   bool paused);
+  static bool Ended(learners::RunnerState s);
+
+  const learners::LearnerInfo* info_;
+  learners::ParamValues params_;
+  std::unique_ptr<LearnerRun> run_;
+  std::vector<std::unique_ptr<LearnerRun>> compare_;
+  size_t compare_next_ = 0;  // the next comparison run to start
+  std::vector<std::unique_ptr<learners::Learner>> compare_learners_;  // built, not yet started
+  int selected_ = -1;
+  bool follow_newest_ = true;
+  bool stale_ = false;
+  bool teach_ = false;
+  bool scene_follows_ = true;
+  struct MetricsCache {
+    const LearnerRun* run = nullptr;
+    int64_t version = -1;
+    Result<learners::LearnedMetrics> value = Error{"not computed"};
+  };
+  mutable std::vector<MetricsCache> metrics_cache_;
+};
+
+}  // namespace apprentice::gui

@@ -1,0 +1,357 @@
+// The Learn tab (docs/workbench.md "Learning"): the learner and its declared parameters (the form
+// is generated from engine/learners/registry.h), Run / Pause / Step / Reset / Cancel, progress,
+// the timeline over iterations that every view follows, Teach mode's explanation, and inner tabs
+// for the learned weights, the feature-space and convergence plots, and Compare. It reads the
+// runner's newest snapshot through the workspace's Learning each frame and never waits on it.
+
+#include <imgui.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "gui/views/learning_plots.h"
+#include "gui/views/plots.h"
+#include "gui/views/view.h"
+
+namespace apprentice::gui {
+
+namespace {
+
+namespace ln = learners;
+
+// Wrapped text that breaks only at spaces: ImGui's TextWrapped also breaks after '.', which splits
+// numbers ("0.\n0257") in the middle.
+void WrappedText(const std::string& text) {
+  const float width = ImGui::GetContentRegionAvail().x;
+  std::string line, word;
+  auto flush_word = [&] {
+    if (word.empty()) return;
+    const std::string candidate = line.empty() ? word : line + " " + word;
+    if (!line.empty() && ImGui::CalcTextSize(candidate.c_str()).x > width) {
+      ImGui::TextUnformatted(line.c_str());
+      line = word;
+    } else {
+      line = candidate;
+    }
+    word.clear();
+  };
+  for (char c : text) {
+    if (c == ' ') flush_word();
+    else if (c == '\n') flush_word(), ImGui::TextUnformatted(line.c_str()), line.clear();
+    else word.push_back(c);
+  }
+  flush_word();
+  if (!line.empty()) ImGui::TextUnformatted(line.c_str());
+}
+
+// a vector divided by its largest |component| (rewards are scale-free: w and 2w plan alike)
+Eigen::VectorXd Normalized(const Eigen::VectorXd& v) {
+  if (v.size() == 0) return v;
+  const double m = v.cwiseAbs().maxCoeff();
+  return m > 0 ? Eigen::VectorXd(v / m) : v;
+}
+
+class LearnerView final : public View {
+ public:
+  const char* Title() const override { return "Learn"; }
+  PanelTab Tab() const override { return PanelTab::kLearn; }
+
+  void Show(ViewContext& ctx) override {
+    Workspace& ws = ctx.ws;
+    Learning& L = ws.learning();
+    ShowChooser(ctx, L);
+    ShowControls(ctx, L);
+    ShowTimeline(ws, L);
+    if (L.teach()) ShowTeach(L);
+    ImGui::Spacing();
+    if (ImGui::BeginTabBar("learn-tabs")) {
+      const LearnTab forced = ws.TakeForceLearnTab() ? ws.learn_tab() : LearnTab::kNone;
+      auto tab = [&](const char* label, LearnTab t) {
+        return ImGui::BeginTabItem(label, nullptr, forced == t ? ImGuiTabItemFlags_SetSelected : 0);
+      };
+      if (tab("Parameters", LearnTab::kParameters)) {
+        ShowParameters(L);
+        ImGui::EndTabItem();
+      }
+      if (tab("Weights", LearnTab::kWeights)) {
+        ShowWeights(ws, L);
+        ImGui::EndTabItem();
+      }
+      if (tab("Plots", LearnTab::kPlots)) {
+        if (const LearnerRun* run = L.run()) {
+          // feature space above convergence, both following the timeline
+          const float h = std::max(ImGui::GetFontSize() * 7, (ImGui::GetContentRegionAvail().y - ImGui::GetFrameHeightWithSpacing() * 2.5f) * 0.5f);
+          FeatureSpacePlot("feature-space", run->feature_names, run->mu_expert, L.records(), L.selected(), fs_options_, h);
+          std::vector<RunSeries> series{{run->learner_id, &L.records(), run->mu_expert, 0}};
+          ConvergencePlot("convergence", series, L.selected(), conv_options_, h);
+        } else {
+          ImGui::TextWrapped("Run a learner to see μ_E and every μ_i in feature space, and its margin, gradient or loss "
+                             "against iteration.");
+        }
+        ImGui::EndTabItem();
+      }
+      if (tab("Compare", LearnTab::kCompare)) {
+        ShowCompare(ctx, L);
+        ImGui::EndTabItem();
+      }
+      ImGui::EndTabBar();
+    }
+  }
+
+ private:
+  void ShowChooser(ViewContext& ctx, Learning& L) {
+    ImGui::SetNextItemWidth(-1);
+    if (ImGui::BeginCombo("##learner", L.info().label.c_str())) {
+      for (const ln::LearnerInfo& info : ln::Learners()) {
+        const bool tabular_ok = !info.needs_tabular || ctx.ws.mdp();
+        if (!tabular_ok) ImGui::BeginDisabled();
+        if (ImGui::Selectable(info.label.c_str(), info.id == L.info().id)) (void)L.SelectLearner(info.id);
+        if (!tabular_ok) ImGui::EndDisabled();
+        Tooltip(info.description.c_str());
+      }
+      ImGui::EndCombo();
+    }
+    Tooltip("The learner: each one declares its parameters (Parameters tab).");
+    ImGui::PushStyleColor(ImGuiCol_Text, ImGui::GetStyleColorVec4(ImGuiCol_TextDisabled));
+    ImGui::TextWrapped("%s", L.info().description.c_str());
+    ImGui::PopStyleColor();
+  }
+
+  void ShowControls(ViewContext& ctx, Learning& L) {
+    Workspace& ws = ctx.ws;
+    const ln::RunnerState state = L.state();
+    const bool running = state == ln::RunnerState::kRunning;
+    const bool paused = state == ln::RunnerState::kPaused;
+    const char* run_label = L.teach() ? "Next step" : paused && !L.stale() ? "Resume" : "Run";
+    if (ImGui::Button(run_label)) {
+      if (Status s = ws.LearnRun(); !s) ctx.Fail(s.error().message);
+    }
+    Tooltip(L.teach() ? "Teach mode: run one iteration and explain it."
+                      : "Learn from the demonstrations on the learner's own thread (the UI never waits).");
+    ImGui::SameLine();
+    ImGui::BeginDisabled(!running);
+    if (ImGui::Button("Pause")) L.Pause();
+    ImGui::EndDisabled();
+    Tooltip("Pause after the current iteration.");
+    ImGui::SameLine();
+    if (ImGui::Button("Step")) {
+      if (Status s = ws.LearnStep(); !s) ctx.Fail(s.error().message);
+    }
+    Tooltip("Run exactly one more iteration, then pause.");
+    ImGui::SameLine();
+    ImGui::BeginDisabled(!running && !paused);
+    if (ImGui::Button("Cancel")) L.Cancel();
+    ImGui::EndDisabled();
+    Tooltip("Stop the learner now; its iterations so far stay on the timeline.");
+    ImGui::SameLine();
+    ImGui::BeginDisabled(!L.HasRun());
+    if (ImGui::Button("Reset")) L.Reset();
+    ImGui::EndDisabled();
+    Tooltip("Forget the run (and any comparison): the next Run starts from iteration 0.");
+
+    bool teach = L.teach();
+    if (ImGui::Checkbox("Teach", &teach)) L.SetTeach(teach);
+    Tooltip("Classroom mode: Run steps one iteration at a time and explains what the algorithm just did.");
+    ImGui::SameLine();
+    bool follow = L.scene_follows();
+    if (ImGui::Checkbox("Scene shows learned weights", &follow)) ws.SetSceneFollowsLearner(follow);
+    Tooltip("On: the reward heatmap and the policy arrows show the learned weights of the timeline's iteration.\n"
+            "Off: they show the what-if weights of the Weights tab (moving a what-if slider turns this off).");
+
+    const int budget = L.run() ? L.run()->budget : static_cast<int>(L.params().count("iterations") ? L.params().at("iterations") : 0);
+    char progress[64];
+    std::snprintf(progress, sizeof progress, "%d of %d iterations", L.IterationsDone(), budget);
+    ImGui::ProgressBar(L.Progress(), ImVec2(-1, 0), progress);
+    Tooltip("Iterations done against the learner's budget (Abbeel & Ng count π(0) as iteration 0).");
+    const std::string status = L.StatusLine();
+    if (L.stale() || state == ln::RunnerState::kFailed) ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(0.8f, 0.05f, 0.05f, 1.0f));
+    WrappedText(status);
+    if (L.stale() || state == ln::RunnerState::kFailed) ImGui::PopStyleColor();
+    if (L.run() && (L.run()->learner_id != L.info().id || L.run()->params != L.params()) && !L.stale())
+      ImGui::TextDisabled("The form differs from this run: Run starts a new one.");
+  }
+
+  void ShowTimeline(Workspace& ws, Learning& L) {
+    const int n = static_cast<int>(L.records().size());
+    ImGui::BeginDisabled(n == 0);
+    int k = std::max(0, L.selected());
+    char format[48];
+    const RecordPtr rec = L.SelectedRecord();
+    std::snprintf(format, sizeof format, "iteration %d", rec ? rec->iteration : 0);
+    ImGui::SetNextItemWidth(ImGui::GetContentRegionAvail().x - ImGui::GetFrameHeight() * 3.2f);
+    if (ImGui::SliderInt("##timeline", &k, 0, std::max(0, n - 1), format, ImGuiSliderFlags_AlwaysClamp)) L.Select(k);
+    Tooltip("The timeline: revisit any past iteration; the scene, the weights and the plots follow it.");
+    ImGui::SameLine();
+    if (ImGui::Button("Last")) L.SelectLast();
+    Tooltip("Follow the newest iteration again.");
+    ImGui::EndDisabled();
+    (void)ws;
+    if (rec) {
+      ImGui::Text("%s = %.4g%s", rec->objective_name.c_str(), rec->objective, rec->converged ? "   (converged)" : "");
+    }
+  }
+
+  void ShowTeach(Learning& L) {
+    const std::string text = L.Explanation();
+    const float h = ImGui::GetTextLineHeightWithSpacing() * 7.5f;
+    ImGui::PushStyleColor(ImGuiCol_ChildBg, ImGui::GetStyleColorVec4(ImGuiCol_FrameBg));
+    if (ImGui::BeginChild("teach", ImVec2(0, h), true)) {
+      WrappedText(text.empty() ? "Teach mode: press Next step to run one iteration; what the algorithm did appears here."
+                               : text);
+    }
+    ImGui::EndChild();
+    ImGui::PopStyleColor();
+  }
+
+  void ShowParameters(Learning& L) {
+    const ln::LearnerInfo& info = L.info();
+    for (const ln::ParamSpec& p : info.params) {
+      ImGui::PushID(p.name.c_str());
+      const double current = L.params().count(p.name) ? L.params().at(p.name) : p.default_value;
+      ImGui::SetNextItemWidth(ImGui::GetContentRegionAvail().x * 0.45f);
+      Status s = Status::Ok();
+      switch (p.kind) {
+        case ln::ParamKind::kInt: {
+          int v = static_cast<int>(current);
+          if (ImGui::InputInt(p.label.c_str(), &v)) s = L.SetParam(p.name, v);
+          break;
+        }
+        case ln::ParamKind::kDouble: {
+          double v = current;
+          const bool log = p.log_scale && p.min > 0;
+          const bool changed = log ? ImGui::SliderScalar(p.label.c_str(), ImGuiDataType_Double, &v, &p.min, &p.max, "%.3g",
+                                                         ImGuiSliderFlags_Logarithmic)
+                                   : ImGui::InputDouble(p.label.c_str(), &v, 0.0, 0.0, "%.4g");
+          if (changed) s = L.SetParam(p.name, v);
+          break;
+        }
+        case ln::ParamKind::kBool: {
+          bool v = current != 0.0;
+          if (ImGui::Checkbox(p.label.c_str(), &v)) s = L.SetParam(p.name, v ? 1.0 : 0.0);
+          break;
+        }
+        case ln::ParamKind::kChoice: {
+          const int index = std::clamp(static_cast<int>(current), 0, static_cast<int>(p.choices.size()) - 1);
+          if (ImGui::BeginCombo(p.label.c_str(), p.choices[static_cast<size_t>(index)].c_str())) {
+            for (size_t c = 0; c < p.choices.size(); ++c)
+              if (ImGui::Selectable(p.choices[c].c_str(), static_cast<int>(c) == index)) s = L.SetParam(p.name, static_cast<double>(c));
+            ImGui::EndCombo();
+          }
+          break;
+        }
+      }
+      Tooltip(p.tooltip.c_str());
+      if (!s) param_error_ = s.error().message;
+      else if (ImGui::IsItemEdited()) param_error_.clear();
+      ImGui::PopID();
+    }
+    if (!param_error_.empty()) ImGui::TextColored(ImVec4(0.8f, 0.05f, 0.05f, 1.0f), "%s", param_error_.c_str());
+    if (ImGui::Button("Defaults")) (void)L.SelectLearner(info.id), param_error_.clear();
+    Tooltip("Every parameter back to the learner's declared default.");
+    if (info.needs_tabular) ImGui::TextDisabled("Needs the task's tabular MDP.");
+  }
+
+  void ShowWeights(Workspace& ws, Learning& L) {
+    const LearnerRun* run = L.run();
+    if (!run) {
+      ImGui::TextWrapped("Run a learner: its weights at the timeline's iteration appear here beside the true weights.");
+      return;
+    }
+    const Eigen::VectorXd w = L.SelectedWeights();
+    const Eigen::VectorXd truth = run->true_weights;
+    ImGui::TextWrapped("Both scaled so the largest |w| is 1 (a reward and any positive multiple of it plan alike).");
+    WeightBars("learned-weights", run->feature_names, Normalized(w), Normalized(truth), ImGui::GetFontSize() * 10,
+               "learned", truth.size() ? "true" : "");
+    if (w.size()) WrappedText("w = (" + FormatVector(run->feature_names, w) + ")");
+    (void)ws;
+  }
+
+  void ShowCompare(ViewContext& ctx, Learning& L) {
+    Workspace& ws = ctx.ws;
+    const auto& all = ln::Learners();
+    if (compare_pick_.size() != all.size()) {
+      compare_pick_.assign(all.size(), false);
+      compare_pick_[0] = compare_pick_[1] = true;  // max-margin and projection
+    }
+    ImGui::TextWrapped("Run several learners on the same demonstrations, one after another.");
+    for (size_t i = 0; i < all.size(); ++i) {
+      bool on = compare_pick_[i];
+      if (ImGui::Checkbox(all[i].id.c_str(), &on)) compare_pick_[i] = on;
+      Tooltip(all[i].label.c_str());
+      if (i % 3 != 2 && i + 1 < all.size()) ImGui::SameLine();
+    }
+    ImGui::BeginDisabled(L.CompareBusy());
+    if (ImGui::Button("Compare")) {
+      std::vector<std::string> ids;
+      for (size_t i = 0; i < all.size(); ++i)
+        if (compare_pick_[i]) ids.push_back(all[i].id);
+      if (Status s = ws.Compare(ids); !s) ctx.Fail(s.error().message);
+    }
+    ImGui::EndDisabled();
+    Tooltip("Each learner with its default parameters (the chosen learner with the form's).");
+    const auto& runs = L.compare();
+    if (runs.empty()) return;
+    if (ImGui::BeginTable("compare", 4, ImGuiTableFlags_RowBg | ImGuiTableFlags_BordersInnerH | ImGuiTableFlags_SizingStretchProp)) {
+      ImGui::TableSetupColumn("learner");
+      ImGui::TableSetupColumn("iter.");
+      ImGui::TableSetupColumn("‖μ_E − μ‖₂");
+      ImGui::TableSetupColumn("value gap / agree");
+      ImGui::TableHeadersRow();
+      for (const auto& run : runs) {
+        ImGui::TableNextRow();
+        ImGui::TableNextColumn();
+        ImGui::TextUnformatted(run->learner_id.c_str());
+        ImGui::TableNextColumn();
+        const auto& snap = run->snapshot;
+        if (!snap) {
+          ImGui::TextDisabled("waiting");
+          ImGui::TableNextColumn();
+          ImGui::TableNextColumn();
+          continue;
+        }
+        ImGui::Text("%zu %s", snap->history.size(), ln::RunnerStateName(snap->state));
+        Result<ln::LearnedMetrics> m = L.Metrics(*run);
+        ImGui::TableNextColumn();
+        if (m) {
+          ImGui::Text("%.4f", m->mu_distance_l2);
+          Tooltip("Feature-expectation distance of the learned behaviour to the demonstrations (L2; L∞ in the report).");
+          ImGui::TableNextColumn();
+          if (m->has_truth)
+            ImGui::Text("%.4f / %.0f%%", m->value_difference, m->policy_agreement * 100);
+          else
+            ImGui::TextDisabled("no true reward");
+        } else {
+          ImGui::PushStyleColor(ImGuiCol_Text, ImGui::GetStyleColorVec4(ImGuiCol_TextDisabled));
+          ImGui::TextWrapped("%s", m.error().message.c_str());
+          ImGui::PopStyleColor();
+          ImGui::TableNextColumn();
+        }
+      }
+      ImGui::EndTable();
+    }
+    std::vector<RunSeries> series;
+    for (const auto& run : runs)
+      if (run->snapshot) series.push_back({run->learner_id, &run->snapshot->history, run->mu_expert, 0});
+    ConvergencePlot("compare-convergence", series, -1, compare_conv_, ImGui::GetFontSize() * 12);
+    for (const auto& run : runs) {
+      if (!run->snapshot) continue;
+      const Eigen::VectorXd& w = run->snapshot->learned.weights;
+      ImGui::Text("%s", run->learner_id.c_str());
+      WeightBars(("w-" + run->learner_id).c_str(), run->feature_names, Normalized(w), Normalized(run->true_weights),
+                 ImGui::GetFontSize() * 6, "learned", run->true_weights.size() ? "true" : "");
+    }
+  }
+
+  FeatureSpaceOptions fs_options_;
+  ConvergenceOptions conv_options_;
+  ConvergenceOptions compare_conv_;
+  std::vector<bool> compare_pick_;
+  std::string param_error_;
+};
+
+}  // namespace
+
+std::unique_ptr<View> MakeLearnerView() { return std::make_unique<LearnerView>(); }
+
+}  // namespace apprentice::gui

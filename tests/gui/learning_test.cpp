@@ -1,0 +1,299 @@
+// The workbench's learning session (gui/learning.h) without GL: the UI shows a new iteration on
+// the very next frame after the learner publishes it, the timeline follows or stays, the run is
+// refused without demonstrations and goes stale when the document changes, Teach steps one
+// iteration at a time with an explanation; and autosave + crash recovery (gui/autosave.h).
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+
+#include "engine/learners/results_io.h"
+#include "gui/autosave.h"
+#include "gui/learning.h"
+#include "gui/workspace.h"
+
+namespace apprentice::gui {
+namespace {
+
+namespace fs = std::filesystem;
+namespace ln = learners;
+
+// Publishes iteration i with weights (i, −i, 0.5, 1) until `n` iterations are done.
+class StubLearner final : public ln::Learner {
+ public:
+  StubLearner(int k, int n) : k_(k), n_(n) {}
+  std::string Name() const override { return "stub"; }
+  Result<std::shared_ptr<const ln::IterationRecord>> Step(std::stop_token) override {
+    auto r = std::make_shared<ln::IterationRecord>();
+    r->iteration = static_cast<int>(history_.size());
+    r->weights = Eigen::VectorXd::Constant(k_, 0.5);
+    r->weights[0] = r->iteration;
+    r->weights[1] = -r->iteration;
+    r->objective_name = "stub";
+    r->objective = 1.0 / (1 + r->iteration);
+    history_.push_back(r);
+    return std::shared_ptr<const ln::IterationRecord>(r);
+  }
+  bool Done() const override { return static_cast<int>(history_.size()) >= n_; }
+  const std::vector<std::shared_ptr<const ln::IterationRecord>>& History() const override { return history_; }
+  ln::LearnedResult Learned() const override {
+    ln::LearnedResult out;
+    out.weights = history_.empty() ? Eigen::VectorXd::Zero(k_) : history_.back()->weights;
+    return out;
+  }
+
+ private:
+  int k_, n_;
+  std::vector<std::shared_ptr<const ln::IterationRecord>> history_;
+};
+
+// frames until the run holds `n` records and is not running (or 30 s pass)
+void FramesUntil(Workspace& ws, size_t n) {
+  Learning& L = ws.learning();
+  for (int i = 0; i < 300; ++i) {
+    ws.Update();
+    if (L.records().size() >= n && L.state() != ln::RunnerState::kRunning) return;
+    L.WaitForNewer(L.version(), 0.1);
+  }
+}
+
+TEST(Learning, TheNextFrameShowsTheIterationTheLearnerJustPublished) {
+  Workspace ws;
+  const int k = static_cast<int>(ws.feature_names().size());
+  ASSERT_EQ(k, 4);
+  auto run = std::make_unique<LearnerRun>();
+  run->learner_id = "stub";
+  run->feature_names = ws.feature_names();
+  run->mu_expert = Eigen::VectorXd::Zero(k);
+  run->budget = 6;
+  run->document_version = ws.document_version();
+  Learning& L = ws.learning();
+  L.Start(std::move(run), std::make_unique<StubLearner>(k, 6), /*paused=*/true);
+  for (int i = 0; i < 6; ++i) {
+    const int64_t before = L.version();
+    L.run()->runner->StepOnce();
+    const auto published = L.WaitForNewer(before, 10.0);
+    ASSERT_GT(published->version, before) << "the stub did not publish";
+    ws.Update();  // the very next frame
+    EXPECT_EQ(L.version(), published->version);
+    ASSERT_EQ(L.records().size(), static_cast<size_t>(i + 1));
+    EXPECT_EQ(L.selected(), i);  // the timeline follows the newest iteration
+    // and the scene follows the timeline: the what-if weights are the learned ones
+    ASSERT_EQ(ws.weights().size(), k);
+    EXPECT_EQ(ws.weights()[0], i);
+    EXPECT_EQ(ws.weights()[1], -i);
+  }
+  // the stub is done after its 6th iteration: that publish already says "finished"
+  EXPECT_EQ(L.state(), ln::RunnerState::kFinished);
+  // revisiting an iteration moves the scene back to its weights
+  L.Select(2);
+  ws.Update();
+  EXPECT_EQ(ws.weights()[0], 2);
+  // a hand-set what-if weight takes the scene back from the learner
+  ws.SetWeightAt(0, 7.0);
+  EXPECT_FALSE(L.scene_follows());
+  L.Select(4);
+  ws.Update();
+  EXPECT_EQ(ws.weights()[0], 7.0);
+}
+
+TEST(Learning, RefusesWithoutDemonstrationsAndNamesAnEmptyOne) {
+  Workspace ws;
+  Status s = ws.LearnRun();
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.error().message.find("no demonstrations"), std::string::npos) << s.error().message;
+  EXPECT_FALSE(ws.learning().HasRun());
+  ws.Edit("empty demo", [](gw::Document& d) { d.demos.trajectories.push_back({}); });
+  s = ws.LearnRun();
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.error().message.find("demonstration 1 is empty"), std::string::npos) << s.error().message;
+  // a bad parameter is refused and the form keeps its value
+  EXPECT_FALSE(ws.learning().SetParamText("epsilon", "-3").ok());
+  EXPECT_EQ(ws.learning().params().at("epsilon"), 1e-3);
+  EXPECT_FALSE(ws.learning().SetParamText("nope", "1").ok());
+}
+
+TEST(Learning, LearnsOnTheToyWorldAndGoesStaleWhenTheDocumentChanges) {
+  Workspace ws;
+  ASSERT_TRUE(ws.AddExpertDemo().ok());
+  Learning& L = ws.learning();
+  ASSERT_TRUE(L.SelectLearner("maxent").ok());  // 30 iterations: still going after 5
+  ASSERT_TRUE(ws.LearnIterations(3, 60.0).ok());
+  EXPECT_EQ(L.records().size(), 3u);
+  EXPECT_EQ(L.state(), ln::RunnerState::kPaused);
+  EXPECT_FALSE(L.Explanation().empty());
+  // the timeline stays where the user put it while the run goes on
+  L.Select(0);
+  ASSERT_TRUE(ws.LearnIterations(2, 60.0).ok());
+  // LearnIterations is a script's "learn N": it shows the newest again
+  EXPECT_EQ(L.selected(), 4);
+  L.Select(1);
+  ws.Update();
+  EXPECT_EQ(L.selected(), 1);
+  EXPECT_FALSE(L.follows_newest());
+  // an edit under the run stops it and marks it stale; its records stay
+  ASSERT_TRUE(ws.AddExpertDemo().ok());
+  EXPECT_TRUE(L.stale());
+  EXPECT_EQ(L.state(), ln::RunnerState::kStopped);
+  EXPECT_EQ(L.records().size(), 5u);
+  EXPECT_NE(L.StatusLine().find("stale"), std::string::npos);
+  // Run starts afresh on the new document
+  ASSERT_TRUE(ws.LearnIterations(1, 60.0).ok());
+  EXPECT_FALSE(L.stale());
+  EXPECT_EQ(L.records().size(), 1u);
+}
+
+TEST(Learning, TeachRunsOneIterationAtATimeAndExplainsIt) {
+  Workspace ws;
+  ASSERT_TRUE(ws.AddExpertDemo().ok());
+  Learning& L = ws.learning();
+  for (const char* id : {"max-margin", "projection", "mwal", "mmp", "maxent", "maxcausalent"}) {
+    SCOPED_TRACE(id);
+    ASSERT_TRUE(L.SelectLearner(id).ok());
+    L.Reset();
+    L.SetTeach(true);
+    ASSERT_TRUE(ws.LearnRun().ok());  // Teach: Run = one step
+    FramesUntil(ws, 1);
+    EXPECT_EQ(L.records().size(), 1u);
+    // one more step so Abbeel & Ng get past π(0)
+    ASSERT_TRUE(ws.LearnRun().ok());
+    FramesUntil(ws, 2);
+    EXPECT_EQ(L.records().size(), 2u);
+    EXPECT_EQ(L.state(), ln::RunnerState::kPaused);
+    const std::string text = L.Explanation();
+    const std::string key = std::string(id) == "max-margin" ? "QP"
+                          : std::string(id) == "projection" ? "μ̄"
+                          : std::string(id) == "mwal" ? "multiplicative"
+                          : std::string(id) == "mmp" ? "loss-augmented" : "μ_E − E[φ]";
+    EXPECT_NE(text.find(key), std::string::npos) << text;
+  }
+}
+
+TEST(Learning, CompareRunsEachLearnerOnTheSameDemonstrations) {
+  Workspace ws;
+  ASSERT_TRUE(ws.AddExpertDemo().ok());
+  Learning& L = ws.learning();
+  ASSERT_TRUE(L.SetParam("iterations", 5).ok());  // the current learner (projection) keeps the form
+  ASSERT_TRUE(ws.Compare({"projection", "maxent"}).ok());
+  ASSERT_TRUE(L.WaitCompare(120.0).ok());
+  ASSERT_EQ(L.compare().size(), 2u);
+  for (const auto& run : L.compare()) {
+    SCOPED_TRACE(run->learner_id);
+    ASSERT_TRUE(run->snapshot);
+    EXPECT_EQ(run->snapshot->state, ln::RunnerState::kFinished);
+    EXPECT_EQ(run->mu_expert, L.compare()[0]->mu_expert);
+  }
+  EXPECT_LE(L.compare()[0]->snapshot->history.size(), 6u);
+  EXPECT_FALSE(ws.Compare({"projection", "nope"}).ok());
+}
+
+TEST(Learning, SavesTheResultAndExportsTheIterations) {
+  Workspace ws;
+  const fs::path dir = fs::temp_directory_path() / ("apprentice_learning_files_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  Status s = ws.ExportIterations((dir / "none.csv").string());
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.error().message.find("run a learner first"), std::string::npos);
+  ASSERT_TRUE(ws.AddExpertDemo().ok());
+  ASSERT_TRUE(ws.LearnIterations(2, 60.0).ok());
+  ASSERT_TRUE(ws.SaveLearningResult((dir / "r.json").string()).ok());
+  auto run = ln::LoadLearningRun((dir / "r.json").string());
+  ASSERT_TRUE(run.ok()) << run.error().message;
+  EXPECT_EQ(run->algorithm, "projection");
+  EXPECT_EQ(run->history.size(), 2u);
+  EXPECT_EQ(run->feature_names, ws.feature_names());
+  EXPECT_EQ(run->options["iterations"], 30);
+  // CSV through learners::SaveIterationRecordsCsv: a header naming the iteration column, or (while
+  // that is a placeholder) its error, passed on, with no file left behind
+  const fs::path csv = dir / "it.csv";
+  s = ws.ExportIterations(csv.string());
+  if (s.ok()) {
+    std::ifstream in(csv);
+    std::string header;
+    std::getline(in, header);
+    EXPECT_EQ(header.rfind("iteration", 0), 0u) << header;
+  } else {
+    EXPECT_FALSE(s.error().message.empty());
+    EXPECT_FALSE(fs::exists(csv));
+  }
+  fs::remove_all(dir);
+}
+
+class Autosave : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("apprentice_autosave_" + std::to_string(::getpid()));
+    fs::remove_all(dir_);
+    old_ = std::getenv("XDG_STATE_HOME") ? std::getenv("XDG_STATE_HOME") : "";
+    setenv("XDG_STATE_HOME", dir_.c_str(), 1);
+  }
+  void TearDown() override {
+    if (old_.empty()) unsetenv("XDG_STATE_HOME");
+    else setenv("XDG_STATE_HOME", old_.c_str(), 1);
+    fs::remove_all(dir_);
+  }
+  fs::path dir_;
+  std::string old_;
+};
+
+TEST_F(Autosave, SavesWhileDirtyAndRecoversAfterACrash) {
+  const std::string dir = DefaultRecoveryDir();
+  EXPECT_EQ(dir, (dir_ / "apprentice" / "recovery").string());
+  std::string world_name;
+  {
+    Workspace ws;
+    Autosaver saver(dir, 5.0);
+    ASSERT_TRUE(saver.Tick(ws, 0.0).ok());
+    EXPECT_FALSE(ReadRecovery(dir).has_value()) << "a clean document is not autosaved";
+    ASSERT_TRUE(ws.AddExpertDemo().ok());
+    ws.Edit("paint", [](gw::Document& d) { gw::PaintCell(&d.world, {1, 1}, 2); });
+    ASSERT_TRUE(saver.Tick(ws, 10.0).ok());
+    ASSERT_TRUE(ReadRecovery(dir).has_value());
+    // a later change is written only once the interval has passed
+    ASSERT_TRUE(ws.AddExpertDemo().ok());
+    ASSERT_TRUE(saver.Tick(ws, 12.0).ok());
+    EXPECT_EQ(ReadRecovery(dir)->value().doc.demos.trajectories.size(), 1u);
+    ASSERT_TRUE(saver.Tick(ws, 16.0).ok());
+    EXPECT_EQ(ReadRecovery(dir)->value().doc.demos.trajectories.size(), 2u);
+    world_name = ws.world().name;
+    // the "crash": the workspace goes away without Clean()
+  }
+  auto found = ReadRecovery(dir);
+  ASSERT_TRUE(found.has_value());
+  ASSERT_TRUE(found->ok()) << found->error().message;
+  const Recovery& r = found->value();
+  EXPECT_EQ(r.doc.world.name, world_name);
+  EXPECT_EQ(r.doc.world.TerrainAt({1, 1}), 2);
+  EXPECT_EQ(r.doc.demos.trajectories.size(), 2u);
+  EXPECT_GT(r.saved_at, 1600000000);
+  EXPECT_EQ(r.When().size(), 16u);  // "YYYY-MM-DD HH:MM"
+  Workspace next;
+  next.OpenRecovered(r.doc, r.path);
+  EXPECT_TRUE(next.Dirty());
+  EXPECT_EQ(next.doc().demos.trajectories.size(), 2u);
+  EXPECT_EQ(next.world().TerrainAt({1, 1}), 2);
+  // saving (no longer dirty) removes the autosave; so does a clean exit
+  Autosaver saver(dir, 5.0);
+  ASSERT_TRUE(saver.Tick(next, 100.0).ok());
+  ASSERT_TRUE(ReadRecovery(dir).has_value());
+  ASSERT_TRUE(next.SaveScenario((dir_ / "saved.json").string()).ok());
+  ASSERT_TRUE(saver.Tick(next, 200.0).ok());
+  EXPECT_FALSE(ReadRecovery(dir).has_value());
+}
+
+TEST_F(Autosave, AnUnreadableAutosaveIsReportedAndLeftInPlace) {
+  const std::string dir = DefaultRecoveryDir();
+  fs::create_directories(dir);
+  std::ofstream(fs::path(dir) / "info.json") << "{ not json";
+  auto found = ReadRecovery(dir);
+  ASSERT_TRUE(found.has_value());
+  ASSERT_FALSE(found->ok());
+  EXPECT_NE(found->error().message.find("info.json"), std::string::npos) << found->error().message;
+  EXPECT_TRUE(fs::exists(fs::path(dir) / "info.json"));
+}
+
+}  // namespace
+}  // namespace apprentice::gui
