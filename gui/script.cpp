@@ -60,6 +60,66 @@ bool ValidName(const std::string& n) {
 
 Json CellJson(gw::Cell c) { return Json::array({c.x, c.y}); }
 
+Json VectorJson(const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); }
+
+Json MetricsJson(const Result<learners::LearnedMetrics>& m) {
+  if (!m) return Json{{"error", m.error().message}};
+  Json j{{"mu_distance_l2", m->mu_distance_l2}, {"mu_distance_linf", m->mu_distance_linf}, {"has_truth", m->has_truth}};
+  if (m->has_truth) {
+    j["value_expert"] = m->value_expert;
+    j["value_learned"] = m->value_learned;
+    j["value_difference"] = m->value_difference;
+    j["policy_agreement"] = m->policy_agreement;
+  }
+  return j;
+}
+
+Json RunJson(const Learning& L, const LearnerRun& run, bool iterations) {
+  Json j;
+  j["id"] = run.learner_id;
+  if (const learners::LearnerInfo* info = learners::FindLearner(run.learner_id)) j["params"] = learners::ParamsJson(*info, run.params);
+  j["state"] = run.snapshot ? learners::RunnerStateName(run.snapshot->state) : "waiting";
+  j["features"] = run.feature_names;
+  j["mu_expert"] = VectorJson(run.mu_expert);
+  const auto& history = run.snapshot ? run.snapshot->history : std::vector<RecordPtr>{};
+  j["iteration_count"] = history.size();
+  if (iterations) {
+    Json list = Json::array();
+    for (const RecordPtr& r : history)
+      list.push_back({{"iteration", r->iteration}, {"objective_name", r->objective_name}, {"objective", r->objective},
+                      {"weights", VectorJson(r->weights)}, {"converged", r->converged}});
+    j["iterations"] = list;
+  }
+  if (run.snapshot) {
+    j["learned_weights"] = VectorJson(run.snapshot->learned.weights);
+    j["converged"] = run.snapshot->learned.converged;
+  }
+  j["metrics"] = MetricsJson(L.Metrics(run));
+  return j;
+}
+
+Json LearnerReport(const Workspace& ws) {
+  const Learning& L = ws.learning();
+  Json j;
+  j["learner"] = L.info().id;
+  j["params"] = learners::ParamsJson(L.info(), L.params());
+  j["teach"] = L.teach();
+  j["scene_follows"] = L.scene_follows();
+  j["stale"] = L.stale();
+  j["state"] = L.stale() ? "stale" : learners::RunnerStateName(L.state());
+  j["status"] = L.StatusLine();
+  if (const LearnerRun* run = L.run()) {
+    j["run"] = RunJson(L, *run, true);
+    j["selected_iteration"] = L.selected();
+    j["selected_weights"] = VectorJson(L.SelectedWeights());
+    if (L.teach()) j["explanation"] = L.Explanation();
+  }
+  Json compare = Json::array();
+  for (const auto& run : L.compare()) compare.push_back(RunJson(L, *run, false));
+  j["compare"] = compare;
+  return j;
+}
+
 }  // namespace
 
 void Percentiles(std::vector<double> ms, double* median, double* p99, double* max) {
@@ -210,10 +270,11 @@ Status ScriptRunner::Execute(const ScriptLine& line) {
     return Frames(1);
   }
   if (cmd == "save") {
-    if (Status s = need(2, "save scenario FILE | save demos FILE"); !s) return s;
+    if (Status s = need(2, "save scenario FILE | save demos FILE | save result FILE"); !s) return s;
     if (w[1] == "scenario") return ws.SaveScenario(OutputPath(w[2]));
     if (w[1] == "demos") return ws.SaveDemonstrations(OutputPath(w[2]));
-    return Fail("save scenario|demos, got \"" + w[1] + "\"");
+    if (w[1] == "result") return ws.SaveLearningResult(OutputPath(w[2]));
+    return Fail("save scenario|demos|result, got \"" + w[1] + "\"");
   }
   if (cmd == "tool") {
     if (Status s = need(1, "tool demo|brush|rect|fill|start|goal|pan"); !s) return s;
@@ -275,11 +336,12 @@ Status ScriptRunner::Execute(const ScriptLine& line) {
     return Frames(1);
   }
   if (cmd == "panel") {
-    if (Status s = need(1, "panel edit|demos|weights|view"); !s) return s;
-    static const std::map<std::string, PanelTab> kTabs{
-        {"edit", PanelTab::kEdit}, {"demos", PanelTab::kDemos}, {"weights", PanelTab::kWeights}, {"view", PanelTab::kView}};
+    if (Status s = need(1, "panel edit|demos|weights|learn|view"); !s) return s;
+    static const std::map<std::string, PanelTab> kTabs{{"edit", PanelTab::kEdit},       {"demos", PanelTab::kDemos},
+                                                       {"weights", PanelTab::kWeights}, {"learn", PanelTab::kLearn},
+                                                       {"view", PanelTab::kView}};
     auto it = kTabs.find(w[1]);
-    if (it == kTabs.end()) return Fail("unknown panel \"" + w[1] + "\" (edit, demos, weights, view)");
+    if (it == kTabs.end()) return Fail("unknown panel \"" + w[1] + "\" (edit, demos, weights, learn, view)");
     ws.SetPanel(it->second);
     return Frames(1);
   }
@@ -413,8 +475,18 @@ Status ScriptRunner::Execute(const ScriptLine& line) {
     return Frames(*n);
   }
   if (cmd == "wait") {
-    if (w.size() < 2 || w[1] != "plan") return Fail("usage: wait plan");
-    if (!ws.WaitForPlan(120.0)) return Fail("the plan did not finish within 120 s");
+    if (w.size() < 2 || (w[1] != "plan" && w[1] != "converged")) return Fail("usage: wait plan | wait converged [SECONDS]");
+    if (w[1] == "plan") {
+      if (!ws.WaitForPlan(120.0)) return Fail("the plan did not finish within 120 s");
+      return Frames(1);
+    }
+    double timeout = 120.0;
+    if (w.size() > 2) {
+      Result<double> t = ToNumber(w[2]);
+      if (!t || *t <= 0) return Fail("wait converged SECONDS needs a positive number");
+      timeout = *t;
+    }
+    if (Status s = ws.learning().WaitFinished(timeout); !s) return s;
     return Frames(1);
   }
   if (cmd == "undo" || cmd == "redo") {
@@ -462,12 +534,98 @@ Status ScriptRunner::Execute(const ScriptLine& line) {
     ws.SetTimeline(static_cast<float>(*t));
     return Frames(1);
   }
+  if (cmd == "learner") {
+    if (Status s = need(1, "learner NAME [param=value ...]"); !s) return s;
+    Learning& L = ws.learning();
+    if (Status s = L.SelectLearner(w[1]); !s) return s;
+    for (size_t i = 2; i < w.size(); ++i) {
+      const auto eq = w[i].find('=');
+      if (eq == std::string::npos || eq == 0) return Fail("expected param=value, got \"" + w[i] + "\"");
+      if (Status s = L.SetParamText(w[i].substr(0, eq), w[i].substr(eq + 1)); !s) return s;
+    }
+    return Frames(1);
+  }
+  if (cmd == "learn") {
+    constexpr const char* kUsage = "learn run|pause|step|reset|cancel | learn N | learn tab parameters|weights|plots|compare | learn scene learned|what-if";
+    if (Status s = need(1, kUsage); !s) return s;
+    Learning& L = ws.learning();
+    const std::string& what = w[1];
+    if (what == "run") {
+      if (Status s = ws.LearnRun(); !s) return s;
+    } else if (what == "pause") {
+      L.Pause();
+    } else if (what == "step") {
+      // one iteration, waited for, so what follows sees it
+      if (Status s = ws.LearnIterations(1, 120.0); !s) return s;
+    } else if (what == "reset") {
+      L.Reset();
+    } else if (what == "cancel") {
+      L.Cancel();
+    } else if (what == "tab") {
+      static const std::map<std::string, LearnTab> kTabs{{"parameters", LearnTab::kParameters}, {"weights", LearnTab::kWeights},
+                                                         {"plots", LearnTab::kPlots}, {"compare", LearnTab::kCompare}};
+      auto it = w.size() > 2 ? kTabs.find(w[2]) : kTabs.end();
+      if (it == kTabs.end()) return Fail("learn tab parameters|weights|plots|compare");
+      ws.SetLearnTab(it->second);
+    } else if (what == "scene") {
+      if (w.size() < 3 || (w[2] != "learned" && w[2] != "what-if")) return Fail("learn scene learned|what-if");
+      ws.SetSceneFollowsLearner(w[2] == "learned");
+    } else {
+      Result<int> n = ToInt(what);
+      if (!n) return Fail(std::string("usage: ") + kUsage);
+      if (*n < 1 || *n > 100000) return Fail("learn N with 1 <= N <= 100000");
+      if (Status s = ws.LearnIterations(*n, 600.0); !s) return s;
+    }
+    return Frames(1);
+  }
+  if (cmd == "iteration") {
+    if (Status s = need(1, "iteration K|last"); !s) return s;
+    Learning& L = ws.learning();
+    const int n = static_cast<int>(L.records().size());
+    if (n == 0) return Fail("no iterations yet (learn N, learn run)");
+    if (w[1] == "last") {
+      L.SelectLast();
+    } else {
+      Result<int> k = ToInt(w[1]);
+      if (!k || *k < 0 || *k >= n) return Fail("no iteration " + w[1] + " (0.." + std::to_string(n - 1) + ")");
+      L.Select(*k);
+    }
+    return Frames(1);
+  }
+  if (cmd == "teach") {
+    if (Status s = need(1, "teach on|off"); !s) return s;
+    Result<bool> on = ToOnOff(w[1]);
+    if (!on) return on.error();
+    ws.learning().SetTeach(*on);
+    return Frames(1);
+  }
+  if (cmd == "compare") {
+    if (Status s = need(1, "compare NAME [NAME ...] [timeout=SECONDS]"); !s) return s;
+    std::vector<std::string> ids;
+    double timeout = 600.0;
+    for (size_t i = 1; i < w.size(); ++i) {
+      if (w[i].rfind("timeout=", 0) == 0) {
+        Result<double> t = ToNumber(w[i].substr(8));
+        if (!t || *t <= 0) return Fail("timeout=SECONDS needs a positive number");
+        timeout = *t;
+      } else {
+        ids.push_back(w[i]);
+      }
+    }
+    if (Status s = ws.Compare(ids); !s) return s;
+    if (Status s = ws.learning().WaitCompare(timeout); !s) return s;
+    return Frames(1);
+  }
+  if (cmd == "export") {
+    if (w.size() < 3 || w[1] != "iterations") return Fail("usage: export iterations FILE.csv");
+    return ws.ExportIterations(OutputPath(w[2]));
+  }
   if (cmd == "screenshot") {
     if (Status s = need(1, "screenshot NAME"); !s) return s;
     return Screenshot(w[1], line.number);
   }
   if (cmd == "expect") {
-    if (Status s = need(2, "expect demos|undo|dirty|tool|fill|error VALUE"); !s) return s;
+    if (Status s = need(2, "expect demos|undo|dirty|tool|fill|recording|error|learner|learner-state|iterations VALUE"); !s) return s;
     std::string actual;
     if (w[1] == "demos") actual = std::to_string(ws.doc().demos.trajectories.size());
     else if (w[1] == "undo") actual = std::to_string(ws.history().UndoDepth());
@@ -476,15 +634,29 @@ Status ScriptRunner::Execute(const ScriptLine& line) {
     else if (w[1] == "fill") actual = FillName(ws.overlays().fill);
     else if (w[1] == "recording") actual = std::to_string(ws.recorder().Cells().size());
     else if (w[1] == "error") actual = app_.last_error().empty() ? "none" : "some";
+    else if (w[1] == "learner-state") actual = ws.learning().stale() ? "stale" : learners::RunnerStateName(ws.learning().state());
+    else if (w[1] == "iterations") actual = std::to_string(ws.learning().records().size());
+    else if (w[1] == "learner") actual = ws.learning().info().id;
     else return Fail("unknown expectation \"" + w[1] + "\"");
     if (actual != w[2]) return Fail("expected " + w[1] + " " + w[2] + ", found " + actual);
     return Status::Ok();
   }
   if (cmd == "bench") {
-    if (Status s = need(1, "bench FRAMES [replan]"); !s) return s;
+    if (Status s = need(1, "bench FRAMES [replan|learn]"); !s) return s;
     Result<int> n = ToInt(w[1]);
     if (!n || *n < 1 || *n > 100000) return Fail("bench FRAMES with 1 <= FRAMES <= 100000");
-    const bool replan = w.size() > 2 && w[2] == "replan";
+    const std::string variant = w.size() > 2 ? w[2] : "";
+    if (!variant.empty() && variant != "replan" && variant != "learn") return Fail("bench FRAMES [replan|learn]");
+    const bool replan = variant == "replan";
+    const bool learn = variant == "learn";
+    Learning& L = ws.learning();
+    size_t iterations_before = 0;
+    if (learn) {
+      // the chosen learner iterates on its own thread while the frames are timed
+      L.SetTeach(false);
+      if (Status s = ws.LearnRun(); !s) return s;
+      iterations_before = L.records().size();
+    }
     const size_t first = app_.stats().frame_ms.size();
     for (int i = 0; i < *n; ++i) {
       if (replan && ws.weights().size() > 0) ws.SetWeightAt(0, ws.weights()[0] + ((i % 2) ? 0.01 : -0.01));
@@ -502,6 +674,13 @@ Status ScriptRunner::Execute(const ScriptLine& line) {
                 &b.ui_median_ms, &unused1, &unused2);
     Percentiles(std::vector<double>(app_.stats().render_ms.begin() + static_cast<std::ptrdiff_t>(first), app_.stats().render_ms.end()),
                 &b.render_median_ms, &unused1, &unused2);
+    b.variant = variant.empty() ? "plain" : variant;
+    if (learn) {
+      b.learner = L.info().id;
+      b.learner_state = learners::RunnerStateName(L.state());
+      b.iterations = static_cast<int>(L.records().size() - std::min(iterations_before, L.records().size()));
+      L.Pause();
+    }
     benches_.push_back(b);
     return Status::Ok();
   }
@@ -602,10 +781,15 @@ Json ScriptRunner::Report() const {
   timing["frame_ms_max"] = max;
   Json benches = Json::array();
   for (const Bench& b : benches_)
-    benches.push_back({{"frames", b.frames}, {"median_ms", b.median_ms}, {"p99_ms", b.p99_ms}, {"max_ms", b.max_ms}, {"mean_ms", b.mean_ms},
-                       {"ui_median_ms", b.ui_median_ms}, {"render_median_ms", b.render_median_ms}});
+  {
+    Json jb{{"frames", b.frames}, {"variant", b.variant}, {"median_ms", b.median_ms}, {"p99_ms", b.p99_ms}, {"max_ms", b.max_ms},
+            {"mean_ms", b.mean_ms}, {"ui_median_ms", b.ui_median_ms}, {"render_median_ms", b.render_median_ms}};
+    if (b.variant == "learn") jb["learner"] = {{"id", b.learner}, {"iterations_during_bench", b.iterations}, {"state_after", b.learner_state}};
+    benches.push_back(jb);
+  }
   timing["bench"] = benches;
   r["timing"] = timing;
+  r["learner"] = LearnerReport(ws);
   return r;
 }
 

@@ -59,6 +59,10 @@ class ScriptRunner {
     int frames = 0;
     double median_ms = 0, p99_ms = 0, max_ms = 0, mean_ms = 0, ui_median_ms = 0, render_median_ms = 0;
     int64_t uploads = 0;
+    std::string variant;        // "plain", "replan", "learn"
+    std::string learner;        // learn: the learner that iterated meanwhile
+    std::string learner_state;  // learn: its state after the frames
+    int iterations = 0;         // learn: iterations it published during the frames
   };
   std::vector<Bench> benches_;
   std::string error_;

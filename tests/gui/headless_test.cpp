@@ -154,6 +154,60 @@ TEST(Goldens, EveryViewMatchesItsGolden) {
   for (const json& shot : r.report["screenshots"]) ExpectMatchesGolden(shot["file"], shot["name"]);
 }
 
+TEST(Goldens, LearnTabMatchesItsGoldens) {
+  const RunResult r = RunScript("goldens-learn.txt", "goldens-learn");
+  ASSERT_EQ(r.rc, 0) << r.stderr_text;
+  ASSERT_EQ(r.report["screenshots"].size(), 3u);
+  for (const json& shot : r.report["screenshots"]) ExpectMatchesGolden(shot["file"], shot["name"]);
+  // the last screen is Teach mode after three maxent steps, with its explanation
+  const json& learner = r.report["learner"];
+  EXPECT_EQ(learner["learner"], "maxent");
+  EXPECT_TRUE(learner["teach"].get<bool>());
+  EXPECT_EQ(learner["run"]["iteration_count"], 3);
+  EXPECT_NE(learner["explanation"].get<std::string>().find("gradient"), std::string::npos) << learner["explanation"];
+}
+
+// index of the smallest entry
+size_t ArgMin(const json& values) {
+  size_t best = 0;
+  for (size_t i = 1; i < values.size(); ++i)
+    if (values[i].get<double>() < values[best].get<double>()) best = i;
+  return best;
+}
+
+TEST(Scripts, ClickToDemonstrateThenLearn) {
+  const RunResult r = RunScript("learn.txt", "learn");
+  ASSERT_EQ(r.rc, 0) << r.stderr_text;
+  const json& demos = r.report["demonstrations"];
+  ASSERT_EQ(demos.size(), 2u);
+  for (const json& d : demos) EXPECT_EQ(RockCells(d["cells"]), 0);  // the demonstrations avoid the rocks
+  const json& learner = r.report["learner"];
+  const json& features = r.report["weights"]["features"];
+  ASSERT_EQ(features.size(), 4u);
+  ASSERT_EQ(features[2], "terrain:rocks");
+  // maxent is the last run; its learned weights put the avoided terrain lowest
+  EXPECT_EQ(learner["run"]["id"], "maxent");
+  EXPECT_EQ(learner["run"]["state"], "finished");
+  EXPECT_EQ(ArgMin(learner["run"]["learned_weights"]), 2u) << learner["run"]["learned_weights"];
+  EXPECT_EQ(learner["run"]["iterations"].size(), learner["run"]["iteration_count"].get<size_t>());
+  // and so do projection's (from its result file, written by `save result`)
+  const json projection = json::parse(Slurp(r.out + "/projection.result.json"), nullptr, false);
+  ASSERT_TRUE(projection.is_object());
+  EXPECT_EQ(projection["algorithm"], "projection");
+  EXPECT_EQ(ArgMin(projection["final"]["weights"]), 2u) << projection["final"]["weights"];
+  // compare ran both on the same demonstrations
+  const json& compare = learner["compare"];
+  ASSERT_EQ(compare.size(), 2u);
+  EXPECT_EQ(compare[0]["id"], "projection");
+  EXPECT_EQ(compare[1]["id"], "maxent");
+  EXPECT_EQ(compare[0]["mu_expert"], compare[1]["mu_expert"]);
+  for (const json& c : compare) {
+    EXPECT_EQ(c["state"], "finished");
+    EXPECT_EQ(ArgMin(c["learned_weights"]), 2u) << c["id"] << ": " << c["learned_weights"];
+    EXPECT_TRUE(c["metrics"].is_object());  // numbers, or the error text while metrics are missing
+  }
+}
+
 TEST(Scripts, EditUndoRedoSave) {
   const RunResult r = RunScript("edit.txt", "edit");
   ASSERT_EQ(r.rc, 0) << r.stderr_text;
