@@ -274,6 +274,13 @@ class LearnerView final : public View {
       compare_pick_.assign(all.size(), false);
       compare_pick_[0] = compare_pick_[1] = true;  // max-margin and projection
     }
+    // the boxes show what the comparison below ran (a script or an earlier click may have chosen)
+    if (!L.compare().empty() && L.compare().data() != synced_compare_) {
+      synced_compare_ = L.compare().data();
+      for (size_t i = 0; i < all.size(); ++i)
+        compare_pick_[i] = std::any_of(L.compare().begin(), L.compare().end(),
+                                       [&](const auto& run) { return run->learner_id == all[i].id; });
+    }
     ImGui::TextWrapped("Run several learners on the same demonstrations, one after another.");
     for (size_t i = 0; i < all.size(); ++i) {
       bool on = compare_pick_[i];
@@ -292,11 +299,9 @@ class LearnerView final : public View {
     Tooltip("Each learner with its default parameters (the chosen learner with the form's).");
     const auto& runs = L.compare();
     if (runs.empty()) return;
-    if (ImGui::BeginTable("compare", 4, ImGuiTableFlags_RowBg | ImGuiTableFlags_BordersInnerH | ImGuiTableFlags_SizingStretchProp)) {
-      ImGui::TableSetupColumn("learner");
-      ImGui::TableSetupColumn("iter.");
-      ImGui::TableSetupColumn("‖μ_E − μ‖₂");
-      ImGui::TableSetupColumn("value gap / agree");
+    if (ImGui::BeginTable("compare", 2, ImGuiTableFlags_RowBg | ImGuiTableFlags_BordersInnerH)) {
+      ImGui::TableSetupColumn("learner", ImGuiTableColumnFlags_WidthFixed, ImGui::CalcTextSize("maxcausalent").x);
+      ImGui::TableSetupColumn("result and metrics", ImGuiTableColumnFlags_WidthStretch);
       ImGui::TableHeadersRow();
       for (const auto& run : runs) {
         ImGui::TableNextRow();
@@ -305,27 +310,24 @@ class LearnerView final : public View {
         ImGui::TableNextColumn();
         const auto& snap = run->snapshot;
         if (!snap) {
-          ImGui::TextDisabled("waiting");
-          ImGui::TableNextColumn();
-          ImGui::TableNextColumn();
+          ImGui::TextDisabled("waiting for its turn");
           continue;
         }
-        ImGui::Text("%zu %s", snap->history.size(), ln::RunnerStateName(snap->state));
+        WrappedText(std::to_string(snap->history.size()) + " iterations · " + ln::RunnerStateName(snap->state));
         Result<ln::LearnedMetrics> m = L.Metrics(*run);
-        ImGui::TableNextColumn();
+        char buf[192];
         if (m) {
-          ImGui::Text("%.4f", m->mu_distance_l2);
-          Tooltip("Feature-expectation distance of the learned behaviour to the demonstrations (L2; L∞ in the report).");
-          ImGui::TableNextColumn();
-          if (m->has_truth)
-            ImGui::Text("%.4f / %.0f%%", m->value_difference, m->policy_agreement * 100);
-          else
-            ImGui::TextDisabled("no true reward");
+          std::snprintf(buf, sizeof buf, "‖μ_E − μ‖₂ %.4f · ‖μ_E − μ‖∞ %.4f", m->mu_distance_l2, m->mu_distance_linf);
+          WrappedText(buf);
+          if (m->has_truth) {
+            std::snprintf(buf, sizeof buf, "value gap %.4f · policy agreement %.0f %%", m->value_difference,
+                          m->policy_agreement * 100);
+            WrappedText(buf);
+          }
         } else {
           ImGui::PushStyleColor(ImGuiCol_Text, ImGui::GetStyleColorVec4(ImGuiCol_TextDisabled));
-          ImGui::TextWrapped("%s", m.error().message.c_str());
+          WrappedText("metrics: " + m.error().message);
           ImGui::PopStyleColor();
-          ImGui::TableNextColumn();
         }
       }
       ImGui::EndTable();
@@ -347,6 +349,7 @@ class LearnerView final : public View {
   ConvergenceOptions conv_options_;
   ConvergenceOptions compare_conv_;
   std::vector<bool> compare_pick_;
+  const void* synced_compare_ = nullptr;  // the comparison the boxes were last set from
   std::string param_error_;
 };
 
