@@ -8,6 +8,8 @@
 
 #include "engine/learners/tabular_planner.h"
 
+#include <sys/resource.h>
+
 namespace apprentice::gui {
 
 namespace ln = learners;
@@ -144,6 +146,9 @@ Result<std::unique_ptr<LearnerRun>> BuildGridworldRun(const gw::Document& doc,
 void StartRun(LearnerRun& run, std::unique_ptr<ln::Learner> learner, bool paused) {
   if (!run.runner) run.runner = std::make_unique<ln::LearnerRunner>();
   run.runner->Start(std::move(learner), paused);
+  // the learner thread yields the cores to the frame (and llvmpipe's render threads): on Linux a
+  // thread's nice value is its own, and commands run on the learner thread before its next iteration
+  run.runner->Post([](ln::Learner&) { (void)setpriority(PRIO_PROCESS, 0, 10); });
   run.snapshot = run.runner->Latest();
 }
 
