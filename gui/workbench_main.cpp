@@ -199,7 +199,14 @@ int RunWorkbench(const std::vector<std::string>& args) {
   }
   if (o.script.empty()) {
     app.workspace().SetRecent(LoadRecent());
-    app.EnableAutosave(DefaultRecoveryDir(), 30.0);  // scripts never autosave: their runs are throwaway
+    // every 30 s (APPRENTICE_AUTOSAVE_SECONDS overrides); scripts never autosave: their runs are throwaway
+    double autosave_seconds = 30.0;
+    if (const char* e = std::getenv("APPRENTICE_AUTOSAVE_SECONDS")) {
+      char* end = nullptr;
+      const double v = std::strtod(e, &end);
+      if (end != e && *end == '\0' && v > 0) autosave_seconds = v;
+    }
+    app.EnableAutosave(DefaultRecoveryDir(), autosave_seconds);
     const int rc = app.RunInteractive();
     SaveRecent(app.workspace().recent());
     return rc;

@@ -108,7 +108,7 @@ void Workspace::Reset(gw::Document doc, std::string path) {
   mdp_digest_ = 0;
   weights_.resize(0);
   DocumentChanged();
-  ResetWeights();
+  ApplyTrueWeights();  // a new document: not a hand-set weight, so the scene keeps following the learner
   RequestFit();
 }
 
@@ -597,8 +597,12 @@ void Workspace::SetWeightAt(int index, double value) {
 }
 
 void Workspace::ResetWeights() {
-  const int k = static_cast<int>(feature_names().size());
   UserSetWeights();
+  ApplyTrueWeights();
+}
+
+void Workspace::ApplyTrueWeights() {
+  const int k = static_cast<int>(feature_names().size());
   weights_ = HasTrueWeights() ? doc_.world.true_weights : Eigen::VectorXd::Zero(k);
   RequestPlan();
 }
@@ -618,6 +622,7 @@ void Workspace::FollowLearner() {
   if (!learning_.scene_follows()) return;
   RecordPtr r = learning_.SelectedRecord();
   if (!r || r == applied_record_ || r->weights.size() != weights_.size() || !r->weights.allFinite()) return;
+  if (learning_.run()->feature_names != feature_names()) return;  // a stale run of another world
   applied_record_ = r;
   weights_ = r->weights;
   RequestPlan();

@@ -229,6 +229,7 @@ class Workspace {
   void RequestPlan();
   void RebuildFill();
   void FollowLearner();
+  void ApplyTrueWeights();
   void UserSetWeights();
   void RememberRecent(const std::string& path);
   void Reset(gw::Document doc, std::string path);

@@ -123,7 +123,8 @@ class LearnerView final : public View {
     const ln::RunnerState state = L.state();
     const bool running = state == ln::RunnerState::kRunning;
     const bool paused = state == ln::RunnerState::kPaused;
-    const char* run_label = L.teach() ? "Next step" : paused && !L.stale() ? "Resume" : "Run";
+    const bool same_form = L.run() && L.run()->learner_id == L.info().id && L.run()->params == L.params();
+    const char* run_label = L.teach() ? "Next step" : paused && !L.stale() && same_form ? "Resume" : "Run";
     if (ImGui::Button(run_label)) {
       if (Status s = ws.LearnRun(); !s) ctx.Fail(s.error().message);
     }
@@ -168,7 +169,7 @@ class LearnerView final : public View {
     if (L.stale() || state == ln::RunnerState::kFailed) ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(0.8f, 0.05f, 0.05f, 1.0f));
     WrappedText(status);
     if (L.stale() || state == ln::RunnerState::kFailed) ImGui::PopStyleColor();
-    if (L.run() && (L.run()->learner_id != L.info().id || L.run()->params != L.params()) && !L.stale())
+    if (L.run() && !same_form && !L.stale())
       ImGui::TextDisabled("The form differs from this run: Run starts a new one.");
   }
 

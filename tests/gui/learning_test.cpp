@@ -144,6 +144,11 @@ TEST(Learning, LearnsOnTheToyWorldAndGoesStaleWhenTheDocumentChanges) {
   ASSERT_TRUE(ws.LearnIterations(1, 60.0).ok());
   EXPECT_FALSE(L.stale());
   EXPECT_EQ(L.records().size(), 1u);
+  // opening another world is not a hand-set weight: the scene keeps following the learner
+  ASSERT_TRUE(ws.OpenPreset("abbeel-ng-32").ok());
+  EXPECT_TRUE(L.stale());
+  EXPECT_TRUE(L.scene_follows());
+  EXPECT_EQ(ws.WeightsSource(), "the what-if weights");  // the old run's weights do not fit this world
 }
 
 TEST(Learning, TeachRunsOneIterationAtATimeAndExplainsIt) {
