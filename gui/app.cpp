@@ -430,6 +430,18 @@ void App::HandleShortcuts() {
   if (Pressed(keys::kBackspace, true)) ws_.PopDemoCell();
   if (Pressed(keys::kDelete)) ws_.DeleteDemo(ws_.selected_demo());
   if (Pressed(keys::kSpace)) ws_.SetPlaying(!ws_.playing());
+  // the learner: L runs or pauses (in Teach mode: the next step), K steps one iteration
+  if (Pressed('L')) {
+    const bool running = ws_.learning().state() == learners::RunnerState::kRunning;
+    if (running) {
+      ws_.learning().Pause();
+    } else if (Status s = ws_.LearnRun(); !s) {
+      ReportError(s.error().message);
+    }
+  }
+  if (Pressed('K')) {
+    if (Status s = ws_.LearnStep(); !s) ReportError(s.error().message);
+  }
 }
 
 void App::ShowHelp() {
@@ -445,6 +457,7 @@ void App::ShowHelp() {
         {"← ↑ → ↓", "drive the demonstration one cell"},
         {"Enter  /  Esc  /  Backspace", "finish  /  cancel  /  step back the demonstration"},
         {"Delete  /  Space", "delete  /  replay the selected demonstration"},
+        {"L  /  K", "learner: run or pause (Teach: next step)  /  one step"},
         {"T  W  V", "cells show terrain, reward heatmap, value function"},
         {"A  M  N", "toggle policy arrows, demonstrations, numbers"},
         {"wheel  /  right-drag  /  0", "zoom  /  pan  /  fit the world"},

@@ -41,12 +41,15 @@ TEST(Views, EveryViewRunsThirtyFramesOnTheNullBackend) {
         ASSERT_TRUE(ws.AddExpertDemo().ok());
         ws.learning().SetTeach(true);
         ASSERT_TRUE(ws.LearnIterations(3, 60.0).ok());
+        ASSERT_TRUE(ws.Compare({"projection", "maxent"}).ok());  // the Compare tab's table and plots
+        ASSERT_TRUE(ws.learning().WaitCompare(60.0).ok());
       }
       for (int frame = 0; frame < 30; ++frame) {
         ws.overlays().fill = static_cast<CellFill>(frame % 3);
         ws.overlays().arrows = frame % 2 == 0;
         ws.overlays().numbers = frame % 4 < 2;
         ws.SetTool(tools[frame % 7]);
+        ws.SetLearnTab(static_cast<LearnTab>(1 + frame % 4));  // every inner tab of the Learn view
         io.MousePos = ImVec2(40.0f + frame * 25.0f, 120.0f + frame * 15.0f);
         io.MouseDown[0] = frame % 3 == 1;
         ImGui::NewFrame();
