@@ -533,7 +533,7 @@ void App::ShowPopups() {
                           recovery_->doc.demos.trajectories.size(),
                           recovery_->path.empty() ? "" : (" · " + recovery_->path).c_str());
     }
-    if (ImGui::Button("Recover")) {
+    if (ImGui::Button("Recover (Enter)") || ImGui::IsKeyPressed(keys::kEnter)) {
       if (recovery_) ws_.OpenRecovered(std::move(recovery_->doc), recovery_->path);
       recovery_.reset();
       ImGui::CloseCurrentPopup();

@@ -75,6 +75,10 @@ class App {
   /// Turns autosave on (interactive runs): every `interval_seconds` while dirty, into `dir`; an
   /// autosave left there by a crash is offered for recovery on the next frame.
   void EnableAutosave(const std::string& dir, double interval_seconds);
+  /// What a clean exit does: removes the autosave (when autosave is on).
+  void CleanAutosave() {
+    if (autosaver_) autosaver_->Clean();
+  }
   /// Sets the reference time for `stats().startup_ms` (default: App construction).
   void SetStartTime(double steady_seconds) { start_seconds_ = steady_seconds; }
 

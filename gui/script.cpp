@@ -616,6 +616,23 @@ Status ScriptRunner::Execute(const ScriptLine& line) {
     if (Status s = ws.learning().WaitCompare(timeout); !s) return s;
     return Frames(1);
   }
+  if (cmd == "autosave") {
+    // what the window does (every 30 s): here for tests of autosave and recovery; a script that ends
+    // without `autosave clean` leaves its autosave behind, as a crash would
+    if (Status s = need(1, "autosave DIR [SECONDS] | autosave clean"); !s) return s;
+    if (w[1] == "clean") {
+      app_.CleanAutosave();
+      return Frames(1);
+    }
+    double seconds = 30.0;
+    if (w.size() > 2) {
+      Result<double> t = ToNumber(w[2]);
+      if (!t || *t <= 0) return Fail("autosave DIR SECONDS needs a positive number");
+      seconds = *t;
+    }
+    app_.EnableAutosave(OutputPath(w[1]), seconds);
+    return Frames(1);
+  }
   if (cmd == "export") {
     if (w.size() < 3 || w[1] != "iterations") return Fail("usage: export iterations FILE.csv");
     return ws.ExportIterations(OutputPath(w[2]));

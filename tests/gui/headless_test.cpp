@@ -208,6 +208,23 @@ TEST(Scripts, ClickToDemonstrateThenLearn) {
   }
 }
 
+TEST(Scripts, AutosaveThenRecoverAfterACrash) {
+  const RunResult crashed = RunScript("autosave-1.txt", "autosave-1");
+  ASSERT_EQ(crashed.rc, 0) << crashed.stderr_text;
+  const std::string dir = crashed.out + "/recovery";
+  ASSERT_TRUE(fs::exists(dir + "/info.json")) << "no autosave left behind";
+  const RunResult next = RunScript("autosave-2.txt", "autosave-2");
+  ASSERT_EQ(next.rc, 0) << next.stderr_text;
+  // the recovered world has the rocks painted before the "crash" and the expert's demonstration
+  const json& counts = next.report["world"]["terrain_counts"];
+  EXPECT_EQ(counts["rocks"], 16 + 3);
+  EXPECT_EQ(next.report["demonstrations"].size(), 1u);
+  EXPECT_TRUE(next.report["dirty"].get<bool>());
+  EXPECT_NE(next.report["message"].get<std::string>().find("recovered unsaved work"), std::string::npos)
+      << next.report["message"];
+  EXPECT_FALSE(fs::exists(dir)) << "autosave clean removes it";
+}
+
 TEST(Scripts, EditUndoRedoSave) {
   const RunResult r = RunScript("edit.txt", "edit");
   ASSERT_EQ(r.rc, 0) << r.stderr_text;
