@@ -71,7 +71,7 @@ void MakeLearner(const std::string& algo, const Args& a, Session& s) {
   ln::ParamValues values{{"iterations", iterations}};
   if (info->Param("epsilon")) values["epsilon"] = epsilon;
   if (info->Param("seed")) {
-    if (seed > 2147483647ull) throw CommandError{"--seed must be at most 2147483647"};
+    if (seed > 9007199254740991ull) throw CommandError{"--seed must be at most 2^53 - 1 = 9007199254740991"};
     values["seed"] = static_cast<double>(seed);
   }
   if (algo == "mmp") {

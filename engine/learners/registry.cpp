@@ -32,7 +32,8 @@ ParamSpec Choice(std::string name, std::string label, int def, std::vector<std::
 // the CLI's defaults (apprentice learn): 30 iterations, ε = 0.001, rate 0.1, λ = 0.01, seed 0
 ParamSpec Iterations(const char* tip) { return Int("iterations", "iterations", 30, 1, 100000, tip); }
 ParamSpec Seed() {
-  return Int("seed", "seed", 0, 0, 2147483647, "Seed of the random initial policy π(0): the same seed gives the same run.");
+  // values are doubles: every integer up to 2^53 − 1 is exact
+  return Int("seed", "seed", 0, 0, 9007199254740991.0, "Seed of the random initial policy π(0): the same seed gives the same run.");
 }
 
 std::vector<LearnerInfo> BuildLearners() {
