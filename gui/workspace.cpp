@@ -624,7 +624,9 @@ void Workspace::FollowLearner() {
   if (!r || r == applied_record_ || r->weights.size() != weights_.size() || !r->weights.allFinite()) return;
   if (learning_.run()->feature_names != feature_names()) return;  // a stale run of another world
   applied_record_ = r;
-  weights_ = r->weights;
+  // w ≈ 0 (projection once μ̄ reaches μ_E) is shown as exactly 0, not as amplified round-off
+  weights_ = r->weights.cwiseAbs().maxCoeff() < 1e-12 ? Eigen::VectorXd::Zero(r->weights.size()) : r->weights;
+  applied_weights_ = weights_;
   RequestPlan();
 }
 
@@ -635,8 +637,8 @@ void Workspace::SetSceneFollowsLearner(bool on) {
 }
 
 std::string Workspace::WeightsSource() const {
-  if (learning_.scene_follows() && applied_record_ && learning_.run() && applied_record_->weights.size() == weights_.size() &&
-      applied_record_->weights == weights_)
+  if (learning_.scene_follows() && applied_record_ && learning_.run() && applied_weights_.size() == weights_.size() &&
+      applied_weights_ == weights_)
     return "the weights of iteration " + std::to_string(applied_record_->iteration);
   return "the what-if weights";
 }

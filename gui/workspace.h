@@ -262,6 +262,7 @@ class Workspace {
 
   Learning learning_;
   RecordPtr applied_record_;  // the learned record whose weights the scene shows
+  Eigen::VectorXd applied_weights_;  // what was applied from it
 
   Overlays overlays_;
   Overlays built_overlays_;

@@ -49,7 +49,8 @@ void WrappedText(const std::string& text) {
 Eigen::VectorXd Normalized(const Eigen::VectorXd& v) {
   if (v.size() == 0) return v;
   const double m = v.cwiseAbs().maxCoeff();
-  return m > 0 ? Eigen::VectorXd(v / m) : v;
+  // w ≈ 0 stays 0: dividing round-off by itself would draw noise as full-height bars
+  return m > 1e-12 ? Eigen::VectorXd(v / m) : Eigen::VectorXd(Eigen::VectorXd::Zero(v.size()));
 }
 
 class LearnerView final : public View {
@@ -264,7 +265,11 @@ class LearnerView final : public View {
     ImGui::TextWrapped("Both scaled so the largest |w| is 1 (a reward and any positive multiple of it plan alike).");
     WeightBars("learned-weights", run->feature_names, Normalized(w), Normalized(truth), ImGui::GetFontSize() * 10,
                "learned", truth.size() ? "true" : "");
-    if (w.size()) WrappedText("w = (" + FormatVector(run->feature_names, w) + ")");
+    if (w.size() && w.cwiseAbs().maxCoeff() <= 1e-12)
+      WrappedText("w ≈ 0 at this iteration: the learner's point already matches μ_E (the margin is 0), so no "
+                  "feature is preferred. Earlier iterations show the weights that got it there.");
+    else if (w.size())
+      WrappedText("w = (" + FormatVector(run->feature_names, w) + ")");
     (void)ws;
   }
 

@@ -100,6 +100,19 @@ TEST(Learning, TheNextFrameShowsTheIterationTheLearnerJustPublished) {
   EXPECT_EQ(ws.weights()[0], 7.0);
 }
 
+TEST(Learning, AZeroWeightIterationShowsAsExactlyZero) {
+  // one expert demonstration: projection reaches μ_E exactly, so its last w is round-off around 0
+  Workspace ws;
+  ASSERT_TRUE(ws.AddExpertDemo().ok());
+  ASSERT_TRUE(ws.LearnIterations(30, 60.0).ok());
+  Learning& L = ws.learning();
+  ASSERT_EQ(L.state(), ln::RunnerState::kFinished);
+  ASSERT_LT(L.SelectedWeights().cwiseAbs().maxCoeff(), 1e-12) << L.SelectedWeights().transpose();
+  ws.Update();
+  EXPECT_EQ(ws.weights(), Eigen::VectorXd::Zero(4));
+  EXPECT_EQ(ws.WeightsSource(), "the weights of iteration " + std::to_string(L.SelectedRecord()->iteration));
+}
+
 TEST(Learning, RefusesWithoutDemonstrationsAndNamesAnEmptyOne) {
   Workspace ws;
   Status s = ws.LearnRun();
