@@ -81,6 +81,20 @@ add_library(apprentice_parking_lot STATIC
 target_include_directories(apprentice_parking_lot SYSTEM PUBLIC ${OMPL_INCLUDE_DIRS})
 target_link_libraries(apprentice_parking_lot PUBLIC apprentice_learners box2d::box2d ${APPRENTICE_OMPL_CORE_LIB})
 
+# tasks/terrain/: height maps and their editor, the quadruped and its judge, foothold and body-path
+# features, the A* body planner, hierarchical apprenticeship learning (engine-only dependencies + libpng)
+find_package(PNG REQUIRED)
+add_library(apprentice_terrain STATIC
+  tasks/terrain/terrain.cpp
+  tasks/terrain/features.cpp
+  tasks/terrain/planner.cpp
+  tasks/terrain/quadruped.cpp
+  tasks/terrain/demonstration.cpp
+  tasks/terrain/hal.cpp
+  tasks/terrain/presets.cpp
+)
+target_link_libraries(apprentice_terrain PUBLIC apprentice_learners PRIVATE PNG::PNG)
+
 # the one executable: batch subcommands always; the workbench when APPRENTICE_GUI is on
 add_library(apprentice_cli STATIC
   cli/args.cpp
@@ -88,8 +102,9 @@ add_library(apprentice_cli STATIC
   cli/learn_commands.cpp
   cli/png_plot.cpp
   cli/parking_commands.cpp
+  cli/terrain_commands.cpp
 )
-target_link_libraries(apprentice_cli PUBLIC apprentice_tasks apprentice_learners apprentice_parking_lot)
+target_link_libraries(apprentice_cli PUBLIC apprentice_tasks apprentice_learners apprentice_parking_lot apprentice_terrain)
 add_executable(apprentice cli/main.cpp)
 target_link_libraries(apprentice PRIVATE apprentice_cli)
 

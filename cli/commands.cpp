@@ -13,6 +13,7 @@
 #include "cli/command.h"
 #include "cli/learn_commands.h"
 #include "cli/parking_commands.h"
+#include "cli/terrain_commands.h"
 #include "engine/json_io.h"
 #include "engine/solvers.h"
 #include "engine/trajectory.h"
@@ -372,6 +373,7 @@ const std::map<std::string, Command>& Commands() {
     std::map<std::string, Command> all = FoundationCommands();
     AddLearnCommands(all);
     AddParkingCommands(all);
+    AddTerrainCommands(all);
     return all;
   }();
   return commands;

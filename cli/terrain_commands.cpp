@@ -1,0 +1,173 @@
+#include "cli/terrain_commands.h"
+
+#include <chrono>
+#include <cstdio>
+#include <sstream>
+
+#include "engine/json_io.h"
+#include "tasks/terrain/hal.h"
+#include "tasks/terrain/presets.h"
+
+namespace apprentice::cli {
+namespace {
+
+using engine::Json;
+namespace tr = tasks::terrain;
+
+Json WeightsJson(const Eigen::VectorXd& w) {
+  Json j = Json::object();
+  for (int k = 0; k < tr::kNumWeights; ++k) j[tr::FeatureNames()[static_cast<size_t>(k)]] = std::round(w[k] * 1e6) / 1e6;
+  return j;
+}
+
+bool EndsWith(const std::string& s, const std::string& suffix) {
+  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+Result<tr::HeightMap> LoadAny(const std::string& path) {
+  if (EndsWith(path, ".png")) return tr::ImportPng(path);
+  return tr::LoadTerrain(path);
+}
+
+tr::HalVariant ParseVariant(const std::string& s) {
+  for (tr::HalVariant v : {tr::HalVariant::kHierarchical, tr::HalVariant::kFootstepsOnly, tr::HalVariant::kBodyOnly,
+                           tr::HalVariant::kFlat})
+    if (s == tr::VariantName(v)) return v;
+  throw CommandError{"--variant: '" + s + "' is not one of hierarchical, footsteps-only, body-only, flat", 2};
+}
+
+int Generate(const Args& args, std::ostream& out, std::ostream& err) {
+  const std::string dir = args.Get("out");
+  const auto written = Unwrap(tr::WritePresets(dir));
+  for (const std::string& p : written) err << "wrote " << p << "\n";
+  out << engine::FormatJson(Json{{"format", "apprentice.report"}, {"version", 1}, {"written", written}}) << "\n";
+  return 0;
+}
+
+int Learn(const Args& args, std::ostream& out, std::ostream& err) {
+  const std::string dir = args.Get("assets");
+  const tr::HalVariant variant = ParseVariant(args.Get("variant"));
+  const int iterations = static_cast<int>(IntArg(args, "iterations", 1, 100000));
+  const tr::TerrainModel model = tr::TerrainModel::Build(Unwrap(LoadAny(args.Get("terrain").empty() ? dir + "/training.json" : args.Get("terrain"))));
+  const std::string demo_path = args.Get("demo").empty() ? dir + "/training-demo.json" : args.Get("demo");
+  const tr::Demonstration demo = Unwrap(tr::LoadDemonstration(demo_path, model.map));
+  Json records = Json::array();
+  Eigen::VectorXd w = tr::FlatWeights();
+  if (variant != tr::HalVariant::kFlat) {
+    tr::HalOptions o = tr::HalOptions::For(variant);
+    o.iterations = iterations;
+    auto learner = Unwrap(tr::HalLearner::Create(Unwrap(tr::BuildProblem(model, demo, o.path_loss)), o));
+    Check(learners::RunToCompletion(*learner, std::stop_token{}, [&](const learners::IterationRecord& r) {
+      Json extras = Json::object();
+      for (const auto& [k, v] : r.extras) extras[k] = v;
+      records.push_back(Json{{"iteration", r.iteration}, {"hinge", r.objective}, {"extras", extras}});
+      if (r.iteration % 25 == 0 || r.iteration == 1)
+        err << "iteration " << r.iteration << ": hinge " << r.objective << "  body " << r.Extra("body_hinge") << "  footsteps "
+            << r.Extra("footstep_hinge") << " (" << r.Extra("footstep_violations") << " labels violated)\n";
+    }));
+    w = learner->BestWeights();
+  }
+  Json doc{{"format", "apprentice.weights"}, {"version", 1}, {"task", "terrain"},
+           {"variant", tr::VariantName(variant)}, {"weights", std::vector<double>(w.data(), w.data() + w.size())},
+           {"named", WeightsJson(w)}, {"history", records}};
+  if (args.Has("out")) {
+    Check(engine::SaveJson(args.Get("out"), doc));
+    err << "wrote " << args.Get("out") << "\n";
+  }
+  out << engine::FormatJson(doc) << "\n";
+  return 0;
+}
+
+std::string Percent(int a, int b) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%d/%d (%.0f%%)", a, b, b > 0 ? 100.0 * a / b : 0.0);
+  return buf;
+}
+
+int Evaluate(const Args& args, std::ostream& out, std::ostream& err) {
+  const std::string dir = args.Get("assets");
+  const int iterations = static_cast<int>(IntArg(args, "iterations", 1, 100000));
+  const auto t0 = std::chrono::steady_clock::now();
+  const tr::TerrainModel training = tr::TerrainModel::Build(Unwrap(tr::LoadTerrain(dir + "/training.json")));
+  const tr::Demonstration demo = Unwrap(tr::LoadDemonstration(dir + "/training-demo.json", training.map));
+  std::vector<tr::TerrainModel> tests;
+  for (const std::string& name : tr::TestPresetNames()) tests.push_back(tr::TerrainModel::Build(Unwrap(tr::LoadTerrain(dir + "/" + name + ".json"))));
+  std::vector<const tr::TerrainModel*> ptrs;
+  for (const auto& t : tests) ptrs.push_back(&t);
+  const tr::EvaluationReport report = Unwrap(tr::EvaluateVariants(training, demo, ptrs, iterations));
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  Json rows = Json::array();
+  std::ostringstream md;
+  md << "| terrain | variant | crossed | bad footholds | falls | steps |\n|---|---|---|---|---|---|\n";
+  for (const tr::EvaluationRow& r : report.rows) {
+    rows.push_back(Json{{"terrain", r.terrain}, {"variant", r.variant}, {"crossings", r.crossings},
+                        {"successes", r.successes}, {"success_rate", r.crossings ? double(r.successes) / r.crossings : 0.0},
+                        {"bad_footholds", r.bad_footholds}, {"falls", r.falls}, {"steps", r.steps}});
+    md << "| " << r.terrain << " | " << r.variant << " | " << Percent(r.successes, r.crossings) << " | " << r.bad_footholds
+       << " | " << r.falls << " | " << r.steps << " |\n";
+  }
+  Json weights = Json::object();
+  for (const auto& [name, w] : report.weights) weights[name] = WeightsJson(w);
+  err << md.str() << "(" << seconds << " s)\n";
+  out << engine::FormatJson(Json{{"format", "apprentice.report"}, {"version", 1}, {"task", "terrain"},
+                                 {"iterations", iterations}, {"rows", rows}, {"weights", weights},
+                                 {"markdown", md.str()}})
+      << "\n";
+  return 0;
+}
+
+int Convert(const Args& args, std::ostream& out, std::ostream& err) {
+  const std::string in = args.Get("in"), to = args.Get("out");
+  if (in.empty() || to.empty()) throw CommandError{"--in and --out are required", 2};
+  const tr::HeightMap map = Unwrap(LoadAny(in));
+  Check(EndsWith(to, ".png") ? tr::ExportPng(to, map) : tr::SaveTerrain(to, map));
+  const auto [lo, hi] = map.Range();
+  err << "wrote " << to << "\n";
+  out << engine::FormatJson(Json{{"format", "apprentice.report"}, {"version", 1}, {"written", to}, {"width", map.width},
+                                 {"height", map.height}, {"cell_size", map.cell_size}, {"min_height", lo}, {"max_height", hi}})
+      << "\n";
+  return 0;
+}
+
+}  // namespace
+
+void AddTerrainCommands(std::map<std::string, Command>& commands) {
+  commands.emplace("terrain-generate",
+                   Command{CommandSpec("apprentice terrain-generate [--out DIR]",
+                                       "Writes the terrain presets (training board, test terrains) and the "
+                                       "training board's demonstration (the hidden teacher's body path and 20 "
+                                       "footstep labels) into DIR, deterministically.",
+                                       {{"out", "DIR", "output folder", "assets/terrain"}}),
+                           Generate});
+  commands.emplace(
+      "terrain-learn",
+      Command{CommandSpec("apprentice terrain-learn [--assets DIR] [--terrain FILE] [--demo FILE] [--variant V] "
+                          "[--iterations N] [--out FILE]",
+                          "Hierarchical apprenticeship learning on a terrain from a body path and footstep "
+                          "labels; prints the weights and the hinge history as JSON.",
+                          {{"assets", "DIR", "folder of the terrain presets", "assets/terrain"},
+                           {"terrain", "FILE", "terrain (.json or 16-bit .png); default DIR/training.json"},
+                           {"demo", "FILE", "demonstration; default DIR/training-demo.json"},
+                           {"variant", "V", "hierarchical, footsteps-only, body-only or flat", "hierarchical"},
+                           {"iterations", "N", "subgradient iterations", "150"},
+                           {"out", "FILE", "also save the weights file here"}}),
+              Learn});
+  commands.emplace(
+      "terrain-evaluate",
+      Command{CommandSpec("apprentice terrain-evaluate [--assets DIR] [--iterations N]",
+                          "Learns the four variants (hierarchical, footsteps-only, body-only, flat) on the "
+                          "training board and crosses every test terrain at five start/goal pairs with each; "
+                          "prints JSON (with the markdown table) on stdout and the table on stderr.",
+                          {{"assets", "DIR", "folder of the terrain presets", "assets/terrain"},
+                           {"iterations", "N", "subgradient iterations per learned variant", "150"}}),
+              Evaluate});
+  commands.emplace("terrain-convert",
+                   Command{CommandSpec("apprentice terrain-convert --in FILE --out FILE",
+                                       "Converts a height map between terrain JSON and 16-bit grayscale PNG "
+                                       "(by extension); the PNG keeps the height range in a text chunk.",
+                                       {{"in", "FILE", "terrain .json or .png", "", true},
+                                        {"out", "FILE", "terrain .json or .png", "", true}}),
+                           Convert});
+}
+
+}  // namespace apprentice::cli

@@ -1,0 +1,211 @@
+#include "tasks/terrain/demonstration.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "engine/json_io.h"
+#include "engine/rng.h"
+#include "tasks/terrain/planner.h"
+
+namespace apprentice::tasks::terrain {
+
+using engine::Json;
+using engine::JsonCursor;
+
+namespace {
+constexpr const char* kFormat = "apprentice.terrain-demo";
+
+std::string CellText(CellIndex c) {
+  char buf[48];
+  std::snprintf(buf, sizeof buf, "(%d, %d)", c.i, c.j);
+  return buf;
+}
+
+// the label's problem, or "" when it is fine
+std::string LabelProblem(const FootstepLabel& l, int radius, const HeightMap& map) {
+  if (l.leg < 0 || l.leg > 3) return "leg " + std::to_string(l.leg) + " is not 0..3 (LF, RF, LH, RH)";
+  if (!map.Inside(l.nominal.i, l.nominal.j)) return "nominal cell " + CellText(l.nominal) + " is off the map";
+  if (!map.Inside(l.chosen.i, l.chosen.j)) return "chosen cell " + CellText(l.chosen) + " is off the map";
+  if (std::abs(l.chosen.i - l.nominal.i) > radius || std::abs(l.chosen.j - l.nominal.j) > radius)
+    return "chosen cell " + CellText(l.chosen) + " is outside its search area (nominal " + CellText(l.nominal) + " ± " +
+           std::to_string(radius) + " cells)";
+  return "";
+}
+
+std::string PointProblem(Point p, const HeightMap& map) {
+  if (!std::isfinite(p.x) || !std::isfinite(p.y)) return "is not a finite point";
+  if (!map.Contains(p)) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "(%.3f, %.3f) m is off the map (0...%.3f x 0...%.3f m)", p.x, p.y, map.WidthMetres(),
+                  map.HeightMetres());
+    return buf;
+  }
+  return "";
+}
+
+void ReadDemo(const JsonCursor& root, const HeightMap& map, Demonstration* d) {
+  engine::CheckHeader(root, kFormat, 1);
+  if (auto t = root.Find("terrain")) d->terrain = t->String();
+  d->search_radius = static_cast<int>(root["search_radius"].Int(1, 32));
+  const JsonCursor path = root["body_path"];
+  if (path.ArraySize() < 2) path.Fail("at least 2 waypoints [x, y] in metres");
+  for (size_t k = 0; k < path.ArraySize(); ++k) {
+    const JsonCursor p = path.At(k);
+    if (p.ArraySize() != 2) p.Fail("a waypoint [x, y] in metres");
+    const Point pt{p.At(0).Number(), p.At(1).Number()};
+    if (const std::string why = PointProblem(pt, map); !why.empty()) p.Fail("a waypoint on the map; " + why);
+    d->body_path.push_back(pt);
+  }
+  const JsonCursor labels = root["labels"];
+  for (size_t k = 0; k < labels.ArraySize(); ++k) {
+    const JsonCursor l = labels.At(k);
+    FootstepLabel fl;
+    fl.step = static_cast<int>(l["step"].Int(0, 1000000));
+    fl.leg = static_cast<int>(l["leg"].Int(0, 3));
+    auto cell = [](const JsonCursor& c) {
+      if (c.ArraySize() != 2) c.Fail("a cell [i, j]");
+      return CellIndex{static_cast<int>(c.At(0).Int(-1000000, 1000000)), static_cast<int>(c.At(1).Int(-1000000, 1000000))};
+    };
+    fl.nominal = cell(l["nominal"]);
+    fl.chosen = cell(l["chosen"]);
+    if (const std::string why = LabelProblem(fl, d->search_radius, map); !why.empty()) l.Fail("a label inside its area; " + why);
+    d->labels.push_back(fl);
+  }
+}
+}  // namespace
+
+Status ValidateDemonstration(const Demonstration& demo, const HeightMap& map) {
+  if (demo.body_path.size() < 2) return Error{"demonstration: the body path needs at least 2 waypoints"};
+  for (size_t k = 0; k < demo.body_path.size(); ++k)
+    if (const std::string why = PointProblem(demo.body_path[k], map); !why.empty())
+      return Error{"demonstration: body path waypoint " + std::to_string(k) + " " + why};
+  if (demo.search_radius < 1 || demo.search_radius > 32) return Error{"demonstration: search radius must be 1..32 cells"};
+  for (size_t k = 0; k < demo.labels.size(); ++k)
+    if (const std::string why = LabelProblem(demo.labels[k], demo.search_radius, map); !why.empty())
+      return Error{"demonstration: label " + std::to_string(k) + ": " + why};
+  return Status::Ok();
+}
+
+Result<Demonstration> ParseDemonstration(const std::string& text, const std::string& name, const HeightMap& map) {
+  Demonstration d;
+  Status st = engine::LoadJsonText(text, name, [&](const JsonCursor& root) { ReadDemo(root, map, &d); });
+  if (!st) return st.error();
+  return d;
+}
+
+Result<Demonstration> LoadDemonstration(const std::string& path, const HeightMap& map) {
+  Demonstration d;
+  Status st = engine::LoadJsonDocument(path, [&](const JsonCursor& root) { ReadDemo(root, map, &d); });
+  if (!st) return st.error();
+  return d;
+}
+
+std::string SerializeDemonstration(const Demonstration& d) {
+  Json path = Json::array();
+  for (const Point& p : d.body_path) path.push_back({std::round(p.x * 1e4) / 1e4, std::round(p.y * 1e4) / 1e4});
+  Json labels = Json::array();
+  for (const FootstepLabel& l : d.labels)
+    labels.push_back(Json{{"step", l.step},
+                          {"leg", l.leg},
+                          {"leg_name", LegName(l.leg)},
+                          {"nominal", {l.nominal.i, l.nominal.j}},
+                          {"chosen", {l.chosen.i, l.chosen.j}}});
+  return engine::FormatJson(Json{{"format", kFormat},
+                                 {"version", 1},
+                                 {"terrain", d.terrain},
+                                 {"search_radius", d.search_radius},
+                                 {"body_path", path},
+                                 {"labels", labels}});
+}
+
+Status SaveDemonstration(const std::string& path, const Demonstration& demo, const HeightMap& map) {
+  if (Status st = ValidateDemonstration(demo, map); !st) return Error{path + ": not saved: " + st.error().message};
+  return engine::WriteFileAtomic(path, SerializeDemonstration(demo));
+}
+
+std::vector<double> JudgeScoreMap(const QuadrupedParams& q, const HeightMap& map) {
+  // the ground under a level body: the mean over a 31 × 31 window (summed-area table)
+  const int w = map.width, h = map.height;
+  std::vector<double> s(static_cast<size_t>(w + 1) * (h + 1), 0.0);
+  auto idx = [&](int i, int j) { return static_cast<size_t>(i + (w + 1) * j); };
+  for (int j = 0; j < h; ++j) {
+    double row = 0;
+    for (int i = 0; i < w; ++i) {
+      row += map.At(i, j);
+      s[idx(i + 1, j + 1)] = s[idx(i + 1, j)] + row;
+    }
+  }
+  std::vector<double> out(static_cast<size_t>(w) * h);
+  for (int j = 0; j < h; ++j)
+    for (int i = 0; i < w; ++i) {
+      const int i0 = std::max(0, i - 15), j0 = std::max(0, j - 15), i1 = std::min(w, i + 16), j1 = std::min(h, j + 16);
+      const double ground = (s[idx(i1, j1)] - s[idx(i0, j1)] - s[idx(i1, j0)] + s[idx(i0, j0)]) / ((i1 - i0) * (j1 - j0));
+      out[static_cast<size_t>(i + w * j)] = JudgeSurface(q, map, {i, j}, ground, 0.0).score;
+    }
+  return out;
+}
+
+Result<Demonstration> TeacherDemonstration(const QuadrupedParams& q, const HeightMap& map, const BodyGrid& grid,
+                                           Point start, Point goal, const TeacherOptions& options) {
+  if (!map.Contains(start) || !map.Contains(goal)) return Error{"teacher: start or goal off the map"};
+  // body level: mean judge score over the footprint of each lattice cell
+  const std::vector<double> score = JudgeScoreMap(q, map);
+  std::vector<double> cost(static_cast<size_t>(grid.width * grid.height));
+  constexpr int kFootprint = 10;
+  for (int b = 0; b < grid.height; ++b)
+    for (int a = 0; a < grid.width; ++a) {
+      const int ci = a * grid.stride + grid.stride / 2, cj = b * grid.stride + grid.stride / 2;
+      double sum = 0;
+      int n = 0;
+      for (int j = std::max(0, cj - kFootprint); j <= std::min(map.height - 1, cj + kFootprint); ++j)
+        for (int i = std::max(0, ci - kFootprint); i <= std::min(map.width - 1, ci + kFootprint); ++i) {
+          sum += score[static_cast<size_t>(i + map.width * j)];
+          ++n;
+        }
+      cost[static_cast<size_t>(grid.Index(a, b))] = 1.0 + 4.0 * sum / n;
+    }
+  Result<BodyPlan> plan = PlanBodyPath(grid, cost, 0.05, grid.CellOf(start), grid.CellOf(goal));
+  if (!plan) return Error{"teacher: " + plan.error().message};
+  Demonstration d;
+  d.terrain = map.name;
+  d.search_radius = q.search_radius;
+  for (size_t k = 0; k < plan->path.size(); k += 4) d.body_path.push_back(grid.CenterOf(plan->path[k]));
+  if ((plan->path.size() - 1) % 4 != 0) d.body_path.push_back(grid.CenterOf(plan->path.back()));
+  // footstep level: the teacher labels the steps whose nominal foothold is worst (by the judge;
+  // the others it skips), then picks the best foothold of each area (judge score + noise)
+  const std::vector<NominalStep> steps = SteppingSequence(q, map, BodyPath(d.body_path));
+  std::vector<std::pair<double, size_t>> worst;
+  for (size_t k = 0; k < steps.size(); ++k)
+    worst.push_back({-JudgeFoothold(q, map, steps[k].pose, steps[k].leg, steps[k].nominal).score, k});
+  std::stable_sort(worst.begin(), worst.end());
+  worst.resize(std::min<size_t>(worst.size(), static_cast<size_t>(std::max(0, options.num_labels))));
+  std::vector<size_t> chosen_steps;
+  for (const auto& [score, k] : worst) chosen_steps.push_back(k);
+  std::sort(chosen_steps.begin(), chosen_steps.end());
+  engine::Rng rng(options.seed);
+  for (size_t k : chosen_steps) {
+    const NominalStep& st = steps[k];
+    FootstepLabel l;
+    l.step = st.index;
+    l.leg = st.leg;
+    l.nominal = st.nominal;
+    double best = 1e300;
+    for (int dj = -q.search_radius; dj <= q.search_radius; ++dj)
+      for (int di = -q.search_radius; di <= q.search_radius; ++di) {
+        const CellIndex c{st.nominal.i + di, st.nominal.j + dj};
+        const double noise = rng.Uniform() * options.noise;
+        if (!map.Inside(c.i, c.j)) continue;
+        const FootholdVerdict v = JudgeFoothold(q, map, st.pose, st.leg, c);
+        if (v.reach > q.max_reach) continue;
+        if (v.score + noise < best) {
+          best = v.score + noise;
+          l.chosen = c;
+        }
+      }
+    if (best < 1e300) d.labels.push_back(l);
+  }
+  return d;
+}
+
+}  // namespace apprentice::tasks::terrain

@@ -1,0 +1,63 @@
+#pragma once
+// Hierarchical demonstrations on a terrain (Kolter, Abbeel & Ng): a body path (waypoints across
+// the board) and footstep labels — for some nominal foot placements along it, the foothold the
+// teacher chose inside the small search area around the nominal cell. Versioned JSON files, and
+// the deterministic "teacher" that produced the shipped labels for the training board.
+
+#include <string>
+#include <vector>
+
+#include "engine/result.h"
+#include "tasks/terrain/features.h"
+#include "tasks/terrain/quadruped.h"
+#include "tasks/terrain/terrain.h"
+
+namespace apprentice::tasks::terrain {
+
+/// One footstep label. Thread contract: a value.
+struct FootstepLabel {
+  int step = 0;        ///< index into the path's stepping sequence
+  int leg = kLF;
+  CellIndex nominal;   ///< centre of the search area
+  CellIndex chosen;    ///< the teacher's foothold, within ± search_radius of nominal
+};
+
+/// A body path and its footstep labels on one terrain. Thread contract: a value.
+struct Demonstration {
+  std::string terrain;            ///< the terrain's name (informational)
+  std::vector<Point> body_path;   ///< waypoints in metres, start to goal
+  int search_radius = 4;          ///< cells
+  std::vector<FootstepLabel> labels;
+};
+
+/// Checks the path (≥ 2 points, all on the map) and the labels (nominal on the map, chosen within
+/// its area, leg 0..3); the message names the first bad entry.
+Status ValidateDemonstration(const Demonstration& demo, const HeightMap& map);
+
+/// "apprentice.terrain-demo" version 1. Loading validates against `map`.
+Result<Demonstration> LoadDemonstration(const std::string& path, const HeightMap& map);
+Result<Demonstration> ParseDemonstration(const std::string& text, const std::string& name, const HeightMap& map);
+std::string SerializeDemonstration(const Demonstration& demo);
+Status SaveDemonstration(const std::string& path, const Demonstration& demo, const HeightMap& map);
+
+/// The hidden teacher that labels the training board (documented in the README):
+/// - body path: A* on the body lattice under cost per metre 1 + 4 · (mean judge score over the
+///   body footprint), the judge score taken with the ground under a level body (a 31-cell window
+///   mean); then thinned to waypoints every 4 lattice cells;
+/// - labels: the teacher skips the steps whose nominal foothold is fine and labels the
+///   `num_labels` steps of the stepping sequence whose nominal foothold the judge scores worst;
+///   for each, the cell of the search area minimising judge score + uniform noise in [0, noise)
+///   (seeded), among cells in reach.
+/// The learner never sees the judge, only this output.
+struct TeacherOptions {
+  int num_labels = 20;
+  double noise = 0.3;
+  uint64_t seed = 7;
+};
+Result<Demonstration> TeacherDemonstration(const QuadrupedParams& q, const HeightMap& map, const BodyGrid& grid,
+                                           Point start, Point goal, const TeacherOptions& options);
+
+/// The judge's score at every cell for a level body (used by the teacher's body path).
+std::vector<double> JudgeScoreMap(const QuadrupedParams& q, const HeightMap& map);
+
+}  // namespace apprentice::tasks::terrain

@@ -1,0 +1,145 @@
+#include "tasks/terrain/presets.h"
+
+#include <cmath>
+#include <numbers>
+
+#include "engine/rng.h"
+#include "tasks/terrain/features.h"
+
+namespace apprentice::tasks::terrain {
+namespace {
+
+constexpr int kSize = 256;
+constexpr double kCell = 0.02;
+constexpr double kSide = kSize * kCell;  // 5.12 m
+
+// gentle, smooth undulation: a few seeded sinusoids, about ± amplitude metres
+void Undulate(HeightMap* m, uint64_t seed, double amplitude) {
+  engine::Rng rng(seed);
+  struct Wave {
+    double kx, ky, phase;
+  };
+  std::vector<Wave> waves;
+  for (int k = 0; k < 4; ++k) {
+    const double angle = rng.Uniform() * 2 * std::numbers::pi, wavelength = 1.0 + 2.0 * rng.Uniform();
+    waves.push_back({std::cos(angle) * 2 * std::numbers::pi / wavelength, std::sin(angle) * 2 * std::numbers::pi / wavelength,
+                     rng.Uniform() * 2 * std::numbers::pi});
+  }
+  for (int j = 0; j < m->height; ++j)
+    for (int i = 0; i < m->width; ++i) {
+      const Point p = m->CenterOf({i, j});
+      double h = 0;
+      for (const Wave& w : waves) h += std::sin(w.kx * p.x + w.ky * p.y + w.phase);
+      m->At(i, j) += static_cast<float>(amplitude * h / 4.0);
+    }
+}
+
+void Quantise(HeightMap* m) {
+  for (float& h : m->heights) h = static_cast<float>(std::llround(h / 1e-4) * 1e-4);
+}
+
+Primitive Rect(PrimitiveKind kind, double x0, double y0, double x1, double y1, double height) {
+  Primitive p;
+  p.kind = kind;
+  p.x0 = x0;
+  p.y0 = y0;
+  p.x1 = x1;
+  p.y1 = y1;
+  p.height = height;
+  return p;
+}
+
+Primitive Rocks(double x0, double y0, double x1, double y1, int count, double height, double radius, uint64_t seed) {
+  Primitive p = Rect(PrimitiveKind::kRocks, x0, y0, x1, y1, height);
+  p.count = count;
+  p.radius = radius;
+  p.seed = seed;
+  return p;
+}
+
+Primitive Stairs(double x0, double y0, double x1, double y1, int count, double height) {
+  Primitive p = Rect(PrimitiveKind::kStairs, x0, y0, x1, y1, height);
+  p.count = count;
+  return p;
+}
+
+}  // namespace
+
+const std::vector<std::string>& PresetNames() {
+  static const std::vector<std::string> kNames = {"training", "test-rocks", "test-stairs", "test-gaps", "test-mixed"};
+  return kNames;
+}
+
+std::vector<std::string> TestPresetNames() { return {PresetNames().begin() + 1, PresetNames().end()}; }
+
+Result<HeightMap> MakePreset(const std::string& name) {
+  HeightMap m = HeightMap::Flat(kSize, kSize, kCell);
+  m.name = name;
+  if (name == "training") {
+    // a fairly simple board: gentle undulation, a cluster of boulders in the middle, small rocks
+    // scattered over the board, a 5 cm step over its southern half and one narrow trench across it
+    Undulate(&m, 11, 0.008);
+    ApplyPrimitive(&m, Rocks(2.1, 2.0, 3.0, 3.2, 14, 0.16, 0.16, 21));
+    ApplyPrimitive(&m, Rocks(0.7, 0.0, 4.5, kSide, 60, 0.06, 0.07, 22));
+    ApplyPrimitive(&m, Rect(PrimitiveKind::kStep, 3.6, 0.0, kSide, 2.45, 0.05));
+    ApplyPrimitive(&m, Rect(PrimitiveKind::kGap, 1.4, 0.0, 1.46, kSide, 0.25));
+  } else if (name == "test-rocks") {
+    // a boulder field across the whole board, big and small rocks
+    Undulate(&m, 12, 0.008);
+    ApplyPrimitive(&m, Rocks(0.9, 0.0, 4.3, kSide, 60, 0.14, 0.14, 31));
+    ApplyPrimitive(&m, Rocks(0.9, 0.0, 4.3, kSide, 140, 0.06, 0.07, 32));
+  } else if (name == "test-stairs") {
+    // five 6 cm steps up (30 cm treads), a platform, five down
+    Undulate(&m, 13, 0.005);
+    ApplyPrimitive(&m, Rect(PrimitiveKind::kStep, 2.5, 0.0, 3.0, kSide, 0.30));
+    ApplyPrimitive(&m, Stairs(1.0, 0.0, 2.5, kSide, 5, 0.06));
+    ApplyPrimitive(&m, Stairs(3.0, 0.0, 4.5, kSide, 5, -0.06));
+    ApplyPrimitive(&m, Rect(PrimitiveKind::kStep, 3.0, 0.0, 4.5, kSide, 0.30));
+  } else if (name == "test-gaps") {
+    // four trenches across the board (6 cm wide, 30 cm deep)
+    Undulate(&m, 14, 0.008);
+    for (double x : {1.2, 2.0, 2.9, 3.8}) ApplyPrimitive(&m, Rect(PrimitiveKind::kGap, x, 0.0, x + 0.06, kSide, 0.30));
+  } else if (name == "test-mixed") {
+    // a ramp, a step, rocks, a trench and stairs in sequence
+    Undulate(&m, 15, 0.008);
+    Primitive ramp = Rect(PrimitiveKind::kRamp, 0.7, 0.0, 1.5, kSide, 0.12);
+    ApplyPrimitive(&m, ramp);
+    ApplyPrimitive(&m, Rect(PrimitiveKind::kStep, 1.5, 0.0, kSide, kSide, 0.12));
+    ApplyPrimitive(&m, Rocks(1.7, 0.0, 2.6, kSide, 40, 0.10, 0.10, 41));
+    ApplyPrimitive(&m, Rect(PrimitiveKind::kGap, 2.9, 0.0, 2.96, kSide, 0.30));
+    ApplyPrimitive(&m, Stairs(3.3, 0.0, 4.5, kSide, 4, -0.03));
+    ApplyPrimitive(&m, Rect(PrimitiveKind::kStep, 4.5, 0.0, kSide, kSide, -0.12));
+  } else {
+    return Error{"unknown terrain preset '" + name + "' (training, test-rocks, test-stairs, test-gaps, test-mixed)"};
+  }
+  Quantise(&m);
+  return m;
+}
+
+Result<Demonstration> MakeTrainingDemonstration(const HeightMap& training) {
+  const QuadrupedParams q;
+  const FootholdFeatures f = ComputeFootholdFeatures(training);
+  const BodyGrid g = ComputeBodyGrid(training, f);
+  return TeacherDemonstration(q, training, g, {0.3, 2.56}, {kSide - 0.3, 2.56}, TeacherOptions{});
+}
+
+Result<std::vector<std::string>> WritePresets(const std::string& dir) {
+  std::vector<std::string> written;
+  for (const std::string& name : PresetNames()) {
+    Result<HeightMap> m = MakePreset(name);
+    if (!m) return m.error();
+    const std::string path = dir + "/" + name + ".json";
+    if (Status st = SaveTerrain(path, *m); !st) return st.error();
+    written.push_back(path);
+    if (name == "training") {
+      Result<Demonstration> d = MakeTrainingDemonstration(*m);
+      if (!d) return d.error();
+      const std::string dpath = dir + "/training-demo.json";
+      if (Status st = SaveDemonstration(dpath, *d, *m); !st) return st.error();
+      written.push_back(dpath);
+    }
+  }
+  return written;
+}
+
+}  // namespace apprentice::tasks::terrain
