@@ -9,3 +9,7 @@ target_compile_definitions(learners_bench PRIVATE APPRENTICE_SOURCE_DIR="${PROJE
 add_executable(parking_lot_bench parking_lot_bench.cpp)
 target_link_libraries(parking_lot_bench PRIVATE apprentice_parking_lot benchmark::benchmark)
 target_compile_definitions(parking_lot_bench PRIVATE APPRENTICE_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
+
+add_executable(terrain_bench terrain_bench.cpp)
+target_link_libraries(terrain_bench PRIVATE apprentice_terrain benchmark::benchmark)
+target_compile_definitions(terrain_bench PRIVATE APPRENTICE_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")

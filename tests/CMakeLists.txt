@@ -62,3 +62,13 @@ add_executable(parking_lot_tests
 target_link_libraries(parking_lot_tests PRIVATE apprentice_parking_lot GTest::gtest_main)
 target_compile_definitions(parking_lot_tests PRIVATE APPRENTICE_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
 gtest_discover_tests(parking_lot_tests DISCOVERY_TIMEOUT 60)
+
+# the terrain and quadruped: height maps, files, features, judge, planner, hierarchical learning
+find_package(PNG REQUIRED)
+add_executable(terrain_tests
+  tasks/terrain_map_test.cpp
+  tasks/terrain_learning_test.cpp
+)
+target_link_libraries(terrain_tests PRIVATE apprentice_terrain PNG::PNG GTest::gtest_main)
+target_compile_definitions(terrain_tests PRIVATE APPRENTICE_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
+gtest_discover_tests(terrain_tests DISCOVERY_TIMEOUT 60)

@@ -69,7 +69,7 @@ std::vector<NominalStep> SteppingSequence(const QuadrupedParams& q, const Height
     st.leg = kGaitOrder[static_cast<size_t>(k % 4)];
     st.s = std::min(length, k * q.stride / 4.0);
     const double target = std::min(length, st.s + q.stride / 2.0);
-    if (target >= length) ++at_end;
+    if (st.s >= length) ++at_end;  // the body has arrived: four more steps bring every foot to the end pose
     st.pose = path.PoseAt(st.s);
     st.pose.height = GroundUnderBody(q, map, st.pose) + q.standing_height;
     const Point hip = HipPosition(q, path.PoseAt(target), st.leg);

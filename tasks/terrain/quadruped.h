@@ -70,8 +70,8 @@ class BodyPath {
 };
 
 /// The crawl-gait stepping sequence: step k moves leg kGaitOrder[k % 4] while the body is at
-/// s_k = k · stride / 4, to its hip's position at s_k + stride / 2 (clamped to the path's end);
-/// it ends once every foot has stepped to the end pose.
+/// s_k = k · stride / 4 (clamped to the path's end), to its hip's position at s_k + stride / 2
+/// (clamped too); it ends after four steps with the body at the end (every foot at the end pose).
 std::vector<NominalStep> SteppingSequence(const QuadrupedParams& q, const HeightMap& map, const BodyPath& path);
 
 /// The ground under a body pose: the mean height over the hips' rectangle (sampled).

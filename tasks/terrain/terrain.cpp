@@ -536,19 +536,18 @@ std::vector<ProfileSample> ElevationProfile(const HeightMap& map, const std::vec
   if (line.empty() || !(spacing > 0)) return out;
   double dist = 0;
   out.push_back({0.0, line[0], map.Sample(line[0])});
-  double next = spacing;
+  int64_t n = 1;  // the next sample is at n · spacing
   for (size_t k = 1; k < line.size(); ++k) {
     const Point a = line[k - 1], b = line[k];
     const double len = std::hypot(b.x - a.x, b.y - a.y);
-    while (next < dist + len) {
-      const double t = (next - dist) / len;
+    for (; n * spacing < dist + len - 1e-9; ++n) {
+      const double t = (n * spacing - dist) / len;
       const Point p{a.x + t * (b.x - a.x), a.y + t * (b.y - a.y)};
-      out.push_back({next, p, map.Sample(p)});
-      next += spacing;
+      out.push_back({n * spacing, p, map.Sample(p)});
     }
     dist += len;
   }
-  if (dist > out.back().distance + 1e-12) out.push_back({dist, line.back(), map.Sample(line.back())});
+  if (dist > out.back().distance + 1e-9) out.push_back({dist, line.back(), map.Sample(line.back())});
   return out;
 }
 

@@ -1,0 +1,293 @@
+// The terrain's planner, stepping, demonstrations, hierarchical learner and execution: A* against
+// an independent Bellman-Ford on a tiny lattice, footstep choice, demonstration files and their
+// bad cases, the learner's invariants on the shipped training board, an end-to-end crossing, and
+// the shipped presets equal to the generator's output.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <numbers>
+
+#include "engine/rng.h"
+#include "tasks/terrain/hal.h"
+#include "tasks/terrain/presets.h"
+
+namespace apprentice::tasks::terrain {
+namespace {
+
+const std::string kAssets = APPRENTICE_ASSETS_DIR "/terrain";
+
+// a lattice with given per-cell costs (phi is unused by the planner)
+BodyGrid TinyGrid(int w, int h) {
+  BodyGrid g;
+  g.width = w;
+  g.height = h;
+  g.stride = 4;
+  g.spacing = 0.08;
+  g.phi = Eigen::MatrixXd::Zero(kNumFootFeatures, w * h);
+  return g;
+}
+
+// independent reference: Bellman-Ford over (cell, incoming heading) with the same edge model
+double BellmanFord(const BodyGrid& g, const std::vector<double>& cost, double turn, int start, int goal) {
+  const int n = g.width * g.height;
+  std::vector<double> d(static_cast<size_t>(n) * 9, std::numeric_limits<double>::infinity());
+  d[static_cast<size_t>(start) * 9 + 8] = 0;
+  for (bool changed = true; changed;) {
+    changed = false;
+    for (int c = 0; c < n; ++c)
+      for (int h0 = 0; h0 < 9; ++h0) {
+        const double base = d[static_cast<size_t>(c) * 9 + h0];
+        if (!std::isfinite(base)) continue;
+        for (int h = 0; h < 8; ++h) {
+          const double ang = h * std::numbers::pi / 4;
+          const int da = static_cast<int>(std::lround(std::cos(ang))), db = static_cast<int>(std::lround(std::sin(ang)));
+          const int a = c % g.width + da, b = c / g.width + db;
+          if (!g.Inside(a, b)) continue;
+          double t = 0;
+          if (h0 < 8) {
+            double diff = std::abs(h - h0) * std::numbers::pi / 4;
+            if (diff > std::numbers::pi) diff = 2 * std::numbers::pi - diff;
+            t = diff;
+          }
+          const double nd = base + g.spacing * std::hypot(da, db) * cost[static_cast<size_t>(g.Index(a, b))] + turn * t;
+          double& target = d[static_cast<size_t>(g.Index(a, b)) * 9 + h];
+          if (nd < target - 1e-12) {
+            target = nd;
+            changed = true;
+          }
+        }
+      }
+  }
+  double best = std::numeric_limits<double>::infinity();
+  for (int h = 0; h < 9; ++h) best = std::min(best, d[static_cast<size_t>(goal) * 9 + h]);
+  return best;
+}
+
+TEST(TerrainPlanner, AStarMatchesBellmanFordOnRandomTinyLattices) {
+  engine::Rng rng(5);
+  for (int trial = 0; trial < 20; ++trial) {
+    const BodyGrid g = TinyGrid(6, 5);
+    std::vector<double> cost(30);
+    for (double& c : cost) c = 0.2 + 3.0 * rng.Uniform();
+    const double turn = trial % 2 ? 0.0 : 0.3 * rng.Uniform();
+    const int start = static_cast<int>(rng.UniformInt(30)), goal = static_cast<int>(rng.UniformInt(30));
+    Result<BodyPlan> astar = PlanBodyPath(g, cost, turn, start, goal);
+    Result<BodyPlan> dijkstra = PlanBodyPath(g, cost, turn, start, goal, false);
+    ASSERT_TRUE(astar && dijkstra);
+    const double ref = BellmanFord(g, cost, turn, start, goal);
+    EXPECT_NEAR(astar->cost, ref, 1e-9) << trial;
+    EXPECT_NEAR(dijkstra->cost, ref, 1e-9) << trial;
+    EXPECT_NEAR(PathCost(g, cost, turn, astar->path), astar->cost, 1e-9);
+    EXPECT_EQ(astar->path.front(), start);
+    EXPECT_EQ(astar->path.back(), goal);
+    EXPECT_LE(astar->expanded, dijkstra->expanded);
+  }
+}
+
+TEST(TerrainPlanner, PathCostIsLinearInTheWeights) {
+  const TerrainModel m = TerrainModel::Build(*MakePreset("test-mixed"));
+  Eigen::VectorXd w = FlatWeights();
+  w[kEdge4] = 2.0;
+  w[kRough3] = 1.0;
+  w[kTurn] = 0.2;
+  Result<BodyPlan> plan = PlanBodyPath(m.grid, CellCosts(m.grid, w), w[kTurn], m.grid.CellOf({0.3, 1.0}), m.grid.CellOf({4.8, 4.0}));
+  ASSERT_TRUE(plan);
+  EXPECT_NEAR(w.dot(PathFeatures(m.grid, plan->path)), plan->cost, 1e-9 * plan->cost);
+  EXPECT_FALSE(PlanBodyPath(m.grid, std::vector<double>(3, 1.0), 0, 0, 1));
+  std::vector<double> zero(static_cast<size_t>(m.grid.width * m.grid.height), 0.0);
+  EXPECT_FALSE(PlanBodyPath(m.grid, zero, 0, 0, 1));
+}
+
+TEST(TerrainStepping, GaitOrderAndNominalPlacements) {
+  const QuadrupedParams q;
+  const HeightMap flat = HeightMap::Flat(128, 64, 0.02);
+  const BodyPath path({{0.4, 0.64}, {2.0, 0.64}});
+  const auto steps = SteppingSequence(q, flat, path);
+  // 1.6 m at 6 cm per step, then four steps to the end pose
+  ASSERT_GE(steps.size(), 27u + 4u);
+  EXPECT_EQ(steps[0].leg, kLF);
+  EXPECT_EQ(steps[1].leg, kRH);
+  EXPECT_EQ(steps[2].leg, kRF);
+  EXPECT_EQ(steps[3].leg, kLH);
+  // step 4 (LF) lands at its hip 12 cm ahead of the body at s = 0.24 m: x = 0.4 + 0.24 + 0.12 + 0.25
+  EXPECT_EQ(steps[4].nominal.i, static_cast<int>(std::floor((0.4 + 0.36 + 0.25) / 0.02)));
+  EXPECT_EQ(steps[4].nominal.j, static_cast<int>(std::floor((0.64 + 0.15) / 0.02)));
+  EXPECT_NEAR(steps[4].pose.position.x, 0.64, 1e-12);
+  for (size_t k = steps.size() - 4; k < steps.size(); ++k) EXPECT_NEAR(steps[k].s, 1.6, 1e-12);
+}
+
+TEST(TerrainFootstep, ChoiceAvoidsAnEdgeAndPrefersTheNominal) {
+  const QuadrupedParams q;
+  HeightMap m = HeightMap::Flat(64, 64, 0.02);
+  for (int j = 0; j < 64; ++j)
+    for (int i = 30; i < 64; ++i) m.At(i, j) = 0.1f;  // edge cells: columns 29, 30
+  const TerrainModel model = TerrainModel::Build(m);
+  NominalStep st;
+  st.leg = kLF;
+  st.nominal = {31, 32};
+  st.pose.position = {m.CenterOf(st.nominal).x - q.hip_x, m.CenterOf(st.nominal).y - q.hip_y};
+  Eigen::VectorXd w = FlatWeights();
+  EXPECT_EQ(ChooseFoothold(model, q, w, st), st.nominal);  // all equal: the nominal
+  w[kEdge4] = 1.0;                                          // ≥ 4 cells from columns 29/30: i ≤ 25 or i ≥ 34
+  const CellIndex c = ChooseFoothold(model, q, w, st);
+  EXPECT_EQ(c, (CellIndex{34, 32}));
+  EXPECT_FALSE(JudgeFoothold(q, model.map, st.pose, st.leg, c).bad);
+  EXPECT_TRUE(JudgeFoothold(q, model.map, st.pose, st.leg, st.nominal).bad);
+}
+
+TEST(TerrainDemonstration, RoundTripAndBadInput) {
+  const HeightMap m = HeightMap::Flat(64, 64, 0.02);
+  Demonstration d;
+  d.terrain = "flat";
+  d.body_path = {{0.1, 0.2}, {1.0, 0.8}};
+  d.labels = {{3, kRH, {10, 10}, {12, 9}}};
+  Result<Demonstration> back = ParseDemonstration(SerializeDemonstration(d), "demo.json", m);
+  ASSERT_TRUE(back) << back.error().message;
+  EXPECT_EQ(back->labels[0].chosen, (CellIndex{12, 9}));
+  EXPECT_EQ(back->labels[0].leg, kRH);
+  EXPECT_NEAR(back->body_path[1].x, 1.0, 1e-12);
+
+  Demonstration off = d;
+  off.body_path.push_back({1.5, 0.8});  // the map is 1.28 m wide
+  {
+    Status st = ValidateDemonstration(off, m);
+    ASSERT_FALSE(st);
+    EXPECT_NE(st.error().message.find("off the map"), std::string::npos) << st.error().message;
+    Result<Demonstration> r = ParseDemonstration(SerializeDemonstration(off), "demo.json", m);
+    ASSERT_FALSE(r);
+    EXPECT_NE(r.error().message.find("/body_path/2"), std::string::npos) << r.error().message;
+  }
+  Demonstration outside = d;
+  outside.labels[0].chosen = {15, 9};  // 5 cells from the nominal, radius 4
+  {
+    Result<Demonstration> r = ParseDemonstration(SerializeDemonstration(outside), "demo.json", m);
+    ASSERT_FALSE(r);
+    EXPECT_NE(r.error().message.find("/labels/0"), std::string::npos) << r.error().message;
+    EXPECT_NE(r.error().message.find("outside its search area"), std::string::npos) << r.error().message;
+    const std::string path = ::testing::TempDir() + "/terrain-demo-keep.json";
+    ASSERT_TRUE(SaveDemonstration(path, d, m));
+    EXPECT_FALSE(SaveDemonstration(path, outside, m));
+    EXPECT_TRUE(LoadDemonstration(path, m));  // the good file is untouched
+  }
+  EXPECT_FALSE(ParseDemonstration(R"({"format": "apprentice.terrain-demo", "version": 1, "search_radius": 4, "body_path": [[0.1, 0.1]], "labels": []})", "one.json", m));
+}
+
+class TrainingBoard : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    training_ = new TerrainModel(TerrainModel::Build(*LoadTerrain(kAssets + "/training.json")));
+    demo_ = new Demonstration(*LoadDemonstration(kAssets + "/training-demo.json", training_->map));
+  }
+  static void TearDownTestSuite() {
+    delete demo_;
+    delete training_;
+  }
+  static TerrainModel* training_;
+  static Demonstration* demo_;
+};
+TerrainModel* TrainingBoard::training_ = nullptr;
+Demonstration* TrainingBoard::demo_ = nullptr;
+
+TEST_F(TrainingBoard, ShippedDemonstrationHasTwentyLabelsInTheirAreas) {
+  EXPECT_EQ(demo_->labels.size(), 20u);
+  EXPECT_TRUE(ValidateDemonstration(*demo_, training_->map));
+  EXPECT_GE(demo_->body_path.size(), 2u);
+}
+
+TEST_F(TrainingBoard, LearnerHingeDecreasesAndLabelsAreRespected) {
+  HalOptions o;
+  o.iterations = 60;
+  auto learner = HalLearner::Create(*BuildProblem(*training_, *demo_, o.path_loss), o);
+  ASSERT_TRUE(learner);
+  std::vector<double> objective;
+  ASSERT_TRUE(learners::RunToCompletion(**learner, std::stop_token{}, [&](const learners::IterationRecord& r) {
+    EXPECT_EQ(r.objective_name, "hinge");
+    EXPECT_EQ(r.weights.size(), kNumWeights);
+    EXPECT_GE(r.Extra("body_hinge", -1), 0.0);
+    EXPECT_GE(r.Extra("footstep_hinge", -1), 0.0);
+    EXPECT_TRUE((r.weights.array() >= 0).all());
+    objective.push_back(r.objective);
+  }));
+  ASSERT_EQ(objective.size(), 60u);
+  EXPECT_TRUE((*learner)->Done());
+  // the hinge objective decreases overall: the last ten average well below the first
+  double tail = 0;
+  for (size_t k = 50; k < 60; ++k) tail += objective[k] / 10;
+  EXPECT_LT(tail, 0.9 * objective[0]);
+  const Eigen::VectorXd w = (*learner)->BestWeights();
+  EXPECT_GT(w[kBias], 0.0);
+  // each label sits in the cheaper half of its area for most labels, and the learned choice in
+  // every labelled area is a foothold the judge accepts
+  const HalProblem p = *BuildProblem(*training_, *demo_, 0.5);
+  const QuadrupedParams q;
+  const auto steps = SteppingSequence(q, training_->map, BodyPath(demo_->body_path));
+  int cheaper_half = 0, judged_good = 0, nominal_bad = 0, flat_good = 0;
+  for (size_t n = 0; n < p.labels.size(); ++n) {
+    const Eigen::VectorXd costs = p.labels[n].candidates.transpose() * w;
+    const double label = w.dot(p.labels[n].label);
+    cheaper_half += (costs.array() < label - 1e-12).count() <= costs.size() / 2 ? 1 : 0;
+    const NominalStep& st = steps[static_cast<size_t>(demo_->labels[n].step)];
+    judged_good += JudgeFoothold(q, training_->map, st.pose, st.leg, ChooseFoothold(*training_, q, w, st)).bad ? 0 : 1;
+    nominal_bad += JudgeFoothold(q, training_->map, st.pose, st.leg, st.nominal).bad ? 1 : 0;
+    flat_good += JudgeFoothold(q, training_->map, st.pose, st.leg, ChooseFoothold(*training_, q, FlatWeights(), st)).bad ? 0 : 1;
+  }
+  EXPECT_GE(cheaper_half, 12);
+  EXPECT_EQ(judged_good, 20);
+  EXPECT_GE(nominal_bad, 5);                 // the labels matter: flat weights take the nominal
+  EXPECT_EQ(flat_good, 20 - nominal_bad);
+}
+
+TEST_F(TrainingBoard, HierarchicalCrossesGapsWhereFlatWeightsFall) {
+  const Eigen::VectorXd w = *LearnVariant(*training_, *demo_, HalVariant::kHierarchical, 60);
+  const TerrainModel gaps = TerrainModel::Build(*LoadTerrain(kAssets + "/test-gaps.json"));
+  const QuadrupedParams q;
+  const auto pair = EvaluationPairs(gaps.map)[2];
+  const Execution learned = Execute(gaps, q, w, pair.first, pair.second);
+  const Execution flat = Execute(gaps, q, FlatWeights(), pair.first, pair.second);
+  EXPECT_TRUE(learned.success) << learned.failure;
+  EXPECT_EQ(learned.bad_footholds, 0);
+  EXPECT_FALSE(flat.success);
+  EXPECT_TRUE(flat.fell) << flat.failure;
+  engine::DrawList dl;
+  DrawExecution(gaps, q, learned, learned.steps.size() / 2, &dl);
+  EXPECT_EQ(dl.polygons.size(), 1u);
+  EXPECT_EQ(dl.polylines.size(), 1u);
+  EXPECT_GE(dl.discs.size(), learned.steps.size() / 2);
+}
+
+TEST_F(TrainingBoard, LearnerRejectsBadSetups) {
+  HalOptions o;
+  o.body_weight = 0;
+  o.footstep_weight = 0;
+  EXPECT_FALSE(HalLearner::Create(*BuildProblem(*training_, *demo_, 0.5), o));
+  o = HalOptions{};
+  o.rate = 0;
+  EXPECT_FALSE(HalLearner::Create(*BuildProblem(*training_, *demo_, 0.5), o));
+  Demonstration bad = *demo_;
+  bad.body_path[0] = {-1.0, 2.0};
+  EXPECT_FALSE(BuildProblem(*training_, bad, 0.5));
+}
+
+TEST(TerrainPresets, ShippedFilesEqualTheGenerator) {
+  for (const std::string& name : PresetNames()) {
+    SCOPED_TRACE(name);
+    Result<HeightMap> shipped = LoadTerrain(kAssets + "/" + name + ".json");
+    ASSERT_TRUE(shipped) << shipped.error().message;
+    Result<HeightMap> generated = MakePreset(name);
+    ASSERT_TRUE(generated);
+    EXPECT_EQ(shipped->width, 256);
+    EXPECT_EQ(shipped->heights, generated->heights);
+    if (name == "training") {
+      std::ifstream in(kAssets + "/training-demo.json");
+      const std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+      EXPECT_EQ(SerializeDemonstration(*MakeTrainingDemonstration(*generated)), text);
+    }
+  }
+  EXPECT_FALSE(MakePreset("moon"));
+}
+
+}  // namespace
+}  // namespace apprentice::tasks::terrain
