@@ -68,7 +68,11 @@ find_package(PNG REQUIRED)
 add_executable(terrain_tests
   tasks/terrain_map_test.cpp
   tasks/terrain_learning_test.cpp
+  tasks/terrain_cli_test.cpp
 )
 target_link_libraries(terrain_tests PRIVATE apprentice_terrain PNG::PNG GTest::gtest_main)
-target_compile_definitions(terrain_tests PRIVATE APPRENTICE_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
+target_compile_definitions(terrain_tests PRIVATE
+  APPRENTICE_EXE="$<TARGET_FILE:apprentice>"
+  APPRENTICE_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
+add_dependencies(terrain_tests apprentice)
 gtest_discover_tests(terrain_tests DISCOVERY_TIMEOUT 60)
