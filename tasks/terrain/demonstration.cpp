@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "engine/assert.h"
 #include "engine/json_io.h"
 #include "engine/rng.h"
 #include "tasks/terrain/planner.h"
@@ -122,6 +123,51 @@ std::string SerializeDemonstration(const Demonstration& d) {
 Status SaveDemonstration(const std::string& path, const Demonstration& demo, const HeightMap& map) {
   if (Status st = ValidateDemonstration(demo, map); !st) return Error{path + ": not saved: " + st.error().message};
   return engine::WriteFileAtomic(path, SerializeDemonstration(demo));
+}
+
+LabelSession::LabelSession(const QuadrupedParams& q, const HeightMap& map, std::vector<Point> body_path)
+    : q_(q), map_(&map), body_path_(std::move(body_path)) {
+  steps_ = SteppingSequence(q_, map, BodyPath(body_path_));
+  chosen_.resize(steps_.size());
+}
+
+const NominalStep& LabelSession::Current() const {
+  APPRENTICE_ASSERT(!Finished());
+  return steps_[index_];
+}
+
+Status LabelSession::Label(CellIndex cell) {
+  if (Finished()) return Error{"labelling: every step has been visited"};
+  FootstepLabel l{steps_[index_].index, steps_[index_].leg, steps_[index_].nominal, cell};
+  if (const std::string why = LabelProblem(l, q_.search_radius, *map_); !why.empty()) return Error{"labelling: " + why};
+  chosen_[index_++] = cell;
+  return Status::Ok();
+}
+
+bool LabelSession::Skip() {
+  if (Finished()) return false;
+  chosen_[index_++].reset();
+  return true;
+}
+
+bool LabelSession::Undo() {
+  if (index_ == 0) return false;
+  chosen_[--index_].reset();
+  return true;
+}
+
+size_t LabelSession::NumLabels() const {
+  return static_cast<size_t>(std::count_if(chosen_.begin(), chosen_.end(), [](const auto& c) { return c.has_value(); }));
+}
+
+Demonstration LabelSession::ToDemonstration(const std::string& terrain) const {
+  Demonstration d;
+  d.terrain = terrain;
+  d.body_path = body_path_;
+  d.search_radius = q_.search_radius;
+  for (size_t k = 0; k < steps_.size(); ++k)
+    if (chosen_[k]) d.labels.push_back({steps_[k].index, steps_[k].leg, steps_[k].nominal, *chosen_[k]});
+  return d;
 }
 
 std::vector<double> JudgeScoreMap(const QuadrupedParams& q, const HeightMap& map) {

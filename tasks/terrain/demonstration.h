@@ -4,6 +4,7 @@
 // teacher chose inside the small search area around the nominal cell. Versioned JSON files, and
 // the deterministic "teacher" that produced the shipped labels for the training board.
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -39,6 +40,37 @@ Result<Demonstration> LoadDemonstration(const std::string& path, const HeightMap
 Result<Demonstration> ParseDemonstration(const std::string& text, const std::string& name, const HeightMap& map);
 std::string SerializeDemonstration(const Demonstration& demo);
 Status SaveDemonstration(const std::string& path, const Demonstration& demo, const HeightMap& map);
+
+/// The labelling workflow the workbench drives (the GUI is not here): it walks the nominal steps of
+/// a body path; at each the teacher labels a cell of the highlighted search area or skips it; Undo
+/// steps back and drops that step's label. Thread contract: main (editor) thread only.
+class LabelSession {
+ public:
+  LabelSession(const QuadrupedParams& q, const HeightMap& map, std::vector<Point> body_path);
+  const std::vector<NominalStep>& Steps() const { return steps_; }
+  bool Finished() const { return index_ >= steps_.size(); }
+  /// The step being labelled (requires !Finished()).
+  const NominalStep& Current() const;
+  size_t Index() const { return index_; }
+  /// Labels the current step with `cell` and moves on; fails (and stays) when the cell is outside
+  /// the search area or the map, or the session is finished.
+  Status Label(CellIndex cell);
+  /// Leaves the current step unlabelled and moves on (false when finished).
+  bool Skip();
+  /// Goes back one step, dropping its label; false at the first step.
+  bool Undo();
+  size_t NumLabels() const;
+  /// The body path and the labels so far.
+  Demonstration ToDemonstration(const std::string& terrain) const;
+
+ private:
+  QuadrupedParams q_;
+  const HeightMap* map_;
+  std::vector<Point> body_path_;
+  std::vector<NominalStep> steps_;
+  std::vector<std::optional<CellIndex>> chosen_;
+  size_t index_ = 0;
+};
 
 /// The hidden teacher that labels the training board (documented in the README):
 /// - body path: A* on the body lattice under cost per metre 1 + 4 · (mean judge score over the

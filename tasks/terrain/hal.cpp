@@ -270,6 +270,29 @@ void DrawExecution(const TerrainModel& model, const QuadrupedParams& q, const Ex
   DrawQuadruped(q, model.map, e.steps[k].step.pose, feet, bad, out);
 }
 
+void DrawFootholdCost(const TerrainModel& model, const Eigen::VectorXd& w, uint64_t version, engine::DrawList* out) {
+  const Eigen::VectorXd cost = model.features.psi.cast<double>().transpose() * w.head(kNumFootFeatures);
+  std::vector<double> sorted(cost.data(), cost.data() + cost.size());
+  std::sort(sorted.begin(), sorted.end());
+  const double lo = sorted[sorted.size() / 50], hi = sorted[sorted.size() - 1 - sorted.size() / 50];
+  const double span = std::max(1e-12, hi - lo);
+  engine::CellField field;
+  field.width = model.map.width;
+  field.height = model.map.height;
+  field.version = version;
+  field.colors.resize(static_cast<size_t>(cost.size()));
+  for (Eigen::Index k = 0; k < cost.size(); ++k) {
+    const double t = std::clamp((cost[k] - lo) / span, 0.0, 1.0);
+    // 0: (20, 30, 90), 0.5: (240, 220, 60), 1: (200, 30, 30)
+    const double u = t < 0.5 ? t * 2 : (t - 0.5) * 2;
+    const double r = t < 0.5 ? 20 + u * 220 : 240 - u * 40, g = t < 0.5 ? 30 + u * 190 : 220 - u * 190,
+                 b = t < 0.5 ? 90 - u * 30 : 60 - u * 30;
+    field.colors[static_cast<size_t>(k)] =
+        engine::PackRgba(static_cast<uint32_t>(r), static_cast<uint32_t>(g), static_cast<uint32_t>(b));
+  }
+  out->fields.push_back(std::move(field));
+}
+
 std::vector<std::pair<Point, Point>> EvaluationPairs(const HeightMap& map) {
   const double w = map.WidthMetres(), h = map.HeightMetres();
   constexpr double kStarts[5] = {0.2, 0.35, 0.5, 0.65, 0.8};

@@ -154,6 +154,10 @@ Execution Execute(const TerrainModel& model, const QuadrupedParams& q, const Eig
 void DrawExecution(const TerrainModel& model, const QuadrupedParams& q, const Execution& e, size_t k,
                    engine::DrawList* out);
 
+/// The learned foothold cost w·ψ of every cell as one CellField (dark blue cheap → yellow → red
+/// dear, scaled between the map's 2nd and 98th percentile), for the workbench's live reward view.
+void DrawFootholdCost(const TerrainModel& model, const Eigen::VectorXd& w, uint64_t version, engine::DrawList* out);
+
 /// The start/goal pairs of the evaluation on a map: starts 0.3 m from the west edge, goals 0.3 m
 /// from the east edge, at five fixed heights.
 std::vector<std::pair<Point, Point>> EvaluationPairs(const HeightMap& map);

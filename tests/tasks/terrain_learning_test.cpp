@@ -175,6 +175,34 @@ TEST(TerrainDemonstration, RoundTripAndBadInput) {
   EXPECT_FALSE(ParseDemonstration(R"({"format": "apprentice.terrain-demo", "version": 1, "search_radius": 4, "body_path": [[0.1, 0.1]], "labels": []})", "one.json", m));
 }
 
+TEST(TerrainDemonstration, LabelSessionLabelsSkipsAndUndoes) {
+  const QuadrupedParams q;
+  const HeightMap m = HeightMap::Flat(128, 64, 0.02);
+  LabelSession s(q, m, {{0.4, 0.64}, {1.6, 0.64}});
+  ASSERT_GT(s.Steps().size(), 10u);
+  const CellIndex n0 = s.Current().nominal;
+  Status st = s.Label({n0.i + 5, n0.j});  // outside ± 4
+  ASSERT_FALSE(st);
+  EXPECT_NE(st.error().message.find("outside its search area"), std::string::npos) << st.error().message;
+  EXPECT_EQ(s.Index(), 0u);  // nothing lost, still at the first step
+  ASSERT_TRUE(s.Label({n0.i + 2, n0.j - 1}));
+  EXPECT_TRUE(s.Skip());
+  const CellIndex n2 = s.Current().nominal;
+  ASSERT_TRUE(s.Label(n2));
+  EXPECT_EQ(s.NumLabels(), 2u);
+  EXPECT_TRUE(s.Undo());  // drops step 2's label
+  EXPECT_EQ(s.NumLabels(), 1u);
+  EXPECT_EQ(s.Index(), 2u);
+  const Demonstration d = s.ToDemonstration("flat");
+  ASSERT_EQ(d.labels.size(), 1u);
+  EXPECT_EQ(d.labels[0].chosen, (CellIndex{n0.i + 2, n0.j - 1}));
+  EXPECT_EQ(d.labels[0].leg, kLF);
+  EXPECT_TRUE(ValidateDemonstration(d, m));
+  while (s.Skip()) {}
+  EXPECT_TRUE(s.Finished());
+  EXPECT_FALSE(s.Label(n0));
+}
+
 class TrainingBoard : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
@@ -251,6 +279,15 @@ TEST_F(TrainingBoard, HierarchicalCrossesGapsWhereFlatWeightsFall) {
   EXPECT_EQ(learned.bad_footholds, 0);
   EXPECT_FALSE(flat.success);
   EXPECT_TRUE(flat.fell) << flat.failure;
+  engine::DrawList costs;
+  DrawFootholdCost(gaps, w, 3, &costs);
+  ASSERT_EQ(costs.fields.size(), 1u);
+  EXPECT_EQ(costs.fields[0].colors.size(), 256u * 256u);
+  // a trench edge is dearer (redder) than firm ground far from any trench
+  const auto red = [&](int i, int j) { return costs.fields[0].colors[static_cast<size_t>(i + 256 * j)] & 0xff; };
+  const auto blue = [&](int i, int j) { return (costs.fields[0].colors[static_cast<size_t>(i + 256 * j)] >> 16) & 0xff; };
+  EXPECT_GT(red(59, 128), red(30, 128));  // column 59: next to the first trench (x = 1.2 m)
+  EXPECT_LT(blue(59, 128), blue(30, 128));
   engine::DrawList dl;
   DrawExecution(gaps, q, learned, learned.steps.size() / 2, &dl);
   EXPECT_EQ(dl.polygons.size(), 1u);
