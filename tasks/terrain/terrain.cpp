@@ -223,22 +223,47 @@ Region ApplyPrimitive(HeightMap* map, const Primitive& p) {
 
 // ---- history ----
 
-template <typename Fn>
-bool TerrainHistory::Record(HeightMap* map, const std::string& label, Fn&& edit) {
-  const HeightMap saved_shape{map->name, map->width, map->height, map->cell_size, {}};
-  std::vector<float> full_before = map->heights;
-  const Region r = edit();
-  if (r.Empty()) return false;
-  TerrainEdit e;
-  e.label = label;
-  e.region = r;
-  HeightMap tmp = saved_shape;
-  tmp.heights = std::move(full_before);
-  e.before = Copy(tmp, r);
-  e.after = Copy(*map, r);
-  undo_.push_back(std::move(e));
+namespace {
+Region Union(Region a, Region b) {
+  if (a.Empty()) return b;
+  if (b.Empty()) return a;
+  return {std::min(a.i0, b.i0), std::min(a.j0, b.j0), std::max(a.i1, b.i1), std::max(a.j1, b.j1)};
+}
+}  // namespace
+
+void TerrainHistory::Push(TerrainEdit edit) {
+  undo_.push_back(std::move(edit));
   if (undo_.size() > kMaxUndo) undo_.erase(undo_.begin());
   redo_.clear();
+}
+
+template <typename Fn>
+bool TerrainHistory::Record(HeightMap* map, const std::string& label, Fn&& edit) {
+  if (in_stroke_) {  // part of a drag: recorded once, at EndStroke
+    const Region r = edit();
+    stroke_region_ = Union(stroke_region_, r);
+    return !r.Empty();
+  }
+  HeightMap before{map->name, map->width, map->height, map->cell_size, map->heights};
+  const Region r = edit();
+  if (r.Empty()) return false;
+  Push({label, r, Copy(before, r), Copy(*map, r)});
+  return true;
+}
+
+void TerrainHistory::BeginStroke(const HeightMap& map, const std::string& label) {
+  in_stroke_ = true;
+  stroke_label_ = label;
+  stroke_before_ = map.heights;
+  stroke_region_ = {};
+}
+
+bool TerrainHistory::EndStroke(const HeightMap& map) {
+  if (!in_stroke_) return false;
+  in_stroke_ = false;
+  if (stroke_region_.Empty()) return false;
+  const HeightMap before{map.name, map.width, map.height, map.cell_size, std::move(stroke_before_)};
+  Push({stroke_label_, stroke_region_, Copy(before, stroke_region_), Copy(map, stroke_region_)});
   return true;
 }
 
@@ -410,9 +435,11 @@ Result<HeightMap> ImportPng(const std::string& path) {
     png_destroy_read_struct(&png, nullptr, nullptr);
     return Error{path + ": libpng initialisation failed"};
   }
+  // everything with a destructor lives above the setjmp: a longjmp back here skips no destructor
   HeightMap m;
   std::string problem;
   std::vector<png_byte> pixels;
+  std::vector<png_bytep> rows;
   if (setjmp(png_jmpbuf(png))) {
     png_destroy_read_struct(&png, &info, nullptr);
     return Error{path + ": corrupt PNG: " + error};
@@ -453,7 +480,7 @@ Result<HeightMap> ImportPng(const std::string& path) {
     return Error{path + ": " + problem};
   }
   pixels.resize(static_cast<size_t>(w) * h * 2);
-  std::vector<png_bytep> rows(h);
+  rows.resize(h);
   for (png_uint_32 j = 0; j < h; ++j) rows[j] = pixels.data() + static_cast<size_t>(j) * w * 2;
   png_read_image(png, rows.data());
   png_read_end(png, nullptr);

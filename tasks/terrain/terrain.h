@@ -126,6 +126,11 @@ class TerrainHistory {
   bool Brush(HeightMap* map, const tasks::terrain::Brush& brush, const std::string& label);
   /// Applies a primitive and records it; returns false when nothing changed.
   bool Stamp(HeightMap* map, const Primitive& primitive, const std::string& label);
+  /// A mouse drag: every Brush between BeginStroke and EndStroke becomes one undo step (the union of
+  /// their regions). EndStroke returns false when the stroke changed nothing.
+  void BeginStroke(const HeightMap& map, const std::string& label);
+  bool EndStroke(const HeightMap& map);
+  bool InStroke() const { return in_stroke_; }
   bool CanUndo() const { return !undo_.empty(); }
   bool CanRedo() const { return !redo_.empty(); }
   std::string UndoLabel() const { return CanUndo() ? undo_.back().label : ""; }
@@ -138,7 +143,12 @@ class TerrainHistory {
  private:
   template <typename Fn>
   bool Record(HeightMap* map, const std::string& label, Fn&& edit);
+  void Push(TerrainEdit edit);
   std::vector<TerrainEdit> undo_, redo_;
+  bool in_stroke_ = false;
+  std::string stroke_label_;
+  std::vector<float> stroke_before_;
+  Region stroke_region_;
 };
 
 // ---- files ----

@@ -170,6 +170,25 @@ TEST(TerrainEdit, UndoRestoresAndRedoReappliesExactly) {
   EXPECT_FALSE(h.CanRedo());
 }
 
+TEST(TerrainEdit, AStrokeIsOneUndoStep) {
+  HeightMap m = HeightMap::Flat(60, 60, 0.02);
+  const std::vector<float> original = m.heights;
+  TerrainHistory h;
+  h.BeginStroke(m, "raise drag");
+  for (int k = 0; k < 5; ++k) h.Brush(&m, {BrushKind::kRaise, m.CenterOf({10 + 8 * k, 20}), 0.08, 0.01}, "raise");
+  EXPECT_EQ(h.UndoDepth(), 0u);
+  ASSERT_TRUE(h.EndStroke(m));
+  EXPECT_EQ(h.UndoDepth(), 1u);
+  EXPECT_EQ(h.UndoLabel(), "raise drag");
+  const std::vector<float> edited = m.heights;
+  ASSERT_TRUE(h.Undo(&m));
+  EXPECT_EQ(m.heights, original);
+  ASSERT_TRUE(h.Redo(&m));
+  EXPECT_EQ(m.heights, edited);
+  h.BeginStroke(m, "empty");
+  EXPECT_FALSE(h.EndStroke(m));
+}
+
 TEST(TerrainFiles, JsonRoundTripIsExactToTheQuantum) {
   HeightMap m = Plane(0.3, 16);
   m.name = "plane";
@@ -263,6 +282,15 @@ TEST(TerrainFiles, BadPngsFailClearly) {
     ASSERT_FALSE(r) << c.expect;
     EXPECT_NE(r.error().message.find(c.expect), std::string::npos) << r.error().message;
     EXPECT_NE(r.error().message.find("bad.png"), std::string::npos);
+  }
+  {  // a truncated 16-bit PNG: libpng's error comes back as a message
+    const std::string good = TempPath("good.png");
+    ASSERT_TRUE(ExportPng(good, Plane(0.2, 64)));
+    const std::string bytes = ReadAll(good);
+    std::ofstream(TempPath("cut.png"), std::ios::binary) << bytes.substr(0, bytes.size() / 2);
+    Result<HeightMap> r = ImportPng(TempPath("cut.png"));
+    ASSERT_FALSE(r);
+    EXPECT_NE(r.error().message.find("cut.png"), std::string::npos) << r.error().message;
   }
   std::ofstream(TempPath("text.png")) << "not a png";
   EXPECT_FALSE(ImportPng(TempPath("text.png")));
