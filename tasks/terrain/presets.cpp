@@ -66,7 +66,8 @@ Primitive Stairs(double x0, double y0, double x1, double y1, int count, double h
 }  // namespace
 
 const std::vector<std::string>& PresetNames() {
-  static const std::vector<std::string> kNames = {"training", "test-rocks", "test-stairs", "test-gaps", "test-mixed"};
+  static const std::vector<std::string> kNames = {"training", "test-rocks", "test-stairs", "test-gaps", "test-mixed",
+                                                    "test-corridor"};
   return kNames;
 }
 
@@ -109,8 +110,14 @@ Result<HeightMap> MakePreset(const std::string& name) {
     ApplyPrimitive(&m, Rect(PrimitiveKind::kGap, 2.9, 0.0, 2.96, kSide, 0.30));
     ApplyPrimitive(&m, Stairs(3.3, 0.0, 4.5, kSide, 4, -0.03));
     ApplyPrimitive(&m, Rect(PrimitiveKind::kStep, 4.5, 0.0, kSide, kSide, -0.12));
+  } else if (name == "test-corridor") {
+    // a dense field of big boulders across the middle, with one clear corridor near the north edge:
+    // a board where the body path matters
+    Undulate(&m, 16, 0.008);
+    ApplyPrimitive(&m, Rocks(1.4, 0.0, 3.7, 3.7, 220, 0.20, 0.16, 51));
+    ApplyPrimitive(&m, Rocks(1.4, 4.5, 3.7, kSide, 40, 0.20, 0.16, 52));
   } else {
-    return Error{"unknown terrain preset '" + name + "' (training, test-rocks, test-stairs, test-gaps, test-mixed)"};
+    return Error{"unknown terrain preset '" + name + "' (training, test-rocks, test-stairs, test-gaps, test-mixed, test-corridor)"};
   }
   Quantise(&m);
   return m;

@@ -12,7 +12,7 @@
 
 namespace apprentice::tasks::terrain {
 
-/// "training", "test-rocks", "test-stairs", "test-gaps", "test-mixed".
+/// "training", "test-rocks", "test-stairs", "test-gaps", "test-mixed", "test-corridor".
 const std::vector<std::string>& PresetNames();
 /// The test terrains only (every preset but "training").
 std::vector<std::string> TestPresetNames();

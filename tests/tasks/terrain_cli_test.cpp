@@ -62,7 +62,7 @@ TEST(TerrainCli, GenerateReproducesTheShippedAssets) {
     ++files;
     EXPECT_EQ(Slurp(dir / entry.path().filename()), Slurp(entry.path())) << entry.path();
   }
-  EXPECT_EQ(files, 6);
+  EXPECT_EQ(files, 7);  // six terrains and the training demonstration
 }
 
 TEST(TerrainCli, LearnPrintsWeightsAndHistory) {
