@@ -5,11 +5,13 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
 #include <fstream>
 #include <limits>
 #include <numbers>
 
+#include "engine/learners/learner_runner.h"
 #include "engine/rng.h"
 #include "tasks/terrain/hal.h"
 #include "tasks/terrain/presets.h"
@@ -293,6 +295,26 @@ TEST_F(TrainingBoard, HierarchicalCrossesGapsWhereFlatWeightsFall) {
   EXPECT_EQ(dl.polygons.size(), 1u);
   EXPECT_EQ(dl.polylines.size(), 1u);
   EXPECT_GE(dl.discs.size(), learned.steps.size() / 2);
+}
+
+TEST_F(TrainingBoard, RunsOnTheLearnerThreadForTheLiveViews) {
+  HalOptions o;
+  o.iterations = 12;
+  auto learner = HalLearner::Create(*BuildProblem(*training_, *demo_, o.path_loss), o);
+  ASSERT_TRUE(learner);
+  learners::LearnerRunner runner;
+  runner.Start(std::move(learner).value());
+  std::shared_ptr<const learners::LearnerSnapshot> snap = runner.Latest();
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (snap->state != learners::RunnerState::kFinished && snap->state != learners::RunnerState::kFailed &&
+         std::chrono::steady_clock::now() < deadline)
+    snap = runner.WaitForNewer(snap->version, std::chrono::milliseconds(500));
+  ASSERT_EQ(snap->state, learners::RunnerState::kFinished) << snap->status;
+  EXPECT_EQ(snap->learner, "hal");
+  ASSERT_EQ(snap->history.size(), 12u);
+  EXPECT_EQ(snap->history.back()->objective_name, "hinge");
+  EXPECT_EQ(snap->learned.weights.size(), kNumWeights);
+  runner.Stop();
 }
 
 TEST_F(TrainingBoard, LearnerRejectsBadSetups) {
