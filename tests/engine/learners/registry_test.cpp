@@ -72,8 +72,12 @@ TEST(Registry, DeclaresEveryLearnerWithDocumentedParameters) {
       EXPECT_FALSE(p.label.empty());
       EXPECT_LE(p.min, p.default_value);
       EXPECT_GE(p.max, p.default_value);
-      if (p.kind == ParamKind::kChoice) EXPECT_EQ(p.max + 1, static_cast<double>(p.choices.size()));
-      if (p.log_scale) EXPECT_GT(p.min, 0.0);
+      if (p.kind == ParamKind::kChoice) {
+        EXPECT_EQ(p.max + 1, static_cast<double>(p.choices.size()));
+      }
+      if (p.log_scale) {
+        EXPECT_GT(p.min, 0.0);
+      }
     }
   }
   EXPECT_EQ(ids, (std::set<std::string>{"max-margin", "projection", "mwal", "mmp", "maxent", "maxcausalent"}));
