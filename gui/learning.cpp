@@ -139,8 +139,77 @@ Result<std::unique_ptr<LearnerRun>> BuildGridworldRun(const gw::Document& doc,
   run->document_version = document_version;
   run->mdp = std::move(mdp);
   run->demonstrations = demos;
+  run->world = std::make_shared<const gw::GridWorld>(doc.world);
   run->planner = std::make_unique<ln::TabularPlanner>(*run->mdp);
   return run;
+}
+
+std::string CaptionIteration(const std::string& id, const ln::IterationRecord& r, const ln::IterationRecord* previous) {
+  std::string what;
+  if (id == "max-margin" || id == "projection") {
+    if (r.iteration == 0) what = "random policy π(0) and its μ(0)";
+    else if (id == "max-margin") what = "solved the QP for w; new policy π(" + std::to_string(r.iteration) + ")";
+    else if (r.Extra("c", -1.0) >= 0) what = "μ̄ moved toward μ_E (c = " + Num(r.Extra("c")) + ")";
+    else what = "μ̄ starts at μ(0)";
+  } else if (id == "mwal") {
+    what = "multiplicative weight update (β = " + Num(r.Extra("beta")) + ")";
+  } else if (id == "mmp") {
+    what = "loss-augmented plan, subgradient step α = " + Num(r.Extra("alpha"));
+  } else if (id == "maxent") {
+    what = "visitation pass, gradient μ_E − E[φ]";
+  } else if (id == "maxcausalent") {
+    what = "soft value iteration, gradient μ_E − E[φ]";
+  } else {
+    what = "one iteration";
+  }
+  std::string s = "Iteration " + std::to_string(r.iteration) + " · " + id + ": " + what;
+  std::string objective = r.objective_name;  // "grad_norm" reads "grad norm" (and '_' stays markup)
+  std::replace(objective.begin(), objective.end(), '_', ' ');
+  if (previous && previous->objective_name == r.objective_name)
+    s += "\n" + objective + " " + Num(previous->objective) + " → " + Num(r.objective);
+  else
+    s += "\n" + objective + " " + Num(r.objective);
+  if (r.converged) s += "  (converged: stop)";
+  return s;
+}
+
+LearnedPath ComputeLearnedPath(const gw::GridWorld& world, const ln::LearnedResult& learned) {
+  LearnedPath path;
+  const int n = static_cast<int>(learned.policies.size());
+  if (n == 0) {
+    path.policy = "no policy yet";
+    return path;
+  }
+  int k = 0;
+  if (n == 1) {
+    path.policy = "its policy";
+  } else if (learned.closest_single >= 0 && learned.closest_single < n) {
+    k = learned.closest_single;
+    path.policy = "π(" + std::to_string(k) + ")" + ", closest to μ_E";
+  } else if (learned.lambda.size() == n) {
+    learned.lambda.maxCoeff(&k);
+    path.policy = "π(" + std::to_string(k) + ")" + ", largest λ " + Num(learned.lambda[k]);
+  } else {
+    k = n - 1;
+    path.policy = "π(" + std::to_string(k) + ")" + ", the last";
+  }
+  path.policy_index = k;
+  const engine::Policy* policy = learned.policies[static_cast<size_t>(k)].get();
+  if (!policy || policy->num_states() != world.NumCells()) return path;
+  engine::Policy most_likely;
+  if (!policy->IsDeterministic()) {
+    // a stochastic policy (MaxEnt's soft-max): its most likely action in every state
+    std::vector<engine::ActionId> actions(static_cast<size_t>(policy->num_states()));
+    for (int s = 0; s < policy->num_states(); ++s) actions[static_cast<size_t>(s)] = policy->MostLikely(s);
+    most_likely = engine::Policy::Deterministic(std::move(actions), policy->num_actions());
+    policy = &most_likely;
+    path.policy = path.policy == "its policy" ? "most likely actions" : path.policy + ", most likely actions";
+  }
+  const gw::Cell start = gw::DefaultStart(world);
+  path.states = gw::GreedyPath(world, *policy, start, 2 * (world.width + world.height)).states;
+  path.reaches_goal = !path.states.empty() && world.goal && world.goal_terminal &&
+                      world.CellOf(path.states.back()) == *world.goal;
+  return path;
 }
 
 void StartRun(LearnerRun& run, std::unique_ptr<ln::Learner> learner, bool paused) {
@@ -265,8 +334,14 @@ void Learning::Update() {
   const int n = static_cast<int>(records().size());
   if (follow_newest_ || selected_ >= n) selected_ = n - 1;
   // Compare: one run at a time, so the UI keeps a core
-  for (auto& c : compare_)
+  for (auto& c : compare_) {
     if (c->runner) c->snapshot = c->runner->Latest();
+    // its rollout, once: the learned behaviour no longer changes
+    if (!c->path_done && c->world && c->snapshot && Ended(c->snapshot->state)) {
+      c->path = ComputeLearnedPath(*c->world, c->snapshot->learned);
+      c->path_done = true;
+    }
+  }
   if (compare_next_ < compare_.size()) {
     const bool busy = compare_next_ > 0 && compare_[compare_next_ - 1]->runner &&
                       !Ended(compare_[compare_next_ - 1]->snapshot->state);
@@ -346,6 +421,14 @@ std::string Learning::StatusLine() const {
   s += " · iteration " + std::to_string(last.iteration) + " · " + last.objective_name + " " + Num(last.objective);
   if (last.converged) s += " (converged)";
   return s;
+}
+
+std::string Learning::TeachCaption() const {
+  RecordPtr r = SelectedRecord();
+  if (!r || !run_) return "";
+  const int k = selected();
+  const ln::IterationRecord* prev = k > 0 ? records()[static_cast<size_t>(k - 1)].get() : nullptr;
+  return CaptionIteration(run_->learner_id, *r, prev);
 }
 
 std::string Learning::Explanation() const {

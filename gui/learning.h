@@ -29,6 +29,24 @@ namespace apprentice::gui {
 namespace gw = tasks::gridworld;
 using RecordPtr = std::shared_ptr<const learners::IterationRecord>;
 
+/// A learned behaviour's path over the world (Compare's rollouts): the intended moves of one
+/// policy from the world's first start cell. Thread contract: a value.
+struct LearnedPath {
+  std::vector<engine::StateId> states;  ///< from the start cell; empty: no policy to follow
+  int policy_index = -1;                ///< which of LearnedResult::policies was followed
+  /// Which policy, for the legend: "its policy", "π(4), closest to μ_E", "π(2), largest λ 0.41";
+  /// ", most likely actions" is added for a stochastic policy.
+  std::string policy;
+  bool reaches_goal = false;            ///< ends on a terminal goal
+};
+
+/// The path of `learned`'s behaviour from gw::DefaultStart(world) (at most 2·(width+height)
+/// cells, as the report's greedy path). A mixture (drawn once at t = 0) is represented by one of
+/// its policies: the closest single policy to μ_E (Abbeel & Ng's alternative) when the learner
+/// names one, else the one with the largest λ; a stochastic policy follows its most likely action.
+/// O(states) work; empty when there is no policy or its size does not match the world.
+LearnedPath ComputeLearnedPath(const gw::GridWorld& world, const learners::LearnedResult& learned);
+
 /// One learning run and everything its learner refers to, kept alive while its thread runs.
 /// Built on the UI thread; afterwards only `runner` touches the learner. Members are destroyed in
 /// reverse order, so the runner (declared last) joins its thread before the planner goes.
@@ -43,6 +61,12 @@ struct LearnerRun {
   uint64_t document_version = 0; ///< of the document it was built from
   std::shared_ptr<const engine::TabularMdp> mdp;  ///< null for tasks without one
   std::vector<engine::Trajectory> demonstrations;
+  /// The world it was built from (for its learned path); null for tasks other than the gridworld.
+  std::shared_ptr<const gw::GridWorld> world;
+  /// Compare only: the learned behaviour's path, computed once when the run has ended
+  /// (Learning::Update); `path_done` says it was.
+  LearnedPath path;
+  bool path_done = false;
   std::unique_ptr<learners::Planner> planner;
   /// The newest snapshot the UI has taken (never null once started).
   std::shared_ptr<const learners::LearnerSnapshot> snapshot;
@@ -65,6 +89,12 @@ void StartRun(LearnerRun& run, std::unique_ptr<learners::Learner> learner, bool 
 std::string ExplainIteration(const std::string& learner_id, const learners::IterationRecord& record,
                              const learners::IterationRecord* previous,
                              const std::vector<std::string>& feature_names, const Eigen::VectorXd& mu_expert);
+/// One line for the scene's Teach banner: "Iteration 3 · projection: μ̄ moved toward μ_E (c = 0.42)"
+/// and, when there is a previous record, "margin 0.041 → 0.029" (the records' objective).
+/// Two lines separated by '\n'. Written in the plots' markup (PlotText): '_' only as a subscript
+/// ("μ_E"), a combining macron for μ̄; objective names read with spaces ("grad norm").
+std::string CaptionIteration(const std::string& learner_id, const learners::IterationRecord& record,
+                             const learners::IterationRecord* previous);
 /// "path +0.12, grass −0.30, …" (the largest |v| first when there are more than six).
 std::string FormatVector(const std::vector<std::string>& names, const Eigen::VectorXd& v);
 
@@ -136,6 +166,8 @@ class Learning {
   float Progress() const;
   /// The Teach explanation of the selected iteration ("" without one).
   std::string Explanation() const;
+  /// The Teach banner's caption of the selected iteration (CaptionIteration; "" without one).
+  std::string TeachCaption() const;
   /// Metrics of a run's learned result (ComputeMetrics); computed once the run has stopped
   /// moving, cached per snapshot; an Error says why there are none.
   Result<learners::LearnedMetrics> Metrics(const LearnerRun& run) const;

@@ -187,6 +187,11 @@ TEST(Learning, TeachRunsOneIterationAtATimeAndExplainsIt) {
                           : std::string(id) == "mwal" ? "multiplicative"
                           : std::string(id) == "mmp" ? "loss-augmented" : "μ_E − E[φ]";
     EXPECT_NE(text.find(key), std::string::npos) << text;
+    // the scene's banner: "Iteration 1 · id: …" and the objective's change on a second line
+    const std::string caption = L.TeachCaption();
+    EXPECT_EQ(caption.rfind("Iteration 1 · " + std::string(id) + ": ", 0), 0u) << caption;
+    EXPECT_NE(caption.find('\n'), std::string::npos) << caption;
+    EXPECT_NE(caption.find(" → "), std::string::npos) << caption;
   }
 }
 
@@ -205,6 +210,24 @@ TEST(Learning, CompareRunsEachLearnerOnTheSameDemonstrations) {
     EXPECT_EQ(run->mu_expert, L.compare()[0]->mu_expert);
   }
   EXPECT_LE(L.compare()[0]->snapshot->history.size(), 6u);
+  // each finished run's learned path was computed once, from the start cell; reaches_goal says
+  // whether it ends on the goal (projection's does: it matches the expert's μ_E; MaxEnt's, from
+  // one demonstration and the default budget, need not — the two-demonstration toy scripts of
+  // headless_test.cpp check that every learner's does)
+  ws.Update();
+  const gw::GridWorld& world = ws.world();
+  ASSERT_TRUE(world.goal.has_value());
+  for (const auto& run : L.compare()) {
+    SCOPED_TRACE(run->learner_id);
+    ASSERT_TRUE(run->path_done);
+    ASSERT_GE(run->path.states.size(), 2u);
+    EXPECT_EQ(world.CellOf(run->path.states.front()), gw::DefaultStart(world));
+    EXPECT_EQ(run->path.reaches_goal, world.CellOf(run->path.states.back()) == *world.goal);
+  }
+  EXPECT_TRUE(L.compare()[0]->path.reaches_goal);
+  // a mixture is shown by its closest single policy (projection), MaxEnt by its most likely actions
+  EXPECT_NE(L.compare()[0]->path.policy.find("closest to μ_E"), std::string::npos) << L.compare()[0]->path.policy;
+  EXPECT_NE(L.compare()[1]->path.policy.find("most likely"), std::string::npos) << L.compare()[1]->path.policy;
   EXPECT_FALSE(ws.Compare({"projection", "nope"}).ok());
 }
 
