@@ -56,6 +56,10 @@ void App::LoadFonts() {
   const float pixels = std::round(kBaseFontPixels * platform_.ContentScale() * settings_.font_scale);
   io.Fonts->AddFontFromMemoryTTF(const_cast<unsigned char*>(kDejaVuSans), static_cast<int>(kDejaVuSansSize), pixels,
                                  &config, kGlyphRanges);
+  // Fonts[1]: 1.3× for the scene's Teach banner (read from the back of a lecture hall), rasterised
+  // at its size rather than scaled up
+  io.Fonts->AddFontFromMemoryTTF(const_cast<unsigned char*>(kDejaVuSans), static_cast<int>(kDejaVuSansSize),
+                                 std::round(pixels * 1.3f), &config, kGlyphRanges);
 }
 
 Status App::Init() {
@@ -333,6 +337,7 @@ void App::ShowMenuBar() {
     ImGui::MenuItem("Greedy-policy arrows", "A", &o.arrows);
     ImGui::MenuItem("Demonstrations", "M", &o.demos);
     ImGui::MenuItem("Numbers in cells", "N", &o.numbers);
+    ImGui::MenuItem("Compare's learned paths", nullptr, &o.rollouts);
     ImGui::Separator();
     if (ImGui::MenuItem("Fit world", "0")) ws_.RequestFit();
     if (ImGui::MenuItem("Dark theme", nullptr, settings_.dark)) settings_.dark = !settings_.dark;

@@ -112,10 +112,22 @@ Json LearnerReport(const Workspace& ws) {
     j["run"] = RunJson(L, *run, true);
     j["selected_iteration"] = L.selected();
     j["selected_weights"] = VectorJson(L.SelectedWeights());
-    if (L.teach()) j["explanation"] = L.Explanation();
+    if (L.teach()) {
+      j["explanation"] = L.Explanation();
+      j["caption"] = L.TeachCaption();
+    }
   }
   Json compare = Json::array();
-  for (const auto& run : L.compare()) compare.push_back(RunJson(L, *run, false));
+  for (const auto& run : L.compare()) {
+    Json c = RunJson(L, *run, false);
+    if (run->path_done && run->world) {
+      Json cells = Json::array();
+      for (engine::StateId s : run->path.states) cells.push_back(CellJson(run->world->CellOf(s)));
+      c["path"] = {{"cells", cells}, {"policy_index", run->path.policy_index}, {"policy", run->path.policy},
+                   {"reaches_goal", run->path.reaches_goal}};
+    }
+    compare.push_back(c);
+  }
   j["compare"] = compare;
   return j;
 }
@@ -319,19 +331,20 @@ Status ScriptRunner::Execute(const ScriptLine& line) {
     return Frames(1);
   }
   if (cmd == "overlay") {
-    if (Status s = need(1, "overlay terrain|reward|value | overlay arrows|demos|numbers on|off"); !s) return s;
+    if (Status s = need(1, "overlay terrain|reward|value | overlay arrows|demos|numbers|rollouts on|off"); !s) return s;
     Overlays& o = ws.overlays();
     if (w[1] == "terrain") o.fill = CellFill::kTerrain;
     else if (w[1] == "reward" || w[1] == "heatmap") o.fill = CellFill::kReward;
     else if (w[1] == "value") o.fill = CellFill::kValue;
     else {
-      if (Status s = need(2, "overlay arrows|demos|numbers on|off"); !s) return s;
+      if (Status s = need(2, "overlay arrows|demos|numbers|rollouts on|off"); !s) return s;
       Result<bool> on = ToOnOff(w[2]);
       if (!on) return on.error();
       if (w[1] == "arrows") o.arrows = *on;
       else if (w[1] == "demos") o.demos = *on;
       else if (w[1] == "numbers") o.numbers = *on;
-      else return Fail("unknown overlay \"" + w[1] + "\" (terrain, reward, value, arrows, demos, numbers)");
+      else if (w[1] == "rollouts") o.rollouts = *on;
+      else return Fail("unknown overlay \"" + w[1] + "\" (terrain, reward, value, arrows, demos, numbers, rollouts)");
     }
     return Frames(1);
   }
@@ -746,7 +759,8 @@ Json ScriptRunner::Report() const {
   r["redo_depth"] = ws.history().RedoDepth();
   r["tool"] = ToolName(ws.tool());
   r["overlays"] = {{"fill", FillName(ws.overlays().fill)}, {"arrows", ws.overlays().arrows},
-                   {"demos", ws.overlays().demos}, {"numbers", ws.overlays().numbers}};
+                   {"demos", ws.overlays().demos}, {"numbers", ws.overlays().numbers},
+                   {"rollouts", ws.overlays().rollouts}};
   Json weights;
   weights["features"] = ws.feature_names();
   weights["what_if"] = std::vector<double>(ws.weights().data(), ws.weights().data() + ws.weights().size());

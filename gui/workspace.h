@@ -47,6 +47,7 @@ struct Overlays {
   bool arrows = false;   ///< greedy-policy arrows of the what-if plan
   bool demos = true;     ///< the demonstrations
   bool numbers = false;  ///< reward/value numbers written in the cells (when large enough)
+  bool rollouts = true;  ///< Compare: each compared learner's learned path, with a legend
 };
 
 /// A message for the status bar (errors stay until the next message).

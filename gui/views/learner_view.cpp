@@ -82,10 +82,21 @@ class LearnerView final : public View {
       if (tab("Plots", LearnTab::kPlots)) {
         if (const LearnerRun* run = L.run()) {
           // feature space above convergence, both following the timeline
-          const float h = std::max(ImGui::GetFontSize() * 7, (ImGui::GetContentRegionAvail().y - ImGui::GetFrameHeightWithSpacing() * 2.5f) * 0.5f);
-          FeatureSpacePlot("feature-space", run->feature_names, run->mu_expert, L.records(), L.selected(), fs_options_, h);
+          // heights that leave each plot a readable canvas in the narrow panel (it scrolls): the
+          // feature space's option rows and legend take about seven lines above its canvas
+          const float font = ImGui::GetFontSize();
+          const float h = (ImGui::GetContentRegionAvail().y - ImGui::GetFrameHeightWithSpacing() * 2.5f) * 0.5f;
+          // Teach: projection's step is μ̄ moving; Abbeel & Ng's max-margin, MWAL and MMP add a new μ_i;
+          // MaxEnt's gradient step has no point of its own in this picture (the banner says it)
+          const std::string& id = run->learner_id;
+          fs_options_.highlight = !L.teach()                                   ? StepHighlight::kNone
+                                  : id == "projection"                         ? StepHighlight::kMuBarArrow
+                                  : id == "maxent" || id == "maxcausalent"     ? StepHighlight::kNone
+                                                                               : StepHighlight::kNewMu;
+          FeatureSpacePlot("feature-space", run->feature_names, run->mu_expert, L.records(), L.selected(), fs_options_,
+                           std::max(font * 20, h));
           std::vector<RunSeries> series{{run->learner_id, &L.records(), run->mu_expert, 0}};
-          ConvergencePlot("convergence", series, L.selected(), conv_options_, h);
+          ConvergencePlot("convergence", series, L.selected(), conv_options_, std::max(font * 14, h));
         } else {
           ImGui::TextWrapped("Run a learner to see μ_E and every μ_i in feature space, and its margin, gradient or loss "
                              "against iteration.");
@@ -305,14 +316,21 @@ class LearnerView final : public View {
     Tooltip("Each learner with its default parameters (the chosen learner with the form's).");
     const auto& runs = L.compare();
     if (runs.empty()) return;
+    ImGui::Checkbox("Show learned paths in the scene", &ws.overlays().rollouts);
+    Tooltip("Each learner's learned behaviour followed from the start cell, in its colour below (a mixture is shown "
+            "by one of its policies; the scene's legend says which). View ▸ Overlays has the same switch.");
     if (ImGui::BeginTable("compare", 2, ImGuiTableFlags_RowBg | ImGuiTableFlags_BordersInnerH)) {
       ImGui::TableSetupColumn("learner", ImGuiTableColumnFlags_WidthFixed, ImGui::CalcTextSize("maxcausalent").x);
       ImGui::TableSetupColumn("result and metrics", ImGuiTableColumnFlags_WidthStretch);
       ImGui::TableHeadersRow();
-      for (const auto& run : runs) {
+      for (size_t r = 0; r < runs.size(); ++r) {
+        const auto& run = runs[r];
         ImGui::TableNextRow();
         ImGui::TableNextColumn();
+        // the learner's colour: its series in the plot below and its path in the scene
+        ImGui::PushStyleColor(ImGuiCol_Text, ImGui::ColorConvertU32ToFloat4(SeriesColor(static_cast<int>(r))));
         ImGui::TextUnformatted(run->learner_id.c_str());
+        ImGui::PopStyleColor();
         ImGui::TableNextColumn();
         const auto& snap = run->snapshot;
         if (!snap) {
@@ -320,6 +338,9 @@ class LearnerView final : public View {
           continue;
         }
         WrappedText(std::to_string(snap->history.size()) + " iterations · " + ln::RunnerStateName(snap->state));
+        if (run->path_done && !run->path.states.empty())
+          WrappedText("path: " + std::to_string(run->path.states.size()) + " cells, " +
+                      (run->path.reaches_goal ? "reaches the goal" : "does not reach the goal") + " (" + run->path.policy + ")");
         Result<ln::LearnedMetrics> m = L.Metrics(*run);
         char buf[192];
         if (m) {
@@ -339,8 +360,9 @@ class LearnerView final : public View {
       ImGui::EndTable();
     }
     std::vector<RunSeries> series;
-    for (const auto& run : runs)
-      if (run->snapshot) series.push_back({run->learner_id, &run->snapshot->history, run->mu_expert, 0});
+    for (size_t r = 0; r < runs.size(); ++r)
+      if (runs[r]->snapshot)
+        series.push_back({runs[r]->learner_id, &runs[r]->snapshot->history, runs[r]->mu_expert, SeriesColor(static_cast<int>(r))});
     ConvergencePlot("compare-convergence", series, -1, compare_conv_, ImGui::GetFontSize() * 12);
     for (const auto& run : runs) {
       if (!run->snapshot) continue;

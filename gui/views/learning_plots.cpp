@@ -59,6 +59,12 @@ Palette CurrentPalette() {
   return p;
 }
 
+}  // namespace
+
+unsigned int SeriesColor(int index) { return CurrentPalette().series[((index % 6) + 6) % 6]; }
+
+namespace {
+
 ImU32 WithAlpha(ImU32 c, int alpha) { return (c & ~IM_COL32_A_MASK) | (static_cast<ImU32>(alpha) << IM_COL32_A_SHIFT); }
 
 // ---- canvas text with a little markup ----
@@ -68,9 +74,9 @@ ImU32 WithAlpha(ImU32 c, int alpha) { return (c & ~IM_COL32_A_MASK) | (static_ca
 int Utf8Length(unsigned char lead) { return lead < 0x80 ? 1 : lead >> 5 == 6 ? 2 : lead >> 4 == 14 ? 3 : 4; }
 
 // draws `s` at `pos` when `dl` is given; returns its width
-float RichText(ImDrawList* dl, ImVec2 pos, ImU32 col, const std::string& s) {
+float RichText(ImDrawList* dl, ImVec2 pos, ImU32 col, const std::string& s, float size_px = 0.0f) {
   ImFont* font = ImGui::GetFont();
-  const float size = ImGui::GetFontSize(), sub = std::round(size * 0.72f);
+  const float size = size_px > 0.0f ? size_px : ImGui::GetFontSize(), sub = std::round(size * 0.72f);
   float x = pos.x, glyph_x0 = x, glyph_x1 = x;
   size_t i = 0;
   while (i < s.size()) {
@@ -111,6 +117,14 @@ float RichText(ImDrawList* dl, ImVec2 pos, ImU32 col, const std::string& s) {
 }
 
 float RichWidth(const std::string& s) { return RichText(nullptr, ImVec2(0, 0), 0, s); }
+
+}  // namespace
+
+float PlotText(ImDrawList* dl, ImVec2 pos, unsigned int color, const std::string& text, float size) {
+  return RichText(dl, pos, color, text, size);
+}
+
+namespace {
 
 // data (feature names, run labels, objective names) inside a RichText label: '_' and '\\' literal
 std::string Escaped(const std::string& s) {
@@ -528,6 +542,36 @@ void FeatureSpacePlot(const char* id, const std::vector<std::string>& feature_na
     dl->AddCircleFilled(p, 5.0f, pal.mu);
   }
   if (!shown.empty() && shown.back() == last) dl->AddCircle(screen(history[last]->mu), 10.5f, pal.text, 0, 2.5f);
+  // Teach: what the selected iteration changed — the μ̄ step as an arrow, or the new μ_i ringed
+  int step_from = -1;  // the previous record with a μ̄ (arrow mode)
+  bool step_ring = false;
+  if (last >= 0 && history[last]) {
+    if (options.highlight == StepHighlight::kMuBarArrow && usable(history[last]->mu_bar)) {
+      for (int i = last - 1; i >= 0 && step_from < 0; --i)
+        if (history[i] && usable(history[i]->mu_bar)) step_from = i;
+    } else if (options.highlight == StepHighlight::kNewMu && !shown.empty() && shown.back() == last) {
+      step_ring = true;
+    }
+  }
+  ImVec2 step_a, step_b;
+  if (step_from >= 0) {
+    step_a = screen(history[step_from]->mu_bar);
+    step_b = screen(history[last]->mu_bar);
+    const float dx = step_b.x - step_a.x, dy = step_b.y - step_a.y, len = std::hypot(dx, dy);
+    if (len > 4.0f) {
+      const float ux = dx / len, uy = dy / len, head = std::min(font * 0.75f, len * 0.6f);
+      const ImVec2 base(step_b.x - ux * head, step_b.y - uy * head);
+      dl->AddLine(step_a, base, pal.text, 5.5f);
+      dl->AddLine(step_a, base, pal.trail, 3.5f);
+      dl->AddTriangleFilled(step_b, ImVec2(base.x - uy * head * 0.55f, base.y + ux * head * 0.55f),
+                            ImVec2(base.x + uy * head * 0.55f, base.y - ux * head * 0.55f), pal.trail);
+      dl->AddTriangle(step_b, ImVec2(base.x - uy * head * 0.55f, base.y + ux * head * 0.55f),
+                      ImVec2(base.x + uy * head * 0.55f, base.y - ux * head * 0.55f), pal.text, 1.0f);
+    } else {
+      step_from = -1;  // μ̄ did not move visibly: nothing to point at
+    }
+  }
+  if (step_ring) dl->AddCircle(screen(history[last]->mu), 16.0f, pal.margin, 0, 3.5f);
   Star(dl, star, font * 0.6f, pal.expert, pal.text);
 
   // labels: the margin's length in a free corner, μ_E, then the selected, the first and the
@@ -581,6 +625,12 @@ void FeatureSpacePlot(const char* id, const std::vector<std::string>& feature_na
     taken.push_back(box);
   }
   place(star, font * 0.6f, "μ_E", pal.text, true);
+  if (step_from >= 0) {
+    place(ImVec2((step_a.x + step_b.x) * 0.5f, (step_a.y + step_b.y) * 0.5f), 4.0f, "μ\xCC\x84 moved", pal.trail, true);
+  } else if (step_ring) {
+    const std::string it = std::to_string(history[last]->iteration);
+    place(screen(history[last]->mu), 17.0f, "new μ_" + (it.size() == 1 ? it : "{" + it + "}"), pal.margin, true);
+  }
   std::vector<int> order;
   if (!shown.empty()) {
     order.push_back(shown.back());

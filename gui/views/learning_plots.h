@@ -13,9 +13,19 @@
 
 #include "engine/learners/learner.h"
 
+struct ImDrawList;
+struct ImVec2;
+
 namespace apprentice::gui {
 
 using RecordList = std::vector<std::shared_ptr<const learners::IterationRecord>>;
+
+/// Teach mode's highlight of one iteration in the feature-space plot.
+enum class StepHighlight {
+  kNone,        ///< nothing (MaxEnt: its step is not geometric in this picture)
+  kMuBarArrow,  ///< an arrow from the previous record's μ̄ to the selected one's, "μ̄ moved" (projection)
+  kNewMu,       ///< the selected record's μ_i ringed and labelled "new μ_i" (max-margin, MWAL, MMP)
+};
 
 /// What the feature-space plot shows; kept by the caller between frames.
 struct FeatureSpaceOptions {
@@ -25,6 +35,8 @@ struct FeatureSpaceOptions {
   bool hull = true;   ///< the convex hull of the μ_i (projected)
   bool trail = true;  ///< the μ̄ trail (records that carry mu_bar)
   bool margin = true; ///< the distance from μ_E to the nearest point it is compared with
+  /// Teach mode: what the selected iteration changed, drawn over the picture (see StepHighlight).
+  StepHighlight highlight = StepHighlight::kNone;
 };
 
 /// Feature space: μ_E as a star, μ_0..μ_selected as numbered dots (the selected one ringed), the μ̄
@@ -37,6 +49,15 @@ struct FeatureSpaceOptions {
 void FeatureSpacePlot(const char* id, const std::vector<std::string>& feature_names,
                       const Eigen::VectorXd& mu_expert, const RecordList& history, int selected,
                       FeatureSpaceOptions& options, float height);
+
+/// Draws `text` with the plots' markup ("μ_E", "μ_{12}": subscripts; U+0304 after a glyph: a bar
+/// over it, as in μ̄; "\\_" a literal underscore) at `size` pixels (0: the current font size);
+/// `dl` null only measures. Returns the width. '\n' is not handled: draw one line per call.
+float PlotText(ImDrawList* dl, ImVec2 pos, unsigned int color, const std::string& text, float size = 0.0f);
+
+/// The colour of run `index` in plots that show several runs (ConvergencePlot's palette for the
+/// current theme; Compare's table and the scene's rollouts use it too). ImU32.
+unsigned int SeriesColor(int index);
 
 struct ConvergenceOptions {
   bool log_scale = true;

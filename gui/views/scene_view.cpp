@@ -2,11 +2,15 @@
 // zoom (wheel, around the cursor), tool input, a legend and a caption.
 
 #include <imgui.h>
+#include <imgui_internal.h>
 
 #include <algorithm>
+#include <cfloat>
 #include <cmath>
 #include <cstdio>
 
+#include "gui/learning.h"
+#include "gui/views/learning_plots.h"
 #include "gui/views/view.h"
 
 namespace apprentice::gui {
@@ -20,8 +24,9 @@ std::string Format(double v) {
   return buf;
 }
 
-// a box in a corner of the scene with a colour bar or terrain swatches
-void DrawLegend(const ViewContext& ctx, const ImVec2& lo, const ImVec2& hi) {
+// a box in a corner of the scene with a colour bar or terrain swatches; returns the box drawn
+// (lo == hi when none)
+ImRect DrawLegend(const ViewContext& ctx, const ImVec2& lo, const ImVec2& hi) {
   const Workspace& ws = ctx.ws;
   ImDrawList* dl = ImGui::GetWindowDrawList();
   const float font = ImGui::GetFontSize();
@@ -30,7 +35,7 @@ void DrawLegend(const ViewContext& ctx, const ImVec2& lo, const ImVec2& hi) {
   const CellFill fill = ws.overlays().fill;
   if (fill == CellFill::kTerrain) {
     const auto& terrains = ws.world().terrains;
-    if (terrains.size() < 2) return;
+    if (terrains.size() < 2) return ImRect(lo, lo);
     // one row of swatches, so the legend stays below the world
     const float row = font * 1.3f;
     float w = pad;
@@ -47,7 +52,7 @@ void DrawLegend(const ViewContext& ctx, const ImVec2& lo, const ImVec2& hi) {
       dl->AddText(ImVec2(x, y), fg, t.name.c_str());
       x += ImGui::CalcTextSize(t.name.c_str()).x + pad * 1.6f;
     }
-    return;
+    return ImRect(p, ImVec2(p.x + size.x, p.y + size.y));
   }
   const gw::ColorScale& scale = ws.fill_scale();
   const char* caption = fill == CellFill::kReward ? "reward r(s) = w·φ(s)" : "value V*(s) under w";
@@ -74,6 +79,112 @@ void DrawLegend(const ViewContext& ctx, const ImVec2& lo, const ImVec2& hi) {
   tick(scale.lo);
   tick(scale.hi);
   if (scale.diverging || (scale.lo < 0 && scale.hi > 0)) tick(0.0);
+  return ImRect(p, ImVec2(p.x + size.x, p.y + size.y));
+}
+
+// Compare's rollouts: each compared learner's learned path in its Compare colour (shifted a few
+// pixels per learner so coinciding paths stay apart), and a legend naming them at the bottom
+// right — above the cell legend `taken` when both would not fit side by side
+void DrawRollouts(const ViewContext& ctx, const ImVec2& lo, const ImVec2& hi, const ImRect& taken) {
+  const Workspace& ws = ctx.ws;
+  const gw::GridWorld& world = ws.world();
+  const auto& runs = ws.learning().compare();
+  std::vector<int> drawn;
+  for (int i = 0; i < static_cast<int>(runs.size()); ++i) {
+    const LearnerRun& run = *runs[static_cast<size_t>(i)];
+    if (run.path_done && run.world && run.world->width == world.width && run.world->height == world.height) drawn.push_back(i);
+  }
+  if (drawn.empty()) return;
+  ImDrawList* dl = ImGui::GetWindowDrawList();
+  const Camera2D& camera = ctx.ws.camera();
+  const float font = ImGui::GetFontSize(), pad = font * 0.5f;
+  const float step = std::clamp(camera.pixels_per_unit * 0.12f, 1.5f, 5.0f);
+  const float thick = std::clamp(camera.pixels_per_unit * 0.09f, 2.0f, 4.0f);
+  const ImU32 outline = IM_COL32(20, 20, 20, 220);
+  for (size_t j = 0; j < drawn.size(); ++j) {
+    const LearnedPath& path = runs[static_cast<size_t>(drawn[j])]->path;
+    if (path.states.empty()) continue;
+    const float off = (static_cast<float>(j) - 0.5f * static_cast<float>(drawn.size() - 1)) * step;
+    std::vector<ImVec2> pts;
+    for (engine::StateId s : path.states) {
+      const gw::Cell c = world.CellOf(s);
+      const Vec2 p = camera.WorldToScreen({c.x + 0.5f, c.y + 0.5f});
+      pts.emplace_back(p.x + off, p.y - off);
+    }
+    const ImU32 col = SeriesColor(drawn[j]);
+    if (pts.size() >= 2) {
+      dl->AddPolyline(pts.data(), static_cast<int>(pts.size()), outline, 0, thick + 2.5f);
+      dl->AddPolyline(pts.data(), static_cast<int>(pts.size()), col, 0, thick);
+    }
+    // the start as a disc, the end as a ring (filled when it reaches the goal)
+    const float r = thick * 1.6f;
+    dl->AddCircleFilled(pts.front(), r + 1.5f, outline);
+    dl->AddCircleFilled(pts.front(), r, col);
+    dl->AddCircleFilled(pts.back(), r * 1.5f + 1.5f, outline);
+    dl->AddCircleFilled(pts.back(), r * 1.5f, path.reaches_goal ? col : IM_COL32(255, 255, 255, 255));
+    dl->AddCircle(pts.back(), r * 1.5f, col, 0, 2.0f);
+  }
+  // the legend
+  const ImU32 bg = IM_COL32(255, 255, 255, 235), fg = IM_COL32(20, 20, 20, 255);
+  // one row per learner, no title, so three rows fit under the world beside the cell legend
+  std::vector<std::string> rows;
+  float w = 0.0f;
+  for (int i : drawn) {
+    const LearnerRun& run = *runs[static_cast<size_t>(i)];
+    std::string row = run.learner_id + " path: ";
+    if (run.path.states.empty()) row += run.path.policy.empty() ? "none" : run.path.policy;
+    else row += run.path.policy + (run.path.reaches_goal ? "" : " · misses the goal");
+    w = std::max(w, font * 1.6f + pad + PlotText(nullptr, ImVec2(0, 0), 0, row));
+    rows.push_back(std::move(row));
+  }
+  const float line = font * 1.25f;
+  const ImVec2 size(w + 2 * pad, line * static_cast<float>(rows.size()) + 2 * pad - (line - font));
+  float bottom = hi.y - pad;
+  if (taken.GetWidth() > 0 && hi.x - pad - size.x < taken.Max.x + pad) bottom = taken.Min.y - pad;
+  const ImVec2 p(std::max(lo.x + pad, hi.x - pad - size.x), bottom - size.y);
+  dl->AddRectFilled(p, ImVec2(p.x + size.x, p.y + size.y), bg, 6.0f);
+  for (size_t j = 0; j < rows.size(); ++j) {
+    const float y = p.y + pad + line * static_cast<float>(j);
+    const float cy = y + font * 0.5f;
+    dl->AddLine(ImVec2(p.x + pad, cy), ImVec2(p.x + pad + font * 1.6f, cy), outline, 6.0f);
+    dl->AddLine(ImVec2(p.x + pad, cy), ImVec2(p.x + pad + font * 1.6f, cy), SeriesColor(drawn[j]), 3.5f);
+    PlotText(dl, ImVec2(p.x + 2 * pad + font * 1.6f, y), fg, rows[j]);  // μ_E as a subscript
+  }
+}
+
+// Teach mode: a banner under the caption saying what the selected iteration did, in large text
+void DrawTeachBanner(const ViewContext& ctx, const ImVec2& lo, const ImVec2& hi, float top) {
+  const Learning& L = ctx.ws.learning();
+  if (!L.teach()) return;
+  std::string text = L.TeachCaption();
+  if (text.empty()) text = "Teach mode: press Next step (L) to run one iteration";
+  ImDrawList* dl = ImGui::GetWindowDrawList();
+  // the plots' markup (μ_E, μ̄), one call per line; a line too long for the scene is cut at its end
+  std::vector<std::string> lines;
+  for (size_t a = 0; a <= text.size();) {
+    const size_t b = std::min(text.find('\n', a), text.size());
+    lines.push_back(text.substr(a, b - a));
+    a = b + 1;
+  }
+  // the large font (App::LoadFonts' second) when there is one, else the UI font scaled
+  ImFontAtlas* atlas = ImGui::GetIO().Fonts;
+  const bool large = atlas->Fonts.Size > 1 && atlas->Fonts[1]->IsLoaded();
+  const float pad = ImGui::GetFontSize() * 0.5f;
+  if (large) ImGui::PushFont(atlas->Fonts[1]);
+  const float size = large ? ImGui::GetFontSize() : std::round(ImGui::GetFontSize() * 1.3f);
+  float w = 0.0f;
+  for (const std::string& l : lines) w = std::max(w, PlotText(nullptr, ImVec2(0, 0), 0, l, size));
+  const float line = std::round(size * 1.2f);
+  const float bw = std::min(w + 2 * pad, hi.x - lo.x - 2 * pad);
+  const ImVec2 p0(lo.x + std::max(pad, (hi.x - lo.x - bw) * 0.5f), top);
+  const ImVec2 p1(p0.x + bw, top + line * static_cast<float>(lines.size()) + pad);
+  dl->AddRectFilled(p0, p1, IM_COL32(15, 20, 35, 205), 6.0f);
+  dl->PushClipRect(p0, p1, true);
+  for (size_t j = 0; j < lines.size(); ++j)
+    PlotText(dl, ImVec2(p0.x + pad, p0.y + pad * 0.5f + line * static_cast<float>(j)), IM_COL32(255, 255, 255, 255),
+             lines[j], size);
+  dl->PopClipRect();
+  if (large) ImGui::PopFont();
 }
 
 }  // namespace
@@ -89,12 +200,16 @@ void SceneView::Show(ViewContext& ctx) {
   Camera2D& camera = ws.camera();
   camera.viewport = {pos.x, pos.y, size.x, size.y};
   const float font = ImGui::GetFontSize();
-  if (ws.TakeFitRequest() || !fitted_) {
-    // leave room for the caption above the world and the legend below it
+  const bool teach = ws.learning().teach();
+  if (ws.TakeFitRequest() || !fitted_ || teach != fitted_teach_) {
+    // leave room for the caption above the world and the legend below it, and in Teach mode for
+    // the banner under the caption (two lines of 1.3× text)
     const float side = font * 0.8f;
+    const float banner = teach ? std::round(std::round(font * 1.3f) * 1.2f) * 2.0f + font * 0.5f + 6.0f : 0.0f;
     camera.FitWithMargins({0, 0}, {static_cast<float>(world.width), static_cast<float>(world.height)}, side,
-                          font * 2.2f, side, font * 4.6f);
+                          font * 2.2f + banner, side, font * 4.6f);
     fitted_ = true;
+    fitted_teach_ = teach;
   }
 
   ImGui::InvisibleButton("scene", size,
@@ -151,7 +266,9 @@ void SceneView::Show(ViewContext& ctx) {
   const ImU32 caption_bg = ImGui::GetColorU32(ImGuiCol_WindowBg, 0.85f);
   dl->AddRectFilled(ImVec2(pos.x + 6, pos.y + 4), ImVec2(pos.x + 14 + cs.x, pos.y + 8 + cs.y), caption_bg, 4.0f);
   dl->AddText(ImVec2(pos.x + 10, pos.y + 6), ImGui::GetColorU32(ImGuiCol_Text), caption.c_str());
-  DrawLegend(ctx, pos, hi);
+  const ImRect legend = DrawLegend(ctx, pos, hi);
+  if (ws.overlays().rollouts) DrawRollouts(ctx, pos, hi, legend);
+  DrawTeachBanner(ctx, pos, hi, pos.y + 8 + cs.y + 6);
   dl->PopClipRect();
 }
 

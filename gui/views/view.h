@@ -53,6 +53,7 @@ class SceneView {
  private:
   bool left_down_ = false;
   bool fitted_ = false;
+  bool fitted_teach_ = false;  // fitted with room for Teach's banner
 };
 
 /// Shows a tooltip with `text` when the last item is hovered.
