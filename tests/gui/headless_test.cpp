@@ -118,6 +118,45 @@ TEST(Headless, BadUsageAndMissingFiles) {
   EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 1) << text;
 }
 
+// every compared learner's learned path (the scene's rollouts) starts on the world's start cell,
+// ends on its goal and moves one cell at a time
+void ExpectPathsFromStartToGoal(const json& report) {
+  const json& compare = report["learner"]["compare"];
+  ASSERT_FALSE(compare.empty());
+  const json& start = report["world"]["starts"][0];
+  const json& goal = report["world"]["goal"];
+  ASSERT_TRUE(goal.is_array());
+  for (const json& c : compare) {
+    SCOPED_TRACE(c["id"].get<std::string>());
+    ASSERT_TRUE(c.contains("path")) << c;
+    const json& cells = c["path"]["cells"];
+    ASSERT_GE(cells.size(), 2u) << c["path"];
+    EXPECT_EQ(cells.front(), start);
+    EXPECT_EQ(cells.back(), goal);
+    EXPECT_TRUE(c["path"]["reaches_goal"].get<bool>());
+    EXPECT_FALSE(c["path"]["policy"].get<std::string>().empty());
+    for (size_t i = 1; i < cells.size(); ++i) {
+      const int d = std::abs(cells[i][0].get<int>() - cells[i - 1][0].get<int>()) +
+                    std::abs(cells[i][1].get<int>() - cells[i - 1][1].get<int>());
+      EXPECT_LE(d, 1) << "step " << i;
+    }
+  }
+}
+
+TEST(Goldens, LearnPlotsAndCompareMatchTheirGoldens) {
+  const RunResult r = RunScript("goldens-compare.txt", "goldens-compare");
+  ASSERT_EQ(r.rc, 0) << r.stderr_text;
+  ASSERT_EQ(r.report["screenshots"].size(), 5u);
+  for (const json& shot : r.report["screenshots"]) ExpectMatchesGolden(shot["file"], shot["name"]);
+  // the comparison ran last, on the toy world: every learner's path from the start to the goal
+  ExpectPathsFromStartToGoal(r.report);
+  const json& compare = r.report["learner"]["compare"];
+  ASSERT_EQ(compare.size(), 3u);
+  EXPECT_EQ(compare[0]["id"], "projection");
+  EXPECT_EQ(compare[1]["id"], "max-margin");
+  EXPECT_EQ(compare[2]["id"], "maxent");
+}
+
 TEST(Goldens, EveryViewMatchesItsGolden) {
   const RunResult r = RunScript("goldens.txt", "goldens");
   ASSERT_EQ(r.rc, 0) << r.stderr_text;
@@ -177,6 +216,7 @@ TEST(Scripts, ClickToDemonstrateThenLearn) {
     EXPECT_EQ(ArgMin(c["learned_weights"]), 2u) << c["id"] << ": " << c["learned_weights"];
     EXPECT_TRUE(c["metrics"].is_object());  // numbers, or the error text while metrics are missing
   }
+  ExpectPathsFromStartToGoal(r.report);
 }
 
 TEST(Scripts, AutosaveThenRecoverAfterACrash) {
