@@ -363,13 +363,16 @@ class LearnerView final : public View {
     for (size_t r = 0; r < runs.size(); ++r)
       if (runs[r]->snapshot)
         series.push_back({runs[r]->learner_id, &runs[r]->snapshot->history, runs[r]->mu_expert, SeriesColor(static_cast<int>(r))});
-    ConvergencePlot("compare-convergence", series, -1, compare_conv_, ImGui::GetFontSize() * 12);
-    for (const auto& run : runs) {
+    // heights that leave the canvases readable in the narrow panel: the legend rows above the
+    // convergence canvas take about five lines, the bars' legend and feature names two
+    ConvergencePlot("compare-convergence", series, -1, compare_conv_, ImGui::GetFontSize() * 18);
+    for (size_t r = 0; r < runs.size(); ++r) {
+      const auto& run = runs[r];
       if (!run->snapshot) continue;
       const Eigen::VectorXd& w = run->snapshot->learned.weights;
-      ImGui::Text("%s", run->learner_id.c_str());
+      ImGui::TextColored(ImGui::ColorConvertU32ToFloat4(SeriesColor(static_cast<int>(r))), "%s", run->learner_id.c_str());
       WeightBars(("w-" + run->learner_id).c_str(), run->feature_names, Normalized(w), Normalized(run->true_weights),
-                 ImGui::GetFontSize() * 6, "learned", run->true_weights.size() ? "true" : "");
+                 ImGui::GetFontSize() * 9, "learned", run->true_weights.size() ? "true" : "");
     }
   }
 
