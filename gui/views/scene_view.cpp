@@ -92,7 +92,10 @@ void DrawRollouts(const ViewContext& ctx, const ImVec2& lo, const ImVec2& hi, co
   std::vector<int> drawn;
   for (int i = 0; i < static_cast<int>(runs.size()); ++i) {
     const LearnerRun& run = *runs[static_cast<size_t>(i)];
-    if (run.path_done && run.world && run.world->width == world.width && run.world->height == world.height) drawn.push_back(i);
+    // only paths over the world as it is: an edit since the comparison ran makes them stale
+    if (run.path_done && run.world && run.document_version == ws.document_version() &&
+        run.world->width == world.width && run.world->height == world.height)
+      drawn.push_back(i);
   }
   if (drawn.empty()) return;
   ImDrawList* dl = ImGui::GetWindowDrawList();
