@@ -75,6 +75,7 @@ add_library(apprentice_parking_lot STATIC
   tasks/parking_lot/lot.cpp
   tasks/parking_lot/features.cpp
   tasks/parking_lot/planner.cpp
+  tasks/parking_lot/hybrid_astar.cpp
   tasks/parking_lot/car.cpp
   tasks/parking_lot/learning.cpp
 )

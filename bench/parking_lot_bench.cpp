@@ -6,7 +6,11 @@
 
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <cstdio>
+#include <map>
 #include <memory>
+#include <set>
 #include <string>
 
 #include "tasks/parking_lot/learning.h"
@@ -73,6 +77,133 @@ void BM_ParkingLearnReverse(benchmark::State& state) {
   state.counters["distance"] = distance;
 }
 BENCHMARK(BM_ParkingLearnReverse)->Unit(benchmark::kSecond)->Iterations(1);
+
+// ---- the honest comparison: BIT* and hybrid A* on the same queries ----
+
+PlannerOptions Options(PlannerAlgorithm a) {
+  PlannerOptions opt;
+  opt.algorithm = a;  // BIT*: 1500 iterations (the learning budget); hybrid A*: 20000 expansions
+  return opt;
+}
+
+const std::vector<std::string>& CompareLots() {
+  static const std::vector<std::string> kLots{"training", "training-2", "test-behind", "test-aisle", "test-angled"};
+  return kLots;
+}
+
+// every goal of the training and test lots under each style's cost; one row per plan on stderr
+// (the first repetition only), counters: the median and the slowest plan, successes, Σ cost
+void BM_ParkingCompare(benchmark::State& state) {
+  const auto algo = static_cast<PlannerAlgorithm>(state.range(0));
+  static std::set<int> printed;
+  std::vector<double> ms;
+  double total_cost = 0.0;
+  int found = 0, queries = 0;
+  for (auto _ : state) {
+    ms.clear();
+    total_cost = 0.0;
+    found = queries = 0;
+    for (const std::string& name : CompareLots()) {
+      const LotPlanner& planner = Planner(name);
+      for (const std::string& style : StyleNames()) {
+        for (int g = 0; g < static_cast<int>(planner.lot().goals.size()); ++g) {
+          PlannerOptions opt = Options(algo);
+          opt.goal = g;
+          const PlanResult r = planner.Plan(StyleCost(style), opt).value();
+          ++queries;
+          ms.push_back(1e3 * r.seconds);
+          if (r.status == PlanStatus::kOk) {
+            ++found;
+            total_cost += r.cost;
+          }
+          if (!printed.count(state.range(0))) {
+            const double L = planner.features().scales().length;
+            std::fprintf(stderr, "| %s | %s | %s %d | %.0f ms | %d | %s | %.4f | %.1f m | %.0f %% | %.0f |\n",
+                         PlannerAlgorithmName(algo), style.c_str(), name.c_str(), g, 1e3 * r.seconds, r.iterations,
+                         r.status == PlanStatus::kOk ? "yes" : "no", r.cost, r.features.size() ? r.features[kLength] * L : 0.0,
+                         r.features.size() && r.features[kLength] > 0 ? 100.0 * r.features[kReverseLength] / r.features[kLength] : 0.0,
+                         r.features.size() ? r.features[kCusps] * 10 : 0.0);
+          }
+        }
+      }
+    }
+    printed.insert(static_cast<int>(state.range(0)));
+  }
+  std::sort(ms.begin(), ms.end());
+  state.counters["median_ms"] = ms.empty() ? 0.0 : ms[ms.size() / 2];
+  state.counters["max_ms"] = ms.empty() ? 0.0 : ms.back();
+  state.counters["found"] = found;
+  state.counters["queries"] = queries;
+  state.counters["total_cost"] = total_cost;
+}
+BENCHMARK(BM_ParkingCompare)
+    ->ArgName("planner")
+    ->Arg(static_cast<int>(PlannerAlgorithm::kBitStar))
+    ->Arg(static_cast<int>(PlannerAlgorithm::kHybridAStar))
+    ->Unit(benchmark::kSecond)
+    ->Iterations(1);
+
+// one whole learning run per style and planner: ‖μ_E − μ‖ in training, and the learned plan's
+// reverse share and length in test-behind (the forward lap or the reverse-in)
+void BM_ParkingLearnStyle(benchmark::State& state) {
+  const auto algo = static_cast<PlannerAlgorithm>(state.range(0));
+  const std::string style = StyleNames()[static_cast<size_t>(state.range(1))];
+  const LotPlanner& training = Planner("training");
+  const LotPlanner& behind = Planner("test-behind");
+  const auto demos = LoadDemonstrations(kAssets + "demos-" + style + ".json", training.lot()).value();
+  StyleExperimentOptions opt;  // 20 projection iterations
+  opt.learn_planner = Options(algo);
+  opt.test_planner = Options(algo);
+  opt.test_planner.iterations = 4000;
+  StyleReport r;
+  for (auto _ : state) r = LearnStyle(training, style, demos, {&behind}, opt).value();
+  state.SetLabel(std::string(PlannerAlgorithmName(algo)) + " " + style);
+  state.counters["distance"] = r.distance;
+  state.counters["mix_distance"] = r.mix_distance;
+  state.counters["learn_s"] = r.seconds;
+  if (r.tests[0].learned) {
+    const Eigen::VectorXd& mu = r.tests[0].learned->mu;
+    state.counters["behind_reverse_pct"] = mu[kLength] > 0 ? 100.0 * mu[kReverseLength] / mu[kLength] : 0.0;
+    state.counters["behind_length_m"] = mu[kLength] * behind.features().scales().length;
+  }
+}
+BENCHMARK(BM_ParkingLearnStyle)
+    ->ArgNames({"planner", "style"})
+    ->ArgsProduct({{static_cast<int>(PlannerAlgorithm::kBitStar), static_cast<int>(PlannerAlgorithm::kHybridAStar)}, {0, 1, 2}})
+    ->Unit(benchmark::kSecond)
+    ->Iterations(1);
+
+// MMP across the two training lots, per planner, style "reverse" and "nice"
+void BM_ParkingLearnMmp(benchmark::State& state) {
+  const auto algo = static_cast<PlannerAlgorithm>(state.range(0));
+  const std::string style = StyleNames()[static_cast<size_t>(state.range(1))];
+  const LotPlanner& training = Planner("training");
+  const LotPlanner& training2 = Planner("training-2");
+  const LotPlanner& behind = Planner("test-behind");
+  std::vector<TrainingLot> lots{
+      {&training, LoadDemonstrations(kAssets + "demos-" + style + ".json", training.lot()).value()},
+      {&training2, LoadDemonstrations(kAssets + "demos-" + style + "-training-2.json", training2.lot()).value()}};
+  StyleExperimentOptions opt;
+  opt.learner = StyleLearner::kMmp;
+  opt.learn_planner = Options(algo);
+  opt.test_planner = Options(algo);
+  opt.test_planner.iterations = 4000;
+  StyleReport r;
+  for (auto _ : state) r = LearnStyleMmp(lots, style, {&behind}, opt).value();
+  state.SetLabel(std::string(PlannerAlgorithmName(algo)) + " mmp " + style);
+  state.counters["distance"] = r.distance;
+  state.counters["learn_s"] = r.seconds;
+  if (r.tests[0].learned) {
+    const Eigen::VectorXd& mu = r.tests[0].learned->mu;
+    state.counters["behind_reverse_pct"] = mu[kLength] > 0 ? 100.0 * mu[kReverseLength] / mu[kLength] : 0.0;
+    state.counters["behind_length_m"] = mu[kLength] * behind.features().scales().length;
+  }
+}
+BENCHMARK(BM_ParkingLearnMmp)
+    ->ArgNames({"planner", "style"})
+    ->ArgsProduct({{static_cast<int>(PlannerAlgorithm::kBitStar), static_cast<int>(PlannerAlgorithm::kHybridAStar)}, {0, 1, 2}})
+    ->Unit(benchmark::kSecond)
+    ->Iterations(1);
 
 }  // namespace
 

@@ -27,16 +27,43 @@ std::string Summary(const pk::FeatureMap& map, const Eigen::VectorXd& mu) {
   return buf;
 }
 
+// the demonstrations of a training lot: demos-<style>.json for "training", else
+// demos-<style>-<lot>.json
+std::string DemoFile(const std::string& dir, const std::string& lot, const std::string& style) {
+  return dir + "/demos-" + style + (lot == "training" ? std::string() : "-" + lot) + ".json";
+}
+
+// --planner and --expansions into planner options
+void PlannerArgs(const Args& args, pk::PlannerOptions* opt) {
+  Result<pk::PlannerAlgorithm> algo = pk::ParsePlannerAlgorithm(args.Get("planner"));
+  if (!algo) throw CommandError{algo.error().message, 2};
+  opt->algorithm = *algo;
+  opt->lattice.expansions = static_cast<int>(IntArg(args, "expansions", 1, 100000000));
+}
+
+// a lot and its checked demonstrations; any problem is one line naming the element
+std::vector<pk::Demonstration> LoadCheckedDemos(const std::string& path, const pk::LotPlanner& planner) {
+  auto demos = Unwrap(pk::LoadDemonstrations(path, planner.lot()));
+  if (Status st = pk::ValidateDemonstrations(planner.checker(), demos); !st)
+    throw CommandError{path + ": " + st.error().message};
+  return demos;
+}
+
 int Record(const Args& args, std::ostream& out, std::ostream& err) {
   const std::string dir = args.Get("assets");
-  const pk::Lot lot = Unwrap(pk::LoadLot(dir + "/training.json"));
+  const std::string lot_name = args.Get("lot");
+  const pk::Lot lot = Unwrap(pk::LoadLot(dir + "/" + lot_name + ".json"));
   const pk::LotPlanner planner(lot);
+  const double margin = DoubleArg(args, "margin");
+  if (!(margin >= 0 && margin < 1)) throw CommandError{"--margin must be in [0, 1) m", 2};
+  const pk::LotPlanner planning(pk::WithCarMargin(lot, margin));
   pk::PlannerOptions opt;
   opt.iterations = static_cast<int>(IntArg(args, "iterations", 1, 1000000));
+  PlannerArgs(args, &opt);
   Json written = Json::array();
   for (const std::string& style : pk::StyleNames()) {
-    const auto demos = Unwrap(pk::RecordStyle(planner, style, opt));
-    const std::string path = dir + "/demos-" + style + ".json";
+    const auto demos = Unwrap(pk::RecordStyle(margin > 0 ? planning : planner, style, opt, &lot));
+    const std::string path = DemoFile(dir, lot_name, style);
     Check(pk::SaveDemonstrations(path, lot.name, demos));
     for (const auto& d : demos)
       err << style << " goal " << d.goal << ": " << d.samples.size() << " samples, reached " << d.reached_goal
@@ -59,14 +86,32 @@ int Learn(const Args& args, std::ostream& out, std::ostream& err) {
     test_ptrs.push_back(tests.back().get());
   }
   pk::StyleExperimentOptions opt;
+  const std::string algo = args.Get("algo");
+  if (algo != "projection" && algo != "mmp")
+    throw CommandError{"unknown learner \"" + algo + "\" (projection or mmp)", 2};
+  opt.learner = algo == "mmp" ? pk::StyleLearner::kMmp : pk::StyleLearner::kProjection;
   opt.learner_iterations = static_cast<int>(IntArg(args, "iterations", 1, 1000));
   opt.learn_planner.iterations = static_cast<int>(IntArg(args, "plan-iterations", 1, 1000000));
   opt.test_planner.iterations = static_cast<int>(IntArg(args, "test-iterations", 1, 1000000));
+  PlannerArgs(args, &opt.learn_planner);
+  PlannerArgs(args, &opt.test_planner);
+  // MMP: the second training lot too
+  std::unique_ptr<pk::LotPlanner> training2;
+  if (opt.learner == pk::StyleLearner::kMmp)
+    training2 = std::make_unique<pk::LotPlanner>(Unwrap(pk::LoadLot(dir + "/training-2.json")));
   Json styles = Json::array();
   for (const std::string& style : pk::StyleNames()) {
-    const auto demos = Unwrap(pk::LoadDemonstrations(dir + "/demos-" + style + ".json", training_lot));
-    const pk::StyleReport r = Unwrap(pk::LearnStyle(training, style, demos, test_ptrs, opt));
-    err << "== " << style << ": " << r.iterations << " iterations, " << r.seconds << " s, |mu_E - mu| = " << r.distance
+    const auto demos = LoadCheckedDemos(DemoFile(dir, "training", style), training);
+    pk::StyleReport r;
+    if (opt.learner == pk::StyleLearner::kMmp) {
+      std::vector<pk::TrainingLot> lots{{&training, demos},
+                                        {training2.get(), LoadCheckedDemos(DemoFile(dir, "training-2", style), *training2)}};
+      r = Unwrap(pk::LearnStyleMmp(lots, style, test_ptrs, opt));
+    } else {
+      r = Unwrap(pk::LearnStyle(training, style, demos, test_ptrs, opt));
+    }
+    err << "== " << style << " (" << algo << ", " << pk::PlannerAlgorithmName(opt.learn_planner.algorithm) << "): "
+        << r.iterations << " iterations, " << r.seconds << " s, |mu_E - mu| = " << r.distance
         << "\n  demonstration (training): " << Summary(training.features(), r.mu_demo)
         << "\n  learned plan (training):  " << Summary(training.features(), r.mu_learned) << "\n";
     Json tests_json = Json::array();
@@ -99,7 +144,36 @@ int Learn(const Args& args, std::ostream& out, std::ostream& err) {
                           {"tests", tests_json}});
   }
   out << engine::FormatJson(Json{{"format", "apprentice.report"}, {"version", 1}, {"task", "parking_lot"},
+                                 {"learner", algo}, {"planner", pk::PlannerAlgorithmName(opt.learn_planner.algorithm)},
                                  {"styles", styles}})
+      << "\n";
+  return 0;
+}
+
+// a lot (and optionally demonstrations) checked the way the planner and the learners need them
+int CheckLot(const Args& args, std::ostream& out, std::ostream& err) {
+  if (args.Get("lot").empty()) throw CommandError{"--lot FILE is required", 2};
+  const pk::Lot lot = Unwrap(pk::LoadLot(args.Get("lot")));
+  const pk::LotPlanner planner(lot);
+  pk::PlannerOptions opt;
+  opt.iterations = static_cast<int>(IntArg(args, "iterations", 1, 1000000));
+  PlannerArgs(args, &opt);
+  Eigen::VectorXd c = Eigen::VectorXd::Zero(pk::kNumFeatures);
+  c[pk::kLength] = 1.0;
+  Json goals = Json::array();
+  for (int g = 0; g < static_cast<int>(lot.goals.size()); ++g) {
+    opt.goal = g;
+    const pk::PlanResult plan = Unwrap(planner.Plan(c, opt));
+    if (plan.status != pk::PlanStatus::kOk) throw CommandError{args.Get("lot") + ": " + plan.message};
+    err << "goal " << g << " \"" << lot.goals[static_cast<size_t>(g)].name << "\": reachable, shortest path "
+        << plan.features[pk::kLength] * planner.features().scales().length << " m\n";
+    goals.push_back(Json{{"goal", g}, {"name", lot.goals[static_cast<size_t>(g)].name},
+                         {"length", plan.features[pk::kLength] * planner.features().scales().length}});
+  }
+  int demos = 0;
+  if (!args.Get("demos").empty()) demos = static_cast<int>(LoadCheckedDemos(args.Get("demos"), planner).size());
+  out << engine::FormatJson(Json{{"format", "apprentice.report"}, {"version", 1}, {"task", "parking_lot"},
+                                 {"lot", lot.name}, {"goals", goals}, {"demonstrations", demos}})
       << "\n";
   return 0;
 }
@@ -109,20 +183,43 @@ int Learn(const Args& args, std::ostream& out, std::ostream& err) {
 void AddParkingCommands(std::map<std::string, Command>& commands) {
   commands.emplace(
       "parking-record",
-      Command{CommandSpec("apprentice parking-record [--assets DIR] [--iterations N]",
-                          "Plans each goal of DIR/training.json under the three styles' costs, drives "
-                          "the plans with the Box2D car and writes DIR/demos-<style>.json.",
+      Command{CommandSpec("apprentice parking-record [--assets DIR] [--lot NAME] [--margin M] [--iterations N] "
+                          "[--planner P] [--expansions N]",
+                          "Plans each goal of DIR/NAME.json under the three styles' costs, drives "
+                          "the plans with the Box2D car and writes DIR/demos-<style>.json (NAME training) "
+                          "or DIR/demos-<style>-NAME.json.",
                           {{"assets", "DIR", "folder of the parking-lot presets", "assets/parking_lot"},
-                           {"iterations", "N", "planner iterations per goal", "4000"}}),
+                           {"lot", "NAME", "the training lot", "training"},
+                           {"margin", "M", "plan with the car grown by M metres on every side", "0"},
+                           {"iterations", "N", "BIT* iterations per goal", "4000"},
+                           {"planner", "P", "bitstar or hybrid-astar", "bitstar"},
+                           {"expansions", "N", "hybrid-A* expansions per goal", "20000"}}),
               Record});
   commands.emplace(
+      "parking-check",
+      Command{CommandSpec("apprentice parking-check --lot FILE [--demos FILE] [--planner P] [--iterations N] "
+                          "[--expansions N]",
+                          "Checks a parking lot (its boundary, obstacles, start and goals; every goal "
+                          "reachable) and optionally demonstrations recorded in it (on the lot, no "
+                          "collision). Exit 1 with one line naming what is wrong.",
+                          {{"lot", "FILE", "the lot file", ""},
+                           {"demos", "FILE", "demonstrations to check against the lot", ""},
+                           {"planner", "P", "bitstar or hybrid-astar", "hybrid-astar"},
+                           {"iterations", "N", "BIT* iterations per goal", "1500"},
+                           {"expansions", "N", "hybrid-A* expansions per goal", "20000"}}),
+              CheckLot});
+  commands.emplace(
       "parking-learn",
-      Command{CommandSpec("apprentice parking-learn [--assets DIR] [--iterations N] [--plan-iterations N] "
-                          "[--test-iterations N]",
-                          "Learns each style from its demonstrations in the training lot (Abbeel & Ng "
-                          "projection on path features), plans the test lots under the learned cost and "
-                          "reports the features of both.",
+      Command{CommandSpec("apprentice parking-learn [--assets DIR] [--algo A] [--planner P] [--iterations N] "
+                          "[--plan-iterations N] [--test-iterations N] [--expansions N]",
+                          "Learns each style from its demonstrations (Abbeel & Ng projection on path "
+                          "features in the training lot, or Maximum Margin Planning across training and "
+                          "training-2), plans the test lots under the learned cost and reports the "
+                          "features of both.",
                           {{"assets", "DIR", "folder of the parking-lot presets", "assets/parking_lot"},
+                           {"algo", "A", "projection or mmp", "projection"},
+                           {"planner", "P", "bitstar or hybrid-astar", "bitstar"},
+                           {"expansions", "N", "hybrid-A* expansions per goal", "20000"},
                            {"iterations", "N", "learner iterations", "20"},
                            {"plan-iterations", "N", "planner iterations per goal while learning", "1500"},
                            {"test-iterations", "N", "planner iterations per goal in the test lots", "4000"}}),

@@ -41,7 +41,9 @@ class Planner {
   virtual Result<BestResponse> Solve(const Eigen::VectorXd& w, std::stop_token stop) = 0;
   /// Maximum Margin Planning's loss-augmented plan: optimal for R = w·φ + l, where l(s) ≥ 0 is a
   /// per-state loss; `loss` in the result is l·d(π) with d the discounted occupancy (scaled
-  /// like μ).
+  /// like μ). A planner that is not tabular defines its own loss over the demonstration and
+  /// documents how `state_loss` maps to it (the parking lot: empty or one value, the loss weight
+  /// of its path-level loss); `loss` is then that loss of the returned behaviour.
   virtual Result<BestResponse> SolveLossAugmented(const Eigen::VectorXd& w,
                                                   const Eigen::VectorXd& state_loss,
                                                   std::stop_token stop) = 0;

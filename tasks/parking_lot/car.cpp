@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <numbers>
 
@@ -343,6 +344,37 @@ Result<std::vector<Demonstration>> LoadDemonstrations(const std::string& path, c
   });
   if (!st) return st.error();
   return demos;
+}
+
+Status ValidateDemonstration(const CollisionChecker& checker, const Demonstration& demo, int index) {
+  const Lot& lot = checker.lot();
+  const std::string name = "demonstration " + std::to_string(index) + " (" + (demo.style.empty() ? "?" : demo.style) +
+                           ", goal " + std::to_string(demo.goal) + ")";
+  if (demo.goal < 0 || demo.goal >= static_cast<int>(lot.goals.size()))
+    return Error{name + ": the lot \"" + lot.name + "\" has no goal " + std::to_string(demo.goal) + " (it has " +
+                 std::to_string(lot.goals.size()) + ")"};
+  if (demo.samples.size() < 2) return Error{name + ": needs at least two samples"};
+  for (size_t k = 0; k < demo.samples.size(); ++k) {
+    const DemoSample& s = demo.samples[k];
+    char where[96];
+    std::snprintf(where, sizeof where, "sample %zu at t = %.2f s, car at (%.2f, %.2f)", k, s.t, s.pose.x, s.pose.y);
+    if (!std::isfinite(s.pose.x) || !std::isfinite(s.pose.y) || !std::isfinite(s.pose.theta) || !std::isfinite(s.t))
+      return Error{name + ": sample " + std::to_string(k) + ": the pose or time is not finite"};
+    if (!checker.InsideBoundary(s.pose))
+      return Error{name + ": " + where + " leaves the lot: the car is not inside the boundary of \"" + lot.name + "\""};
+    const int hit = checker.FirstOverlap(s.pose);
+    if (hit >= 0)
+      return Error{name + ": " + where + " collides: the car overlaps obstacle " + std::to_string(hit) + " (" +
+                   lot.obstacles[static_cast<size_t>(hit)].kind + ")"};
+    if (s.collision) return Error{name + ": " + where + " collides: the recording flags a collision"};
+  }
+  return Status::Ok();
+}
+
+Status ValidateDemonstrations(const CollisionChecker& checker, const std::vector<Demonstration>& demos) {
+  for (size_t i = 0; i < demos.size(); ++i)
+    if (Status st = ValidateDemonstration(checker, demos[i], static_cast<int>(i)); !st) return st;
+  return Status::Ok();
 }
 
 }  // namespace apprentice::tasks::parking

@@ -130,6 +130,15 @@ Result<std::vector<Demonstration>> LoadDemonstrations(const std::string& path, c
 Status SaveDemonstrations(const std::string& path, const std::string& lot_name,
                           const std::vector<Demonstration>& demos);
 
+/// Checks one demonstration against its lot (the checker's): its goal exists, it has at least
+/// two samples, every pose is finite, the car's footprint stays inside the boundary and touches
+/// no obstacle at every sample (exact test), and no sample is flagged as a collision. The message
+/// is one line naming the demonstration (`index`, style, goal), the sample, its time and what is
+/// wrong, e.g. "demonstration 1 (sloppy, goal 0): sample 12 at t = 1.20 s leaves the lot: …".
+Status ValidateDemonstration(const CollisionChecker& checker, const Demonstration& demo, int index);
+/// ValidateDemonstration of each; the first failure.
+Status ValidateDemonstrations(const CollisionChecker& checker, const std::vector<Demonstration>& demos);
+
 /// Triangulates a simple polygon by ear clipping (either orientation); n − 2 triangles.
 std::vector<std::array<Vec2, 3>> Triangulate(const std::vector<Vec2>& polygon);
 

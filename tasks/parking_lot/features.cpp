@@ -107,4 +107,54 @@ Eigen::VectorXd FeatureMap::Normalise(const Eigen::VectorXd& raw) const {
 
 Eigen::VectorXd FeatureMap::Compute(const Path& path) const { return Normalise(Raw(path)); }
 
+// ---- Maximum Margin Planning's loss ----
+
+DemonstrationLoss::DemonstrationLoss(const FeatureMap& map, const DistanceField& field, const Path& demo,
+                                     double distance)
+    : origin_(field.origin()),
+      resolution_(field.resolution()),
+      columns_(field.columns()),
+      rows_(field.rows()),
+      length_scale_(map.scales().length),
+      distance_(distance),
+      near_(static_cast<size_t>(columns_) * rows_, 0) {
+  // mark the nodes within `distance` of each demonstrated segment (a box around it, then exact)
+  for (size_t k = 0; k < demo.size(); ++k) {
+    const Vec2 a = demo[k].pose.Position();
+    const Vec2 b = demo[k + 1 < demo.size() ? k + 1 : k].pose.Position();
+    const Vec2 lo = a.cwiseMin(b).array() - distance, hi = a.cwiseMax(b).array() + distance;
+    const int i0 = std::max(0, static_cast<int>(std::floor((lo.x() - origin_.x()) / resolution_)));
+    const int j0 = std::max(0, static_cast<int>(std::floor((lo.y() - origin_.y()) / resolution_)));
+    const int i1 = std::min(columns_ - 1, static_cast<int>(std::ceil((hi.x() - origin_.x()) / resolution_)));
+    const int j1 = std::min(rows_ - 1, static_cast<int>(std::ceil((hi.y() - origin_.y()) / resolution_)));
+    for (int j = j0; j <= j1; ++j)
+      for (int i = i0; i <= i1; ++i) {
+        char& cell = near_[static_cast<size_t>(j) * columns_ + i];
+        if (!cell && PointSegmentDistance(origin_ + resolution_ * Vec2(i, j), a, b) <= distance) cell = 1;
+      }
+  }
+}
+
+bool DemonstrationLoss::Near(const Vec2& p) const {
+  if (near_.empty()) return false;
+  const int i = static_cast<int>(std::lround((p.x() - origin_.x()) / resolution_));
+  const int j = static_cast<int>(std::lround((p.y() - origin_.y()) / resolution_));
+  if (i < 0 || j < 0 || i >= columns_ || j >= rows_) return false;
+  return near_[static_cast<size_t>(j) * columns_ + i] != 0;
+}
+
+double DemonstrationLoss::Compute(const Path& path) const {
+  double off = 0.0;
+  for (size_t i = 1; i < path.size(); ++i) {
+    const Pose& a = path[i - 1].pose;
+    const Pose& b = path[i].pose;
+    const double chord = std::hypot(b.x - a.x, b.y - a.y);
+    if (chord < 1e-9) continue;
+    const double half = 0.5 * WrapAngle(b.theta - a.theta);
+    const double s = std::abs(half) > 1e-9 ? chord * half / std::sin(half) : chord;
+    if (!Near({0.5 * (a.x + b.x), 0.5 * (a.y + b.y)})) off += s;
+  }
+  return off / length_scale_;
+}
+
 }  // namespace apprentice::tasks::parking

@@ -81,4 +81,30 @@ class FeatureMap {
   FeatureScales scales_;
 };
 
+/// Maximum Margin Planning's loss of a path against one demonstrated path: the length of the
+/// path's steps whose midpoint lies farther than `distance` from the demonstrated polyline,
+/// normalised by L_ref like the length feature — a 9th, "loss", feature computed step by step the
+/// way FeatureMap computes the others. "Near the demonstration" is precomputed on the distance
+/// field's grid (a step is near when its midpoint's nearest node is within `distance`).
+/// Thread contract: immutable after construction.
+class DemonstrationLoss {
+ public:
+  DemonstrationLoss() = default;
+  /// `demo` is the demonstrated path (≥ 1 sample); `map`'s field sets the grid.
+  DemonstrationLoss(const FeatureMap& map, const DistanceField& field, const Path& demo, double distance = 1.5);
+  /// The normalised loss of a path (0 for a path that never leaves the demonstration's band).
+  double Compute(const Path& path) const;
+  /// True when the point is within `distance` of the demonstration (as the grid sees it).
+  bool Near(const Vec2& p) const;
+  double distance() const { return distance_; }
+
+ private:
+  Vec2 origin_ = Vec2::Zero();
+  double resolution_ = 1.0;
+  int columns_ = 0, rows_ = 0;
+  double length_scale_ = 1.0;
+  double distance_ = 1.5;
+  std::vector<char> near_;
+};
+
 }  // namespace apprentice::tasks::parking

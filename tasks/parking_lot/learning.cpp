@@ -1,6 +1,7 @@
 #include "tasks/parking_lot/learning.h"
 
 #include <chrono>
+#include <cmath>
 
 #include "engine/rng.h"
 
@@ -27,19 +28,27 @@ Eigen::VectorXd StyleCost(const std::string& style) {
 }
 
 Result<std::vector<Demonstration>> RecordStyle(const LotPlanner& planner, const std::string& style,
-                                               const PlannerOptions& options) {
+                                               const PlannerOptions& options, const Lot* drive_lot) {
   const Eigen::VectorXd c = StyleCost(style);
   if (c.size() == 0) return Error{"unknown driving style \"" + style + "\" (nice, sloppy or reverse)"};
+  const Lot& lot = drive_lot ? *drive_lot : planner.lot();
   std::vector<Demonstration> demos;
-  for (int g = 0; g < static_cast<int>(planner.lot().goals.size()); ++g) {
+  for (int g = 0; g < static_cast<int>(lot.goals.size()); ++g) {
     PlannerOptions opt = options;
     opt.goal = g;
     Result<PlanResult> plan = planner.Plan(c, opt);
     if (!plan) return plan.error();
     if (plan->status != PlanStatus::kOk) return Error{style + ": " + plan->message};
-    demos.push_back(DriveAlong(planner.lot(), plan->path, style, g));
+    demos.push_back(DriveAlong(lot, plan->path, style, g));
   }
   return demos;
+}
+
+Lot WithCarMargin(const Lot& lot, double margin) {
+  Lot out = lot;
+  out.car.length += 2 * margin;
+  out.car.width += 2 * margin;
+  return out;
 }
 
 Eigen::VectorXd DemonstrationFeatures(const FeatureMap& map, const std::vector<Demonstration>& demos) {
@@ -59,28 +68,55 @@ ParkingLotPlanner::ParkingLotPlanner(const LotPlanner& planner, PlannerOptions o
 
 const std::vector<std::string>& ParkingLotPlanner::FeatureNames() const { return parking::FeatureNames(); }
 
-Result<PlannedBehaviour> ParkingLotPlanner::PlanAll(const Eigen::VectorXd& c) const {
+Result<PlannedBehaviour> ParkingLotPlanner::PlanAll(const Eigen::VectorXd& c, double loss_weight) const {
+  const int goals = static_cast<int>(planner_.lot().goals.size());
+  if (loss_weight > 0 && static_cast<int>(losses_.size()) != goals)
+    return Error{"loss-augmented planning needs the lot's demonstrations (one per goal)"};
   PlannedBehaviour b;
   b.cost = c;
   b.mu = Eigen::VectorXd::Zero(kNumFeatures);
-  for (int g = 0; g < static_cast<int>(planner_.lot().goals.size()); ++g) {
+  for (int g = 0; g < goals; ++g) {
     PlannerOptions opt = options_;
     opt.goal = g;
+    if (loss_weight > 0) {
+      opt.loss = &losses_[static_cast<size_t>(g)];
+      opt.loss_weight = loss_weight;
+    }
     Result<PlanResult> plan = planner_.Plan(c, opt);
     if (!plan) return plan.error();
     if (plan->status != PlanStatus::kOk) return Error{plan->message};
     b.mu += plan->features;
+    b.loss += plan->loss;
     b.plans.push_back(std::move(*plan));
   }
   b.mu /= static_cast<double>(b.plans.size());
+  b.loss /= static_cast<double>(b.plans.size());
   return b;
 }
 
-Result<int> ParkingLotPlanner::Add(const Eigen::VectorXd& c) const {
-  Result<PlannedBehaviour> b = PlanAll(c);
+Result<int> ParkingLotPlanner::Add(const Eigen::VectorXd& c, double loss_weight) const {
+  Result<PlannedBehaviour> b = PlanAll(c, loss_weight);
   if (!b) return b.error();
   behaviours_.push_back(std::move(*b));
   return static_cast<int>(behaviours_.size()) - 1;
+}
+
+Status ParkingLotPlanner::SetDemonstrations(const std::vector<Demonstration>& demos, double band) {
+  if (!(band > 0)) return Error{"the demonstration band must be > 0 m"};
+  std::vector<DemonstrationLoss> losses;
+  for (int g = 0; g < static_cast<int>(planner_.lot().goals.size()); ++g) {
+    const Demonstration* found = nullptr;
+    for (const Demonstration& d : demos)
+      if (d.goal == g) {
+        found = &d;
+        break;
+      }
+    if (!found)
+      return Error{"goal " + std::to_string(g) + " of \"" + planner_.lot().name + "\" has no demonstration"};
+    losses.emplace_back(planner_.features(), planner_.checker().field(), found->ToPath(), band);
+  }
+  losses_ = std::move(losses);
+  return Status::Ok();
 }
 
 Result<learners::BestResponse> ParkingLotPlanner::Solve(const Eigen::VectorXd& w, std::stop_token stop) {
@@ -100,9 +136,32 @@ Result<learners::BestResponse> ParkingLotPlanner::Solve(const Eigen::VectorXd& w
   return out;
 }
 
-Result<learners::BestResponse> ParkingLotPlanner::SolveLossAugmented(const Eigen::VectorXd&, const Eigen::VectorXd&,
-                                                                     std::stop_token) {
-  return Error{"Maximum Margin Planning is not offered for the parking lot yet (no loss-augmented planner)"};
+Result<learners::BestResponse> ParkingLotPlanner::SolveLossAugmented(const Eigen::VectorXd& w,
+                                                                     const Eigen::VectorXd& state_loss,
+                                                                     std::stop_token stop) {
+  if (stop.stop_requested()) return Error{"planning cancelled"};
+  if (w.size() != kNumFeatures) return Error{"reward weights of the wrong size for the parking lot"};
+  if (state_loss.size() > 1 || (state_loss.size() == 1 && !(state_loss[0] >= 0 && std::isfinite(state_loss[0]))))
+    return Error{"the parking lot's loss is one value >= 0, the loss per normalised metre off the demonstration"};
+  if (losses_.empty())
+    return Error{"Maximum Margin Planning in \"" + planner_.lot().name +
+                 "\" needs its demonstrations for the loss (ParkingLotPlanner::SetDemonstrations)"};
+  const double l = state_loss.size() == 1 ? state_loss[0] : 1.0;
+  const auto started = std::chrono::steady_clock::now();
+  Eigen::VectorXd c = CostFromReward(w);
+  c[kLength] = std::max(c[kLength], l + 1e-3);
+  Result<int> index = l > 0 ? Add(c, l) : Add(c);
+  if (!index) return index.error();
+  const PlannedBehaviour& b = behaviours_[static_cast<size_t>(*index)];
+  learners::BestResponse out;
+  out.policy = std::make_shared<const engine::Policy>(engine::Policy::Deterministic({*index}, *index + 1));
+  out.mu = b.mu;
+  out.loss = l * b.loss;
+  out.value = w.dot(b.mu) + out.loss;
+  for (const PlanResult& p : b.plans) out.stats.sweeps += p.iterations;
+  out.stats.converged = true;
+  out.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  return out;
 }
 
 Result<Eigen::VectorXd> ParkingLotPlanner::Evaluate(const engine::Policy& policy) {
@@ -128,6 +187,7 @@ engine::Policy ParkingLotPlanner::RandomBehaviour(uint64_t seed) const {
 }  // namespace apprentice::tasks::parking
 
 #include "engine/learners/abbeel_ng.h"
+#include "engine/learners/mmp.h"
 
 namespace apprentice::tasks::parking {
 
@@ -165,6 +225,57 @@ Result<StyleReport> LearnStyle(const LotPlanner& training, const std::string& st
   report.weights = learned.weights;
   for (const auto& rec : (*learner)->History())
     if (rec->mu.size() && (rec->mu - best.mu).norm() == 0.0 && rec->weights.size()) report.weights = rec->weights;
+  for (const LotPlanner* test : tests) {
+    ParkingLotPlanner tp(*test, options.test_planner);
+    TestLotPlan t;
+    t.lot = test->lot().name;
+    t.learned = tp.PlanAll(report.cost);
+    t.expert = tp.PlanAll(StyleCost(style));
+    report.tests.push_back(std::move(t));
+  }
+  return report;
+}
+
+Result<StyleReport> LearnStyleMmp(const std::vector<TrainingLot>& training, const std::string& style,
+                                  const std::vector<const LotPlanner*>& tests,
+                                  const StyleExperimentOptions& options) {
+  if (training.empty()) return Error{style + ": MMP needs at least one training lot"};
+  const auto started = std::chrono::steady_clock::now();
+  std::vector<std::unique_ptr<ParkingLotPlanner>> planners;
+  std::vector<learners::MmpWorld> worlds;
+  StyleReport report;
+  report.style = style;
+  for (const TrainingLot& t : training) {
+    if (!t.planner || t.demos.empty()) return Error{style + ": a training lot without a planner or demonstrations"};
+    planners.push_back(std::make_unique<ParkingLotPlanner>(*t.planner, options.learn_planner));
+    if (Status st = planners.back()->SetDemonstrations(t.demos, options.mmp_band); !st)
+      return Error{style + ": " + st.error().message};
+    learners::MmpWorld world;
+    world.planner = planners.back().get();
+    world.mu_expert = DemonstrationFeatures(t.planner->features(), t.demos);
+    world.state_loss = Eigen::VectorXd::Constant(1, options.mmp_loss);
+    worlds.push_back(world);
+  }
+  report.mu_demo = worlds[0].mu_expert;
+  learners::MmpOptions mo;
+  mo.rate = options.mmp_rate;
+  mo.regularization = options.mmp_regularization;
+  mo.max_iterations = options.learner_iterations;
+  auto learner = learners::MmpLearner::Create(worlds, mo);
+  if (!learner) return Error{style + ": " + learner.error().message};
+  std::stop_source never;
+  if (Status st = learners::RunToCompletion(**learner, never.get_token()); !st)
+    return Error{style + ": learning failed: " + st.error().message};
+  const learners::LearnedResult learned = (*learner)->Learned();
+  report.iterations = static_cast<int>((*learner)->History().size());
+  report.weights = learned.weights;
+  report.cost = CostFromReward(learned.weights);
+  Result<PlannedBehaviour> plain = planners[0]->PlanAll(report.cost);
+  if (!plain) return Error{style + ": " + plain.error().message};
+  report.mu_learned = plain->mu;
+  report.distance = (report.mu_demo - plain->mu).norm();
+  report.mix_distance = report.distance;
+  report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   for (const LotPlanner* test : tests) {
     ParkingLotPlanner tp(*test, options.test_planner);
     TestLotPlan t;

@@ -25,10 +25,15 @@ const std::vector<std::string>& StyleNames();
 /// The hidden cost weights of a shipped style (README "Styles"); empty for an unknown name.
 Eigen::VectorXd StyleCost(const std::string& style);
 
-/// Plans each goal of the lot under the style's cost and drives the plan with the Box2D car.
-/// Fails when a goal cannot be planned.
+/// Plans each goal of the lot under the style's cost and drives the plan with the Box2D car in
+/// `drive_lot` (nullptr: the planner's lot; pass the real lot when planning with a margin, see
+/// WithCarMargin). Fails when a goal cannot be planned.
 Result<std::vector<Demonstration>> RecordStyle(const LotPlanner& planner, const std::string& style,
-                                               const PlannerOptions& options);
+                                               const PlannerOptions& options, const Lot* drive_lot = nullptr);
+
+/// The lot with the car grown by `margin` metres on every side (planning demonstrations that the
+/// scripted driver's tracking error cannot make touch anything).
+Lot WithCarMargin(const Lot& lot, double margin);
 
 /// μ_E: the mean over demonstrations of φ(demonstration.ToPath()).
 Eigen::VectorXd DemonstrationFeatures(const FeatureMap& map, const std::vector<Demonstration>& demos);
@@ -41,6 +46,7 @@ struct PlannedBehaviour {
   Eigen::VectorXd cost;               ///< c the planner minimised
   std::vector<PlanResult> plans;      ///< one per goal, in goal order
   Eigen::VectorXd mu;                 ///< mean of plans[g].features
+  double loss = 0.0;                  ///< loss-augmented plans: mean of plans[g].loss; else 0
 };
 
 /// learners::Planner over one lot. A behaviour is an engine::Policy with one state whose action
@@ -55,23 +61,33 @@ class ParkingLotPlanner final : public learners::Planner {
   double Gamma() const override { return 0.0; }
   bool Scaled() const override { return true; }
   Result<learners::BestResponse> Solve(const Eigen::VectorXd& w, std::stop_token stop) override;
-  /// Maximum Margin Planning needs a loss over the demonstration; not offered for the parking lot
-  /// yet: returns an Error saying so.
+  /// Maximum Margin Planning's loss-augmented plan. The parking lot is not tabular: its loss is
+  /// path-level, the DemonstrationLoss of each goal's plan against that goal's demonstration (set
+  /// by SetDemonstrations; an Error before). `state_loss` is empty (loss weight ℓ = 1) or holds
+  /// one value, ℓ ≥ 0: the loss per normalised metre driven farther than the band from the
+  /// demonstration. Each goal is planned under c − ℓ·loss with c = CostFromReward(w) and
+  /// c_length raised to at least ℓ + 10⁻³ (so every step still costs > 0, as cost planners
+  /// need); the result's `loss` is ℓ · the mean loss over the goals, `value` = w·μ + loss.
   Result<learners::BestResponse> SolveLossAugmented(const Eigen::VectorXd& w, const Eigen::VectorXd& state_loss,
                                                     std::stop_token stop) override;
+  /// The lot's demonstrations for the loss (at least one per goal; the first of each goal is
+  /// used) and the band's half width (m). Fails when a goal has no demonstration.
+  Status SetDemonstrations(const std::vector<Demonstration>& demos, double band = 1.5);
   Result<Eigen::VectorXd> Evaluate(const engine::Policy& policy) override;
   /// Plans under a seeded random cost (every c_k uniform in [0, 1], c_length ≥ 0.1).
   engine::Policy RandomBehaviour(uint64_t seed) const override;
 
   /// The behaviours planned so far (index = the policy's action).
   const std::vector<PlannedBehaviour>& Behaviours() const { return behaviours_; }
-  /// Plans every goal under cost c (the same as Solve, but with a cost instead of a reward).
-  Result<PlannedBehaviour> PlanAll(const Eigen::VectorXd& c) const;
+  /// Plans every goal under cost c (the same as Solve, but with a cost instead of a reward); with
+  /// loss_weight > 0, under c − loss_weight·loss (SetDemonstrations first).
+  Result<PlannedBehaviour> PlanAll(const Eigen::VectorXd& c, double loss_weight = 0.0) const;
 
  private:
-  Result<int> Add(const Eigen::VectorXd& c) const;
+  Result<int> Add(const Eigen::VectorXd& c, double loss_weight = 0.0) const;
   const LotPlanner& planner_;
   PlannerOptions options_;
+  std::vector<DemonstrationLoss> losses_;  // one per goal
   mutable std::vector<PlannedBehaviour> behaviours_;
   mutable std::string last_error_;
 };
@@ -80,13 +96,21 @@ class ParkingLotPlanner final : public learners::Planner {
 
 namespace apprentice::tasks::parking {
 
+/// The learner of the style experiment.
+enum class StyleLearner { kProjection, kMmp };
+
 /// The style experiment's budget. Thread contract: a value.
 struct StyleExperimentOptions {
-  int learner_iterations = 20;     ///< Abbeel & Ng projection iterations after π(0)
+  StyleLearner learner = StyleLearner::kProjection;
+  int learner_iterations = 20;     ///< Abbeel & Ng projection iterations after π(0); MMP steps
   double epsilon = 1e-3;           ///< the projection method's stopping margin
   PlannerOptions learn_planner;    ///< the RL step's budget in the training lot
   PlannerOptions test_planner;     ///< planning in the test lots
   uint64_t seed = 1;               ///< π(0)'s random cost
+  double mmp_rate = 2.0;           ///< MMP: α_t = rate/√t
+  double mmp_regularization = 0.01;  ///< MMP: λ
+  double mmp_loss = 1.0;           ///< MMP: ℓ, loss per normalised metre off the demonstration
+  double mmp_band = 1.5;           ///< MMP: the demonstration band's half width (m)
 };
 
 /// One test lot's plan under the learned cost, beside the hidden style cost's own plan there.
@@ -109,6 +133,19 @@ struct StyleReport {
   double seconds = 0.0;             ///< the learning run's wall time
   std::vector<TestLotPlan> tests;
 };
+
+/// One training lot of Maximum Margin Planning: its planner and its demonstrations.
+struct TrainingLot {
+  const LotPlanner* planner = nullptr;
+  std::vector<Demonstration> demos;
+};
+
+/// Maximum Margin Planning (engine/learners/mmp.h) across several training lots sharing one w,
+/// then the test lots under the learned cost. The report's training numbers are the first lot's;
+/// mix_distance = distance (MMP returns one behaviour).
+Result<StyleReport> LearnStyleMmp(const std::vector<TrainingLot>& training, const std::string& style,
+                                  const std::vector<const LotPlanner*>& tests,
+                                  const StyleExperimentOptions& options);
 
 /// Learns from `demos` (recorded in `training`'s lot) with Abbeel & Ng's projection method, then
 /// plans each test lot under the learned cost (and under the style's hidden cost, for reference).

@@ -182,6 +182,7 @@ Status Lot::Validate() const {
                  std::to_string(boundary.size()) + ")"};
   for (const Vec2& p : boundary)
     if (!p.allFinite()) return Error{"boundary: a vertex is not finite"};
+  if (std::abs(SignedArea2(boundary)) < 1e-9) return Error{"the lot is empty: its boundary encloses no area"};
   if (!IsSimplePolygon(boundary))
     return Error{"boundary: not a simple polygon (edges cross, repeat or fold back, or no area)"};
   if (!(car.length > 0 && car.width > 0 && car.min_turn_radius > 0 && std::isfinite(car.length) &&
@@ -272,6 +273,8 @@ CollisionChecker::CollisionChecker(const Lot& lot, double field_resolution)
     aabbs_.push_back(BoundsOf(outlines_.back()));
   }
   half_diagonal_ = 0.5 * std::hypot(lot_.car.length, lot_.car.width);
+  disc_offset_ = lot_.car.length / 3.0;
+  disc_radius_ = 0.5 * std::hypot(lot_.car.length / 3.0, lot_.car.width);
 }
 
 bool CollisionChecker::InsideBoundary(const Pose& pose) const {
@@ -310,7 +313,16 @@ bool CollisionChecker::IsFreeExact(const Pose& pose) const {
 
 bool CollisionChecker::IsFree(const Pose& pose) const {
   // every footprint point is within half_diagonal_ of the centre, and d ≥ At − MaxError
-  if (field_.At(pose.Position()) > half_diagonal_ + field_.MaxError() + 1e-9) return true;
+  const double slack = field_.MaxError() + 1e-9;
+  const double centre = field_.At(pose.Position());
+  if (centre > half_diagonal_ + slack) return true;
+  // three discs over the thirds of the footprint (each of the third's half diagonal) cover it:
+  // all three clear means the footprint is clear (and inside the boundary)
+  if (centre > disc_radius_ + slack) {
+    const Vec2 f = disc_offset_ * Vec2(std::cos(pose.theta), std::sin(pose.theta));
+    if (field_.At(pose.Position() + f) > disc_radius_ + slack && field_.At(pose.Position() - f) > disc_radius_ + slack)
+      return true;
+  }
   return IsFreeExact(pose);
 }
 

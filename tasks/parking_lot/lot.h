@@ -148,7 +148,8 @@ class DistanceField {
 };
 
 /// Exact collision checks of the car's footprint against the lot, with a distance-field fast path
-/// (a footprint whose centre clearance exceeds its half diagonal plus the field's error is free).
+/// (a footprint whose centre clearance exceeds its half diagonal plus the field's error is free;
+/// so is one whose three discs over its thirds are clear by their radius plus that error).
 /// Thread contract: immutable after construction; const use is thread safe. Keeps a copy of the lot.
 class CollisionChecker {
  public:
@@ -170,6 +171,8 @@ class CollisionChecker {
   std::vector<std::vector<Vec2>> outlines_;
   std::vector<std::array<Vec2, 2>> aabbs_;
   double half_diagonal_ = 0.0;
+  double disc_offset_ = 0.0;  // the fast path's three discs: centres at 0, ±offset along the heading
+  double disc_radius_ = 0.0;
 };
 
 // ---- files ----

@@ -1,5 +1,7 @@
 #include "tasks/parking_lot/planner.h"
 
+#include "tasks/parking_lot/hybrid_astar.h"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -66,8 +68,14 @@ Path SampleCurve(const RsSpace& space, double rho, const ob::State* s1, const ob
 class FeatureObjective : public ob::OptimizationObjective {
  public:
   FeatureObjective(const ob::SpaceInformationPtr& si, const RsSpace& space, const FeatureMap& map,
-                   Eigen::VectorXd weights, double step)
-      : ob::OptimizationObjective(si), space_(space), map_(map), weights_(std::move(weights)), step_(step) {
+                   Eigen::VectorXd weights, double step, const DemonstrationLoss* loss, double loss_weight)
+      : ob::OptimizationObjective(si),
+        space_(space),
+        map_(map),
+        weights_(std::move(weights)),
+        step_(step),
+        loss_(loss),
+        loss_weight_(loss ? loss_weight : 0.0) {
     description_ = "weighted path features";
     // a lower bound: every feature is ≥ 0, and length ≥ the straight-line distance (cheaper
     // than the Reeds–Shepp distance, which costs trigonometry in every BIT* queue update)
@@ -80,13 +88,14 @@ class FeatureObjective : public ob::OptimizationObjective {
   ob::Cost stateCost(const ob::State*) const override { return identityCost(); }
   ob::Cost motionCost(const ob::State* s1, const ob::State* s2) const override {
     const Path p = SampleCurve(space_, map_.scales().radius, s1, s2, step_);
-    return ob::Cost(weights_.dot(map_.Compute(p)));
+    return ob::Cost(weights_.dot(map_.Compute(p)) - (loss_ ? loss_weight_ * loss_->Compute(p) : 0.0));
   }
   ob::Cost motionCostHeuristic(const ob::State* s1, const ob::State* s2) const override {
     // slightly below the true length term, so rounding never makes it inadmissible
     const auto* a = s1->as<ob::SE2StateSpace::StateType>();
     const auto* b = s2->as<ob::SE2StateSpace::StateType>();
-    return ob::Cost(0.999 * weights_[kLength] * std::hypot(a->getX() - b->getX(), a->getY() - b->getY()) / map_.scales().length);
+    // with a loss, a metre costs at least c_length − loss_weight
+    return ob::Cost(0.999 * (weights_[kLength] - loss_weight_) * std::hypot(a->getX() - b->getX(), a->getY() - b->getY()) / map_.scales().length);
   }
 
  private:
@@ -94,6 +103,8 @@ class FeatureObjective : public ob::OptimizationObjective {
   const FeatureMap& map_;
   Eigen::VectorXd weights_;
   double step_;
+  const DemonstrationLoss* loss_;
+  double loss_weight_;
 };
 
 double Seconds(std::chrono::steady_clock::time_point since) {
@@ -101,6 +112,52 @@ double Seconds(std::chrono::steady_clock::time_point since) {
 }
 
 }  // namespace
+
+const char* PlannerAlgorithmName(PlannerAlgorithm a) {
+  return a == PlannerAlgorithm::kHybridAStar ? "hybrid-astar" : "bitstar";
+}
+
+Result<PlannerAlgorithm> ParsePlannerAlgorithm(const std::string& name) {
+  if (name == "bitstar") return PlannerAlgorithm::kBitStar;
+  if (name == "hybrid-astar") return PlannerAlgorithm::kHybridAStar;
+  return Error{"unknown planner \"" + name + "\" (bitstar or hybrid-astar)"};
+}
+
+struct ReedsSheppCurves::Impl {
+  explicit Impl(double r) : rho(r), space(r), a(space.allocState()), b(space.allocState()) {}
+  ~Impl() {
+    space.freeState(a);
+    space.freeState(b);
+  }
+  void Set(const Pose& pa, const Pose& pb) const {
+    auto* sa = a->as<ob::SE2StateSpace::StateType>();
+    auto* sb = b->as<ob::SE2StateSpace::StateType>();
+    sa->setXY(pa.x, pa.y);
+    sa->setYaw(pa.theta);
+    sb->setXY(pb.x, pb.y);
+    sb->setYaw(pb.theta);
+  }
+  double rho;
+  RsSpace space;
+  ob::State* a;
+  ob::State* b;
+};
+
+ReedsSheppCurves::ReedsSheppCurves(double rho) : impl_(std::make_unique<Impl>(rho)) {}
+ReedsSheppCurves::~ReedsSheppCurves() = default;
+
+Path ReedsSheppCurves::Sample(const Pose& a, const Pose& b, double step) const {
+  impl_->Set(a, b);
+  Path p = SampleCurve(impl_->space, impl_->rho, impl_->a, impl_->b, step);
+  p.front().pose = a;  // exact ends (OMPL keeps the yaw in (−π, π])
+  if (p.size() > 1) p.back().pose = b;
+  return p;
+}
+
+double ReedsSheppCurves::Length(const Pose& a, const Pose& b) const {
+  impl_->Set(a, b);
+  return impl_->rho * impl_->space.reedsShepp(impl_->a, impl_->b).length();
+}
 
 LotPlanner::LotPlanner(const Lot& lot, double field_resolution)
     : lot_(lot), checker_(lot, field_resolution), features_(lot, checker_.field()) {}
@@ -116,6 +173,13 @@ Path LotPlanner::ReedsSheppCurve(const Pose& a, const Pose& b, double step) cons
   sb->setXY(b.x, b.y);
   sb->setYaw(b.theta);
   return SampleCurve(space, lot_.car.min_turn_radius, sa.get(), sb.get(), step);
+}
+
+const CentreDistanceGrid& LotPlanner::GoalDistance(int goal) const {
+  if (goal_distance_.size() != lot_.goals.size()) goal_distance_.resize(lot_.goals.size());
+  auto& slot = goal_distance_[static_cast<size_t>(goal)];
+  if (!slot) slot = std::make_shared<const CentreDistanceGrid>(*this, lot_.goals[static_cast<size_t>(goal)].pose);
+  return *slot;
 }
 
 bool LotPlanner::PathIsFree(const Path& path) const {
@@ -141,10 +205,39 @@ Result<PlanResult> LotPlanner::Plan(const Eigen::VectorXd& c, const PlannerOptio
     return Error{"cost weights must be finite and non-negative, with a positive length weight"};
   if (options.iterations <= 0 || options.seed == 0 || !(options.sample_step > 0) || !(options.check_step > 0))
     return Error{"planner options: iterations, seed, sample_step and check_step must be positive"};
+  if (options.loss && !(options.loss_weight >= 0 && options.loss_weight < c[kLength]))
+    return Error{"the loss weight must be >= 0 and below the length weight (so every step costs > 0)"};
   if (options.goal < 0 || options.goal >= static_cast<int>(lot_.goals.size()))
     return Error{"goal " + std::to_string(options.goal) + " does not exist (the lot has " +
                  std::to_string(lot_.goals.size()) + ")"};
   if (Status st = lot_.Validate(); !st) return Error{"the lot is invalid: " + st.error().message};
+  if (options.algorithm == PlannerAlgorithm::kHybridAStar) {
+    const HybridAStarOptions& h = options.lattice;
+    if (!(h.cell > 0) || h.heading_bins < 8 || !(h.step > 0) || h.steers < 3 || h.steers % 2 == 0 ||
+        h.expansions <= 0 || !(h.analytic_radius >= 0) || h.analytic_every <= 0 || h.smooth_window < 2)
+      return Error{"hybrid A* options: cell, step and expansions must be positive, heading_bins >= 8, "
+                   "steers odd and >= 3, analytic_every >= 1, smooth_window >= 2"};
+  }
+
+  // a goal the car's centre cannot reach at all: say so at once, whichever planner
+  const std::string goal_name = "goal " + std::to_string(options.goal) +
+                                (lot_.goals[static_cast<size_t>(options.goal)].name.empty()
+                                     ? std::string()
+                                     : " \"" + lot_.goals[static_cast<size_t>(options.goal)].name + "\"");
+  if (GoalDistance(options.goal).Unreachable(lot_.start.Position())) {
+    PlanResult out;
+    out.status = PlanStatus::kNoPath;
+    out.message = "no collision-free path from the start to " + goal_name +
+                  ": the goal is unreachable (no way from the start to the spot keeps the car's "
+                  "centre half its width clear of obstacles: the spot is walled in)";
+    out.seconds = Seconds(started);
+    return out;
+  }
+  if (options.algorithm == PlannerAlgorithm::kHybridAStar) {
+    Result<PlanResult> r = PlanHybridAStar(*this, c, options);
+    if (r) r->seconds = Seconds(started);
+    return r;
+  }
 
   ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
   ompl::RNG::setSeed(options.seed);  // before any space, sampler or planner exists
@@ -171,7 +264,8 @@ Result<PlanResult> LotPlanner::Plan(const Eigen::VectorXd& c, const PlannerOptio
   goal->as<ob::SE2StateSpace::StateType>()->setXY(g.x, g.y);
   goal->as<ob::SE2StateSpace::StateType>()->setYaw(g.theta);
   ss.setStartAndGoalStates(start, goal, 1e-6);
-  auto objective = std::make_shared<FeatureObjective>(si, *space, features_, c, options.sample_step);
+  auto objective = std::make_shared<FeatureObjective>(si, *space, features_, c, options.sample_step, options.loss,
+                                                      options.loss_weight);
   objective->setCostThreshold(ob::Cost(0.0));  // never satisfied: use the whole budget
   ss.setOptimizationObjective(objective);
   ss.setPlanner(std::make_shared<og::BITstar>(si, "kBITstar"));
@@ -218,8 +312,11 @@ Result<PlanResult> LotPlanner::Plan(const Eigen::VectorXd& c, const PlannerOptio
     }
     return p;
   };
+  auto path_cost = [&](const Path& p) {
+    return c.dot(features_.Compute(p)) - (options.loss ? options.loss_weight * options.loss->Compute(p) : 0.0);
+  };
   Path path = assemble(way);
-  double cost = c.dot(features_.Compute(path));
+  double cost = path_cost(path);
   if (options.shortcut) {
     bool improved = true;
     while (improved && way.size() > 2) {
@@ -231,7 +328,7 @@ Result<PlanResult> LotPlanner::Plan(const Eigen::VectorXd& c, const PlannerOptio
           std::vector<ob::State*> shorter(way.begin(), way.begin() + static_cast<long>(i) + 1);
           shorter.insert(shorter.end(), way.begin() + static_cast<long>(j), way.end());
           const Path candidate = assemble(shorter);
-          const double cc = c.dot(features_.Compute(candidate));
+          const double cc = path_cost(candidate);
           if (cc < cost - 1e-12) {
             for (size_t k = i + 1; k < j; ++k) si->freeState(way[k]);
             out.shortcuts += static_cast<int>(j - i - 1);
@@ -248,6 +345,7 @@ Result<PlanResult> LotPlanner::Plan(const Eigen::VectorXd& c, const PlannerOptio
   out.status = PlanStatus::kOk;
   out.path = std::move(path);
   out.features = features_.Compute(out.path);
+  out.loss = options.loss ? options.loss->Compute(out.path) : 0.0;
   out.cost = cost;
   out.seconds = Seconds(started);
   return out;

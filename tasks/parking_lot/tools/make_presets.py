@@ -50,6 +50,24 @@ def training():
                                   {"name": "south-3", "pose": [round(sx, 3), 2.6, -PI2]}])
 
 
+def training_2():
+    # a second training lot for Maximum Margin Planning: wider, a 3 m pitch, a hexagonal island, a
+    # spot ahead-left across the island and one behind the start
+    south, south_spots = row(2.5, 5.0, 41.0, 3.0, free={5})
+    north, north_spots = row(27.5, 5.0, 41.0, 3.0, free={3})
+    island = {"kind": "island", "polygon": [[9, 15], [11, 13], [35, 13], [37, 15], [35, 17], [11, 17]]}
+    lanes = [lane([2.0, 9.0], [44.0, 9.0]), lane([42.0, 6.0], [42.0, 24.0]),
+             lane([44.0, 21.0], [2.0, 21.0]), lane([4.0, 24.0], [4.0, 6.0])]
+    (_, nx), = north_spots
+    (_, sx), = south_spots
+    return lot("training-2", "46 x 30 m: two rows of parked cars at a 3 m pitch, a hexagonal island, a "
+               "one-way loop like the training lot's; two goals: a spot in the north row across the "
+               "island and one in the south row 11 m behind the start, both nose in.",
+               [[0, 0], [46, 0], [46, 30], [0, 30]], south + north + [island], lanes,
+               [31.0, 9.0, 0.0], [{"name": "north-3", "pose": [nx, 27.4, PI2]},
+                                  {"name": "south-5", "pose": [sx, 2.6, -PI2]}])
+
+
 def test_behind():
     south, spots = row(2.5, 5.0, 35.0, 2.8, free={2})
     north, _ = row(27.5, 5.0, 35.0, 2.8, free=set())
@@ -101,7 +119,7 @@ def test_angled():
 if __name__ == "__main__":
     out = "assets/parking_lot"
     os.makedirs(out, exist_ok=True)
-    for doc in (training(), test_behind(), test_aisle(), test_angled()):
+    for doc in (training(), training_2(), test_behind(), test_aisle(), test_angled()):
         with open(os.path.join(out, doc["name"] + ".json"), "w") as f:
             json.dump(doc, f, indent=2)
             f.write("\n")
