@@ -32,6 +32,7 @@ const LotPlanner& Planner(const std::string& name) {
 void BM_ParkingPlanTraining(benchmark::State& state) {
   const LotPlanner& planner = Planner("training");
   PlannerOptions opt;
+  opt.algorithm = PlannerAlgorithm::kBitStar;
   opt.iterations = static_cast<int>(state.range(0));
   opt.goal = static_cast<int>(state.range(1));
   const Eigen::VectorXd c = StyleCost("nice");
@@ -46,10 +47,28 @@ void BM_ParkingPlanTraining(benchmark::State& state) {
 }
 BENCHMARK(BM_ParkingPlanTraining)->Args({500, 0})->Args({1500, 0})->Args({1500, 1})->Unit(benchmark::kMillisecond);
 
+// hybrid A* (the default planner, 20000 expansions) on the same two goals
+void BM_ParkingPlanHybrid(benchmark::State& state) {
+  const LotPlanner& planner = Planner("training");
+  PlannerOptions opt;
+  opt.goal = static_cast<int>(state.range(0));
+  const Eigen::VectorXd c = StyleCost("nice");
+  PlanResult last;
+  for (auto _ : state) {
+    last = planner.Plan(c, opt).value();
+    benchmark::DoNotOptimize(last.cost);
+  }
+  state.counters["iterations_used"] = last.iterations;
+  state.counters["found"] = last.status == PlanStatus::kOk;
+  state.counters["cost"] = last.cost;
+}
+BENCHMARK(BM_ParkingPlanHybrid)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
 // the same with a 0.3 s wall-clock budget on top of a generous iteration budget
 void BM_ParkingPlanTimed(benchmark::State& state) {
   const LotPlanner& planner = Planner("training");
   PlannerOptions opt;
+  opt.algorithm = PlannerAlgorithm::kBitStar;
   opt.iterations = 100000;
   opt.extra_budgets = 0;
   opt.time_limit = 0.3;
@@ -69,6 +88,7 @@ void BM_ParkingLearnReverse(benchmark::State& state) {
   const LotPlanner& training = Planner("training");
   const auto demos = LoadDemonstrations(kAssets + "demos-reverse.json", training.lot()).value();
   StyleExperimentOptions opt;  // 20 iterations, 1500 BIT* iterations per goal
+  opt.learn_planner.algorithm = PlannerAlgorithm::kBitStar;
   double distance = 0.0;
   for (auto _ : state) {
     const StyleReport r = LearnStyle(training, "reverse", demos, {}, opt).value();

@@ -151,13 +151,16 @@ int Learn(const Args& args, std::ostream& out, std::ostream& err) {
 }
 
 // a lot (and optionally demonstrations) checked the way the planner and the learners need them
-int CheckLot(const Args& args, std::ostream& out, std::ostream& err) {
+int CheckLot(const Args& args, std::ostream& out, std::ostream& /*err*/) {
   if (args.Get("lot").empty()) throw CommandError{"--lot FILE is required", 2};
   const pk::Lot lot = Unwrap(pk::LoadLot(args.Get("lot")));
   const pk::LotPlanner planner(lot);
   pk::PlannerOptions opt;
   opt.iterations = static_cast<int>(IntArg(args, "iterations", 1, 1000000));
   PlannerArgs(args, &opt);
+  // the demonstrations first, then every goal's reachability
+  int demos = 0;
+  if (!args.Get("demos").empty()) demos = static_cast<int>(LoadCheckedDemos(args.Get("demos"), planner).size());
   Eigen::VectorXd c = Eigen::VectorXd::Zero(pk::kNumFeatures);
   c[pk::kLength] = 1.0;
   Json goals = Json::array();
@@ -165,13 +168,9 @@ int CheckLot(const Args& args, std::ostream& out, std::ostream& err) {
     opt.goal = g;
     const pk::PlanResult plan = Unwrap(planner.Plan(c, opt));
     if (plan.status != pk::PlanStatus::kOk) throw CommandError{args.Get("lot") + ": " + plan.message};
-    err << "goal " << g << " \"" << lot.goals[static_cast<size_t>(g)].name << "\": reachable, shortest path "
-        << plan.features[pk::kLength] * planner.features().scales().length << " m\n";
     goals.push_back(Json{{"goal", g}, {"name", lot.goals[static_cast<size_t>(g)].name},
                          {"length", plan.features[pk::kLength] * planner.features().scales().length}});
   }
-  int demos = 0;
-  if (!args.Get("demos").empty()) demos = static_cast<int>(LoadCheckedDemos(args.Get("demos"), planner).size());
   out << engine::FormatJson(Json{{"format", "apprentice.report"}, {"version", 1}, {"task", "parking_lot"},
                                  {"lot", lot.name}, {"goals", goals}, {"demonstrations", demos}})
       << "\n";
@@ -218,7 +217,7 @@ void AddParkingCommands(std::map<std::string, Command>& commands) {
                           "features of both.",
                           {{"assets", "DIR", "folder of the parking-lot presets", "assets/parking_lot"},
                            {"algo", "A", "projection or mmp", "projection"},
-                           {"planner", "P", "bitstar or hybrid-astar", "bitstar"},
+                           {"planner", "P", "bitstar or hybrid-astar", "hybrid-astar"},
                            {"expansions", "N", "hybrid-A* expansions per goal", "20000"},
                            {"iterations", "N", "learner iterations", "20"},
                            {"plan-iterations", "N", "planner iterations per goal while learning", "1500"},

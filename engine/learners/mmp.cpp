@@ -42,6 +42,7 @@ MmpLearner::MmpLearner(std::vector<MmpWorld> worlds, MmpOptions options)
     : worlds_(std::move(worlds)), options_(std::move(options)) {
   const int k = worlds_[0].planner->NumFeatures();
   w_ = options_.initial_weights.size() ? options_.initial_weights : Eigen::VectorXd::Zero(k);
+  if (options_.projection) w_ = options_.projection(w_);
 }
 
 Result<std::shared_ptr<const IterationRecord>> MmpLearner::Step(std::stop_token stop) {
@@ -97,6 +98,7 @@ Result<std::shared_ptr<const IterationRecord>> MmpLearner::Step(std::stop_token 
     margins_met_ = all_met;
   }
   w_ -= alpha * g;
+  if (options_.projection) w_ = options_.projection(w_);
   done_ = finishing;
   rec->converged = all_met;
   rec->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

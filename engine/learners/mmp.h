@@ -7,11 +7,12 @@
 // minimised by subgradient steps (the paper's §3.1 "optimization"):
 //   (1) loss-augmented plan π*_i = argmax_π (w·φ + l_i) (the planner's SolveLossAugmented),
 //   (2) g = (1/n) Σ_i β_i (μ(π*_i) − μ_i) + λ w,
-//   (3) w ← w − α_t g,  α_t = rate / √t  (t = 1, 2, …; diminishing, so the iterates approach the
+//   (3) w ← P(w − α_t g),  α_t = rate / √t, P an optional projection (t = 1, 2, …; diminishing, so the iterates approach the
 //       optimum; a subgradient method is not monotone, so the best w so far is kept).
 // μ, d and the losses are in the planner's scaling ((1−γ) when Scaled()).
 
 #include <Eigen/Core>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -39,6 +40,10 @@ struct MmpOptions {
   double rate = 0.1;             ///< r in α_t = r/√t; > 0
   int max_iterations = 100;      ///< > 0
   Eigen::VectorXd initial_weights;  ///< empty: zeros
+  /// Optional projection onto the feasible weights, applied to the initial weights and after
+  /// every step (the paper's step 3, e.g. non-positive rewards for features that are costs).
+  /// Empty: none.
+  std::function<Eigen::VectorXd(const Eigen::VectorXd&)> projection;
 };
 
 /// Record: weights w_t (before the step), mu (mean μ(π*_i) over the worlds), objective

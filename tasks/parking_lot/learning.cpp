@@ -85,6 +85,20 @@ Result<PlannedBehaviour> ParkingLotPlanner::PlanAll(const Eigen::VectorXd& c, do
     Result<PlanResult> plan = planner_.Plan(c, opt);
     if (!plan) return plan.error();
     if (plan->status != PlanStatus::kOk) return Error{plan->message};
+    if (loss_weight > 0) {
+      // neither search is exact: the plain plan is a candidate too, and the loss-augmented answer
+      // is the better of the two under c − ℓ·loss (so it never loses to the plain plan)
+      PlannerOptions plain_opt = opt;
+      plain_opt.loss = nullptr;
+      plain_opt.loss_weight = 0.0;
+      Result<PlanResult> plain = planner_.Plan(c, plain_opt);
+      if (!plain) return plain.error();
+      if (plain->status == PlanStatus::kOk) {
+        plain->loss = losses_[static_cast<size_t>(g)].Compute(plain->path);
+        plain->cost -= loss_weight * plain->loss;
+        if (plain->cost < plan->cost) plan = std::move(plain);
+      }
+    }
     b.mu += plan->features;
     b.loss += plan->loss;
     b.plans.push_back(std::move(*plan));
@@ -261,6 +275,14 @@ Result<StyleReport> LearnStyleMmp(const std::vector<TrainingLot>& training, cons
   mo.rate = options.mmp_rate;
   mo.regularization = options.mmp_regularization;
   mo.max_iterations = options.learner_iterations;
+  // the feasible rewards: every feature is a cost (w ≤ 0), and a metre costs more than the loss
+  // can pay back (w_length ≤ −ℓ − 10⁻³), so the loss-augmented plan is the exact best response
+  const double length_cap = -options.mmp_loss - 1e-3;
+  mo.projection = [length_cap](const Eigen::VectorXd& w) {
+    Eigen::VectorXd p = w.cwiseMin(0.0);
+    p[kLength] = std::min(p[kLength], length_cap);
+    return p;
+  };
   auto learner = learners::MmpLearner::Create(worlds, mo);
   if (!learner) return Error{style + ": " + learner.error().message};
   std::stop_source never;

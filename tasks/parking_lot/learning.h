@@ -67,7 +67,9 @@ class ParkingLotPlanner final : public learners::Planner {
   /// one value, ℓ ≥ 0: the loss per normalised metre driven farther than the band from the
   /// demonstration. Each goal is planned under c − ℓ·loss with c = CostFromReward(w) and
   /// c_length raised to at least ℓ + 10⁻³ (so every step still costs > 0, as cost planners
-  /// need); the result's `loss` is ℓ · the mean loss over the goals, `value` = w·μ + loss.
+  /// need), and the plain plan under c is kept instead where it scores better under c − ℓ·loss
+  /// (neither search is exact); the result's `loss` is ℓ · the mean loss over the goals,
+  /// `value` = w·μ + loss.
   Result<learners::BestResponse> SolveLossAugmented(const Eigen::VectorXd& w, const Eigen::VectorXd& state_loss,
                                                     std::stop_token stop) override;
   /// The lot's demonstrations for the loss (at least one per goal; the first of each goal is
@@ -107,9 +109,9 @@ struct StyleExperimentOptions {
   PlannerOptions learn_planner;    ///< the RL step's budget in the training lot
   PlannerOptions test_planner;     ///< planning in the test lots
   uint64_t seed = 1;               ///< π(0)'s random cost
-  double mmp_rate = 2.0;           ///< MMP: α_t = rate/√t
+  double mmp_rate = 1.0;           ///< MMP: α_t = rate/√t
   double mmp_regularization = 0.01;  ///< MMP: λ
-  double mmp_loss = 1.0;           ///< MMP: ℓ, loss per normalised metre off the demonstration
+  double mmp_loss = 0.1;           ///< MMP: ℓ, loss per normalised metre off the demonstration
   double mmp_band = 1.5;           ///< MMP: the demonstration band's half width (m)
 };
 

@@ -160,6 +160,7 @@ TEST(ParkingDemonstrations, ShippedRecordingRegeneratesBitIdentically) {
   const Lot lot = *LoadLot(kAssets + "training.json");
   const LotPlanner planner(lot);
   PlannerOptions opt;
+  opt.algorithm = PlannerAlgorithm::kBitStar;
   opt.iterations = 4000;  // parking-record's default
   Result<std::vector<Demonstration>> fresh = RecordStyle(planner, "reverse", opt);
   ASSERT_TRUE(fresh.ok()) << fresh.error().message;
@@ -194,6 +195,7 @@ TEST(ParkingLearning, PlannerInterfaceMatchesDirectPlanning) {
   const Lot lot = *LoadLot(kAssets + "training.json");
   const LotPlanner lp(lot);
   PlannerOptions opt;
+  opt.algorithm = PlannerAlgorithm::kBitStar;
   opt.iterations = 1000;
   ParkingLotPlanner planner(lp, opt);
   EXPECT_EQ(planner.NumFeatures(), kNumFeatures);
@@ -230,6 +232,8 @@ TEST(ParkingLearning, ReverseStyleReversesWhereNiceDoesNot) {
   const LotPlanner training(training_lot);
   const LotPlanner behind(*LoadLot(kAssets + "test-behind.json"));
   StyleExperimentOptions opt;
+  opt.learn_planner.algorithm = PlannerAlgorithm::kBitStar;
+  opt.test_planner.algorithm = PlannerAlgorithm::kBitStar;
   opt.learner_iterations = 20;
   opt.learn_planner.iterations = 1500;
   opt.test_planner.iterations = 4000;

@@ -222,7 +222,8 @@ TEST(ParkingMmp, LossAugmentedPlanLeavesTheDemonstration) {
   const Eigen::VectorXd w = -StyleCost("reverse");
   EXPECT_FALSE(planner.SolveLossAugmented(w, Eigen::VectorXd(), stop.get_token()).ok());  // no demonstrations yet
   ASSERT_TRUE(planner.SetDemonstrations(*demos).ok());
-  Result<learners::BestResponse> aug = planner.SolveLossAugmented(w, Eigen::VectorXd::Constant(1, 0.5), stop.get_token());
+  const double l = 0.9;  // ℓ: a metre off the demonstration pays back 90 % of its length cost
+  Result<learners::BestResponse> aug = planner.SolveLossAugmented(w, Eigen::VectorXd::Constant(1, l), stop.get_token());
   ASSERT_TRUE(aug.ok()) << aug.error().message;
   Result<learners::BestResponse> plain = planner.Solve(w, stop.get_token());
   ASSERT_TRUE(plain.ok());
@@ -230,20 +231,48 @@ TEST(ParkingMmp, LossAugmentedPlanLeavesTheDemonstration) {
   const auto& behaviours = planner.Behaviours();
   const PlannedBehaviour& pb = behaviours.back();
   const PlannedBehaviour& ab = behaviours[behaviours.size() - 2];
-  double plain_loss = 0.0;
+  double plain_loss = 0.0;  // the mean over the two goals
   for (int g = 0; g < 2; ++g) {
     const DemonstrationLoss l(lp.features(), lp.checker().field(), (*demos)[static_cast<size_t>(g)].ToPath(), 1.5);
     plain_loss += 0.5 * l.Compute(pb.plans[static_cast<size_t>(g)].path);
   }
-  EXPECT_GT(aug->loss, 0.5 * plain_loss + 0.01);  // it collects more loss
-  // augmented cost c·μ − ℓ·loss (the same c: w's length weight 1 is above ℓ + 1e-3)
+  EXPECT_GT(aug->loss, l * plain_loss + 0.01);  // it collects more loss
+  // augmented cost c·μ − ℓ·loss (the same c: w's length weight 1 is above ℓ + 1e-3); aug->loss is ℓ·loss
   const Eigen::VectorXd c = StyleCost("reverse");
   EXPECT_EQ(ab.cost, c);
   const double aug_cost = c.dot(aug->mu) - aug->loss;
-  const double plain_aug_cost = c.dot(plain->mu) - 0.5 * plain_loss;
+  const double plain_aug_cost = c.dot(plain->mu) - l * plain_loss;
+  // under c − ℓ·loss it beats the plain plan by at least ℓ × the extra loss it collects minus
+  // what it pays in c for it: aug_cost ≤ plain_aug_cost, i.e. c·μ_aug − c·μ_plain ≤ ℓ(L_aug − L_plain)
   EXPECT_LE(aug_cost, plain_aug_cost);
+  EXPECT_LE(c.dot(aug->mu) - c.dot(plain->mu), aug->loss - l * plain_loss);
+  EXPECT_GE(c.dot(aug->mu), c.dot(plain->mu) - 1e-12);  // …and pays for its loss in c
   EXPECT_NEAR(aug->value, w.dot(aug->mu) + aug->loss, 1e-12);
   EXPECT_FALSE(planner.SolveLossAugmented(w, Eigen::VectorXd::Ones(3), stop.get_token()).ok());
+}
+
+// Maximum Margin Planning across the two training lots (a short run): every hinge is ≥ 0, the
+// learned weights are feasible costs, and the behaviour learned from "don't mind reverse" backs
+// into the spot behind the start in test-behind
+TEST(ParkingMmp, LearnsAcrossTwoLotsAndReversesBehind) {
+  const LotPlanner training(Load("training"));
+  const LotPlanner training2(Load("training-2"));
+  const LotPlanner behind(Load("test-behind"));
+  auto d1 = LoadDemonstrations(kAssets + "demos-reverse.json", training.lot());
+  auto d2 = LoadDemonstrations(kAssets + "demos-reverse-training-2.json", training2.lot());
+  ASSERT_TRUE(d1.ok() && d2.ok());
+  StyleExperimentOptions opt;
+  opt.learner = StyleLearner::kMmp;
+  opt.learner_iterations = 2;
+  Result<StyleReport> r = LearnStyleMmp({{&training, *d1}, {&training2, *d2}}, "reverse", {&behind}, opt);
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  EXPECT_EQ(r->iterations, 2);
+  EXPECT_LE(r->weights.maxCoeff(), 0.0);
+  EXPECT_LE(r->weights[kLength], -opt.mmp_loss - 1e-3 + 1e-12);
+  ASSERT_TRUE(r->tests[0].learned.ok()) << r->tests[0].learned.error().message;
+  const Eigen::VectorXd& mu = r->tests[0].learned->mu;
+  EXPECT_GT(mu[kReverseLength] / mu[kLength], 0.3);
+  EXPECT_LT(r->distance, 0.5);
 }
 
 // bad input: each a one-line message naming the element and what is wrong

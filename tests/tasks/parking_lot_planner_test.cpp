@@ -51,6 +51,7 @@ TEST(ParkingPlanner, ReedsSheppCurveOfAStraightLine) {
 TEST(ParkingPlanner, PlansACollisionFreePathToTheSpot) {
   const LotPlanner planner(Load("training"));
   PlannerOptions opt;
+  opt.algorithm = PlannerAlgorithm::kBitStar;
   opt.iterations = 400;
   const Eigen::VectorXd c = Weights({1, 1, 0.5, 0.1, 0.1, 1, 0.5, 1});
   Result<PlanResult> r = planner.Plan(c, opt);
@@ -74,6 +75,7 @@ TEST(ParkingPlanner, PlansACollisionFreePathToTheSpot) {
 TEST(ParkingPlanner, DeterministicModeIsBitIdentical) {
   const LotPlanner planner(Load("test-aisle"));
   PlannerOptions opt;
+  opt.algorithm = PlannerAlgorithm::kBitStar;
   opt.iterations = 300;
   opt.seed = 5;
   const Eigen::VectorXd c = Weights({1, 2, 1, 0.1, 0.1, 1, 0.5, 1});
@@ -88,6 +90,7 @@ TEST(ParkingPlanner, DeterministicModeIsBitIdentical) {
 TEST(ParkingPlanner, ReverseWeightChangesTheBehindPlan) {
   const LotPlanner planner(Load("test-behind"));
   PlannerOptions opt;
+  opt.algorithm = PlannerAlgorithm::kBitStar;
   opt.iterations = 600;
   Result<PlanResult> cheap = planner.Plan(Weights({1, 0, 0, 0, 0, 0.2, 0, 0}), opt);
   opt.iterations = 3000;  // the forward lap round the island takes a longer search
@@ -118,6 +121,7 @@ TEST(ParkingPlanner, UnreachableGoalAndBadInputAreReported) {
   ASSERT_TRUE(lot.Validate().ok()) << lot.Validate().error().message;
   const LotPlanner planner(lot);
   PlannerOptions opt;
+  opt.algorithm = PlannerAlgorithm::kBitStar;
   opt.iterations = 100;
   Result<PlanResult> r = planner.Plan(Weights({1, 1, 1, 0, 0, 0, 0, 0}), opt);
   ASSERT_TRUE(r.ok());
