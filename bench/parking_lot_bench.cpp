@@ -193,7 +193,7 @@ BENCHMARK(BM_ParkingLearnStyle)
     ->Unit(benchmark::kSecond)
     ->Iterations(1);
 
-// MMP across the two training lots, per planner, style "reverse" and "nice"
+// MMP across the two training lots (10 subgradient steps), per planner and style
 void BM_ParkingLearnMmp(benchmark::State& state) {
   const auto algo = static_cast<PlannerAlgorithm>(state.range(0));
   const std::string style = StyleNames()[static_cast<size_t>(state.range(1))];
@@ -205,6 +205,7 @@ void BM_ParkingLearnMmp(benchmark::State& state) {
       {&training2, LoadDemonstrations(kAssets + "demos-" + style + "-training-2.json", training2.lot()).value()}};
   StyleExperimentOptions opt;
   opt.learner = StyleLearner::kMmp;
+  opt.learner_iterations = 10;
   opt.learn_planner = Options(algo);
   opt.test_planner = Options(algo);
   opt.test_planner.iterations = 4000;

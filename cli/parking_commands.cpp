@@ -60,6 +60,7 @@ int Record(const Args& args, std::ostream& out, std::ostream& err) {
   pk::PlannerOptions opt;
   opt.iterations = static_cast<int>(IntArg(args, "iterations", 1, 1000000));
   PlannerArgs(args, &opt);
+  opt.lattice.steers = static_cast<int>(IntArg(args, "steers", 3, 15));
   Json written = Json::array();
   for (const std::string& style : pk::StyleNames()) {
     const auto demos = Unwrap(pk::RecordStyle(margin > 0 ? planning : planner, style, opt, &lot));
@@ -183,13 +184,14 @@ void AddParkingCommands(std::map<std::string, Command>& commands) {
   commands.emplace(
       "parking-record",
       Command{CommandSpec("apprentice parking-record [--assets DIR] [--lot NAME] [--margin M] [--iterations N] "
-                          "[--planner P] [--expansions N]",
+                          "[--planner P] [--expansions N] [--steers N]",
                           "Plans each goal of DIR/NAME.json under the three styles' costs, drives "
                           "the plans with the Box2D car and writes DIR/demos-<style>.json (NAME training) "
                           "or DIR/demos-<style>-NAME.json.",
                           {{"assets", "DIR", "folder of the parking-lot presets", "assets/parking_lot"},
                            {"lot", "NAME", "the training lot", "training"},
                            {"margin", "M", "plan with the car grown by M metres on every side", "0"},
+                           {"steers", "N", "hybrid-A* curvatures per direction (odd)", "5"},
                            {"iterations", "N", "BIT* iterations per goal", "4000"},
                            {"planner", "P", "bitstar or hybrid-astar", "bitstar"},
                            {"expansions", "N", "hybrid-A* expansions per goal", "20000"}}),
