@@ -78,6 +78,7 @@ add_library(apprentice_parking_lot STATIC
   tasks/parking_lot/hybrid_astar.cpp
   tasks/parking_lot/car.cpp
   tasks/parking_lot/learning.cpp
+  tasks/parking_lot/lot_draw.cpp
 )
 target_include_directories(apprentice_parking_lot SYSTEM PUBLIC ${OMPL_INCLUDE_DIRS})
 target_link_libraries(apprentice_parking_lot PUBLIC apprentice_learners box2d::box2d ${APPRENTICE_OMPL_CORE_LIB})

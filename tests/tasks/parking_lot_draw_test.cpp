@@ -1,0 +1,75 @@
+// The parking lot's drawing into engine::DrawList: the primitives a lot, a car and a path give.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "tasks/parking_lot/lot_draw.h"
+
+namespace apprentice::tasks::parking {
+namespace {
+
+const std::string kAssets = APPRENTICE_ASSETS_DIR "/parking_lot/";
+
+TEST(ParkingDraw, LotHasGroundObstaclesLanesGoalsAndStart) {
+  const Lot lot = *LoadLot(kAssets + "training.json");
+  engine::DrawList d;
+  DrawLot(lot, &d);
+  const size_t n = lot.obstacles.size();  // all boxes: two triangles each
+  EXPECT_EQ(d.polygons.size(), 2 + 2 * n);  // the ground (a rectangle) and the obstacles
+  EXPECT_EQ(d.polylines.size(), 1 + n + lot.goals.size() + 1);  // outlines: boundary, obstacles, goals, start
+  for (const auto& l : d.polylines) EXPECT_TRUE(l.closed);
+  EXPECT_EQ(d.segments.size(), 3 * lot.lanes.size());  // four one-way lanes: a line and a two-stroke arrow head
+  ASSERT_EQ(d.texts.size(), lot.goals.size());
+  EXPECT_EQ(d.texts[0].text, "north-6");
+  // every polygon is counter-clockwise (DrawList's convention)
+  for (const auto& p : d.polygons) {
+    ASSERT_EQ(p.points.size(), 3u);
+    const auto &a = p.points[0], &b = p.points[1], &c = p.points[2];
+    EXPECT_GT((b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x), 0.0f);
+  }
+}
+
+TEST(ParkingDraw, CarBodyWheelsAndHeading) {
+  const CarShape car;  // 4.5 × 1.9
+  engine::DrawList d;
+  DrawCar(car, {10, 5, std::numbers::pi / 2}, 0xff0000ff, &d, 1.0);
+  ASSERT_EQ(d.polygons.size(), 5u);  // body + 4 wheels
+  const auto& body = d.polygons[0];
+  ASSERT_EQ(body.points.size(), 4u);
+  EXPECT_EQ(body.fill, 0xff0000ffu);
+  // heading north: the body spans x 9.05..10.95, y 2.75..7.25; rear-right corner first
+  EXPECT_NEAR(body.points[0].x, 10.95f, 1e-5f);
+  EXPECT_NEAR(body.points[0].y, 2.75f, 1e-5f);
+  EXPECT_NEAR(body.points[2].x, 9.05f, 1e-5f);
+  EXPECT_NEAR(body.points[2].y, 7.25f, 1e-5f);
+  ASSERT_EQ(d.segments.size(), 1u);  // heading: centre to the front bumper
+  EXPECT_NEAR(d.segments[0].b.x, 10.0f, 1e-5f);
+  EXPECT_NEAR(d.segments[0].b.y, 7.25f, 1e-5f);
+  // the front wheels are turned by 30° at full lock, the rear ones are not
+  auto angle = [](const engine::Polygon& w) { return std::atan2(w.points[1].y - w.points[0].y, w.points[1].x - w.points[0].x); };
+  EXPECT_NEAR(angle(d.polygons[1]), std::numbers::pi / 2, 1e-5);
+  EXPECT_NEAR(angle(d.polygons[3]), std::numbers::pi / 2 + std::numbers::pi / 6, 1e-5);
+}
+
+TEST(ParkingDraw, PathRunsByDirectionAndCusps) {
+  Path p{{{0, 0, 0}, false}, {{1, 0, 0}, false}, {{2, 0, 0}, false}, {{1.5, 0, 0}, true}, {{1, 0, 0}, true}};
+  const LotDrawStyle style;
+  engine::DrawList d;
+  DrawPath(p, &d, style);
+  ASSERT_EQ(d.polylines.size(), 2u);
+  EXPECT_EQ(d.polylines[0].color, style.forward);
+  EXPECT_EQ(d.polylines[0].points.size(), 3u);
+  EXPECT_EQ(d.polylines[1].color, style.reverse);
+  EXPECT_EQ(d.polylines[1].points.size(), 3u);  // from the cusp
+  ASSERT_EQ(d.discs.size(), 1u);
+  EXPECT_EQ(d.discs[0].center.x, 2.0f);
+  EXPECT_EQ(d.discs[0].center.y, 0.0f);
+  engine::DrawList none;
+  DrawPath({}, &none);
+  EXPECT_TRUE(none.Empty());
+}
+
+}  // namespace
+}  // namespace apprentice::tasks::parking
