@@ -222,8 +222,8 @@ void AddParkingCommands(std::map<std::string, Command>& commands) {
                            {"planner", "P", "bitstar or hybrid-astar", "hybrid-astar"},
                            {"expansions", "N", "hybrid-A* expansions per goal", "20000"},
                            {"iterations", "N", "learner iterations", "20"},
-                           {"plan-iterations", "N", "planner iterations per goal while learning", "1500"},
-                           {"test-iterations", "N", "planner iterations per goal in the test lots", "4000"}}),
+                           {"plan-iterations", "N", "BIT* iterations per goal while learning", "1500"},
+                           {"test-iterations", "N", "BIT* iterations per goal in the test lots", "4000"}}),
               Learn});
 }
 

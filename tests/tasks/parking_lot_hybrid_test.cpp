@@ -264,6 +264,7 @@ TEST(ParkingMmp, LearnsAcrossTwoLotsAndReversesBehind) {
   StyleExperimentOptions opt;
   opt.learner = StyleLearner::kMmp;
   opt.learner_iterations = 2;
+  opt.learn_planner.lattice.expansions = 4000;  // a small budget keeps the test short
   Result<StyleReport> r = LearnStyleMmp({{&training, *d1}, {&training2, *d2}}, "reverse", {&behind}, opt);
   ASSERT_TRUE(r.ok()) << r.error().message;
   EXPECT_EQ(r->iterations, 2);
