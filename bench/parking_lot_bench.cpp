@@ -47,7 +47,7 @@ void BM_ParkingPlanTraining(benchmark::State& state) {
 }
 BENCHMARK(BM_ParkingPlanTraining)->Args({500, 0})->Args({1500, 0})->Args({1500, 1})->Unit(benchmark::kMillisecond);
 
-// hybrid A* (the default planner, 20000 expansions) on the same two goals
+// hybrid A* (the default planner, 5000 expansions) on the same two goals
 void BM_ParkingPlanHybrid(benchmark::State& state) {
   const LotPlanner& planner = Planner("training");
   PlannerOptions opt;
@@ -102,7 +102,7 @@ BENCHMARK(BM_ParkingLearnReverse)->Unit(benchmark::kSecond)->Iterations(1);
 
 PlannerOptions Options(PlannerAlgorithm a) {
   PlannerOptions opt;
-  opt.algorithm = a;  // BIT*: 1500 iterations (the learning budget); hybrid A*: 20000 expansions
+  opt.algorithm = a;  // BIT*: 1500 iterations (the learning budget); hybrid A*: 5000 expansions (+3 budgets without a path)
   return opt;
 }
 

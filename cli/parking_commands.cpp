@@ -194,7 +194,7 @@ void AddParkingCommands(std::map<std::string, Command>& commands) {
                            {"steers", "N", "hybrid-A* curvatures per direction (odd)", "5"},
                            {"iterations", "N", "BIT* iterations per goal", "4000"},
                            {"planner", "P", "bitstar or hybrid-astar", "bitstar"},
-                           {"expansions", "N", "hybrid-A* expansions per goal", "20000"}}),
+                           {"expansions", "N", "hybrid-A* expansions per goal", "5000"}}),
               Record});
   commands.emplace(
       "parking-check",
@@ -207,7 +207,7 @@ void AddParkingCommands(std::map<std::string, Command>& commands) {
                            {"demos", "FILE", "demonstrations to check against the lot", ""},
                            {"planner", "P", "bitstar or hybrid-astar", "hybrid-astar"},
                            {"iterations", "N", "BIT* iterations per goal", "1500"},
-                           {"expansions", "N", "hybrid-A* expansions per goal", "20000"}}),
+                           {"expansions", "N", "hybrid-A* expansions per goal", "5000"}}),
               CheckLot});
   commands.emplace(
       "parking-learn",
@@ -220,7 +220,7 @@ void AddParkingCommands(std::map<std::string, Command>& commands) {
                           {{"assets", "DIR", "folder of the parking-lot presets", "assets/parking_lot"},
                            {"algo", "A", "projection or mmp", "projection"},
                            {"planner", "P", "bitstar or hybrid-astar", "hybrid-astar"},
-                           {"expansions", "N", "hybrid-A* expansions per goal", "20000"},
+                           {"expansions", "N", "hybrid-A* expansions per goal", "5000"},
                            {"iterations", "N", "learner iterations", "20"},
                            {"plan-iterations", "N", "BIT* iterations per goal while learning", "1500"},
                            {"test-iterations", "N", "BIT* iterations per goal in the test lots", "4000"}}),

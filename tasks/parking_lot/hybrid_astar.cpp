@@ -252,7 +252,8 @@ Result<PlanResult> PlanHybridAStar(const LotPlanner& planner, const Eigen::Vecto
       break;
     }
     if (open.top().f >= best - 1e-12 * std::abs(best)) break;  // nothing left can beat the incumbent
-    if (expansions >= opt.expansions) break;
+    // one budget; without any path yet, up to extra_budgets more (the search goes on)
+    if (expansions >= opt.expansions * (best_node >= 0 ? 1 : 1 + std::max(0, options.extra_budgets))) break;
     if (options.time_limit > 0 && Seconds(started) >= options.time_limit) {
       timed_out = true;
       break;

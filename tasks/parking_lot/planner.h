@@ -43,7 +43,7 @@ struct HybridAStarOptions {
   int heading_bins = 36;        ///< closed-set heading bins (36: 10°); ≥ 8
   double step = 1.5;            ///< arc length of one motion primitive (m); > 0
   int steers = 5;               ///< curvatures per direction, evenly in [−1/ρ, 1/ρ]; odd, ≥ 3
-  int expansions = 20000;       ///< node expansions (the deterministic budget); > 0
+  int expansions = 5000;        ///< node expansions (the deterministic budget); > 0
   double analytic_radius = 12;  ///< try the Reeds–Shepp shot to the goal at every expansion this close (m)
   int analytic_every = 8;       ///< … and at every this many expansions farther away; > 0
   int smooth_window = 24;       ///< shortcut pass: the farthest waypoint tried ahead; ≥ 2
@@ -57,7 +57,7 @@ struct PlannerOptions {
   PlannerAlgorithm algorithm = PlannerAlgorithm::kHybridAStar;  ///< README "Comparison": why the default
   HybridAStarOptions lattice;   ///< hybrid A* only
   int iterations = 1500;        ///< BIT* only: iterations (the counting termination condition); > 0
-  int extra_budgets = 3;        ///< BIT* only: without an exact solution, up to this many more budgets
+  int extra_budgets = 3;        ///< without an exact solution (hybrid A*: any path), up to this many more budgets
   double time_limit = 0.0;      ///< > 0: also stop after this many seconds (not deterministic)
   uint32_t seed = 1;            ///< OMPL's global seed, set before anything is built; > 0
   double sample_step = 0.25;    ///< metres between feature samples along an edge; > 0

@@ -125,10 +125,17 @@ TEST(ParkingHybridAStar, FindsTheForwardLapWhenReverseIsDear) {
 TEST(ParkingHybridAStar, BudgetsAreRespected) {
   const LotPlanner planner(Load("test-behind"));
   const Eigen::VectorXd c = Weights({1, 40, 5, 0, 0, 0.2, 0, 0});
-  // the expansion budget is exact (deterministic)
+  // the expansion budget is exact (deterministic): 50, and without a path 3 more budgets of 50
   Result<PlanResult> r = planner.Plan(c, Hybrid(50));
   ASSERT_TRUE(r.ok());
-  EXPECT_LE(r->iterations, 50);
+  EXPECT_EQ(r->status, PlanStatus::kNoPath);  // the lap is not found in 200 expansions
+  EXPECT_EQ(r->iterations, 200);
+  EXPECT_NE(r->message.find("within 200 hybrid-A* expansions"), std::string::npos) << r->message;
+  PlannerOptions one = Hybrid(50);
+  one.extra_budgets = 0;
+  r = planner.Plan(c, one);
+  ASSERT_TRUE(r.ok());
+  EXPECT_EQ(r->iterations, 50);
   // the time budget: 0.05 s asked, generous slack for a loaded machine
   PlannerOptions timed = Hybrid(100000000);
   timed.time_limit = 0.05;
