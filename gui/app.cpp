@@ -338,6 +338,7 @@ void App::ShowMenuBar() {
     ImGui::MenuItem("Demonstrations", "M", &o.demos);
     ImGui::MenuItem("Numbers in cells", "N", &o.numbers);
     ImGui::MenuItem("Compare's learned paths", nullptr, &o.rollouts);
+    ImGui::MenuItem("Learned path at the timeline's iteration", nullptr, &o.learned_path);
     ImGui::Separator();
     if (ImGui::MenuItem("Fit world", "0")) ws_.RequestFit();
     if (ImGui::MenuItem("Dark theme", nullptr, settings_.dark)) settings_.dark = !settings_.dark;

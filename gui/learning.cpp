@@ -193,8 +193,13 @@ LearnedPath ComputeLearnedPath(const gw::GridWorld& world, const ln::LearnedResu
     k = n - 1;
     path.policy = "π(" + std::to_string(k) + ")" + ", the last";
   }
-  path.policy_index = k;
-  const engine::Policy* policy = learned.policies[static_cast<size_t>(k)].get();
+  return PolicyPath(world, learned.policies[static_cast<size_t>(k)].get(), k, std::move(path.policy));
+}
+
+LearnedPath PolicyPath(const gw::GridWorld& world, const engine::Policy* policy, int index, std::string label) {
+  LearnedPath path;
+  path.policy_index = index;
+  path.policy = std::move(label);
   if (!policy || policy->num_states() != world.NumCells()) return path;
   engine::Policy most_likely;
   if (!policy->IsDeterministic()) {
@@ -386,6 +391,34 @@ void Learning::Select(int k) {
 void Learning::SelectLast() {
   follow_newest_ = true;
   selected_ = static_cast<int>(records().size()) - 1;
+}
+
+const LearnedPath& Learning::SelectedPath() const {
+  const int k = selected();
+  const auto snapshot = run_ ? run_->snapshot : nullptr;
+  if (snapshot && snapshot == path_snapshot_ && k == path_selected_) return selected_path_;
+  path_snapshot_ = snapshot, path_selected_ = k;
+  selected_path_ = LearnedPath{};
+  if (!run_ || !run_->world || !snapshot || k < 0) return selected_path_;
+  const auto& policies = run_->snapshot->learned.policies;
+  if (policies.empty()) return selected_path_;
+  // Abbeel & Ng and MWAL find one policy per iteration, π(k) in record k; the iteration where
+  // Abbeel & Ng stop plans nothing, and shows the learned mixture's representative instead
+  const std::string& id = run_->learner_id;
+  const bool per_iteration = id == "max-margin" || id == "projection" || id == "mwal";
+  if (per_iteration) {
+    if (k < static_cast<int>(policies.size()) && records()[static_cast<size_t>(k)]->mu.size() > 0)
+      selected_path_ = PolicyPath(*run_->world, policies[static_cast<size_t>(k)].get(), k,
+                                  "π(" + std::to_string(k) + "), found in iteration " + std::to_string(k));
+    else
+      selected_path_ = ComputeLearnedPath(*run_->world, snapshot->learned);
+  } else {
+    const int last = static_cast<int>(policies.size()) - 1;
+    const bool past = k + 1 < static_cast<int>(records().size());
+    selected_path_ = PolicyPath(*run_->world, policies.back().get(), last,
+                                past ? "its latest policy (no policy is kept per iteration)" : "its policy");
+  }
+  return selected_path_;
 }
 
 RecordPtr Learning::SelectedRecord() const {

@@ -46,6 +46,9 @@ struct LearnedPath {
 /// names one, else the one with the largest λ; a stochastic policy follows its most likely action.
 /// O(states) work; empty when there is no policy or its size does not match the world.
 LearnedPath ComputeLearnedPath(const gw::GridWorld& world, const learners::LearnedResult& learned);
+/// The path of one policy (its most likely action where it is stochastic) from the world's start;
+/// `label` names it in the legend. Empty when the policy is null or does not match the world.
+LearnedPath PolicyPath(const gw::GridWorld& world, const engine::Policy* policy, int index, std::string label);
 
 /// One learning run and everything its learner refers to, kept alive while its thread runs.
 /// Built on the UI thread; afterwards only `runner` touches the learner. Members are destroyed in
@@ -168,6 +171,13 @@ class Learning {
   std::string Explanation() const;
   /// The Teach banner's caption of the selected iteration (CaptionIteration; "" without one).
   std::string TeachCaption() const;
+  /// The learned behaviour's path at the timeline's iteration, for the scene's "learned path"
+  /// overlay: the policy found in that iteration when the learner keeps one per iteration (Abbeel &
+  /// Ng, MWAL; at the iteration where Abbeel & Ng stop, which plans nothing, the learned mixture's
+  /// policy as in ComputeLearnedPath), else its latest policy (MaxEnt, MMP). Empty without a
+  /// gridworld run or a policy.
+  /// Computed on first use after the snapshot or the timeline changed (O(states)), then cached.
+  const LearnedPath& SelectedPath() const;
   /// Metrics of a run's learned result (ComputeMetrics); computed once the run has stopped
   /// moving, cached per snapshot; an Error says why there are none.
   Result<learners::LearnedMetrics> Metrics(const LearnerRun& run) const;
@@ -203,6 +213,10 @@ class Learning {
   std::shared_ptr<const learners::LearnerSnapshot> WaitForNewer(int64_t version, double seconds) const;
 
  private:
+  // SelectedPath's cache: the snapshot and timeline position it was computed for
+  mutable LearnedPath selected_path_;
+  mutable std::shared_ptr<const learners::LearnerSnapshot> path_snapshot_;
+  mutable int path_selected_ = -2;
   Status EnsureRun(const gw::Document& doc, std::shared_ptr<const engine::TabularMdp> mdp, uint64_t version,
                    bool paused);
   static bool Ended(learners::RunnerState s);

@@ -112,6 +112,13 @@ Json LearnerReport(const Workspace& ws) {
     j["run"] = RunJson(L, *run, true);
     j["selected_iteration"] = L.selected();
     j["selected_weights"] = VectorJson(L.SelectedWeights());
+    if (run->world) {
+      const LearnedPath& path = L.SelectedPath();
+      Json cells = Json::array();
+      for (engine::StateId s : path.states) cells.push_back(CellJson(run->world->CellOf(s)));
+      j["selected_path"] = {{"cells", cells}, {"policy_index", path.policy_index}, {"policy", path.policy},
+                            {"reaches_goal", path.reaches_goal}};
+    }
     if (L.teach()) {
       j["explanation"] = L.Explanation();
       j["caption"] = L.TeachCaption();
@@ -331,20 +338,21 @@ Status ScriptRunner::Execute(const ScriptLine& line) {
     return Frames(1);
   }
   if (cmd == "overlay") {
-    if (Status s = need(1, "overlay terrain|reward|value | overlay arrows|demos|numbers|rollouts on|off"); !s) return s;
+    if (Status s = need(1, "overlay terrain|reward|value | overlay arrows|demos|numbers|rollouts|path on|off"); !s) return s;
     Overlays& o = ws.overlays();
     if (w[1] == "terrain") o.fill = CellFill::kTerrain;
     else if (w[1] == "reward" || w[1] == "heatmap") o.fill = CellFill::kReward;
     else if (w[1] == "value") o.fill = CellFill::kValue;
     else {
-      if (Status s = need(2, "overlay arrows|demos|numbers|rollouts on|off"); !s) return s;
+      if (Status s = need(2, "overlay arrows|demos|numbers|rollouts|path on|off"); !s) return s;
       Result<bool> on = ToOnOff(w[2]);
       if (!on) return on.error();
       if (w[1] == "arrows") o.arrows = *on;
       else if (w[1] == "demos") o.demos = *on;
       else if (w[1] == "numbers") o.numbers = *on;
       else if (w[1] == "rollouts") o.rollouts = *on;
-      else return Fail("unknown overlay \"" + w[1] + "\" (terrain, reward, value, arrows, demos, numbers, rollouts)");
+      else if (w[1] == "path") o.learned_path = *on;
+      else return Fail("unknown overlay \"" + w[1] + "\" (terrain, reward, value, arrows, demos, numbers, rollouts, path)");
     }
     return Frames(1);
   }
@@ -760,7 +768,8 @@ Json ScriptRunner::Report() const {
   r["tool"] = ToolName(ws.tool());
   r["overlays"] = {{"fill", FillName(ws.overlays().fill)}, {"arrows", ws.overlays().arrows},
                    {"demos", ws.overlays().demos}, {"numbers", ws.overlays().numbers},
-                   {"rollouts", ws.overlays().rollouts}};
+                   {"rollouts", ws.overlays().rollouts},
+                   {"path", ws.overlays().learned_path}};
   Json weights;
   weights["features"] = ws.feature_names();
   weights["what_if"] = std::vector<double>(ws.weights().data(), ws.weights().data() + ws.weights().size());

@@ -48,6 +48,7 @@ struct Overlays {
   bool demos = true;     ///< the demonstrations
   bool numbers = false;  ///< reward/value numbers written in the cells (when large enough)
   bool rollouts = true;  ///< Compare: each compared learner's learned path, with a legend
+  bool learned_path = false;  ///< the learned behaviour's path at the timeline's iteration
 };
 
 /// A message for the status bar (errors stay until the next message).

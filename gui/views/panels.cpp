@@ -259,9 +259,9 @@ class DisplayPanel final : public View {
     Tooltip("The optimal action in each cell under the what-if weights.");
     ImGui::Checkbox("Demonstrations (M)", &o.demos);
     ImGui::Checkbox("Numbers in cells (N)", &o.numbers);
+    Tooltip("Write the reward or value into each cell when the cells are large enough.");
     ImGui::Checkbox("Compare's learned paths", &o.rollouts);
     Tooltip("The learned path of each learner of the Learn tab's Compare, in its colour, with a legend.");
-    Tooltip("Write the reward or value into each cell when the cells are large enough.");
     if (ImGui::Button("Fit world in view (0)")) ws.RequestFit();
     Heading("Appearance");
     int dark = ctx.settings.dark ? 1 : 0;

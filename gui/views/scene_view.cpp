@@ -82,39 +82,52 @@ ImRect DrawLegend(const ViewContext& ctx, const ImVec2& lo, const ImVec2& hi) {
   return ImRect(p, ImVec2(p.x + size.x, p.y + size.y));
 }
 
-// Compare's rollouts: each compared learner's learned path in its Compare colour (shifted a few
-// pixels per learner so coinciding paths stay apart), and a legend naming them at the bottom
-// right — above the cell legend `taken` when both would not fit side by side
+// Learned paths over the world: the main run's at the timeline's iteration ("learned path"
+// overlay, black-outlined amber), then Compare's rollouts, each compared learner's path in its Compare
+// colour (shifted a few pixels per learner so coinciding paths stay apart), and a legend naming them
+// at the bottom right — above the cell legend `taken` when both would not fit side by side
 void DrawRollouts(const ViewContext& ctx, const ImVec2& lo, const ImVec2& hi, const ImRect& taken) {
   const Workspace& ws = ctx.ws;
   const gw::GridWorld& world = ws.world();
-  const auto& runs = ws.learning().compare();
-  std::vector<int> drawn;
-  for (int i = 0; i < static_cast<int>(runs.size()); ++i) {
-    const LearnerRun& run = *runs[static_cast<size_t>(i)];
-    // only paths over the world as it is: an edit since the comparison ran makes them stale
-    if (run.path_done && run.world && run.document_version == ws.document_version() &&
-        run.world->width == world.width && run.world->height == world.height)
-      drawn.push_back(i);
+  struct Entry {
+    const LearnedPath* path;
+    ImU32 color;
+    std::string name;
+  };
+  std::vector<Entry> entries;
+  // only paths over the world as it is: an edit since the run makes them stale
+  auto current = [&](const LearnerRun& run) {
+    return run.world && run.document_version == ws.document_version() && run.world->width == world.width &&
+           run.world->height == world.height;
+  };
+  const Learning& L = ws.learning();
+  if (ws.overlays().learned_path && L.run() && current(*L.run()) && !L.SelectedPath().states.empty())
+    entries.push_back({&L.SelectedPath(), IM_COL32(255, 204, 0, 255), "learned"});
+  if (ws.overlays().rollouts) {
+    const auto& runs = L.compare();
+    for (int i = 0; i < static_cast<int>(runs.size()); ++i) {
+      const LearnerRun& run = *runs[static_cast<size_t>(i)];
+      if (run.path_done && current(run)) entries.push_back({&run.path, SeriesColor(i), run.learner_id});
+    }
   }
-  if (drawn.empty()) return;
+  if (entries.empty()) return;
   ImDrawList* dl = ImGui::GetWindowDrawList();
   const Camera2D& camera = ctx.ws.camera();
   const float font = ImGui::GetFontSize(), pad = font * 0.5f;
   const float step = std::clamp(camera.pixels_per_unit * 0.12f, 1.5f, 5.0f);
   const float thick = std::clamp(camera.pixels_per_unit * 0.09f, 2.0f, 4.0f);
   const ImU32 outline = IM_COL32(20, 20, 20, 220);
-  for (size_t j = 0; j < drawn.size(); ++j) {
-    const LearnedPath& path = runs[static_cast<size_t>(drawn[j])]->path;
+  for (size_t j = 0; j < entries.size(); ++j) {
+    const LearnedPath& path = *entries[j].path;
     if (path.states.empty()) continue;
-    const float off = (static_cast<float>(j) - 0.5f * static_cast<float>(drawn.size() - 1)) * step;
+    const float off = (static_cast<float>(j) - 0.5f * static_cast<float>(entries.size() - 1)) * step;
     std::vector<ImVec2> pts;
     for (engine::StateId s : path.states) {
       const gw::Cell c = world.CellOf(s);
       const Vec2 p = camera.WorldToScreen({c.x + 0.5f, c.y + 0.5f});
       pts.emplace_back(p.x + off, p.y - off);
     }
-    const ImU32 col = SeriesColor(drawn[j]);
+    const ImU32 col = entries[j].color;
     if (pts.size() >= 2) {
       dl->AddPolyline(pts.data(), static_cast<int>(pts.size()), outline, 0, thick + 2.5f);
       dl->AddPolyline(pts.data(), static_cast<int>(pts.size()), col, 0, thick);
@@ -129,14 +142,13 @@ void DrawRollouts(const ViewContext& ctx, const ImVec2& lo, const ImVec2& hi, co
   }
   // the legend
   const ImU32 bg = IM_COL32(255, 255, 255, 235), fg = IM_COL32(20, 20, 20, 255);
-  // one row per learner, no title, so three rows fit under the world beside the cell legend
+  // one row per path, no title, so three rows fit under the world beside the cell legend
   std::vector<std::string> rows;
   float w = 0.0f;
-  for (int i : drawn) {
-    const LearnerRun& run = *runs[static_cast<size_t>(i)];
-    std::string row = run.learner_id + " path: ";
-    if (run.path.states.empty()) row += run.path.policy.empty() ? "none" : run.path.policy;
-    else row += run.path.policy + (run.path.reaches_goal ? "" : " · misses the goal");
+  for (const Entry& e : entries) {
+    std::string row = e.name + " path: ";
+    if (e.path->states.empty()) row += e.path->policy.empty() ? "none" : e.path->policy;
+    else row += e.path->policy + (e.path->reaches_goal ? "" : " · misses the goal");
     w = std::max(w, font * 1.6f + pad + PlotText(nullptr, ImVec2(0, 0), 0, row));
     rows.push_back(std::move(row));
   }
@@ -150,7 +162,7 @@ void DrawRollouts(const ViewContext& ctx, const ImVec2& lo, const ImVec2& hi, co
     const float y = p.y + pad + line * static_cast<float>(j);
     const float cy = y + font * 0.5f;
     dl->AddLine(ImVec2(p.x + pad, cy), ImVec2(p.x + pad + font * 1.6f, cy), outline, 6.0f);
-    dl->AddLine(ImVec2(p.x + pad, cy), ImVec2(p.x + pad + font * 1.6f, cy), SeriesColor(drawn[j]), 3.5f);
+    dl->AddLine(ImVec2(p.x + pad, cy), ImVec2(p.x + pad + font * 1.6f, cy), entries[j].color, 3.5f);
     PlotText(dl, ImVec2(p.x + 2 * pad + font * 1.6f, y), fg, rows[j]);  // μ_E as a subscript
   }
 }
@@ -270,7 +282,7 @@ void SceneView::Show(ViewContext& ctx) {
   dl->AddRectFilled(ImVec2(pos.x + 6, pos.y + 4), ImVec2(pos.x + 14 + cs.x, pos.y + 8 + cs.y), caption_bg, 4.0f);
   dl->AddText(ImVec2(pos.x + 10, pos.y + 6), ImGui::GetColorU32(ImGuiCol_Text), caption.c_str());
   const ImRect legend = DrawLegend(ctx, pos, hi);
-  if (ws.overlays().rollouts) DrawRollouts(ctx, pos, hi, legend);
+  DrawRollouts(ctx, pos, hi, legend);
   DrawTeachBanner(ctx, pos, hi, pos.y + 8 + cs.y + 6);
   dl->PopClipRect();
 }

@@ -217,6 +217,14 @@ TEST(Scripts, ClickToDemonstrateThenLearn) {
     EXPECT_TRUE(c["metrics"].is_object());  // numbers, or the error text while metrics are missing
   }
   ExpectPathsFromStartToGoal(r.report);
+  // the learned path of the last run (maxent: its one policy's most likely actions) reaches the goal
+  const json& path = learner["selected_path"];
+  ASSERT_TRUE(path.is_object()) << learner;
+  ASSERT_GE(path["cells"].size(), 2u);
+  EXPECT_EQ(path["cells"].front(), r.report["world"]["starts"][0]);
+  EXPECT_EQ(path["cells"].back(), r.report["world"]["goal"]);
+  EXPECT_TRUE(path["reaches_goal"].get<bool>());
+  EXPECT_TRUE(r.report["overlays"]["path"].get<bool>());
 }
 
 TEST(Scripts, AutosaveThenRecoverAfterACrash) {

@@ -164,6 +164,43 @@ TEST(Learning, LearnsOnTheToyWorldAndGoesStaleWhenTheDocumentChanges) {
   EXPECT_EQ(ws.WeightsSource(), "the what-if weights");  // the old run's weights do not fit this world
 }
 
+TEST(Learning, TheLearnedPathFollowsTheTimeline) {
+  Workspace ws;
+  ASSERT_TRUE(ws.AddExpertDemo().ok());
+  Learning& L = ws.learning();
+  EXPECT_TRUE(L.SelectedPath().states.empty());  // no run yet
+  ASSERT_TRUE(L.SelectLearner("projection").ok());
+  ASSERT_TRUE(ws.LearnIterations(4, 60.0).ok());
+  const gw::GridWorld& world = ws.world();
+  ASSERT_EQ(L.records().size(), 4u);
+  // Abbeel & Ng keep one policy per iteration: the path is that iteration's policy, π(k)
+  for (int k = 0; k < 4; ++k) {
+    L.Select(k);
+    const LearnedPath& path = L.SelectedPath();
+    EXPECT_EQ(path.policy_index, k);
+    EXPECT_NE(path.policy.find("iteration " + std::to_string(k)), std::string::npos) << path.policy;
+    ASSERT_FALSE(path.states.empty());
+    EXPECT_EQ(world.CellOf(path.states.front()), gw::DefaultStart(world));
+    const LearnedPath direct = PolicyPath(world, L.run()->snapshot->learned.policies[static_cast<size_t>(k)].get(), k, "");
+    EXPECT_EQ(path.states, direct.states);
+  }
+  // the expert's own demonstration is matched once the margin is small: the last policy reaches the goal
+  ASSERT_TRUE(L.WaitFinished(60.0).ok());
+  L.SelectLast();
+  EXPECT_TRUE(L.SelectedPath().reaches_goal) << L.SelectedPath().policy;
+  // the stopping iteration plans nothing: it shows the learned mixture's representative
+  if (L.SelectedRecord()->mu.size() == 0) {
+    EXPECT_NE(L.SelectedPath().policy.find("closest to"), std::string::npos) << L.SelectedPath().policy;
+  }
+  // MaxEnt keeps only its latest policy, and says so at a past iteration
+  ASSERT_TRUE(L.SelectLearner("maxent").ok());
+  ASSERT_TRUE(ws.LearnIterations(3, 60.0).ok());
+  L.Select(0);
+  EXPECT_NE(L.SelectedPath().policy.find("latest"), std::string::npos) << L.SelectedPath().policy;
+  L.SelectLast();
+  EXPECT_EQ(L.SelectedPath().policy_index, 0);
+}
+
 TEST(Learning, TeachRunsOneIterationAtATimeAndExplainsIt) {
   Workspace ws;
   ASSERT_TRUE(ws.AddExpertDemo().ok());
