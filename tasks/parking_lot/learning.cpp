@@ -205,6 +205,22 @@ engine::Policy ParkingLotPlanner::RandomBehaviour(uint64_t seed) const {
 
 namespace apprentice::tasks::parking {
 
+namespace {
+// Each test lot planned under the learned cost and under the style's hidden cost (what the
+// demonstrator would have done there), for the report's side-by-side table.
+void PlanTestLots(const std::vector<const LotPlanner*>& tests, const std::string& style,
+                  const StyleExperimentOptions& options, StyleReport& report) {
+  for (const LotPlanner* test : tests) {
+    ParkingLotPlanner tp(*test, options.test_planner);
+    TestLotPlan t;
+    t.lot = test->lot().name;
+    t.learned = tp.PlanAll(report.cost);
+    t.expert = tp.PlanAll(StyleCost(style));
+    report.tests.push_back(std::move(t));
+  }
+}
+}  // namespace
+
 Result<StyleReport> LearnStyle(const LotPlanner& training, const std::string& style,
                                const std::vector<Demonstration>& demos,
                                const std::vector<const LotPlanner*>& tests,
@@ -239,14 +255,7 @@ Result<StyleReport> LearnStyle(const LotPlanner& training, const std::string& st
   report.weights = learned.weights;
   for (const auto& rec : (*learner)->History())
     if (rec->mu.size() && (rec->mu - best.mu).norm() == 0.0 && rec->weights.size()) report.weights = rec->weights;
-  for (const LotPlanner* test : tests) {
-    ParkingLotPlanner tp(*test, options.test_planner);
-    TestLotPlan t;
-    t.lot = test->lot().name;
-    t.learned = tp.PlanAll(report.cost);
-    t.expert = tp.PlanAll(StyleCost(style));
-    report.tests.push_back(std::move(t));
-  }
+  PlanTestLots(tests, style, options, report);
   return report;
 }
 
@@ -298,14 +307,7 @@ Result<StyleReport> LearnStyleMmp(const std::vector<TrainingLot>& training, cons
   report.distance = (report.mu_demo - plain->mu).norm();
   report.mix_distance = report.distance;
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-  for (const LotPlanner* test : tests) {
-    ParkingLotPlanner tp(*test, options.test_planner);
-    TestLotPlan t;
-    t.lot = test->lot().name;
-    t.learned = tp.PlanAll(report.cost);
-    t.expert = tp.PlanAll(StyleCost(style));
-    report.tests.push_back(std::move(t));
-  }
+  PlanTestLots(tests, style, options, report);
   return report;
 }
 

@@ -9,25 +9,15 @@
 #include <numbers>
 
 #include "engine/hash.h"
+#include "tests/tasks/parking_lot_test_util.h"
 #include "tasks/parking_lot/planner.h"
 
 namespace apprentice::tasks::parking {
 namespace {
 
-const std::string kAssets = APPRENTICE_ASSETS_DIR "/parking_lot/";
-
-Lot Load(const std::string& name) {
-  Result<Lot> lot = LoadLot(kAssets + name + ".json");
-  EXPECT_TRUE(lot.ok()) << lot.error().message;
-  return *lot;
-}
-
-Eigen::VectorXd Weights(std::initializer_list<double> w) {
-  Eigen::VectorXd v(kNumFeatures);
-  int i = 0;
-  for (double x : w) v[i++] = x;
-  return v;
-}
+using test_util::kAssets;
+using test_util::Load;
+using test_util::Weights;
 
 uint64_t HashPath(const Path& p) {
   engine::Fnv1a hash;
