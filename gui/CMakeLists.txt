@@ -27,6 +27,11 @@ add_library(apprentice_gui STATIC
   image_io.cpp
   plan_worker.cpp
   script.cpp
+  task_registry.cpp
+  sessions/parking_session.cpp
+  sessions/terrain_session.cpp
+  views/parking_views.cpp
+  views/terrain_views.cpp
   workbench_main.cpp
   platform/egl_platform.cpp
   platform/glfw_platform.cpp
@@ -41,6 +46,7 @@ add_library(apprentice_gui STATIC
   ${font_source}
 )
 target_include_directories(apprentice_gui PUBLIC ${PROJECT_SOURCE_DIR} PRIVATE /usr/include/imgui/backends)
+target_compile_definitions(apprentice_gui PRIVATE APPRENTICE_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
 target_link_libraries(apprentice_gui
-  PUBLIC apprentice_tasks apprentice_learners
+  PUBLIC apprentice_tasks apprentice_learners apprentice_parking_lot apprentice_terrain
   PRIVATE PkgConfig::IMGUI glfw OpenGL::OpenGL OpenGL::EGL Threads::Threads ${CMAKE_DL_LIBS})

@@ -8,12 +8,14 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <iterator>
 #include <utility>
 
 #include "gui/embedded_font.h"
 #include "gui/image_io.h"
 #include "gui/platform/gl.h"
 #include "gui/platform/keys.h"
+#include "gui/task_registry.h"
 
 namespace apprentice::gui {
 
@@ -145,7 +147,7 @@ bool App::Frame(const ScriptedInput* input) {
   ApplySettings();
   const bool keep_open = platform_.BeginFrame();
   if (!keep_open) {
-    if (quit_confirmed_ || !ws_.Dirty()) return false;
+    if (quit_confirmed_ || !ws_.AnythingUnsaved()) return false;
     platform_.CancelQuit();
     if (!quit_requested_) {
       quit_requested_ = true;
@@ -203,7 +205,7 @@ bool App::Frame(const ScriptedInput* input) {
     });
   }
   for (auto& action : std::exchange(deferred_, {})) action();
-  if (autosaver_ && !recovery_) {
+  if (autosaver_ && !recovery_ && !ws_.task()) {  // autosave keeps the gridworld's document
     if (Status s = autosaver_->Tick(ws_, NowSeconds()); !s) ws_.Say(s.error().message, true);
   }
   const double t1 = NowSeconds();
@@ -218,7 +220,7 @@ bool App::Frame(const ScriptedInput* input) {
 
 int App::RunInteractive() {
   while (Frame(nullptr)) {
-    std::string title = "Apprentice — " + ws_.world().name + (ws_.Dirty() ? " •" : "");
+    std::string title = "Apprentice — " + ws_.DocumentName() + (ws_.Dirty() ? " •" : "");
     static std::string last_title;
     if (title != last_title) platform_.SetTitle(title), last_title = title;
   }
@@ -274,9 +276,25 @@ void App::BuildUi() {
 
 void App::ShowMenuBar() {
   if (!ImGui::BeginMainMenuBar()) return;
+  if (ImGui::BeginMenu("Task")) {
+    for (const TaskInfo& t : Tasks()) {
+      if (ImGui::MenuItem(t.label.c_str(), nullptr, t.id == ws_.TaskId())) {
+        const std::string id = t.id;
+        // leaving a task other than the gridworld drops its session (the gridworld's document stays)
+        auto go = [this, id] {
+          if (Status s = SwitchTask(id); !s) ReportError(s.error().message);
+        };
+        if (ws_.task() && ws_.Dirty() && id != ws_.TaskId())
+          ConfirmDiscard("switch to " + t.label, go);
+        else
+          deferred_.push_back(go);
+      }
+    }
+    ImGui::EndMenu();
+  }
   if (ImGui::BeginMenu("File")) {
     if (ImGui::BeginMenu("New from preset")) {
-      for (const Preset& p : Presets()) {
+      for (const Preset& p : ws_.TaskPresets()) {
         if (ImGui::MenuItem(p.label.c_str())) {
           const std::string id = p.id;
           ConfirmDiscard("open the preset " + id, [this, id] {
@@ -322,13 +340,24 @@ void App::ShowMenuBar() {
     ImGui::EndMenu();
   }
   if (ImGui::BeginMenu("Edit")) {
-    const std::string undo = "Undo " + ws_.history().UndoLabel();
-    const std::string redo = "Redo " + ws_.history().RedoLabel();
-    if (ImGui::MenuItem(undo.c_str(), "Ctrl+Z", false, ws_.history().CanUndo())) ws_.Undo();
-    if (ImGui::MenuItem(redo.c_str(), "Ctrl+Y", false, ws_.history().CanRedo())) ws_.Redo();
+    const std::string undo = "Undo " + ws_.UndoLabel();
+    const std::string redo = "Redo " + ws_.RedoLabel();
+    if (ImGui::MenuItem(undo.c_str(), "Ctrl+Z", false, ws_.CanUndo())) ws_.Undo();
+    if (ImGui::MenuItem(redo.c_str(), "Ctrl+Y", false, ws_.CanRedo())) ws_.Redo();
     ImGui::EndMenu();
   }
-  if (ImGui::BeginMenu("View")) {
+  if (ws_.task()) {
+    Overlays& o = ws_.overlays();
+    if (ImGui::BeginMenu("View")) {
+      ImGui::MenuItem("Learned path at the timeline's iteration", nullptr, &o.learned_path);
+      ImGui::Separator();
+      if (ImGui::MenuItem("Fit world", "0")) ws_.RequestFit();
+      if (ImGui::MenuItem("Dark theme", nullptr, settings_.dark)) settings_.dark = !settings_.dark;
+      if (ImGui::MenuItem("Larger text", "Ctrl+=")) settings_.font_scale = std::min(2.0f, settings_.font_scale + 0.25f);
+      if (ImGui::MenuItem("Smaller text", "Ctrl+-")) settings_.font_scale = std::max(0.75f, settings_.font_scale - 0.25f);
+      ImGui::EndMenu();
+    }
+  } else if (ImGui::BeginMenu("View")) {
     Overlays& o = ws_.overlays();
     if (ImGui::MenuItem("Terrain", "T", o.fill == CellFill::kTerrain)) o.fill = CellFill::kTerrain;
     if (ImGui::MenuItem("Reward heatmap", "W", o.fill == CellFill::kReward)) o.fill = CellFill::kReward;
@@ -356,7 +385,9 @@ void App::ShowMenuBar() {
 void App::ShowStatusBar() {
   const gw::GridWorld& w = ws_.world();
   std::string left;
-  if (auto c = ws_.hovered()) {
+  if (ws_.task()) {
+    left = ws_.task()->StatusText();
+  } else if (auto c = ws_.hovered()) {
     char buf[160];
     const int t = w.TerrainAt(*c);
     std::snprintf(buf, sizeof buf, "cell (%d, %d) · %s", c->x, c->y,
@@ -404,6 +435,14 @@ void App::HandleShortcuts() {
     if (Pressed('-')) settings_.font_scale = std::max(0.75f, settings_.font_scale - 0.25f);
     return;
   }
+  if (ws_.task()) {
+    // the session takes every other key through the scene (SceneView); these stay the workbench's
+    if (Pressed('0')) ws_.RequestFit();
+    if (Pressed(keys::kF1)) settings_.show_help = !settings_.show_help;
+    if (Pressed(keys::kEscape) && settings_.show_help) settings_.show_help = false;
+    HandleLearnKeys();
+    return;
+  }
   struct {
     int key;
     Tool tool;
@@ -436,6 +475,10 @@ void App::HandleShortcuts() {
   if (Pressed(keys::kBackspace, true)) ws_.PopDemoCell();
   if (Pressed(keys::kDelete)) ws_.DeleteDemo(ws_.selected_demo());
   if (Pressed(keys::kSpace)) ws_.SetPlaying(!ws_.playing());
+  HandleLearnKeys();
+}
+
+void App::HandleLearnKeys() {
   // the learner: L runs or pauses (in Teach mode: the next step), K steps one iteration
   if (Pressed('L')) {
     const bool running = ws_.learning().state() == learners::RunnerState::kRunning;
@@ -448,6 +491,16 @@ void App::HandleShortcuts() {
   if (Pressed('K')) {
     if (Status s = ws_.LearnStep(); !s) ReportError(s.error().message);
   }
+}
+
+Status App::SwitchTask(const std::string& id) {
+  const TaskInfo* info = FindTask(id);
+  if (!info) return Error{"unknown task \"" + id + "\" (" + TaskIds() + ")"};
+  if (id == ws_.TaskId()) return Status::Ok();
+  ws_.SetTask(info->make ? info->make() : nullptr);
+  panels_ = info->views();
+  if (!panels_.empty()) ws_.SetPanel(panels_.front()->Tab());
+  return Status::Ok();
 }
 
 void App::ShowHelp() {
@@ -471,13 +524,22 @@ void App::ShowHelp() {
         {"Ctrl+O  /  Ctrl+S", "open  /  save the scenario"},
         {"Ctrl+=  /  Ctrl+-", "larger  /  smaller text"},
     };
+    // a task other than the gridworld lists its own keys, then the workbench's (the last five rows)
+    std::vector<std::pair<std::string, std::string>> rows;
+    if (ws_.task()) {
+      rows = ws_.task()->KeyHelp();
+      for (size_t k = std::size(kRows) - 5; k < std::size(kRows); ++k) rows.emplace_back(kRows[k][0], kRows[k][1]);
+      rows.insert(rows.end() - 5, {"L  /  K", "learner: run or pause (Teach: next step)  /  one step"});
+    } else {
+      for (const auto& row : kRows) rows.emplace_back(row[0], row[1]);
+    }
     if (ImGui::BeginTable("keys", 2, ImGuiTableFlags_RowBg | ImGuiTableFlags_BordersInnerV)) {
-      for (const auto& row : kRows) {
+      for (const auto& [keys, what] : rows) {
         ImGui::TableNextRow();
         ImGui::TableNextColumn();
-        ImGui::TextUnformatted(row[0]);
+        ImGui::TextUnformatted(keys.c_str());
         ImGui::TableNextColumn();
-        ImGui::TextUnformatted(row[1]);
+        ImGui::TextUnformatted(what.c_str());
       }
       ImGui::EndTable();
     }
@@ -488,11 +550,11 @@ void App::ShowHelp() {
 void App::ShowPopups() {
   if (!pending_popup_.empty()) {
     if (pending_popup_.rfind("Open", 0) == 0 || pending_popup_.rfind("Save", 0) == 0 || pending_popup_.rfind("Export", 0) == 0) {
-      path_input_ = pending_popup_ == "Export screenshot" ? ws_.world().name + ".png"
-                  : pending_popup_ == "Export iteration records" ? ws_.world().name + ".iterations.csv"
-                  : pending_popup_ == "Save learning result" ? ws_.world().name + ".result.json"
-                  : pending_popup_ == "Save scenario as" ? (ws_.path().empty() ? ws_.world().name + ".json" : ws_.path())
-                  : pending_popup_ == "Save demonstrations as" ? (ws_.demos_path().empty() ? ws_.world().name + ".demos.json" : ws_.demos_path())
+      path_input_ = pending_popup_ == "Export screenshot" ? ws_.DocumentName() + ".png"
+                  : pending_popup_ == "Export iteration records" ? ws_.DocumentName() + ".iterations.csv"
+                  : pending_popup_ == "Save learning result" ? ws_.DocumentName() + ".result.json"
+                  : pending_popup_ == "Save scenario as" ? (ws_.path().empty() ? ws_.DocumentName() + ".json" : ws_.path())
+                  : pending_popup_ == "Save demonstrations as" ? (ws_.demos_path().empty() ? ws_.DocumentName() + ".demos.json" : ws_.demos_path())
                                                                 : std::string();
       error_text_.clear();
     }
@@ -516,7 +578,7 @@ void App::ShowPopups() {
   centered();
   if (ImGui::BeginPopupModal("Unsaved changes", nullptr, ImGuiWindowFlags_NoSavedSettings)) {
     popup_open_ = true;
-    ImGui::TextWrapped("\"%s\" has unsaved changes. Discard them and %s?", ws_.world().name.c_str(), confirm_what_.c_str());
+    ImGui::TextWrapped("\"%s\" has unsaved changes. Discard them and %s?", ws_.DocumentName().c_str(), confirm_what_.c_str());
     if (ImGui::Button("Discard changes")) {
       ImGui::CloseCurrentPopup();
       if (confirm_action_) deferred_.push_back(std::move(confirm_action_));

@@ -227,7 +227,9 @@ void StartRun(LearnerRun& run, std::unique_ptr<ln::Learner> learner, bool paused
 }
 
 namespace {
-Result<std::unique_ptr<ln::Learner>> BuildLearner(const LearnerRun& run) {
+}  // namespace
+
+Result<std::unique_ptr<ln::Learner>> BuildRegistryLearner(const LearnerRun& run) {
   ln::LearningProblem problem;
   problem.planner = run.planner.get();
   problem.mu_expert = run.mu_expert;
@@ -235,15 +237,38 @@ Result<std::unique_ptr<ln::Learner>> BuildLearner(const LearnerRun& run) {
   problem.demonstrations = &run.demonstrations;
   return ln::MakeLearner(run.learner_id, run.params, problem);
 }
-}  // namespace
 
-Learning::Learning() : info_(&ln::Learners()[1]), params_(ln::DefaultParams(*info_)) {}  // projection
+Learning::Learning() : catalog_(ln::Learners()), info_(&catalog_[1]), params_(ln::DefaultParams(*info_)) {}  // projection
 
 Learning::~Learning() = default;  // the runs' runners join their threads
 
+void Learning::SetCatalog(std::vector<ln::LearnerInfo> catalog) {
+  if (catalog.empty()) catalog = ln::Learners();
+  const std::string current = info_->id;
+  Reset();
+  catalog_ = std::move(catalog);
+  info_ = Find(current);
+  if (!info_) {
+    info_ = &catalog_.front();
+    params_ = ln::DefaultParams(*info_);
+  }
+}
+
+const ln::LearnerInfo* Learning::Find(const std::string& id) const {
+  for (const ln::LearnerInfo& info : catalog_)
+    if (info.id == id) return &info;
+  return nullptr;
+}
+
+std::string Learning::CatalogIds() const {
+  std::string ids;
+  for (const ln::LearnerInfo& info : catalog_) ids += (ids.empty() ? "" : ", ") + info.id;
+  return ids;
+}
+
 Status Learning::SelectLearner(const std::string& id) {
-  const ln::LearnerInfo* info = ln::FindLearner(id);
-  if (!info) return Error{"unknown learner \"" + id + "\" (" + ln::LearnerIds() + ")"};
+  const ln::LearnerInfo* info = Find(id);
+  if (!info) return Error{"unknown learner \"" + id + "\" (" + CatalogIds() + ")"};
   info_ = info;
   params_ = ln::DefaultParams(*info_);
   return Status::Ok();
@@ -269,15 +294,12 @@ bool Learning::Ended(ln::RunnerState s) {
   return s == ln::RunnerState::kFinished || s == ln::RunnerState::kFailed || s == ln::RunnerState::kStopped;
 }
 
-Status Learning::EnsureRun(const gw::Document& doc, std::shared_ptr<const engine::TabularMdp> mdp, uint64_t version,
-                           bool paused) {
+Status Learning::EnsureRun(const RunBuilder& build, bool paused) {
   // a current, paused run with the same learner and parameters continues; anything else starts afresh
   if (run_ && !stale_ && run_->learner_id == info_->id && run_->params == params_ && !Ended(state())) return Status::Ok();
-  Result<std::unique_ptr<LearnerRun>> run = BuildGridworldRun(doc, std::move(mdp), info_->id, params_, version);
-  if (!run) return run.error();
-  Result<std::unique_ptr<ln::Learner>> learner = BuildLearner(**run);
-  if (!learner) return learner.error();
-  Start(std::move(*run), std::move(*learner), paused);
+  Result<BuiltRun> built = build(*info_, params_);
+  if (!built) return built.error();
+  Start(std::move(built->run), std::move(built->learner), paused);
   return Status::Ok();
 }
 
@@ -291,16 +313,16 @@ void Learning::Start(std::unique_ptr<LearnerRun> run, std::unique_ptr<ln::Learne
   Update();
 }
 
-Status Learning::Run(const gw::Document& doc, std::shared_ptr<const engine::TabularMdp> mdp, uint64_t version) {
-  if (teach_) return Step(doc, std::move(mdp), version);
-  if (Status s = EnsureRun(doc, std::move(mdp), version, false); !s) return s;
+Status Learning::Run(const RunBuilder& build) {
+  if (teach_) return Step(build);
+  if (Status s = EnsureRun(build, false); !s) return s;
   run_->runner->Resume();
   SelectLast();
   return Status::Ok();
 }
 
-Status Learning::Step(const gw::Document& doc, std::shared_ptr<const engine::TabularMdp> mdp, uint64_t version) {
-  if (Status s = EnsureRun(doc, std::move(mdp), version, true); !s) return s;
+Status Learning::Step(const RunBuilder& build) {
+  if (Status s = EnsureRun(build, true); !s) return s;
   run_->runner->StepOnce();
   SelectLast();
   return Status::Ok();
@@ -490,21 +512,18 @@ Result<ln::LearnedMetrics> Learning::Metrics(const LearnerRun& run) const {
   return metrics_cache_.back().value;
 }
 
-Status Learning::StartCompare(const std::vector<std::string>& ids, const gw::Document& doc,
-                              std::shared_ptr<const engine::TabularMdp> mdp, uint64_t version) {
-  if (ids.empty()) return Error{"compare needs at least one learner (" + ln::LearnerIds() + ")"};
+Status Learning::StartCompare(const std::vector<std::string>& ids, const RunBuilder& build) {
+  if (ids.empty()) return Error{"compare needs at least one learner (" + CatalogIds() + ")"};
   std::vector<std::unique_ptr<LearnerRun>> runs;
   std::vector<std::unique_ptr<ln::Learner>> learners;
   for (const std::string& id : ids) {
-    const ln::LearnerInfo* info = ln::FindLearner(id);
-    if (!info) return Error{"unknown learner \"" + id + "\" (" + ln::LearnerIds() + ")"};
+    const ln::LearnerInfo* info = Find(id);
+    if (!info) return Error{"unknown learner \"" + id + "\" (" + CatalogIds() + ")"};
     const ln::ParamValues params = id == info_->id ? params_ : ln::DefaultParams(*info);
-    Result<std::unique_ptr<LearnerRun>> run = BuildGridworldRun(doc, mdp, id, params, version);
-    if (!run) return run.error();
-    Result<std::unique_ptr<ln::Learner>> learner = BuildLearner(**run);
-    if (!learner) return Error{id + ": " + learner.error().message};
-    runs.push_back(std::move(*run));
-    learners.push_back(std::move(*learner));
+    Result<BuiltRun> built = build(*info, params);
+    if (!built) return Error{id + ": " + built.error().message};
+    runs.push_back(std::move(built->run));
+    learners.push_back(std::move(built->learner));
   }
   ClearCompare();
   compare_ = std::move(runs);
@@ -532,10 +551,9 @@ void Learning::ClearCompare() {
   compare_next_ = 0;
 }
 
-Status Learning::StepAndWait(int n, double seconds, const gw::Document& doc,
-                             std::shared_ptr<const engine::TabularMdp> mdp, uint64_t version) {
+Status Learning::StepAndWait(int n, double seconds, const RunBuilder& build) {
   if (n < 1) return Error{"learn N needs N ≥ 1"};
-  if (Status s = EnsureRun(doc, std::move(mdp), version, true); !s) return s;
+  if (Status s = EnsureRun(build, true); !s) return s;
   const auto deadline = std::chrono::steady_clock::now() + Millis(seconds);
   for (int i = 0; i < n; ++i) {
     if (Ended(run_->runner->Latest()->state)) break;

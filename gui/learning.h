@@ -10,6 +10,7 @@
 // immutable snapshots.
 
 #include <Eigen/Core>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -70,11 +71,26 @@ struct LearnerRun {
   /// (Learning::Update); `path_done` says it was.
   LearnedPath path;
   bool path_done = false;
+  /// Whatever else the task's planner refers to or publishes (its lot, its planned paths behind a
+  /// mutex, …); the task that built the run knows its type. Outlives `planner` and `runner`.
+  std::shared_ptr<void> task_data;
   std::unique_ptr<learners::Planner> planner;
   /// The newest snapshot the UI has taken (never null once started).
   std::shared_ptr<const learners::LearnerSnapshot> snapshot;
   std::unique_ptr<learners::LearnerRunner> runner;  // last: joined first
 };
+
+/// A run and its learner, built on the UI thread and not started yet.
+struct BuiltRun {
+  std::unique_ptr<LearnerRun> run;
+  std::unique_ptr<learners::Learner> learner;
+};
+/// What the workspace hands Learning to build a run of one learner on its current document (the
+/// gridworld's BuildGridworldRun, or a TaskSession's BuildRun).
+using RunBuilder = std::function<Result<BuiltRun>(const learners::LearnerInfo& info, const learners::ParamValues& params)>;
+/// The registry's learner for a run (learners::MakeLearner over its planner, μ_E, demonstrations
+/// and MDP).
+Result<std::unique_ptr<learners::Learner>> BuildRegistryLearner(const LearnerRun& run);
 
 /// Builds a run of learner `id` with `params` from a gridworld document: μ_E from its
 /// demonstrations (discounted, scaled by 1−γ), a TabularPlanner over `mdp`. Fails with a message
@@ -110,6 +126,14 @@ class Learning {
   Learning& operator=(const Learning&) = delete;
 
   // ---- the learner and its parameters ----
+  /// The learners offered (the registry's by default; a task sets its own). Resets the run and
+  /// selects the first when the current learner is not among them.
+  void SetCatalog(std::vector<learners::LearnerInfo> catalog);
+  const std::vector<learners::LearnerInfo>& catalog() const { return catalog_; }
+  /// The catalog's entry for `id`, or null.
+  const learners::LearnerInfo* Find(const std::string& id) const;
+  /// The catalog's ids, "a, b, c" (for messages).
+  std::string CatalogIds() const;
   const learners::LearnerInfo& info() const { return *info_; }
   /// Picks a learner; its parameters go back to their defaults. Fails on an unknown id.
   Status SelectLearner(const std::string& id);
@@ -121,9 +145,9 @@ class Learning {
 
   // ---- control: the document is the one the workspace holds now ----
   /// Starts a new run (or resumes a paused, current one). In Teach mode it runs one iteration.
-  Status Run(const gw::Document& doc, std::shared_ptr<const engine::TabularMdp> mdp, uint64_t version);
+  Status Run(const RunBuilder& build);
   /// One iteration (starting a paused run first when there is none or it is stale).
-  Status Step(const gw::Document& doc, std::shared_ptr<const engine::TabularMdp> mdp, uint64_t version);
+  Status Step(const RunBuilder& build);
   void Pause();
   /// Cancels the learner thread; the records so far stay on the timeline.
   void Cancel();
@@ -193,8 +217,7 @@ class Learning {
   // ---- Compare ----
   /// Builds one run per learner id (each with its default parameters, the current learner with
   /// the form's) on the current demonstrations and runs them one after another.
-  Status StartCompare(const std::vector<std::string>& ids, const gw::Document& doc,
-                      std::shared_ptr<const engine::TabularMdp> mdp, uint64_t version);
+  Status StartCompare(const std::vector<std::string>& ids, const RunBuilder& build);
   const std::vector<std::unique_ptr<LearnerRun>>& compare() const { return compare_; }
   /// True while a comparison run is still to start or running.
   bool CompareBusy() const;
@@ -203,8 +226,7 @@ class Learning {
   // ---- scripts and tests (these block; never call them from a frame) ----
   /// Runs exactly `n` more iterations (fewer when the learner ends), waiting for each; the run is
   /// paused afterwards. Fails on a timeout or when the learner fails.
-  Status StepAndWait(int n, double seconds, const gw::Document& doc, std::shared_ptr<const engine::TabularMdp> mdp,
-                     uint64_t version);
+  Status StepAndWait(int n, double seconds, const RunBuilder& build);
   /// Runs until the learner ends (finished, failed, stopped) or `seconds` pass.
   Status WaitFinished(double seconds);
   /// Waits until every comparison run has ended.
@@ -217,11 +239,11 @@ class Learning {
   mutable LearnedPath selected_path_;
   mutable std::shared_ptr<const learners::LearnerSnapshot> path_snapshot_;
   mutable int path_selected_ = -2;
-  Status EnsureRun(const gw::Document& doc, std::shared_ptr<const engine::TabularMdp> mdp, uint64_t version,
-                   bool paused);
+  Status EnsureRun(const RunBuilder& build, bool paused);
   static bool Ended(learners::RunnerState s);
 
-  const learners::LearnerInfo* info_;
+  std::vector<learners::LearnerInfo> catalog_;
+  const learners::LearnerInfo* info_;  // into catalog_
   learners::ParamValues params_;
   std::unique_ptr<LearnerRun> run_;
   std::vector<std::unique_ptr<LearnerRun>> compare_;

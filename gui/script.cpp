@@ -77,7 +77,7 @@ Json MetricsJson(const Result<learners::LearnedMetrics>& m) {
 Json RunJson(const Learning& L, const LearnerRun& run, bool iterations) {
   Json j;
   j["id"] = run.learner_id;
-  if (const learners::LearnerInfo* info = learners::FindLearner(run.learner_id)) j["params"] = learners::ParamsJson(*info, run.params);
+  if (const learners::LearnerInfo* info = L.Find(run.learner_id)) j["params"] = learners::ParamsJson(*info, run.params);
   j["state"] = run.snapshot ? learners::RunnerStateName(run.snapshot->state) : "waiting";
   j["features"] = run.feature_names;
   j["mu_expert"] = VectorJson(run.mu_expert);
@@ -277,6 +277,21 @@ Status ScriptRunner::Execute(const ScriptLine& line) {
     return Status::Ok();
   };
   auto button_of = [&](size_t at) { return w.size() > at ? ButtonIndex(w[at]) : 0; };
+
+  if (cmd == "task") {
+    if (Status s = need(1, "task gridworld|parking-lot|terrain"); !s) return s;
+    if (Status s = app_.SwitchTask(w[1]); !s) return s;
+    return Frames(1);
+  }
+  // the active task's own commands come first (docs/workbench.md, per task)
+  if (TaskSession* task = ws.task()) {
+    const CommandPaths paths{[this](const std::string& p) { return InputPath(p); },
+                             [this](const std::string& p) { return OutputPath(p); }};
+    if (std::optional<Status> s = task->Command(w, paths)) {
+      if (!*s) return *s;
+      return Frames(1);
+    }
+  }
 
   if (cmd == "open") {
     if (Status s = need(2, "open preset NAME | open scenario FILE | open demos FILE"); !s) return s;
@@ -663,9 +678,10 @@ Status ScriptRunner::Execute(const ScriptLine& line) {
     return Screenshot(w[1], line.number);
   }
   if (cmd == "expect") {
-    if (Status s = need(2, "expect demos|undo|dirty|tool|fill|recording|error|learner|learner-state|iterations VALUE"); !s) return s;
+    if (Status s = need(2, "expect task|demos|undo|dirty|tool|fill|recording|error|learner|learner-state|iterations VALUE"); !s) return s;
     std::string actual;
-    if (w[1] == "demos") actual = std::to_string(ws.doc().demos.trajectories.size());
+    if (w[1] == "task") actual = ws.TaskId();
+    else if (w[1] == "demos") actual = std::to_string(ws.doc().demos.trajectories.size());
     else if (w[1] == "undo") actual = std::to_string(ws.history().UndoDepth());
     else if (w[1] == "dirty") actual = ws.Dirty() ? "true" : "false";
     else if (w[1] == "tool") actual = ToolName(ws.tool());
@@ -742,6 +758,8 @@ Json ScriptRunner::Report() const {
   Json shots = Json::array();
   for (const Shot& s : shots_) shots.push_back({{"name", s.name}, {"file", s.file}, {"line", s.line}, {"frame", s.frame}});
   r["screenshots"] = shots;
+  r["task"] = ws.TaskId();
+  if (const TaskSession* task = ws.task()) r[ws.TaskId()] = task->Report();
   Json jw;
   jw["name"] = world.name;
   jw["width"] = world.width;

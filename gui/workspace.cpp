@@ -112,7 +112,47 @@ void Workspace::Reset(gw::Document doc, std::string path) {
   RequestFit();
 }
 
+Workspace::~Workspace() = default;
+
+void Workspace::SetTask(std::unique_ptr<TaskSession> session) {
+  learning_.Reset();
+  task_ = std::move(session);
+  task_version_ = task_ ? task_->DocumentVersion() : 0;
+  learning_.SetCatalog(task_ ? task_->Learners() : std::vector<learners::LearnerInfo>{});
+  applied_record_.reset();
+  RequestFit();
+  Say("task: " + TaskId() + " · " + DocumentName());
+}
+
+std::vector<Preset> Workspace::TaskPresets() const {
+  if (!task_) return Presets();
+  std::vector<Preset> out;
+  for (const TaskPreset& p : task_->Presets()) out.push_back({p.id, p.label});
+  return out;
+}
+
+RunBuilder Workspace::Builder() {
+  if (task_) {
+    TaskSession* session = task_.get();
+    return [session](const learners::LearnerInfo& info, const learners::ParamValues& params) {
+      return session->BuildRun(info, params);
+    };
+  }
+  return [this](const learners::LearnerInfo& info, const learners::ParamValues& params) -> Result<BuiltRun> {
+    Result<std::unique_ptr<LearnerRun>> run = BuildGridworldRun(doc_, mdp_, info.id, params, document_version_);
+    if (!run) return run.error();
+    Result<std::unique_ptr<learners::Learner>> learner = BuildRegistryLearner(**run);
+    if (!learner) return learner.error();
+    return BuiltRun{std::move(*run), std::move(*learner)};
+  };
+}
+
 Status Workspace::OpenPreset(const std::string& id) {
+  if (task_) {
+    if (Status s = task_->OpenPreset(id); !s) return s;
+    RequestFit();
+    return Status::Ok();
+  }
   gw::GridWorld world;
   if (id == "toy-navigation")
     world = gw::ToyNavigationWorld();
@@ -138,6 +178,12 @@ void Workspace::OpenRecovered(gw::Document doc, std::string path) {
 }
 
 Status Workspace::OpenScenario(const std::string& path) {
+  if (task_) {
+    if (Status s = task_->Open(path); !s) return s;
+    RememberRecent(path);
+    RequestFit();
+    return Status::Ok();
+  }
   Result<gw::GridWorld> world = gw::LoadScenario(path);
   if (!world) return world.error();
   gw::Document doc{std::move(*world), {}};
@@ -162,6 +208,11 @@ Status Workspace::OpenScenario(const std::string& path) {
 }
 
 Status Workspace::SaveScenario(const std::string& path) {
+  if (task_) {
+    if (Status s = task_->Save(path); !s) return s;
+    RememberRecent(path);
+    return Status::Ok();
+  }
   if (Status s = doc_.world.Validate(); !s) return Error{"not saved: " + s.error().message};
   if (Status s = gw::SaveScenario(path, doc_.world); !s) return s;
   std::string note;
@@ -182,6 +233,7 @@ Status Workspace::SaveScenario(const std::string& path) {
 }
 
 Status Workspace::OpenDemonstrations(const std::string& path) {
+  if (task_) return task_->OpenDemonstrations(path);
   std::string warning;
   Result<gw::DemonstrationSet> demos = gw::LoadDemonstrations(path, doc_.world, &warning);
   if (!demos) return demos.error();
@@ -193,6 +245,7 @@ Status Workspace::OpenDemonstrations(const std::string& path) {
 }
 
 Status Workspace::SaveDemonstrations(const std::string& path) {
+  if (task_) return task_->SaveDemonstrations(path);
   gw::DemonstrationSet demos = doc_.demos;
   demos.scenario_digest = gw::Digest(doc_.world);
   if (Status s = gw::SaveDemonstrations(path, doc_.world, demos); !s) return s;
@@ -217,6 +270,7 @@ bool Workspace::Commit(const std::string& label, gw::Document before) {
 }
 
 bool Workspace::Undo() {
+  if (task_) return task_->Undo();
   const std::string label = history_.UndoLabel();
   if (!history_.Undo(&doc_)) return false;
   DocumentChanged();
@@ -225,6 +279,7 @@ bool Workspace::Undo() {
 }
 
 bool Workspace::Redo() {
+  if (task_) return task_->Redo();
   const std::string label = history_.RedoLabel();
   if (!history_.Redo(&doc_)) return false;
   DocumentChanged();
@@ -301,7 +356,12 @@ bool Workspace::WaitForPlan(double seconds) {
 }
 
 void Workspace::Update() {
+  if (task_ && task_->DocumentVersion() != task_version_) {
+    task_version_ = task_->DocumentVersion();
+    learning_.DocumentChanged(task_version_);
+  }
   learning_.Update();
+  if (task_) return;  // the gridworld's plan and layers wait until it is active again
   FollowLearner();
   plan_ = worker_.Latest();
   const uint64_t plan_id = plan_ ? plan_->request : 0;
@@ -558,6 +618,10 @@ void Workspace::SetPlaying(bool playing) {
 void Workspace::SetTimeline(float t) { timeline_ = std::clamp(t, 0.0f, std::max(0.0f, TimelineLength() - 1.0f)); }
 
 void Workspace::Tick(float dt) {
+  if (task_) {
+    task_->Tick(dt);
+    return;
+  }
   if (!playing_) return;
   timeline_ += dt * 6.0f;  // six cells a second: slow enough to follow on a projector
   if (timeline_ >= TimelineLength() - 1) {
@@ -644,7 +708,11 @@ std::string Workspace::WeightsSource() const {
 }
 
 Status Workspace::LearnRun() {
-  if (Status s = learning_.Run(doc_, mdp_, document_version_); !s) return s;
+  if (Status s = learning_.Run(Builder()); !s) return s;
+  if (task_) {
+    overlays_.learned_path = true;  // the planned behaviour of each iteration, over the world
+    return Status::Ok();
+  }
   if (learning_.scene_follows() && overlays_.fill == CellFill::kTerrain) {
     overlays_.fill = CellFill::kReward;  // what a teacher wants to see: the learned reward and its policy
     overlays_.arrows = true;
@@ -655,20 +723,24 @@ Status Workspace::LearnRun() {
 }
 
 Status Workspace::LearnStep() {
-  if (Status s = learning_.Step(doc_, mdp_, document_version_); !s) return s;
+  if (Status s = learning_.Step(Builder()); !s) return s;
+  if (task_) {
+    overlays_.learned_path = true;
+    return Status::Ok();
+  }
   applied_record_.reset();
   Update();
   return Status::Ok();
 }
 
 Status Workspace::LearnIterations(int n, double seconds) {
-  if (Status s = learning_.StepAndWait(n, seconds, doc_, mdp_, document_version_); !s) return s;
+  if (Status s = learning_.StepAndWait(n, seconds, Builder()); !s) return s;
   Update();
   return Status::Ok();
 }
 
 Status Workspace::Compare(const std::vector<std::string>& ids) {
-  return learning_.StartCompare(ids, doc_, mdp_, document_version_);
+  return learning_.StartCompare(ids, Builder());
 }
 
 Status Workspace::ExportIterations(const std::string& path) const {
@@ -682,12 +754,12 @@ Status Workspace::SaveLearningResult(const std::string& path) const {
   if (!run || !run->snapshot || learning_.records().empty()) return Error{"no learning result yet: run a learner first (Learn tab)"};
   learners::LearningRun out;
   out.algorithm = run->learner_id;
-  if (const learners::LearnerInfo* info = learners::FindLearner(run->learner_id))
+  if (const learners::LearnerInfo* info = learning_.Find(run->learner_id))
     out.options = learners::ParamsJson(*info, run->params);
-  out.scenario = doc_.world.name;
+  out.scenario = DocumentName();
   char digest[20];
   std::snprintf(digest, sizeof digest, "%016llx", static_cast<unsigned long long>(gw::Digest(doc_.world)));
-  out.scenario_digest = learning_.stale() ? "" : digest;
+  out.scenario_digest = learning_.stale() || task_ ? "" : digest;
   out.feature_names = run->feature_names;
   out.gamma = run->mdp ? run->mdp->gamma : 0.99;
   out.scaled = run->scaled;

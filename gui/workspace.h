@@ -18,6 +18,7 @@
 #include "gui/learning.h"
 #include "gui/plan_worker.h"
 #include "gui/render/camera.h"
+#include "gui/task_session.h"
 #include "tasks/gridworld/gridworld.h"
 #include "tasks/gridworld/gridworld_draw.h"
 #include "tasks/gridworld/gridworld_editor.h"
@@ -68,19 +69,43 @@ struct Preset {
 const std::vector<Preset>& Presets();
 
 /// See the file comment. UI thread only.
+///
+/// The active task: the gridworld is built in (task() is null); another task is a TaskSession the
+/// workspace owns, and then the document operations below (files, undo, dirty, presets, learning)
+/// go to it, while the gridworld's document waits unchanged underneath.
 class Workspace {
  public:
   Workspace();
+  ~Workspace();
+
+  // ---- the task ----
+  /// The active task other than the gridworld, or null.
+  TaskSession* task() const { return task_.get(); }
+  /// "gridworld" or the session's id.
+  std::string TaskId() const { return task_ ? task_->Id() : "gridworld"; }
+  /// Switches to `session` (null: back to the gridworld): the learner catalog becomes the task's,
+  /// the run is reset, the camera fits the new world.
+  void SetTask(std::unique_ptr<TaskSession> session);
+  /// The world's name: the gridworld's or the session's document.
+  std::string DocumentName() const { return task_ ? task_->DocumentName() : doc_.world.name; }
+  bool CanUndo() const { return task_ ? task_->CanUndo() : history_.CanUndo(); }
+  bool CanRedo() const { return task_ ? task_->CanRedo() : history_.CanRedo(); }
+  std::string UndoLabel() const { return task_ ? task_->UndoLabel() : history_.UndoLabel(); }
+  std::string RedoLabel() const { return task_ ? task_->RedoLabel() : history_.RedoLabel(); }
+  /// The active document is unsaved, or the gridworld's is (it stays while another task is active).
+  bool AnythingUnsaved() const { return Dirty() || history_.Revision() != saved_revision_; }
+  /// The active task's presets (File ▸ New).
+  std::vector<Preset> TaskPresets() const;
 
   // ---- document and files ----
   const gw::Document& doc() const { return doc_; }
   const gw::GridWorld& world() const { return doc_.world; }
   const gw::EditHistory& history() const { return history_; }
   /// True when the document differs from what was last opened or saved.
-  bool Dirty() const { return history_.Revision() != saved_revision_; }
+  bool Dirty() const { return task_ ? task_->Dirty() : history_.Revision() != saved_revision_; }
   /// The scenario file the document came from or was saved to ("" for a preset never saved).
-  const std::string& path() const { return path_; }
-  const std::string& demos_path() const { return demos_path_; }
+  std::string path() const { return task_ ? task_->Path() : path_; }
+  std::string demos_path() const { return task_ ? task_->DemonstrationsPath() : demos_path_; }
   /// Replaces the document by a preset (toy-navigation, abbeel-ng-32, abbeel-ng-128, empty).
   Status OpenPreset(const std::string& id);
   /// Loads a scenario; on failure the current document is kept and the error is returned.
@@ -235,6 +260,10 @@ class Workspace {
   void UserSetWeights();
   void RememberRecent(const std::string& path);
   void Reset(gw::Document doc, std::string path);
+  RunBuilder Builder();
+
+  std::unique_ptr<TaskSession> task_;
+  uint64_t task_version_ = 0;  // the session's DocumentVersion() Learning last heard of
 
   gw::Document doc_;
   gw::EditHistory history_;

@@ -115,8 +115,8 @@ class LearnerView final : public View {
   void ShowChooser(ViewContext& ctx, Learning& L) {
     ImGui::SetNextItemWidth(-1);
     if (ImGui::BeginCombo("##learner", L.info().label.c_str())) {
-      for (const ln::LearnerInfo& info : ln::Learners()) {
-        const bool tabular_ok = !info.needs_tabular || ctx.ws.mdp();
+      for (const ln::LearnerInfo& info : L.catalog()) {
+        const bool tabular_ok = !info.needs_tabular || (ctx.ws.mdp() && !ctx.ws.task());
         if (!tabular_ok) ImGui::BeginDisabled();
         if (ImGui::Selectable(info.label.c_str(), info.id == L.info().id)) (void)L.SelectLearner(info.id);
         if (!tabular_ok) ImGui::EndDisabled();
@@ -286,10 +286,10 @@ class LearnerView final : public View {
 
   void ShowCompare(ViewContext& ctx, Learning& L) {
     Workspace& ws = ctx.ws;
-    const auto& all = ln::Learners();
+    const auto& all = L.catalog();
     if (compare_pick_.size() != all.size()) {
       compare_pick_.assign(all.size(), false);
-      compare_pick_[0] = compare_pick_[1] = true;  // max-margin and projection
+      for (size_t i = 0; i < std::min<size_t>(2, all.size()); ++i) compare_pick_[i] = true;  // max-margin and projection
     }
     // the boxes show what the comparison below ran (a script or an earlier click may have chosen)
     if (!L.compare().empty() && L.compare().data() != synced_compare_) {

@@ -10,6 +10,7 @@
 #include <cstdio>
 
 #include "gui/learning.h"
+#include "gui/platform/keys.h"
 #include "gui/views/learning_plots.h"
 #include "gui/views/view.h"
 
@@ -202,10 +203,99 @@ void DrawTeachBanner(const ViewContext& ctx, const ImVec2& lo, const ImVec2& hi,
   if (large) ImGui::PopFont();
 }
 
+// The keys a task session gets this frame (TaskSession::Keys): none while a text field or a popup
+// has the keyboard
+KeyInput TaskKeys() {
+  KeyInput k;
+  const ImGuiIO& io = ImGui::GetIO();
+  if (io.WantTextInput || ImGui::IsPopupOpen("", ImGuiPopupFlags_AnyPopupId | ImGuiPopupFlags_AnyPopupLevel)) return k;
+  k.shift = io.KeyShift;
+  k.ctrl = io.KeyCtrl;
+  if (k.ctrl) return k;  // Ctrl+… is the workbench's
+  k.up = ImGui::IsKeyDown(keys::kUp) || ImGui::IsKeyDown('W');
+  k.down = ImGui::IsKeyDown(keys::kDown) || ImGui::IsKeyDown('S');
+  k.left = ImGui::IsKeyDown(keys::kLeft) || ImGui::IsKeyDown('A');
+  k.right = ImGui::IsKeyDown(keys::kRight) || ImGui::IsKeyDown('D');
+  static const int kOthers[] = {keys::kEnter, keys::kKeypadEnter, keys::kEscape, keys::kBackspace, keys::kDelete,
+                                keys::kSpace, keys::kTab, keys::kUp, keys::kDown, keys::kLeft, keys::kRight};
+  for (int key = 'A'; key <= 'Z'; ++key)
+    if (key != 'L' && key != 'K' && ImGui::IsKeyPressed(key, true)) k.pressed.push_back(key);
+  for (int key = '1'; key <= '9'; ++key)
+    if (ImGui::IsKeyPressed(key, true)) k.pressed.push_back(key);
+  for (int key : kOthers)
+    if (ImGui::IsKeyPressed(key, true)) k.pressed.push_back(key);
+  return k;
+}
+
 }  // namespace
+
+void SceneView::ShowTask(ViewContext& ctx, TaskSession& task) {
+  Workspace& ws = ctx.ws;
+  ImGuiIO& io = ImGui::GetIO();
+  const ImVec2 pos = ImGui::GetCursorScreenPos();
+  ImVec2 size = ImGui::GetContentRegionAvail();
+  size.x = std::max(size.x, 50.0f);
+  size.y = std::max(size.y, 50.0f);
+  Camera2D& camera = ws.camera();
+  camera.viewport = {pos.x, pos.y, size.x, size.y};
+  const float font = ImGui::GetFontSize();
+  const bool teach = ws.learning().teach();
+  if (ws.TakeFitRequest() || !fitted_ || teach != fitted_teach_) {
+    const float side = font * 0.8f;
+    const float banner = teach ? std::round(std::round(font * 1.3f) * 1.2f) * 2.0f + font * 0.5f + 6.0f : 0.0f;
+    const auto [lo, hi] = task.Bounds();
+    camera.FitWithMargins(lo, hi, side, font * 2.2f + banner, side, font * 1.2f);
+    fitted_ = true;
+    fitted_teach_ = teach;
+  }
+  ImGui::InvisibleButton("scene", size,
+                         ImGuiButtonFlags_MouseButtonLeft | ImGuiButtonFlags_MouseButtonRight |
+                             ImGuiButtonFlags_MouseButtonMiddle);
+  const bool hovered = ImGui::IsItemHovered();
+  const bool active = ImGui::IsItemActive();
+  const Vec2 mouse_world = camera.ScreenToWorld({io.MousePos.x, io.MousePos.y});
+  const KeyInput keys = TaskKeys();
+  task.Hover(hovered ? std::optional<Vec2>(mouse_world) : std::nullopt);
+  if (active && (ImGui::IsMouseDragging(ImGuiMouseButton_Right, 0.0f) || ImGui::IsMouseDragging(ImGuiMouseButton_Middle, 0.0f)))
+    camera.Pan(io.MouseDelta.x, io.MouseDelta.y);
+  if (hovered && io.MouseWheel != 0.0f) camera.ZoomAt({io.MousePos.x, io.MousePos.y}, std::pow(1.2f, io.MouseWheel));
+  if (hovered && ImGui::IsMouseClicked(ImGuiMouseButton_Left)) {
+    left_down_ = true;
+    task.PointerDown(mouse_world, keys);
+  } else if (left_down_ && ImGui::IsMouseDown(ImGuiMouseButton_Left)) {
+    task.PointerDrag(mouse_world, keys);
+  }
+  if (left_down_ && !ImGui::IsMouseDown(ImGuiMouseButton_Left)) {
+    left_down_ = false;
+    task.PointerUp(mouse_world, keys);
+  }
+  task.Keys(keys, io.DeltaTime);
+
+  ImDrawList* dl = ImGui::GetWindowDrawList();
+  const ImVec2 hi(pos.x + size.x, pos.y + size.y);
+  dl->PushClipRect(pos, hi, true);
+  scene_list_.Clear();
+  task.Draw(&scene_list_);
+  const Learning& L = ws.learning();
+  if (ws.overlays().learned_path && L.run() && L.run()->document_version == task.DocumentVersion()) {
+    if (RecordPtr record = L.SelectedRecord()) task.DrawLearned(*L.run(), record, &scene_list_);
+  }
+  ctx.renderer.Draw(scene_list_, camera, dl);
+  const std::string caption = task.Caption();
+  const ImVec2 cs = ImGui::CalcTextSize(caption.c_str());
+  dl->AddRectFilled(ImVec2(pos.x + 6, pos.y + 4), ImVec2(pos.x + 14 + cs.x, pos.y + 8 + cs.y),
+                    ImGui::GetColorU32(ImGuiCol_WindowBg, 0.85f), 4.0f);
+  dl->AddText(ImVec2(pos.x + 10, pos.y + 6), ImGui::GetColorU32(ImGuiCol_Text), caption.c_str());
+  DrawTeachBanner(ctx, pos, hi, pos.y + 8 + cs.y + 6);
+  dl->PopClipRect();
+}
 
 void SceneView::Show(ViewContext& ctx) {
   Workspace& ws = ctx.ws;
+  if (TaskSession* task = ws.task()) {
+    ShowTask(ctx, *task);
+    return;
+  }
   const gw::GridWorld& world = ws.world();
   ImGuiIO& io = ImGui::GetIO();
   const ImVec2 pos = ImGui::GetCursorScreenPos();

@@ -51,6 +51,8 @@ class SceneView {
   void Show(ViewContext& ctx);
 
  private:
+  void ShowTask(ViewContext& ctx, TaskSession& task);  // a task other than the gridworld
+  engine::DrawList scene_list_;  // the task's drawing this frame (kept: its buffers are reused)
   bool left_down_ = false;
   bool fitted_ = false;
   bool fitted_teach_ = false;  // fitted with room for Teach's banner

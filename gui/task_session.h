@@ -1,0 +1,136 @@
+#pragma once
+// A task other than the built-in gridworld, as the workbench drives it (DESIGN.md: tasks/ own
+// their worlds; gui/ shows them): its document (world + demonstrations) with undo and files, the
+// scene it draws onto an engine::DrawList, the mouse and keyboard input of its tools, its side-panel
+// tabs (gui/task_registry.h) and the learning runs it builds for the shared Learn tab.
+//
+// The session itself calls no ImGui and no GL: the scene view hands it pointer events in world
+// coordinates and the keys held this frame, so the same session is driven by a person, a script
+// or a unit test. UI thread only; learner threads are reached through the runs it builds.
+
+#include <array>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "engine/draw_list.h"
+#include "engine/json_io.h"
+#include "engine/learners/registry.h"
+#include "engine/result.h"
+#include "gui/learning.h"
+
+namespace apprentice::gui {
+
+/// The keys the scene passes to a session each frame (only while no text field has the keyboard
+/// and no popup is open): the arrows (or W/S/A/D) held now, and the keys pressed this frame (with
+/// repeats). L, K, 0, F1 and Ctrl+… stay the workbench's (learn, step, fit, help, files, undo).
+struct KeyInput {
+  bool up = false, down = false, left = false, right = false;  ///< arrows or W/S/A/D
+  bool shift = false, ctrl = false;
+  std::vector<int> pressed;  ///< key indices of gui/platform/keys.h ('A'..'Z', keys::kEnter, ...)
+  bool Pressed(int key) const {
+    for (int k : pressed)
+      if (k == key) return true;
+    return false;
+  }
+};
+
+/// How a script's file arguments resolve: inputs against the script's folder, outputs into its
+/// output folder.
+struct CommandPaths {
+  std::function<std::string(const std::string&)> input;
+  std::function<std::string(const std::string&)> output;
+};
+
+/// One entry of File ▸ New for a task: id (scripts: `open preset ID`) and label (menu).
+struct TaskPreset {
+  std::string id;
+  std::string label;
+};
+
+/// See the file comment.
+class TaskSession {
+ public:
+  virtual ~TaskSession() = default;
+
+  /// "parking-lot", "terrain" (scripts: `task ID`).
+  virtual std::string Id() const = 0;
+
+  // ---- document and files ----
+  /// The world's name (window title, caption, default file names).
+  virtual std::string DocumentName() const = 0;
+  /// True when the document differs from what was last opened or saved.
+  virtual bool Dirty() const = 0;
+  /// The world file the document came from or was saved to ("" for a preset never saved).
+  virtual std::string Path() const = 0;
+  virtual std::string DemonstrationsPath() const = 0;
+  virtual std::vector<TaskPreset> Presets() const = 0;
+  /// Each of these fails with a message naming the file and what is wrong, and then keeps the
+  /// current document; saves are atomic.
+  virtual Status OpenPreset(const std::string& id) = 0;
+  virtual Status Open(const std::string& path) = 0;
+  virtual Status Save(const std::string& path) = 0;
+  virtual Status OpenDemonstrations(const std::string& path) = 0;
+  virtual Status SaveDemonstrations(const std::string& path) = 0;
+  virtual bool CanUndo() const = 0;
+  virtual bool CanRedo() const = 0;
+  virtual std::string UndoLabel() const = 0;
+  virtual std::string RedoLabel() const = 0;
+  virtual bool Undo() = 0;
+  virtual bool Redo() = 0;
+  /// Increments whenever the world or the demonstrations change; a learning run built from an
+  /// older version is stopped and marked stale (Learning::DocumentChanged).
+  virtual uint64_t DocumentVersion() const = 0;
+
+  // ---- the scene ----
+  /// The world box the camera fits: {lo, hi} in world units.
+  virtual std::array<engine::Vec2, 2> Bounds() const = 0;
+  /// Everything the scene shows except the learned behaviour (the world, demonstrations, the
+  /// car or robot, tool previews). Called every frame: cache what does not change.
+  virtual void Draw(engine::DrawList* out) = 0;
+  /// The learned behaviour at the timeline's iteration `record` of `run` (the planned path of
+  /// that iteration's weights): drawn when View ▸ "learned path" is on and the run is current.
+  virtual void DrawLearned(const LearnerRun& run, const RecordPtr& record, engine::DrawList* out) {
+    (void)run, (void)record, (void)out;
+  }
+  /// One line over the scene: "training · 40×30 m · nice demonstrations".
+  virtual std::string Caption() const = 0;
+  /// The status bar's left part: what is under the pointer, the tool.
+  virtual std::string StatusText() const = 0;
+
+  // ---- input: world coordinates; the scene view calls these ----
+  virtual void PointerDown(engine::Vec2 p, const KeyInput& keys) = 0;
+  virtual void PointerDrag(engine::Vec2 p, const KeyInput& keys) = 0;
+  virtual void PointerUp(engine::Vec2 p, const KeyInput& keys) = 0;
+  /// The pointer over the scene (nullopt: elsewhere).
+  virtual void Hover(std::optional<engine::Vec2> p) = 0;
+  /// The keys this frame (while the scene may take them) and the frame's time step.
+  virtual void Keys(const KeyInput& keys, double dt) = 0;
+  /// Every frame, keys or not: simulation, replay, animation.
+  virtual void Tick(double dt) = 0;
+  /// Rows of the keyboard-shortcut overlay (F1): {"← ↑ → ↓", "drive"}, … (the workbench adds its
+  /// own: L/K, zoom and pan, undo, files, text size).
+  virtual std::vector<std::pair<std::string, std::string>> KeyHelp() const { return {}; }
+
+  // ---- learning ----
+  /// The learners the Learn tab offers (the first is the default).
+  virtual std::vector<learners::LearnerInfo> Learners() const = 0;
+  /// Builds a run of learner `info` with `params` on the current document (not started), with
+  /// run->document_version = DocumentVersion(); fails with a message a teacher can act on (no
+  /// demonstrations, a goal the planner cannot reach, …).
+  virtual Result<BuiltRun> BuildRun(const learners::LearnerInfo& info, const learners::ParamValues& params) = 0;
+
+  // ---- scripts and the report ----
+  /// A script command of this task (docs/workbench.md), tried before the general ones: nullopt
+  /// when `words` is not one of its commands. Commands that need frames to pass return and let
+  /// the script's own `frames N` run them.
+  virtual std::optional<Status> Command(const std::vector<std::string>& words, const CommandPaths& paths) = 0;
+  /// This task's section of report.json.
+  virtual engine::Json Report() const = 0;
+};
+
+}  // namespace apprentice::gui
