@@ -276,22 +276,6 @@ void App::BuildUi() {
 
 void App::ShowMenuBar() {
   if (!ImGui::BeginMainMenuBar()) return;
-  if (ImGui::BeginMenu("Task")) {
-    for (const TaskInfo& t : Tasks()) {
-      if (ImGui::MenuItem(t.label.c_str(), nullptr, t.id == ws_.TaskId())) {
-        const std::string id = t.id;
-        // leaving a task other than the gridworld drops its session (the gridworld's document stays)
-        auto go = [this, id] {
-          if (Status s = SwitchTask(id); !s) ReportError(s.error().message);
-        };
-        if (ws_.task() && ws_.Dirty() && id != ws_.TaskId())
-          ConfirmDiscard("switch to " + t.label, go);
-        else
-          deferred_.push_back(go);
-      }
-    }
-    ImGui::EndMenu();
-  }
   if (ImGui::BeginMenu("File")) {
     if (ImGui::BeginMenu("New from preset")) {
       for (const Preset& p : ws_.TaskPresets()) {
@@ -373,6 +357,22 @@ void App::ShowMenuBar() {
     if (ImGui::MenuItem("Dark theme", nullptr, settings_.dark)) settings_.dark = !settings_.dark;
     if (ImGui::MenuItem("Larger text", "Ctrl+=")) settings_.font_scale = std::min(2.0f, settings_.font_scale + 0.25f);
     if (ImGui::MenuItem("Smaller text", "Ctrl+-")) settings_.font_scale = std::max(0.75f, settings_.font_scale - 0.25f);
+    ImGui::EndMenu();
+  }
+  if (ImGui::BeginMenu("Task")) {
+    for (const TaskInfo& t : Tasks()) {
+      if (ImGui::MenuItem(t.label.c_str(), nullptr, t.id == ws_.TaskId())) {
+        const std::string id = t.id;
+        // leaving a task other than the gridworld drops its session (the gridworld's document stays)
+        auto go = [this, id] {
+          if (Status s = SwitchTask(id); !s) ReportError(s.error().message);
+        };
+        if (ws_.task() && ws_.Dirty() && id != ws_.TaskId())
+          ConfirmDiscard("switch to " + t.label, go);
+        else
+          deferred_.push_back(go);
+      }
+    }
     ImGui::EndMenu();
   }
   if (ImGui::BeginMenu("Help")) {

@@ -735,6 +735,7 @@ Status Workspace::LearnStep() {
 
 Status Workspace::LearnIterations(int n, double seconds) {
   if (Status s = learning_.StepAndWait(n, seconds, Builder()); !s) return s;
+  if (task_) overlays_.learned_path = true;
   Update();
   return Status::Ok();
 }

@@ -1,6 +1,7 @@
 # Workbench tests. Unit tests need no GL; the headless and window tests run the real executable
 # (EGL off-screen, and GLFW under xvfb-run) and compare screenshots with tests/golden/*.png.
-add_executable(gui_unit_tests editor_test.cpp gui_unit_test.cpp views_smoke_test.cpp learning_test.cpp)
+add_executable(gui_unit_tests editor_test.cpp gui_unit_test.cpp views_smoke_test.cpp learning_test.cpp
+  task_session_test.cpp)
 target_link_libraries(gui_unit_tests PRIVATE apprentice_gui PkgConfig::IMGUI GTest::gtest_main)
 # the learning plots' mathematics (no GL)
 target_sources(gui_unit_tests PRIVATE plot_math_test.cpp)

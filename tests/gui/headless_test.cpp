@@ -266,6 +266,15 @@ TEST(Scripts, EditUndoRedoSave) {
   EXPECT_EQ(saved->starts.size(), 2u);
 }
 
+TEST(Scripts, SwitchingTasksKeepsTheGridworld) {
+  const RunResult r = RunScript("tasks.txt", "tasks");
+  ASSERT_EQ(r.rc, 0) << r.stderr_text;
+  EXPECT_EQ(r.report["task"], "gridworld");
+  // the brush stroke on the toy world (path → rocks at (1, 1)) is still there after the visits
+  EXPECT_EQ(r.report["world"]["terrain_counts"]["rocks"], 16 + 1);
+  EXPECT_TRUE(r.report["dirty"].get<bool>());
+}
+
 TEST(Scripts, DemonstrateAndReplan) {
   const RunResult r = RunScript("demo.txt", "demo");
   ASSERT_EQ(r.rc, 0) << r.stderr_text;
