@@ -575,11 +575,12 @@ void TerrainSession::Draw(engine::DrawList* out) {
   out->segments.insert(out->segments.end(), field_cache_.segments.begin(), field_cache_.segments.end());
   out->polylines.insert(out->polylines.end(), field_cache_.polylines.begin(), field_cache_.polylines.end());
 
-  const float r_foot = static_cast<float>(0.015 / map_.cell_size);
+  // footholds 3 cm across: readable on a projected 5 m board
+  const float r_foot = static_cast<float>(0.03 / map_.cell_size);
   // the demonstration: body path, and each label's nominal (white) → chosen (orange) foothold
   if (show_demo_ && !labeling_ && !demo_.body_path.empty()) {
     tr::DrawBodyPath(map_, demo_.body_path, PackRgba(255, 60, 200), out);
-    for (const tr::Point& p : demo_.body_path) out->discs.push_back({ToWorld(p), 1.6f, PackRgba(255, 60, 200), PackRgba(0, 0, 0), 1.0f});
+    for (const tr::Point& p : demo_.body_path) out->discs.push_back({ToWorld(p), 2.2f, PackRgba(255, 60, 200), PackRgba(0, 0, 0), 1.0f});
     for (const tr::FootstepLabel& l : demo_.labels) {
       const Vec2 n{l.nominal.i + 0.5f, l.nominal.j + 0.5f}, c{l.chosen.i + 0.5f, l.chosen.j + 0.5f};
       out->segments.push_back({n, c, PackRgba(0, 0, 0), 2.0f});
@@ -620,6 +621,12 @@ void TerrainSession::Draw(engine::DrawList* out) {
     if (c.map_version == map_version_ && model_ && model_version_ == map_version_) {
       const size_t n = c.execution.steps.size();
       const size_t k = n == 0 ? 0 : std::min(n - 1, static_cast<size_t>(c.position));
+      // the footholds so far, large enough to count the bad ones (red) from the back of a room
+      for (size_t j = 0; j <= k && j < n; ++j) {
+        const tr::ExecutedStep& ex = c.execution.steps[j];
+        out->discs.push_back({{ex.foot.i + 0.5f, ex.foot.j + 0.5f}, r_foot * 0.8f,
+                              ex.verdict.bad ? PackRgba(230, 30, 30) : PackRgba(60, 140, 255), PackRgba(0, 0, 0), 1.0f});
+      }
       tr::DrawExecution(*model_, q_, c.execution, k, out);
     }
   }
@@ -665,11 +672,10 @@ void TerrainSession::DrawLearned(const LearnerRun& run, const RecordPtr& record,
 std::string TerrainSession::Caption() const {
   const auto [lo, hi] = map_.Range();
   std::string s = map_.name + " · " + Fixed(map_.WidthMetres()) + " × " + Fixed(map_.HeightMetres()) + " m · " +
-                  std::to_string(map_.width) + " × " + std::to_string(map_.height) + " cells of " +
-                  Fixed(map_.cell_size * 100, 0) + " cm · heights " + Fixed(lo) + " to " + Fixed(hi) + " m";
-  if (!demo_.body_path.empty())
-    s += " · path of " + std::to_string(demo_.body_path.size()) + " waypoints, " + std::to_string(demo_.labels.size()) + " labels";
-  if (labeling_) s += " · " + LabelCounter();
+                  std::to_string(map_.width) + " × " + std::to_string(map_.height) + " cells";
+  if (labeling_) return s + " · " + LabelCounter();
+  s += " · heights " + Fixed(lo) + " to " + Fixed(hi) + " m";
+  if (!demo_.body_path.empty()) s += " · " + std::to_string(demo_.labels.size()) + " labels";
   return s;
 }
 
@@ -765,8 +771,8 @@ std::vector<ln::LearnerInfo> TerrainSession::Learners() const {
     return p;
   };
   return {
-      {"hal", "HAL: body path + footsteps (Kolter et al. 2007)",
-       "One weight vector under both the body-path and the footstep max-margin constraints.", params(150), false},
+      {"hal", "HAL: body path + footsteps",
+       "Kolter, Abbeel & Ng 2007: one weight vector under both the body-path and the footstep max-margin constraints.", params(150), false},
       {"hal-footsteps", "HAL: footstep labels only", "The footstep constraints alone (C_b = 0).", params(150), false},
       {"hal-body", "HAL: body path only", "The body-path constraints alone (C_f = 0), as Maximum Margin Planning.",
        params(150), false},
@@ -862,7 +868,8 @@ Status TerrainSession::CompareCrossings() {
   std::string name;
   const Eigen::VectorXd learned = LearnedWeights(&name);
   std::vector<std::pair<std::string, Eigen::VectorXd>> sets;
-  if (learned.size() == tr::kNumWeights) sets.push_back({name, learned});
+  const LearnedBox::Value v = learned_->Get();
+  if (learned.size() == tr::kNumWeights) sets.push_back({"learned (" + v.learner + ")", learned});
   sets.push_back({"flat", tr::FlatWeights()});
   auto model = Model();
   comparison_.clear();
@@ -909,7 +916,7 @@ std::string TerrainSession::CrossingResult() const {
   s = e.success ? "crossed" : "failed";
   s += ": " + std::string(e.fell ? "fell" : "no fall") + ", " + std::to_string(e.bad_footholds) + " bad foothold" +
        (e.bad_footholds == 1 ? "" : "s") + " (2 allowed), " + std::to_string(e.steps.size()) + " steps";
-  if (!e.success && !e.failure.empty()) s += " — " + e.failure;
+  if (e.fell && !e.failure.empty()) s += " — " + e.failure;  // where it fell
   return s;
 }
 

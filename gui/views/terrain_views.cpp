@@ -64,7 +64,7 @@ class EditView final : public TerrainView {
   PanelTab Tab() const override { return PanelTab::kEdit; }
   void ShowTerrain(ViewContext& ctx, TerrainSession& s) override {
     const float third = (ImGui::GetContentRegionAvail().x - 2 * ImGui::GetStyle().ItemSpacing.x) / 3.0f;
-    Heading("Brushes (drag on the terrain: one undo step per drag)");
+    Heading("Brushes (a drag is one undo step)");
     struct B {
       TerrainTool t;
       const char* label;
@@ -111,7 +111,7 @@ class EditView final : public TerrainView {
     ImGui::RadioButton("along x (east)", &p.direction, 0);
     ImGui::SameLine();
     ImGui::RadioButton("along y (north)", &p.direction, 1);
-    if (ImGui::SliderFloat("rock radius (cm)", &prad, 2, 50, "%.0f")) p.radius = prad / 100.0;
+    if (ImGui::SliderFloat("rock radius", &prad, 2, 50, "%.0f")) p.radius = prad / 100.0;
 
     Heading("Display");
     ImGui::Checkbox("Contour lines (C)", &s.contours());
@@ -135,8 +135,7 @@ class EditView final : public TerrainView {
       else ctxless_error_.clear();
     }
     if (!ctxless_error_.empty()) ImGui::TextColored(kBad, "%s", ctxless_error_.c_str());
-    ImGui::TextWrapped("JSON terrains: File ▸ Open / Save. 16-bit grayscale, square images only; the height range is in "
-                       "the PNG's text chunk.");
+    ImGui::TextWrapped("JSON terrains: File ▸ Open / Save. PNG: 16-bit grayscale, square.");
   }
 
  private:
@@ -158,7 +157,8 @@ class DemonstrateView final : public TerrainView {
     for (size_t k = 1; k < d.body_path.size(); ++k)
       length += std::hypot(d.body_path[k].x - d.body_path[k - 1].x, d.body_path[k].y - d.body_path[k - 1].y);
     ImGui::Text("%zu waypoints · %.2f m", d.body_path.size(), length);
-    if (ImGui::Button("Remove last (Backspace)", ImVec2(half, 0))) s.RemoveLastWaypoint();
+    if (ImGui::Button("Remove last", ImVec2(half, 0))) s.RemoveLastWaypoint();
+    Tooltip("Backspace (with the Path tool)");
     ImGui::SameLine();
     if (ImGui::Button("Clear path", ImVec2(half, 0))) s.ClearPath();
 
@@ -178,13 +178,18 @@ class DemonstrateView final : public TerrainView {
       ImGui::TextWrapped("%s", s.LabelCounter().c_str());
       if (large) ImGui::PopFont();
       const float quarter = (ImGui::GetContentRegionAvail().x - 3 * ImGui::GetStyle().ItemSpacing.x) / 4.0f;
-      if (ImGui::Button("Skip (N)", ImVec2(quarter, 0))) s.SkipStep();
+      if (ImGui::Button("Skip", ImVec2(quarter, 0))) s.SkipStep();
+      Tooltip("N: leave this step unlabelled");
       ImGui::SameLine();
-      if (ImGui::Button("Undo (Bksp)", ImVec2(quarter, 0))) s.UnlabelStep();
+      if (ImGui::Button("Undo", ImVec2(quarter, 0))) s.UnlabelStep();
+      Tooltip("Backspace: back one step, dropping its label");
       ImGui::SameLine();
-      if (ImGui::Button("Finish (Enter)", ImVec2(quarter, 0))) (void)s.FinishLabelling();
+      if (ImGui::Button("Finish", ImVec2(quarter, 0))) (void)s.FinishLabelling();
+      Tooltip("Enter: store the labels in the document (one undo step)");
       ImGui::SameLine();
       if (ImGui::Button("Cancel", ImVec2(quarter, 0))) s.CancelLabelling();
+      Tooltip("Esc: drop the labels made here");
+      ImGui::TextDisabled("keys: N skip · Backspace undo · Enter finish");
       ImGui::TextWrapped("Click the best foothold inside the yellow square (the white ring is the nominal foot). "
                          "Label the difficult steps; skip the easy ones.");
     }
@@ -289,7 +294,7 @@ class ProfileView final : public TerrainView {
       lo = std::min(lo, samples[k].height), hi = std::max(hi, samples[k].height);
       climb += std::max(0.0, samples[k].height - samples[k - 1].height);
     }
-    ImGui::Text("%.2f m long · heights %.2f to %.2f m · total climb %.2f m", samples.back().distance, lo, hi, climb);
+    ImGui::TextWrapped("%.2f m long · heights %.2f to %.2f m · total climb %.2f m", samples.back().distance, lo, hi, climb);
   }
 };
 
@@ -332,40 +337,25 @@ class CrossView final : public TerrainView {
       ImGui::SetNextItemWidth(half);
       ImGui::SliderInt("evaluation pair", &pair_, 0, 4);
       Tooltip("The evaluation's start/goal pairs: west edge to east edge at five heights.");
-      ImGui::SameLine();
-      ToolButton(s, TerrainTool::kCross, "Click them (X)", -1, "Click the start, then the goal.");
+      ToolButton(s, TerrainTool::kCross, "Or click a start and a goal (X)", -1, "Click the start, then the goal.");
     }
-    if (ImGui::Button("Cross with the learned weights", ImVec2(half, 0))) {
+    if (ImGui::Button("Cross with the learned weights", ImVec2(-1, 0))) {
       if (Status st = s.Cross(true, pair_); !st) ctx.ws.Say(st.error().message, true);
     }
-    ImGui::SameLine();
-    if (ImGui::Button("Cross with flat weights", ImVec2(half, 0))) {
+    if (ImGui::Button("Cross with flat weights (for comparison)", ImVec2(-1, 0))) {
       if (Status st = s.Cross(false, pair_); !st) ctx.ws.Say(st.error().message, true);
     }
     Tooltip("Flat: cost = length (straight line), footholds all equal (the nominal one).");
-
-    if (const auto& c = s.crossing()) {
-      Heading("The crossing");
-      ImGui::TextWrapped("%s on %s", c->weights_name.c_str(), s.map().name.c_str());
-      if (!s.CrossingCurrent()) ImGui::TextDisabled("(planned on an earlier version of this terrain: cross again)");
-      ImGui::PushStyleColor(ImGuiCol_Text, c->execution.success ? kGood : kBad);
-      ImGui::TextWrapped("%s", s.CrossingResult().c_str());
-      ImGui::PopStyleColor();
-      if (ImGui::Button(c->playing ? "Pause (Space)" : "Play (Space)", ImVec2(half * 0.6f, 0))) s.SetCrossingPlaying(!c->playing);
-      ImGui::SameLine();
-      ImGui::SetNextItemWidth(-1);
-      int k = static_cast<int>(c->position);
-      if (ImGui::SliderInt("##step", &k, 0, static_cast<int>(c->execution.steps.size()), "step %d")) s.SetCrossingPosition(k);
-    }
 
     Heading("Every evaluation pair on this terrain");
     if (ImGui::Button("Compare learned and flat (5 crossings each)", ImVec2(-1, 0))) (void)s.CompareCrossings();
     if (!s.comparison().empty() &&
         ImGui::BeginTable("cmp", 4, ImGuiTableFlags_Borders | ImGuiTableFlags_RowBg | ImGuiTableFlags_SizingStretchProp)) {
-      ImGui::TableSetupColumn("weights", ImGuiTableColumnFlags_WidthStretch, 3.0f);
-      ImGui::TableSetupColumn("crossed");
-      ImGui::TableSetupColumn("bad feet");
-      ImGui::TableSetupColumn("falls");
+      const float num = ImGui::CalcTextSize("crossed ").x;
+      ImGui::TableSetupColumn("weights", ImGuiTableColumnFlags_WidthStretch);
+      ImGui::TableSetupColumn("crossed", ImGuiTableColumnFlags_WidthFixed, num);
+      ImGui::TableSetupColumn("bad", ImGuiTableColumnFlags_WidthFixed, num * 0.6f);
+      ImGui::TableSetupColumn("falls", ImGuiTableColumnFlags_WidthFixed, num * 0.7f);
       ImGui::TableHeadersRow();
       for (const CrossingSummary& r : s.comparison()) {
         ImGui::TableNextRow();
@@ -380,6 +370,20 @@ class CrossView final : public TerrainView {
       }
       ImGui::EndTable();
     }
+    if (const auto& c = s.crossing()) {
+      Heading("The crossing");
+      ImGui::TextWrapped("%s on %s", c->weights_name.c_str(), s.map().name.c_str());
+      if (!s.CrossingCurrent()) ImGui::TextDisabled("(planned on an earlier version of this terrain: cross again)");
+      ImGui::PushStyleColor(ImGuiCol_Text, c->execution.success ? kGood : kBad);
+      ImGui::TextWrapped("%s", s.CrossingResult().c_str());
+      ImGui::PopStyleColor();
+      if (ImGui::Button(c->playing ? "Pause (Space)" : "Play (Space)", ImVec2(half * 0.6f, 0))) s.SetCrossingPlaying(!c->playing);
+      ImGui::SameLine();
+      ImGui::SetNextItemWidth(-1);
+      int k = static_cast<int>(c->position);
+      if (ImGui::SliderInt("##step", &k, 0, static_cast<int>(c->execution.steps.size()), "step %d")) s.SetCrossingPosition(k);
+    }
+
     if (have) {
       Heading("The learned weights (and the flat ones)");
       WeightBars("terrain-w", tr::FeatureNames(), learned.weights, tr::FlatWeights(), 190.0f, "learned", "flat");
