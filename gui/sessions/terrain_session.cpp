@@ -675,7 +675,8 @@ std::string TerrainSession::Caption() const {
                   std::to_string(map_.width) + " × " + std::to_string(map_.height) + " cells";
   if (labeling_) return s + " · " + LabelCounter();
   s += " · heights " + Fixed(lo) + " to " + Fixed(hi) + " m";
-  if (!demo_.body_path.empty()) s += " · " + std::to_string(demo_.labels.size()) + " labels";
+  if (!demo_.body_path.empty())
+    s += " · " + std::to_string(demo_.labels.size()) + (demo_.labels.size() == 1 ? " label" : " labels");
   return s;
 }
 

@@ -280,6 +280,30 @@ TEST(TerrainSession, LearnedWeightsCrossATestTerrainTheFlatWeightsFailOn) {
   EXPECT_EQ(report["crossing"]["weights"], "flat");
 }
 
+TEST(TerrainSession, TheCrossToolTakesAClickedStartAndGoal) {
+  TerrainSession s;
+  ASSERT_TRUE(s.OpenPreset("test-stairs"));
+  s.SetTool(TerrainTool::kCross);
+  s.PointerDownMetres({0.4, 1.0});
+  s.PointerUpMetres({0.4, 1.0});
+  s.PointerDownMetres({4.7, 4.0});
+  s.PointerUpMetres({4.7, 4.0});
+  ASSERT_TRUE(s.cross_start() && s.cross_goal());
+  ASSERT_TRUE(s.Cross(false));
+  EXPECT_NEAR(s.crossing()->start.x, 0.4, 1e-9);
+  EXPECT_NEAR(s.crossing()->goal.y, 4.0, 1e-9);
+  ASSERT_TRUE(s.crossing()->execution.planned);
+  s.FinishCrossingAnimation();
+  engine::DrawList dl;
+  s.Draw(&dl);
+  EXPECT_FALSE(dl.polygons.empty());  // the robot at its last step
+  // an edit makes the crossing stale: it is no longer drawn
+  s.SetTool(TerrainTool::kRaise);
+  s.PointerDownMetres({2.0, 2.0});
+  s.PointerUpMetres({2.0, 2.0});
+  EXPECT_FALSE(s.CrossingCurrent());
+}
+
 TEST(TerrainSession, ScriptCommandsDriveTheTools) {
   TerrainSession s;
   const CommandPaths paths{[](const std::string& p) { return p; }, [](const std::string& p) { return p; }};
