@@ -163,6 +163,7 @@ class DemonstrateView final : public TerrainView {
     if (ImGui::Button("Clear path", ImVec2(half, 0))) s.ClearPath();
 
     Heading("2. Footstep labels");
+    FollowTheStep(ctx, s);
     if (!s.Labelling()) {
       if (ImGui::Button("Label footsteps (J)", ImVec2(half, 0))) {
         if (Status st = s.BeginLabelling(); !st) ctx.ws.Say(st.error().message, true);
@@ -190,6 +191,8 @@ class DemonstrateView final : public TerrainView {
       if (ImGui::Button("Cancel", ImVec2(quarter, 0))) s.CancelLabelling();
       Tooltip("Esc: drop the labels made here");
       ImGui::TextDisabled("keys: N skip · Backspace undo · Enter finish");
+      ImGui::Checkbox("Follow the step (zoomed in)", &follow_);
+      Tooltip("Keep the scene on the robot at the step being labelled; 0 shows the whole board.");
       ImGui::TextWrapped("Click the best foothold inside the yellow square (the white ring is the nominal foot). "
                          "Label the difficult steps; skip the easy ones.");
     }
@@ -227,6 +230,27 @@ class DemonstrateView final : public TerrainView {
       if (m.error) ImGui::PopStyleColor();
     }
   }
+
+ private:
+  // A 9 × 9-cell search area is a few pixels on a whole 5 m board: while labelling, the scene zooms
+  // to the robot (± 45 cells) and follows it from step to step; afterwards the whole board again.
+  void FollowTheStep(ViewContext& ctx, TerrainSession& s) {
+    const tr::LabelSession* ls = s.label_session();
+    if (!ls) {
+      if (followed_ >= 0) ctx.ws.RequestFit();
+      followed_ = -1;
+      return;
+    }
+    if (!follow_ || ls->Finished() || static_cast<int>(ls->Index()) == followed_) return;
+    const tr::Point c = ls->Current().pose.position;
+    const float x = static_cast<float>(c.x / s.map().cell_size), y = static_cast<float>(c.y / s.map().cell_size);
+    Camera2D& camera = ctx.ws.camera();
+    if (followed_ < 0) camera.Fit({x - 45, y - 45}, {x + 45, y + 45}, ImGui::GetFontSize());
+    else camera.center = {x, y};
+    followed_ = static_cast<int>(ls->Index());
+  }
+  bool follow_ = true;
+  int followed_ = -1;  // the step the camera is on (−1: not labelling)
 };
 
 // A line plot with labelled axes (ImPlot is not packaged in Debian)
