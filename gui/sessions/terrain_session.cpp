@@ -553,10 +553,12 @@ const std::vector<tr::ProfileSample>& TerrainSession::Profile() {
 // ---- drawing ----
 
 void TerrainSession::Draw(engine::DrawList* out) {
-  if (field_version_ != map_version_ || field_contours_ != contours_) {
+  // contours are left out while a brush drag repaints the map every frame (they come back on release)
+  const bool contours = contours_ && !stroking_;
+  if (field_version_ != map_version_ || field_contours_ != contours) {
     field_cache_.Clear();
     tr::DrawHeightField(map_, map_version_, &field_cache_);
-    if (contours_) {
+    if (contours) {
       const auto [lo, hi] = map_.Range();
       // about ten lines over the range, at a round interval
       const double span = std::max(1e-3, static_cast<double>(hi - lo));
@@ -569,7 +571,7 @@ void TerrainSession::Draw(engine::DrawList* out) {
       tr::DrawContours(map_, interval, &field_cache_);
     }
     field_version_ = map_version_;
-    field_contours_ = contours_;
+    field_contours_ = contours;
   }
   out->fields.insert(out->fields.end(), field_cache_.fields.begin(), field_cache_.fields.end());
   out->segments.insert(out->segments.end(), field_cache_.segments.begin(), field_cache_.segments.end());
