@@ -144,6 +144,22 @@ TEST(TerrainSession, PngImportRefusesEightBitAndNonSquareImagesAndKeepsTheDocume
   fs::remove_all(dir);
 }
 
+TEST(TerrainSession, ATerrainFileWithANanHeightIsRefusedAndTheDocumentKept) {
+  TerrainSession s;
+  const fs::path dir = TempDir();
+  // NaN cannot be written in JSON: it serialises to null
+  engine::Json j = engine::Json::parse(tr::SerializeTerrain(tr::HeightMap::Flat(4, 4, 0.02)));
+  j["heights"][0][1] = nullptr;
+  std::ofstream((dir / "nan.json").string()) << j.dump();
+  Status st = s.Open((dir / "nan.json").string());
+  ASSERT_FALSE(st);
+  EXPECT_NE(st.error().message.find("nan.json"), std::string::npos) << st.error().message;
+  EXPECT_NE(st.error().message.find("/heights/0/1"), std::string::npos) << st.error().message;
+  EXPECT_EQ(s.map().name, "training");
+  EXPECT_EQ(s.demonstration().labels.size(), 20u);
+  fs::remove_all(dir);
+}
+
 TEST(TerrainSession, DemonstrationFilesAreValidatedAgainstTheMap) {
   TerrainSession s;
   const fs::path dir = TempDir();
