@@ -524,12 +524,13 @@ void App::ShowHelp() {
         {"Ctrl+O  /  Ctrl+S", "open  /  save the scenario"},
         {"Ctrl+=  /  Ctrl+-", "larger  /  smaller text"},
     };
-    // a task other than the gridworld lists its own keys, then the workbench's (the last five rows)
+    // a task other than the gridworld lists its own keys, then the workbench's (the last four rows;
+    // "A M N" before them are the gridworld's overlays)
     std::vector<std::pair<std::string, std::string>> rows;
     if (ws_.task()) {
       rows = ws_.task()->KeyHelp();
-      for (size_t k = std::size(kRows) - 5; k < std::size(kRows); ++k) rows.emplace_back(kRows[k][0], kRows[k][1]);
-      rows.insert(rows.end() - 5, {"L  /  K", "learner: run or pause (Teach: next step)  /  one step"});
+      for (size_t k = std::size(kRows) - 4; k < std::size(kRows); ++k) rows.emplace_back(kRows[k][0], kRows[k][1]);
+      rows.insert(rows.end() - 4, {"L  /  K", "learner: run or pause (Teach: next step)  /  one step"});
     } else {
       for (const auto& row : kRows) rows.emplace_back(row[0], row[1]);
     }
