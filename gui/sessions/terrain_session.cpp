@@ -618,6 +618,15 @@ void TerrainSession::Draw(engine::DrawList* out) {
       out->polylines.push_back(Circle({s.nominal.i + 0.5f, s.nominal.j + 0.5f}, 1.5f, PackRgba(255, 255, 255), 2.0f));
     }
   }
+  if (previous_ && previous_->map_version == map_version_) {
+    // the other weights' crossing: its path and footholds in orange, the bad ones red
+    const tr::Execution& e = previous_->execution;
+    tr::DrawBodyPath(map_, e.body_path, PackRgba(255, 150, 30, 230), out);
+    for (const tr::ExecutedStep& ex : e.steps)
+      out->discs.push_back({{ex.foot.i + 0.5f, ex.foot.j + 0.5f}, r_foot * (ex.verdict.bad ? 0.8f : 0.5f),
+                            ex.verdict.bad ? PackRgba(230, 30, 30) : PackRgba(255, 150, 30), PackRgba(0, 0, 0),
+                            ex.verdict.bad ? 1.5f : 0.5f});
+  }
   if (crossing_) {
     const TerrainCrossing& c = *crossing_;
     if (c.map_version == map_version_ && model_ && model_version_ == map_version_) {
@@ -862,6 +871,8 @@ Status TerrainSession::Cross(bool learned, int pair) {
   c.execution = tr::Execute(*Model(), q_, w, start, goal);
   c.map_version = map_version_;
   c.playing = !c.execution.steps.empty();
+  if (CrossingCurrent() && crossing_->weights_name != c.weights_name) previous_ = std::move(crossing_);
+  else if (!(previous_ && previous_->map_version == map_version_ && previous_->weights_name != c.weights_name)) previous_.reset();
   crossing_ = std::move(c);
   Say(std::string("crossing with the ") + name + " weights: " + CrossingResult(), !crossing_->execution.success);
   return Status::Ok();
@@ -910,6 +921,14 @@ void TerrainSession::FinishCrossingAnimation() {
 }
 
 void TerrainSession::ClearCrossEnds() { cross_start_.reset(), cross_goal_.reset(); }
+
+std::string TerrainSession::PreviousResult() const {
+  if (!previous_ || previous_->map_version != map_version_) return "";
+  const tr::Execution& e = previous_->execution;
+  if (!e.planned) return previous_->weights_name + ": no body path found";
+  return previous_->weights_name + ": " + (e.success ? "crossed" : "failed") + ", " + (e.fell ? "fell, " : "") +
+         std::to_string(e.bad_footholds) + " bad foothold" + (e.bad_footholds == 1 ? "" : "s");
+}
 
 std::string TerrainSession::CrossingResult() const {
   if (!crossing_) return "no crossing yet";
@@ -1103,6 +1122,9 @@ engine::Json TerrainSession::Report() const {
                      {"start", {crossing_->start.x, crossing_->start.y}}, {"goal", {crossing_->goal.x, crossing_->goal.y}},
                      {"current", CrossingCurrent()}, {"result", CrossingResult()}};
   }
+  if (previous_) j["previous_crossing"] = {{"weights", previous_->weights_name}, {"success", previous_->execution.success},
+                                          {"bad_footholds", previous_->execution.bad_footholds}, {"fell", previous_->execution.fell},
+                                          {"shown", !PreviousResult().empty()}};
   if (!comparison_.empty()) {
     engine::Json rows = engine::Json::array();
     for (const CrossingSummary& r : comparison_)

@@ -198,6 +198,11 @@ class TerrainSession final : public TaskSession {
   /// Every EvaluationPairs crossing with the learned and the flat weights (the comparison table).
   Status CompareCrossings();
   const std::optional<TerrainCrossing>& crossing() const { return crossing_; }
+  /// The crossing before the last one when it used other weights on the same map (drawn in orange
+  /// beside it: learned against flat at a glance).
+  const std::optional<TerrainCrossing>& previous_crossing() const { return previous_; }
+  /// "flat: failed: …" of the previous crossing, or "".
+  std::string PreviousResult() const;
   bool CrossingCurrent() const { return crossing_ && crossing_->map_version == map_version_; }
   void SetCrossingPosition(double k);
   void SetCrossingPlaying(bool on);
@@ -271,7 +276,7 @@ class TerrainSession final : public TaskSession {
   std::shared_ptr<LearnedBox> learned_ = std::make_shared<LearnedBox>();
   std::shared_ptr<const tasks::terrain::TerrainModel> model_;
   uint64_t model_version_ = 0;
-  std::optional<TerrainCrossing> crossing_;
+  std::optional<TerrainCrossing> crossing_, previous_;
   std::vector<CrossingSummary> comparison_;
   uint64_t comparison_version_ = 0;
   std::optional<tasks::terrain::Point> cross_start_, cross_goal_;

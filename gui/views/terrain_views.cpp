@@ -331,9 +331,10 @@ class CrossView final : public TerrainView {
     const LearnedBox::Value learned = s.learned_box()->Get();
     const bool have = learned.weights.size() == tr::kNumWeights;
     Heading("Learned weights");
-    if (have)
-      ImGui::TextWrapped("%s, %d iterations on %s (kept when the terrain changes)", learned.learner.c_str(),
-                         learned.iterations, learned.terrain.c_str());
+    if (have) {
+      ImGui::TextWrapped("%s, %d iterations on %s", learned.learner.c_str(), learned.iterations, learned.terrain.c_str());
+      Tooltip("The session keeps the last learned weights when the run ends or the terrain changes.");
+    }
     else
       ImGui::TextWrapped("Nothing learned yet: learn on the training board (Learn tab), then open a test terrain here.");
 
@@ -401,6 +402,12 @@ class CrossView final : public TerrainView {
       ImGui::PushStyleColor(ImGuiCol_Text, c->execution.success ? kGood : kBad);
       ImGui::TextWrapped("%s", s.CrossingResult().c_str());
       ImGui::PopStyleColor();
+      if (const std::string prev = s.PreviousResult(); !prev.empty())
+      {
+        ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(0.85f, 0.45f, 0.0f, 1.0f));
+        ImGui::TextWrapped("in orange: %s", prev.c_str());
+        ImGui::PopStyleColor();
+      }
       if (ImGui::Button(c->playing ? "Pause (Space)" : "Play (Space)", ImVec2(half * 0.6f, 0))) s.SetCrossingPlaying(!c->playing);
       ImGui::SameLine();
       ImGui::SetNextItemWidth(-1);

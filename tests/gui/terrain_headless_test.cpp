@@ -58,6 +58,12 @@ TEST(TerrainGoldens, PaintLabelAndCrossMatchTheirGoldens) {
   EXPECT_TRUE(t["crossing"]["success"].get<bool>()) << t["crossing"].dump();
   EXPECT_LE(t["crossing"]["bad_footholds"].get<int>(), 2);
   EXPECT_EQ(t["crossing"]["shown_step"].get<double>(), t["crossing"]["steps"].get<double>());
+  // the flat weights, crossed first on the same pair, fail where the learned ones cross
+  EXPECT_EQ(t["previous_crossing"]["weights"], "flat");
+  EXPECT_FALSE(t["previous_crossing"]["success"].get<bool>());
+  EXPECT_GT(t["previous_crossing"]["bad_footholds"].get<int>(), 2);
+  EXPECT_EQ(t["comparison"][0]["successes"], 5);
+  EXPECT_EQ(t["comparison"][1]["successes"], 0);
 }
 
 }  // namespace

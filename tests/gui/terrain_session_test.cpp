@@ -286,6 +286,9 @@ TEST(TerrainSession, LearnedWeightsCrossATestTerrainTheFlatWeightsFailOn) {
   ASSERT_TRUE(s.Cross(false, 2));
   EXPECT_FALSE(s.crossing()->execution.success) << s.CrossingResult();
   EXPECT_GT(s.crossing()->execution.bad_footholds, 2);
+  ASSERT_TRUE(s.previous_crossing());  // the learned crossing stays beside the flat one
+  EXPECT_TRUE(s.previous_crossing()->execution.success);
+  EXPECT_NE(s.PreviousResult().find("crossed"), std::string::npos) << s.PreviousResult();
   ASSERT_TRUE(s.CompareCrossings());
   ASSERT_EQ(s.comparison().size(), 2u);
   EXPECT_EQ(s.comparison()[0].successes, 5) << s.comparison()[0].weights_name;
