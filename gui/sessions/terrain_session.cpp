@@ -440,17 +440,22 @@ Status TerrainSession::AddWaypoint(tr::Point p) {
   if (!map_.Contains(p))
     return Error{"waypoint (" + Fixed(p.x) + ", " + Fixed(p.y) + ") m is off the map (0–" + Fixed(map_.WidthMetres()) +
                  " × 0–" + Fixed(map_.HeightMetres()) + " m): not added"};
+  // labels belong to the stepping sequence of this path: a stray click must not discard them
+  if (!demo_.labels.empty())
+    return Error{"this path has " + std::to_string(demo_.labels.size()) +
+                 " footstep labels: Clear path (Demonstrate tab) to draw a new one"};
   tr::Demonstration d = demo_;
   d.body_path.push_back(p);
-  const size_t dropped = d.labels.size();
-  d.labels.clear();  // labels belong to the stepping sequence of the old path
   EditDemo("add waypoint", d);
-  if (dropped) Say("the " + std::to_string(dropped) + " labels were for the old path: dropped (Ctrl+Z brings them back)");
   return Status::Ok();
 }
 
 bool TerrainSession::RemoveLastWaypoint() {
   if (demo_.body_path.empty()) return false;
+  if (!demo_.labels.empty()) {
+    Say("this path has " + std::to_string(demo_.labels.size()) + " footstep labels: Clear path to draw a new one", true);
+    return true;  // handled (refused with a message)
+  }
   tr::Demonstration d = demo_;
   d.body_path.pop_back();
   d.labels.clear();

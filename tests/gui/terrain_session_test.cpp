@@ -74,10 +74,13 @@ TEST(TerrainSession, BrushDragIsOneUndoStepAndUndoRestoresTheExactHeights) {
   ASSERT_TRUE(s.Redo());
   EXPECT_EQ(s.map().heights, after);
   // one undo history over heights and the demonstration, in order
+  EXPECT_FALSE(s.AddWaypoint({0.5, 0.5}));  // the path has labels: a stray click keeps them
+  s.ClearPath();
   ASSERT_TRUE(s.AddWaypoint({0.5, 0.5}));
   EXPECT_EQ(s.UndoLabel(), "add waypoint");
   ASSERT_TRUE(s.Undo());
-  EXPECT_EQ(s.demonstration().labels.size(), 20u);  // adding a waypoint dropped the labels; undo brings them back
+  ASSERT_TRUE(s.Undo());
+  EXPECT_EQ(s.demonstration().labels.size(), 20u);  // clearing dropped the labels; undo brings them back
   ASSERT_TRUE(s.Undo());
   EXPECT_EQ(s.map().heights, before);
 }
