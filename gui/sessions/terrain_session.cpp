@@ -45,6 +45,7 @@ constexpr ToolInfo kTools[] = {
 };
 
 std::string Fixed(double v, int digits = 2) {
+  if (std::abs(v) < 0.5 * std::pow(10.0, -digits)) v = 0.0;  // no "-0.00"
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.*f", digits, v);
   return buf;

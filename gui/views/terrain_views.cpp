@@ -286,7 +286,7 @@ void ProfilePlot(const std::vector<tr::ProfileSample>& samples, float height) {
   std::vector<ImVec2> pts;
   for (const tr::ProfileSample& s : samples) pts.push_back(ImVec2(X(s.distance), Y(s.height)));
   dl->AddPolyline(pts.data(), static_cast<int>(pts.size()), IM_COL32(200, 40, 160, 255), 0, 2.5f);
-  const char* xl = "distance along the body path (m)";
+  const char* xl = "distance along the path (m)";
   dl->AddText(ImVec2((lo.x + hi.x - ImGui::CalcTextSize(xl).x) * 0.5f, hi.y + font * 1.3f), fg, xl);
   // hover: the sample under the pointer
   const ImVec2 m = ImGui::GetIO().MousePos;
@@ -305,8 +305,21 @@ class ProfileView final : public TerrainView {
   const char* Title() const override { return "Profile"; }
   PanelTab Tab() const override { return PanelTab::kView; }
   void ShowTerrain(ViewContext&, TerrainSession& s) override {
-    Heading("Elevation along the body path");
-    const auto& samples = s.Profile();
+    Heading("Elevation along a path");
+    const bool can_cross = s.CrossingCurrent() && s.crossing()->execution.body_path.size() >= 2;
+    if (!can_cross) of_crossing_ = false;
+    if (can_cross && s.demonstration().body_path.size() < 2) of_crossing_ = true;
+    int which = of_crossing_ ? 1 : 0;
+    ImGui::RadioButton("body path", &which, 0);
+    ImGui::SameLine();
+    ImGui::BeginDisabled(!can_cross);
+    ImGui::RadioButton("last crossing", &which, 1);
+    ImGui::EndDisabled();
+    of_crossing_ = which == 1 && can_cross;
+    // a crossing's profile is a few hundred bilinear samples: cheap enough to take every frame
+    std::vector<tr::ProfileSample> crossing_samples;
+    if (of_crossing_) crossing_samples = tr::ElevationProfile(s.map(), s.crossing()->execution.body_path, s.map().cell_size);
+    const auto& samples = of_crossing_ ? crossing_samples : s.Profile();
     if (samples.size() < 2) {
       ImGui::TextWrapped("No body path: draw one in the Demonstrate tab (Path tool, P).");
       return;
@@ -320,6 +333,9 @@ class ProfileView final : public TerrainView {
     }
     ImGui::TextWrapped("%.2f m long · heights %.2f to %.2f m · total climb %.2f m", samples.back().distance, lo, hi, climb);
   }
+
+ private:
+  bool of_crossing_ = false;
 };
 
 class CrossView final : public TerrainView {
