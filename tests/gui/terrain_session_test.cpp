@@ -53,6 +53,15 @@ TEST(TerrainSession, BrushDragIsOneUndoStepAndUndoRestoresTheExactHeights) {
   const std::vector<float> before = s.map().heights;
   const uint64_t v0 = s.DocumentVersion();
   s.SetTool(TerrainTool::kRaise);
+  {  // the brush's circle under the pointer
+    engine::DrawList plain, hovered;
+    s.Hover(std::nullopt);
+    s.Draw(&plain);
+    s.Hover(s.ToWorld({1.0, 1.0}));
+    s.Draw(&hovered);
+    EXPECT_EQ(hovered.polylines.size(), plain.polylines.size() + 1);
+    s.Hover(std::nullopt);
+  }
   s.brush().radius = 0.2;
   s.brush().strength = 0.03;
   s.PointerDownMetres({1.0, 1.0});
