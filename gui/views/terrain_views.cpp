@@ -429,6 +429,8 @@ class CrossView final : public TerrainView {
       ImGui::SetNextItemWidth(-1);
       int k = static_cast<int>(c->position);
       if (ImGui::SliderInt("##step", &k, 0, static_cast<int>(c->execution.steps.size()), "step %d")) s.SetCrossingPosition(k);
+      ImGui::TextWrapped("Scene: white = the planned body path, blue = footholds the judge accepts, red = bad "
+                         "ones; green and red discs = start and goal.");
     }
 
     if (have) {
