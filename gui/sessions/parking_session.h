@@ -1,18 +1,330 @@
 #pragma once
-// The parking-lot task in the workbench (tasks/parking_lot): see parking_session.cpp.
+// The parking-lot task in the workbench (tasks/parking_lot, after Abbeel, Dolgov, Ng & Thrun
+// 2008): the lot and its demonstrations as one undoable document, the edit tools, keyboard driving
+// of the Box2D car with recording at 10 Hz, replay, learning runs over ParkingLotPlanner whose
+// planned behaviours are published from the learner thread, and "plan here with the learned
+// weights" on a background thread. No ImGui here (task_session.h); the tabs are in
+// gui/views/parking_views.cpp and read this class. UI thread only, except where noted.
 
+#include <Eigen/Core>
+#include <future>
 #include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
 #include <vector>
 
 #include "gui/task_session.h"
+#include "tasks/parking_lot/car.h"
+#include "tasks/parking_lot/learning.h"
+#include "tasks/parking_lot/lot.h"
+#include "tasks/parking_lot/planner.h"
 
 namespace apprentice::gui {
 
 class View;
+namespace pk = tasks::parking;
 
 /// A session on the shipped training lot.
 std::unique_ptr<TaskSession> MakeParkingSession();
 /// Its side-panel tabs (gui/views/parking_views.cpp), the Learn tab among them.
 std::vector<std::unique_ptr<View>> MakeParkingViews();
+
+/// One behaviour a learning run planned (a path per goal), as the learner thread published it.
+/// Thread contract: immutable once published.
+struct ParkingBehaviour {
+  enum class Kind { kRandom, kSolve, kLossAugmented };
+  Kind kind = Kind::kSolve;
+  Eigen::VectorXd weights;  ///< the reward w the learner asked for (empty for the random π(0))
+  pk::PlannedBehaviour planned;
+};
+using ParkingBehaviourPtr = std::shared_ptr<const ParkingBehaviour>;
+
+/// What a parking run keeps beside its learner (LearnerRun::task_data): the lot planner it plans
+/// with, its demonstrations and μ_E, and the behaviours published so far. Thread contract: the
+/// store is guarded by `mutex`; everything else is immutable after BuildRun.
+struct ParkingRunData {
+  std::shared_ptr<const pk::LotPlanner> lot_planner;
+  std::vector<pk::Demonstration> demos;
+  Eigen::VectorXd mu_demo;
+  std::string lot_name;
+  mutable std::mutex mutex;
+  std::vector<ParkingBehaviourPtr> behaviours;  // guarded by mutex
+  void Publish(ParkingBehaviourPtr b) {
+    std::lock_guard<std::mutex> lock(mutex);
+    behaviours.push_back(std::move(b));
+  }
+  std::vector<ParkingBehaviourPtr> Snapshot() const {
+    std::lock_guard<std::mutex> lock(mutex);
+    return behaviours;
+  }
+};
+
+/// The behaviour an iteration record planned: the published one whose μ equals record.mu exactly
+/// (the learners copy μ from the planner's answer) and, among those, whose weights equal
+/// record.weights (MMP plans both a loss-augmented and a plain behaviour under one w; the record's
+/// μ is the loss-augmented one). A record without μ (Abbeel & Ng's stopping iteration plans
+/// nothing) maps to the published behaviour closest to μ_E. Null when none matches.
+ParkingBehaviourPtr FindRecordBehaviour(const std::vector<ParkingBehaviourPtr>& behaviours,
+                                        const learners::IterationRecord& record, const Eigen::VectorXd& mu_demo);
+/// The published behaviour closest to μ_E (Abbeel & Ng's closest single policy; the one whose
+/// cost plans a test lot), ignoring the random π(0) unless it is the only one. Null when empty.
+ParkingBehaviourPtr ClosestBehaviour(const std::vector<ParkingBehaviourPtr>& behaviours,
+                                     const Eigen::VectorXd& mu_demo);
+
+/// The learners::Planner a parking run hands its learner: forwards to ParkingLotPlanner on the
+/// learner thread and publishes each behaviour it plans into ParkingRunData, so the UI never reads
+/// ParkingLotPlanner::Behaviours() (which the learner thread appends to). Thread contract:
+/// Planner's (one learner thread); the store is thread safe.
+class PublishingPlanner final : public learners::Planner {
+ public:
+  PublishingPlanner(std::unique_ptr<pk::ParkingLotPlanner> inner, std::shared_ptr<ParkingRunData> data)
+      : inner_(std::move(inner)), data_(std::move(data)) {}
+  const std::vector<std::string>& FeatureNames() const override { return inner_->FeatureNames(); }
+  double Gamma() const override { return inner_->Gamma(); }
+  bool Scaled() const override { return inner_->Scaled(); }
+  Result<learners::BestResponse> Solve(const Eigen::VectorXd& w, std::stop_token stop) override;
+  Result<learners::BestResponse> SolveLossAugmented(const Eigen::VectorXd& w, const Eigen::VectorXd& state_loss,
+                                                    std::stop_token stop) override;
+  Result<Eigen::VectorXd> Evaluate(const engine::Policy& policy) override { return inner_->Evaluate(policy); }
+  engine::Policy RandomBehaviour(uint64_t seed) const override;
+  pk::ParkingLotPlanner& inner() { return *inner_; }
+
+ private:
+  void PublishLast(ParkingBehaviour::Kind kind, const Eigen::VectorXd& w) const;
+  std::unique_ptr<pk::ParkingLotPlanner> inner_;
+  std::shared_ptr<ParkingRunData> data_;
+};
+
+/// The planner options of learning in the GUI: the style experiment's (hybrid A*, deterministic,
+/// 5000 expansions) with one extra budget instead of three, so an unlucky cost cannot hold an
+/// iteration for long.
+pk::PlannerOptions ParkingLearnOptions();
+
+/// The parking-lot session. See the file comment.
+class ParkingSession final : public TaskSession {
+ public:
+  enum class Tool { kSelect, kCar, kIsland, kLane, kStart, kGoal };
+  /// What is selected in the lot.
+  struct Selection {
+    enum class Kind { kNone, kObstacle, kGoal, kStart, kLane };
+    Kind kind = Kind::kNone;
+    int index = -1;
+    bool operator==(const Selection&) const = default;
+  };
+  /// The undoable document: the lot and the demonstrations (whole snapshots: lots are small).
+  struct Doc {
+    pk::Lot lot;
+    std::vector<pk::Demonstration> demos;
+    std::string demos_label;  ///< "nice demonstrations", "2 driven", …
+    uint64_t lot_id = 0, demos_id = 0;  ///< change on every edit (Dirty compares with the saved ids)
+  };
+  /// The drive in progress.
+  struct Drive {
+    std::unique_ptr<pk::CarSim> sim;
+    pk::Demonstration demo;
+    pk::CarControls controls;
+    double accumulator = 0.0;
+    double next_sample = 0.0;
+    bool touched_since_sample = false;
+    bool ended = false;  ///< Enter pressed on a drive that collided: waiting for keep / discard
+  };
+  /// The plan on the current lot under the last learned cost.
+  struct LearnedPlan {
+    std::string lot_name;
+    uint64_t document_version = 0;  ///< of the lot it planned
+    Eigen::VectorXd cost;
+    std::string style;               ///< of the demonstrations it learned from
+    Result<pk::PlannedBehaviour> result{Error{"not planned"}};
+    double seconds = 0.0;
+  };
+
+  ParkingSession();
+  ~ParkingSession() override;
+
+  // ---- TaskSession ----
+  std::string Id() const override { return "parking-lot"; }
+  std::string DocumentName() const override { return doc_.lot.name; }
+  bool Dirty() const override { return doc_.lot_id != saved_lot_id_ || doc_.demos_id != saved_demos_id_; }
+  std::string Path() const override { return path_; }
+  std::string DemonstrationsPath() const override { return demos_path_; }
+  std::vector<TaskPreset> Presets() const override;
+  Status OpenPreset(const std::string& id) override;
+  Status Open(const std::string& path) override;
+  Status Save(const std::string& path) override;
+  Status OpenDemonstrations(const std::string& path) override;
+  Status SaveDemonstrations(const std::string& path) override;
+  bool CanUndo() const override { return !undo_.empty(); }
+  bool CanRedo() const override { return !redo_.empty(); }
+  std::string UndoLabel() const override { return undo_.empty() ? "" : undo_.back().label; }
+  std::string RedoLabel() const override { return redo_.empty() ? "" : redo_.back().label; }
+  bool Undo() override;
+  bool Redo() override;
+  uint64_t DocumentVersion() const override { return version_; }
+  std::array<engine::Vec2, 2> Bounds() const override;
+  void Draw(engine::DrawList* out) override;
+  void DrawLearned(const LearnerRun& run, const RecordPtr& record, engine::DrawList* out) override;
+  std::string Caption() const override;
+  std::string StatusText() const override;
+  void PointerDown(engine::Vec2 p, const KeyInput& keys) override;
+  void PointerDrag(engine::Vec2 p, const KeyInput& keys) override;
+  void PointerUp(engine::Vec2 p, const KeyInput& keys) override;
+  void Hover(std::optional<engine::Vec2> p) override { hover_ = p; }
+  void Keys(const KeyInput& keys, double dt) override;
+  void Tick(double dt) override;
+  std::vector<std::pair<std::string, std::string>> KeyHelp() const override;
+  std::vector<learners::LearnerInfo> Learners() const override;
+  Result<BuiltRun> BuildRun(const learners::LearnerInfo& info, const learners::ParamValues& params) override;
+  std::optional<Status> Command(const std::vector<std::string>& words, const CommandPaths& paths) override;
+  engine::Json Report() const override;
+
+  // ---- what the tabs read and do ----
+  const pk::Lot& lot() const { return doc_.lot; }
+  const std::vector<pk::Demonstration>& demos() const { return doc_.demos; }
+  /// Lot::Validate of the current lot (cached per version).
+  const Status& Validity() const;
+  Tool tool() const { return tool_; }
+  void SetTool(Tool t);
+  static const char* ToolName(Tool t);
+  static std::optional<Tool> ParseTool(const std::string& name);
+  const Selection& selection() const { return selection_; }
+  void Select(Selection s) { selection_ = s; }
+  /// Rotates the selection by `degrees` (one undo step).
+  Status RotateSelection(double degrees);
+  /// Sets the selection's heading (degrees), e.g. from the slider; one undo step per `label`.
+  Status SetSelectionHeading(double degrees);
+  /// The selection's heading in degrees (nullopt: nothing rotatable is selected).
+  std::optional<double> SelectionHeading() const;
+  Status DuplicateSelection();
+  Status DeleteSelection();
+  bool lane_two_way() const { return lane_two_way_; }
+  /// The lane tool's next lane and, when a lane is selected, that lane (one undo step).
+  void SetLaneTwoWay(bool two_way);
+  /// Closes the island being drawn (Enter); an Error when it is not a simple polygon of ≥ 3.
+  Status CloseIsland();
+  const std::vector<pk::Vec2>& island_points() const { return island_; }
+
+  // styles and demonstrations
+  const std::string& style() const { return style_; }
+  /// Loads the shipped demonstrations of `style` for this lot (training and training-2 only).
+  Status ChooseStyle(const std::string& style);
+  int selected_demo() const { return selected_demo_; }
+  void SelectDemo(int i);
+  Status DeleteDemo(int i);
+  /// φ of a demonstration through this lot's feature map (cached per version).
+  Eigen::VectorXd DemoFeatures(int i) const;
+  /// μ_E of every demonstration (zero size without any).
+  Eigen::VectorXd DemoMean() const;
+  /// The features of an arbitrary path in this lot.
+  Eigen::VectorXd PathFeatures(const pk::Path& path) const;
+
+  // driving
+  bool driving() const { return drive_ != nullptr; }
+  const Drive* drive() const { return drive_.get(); }
+  Status BeginDrive();
+  /// Enter: keeps a clean drive; a drive that collided waits for KeepDrive / DiscardDrive.
+  Status EndDrive();
+  Status KeepDrive();  ///< keeps it with the collision flagged
+  void DiscardDrive();
+  void CancelDrive();
+  bool awaiting_keep() const { return drive_ && drive_->ended; }
+  void ToggleReverse();
+  /// φ of the path driven so far.
+  Eigen::VectorXd DriveFeatures() const;
+
+  // replay
+  double replay_time() const { return replay_t_; }
+  void SetReplayTime(double t);
+  bool playing() const { return playing_; }
+  void SetPlaying(bool on);
+  double ReplayLength() const;
+
+  // the learned plan in the current lot
+  bool HasLearnedCost() const { return last_run_ != nullptr && ClosestBehaviour(last_run_->Snapshot(), last_run_->mu_demo) != nullptr; }
+  /// Starts planning the current lot under the last learned cost on a background thread.
+  Status PlanLearned();
+  bool planning() const { return plan_future_.valid(); }
+  /// Waits for the background plan (scripts and tests only).
+  Status WaitPlan(double seconds);
+  const std::optional<LearnedPlan>& learned_plan() const { return learned_plan_; }
+  /// True when the learned plan was planned in the lot as it is now.
+  bool LearnedPlanCurrent() const { return learned_plan_ && learned_plan_->document_version == doc_.lot_id; }
+  /// The behaviour of `record` in `run` (FindRecordBehaviour over its published store).
+  ParkingBehaviourPtr RecordBehaviour(const LearnerRun& run, const learners::IterationRecord& record) const;
+  /// The last run this session built (kept after it ends or goes stale).
+  const std::shared_ptr<ParkingRunData>& last_run() const { return last_run_; }
+
+  /// A status message of the session's own actions ("drive kept", errors): shown by the tabs.
+  const std::string& message() const { return message_; }
+  bool message_is_error() const { return message_error_; }
+
+ private:
+  struct Snapshot {
+    Doc doc;
+    std::string label;
+  };
+  void Say(std::string text, bool error = false) { message_ = std::move(text), message_error_ = error; }
+  /// Records `before` as an undo step and marks the document changed.
+  void Commit(Doc before, std::string label, bool lot_changed, bool demos_changed);
+  void Changed() { ++version_; }
+  void ReplaceDocument(Doc doc);
+  Selection HitTest(const pk::Vec2& p) const;
+  pk::Vec2 Snap(const pk::Vec2& p, const KeyInput& keys) const;
+  double SnapAngle(double a, const KeyInput& keys) const;
+  /// Moves the selection so its reference point is at `p`.
+  void MoveSelectionTo(const pk::Vec2& p);
+  pk::Vec2 SelectionAnchor() const;
+  void SampleDrive(bool touched);
+  void FinishDrive(bool keep);
+  const pk::FeatureMap& Features() const;
+  Status LoadStyleDemos(const std::string& style, std::vector<pk::Demonstration>* out, const pk::Lot& lot) const;
+  std::shared_ptr<const pk::LotPlanner> LotPlannerNow();
+  void PollPlan();
+
+  Doc doc_;
+  std::vector<Snapshot> undo_, redo_;
+  uint64_t next_id_ = 1;
+  uint64_t saved_lot_id_ = 0, saved_demos_id_ = 0;
+  uint64_t version_ = 1;
+  std::string path_, demos_path_;
+  std::string style_;
+  std::string message_;
+  bool message_error_ = false;
+
+  Tool tool_ = Tool::kSelect;
+  Selection selection_;
+  std::optional<engine::Vec2> hover_;
+  bool lane_two_way_ = false;
+  std::vector<pk::Vec2> island_;
+  // a pointer gesture: the document before it (committed on release when it changed)
+  std::optional<Doc> gesture_before_;
+  std::string gesture_label_;
+  pk::Vec2 gesture_start_ = pk::Vec2::Zero();
+  pk::Vec2 gesture_offset_ = pk::Vec2::Zero();
+  pk::Vec2 gesture_now_ = pk::Vec2::Zero();
+  bool gesture_moved_ = false;
+  int gesture_goal_ = -1;
+
+  std::unique_ptr<Drive> drive_;
+  KeyInput held_;  // the keys of the last Keys() call (driving reads them in Tick)
+  int selected_demo_ = -1;
+  double replay_t_ = 0.0;
+  bool playing_ = false;
+
+  // caches, per document version
+  mutable uint64_t validity_version_ = 0;
+  mutable Status validity_;
+  mutable uint64_t features_version_ = 0;
+  mutable std::unique_ptr<pk::DistanceField> field_;
+  mutable std::unique_ptr<pk::FeatureMap> features_;
+  mutable std::vector<Eigen::VectorXd> demo_features_;
+  mutable uint64_t demo_features_id_ = 0;  // the demos_id they were computed for
+  uint64_t lot_planner_id_ = 0;  // the lot_id it was built for
+  std::shared_ptr<const pk::LotPlanner> lot_planner_;
+
+  std::shared_ptr<ParkingRunData> last_run_;
+  std::future<LearnedPlan> plan_future_;
+  std::optional<LearnedPlan> learned_plan_;
+};
 
 }  // namespace apprentice::gui

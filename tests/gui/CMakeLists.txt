@@ -29,3 +29,5 @@ target_compile_definitions(gui_plot_tests PRIVATE
   APPRENTICE_GOLDEN_DIR="${PROJECT_SOURCE_DIR}/tests/golden"
   APPRENTICE_TEST_OUT="${CMAKE_CURRENT_BINARY_DIR}/out")
 gtest_discover_tests(gui_plot_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+target_sources(gui_unit_tests PRIVATE parking_session_test.cpp)
+target_sources(gui_headless_tests PRIVATE parking_headless_test.cpp)
