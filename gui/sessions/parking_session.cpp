@@ -252,6 +252,7 @@ Status ParkingSession::SaveDemonstrations(const std::string& path) {
 void ParkingSession::Commit(Doc before, std::string label, bool lot_changed, bool demos_changed) {
   if (lot_changed) doc_.lot_id = next_id_++;
   if (demos_changed) doc_.demos_id = next_id_++;
+  Say(label);  // the status names the last edit (the actions that say more overwrite it)
   undo_.push_back({std::move(before), std::move(label)});
   if (undo_.size() > 200) undo_.erase(undo_.begin());
   redo_.clear();
@@ -1047,9 +1048,10 @@ std::string ParkingSession::Caption() const {
 
 std::string ParkingSession::StatusText() const {
   if (const Status& v = Validity(); !v) return "invalid lot: " + v.error().message;
-  if (!message_.empty()) return message_;
+  if (driving()) return message_;
   std::string s = std::string("tool: ") + ToolName(tool_);
   if (hover_) s += " · (" + Fixed(hover_->x) + ", " + Fixed(hover_->y) + ") m";
+  if (!message_.empty()) s += " · " + message_;
   return s;
 }
 

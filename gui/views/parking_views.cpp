@@ -51,7 +51,7 @@ void FeatureTable(const char* id, const std::vector<std::string>& columns, const
   const int n = static_cast<int>(columns.size());
   if (!ImGui::BeginTable(id, n + 1, ImGuiTableFlags_Borders | ImGuiTableFlags_RowBg | ImGuiTableFlags_SizingStretchProp))
     return;
-  ImGui::TableSetupColumn("feature", ImGuiTableColumnFlags_WidthStretch, 1.6f);
+  ImGui::TableSetupColumn("feature", ImGuiTableColumnFlags_WidthStretch, 2.0f);
   for (const std::string& c : columns) ImGui::TableSetupColumn(c.c_str(), ImGuiTableColumnFlags_WidthStretch, 1.0f);
   ImGui::TableHeadersRow();
   auto row = [&](const char* name, auto value) {
@@ -175,7 +175,6 @@ class ParkingEditView final : public View {
     if (ImGui::Button("Rotate +15° (Q)")) Report(ctx, s->RotateSelection(15));
     ImGui::SameLine();
     if (ImGui::Button("−15° (E)")) Report(ctx, s->RotateSelection(-15));
-    ImGui::SameLine();
     if (ImGui::Button("Duplicate")) Report(ctx, s->DuplicateSelection());
     ImGui::SameLine();
     if (ImGui::Button("Delete")) Report(ctx, s->DeleteSelection());
@@ -294,7 +293,9 @@ class ParkingDemosView final : public View {
                 d.sim->time());
     ImGui::Text("%zu samples at 10 Hz   steer %+.2f", d.demo.samples.size(), d.controls.steer);
     if (d.sim->ever_collided()) ImGui::TextColored(ImVec4(0.85f, 0.2f, 0.15f, 1.0f), "the car touched something");
-    ImGui::TextDisabled("↑/W throttle · ↓/S brake · ←/→ steer · R gear · Enter ends · Esc cancels");
+    ImGui::PushStyleColor(ImGuiCol_Text, ImGui::GetStyleColorVec4(ImGuiCol_TextDisabled));
+    ImGui::TextWrapped("↑/W throttle · ↓/S brake · ←/→ steer · R gear · Enter ends · Esc cancels");
+    ImGui::PopStyleColor();
     if (s.awaiting_keep()) {
       ImGui::TextWrapped("This drive collided. Keep it with the collision flagged, or discard it?");
       if (ImGui::Button("Keep (flagged)")) Report(ctx, s.KeepDrive());
@@ -326,9 +327,11 @@ class ParkingFeaturesView final : public View {
     std::vector<Eigen::VectorXd> phis;
     std::vector<double> refs;
     const double here = ReferenceLength(s->lot());
-    columns.push_back("demos (μ_E)");
-    phis.push_back(s->DemoMean());
-    refs.push_back(here);
+    if (!s->demos().empty()) {
+      columns.push_back("demos (μ_E)");
+      phis.push_back(s->DemoMean());
+      refs.push_back(here);
+    }
 
     Heading("Learning");
     const LearnerRun* run = L.run();
@@ -367,11 +370,12 @@ class ParkingFeaturesView final : public View {
       } else if (s->LearnedPlanCurrent()) {
         if (const auto& data = s->last_run(); data && data->lot_name != s->lot().name) {
           // the demonstrations it learned from were driven in the training lot
-          columns.push_back("demos in " + data->lot_name);
+          columns.push_back("demos");  // a short header: the table is narrow
+          ImGui::TextWrapped("demos: the demonstrations in %s it learned from", data->lot_name.c_str());
           phis.push_back(data->mu_demo);
           refs.push_back(ReferenceLength(data->lot_planner->lot()));
         }
-        columns.push_back("learned plan");
+        columns.push_back("plan here");
         phis.push_back(p->result->mu);
         refs.push_back(here);
         ImGui::TextWrapped("%s: planned with the cost learned from the %s demonstrations (teal car)", p->lot_name.c_str(),
@@ -380,7 +384,9 @@ class ParkingFeaturesView final : public View {
     }
     Heading("Features");
     FeatureTable("features", columns, phis, refs);
-    ImGui::TextDisabled("normalised path features (tasks/parking_lot/README.md); all are costs");
+    ImGui::PushStyleColor(ImGuiCol_Text, ImGui::GetStyleColorVec4(ImGuiCol_TextDisabled));
+    ImGui::TextWrapped("normalised path features (tasks/parking_lot/README.md); all are costs");
+    ImGui::PopStyleColor();
     SessionMessage(*s);
   }
 };

@@ -1,0 +1,66 @@
+// The parking-lot task through the real executable (headless EGL): editing, driving with scripted
+// keys and a short deterministic learning run, each screenshot against tests/golden/parking-*.png,
+// and the report's parking section. Tolerance and golden updates: golden.h.
+
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "golden.h"
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+struct RunResult {
+  int rc = -1;
+  std::string stderr_text;
+  json report;
+};
+
+std::string Slurp(const std::string& path) {
+  std::ifstream in(path);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+// headless_test.cpp's RunScript, reduced to what these tests need
+RunResult RunScript(const std::string& script, const std::string& name) {
+  const std::string out = (fs::path(APPRENTICE_TEST_OUT) / name).string();
+  fs::remove_all(out);
+  fs::create_directories(out);
+  const std::string err = out + "/stderr.txt";
+  const std::string cmd = "cd '" + out + "' && '" + std::string(APPRENTICE_EXE) + "' --headless --script '" +
+                          APPRENTICE_TEST_SCRIPTS + "/" + script + "' --out '" + out + "' --size 1280x800 2>'" + err + "'";
+  const int status = std::system(cmd.c_str());
+  RunResult r;
+  r.rc = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.stderr_text = Slurp(err);
+  if (fs::exists(out + "/report.json")) r.report = json::parse(Slurp(out + "/report.json"), nullptr, false);
+  return r;
+}
+
+TEST(ParkingGoldens, EditDriveLearnMatchTheirGoldens) {
+  const RunResult r = RunScript("goldens-parking.txt", "goldens-parking");
+  ASSERT_EQ(r.rc, 0) << r.stderr_text;
+  ASSERT_TRUE(r.report.is_object());
+  ASSERT_EQ(r.report["screenshots"].size(), 5u);
+  for (const json& shot : r.report["screenshots"])
+    apprentice::gui::testing::ExpectMatchesGolden(shot["file"], APPRENTICE_GOLDEN_DIR, shot["name"]);
+  const json& p = r.report["parking-lot"];
+  ASSERT_TRUE(p.is_object()) << r.report.dump(2);
+  EXPECT_EQ(p["lot"], "test-behind");
+  EXPECT_TRUE(p["valid"].get<bool>());
+  // the run learned from the reverse demonstrations and planned test-behind with its cost
+  ASSERT_TRUE(p["learning"].is_object());
+  EXPECT_GE(p["learning"]["behaviours"].get<int>(), 3);
+  ASSERT_TRUE(p["learned_plan"].is_object());
+  EXPECT_TRUE(p["learned_plan"]["current"].get<bool>());
+  EXPECT_EQ(p["learned_plan"]["plans"].get<int>(), 1);
+}
+
+}  // namespace
