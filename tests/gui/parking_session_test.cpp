@@ -9,6 +9,7 @@
 #include <fstream>
 #include <stop_token>
 
+#include "gui/learning.h"
 #include "gui/platform/keys.h"
 #include "gui/sessions/parking_session.h"
 
@@ -287,6 +288,27 @@ TEST(ParkingSession, AShortLearningRunPublishesWhatDrawLearnedDraws) {
   const engine::Json report = s.Report();
   EXPECT_EQ(report["lot"], "test-behind");
   EXPECT_TRUE(report.contains("learned_plan"));
+}
+
+TEST(ParkingSession, TheSceneReadsPublishedPlansWhileTheLearnerThreadPlans) {
+  ParkingSession s;
+  ASSERT_TRUE(s.ChooseStyle("sloppy").ok());
+  Result<BuiltRun> built = s.BuildRun(Learner(s, "max-margin"), {{"iterations", 2}});
+  ASSERT_TRUE(built.ok()) << built.error().message;
+  Learning L;
+  L.Start(std::move(built->run), std::move(built->learner), false);
+  // what the scene does every frame while the run goes on: read the newest snapshot, draw its records
+  for (int frame = 0; frame < 20000 && L.IterationsDone() < 2; ++frame) {
+    L.Update();
+    for (const RecordPtr& r : L.records()) {
+      engine::DrawList out;
+      s.DrawLearned(*L.run(), r, &out);
+    }
+  }
+  ASSERT_TRUE(L.WaitFinished(60).ok());
+  L.Update();
+  ASSERT_EQ(L.records().size(), 3u);
+  for (const RecordPtr& r : L.records()) EXPECT_TRUE(s.RecordBehaviour(*L.run(), *r)) << "iteration " << r->iteration;
 }
 
 TEST(ParkingSession, ScriptCommandsAndExpectations) {
