@@ -261,6 +261,7 @@ void ParkingSession::Commit(Doc before, std::string label, bool lot_changed, boo
 
 bool ParkingSession::Undo() {
   if (undo_.empty() || driving()) return false;
+  gesture_before_.reset();  // Ctrl+Z in the middle of a drag: the drag's release must not commit
   Snapshot s = std::move(undo_.back());
   undo_.pop_back();
   redo_.push_back({std::move(doc_), s.label});
@@ -274,6 +275,7 @@ bool ParkingSession::Undo() {
 
 bool ParkingSession::Redo() {
   if (redo_.empty() || driving()) return false;
+  gesture_before_.reset();
   Snapshot s = std::move(redo_.back());
   redo_.pop_back();
   undo_.push_back({std::move(doc_), s.label});
@@ -1186,7 +1188,10 @@ Status ParkingSession::PlanLearned() {
   job.lot_name = doc_.lot.name;
   job.document_version = doc_.lot_id;
   job.cost = best->planned.cost;
-  job.style = style_.empty() ? "demonstrated" : style_;
+  // the style of the demonstrations it learned from (one name when they share it)
+  job.style = last_run_->demos.empty() ? "demonstrated" : last_run_->demos.front().style;
+  for (const pk::Demonstration& d : last_run_->demos)
+    if (d.style != job.style) job.style = "mixed";
   const pk::Lot lot = doc_.lot;
   // a fresh LotPlanner on the worker thread: LotPlanner is not thread safe and a learning run may
   // still be planning with the cached one

@@ -30,6 +30,18 @@ void Report(ViewContext& ctx, const Status& s) {
   if (!s) ctx.Fail(s.error().message);
 }
 
+// what the scene's colours mean (lot_draw.h's path colours, the session's cars)
+void Legend() {
+  ImGui::TextColored(ImVec4(30 / 255.f, 100 / 255.f, 220 / 255.f, 1), "forward");
+  ImGui::SameLine();
+  ImGui::TextColored(ImVec4(220 / 255.f, 60 / 255.f, 40 / 255.f, 1), "reverse");
+  ImGui::SameLine();
+  ImGui::TextColored(ImVec4(200 / 255.f, 150 / 255.f, 0, 1), "● cusp");
+  ImGui::TextColored(ImVec4(130 / 255.f, 40 / 255.f, 170 / 255.f, 1), "iteration's car");
+  ImGui::SameLine();
+  ImGui::TextColored(ImVec4(0, 130 / 255.f, 120 / 255.f, 1), "plan's car");
+}
+
 void SessionMessage(const ParkingSession& s) {
   if (s.message().empty()) return;
   if (s.message_is_error()) ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(0.85f, 0.2f, 0.15f, 1.0f));
@@ -326,9 +338,10 @@ class ParkingFeaturesView final : public View {
     std::vector<std::string> columns;
     std::vector<Eigen::VectorXd> phis;
     std::vector<double> refs;
+    std::string demos_elsewhere;  // the lot of the demonstrations a learned plan came from
     const double here = ReferenceLength(s->lot());
     if (!s->demos().empty()) {
-      columns.push_back("demos (μ_E)");
+      columns.push_back("demos");  // μ_E
       phis.push_back(s->DemoMean());
       refs.push_back(here);
     }
@@ -349,14 +362,15 @@ class ParkingFeaturesView final : public View {
         ImGui::TextDisabled("iteration %d: its plan is not published yet", record->iteration);
       }
     } else if (run && run->document_version != s->DocumentVersion()) {
-      ImGui::TextWrapped("The learning run was built on another version of the document (it is stale).");
+      ImGui::TextWrapped("The run learned on another version of the document: its iterations are not drawn here.");
     } else {
       ImGui::TextWrapped("Learn (Learn tab, or L) to see each iteration's planned path and its features here.");
     }
 
     Heading("Plan in this lot with the learned weights");
-    ImGui::TextWrapped("After learning, open a test lot (Edit ▸ preset) and plan it under the cost the run learned "
-                       "(its behaviour closest to μ_E).");
+    if (!s->LearnedPlanCurrent())
+      ImGui::TextWrapped("After learning, open a test lot (Edit ▸ preset) and plan it under the cost the run learned "
+                         "(its behaviour closest to μ_E).");
     ImGui::BeginDisabled(s->planning() || !s->HasLearnedCost());
     if (ImGui::Button("Plan here with the learned weights")) Report(ctx, s->PlanLearned());
     ImGui::EndDisabled();
@@ -371,7 +385,7 @@ class ParkingFeaturesView final : public View {
         if (const auto& data = s->last_run(); data && data->lot_name != s->lot().name) {
           // the demonstrations it learned from were driven in the training lot
           columns.push_back("demos");  // a short header: the table is narrow
-          ImGui::TextWrapped("demos: the demonstrations in %s it learned from", data->lot_name.c_str());
+          demos_elsewhere = data->lot_name;
           phis.push_back(data->mu_demo);
           refs.push_back(ReferenceLength(data->lot_planner->lot()));
         }
@@ -383,7 +397,10 @@ class ParkingFeaturesView final : public View {
       }
     }
     Heading("Features");
+    Legend();
     FeatureTable("features", columns, phis, refs);
+    if (!demos_elsewhere.empty())
+      ImGui::TextWrapped("demos: the demonstrations in %s it learned from", demos_elsewhere.c_str());
     ImGui::PushStyleColor(ImGuiCol_Text, ImGui::GetStyleColorVec4(ImGuiCol_TextDisabled));
     ImGui::TextWrapped("normalised path features (tasks/parking_lot/README.md); all are costs");
     ImGui::PopStyleColor();
