@@ -1043,6 +1043,7 @@ std::string ParkingSession::Caption() const {
   }
   c += " · " + (doc_.demos.empty() ? std::string("no demonstrations") : doc_.demos_label);
   if (driving()) c += " · driving";
+  if (planning()) c += " · planning…";
   if (learned_plan_ && learned_plan_->document_version == doc_.lot_id && learned_plan_->result)
     c += " · planned with the learned " + learned_plan_->style + " cost";
   return c;

@@ -95,6 +95,28 @@ TEST(ParkingSession, EditsAndUndoRedoRestoreTheExactLot) {
   EXPECT_TRUE(s.Dirty());
 }
 
+TEST(ParkingSession, DeletingAGoalTakesItsDemonstrationsAndRenumbersTheRest) {
+  ParkingSession s;
+  ASSERT_TRUE(s.ChooseStyle("nice").ok());
+  ASSERT_EQ(s.demos().size(), 2u);
+  ASSERT_EQ(s.demos()[1].goal, 1);
+  s.Select({ParkingSession::Selection::Kind::kGoal, 0});
+  ASSERT_TRUE(s.DeleteSelection().ok());
+  ASSERT_EQ(s.lot().goals.size(), 1u);
+  ASSERT_EQ(s.demos().size(), 1u);
+  EXPECT_EQ(s.demos()[0].goal, 0);  // was goal 1
+  EXPECT_TRUE(s.Validity().ok());
+  ASSERT_TRUE(s.Undo());
+  EXPECT_EQ(s.lot().goals.size(), 2u);
+  EXPECT_EQ(s.demos().size(), 2u);
+  // Shift turns snapping off
+  KeyInput shift;
+  shift.shift = true;
+  s.SetTool(ParkingSession::Tool::kCar);
+  Click(s, 20.3, 21.2, shift);
+  EXPECT_NEAR(s.lot().obstacles.back().box.center.x(), 20.3, 1e-6);
+}
+
 TEST(ParkingSession, SaveAndOpenRoundTripTheLotAndTheDemonstrations) {
   ParkingSession s;
   s.SetTool(ParkingSession::Tool::kCar);
