@@ -1108,7 +1108,12 @@ std::vector<learners::LearnerInfo> ParkingSession::Learners() const {
 std::shared_ptr<const pk::LotPlanner> ParkingSession::LotPlannerNow() {
   // the distance field and the collision checker take a moment: one per lot, kept while the lot is
   if (!lot_planner_ || lot_planner_id_ != doc_.lot_id) {
-    lot_planner_ = std::make_shared<const pk::LotPlanner>(doc_.lot);
+    auto planner = std::make_shared<const pk::LotPlanner>(doc_.lot);
+    // GoalDistance is the planner's only lazily filled cache: filling it here leaves nothing for
+    // two runs on this lot (Compare beside the current run) to race on, and hybrid A* sets no
+    // process-wide state, so concurrent Plan calls are then safe
+    for (int g = 0; g < static_cast<int>(doc_.lot.goals.size()); ++g) (void)planner->GoalDistance(g);
+    lot_planner_ = std::move(planner);
     lot_planner_id_ = doc_.lot_id;
   }
   return lot_planner_;
