@@ -64,3 +64,20 @@ TEST(ParkingGoldens, EditDriveLearnMatchTheirGoldens) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(ParkingGoldens, BadInputFailsWithAClearMessage) {
+  const RunResult learn = RunScript("parking-error-learn.txt", "parking-error-learn");
+  EXPECT_NE(learn.rc, 0);
+  EXPECT_NE(learn.stderr_text.find("parking-error-learn.txt:3: no demonstrations to learn from: drive one (Demos tab) or load a style"),
+            std::string::npos)
+      << learn.stderr_text;
+  const RunResult style = RunScript("parking-error-style.txt", "parking-error-style");
+  EXPECT_NE(style.rc, 0);
+  EXPECT_NE(style.stderr_text.find("ship for the training lots only"), std::string::npos) << style.stderr_text;
+  // the document is kept: the report still describes the test lot
+  EXPECT_EQ(style.report["parking-lot"]["lot"], "test-aisle");
+}
+
+}  // namespace
