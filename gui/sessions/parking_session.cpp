@@ -16,6 +16,7 @@
 #include "gui/platform/keys.h"
 #include "engine/learners/mmp.h"
 #include "gui/task_registry.h"
+#include "tasks/parking_lot/hybrid_astar.h"
 #include "tasks/parking_lot/lot_draw.h"
 
 namespace apprentice::gui {
@@ -1126,6 +1127,12 @@ Result<BuiltRun> ParkingSession::BuildRun(const learners::LearnerInfo& info, con
   if (Status s = learners::CheckParams(info, params); !s) return s.error();
   auto data = std::make_shared<ParkingRunData>();
   data->lot_planner = LotPlannerNow();
+  // a walled-in spot fails every plan: say so now rather than from the learner thread
+  for (int g = 0; g < static_cast<int>(doc_.lot.goals.size()); ++g)
+    if (data->lot_planner->GoalDistance(g).Unreachable(doc_.lot.start.Position()))
+      return Error{"goal " + std::to_string(g + 1) + " \"" + doc_.lot.goals[g].name +
+                   "\" cannot be reached from the start: no way there keeps the car's centre half its width clear of "
+                   "obstacles (the spot is walled in); move an obstacle or the goal (Edit tab)"};
   data->demos = doc_.demos;
   data->mu_demo = pk::DemonstrationFeatures(data->lot_planner->features(), data->demos);
   data->lot_name = doc_.lot.name;

@@ -238,6 +238,20 @@ TEST(ParkingSession, LearningWithoutDemonstrationsSaysWhatToDo) {
   EXPECT_EQ(run.error().message, "no demonstrations to learn from: drive one (Demos tab) or load a style");
 }
 
+TEST(ParkingSession, AWalledInGoalIsReportedBeforeLearning) {
+  ParkingSession s;
+  ASSERT_TRUE(s.ChooseStyle("nice").ok());
+  // a parked car across the mouth of north-6 (between the row's cars at x = 19.0 and 24.6)
+  s.SetTool(ParkingSession::Tool::kCar);
+  Click(s, 21.8, 23.5);
+  ASSERT_TRUE(s.RotateSelection(-90).ok());
+  ASSERT_TRUE(s.Validity().ok()) << s.Validity().error().message;
+  const Result<BuiltRun> run = s.BuildRun(Learner(s, "projection"), {});
+  ASSERT_FALSE(run.ok());
+  EXPECT_NE(run.error().message.find("goal 1 \"north-6\" cannot be reached from the start"), std::string::npos)
+      << run.error().message;
+}
+
 TEST(ParkingSession, LearnersAreTheNonTabularOnesAndMmp) {
   ParkingSession s;
   std::vector<std::string> ids;
