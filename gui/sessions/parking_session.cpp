@@ -145,9 +145,9 @@ engine::Policy PublishingPlanner::RandomBehaviour(uint64_t seed) const {
 }
 
 pk::PlannerOptions ParkingLearnOptions() {
-  pk::PlannerOptions o;  // hybrid A*, 5000 expansions, no clock: deterministic
-  o.extra_budgets = 1;
-  return o;
+  // the style experiment's learn_planner (tasks/parking_lot/README.md "Hybrid A*"): hybrid A*,
+  // 5000 expansions and up to 3 more without any path, no clock, so a run is reproducible
+  return pk::PlannerOptions{};
 }
 
 // ---- the session ----
@@ -1211,9 +1211,7 @@ Status ParkingSession::PlanLearned() {
   plan_future_ = std::async(std::launch::async, [lot, job]() mutable {
     const auto t0 = std::chrono::steady_clock::now();
     pk::LotPlanner planner(lot);
-    pk::PlannerOptions o = ParkingLearnOptions();
-    o.extra_budgets = 3;  // the test lots' plans: the experiment's budget (README "Hybrid A*")
-    pk::ParkingLotPlanner lp(planner, o);
+    pk::ParkingLotPlanner lp(planner, ParkingLearnOptions());  // the experiment's test_planner is the same
     job.result = lp.PlanAll(job.cost);
     job.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return job;

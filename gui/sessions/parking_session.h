@@ -96,9 +96,8 @@ class PublishingPlanner final : public learners::Planner {
   std::shared_ptr<ParkingRunData> data_;
 };
 
-/// The planner options of learning in the GUI: the style experiment's (hybrid A*, deterministic,
-/// 5000 expansions) with one extra budget instead of three, so an unlucky cost cannot hold an
-/// iteration for long.
+/// The planner options of learning (and of planning with the learned cost) in the GUI: the style
+/// experiment's (hybrid A*, deterministic, 5000 expansions, 3 more budgets without a path).
 pk::PlannerOptions ParkingLearnOptions();
 
 /// The parking-lot session. See the file comment.
