@@ -1010,12 +1010,22 @@ void ParkingSession::Draw(engine::DrawList* out) {
     const pk::Pose pose = drive_->sim->pose();
     pk::DrawCar(lot.car, pose, drive_->sim->touching() ? engine::PackRgba(220, 40, 40) : engine::PackRgba(30, 100, 220),
                 out, drive_->controls.steer);
+    // the HUD over the car: gear, speed, time, then the driven path's features a teacher reads
+    const Eigen::VectorXd phi = DriveFeatures();
+    const double length = phi[pk::kLength] * (doc_.lot.Bounds()[1] - doc_.lot.Bounds()[0]).sum();  // × L_ref
+    const double reverse = phi[pk::kLength] > 0 ? 100.0 * phi[pk::kReverseLength] / phi[pk::kLength] : 0.0;
+    double top = pose.y;  // just over the car's highest corner, whatever its heading
+    for (const pk::Vec2& c : Footprint(lot.car, pose)) top = std::max(top, c.y());
     engine::Text t;
-    t.anchor = {static_cast<float>(pose.x), static_cast<float>(pose.y + 3.2)};
+    t.anchor = {static_cast<float>(pose.x), static_cast<float>(top + 1.9)};
     t.text = std::string(drive_->controls.reverse ? "R" : "D") + "  " + Fixed(std::abs(drive_->sim->speed())) + " m/s  " +
              Fixed(drive_->sim->time()) + " s";
     t.color = engine::PackRgba(20, 20, 20);
-    t.size = 1.0f;
+    out->texts.push_back(t);
+    t.anchor.y -= 1.15f;
+    const long cusps = std::lround(phi[pk::kCusps] * 10.0);  // the feature counts cusps per 10
+    t.text = Fixed(length) + " m · " + Fixed(reverse, 0) + " % reverse · " + std::to_string(cusps) + (cusps == 1 ? " cusp" : " cusps");
+    t.size = 0.85f;
     out->texts.push_back(t);
   }
 }
