@@ -42,6 +42,10 @@ struct Polygon {
   uint32_t fill = 0xffffffff;
   uint32_t outline = 0;
   float outline_width = 0.0f;
+  /// Off for the pieces of a triangulated shape: anti-aliased fringes of neighbouring pieces
+  /// would show their shared edges as light seams (an outline drawn over the shape hides its
+  /// aliased border).
+  bool antialiased = true;
 };
 
 /// A filled disc; radius in world units, outline in screen pixels.

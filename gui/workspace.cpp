@@ -121,7 +121,9 @@ void Workspace::SetTask(std::unique_ptr<TaskSession> session) {
   learning_.SetCatalog(task_ ? task_->Learners() : std::vector<learners::LearnerInfo>{});
   applied_record_.reset();
   RequestFit();
-  Say("task: " + TaskId() + " · " + DocumentName());
+  // a session reports its own state in the status bar; an old message would outlive its meaning
+  if (task_) message_ = {};
+  else Say("back to the gridworld · " + DocumentName());
 }
 
 std::vector<Preset> Workspace::TaskPresets() const {

@@ -69,7 +69,12 @@ void DrawListRenderer::Draw(const engine::DrawList& list, const Camera2D& camera
       area += a.x * b.y - b.x * a.y;
     }
     if (area < 0.0f) std::reverse(points.begin(), points.end());
-    if (p.fill >> 24) out->AddConvexPolyFilled(points.data(), static_cast<int>(points.size()), p.fill);
+    if (p.fill >> 24) {
+      const ImDrawListFlags flags = out->Flags;
+      if (!p.antialiased) out->Flags &= ~ImDrawListFlags_AntiAliasedFill;
+      out->AddConvexPolyFilled(points.data(), static_cast<int>(points.size()), p.fill);
+      out->Flags = flags;
+    }
     if (p.outline_width > 0 && (p.outline >> 24))
       out->AddPolyline(points.data(), static_cast<int>(points.size()), p.outline, ImDrawFlags_Closed,
                        p.outline_width);

@@ -11,14 +11,39 @@ namespace {
 
 engine::Vec2 V(const Vec2& p) { return {static_cast<float>(p.x()), static_cast<float>(p.y())}; }
 
-// a simple polygon (either orientation) as counter-clockwise triangles, each filled
+// true when every turn of the closed polygon has the same sense (collinear vertices allowed)
+bool IsConvex(const std::vector<Vec2>& polygon) {
+  int sense = 0;
+  const size_t n = polygon.size();
+  for (size_t i = 0; i < n; ++i) {
+    const Vec2 a = polygon[(i + 1) % n] - polygon[i], b = polygon[(i + 2) % n] - polygon[(i + 1) % n];
+    const double cross = a.x() * b.y() - a.y() * b.x();
+    const int s = cross > 1e-12 ? 1 : cross < -1e-12 ? -1 : 0;
+    if (s != 0 && sense != 0 && s != sense) return false;
+    if (s != 0) sense = s;
+  }
+  return true;
+}
+
+// a simple polygon (either orientation), filled: one anti-aliased polygon when it is convex (boxes
+// always are), else counter-clockwise triangles without anti-aliasing, which would show their
+// shared edges as seams
 void FillPolygon(const std::vector<Vec2>& polygon, uint32_t fill, engine::DrawList* out) {
+  if (IsConvex(polygon)) {
+    engine::Polygon p;
+    for (const Vec2& v : polygon) p.points.push_back(V(v));
+    if (SignedArea2(polygon) < 0) std::reverse(p.points.begin(), p.points.end());
+    p.fill = fill;
+    out->polygons.push_back(std::move(p));
+    return;
+  }
   for (const auto& t : Triangulate(polygon)) {
     engine::Polygon p;
     const bool ccw = (t[1] - t[0]).x() * (t[2] - t[0]).y() - (t[1] - t[0]).y() * (t[2] - t[0]).x() > 0;
     p.points = ccw ? std::vector<engine::Vec2>{V(t[0]), V(t[1]), V(t[2])}
                    : std::vector<engine::Vec2>{V(t[0]), V(t[2]), V(t[1])};
     p.fill = fill;
+    p.antialiased = false;
     out->polygons.push_back(std::move(p));
   }
 }

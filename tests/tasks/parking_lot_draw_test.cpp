@@ -16,19 +16,46 @@ TEST(ParkingDraw, LotHasGroundObstaclesLanesGoalsAndStart) {
   const Lot lot = *LoadLot(kAssets + "training.json");
   engine::DrawList d;
   DrawLot(lot, &d);
-  const size_t n = lot.obstacles.size();  // all boxes: two triangles each
-  EXPECT_EQ(d.polygons.size(), 2 + 2 * n);  // the ground (a rectangle) and the obstacles
+  const size_t n = lot.obstacles.size();  // all boxes: one convex polygon each
+  EXPECT_EQ(d.polygons.size(), 1 + n);  // the ground (a rectangle) and the obstacles
   EXPECT_EQ(d.polylines.size(), 1 + n + lot.goals.size() + 1);  // outlines: boundary, obstacles, goals, start
   for (const auto& l : d.polylines) EXPECT_TRUE(l.closed);
   EXPECT_EQ(d.segments.size(), 3 * lot.lanes.size());  // four one-way lanes: a line and a two-stroke arrow head
   ASSERT_EQ(d.texts.size(), lot.goals.size());
   EXPECT_EQ(d.texts[0].text, "north-6");
-  // every polygon is counter-clockwise (DrawList's convention)
+  // every polygon is counter-clockwise (DrawList's convention), convex and anti-aliased
   for (const auto& p : d.polygons) {
-    ASSERT_EQ(p.points.size(), 3u);
-    const auto &a = p.points[0], &b = p.points[1], &c = p.points[2];
-    EXPECT_GT((b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x), 0.0f);
+    ASSERT_EQ(p.points.size(), 4u);
+    EXPECT_TRUE(p.antialiased);
+    for (size_t i = 0; i < 4; ++i) {
+      const auto &a = p.points[i], &b = p.points[(i + 1) % 4], &c = p.points[(i + 2) % 4];
+      EXPECT_GT((b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x), 0.0f);
+    }
   }
+}
+
+TEST(ParkingDraw, AConcaveIslandIsFilledByTrianglesWithoutSeams) {
+  Lot lot = *LoadLot(kAssets + "training.json");
+  Obstacle l_shape;  // an L: concave at (1, 1)
+  l_shape.kind = "island";
+  l_shape.shape = Obstacle::Shape::kPolygon;
+  l_shape.polygon = {{10, 10}, {14, 10}, {14, 11}, {11, 11}, {11, 14}, {10, 14}};
+  lot.obstacles = {l_shape};
+  engine::DrawList d;
+  DrawLot(lot, &d);
+  ASSERT_EQ(d.polygons.size(), 1u + 4u);  // the ground, then the L's n − 2 triangles
+  EXPECT_TRUE(d.polygons[0].antialiased);
+  double area = 0.0;
+  for (size_t k = 1; k < d.polygons.size(); ++k) {
+    const auto& p = d.polygons[k];
+    ASSERT_EQ(p.points.size(), 3u);
+    EXPECT_FALSE(p.antialiased) << "a triangle's anti-aliased fringe would show as a seam";
+    const auto &a = p.points[0], &b = p.points[1], &c = p.points[2];
+    const double twice = (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
+    EXPECT_GT(twice, 0.0);
+    area += twice / 2;
+  }
+  EXPECT_NEAR(area, 4 + 3, 1e-4);  // the L's area: 4 × 1 + 1 × 3
 }
 
 TEST(ParkingDraw, CarBodyWheelsAndHeading) {
