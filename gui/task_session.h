@@ -46,6 +46,13 @@ struct CommandPaths {
   std::function<std::string(const std::string&)> output;
 };
 
+/// One entry of the scene's legend: a line or a dot in `color` (0xAABBGGRR) and what it means.
+struct LegendEntry {
+  uint32_t color = 0xff000000;
+  std::string label;
+  bool dot = false;  ///< a disc instead of a line
+};
+
 /// One entry of File ▸ New for a task: id (scripts: `open preset ID`) and label (menu).
 struct TaskPreset {
   std::string id;
@@ -99,6 +106,12 @@ class TaskSession {
   }
   /// One line over the scene: "training · 40×30 m · nice demonstrations".
   virtual std::string Caption() const = 0;
+  /// What the colours of the scene mean now, drawn in one row under the world (empty: none).
+  /// `learned` says whether DrawLearned's drawing is shown this frame.
+  virtual std::vector<LegendEntry> Legend(bool learned) const {
+    (void)learned;
+    return {};
+  }
   /// The status bar's left part: what is under the pointer, the tool.
   virtual std::string StatusText() const = 0;
 

@@ -1046,6 +1046,23 @@ void ParkingSession::DrawLearned(const LearnerRun& run, const RecordPtr& record,
   }
 }
 
+std::vector<LegendEntry> ParkingSession::Legend(bool learned) const {
+  const pk::LotDrawStyle style;
+  std::vector<LegendEntry> out = {{style.lane, "lane, one way"}, {style.goal, "goal spot"}};
+  const bool selected = !driving() && selected_demo_ >= 0 && selected_demo_ < static_cast<int>(doc_.demos.size());
+  const bool plan_here = learned_plan_ && learned_plan_->document_version == doc_.lot_id && learned_plan_->result;
+  if (selected || driving() || learned || plan_here) {
+    out.push_back({style.forward, "forward"});
+    out.push_back({style.reverse, "reverse"});
+    out.push_back({style.cusp, "cusp", true});
+  }
+  const bool others = !driving() && static_cast<int>(doc_.demos.size()) > (selected ? 1 : 0);
+  if (others) out.push_back({kFaintPath, selected ? "other demonstrations" : "demonstrations"});
+  if (learned) out.push_back({kLearnedCar, "plan at the timeline's iteration", true});
+  if (plan_here) out.push_back({kPlanCar, "planned here, learned cost", true});
+  return out;
+}
+
 std::string ParkingSession::Caption() const {
   std::string c = doc_.lot.name;
   if (doc_.lot.boundary.size() >= 3) {

@@ -164,6 +164,7 @@ class ParkingSession final : public TaskSession {
   void Draw(engine::DrawList* out) override;
   void DrawLearned(const LearnerRun& run, const RecordPtr& record, engine::DrawList* out) override;
   std::string Caption() const override;
+  std::vector<LegendEntry> Legend(bool learned) const override;
   std::string StatusText() const override;
   void PointerDown(engine::Vec2 p, const KeyInput& keys) override;
   void PointerDrag(engine::Vec2 p, const KeyInput& keys) override;

@@ -662,6 +662,31 @@ void TerrainSession::Draw(engine::DrawList* out) {
   }
 }
 
+std::vector<LegendEntry> TerrainSession::Legend(bool learned) const {
+  std::vector<LegendEntry> out;
+  if ((show_demo_ || labeling_) && !demo_.body_path.empty()) out.push_back({PackRgba(255, 60, 200), "body path"});
+  if (show_demo_ && !labeling_ && !demo_.labels.empty()) {
+    out.push_back({PackRgba(255, 255, 255), "nominal foot", true});
+    out.push_back({PackRgba(255, 140, 0), "labelled foothold", true});
+  }
+  if (labeling_) out.push_back({PackRgba(255, 220, 0), "search area"});
+  // "learned (hal, 40 iterations on training)" → "learned crossing"
+  auto name = [](const TerrainCrossing& c) { return c.weights_name.substr(0, c.weights_name.find(' ')) + " crossing"; };
+  const bool crossing = crossing_ && crossing_->map_version == map_version_;
+  if (learned) out.push_back({PackRgba(255, 255, 255), "planned under the iteration's w"});
+  else if (crossing) out.push_back({PackRgba(255, 255, 255), name(*crossing_)});
+  if (crossing) {
+    out.push_back({PackRgba(60, 140, 255), "foothold", true});
+    out.push_back({PackRgba(230, 30, 30), "bad foothold", true});
+  }
+  if (previous_ && previous_->map_version == map_version_) out.push_back({PackRgba(255, 150, 30), name(*previous_)});
+  if (crossing || tool_ == TerrainTool::kCross) {
+    out.push_back({PackRgba(40, 200, 60), "start", true});
+    out.push_back({PackRgba(230, 40, 40), "goal", true});
+  }
+  return out;
+}
+
 void TerrainSession::DrawLearned(const LearnerRun& run, const RecordPtr& record, engine::DrawList* out) {
   if (!record || record->weights.size() != tr::kNumWeights) return;
   auto data = std::static_pointer_cast<const RunData>(run.task_data);

@@ -227,6 +227,46 @@ KeyInput TaskKeys() {
   return k;
 }
 
+// A task's legend: one row of entries at the scene's bottom left (two when one is too narrow)
+void DrawTaskLegend(const std::vector<LegendEntry>& entries, const ImVec2& lo, const ImVec2& hi) {
+  if (entries.empty()) return;
+  ImDrawList* dl = ImGui::GetWindowDrawList();
+  const float font = ImGui::GetFontSize(), pad = font * 0.5f, swatch = font * 1.4f;
+  const ImU32 bg = IM_COL32(255, 255, 255, 235), fg = IM_COL32(20, 20, 20, 255), outline = IM_COL32(20, 20, 20, 220);
+  // lay the entries out in rows that fit the scene's width
+  std::vector<std::vector<size_t>> rows(1);
+  std::vector<float> widths(1, pad);
+  const float max_w = hi.x - lo.x - 2 * pad;
+  for (size_t i = 0; i < entries.size(); ++i) {
+    const float w = swatch + pad * 0.6f + ImGui::CalcTextSize(entries[i].label.c_str()).x + pad * 1.6f;
+    if (!rows.back().empty() && widths.back() + w > max_w) rows.emplace_back(), widths.push_back(pad);
+    rows.back().push_back(i);
+    widths.back() += w;
+  }
+  const float line = font * 1.3f;
+  const float box_w = *std::max_element(widths.begin(), widths.end());
+  const float box_h = line * static_cast<float>(rows.size()) + pad;
+  const ImVec2 p(lo.x + pad, hi.y - box_h - pad * 0.5f);
+  dl->AddRectFilled(p, ImVec2(p.x + box_w, p.y + box_h), bg, 6.0f);
+  for (size_t r = 0; r < rows.size(); ++r) {
+    float x = p.x + pad;
+    const float y = p.y + pad * 0.5f + line * static_cast<float>(r) + (line - font) * 0.5f, cy = y + font * 0.5f;
+    for (size_t i : rows[r]) {
+      const LegendEntry& e = entries[i];
+      if (e.dot) {
+        dl->AddCircleFilled(ImVec2(x + swatch * 0.5f, cy), font * 0.38f, outline);
+        dl->AddCircleFilled(ImVec2(x + swatch * 0.5f, cy), font * 0.3f, e.color);
+      } else {
+        dl->AddLine(ImVec2(x, cy), ImVec2(x + swatch, cy), outline, 6.0f);
+        dl->AddLine(ImVec2(x, cy), ImVec2(x + swatch, cy), e.color, 3.5f);
+      }
+      x += swatch + pad * 0.6f;
+      dl->AddText(ImVec2(x, y), fg, e.label.c_str());
+      x += ImGui::CalcTextSize(e.label.c_str()).x + pad * 1.6f;
+    }
+  }
+}
+
 }  // namespace
 
 void SceneView::ShowTask(ViewContext& ctx, TaskSession& task) {
@@ -244,7 +284,8 @@ void SceneView::ShowTask(ViewContext& ctx, TaskSession& task) {
     const float side = font * 0.8f;
     const float banner = teach ? std::round(std::round(font * 1.3f) * 1.2f) * 2.0f + font * 0.5f + 6.0f : 0.0f;
     const auto [lo, hi] = task.Bounds();
-    camera.FitWithMargins(lo, hi, side, font * 2.2f + banner, side, font * 1.2f);
+    // the bottom margin leaves room for the legend's row under the world
+    camera.FitWithMargins(lo, hi, side, font * 2.2f + banner, side, font * 2.6f);
     fitted_ = true;
     fitted_teach_ = teach;
   }
@@ -277,8 +318,12 @@ void SceneView::ShowTask(ViewContext& ctx, TaskSession& task) {
   scene_list_.Clear();
   task.Draw(&scene_list_);
   const Learning& L = ws.learning();
+  bool learned = false;
   if (ws.overlays().learned_path && L.run() && L.run()->document_version == task.DocumentVersion()) {
-    if (RecordPtr record = L.SelectedRecord()) task.DrawLearned(*L.run(), record, &scene_list_);
+    if (RecordPtr record = L.SelectedRecord()) {
+      task.DrawLearned(*L.run(), record, &scene_list_);
+      learned = true;
+    }
   }
   ctx.renderer.Draw(scene_list_, camera, dl);
   const std::string caption = task.Caption();
@@ -286,6 +331,7 @@ void SceneView::ShowTask(ViewContext& ctx, TaskSession& task) {
   dl->AddRectFilled(ImVec2(pos.x + 6, pos.y + 4), ImVec2(pos.x + 14 + cs.x, pos.y + 8 + cs.y),
                     ImGui::GetColorU32(ImGuiCol_WindowBg, 0.85f), 4.0f);
   dl->AddText(ImVec2(pos.x + 10, pos.y + 6), ImGui::GetColorU32(ImGuiCol_Text), caption.c_str());
+  DrawTaskLegend(task.Legend(learned), pos, hi);
   DrawTeachBanner(ctx, pos, hi, pos.y + 8 + cs.y + 6);
   dl->PopClipRect();
 }
