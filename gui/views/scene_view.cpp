@@ -231,14 +231,14 @@ KeyInput TaskKeys() {
 void DrawTaskLegend(const std::vector<LegendEntry>& entries, const ImVec2& lo, const ImVec2& hi) {
   if (entries.empty()) return;
   ImDrawList* dl = ImGui::GetWindowDrawList();
-  const float font = ImGui::GetFontSize(), pad = font * 0.5f, swatch = font * 1.4f;
+  const float font = ImGui::GetFontSize(), pad = font * 0.5f, swatch = font * 1.2f;
   const ImU32 bg = IM_COL32(255, 255, 255, 235), fg = IM_COL32(20, 20, 20, 255), outline = IM_COL32(20, 20, 20, 220);
   // lay the entries out in rows that fit the scene's width
   std::vector<std::vector<size_t>> rows(1);
   std::vector<float> widths(1, pad);
   const float max_w = hi.x - lo.x - 2 * pad;
   for (size_t i = 0; i < entries.size(); ++i) {
-    const float w = swatch + pad * 0.6f + ImGui::CalcTextSize(entries[i].label.c_str()).x + pad * 1.6f;
+    const float w = swatch + pad * 0.6f + ImGui::CalcTextSize(entries[i].label.c_str()).x + pad * 1.2f;
     if (!rows.back().empty() && widths.back() + w > max_w) rows.emplace_back(), widths.push_back(pad);
     rows.back().push_back(i);
     widths.back() += w;
@@ -262,7 +262,7 @@ void DrawTaskLegend(const std::vector<LegendEntry>& entries, const ImVec2& lo, c
       }
       x += swatch + pad * 0.6f;
       dl->AddText(ImVec2(x, y), fg, e.label.c_str());
-      x += ImGui::CalcTextSize(e.label.c_str()).x + pad * 1.6f;
+      x += ImGui::CalcTextSize(e.label.c_str()).x + pad * 1.2f;
     }
   }
 }
