@@ -330,27 +330,18 @@ void App::ShowMenuBar() {
     if (ImGui::MenuItem(redo.c_str(), "Ctrl+Y", false, ws_.CanRedo())) ws_.Redo();
     ImGui::EndMenu();
   }
-  if (ws_.task()) {
+  if (ImGui::BeginMenu("View")) {
     Overlays& o = ws_.overlays();
-    if (ImGui::BeginMenu("View")) {
-      ImGui::MenuItem("Learned path at the timeline's iteration", nullptr, &o.learned_path);
+    if (!ws_.task()) {  // the gridworld's cell colours and overlays
+      if (ImGui::MenuItem("Terrain", "T", o.fill == CellFill::kTerrain)) o.fill = CellFill::kTerrain;
+      if (ImGui::MenuItem("Reward heatmap", "W", o.fill == CellFill::kReward)) o.fill = CellFill::kReward;
+      if (ImGui::MenuItem("Value function", "V", o.fill == CellFill::kValue)) o.fill = CellFill::kValue;
       ImGui::Separator();
-      if (ImGui::MenuItem("Fit world", "0")) ws_.RequestFit();
-      if (ImGui::MenuItem("Dark theme", nullptr, settings_.dark)) settings_.dark = !settings_.dark;
-      if (ImGui::MenuItem("Larger text", "Ctrl+=")) settings_.font_scale = std::min(2.0f, settings_.font_scale + 0.25f);
-      if (ImGui::MenuItem("Smaller text", "Ctrl+-")) settings_.font_scale = std::max(0.75f, settings_.font_scale - 0.25f);
-      ImGui::EndMenu();
+      ImGui::MenuItem("Greedy-policy arrows", "A", &o.arrows);
+      ImGui::MenuItem("Demonstrations", "M", &o.demos);
+      ImGui::MenuItem("Numbers in cells", "N", &o.numbers);
+      ImGui::MenuItem("Compare's learned paths", nullptr, &o.rollouts);
     }
-  } else if (ImGui::BeginMenu("View")) {
-    Overlays& o = ws_.overlays();
-    if (ImGui::MenuItem("Terrain", "T", o.fill == CellFill::kTerrain)) o.fill = CellFill::kTerrain;
-    if (ImGui::MenuItem("Reward heatmap", "W", o.fill == CellFill::kReward)) o.fill = CellFill::kReward;
-    if (ImGui::MenuItem("Value function", "V", o.fill == CellFill::kValue)) o.fill = CellFill::kValue;
-    ImGui::Separator();
-    ImGui::MenuItem("Greedy-policy arrows", "A", &o.arrows);
-    ImGui::MenuItem("Demonstrations", "M", &o.demos);
-    ImGui::MenuItem("Numbers in cells", "N", &o.numbers);
-    ImGui::MenuItem("Compare's learned paths", nullptr, &o.rollouts);
     ImGui::MenuItem("Learned path at the timeline's iteration", nullptr, &o.learned_path);
     ImGui::Separator();
     if (ImGui::MenuItem("Fit world", "0")) ws_.RequestFit();

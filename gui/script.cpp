@@ -22,19 +22,8 @@ namespace {
 
 Error Fail(const std::string& message) { return Error{message}; }
 
-Result<double> ToNumber(const std::string& s) {
-  try {
-    size_t used = 0;
-    const double v = std::stod(s, &used);
-    if (used != s.size() || !std::isfinite(v)) throw std::invalid_argument(s);
-    return v;
-  } catch (...) {
-    return Error{"expected a number, got \"" + s + "\""};
-  }
-}
-
 Result<int> ToInt(const std::string& s) {
-  Result<double> v = ToNumber(s);
+  Result<double> v = ParseNumber(s);
   if (!v || *v != std::round(*v)) return Error{"expected an integer, got \"" + s + "\""};
   return static_cast<int>(*v);
 }
@@ -216,7 +205,7 @@ Status ScriptRunner::Frames(int n) {
 
 Status ScriptRunner::MoveTo(const std::vector<std::string>& w, size_t at, float* x, float* y) const {
   if (w.size() < at + 3) return Fail("expected screen|world|cell X Y");
-  Result<double> a = ToNumber(w[at + 1]), b = ToNumber(w[at + 2]);
+  Result<double> a = ParseNumber(w[at + 1]), b = ParseNumber(w[at + 2]);
   if (!a) return a.error();
   if (!b) return b.error();
   const std::string& space = w[at];
@@ -337,7 +326,7 @@ Status ScriptRunner::Execute(const ScriptLine& line) {
     } else {
       Eigen::VectorXd v(static_cast<int>(w.size() - 1));
       for (size_t i = 1; i < w.size(); ++i) {
-        Result<double> x = ToNumber(w[i]);
+        Result<double> x = ParseNumber(w[i]);
         if (!x) return x.error();
         v[static_cast<int>(i - 1)] = *x;
       }
@@ -347,7 +336,7 @@ Status ScriptRunner::Execute(const ScriptLine& line) {
   }
   if (cmd == "weight") {
     if (Status s = need(2, "weight FEATURE VALUE"); !s) return s;
-    Result<double> x = ToNumber(w[2]);
+    Result<double> x = ParseNumber(w[2]);
     if (!x) return x.error();
     if (Status s = ws.SetWeight(w[1], *x); !s) return s;
     return Frames(1);
@@ -389,7 +378,7 @@ Status ScriptRunner::Execute(const ScriptLine& line) {
   }
   if (cmd == "font-scale") {
     if (Status s = need(1, "font-scale X (0.5..3)"); !s) return s;
-    Result<double> x = ToNumber(w[1]);
+    Result<double> x = ParseNumber(w[1]);
     if (!x) return x.error();
     if (*x < 0.5 || *x > 3) return Fail("font-scale must lie in [0.5, 3]");
     app_.settings().font_scale = static_cast<float>(*x);
@@ -408,7 +397,7 @@ Status ScriptRunner::Execute(const ScriptLine& line) {
   }
   if (cmd == "zoom") {
     if (Status s = need(1, "zoom FACTOR [screen|world|cell X Y]"); !s) return s;
-    Result<double> f = ToNumber(w[1]);
+    Result<double> f = ParseNumber(w[1]);
     if (!f || *f <= 0) return Fail("zoom needs a positive factor");
     float x = ws.camera().viewport.x + ws.camera().viewport.w * 0.5f, y = ws.camera().viewport.y + ws.camera().viewport.h * 0.5f;
     if (w.size() > 2)
@@ -472,7 +461,7 @@ Status ScriptRunner::Execute(const ScriptLine& line) {
   }
   if (cmd == "wheel") {
     if (Status s = need(1, "wheel N"); !s) return s;
-    Result<double> n = ToNumber(w[1]);
+    Result<double> n = ParseNumber(w[1]);
     if (!n) return n.error();
     input_.wheel = static_cast<float>(*n);
     return Frames(1);
@@ -518,7 +507,7 @@ Status ScriptRunner::Execute(const ScriptLine& line) {
     }
     double timeout = 120.0;
     if (w.size() > 2) {
-      Result<double> t = ToNumber(w[2]);
+      Result<double> t = ParseNumber(w[2]);
       if (!t || *t <= 0) return Fail("wait converged SECONDS needs a positive number");
       timeout = *t;
     }
@@ -563,7 +552,7 @@ Status ScriptRunner::Execute(const ScriptLine& line) {
   }
   if (cmd == "timeline") {
     if (Status s = need(1, "timeline STEP"); !s) return s;
-    Result<double> t = ToNumber(w[1]);
+    Result<double> t = ParseNumber(w[1]);
     if (!t) return t.error();
     if (ws.selected_demo() < 0) return Fail("no demonstration is selected");
     ws.SetPlaying(false);
@@ -641,7 +630,7 @@ Status ScriptRunner::Execute(const ScriptLine& line) {
     double timeout = 600.0;
     for (size_t i = 1; i < w.size(); ++i) {
       if (w[i].rfind("timeout=", 0) == 0) {
-        Result<double> t = ToNumber(w[i].substr(8));
+        Result<double> t = ParseNumber(w[i].substr(8));
         if (!t || *t <= 0) return Fail("timeout=SECONDS needs a positive number");
         timeout = *t;
       } else {
@@ -662,7 +651,7 @@ Status ScriptRunner::Execute(const ScriptLine& line) {
     }
     double seconds = 30.0;
     if (w.size() > 2) {
-      Result<double> t = ToNumber(w[2]);
+      Result<double> t = ParseNumber(w[2]);
       if (!t || *t <= 0) return Fail("autosave DIR SECONDS needs a positive number");
       seconds = *t;
     }

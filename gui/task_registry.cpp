@@ -1,6 +1,8 @@
 #include "gui/task_registry.h"
 
+#include <cmath>
 #include <cstdlib>
+#include <stdexcept>
 
 #include "gui/sessions/parking_session.h"
 #include "gui/sessions/terrain_session.h"
@@ -20,6 +22,17 @@ const TaskInfo* FindTask(const std::string& id) {
   for (const TaskInfo& t : Tasks())
     if (t.id == id) return &t;
   return nullptr;
+}
+
+Result<double> ParseNumber(const std::string& word) {
+  try {
+    size_t used = 0;
+    const double v = std::stod(word, &used);
+    if (used != word.size() || !std::isfinite(v)) throw std::invalid_argument(word);
+    return v;
+  } catch (...) {
+    return Error{"expected a number, got \"" + word + "\""};
+  }
 }
 
 std::string AssetPath(const std::string& relative) {

@@ -46,6 +46,9 @@ struct CommandPaths {
   std::function<std::string(const std::string&)> output;
 };
 
+/// A script's number: the whole word, finite ("expected a number, got \"x\"" otherwise).
+Result<double> ParseNumber(const std::string& word);
+
 /// One entry of the scene's legend: a line or a dot in `color` (0xAABBGGRR) and what it means.
 struct LegendEntry {
   uint32_t color = 0xff000000;

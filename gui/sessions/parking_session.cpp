@@ -38,17 +38,6 @@ std::string Fixed(double v, int digits = 1) {
   return buf;
 }
 
-Result<double> Number(const std::string& s) {
-  try {
-    size_t used = 0;
-    const double v = std::stod(s, &used);
-    if (used != s.size() || !std::isfinite(v)) throw std::invalid_argument(s);
-    return v;
-  } catch (...) {
-    return Error{"expected a number, got \"" + s + "\""};
-  }
-}
-
 std::vector<pk::Vec2> Footprint(const pk::CarShape& car, const pk::Pose& pose) {
   const auto c = car.FootprintAt(pose).Corners();
   return {c.begin(), c.end()};
@@ -1305,14 +1294,14 @@ std::optional<Status> ParkingSession::Command(const std::vector<std::string>& w,
   if (c == "replay") {
     if (selected_demo_ < 0) return Status(Error{"no demonstration is selected"});
     if (arg(2) == "play" || arg(2) == "pause") return SetPlaying(arg(2) == "play"), Status::Ok();
-    Result<double> t = Number(arg(2));
+    Result<double> t = ParseNumber(arg(2));
     if (!t) return usage("replay SECONDS|play|pause");
     playing_ = false;
     SetReplayTime(*t);
     return Status::Ok();
   }
   if (c == "demo") {
-    Result<double> i = Number(arg(3));
+    Result<double> i = ParseNumber(arg(3));
     if ((arg(2) != "select" && arg(2) != "delete") || !i) return usage("demo select|delete N (from 1)");
     const int k = static_cast<int>(*i) - 1;
     if (k < 0 || k >= static_cast<int>(doc_.demos.size()))
@@ -1329,7 +1318,7 @@ std::optional<Status> ParkingSession::Command(const std::vector<std::string>& w,
       if (arg(2) != name) continue;
       int idx = 0;
       if (kind != Selection::Kind::kStart && kind != Selection::Kind::kNone) {
-        Result<double> i = Number(arg(3));
+        Result<double> i = ParseNumber(arg(3));
         if (!i) return usage("select obstacle|goal|lane N (from 1) | select start|none");
         idx = static_cast<int>(*i) - 1;
         const int n = static_cast<int>(kind == Selection::Kind::kObstacle ? doc_.lot.obstacles.size()
@@ -1343,7 +1332,7 @@ std::optional<Status> ParkingSession::Command(const std::vector<std::string>& w,
     return usage("select obstacle|goal|lane N | select start|none");
   }
   if (c == "rotate" || c == "heading") {
-    Result<double> d = Number(arg(2));
+    Result<double> d = ParseNumber(arg(2));
     if (!d) return usage(c + " DEGREES");
     return c == "rotate" ? RotateSelection(*d) : SetSelectionHeading(*d);
   }
@@ -1357,7 +1346,7 @@ std::optional<Status> ParkingSession::Command(const std::vector<std::string>& w,
   if (c == "close") return CloseIsland();
   if (c == "plan-learned") return PlanLearned();
   if (c == "wait-plan") {
-    Result<double> t = w.size() > 2 ? Number(arg(2)) : Result<double>(60.0);
+    Result<double> t = w.size() > 2 ? ParseNumber(arg(2)) : Result<double>(60.0);
     if (!t || *t <= 0) return usage("wait-plan SECONDS");
     return WaitPlan(*t);
   }
@@ -1378,7 +1367,7 @@ std::optional<Status> ParkingSession::Command(const std::vector<std::string>& w,
     else if (what == "learned-reverse") {
       // "above X" / "below X": the learned plan's reverse share in this lot
       if (!learned_plan_ || !learned_plan_->result) return Status(Error{"no learned plan in this lot (parking plan-learned)"});
-      Result<double> x = Number(arg(4));
+      Result<double> x = ParseNumber(arg(4));
       if ((want != "above" && want != "below") || !x) return usage("expect learned-reverse above|below SHARE");
       const double share = ReverseShare(learned_plan_->result->mu);
       if (want == "above" ? share > *x : share < *x) return Status::Ok();

@@ -983,10 +983,9 @@ std::optional<Status> TerrainSession::Command(const std::vector<std::string>& w,
 Status TerrainSession::CommandImpl(const std::vector<std::string>& w, const CommandPaths& paths) {
   auto number = [&](size_t i, double* out) -> Status {
     if (i >= w.size()) return Error{"terrain " + w[1] + ": a number is missing"};
-    char* end = nullptr;
-    const double v = std::strtod(w[i].c_str(), &end);
-    if (end == w[i].c_str() || *end != '\0' || !std::isfinite(v)) return Error{"not a number: \"" + w[i] + "\""};
-    *out = v;
+    Result<double> v = ParseNumber(w[i]);
+    if (!v) return v.error();
+    *out = *v;
     return Status::Ok();
   };
   const std::string usage =

@@ -269,37 +269,56 @@ void DrawTaskLegend(const std::vector<LegendEntry>& entries, const ImVec2& lo, c
 
 }  // namespace
 
-void SceneView::ShowTask(ViewContext& ctx, TaskSession& task) {
+SceneView::Canvas SceneView::BeginCanvas(ViewContext& ctx, Vec2 lo, Vec2 hi, float bottom, bool left_pans) {
   Workspace& ws = ctx.ws;
   ImGuiIO& io = ImGui::GetIO();
+  Canvas c;
   const ImVec2 pos = ImGui::GetCursorScreenPos();
   ImVec2 size = ImGui::GetContentRegionAvail();
   size.x = std::max(size.x, 50.0f);
   size.y = std::max(size.y, 50.0f);
+  c.pos = {pos.x, pos.y};
+  c.hi = {pos.x + size.x, pos.y + size.y};
   Camera2D& camera = ws.camera();
   camera.viewport = {pos.x, pos.y, size.x, size.y};
   const float font = ImGui::GetFontSize();
   const bool teach = ws.learning().teach();
   if (ws.TakeFitRequest() || !fitted_ || teach != fitted_teach_) {
+    // leave room for the caption above the world and the legend below it, and in Teach mode for
+    // the banner under the caption (two lines of 1.3× text)
     const float side = font * 0.8f;
     const float banner = teach ? std::round(std::round(font * 1.3f) * 1.2f) * 2.0f + font * 0.5f + 6.0f : 0.0f;
-    const auto [lo, hi] = task.Bounds();
-    // the bottom margin leaves room for the legend's row under the world
-    camera.FitWithMargins(lo, hi, side, font * 2.2f + banner, side, font * 2.6f);
+    camera.FitWithMargins(lo, hi, side, font * 2.2f + banner, side, bottom);
     fitted_ = true;
     fitted_teach_ = teach;
   }
   ImGui::InvisibleButton("scene", size,
                          ImGuiButtonFlags_MouseButtonLeft | ImGuiButtonFlags_MouseButtonRight |
                              ImGuiButtonFlags_MouseButtonMiddle);
-  const bool hovered = ImGui::IsItemHovered();
+  c.hovered = ImGui::IsItemHovered();
   const bool active = ImGui::IsItemActive();
-  const Vec2 mouse_world = camera.ScreenToWorld({io.MousePos.x, io.MousePos.y});
+  c.mouse_world = camera.ScreenToWorld({io.MousePos.x, io.MousePos.y});
+  // pan (right or middle drag, or left with the pan tool) and zoom around the cursor
+  const bool pan_drag = active && (ImGui::IsMouseDragging(ImGuiMouseButton_Right, 0.0f) ||
+                                   ImGui::IsMouseDragging(ImGuiMouseButton_Middle, 0.0f) ||
+                                   (left_pans && ImGui::IsMouseDragging(ImGuiMouseButton_Left, 0.0f)));
+  if (pan_drag) camera.Pan(io.MouseDelta.x, io.MouseDelta.y);
+  if (c.hovered && io.MouseWheel != 0.0f) camera.ZoomAt({io.MousePos.x, io.MousePos.y}, std::pow(1.2f, io.MouseWheel));
+  return c;
+}
+
+void SceneView::ShowTask(ViewContext& ctx, TaskSession& task) {
+  Workspace& ws = ctx.ws;
+  ImGuiIO& io = ImGui::GetIO();
+  const auto [lo, hi_world] = task.Bounds();
+  // the bottom margin leaves room for the legend's row under the world
+  const Canvas canvas = BeginCanvas(ctx, lo, hi_world, ImGui::GetFontSize() * 2.6f, false);
+  const ImVec2 pos(canvas.pos.x, canvas.pos.y);
+  const bool hovered = canvas.hovered;
+  const Vec2 mouse_world = canvas.mouse_world;
+  Camera2D& camera = ws.camera();
   const KeyInput keys = TaskKeys();
   task.Hover(hovered ? std::optional<Vec2>(mouse_world) : std::nullopt);
-  if (active && (ImGui::IsMouseDragging(ImGuiMouseButton_Right, 0.0f) || ImGui::IsMouseDragging(ImGuiMouseButton_Middle, 0.0f)))
-    camera.Pan(io.MouseDelta.x, io.MouseDelta.y);
-  if (hovered && io.MouseWheel != 0.0f) camera.ZoomAt({io.MousePos.x, io.MousePos.y}, std::pow(1.2f, io.MouseWheel));
   if (hovered && ImGui::IsMouseClicked(ImGuiMouseButton_Left)) {
     left_down_ = true;
     task.PointerDown(mouse_world, keys);
@@ -313,7 +332,7 @@ void SceneView::ShowTask(ViewContext& ctx, TaskSession& task) {
   task.Keys(keys, io.DeltaTime);
 
   ImDrawList* dl = ImGui::GetWindowDrawList();
-  const ImVec2 hi(pos.x + size.x, pos.y + size.y);
+  const ImVec2 hi(canvas.hi.x, canvas.hi.y);
   dl->PushClipRect(pos, hi, true);
   scene_list_.Clear();
   task.Draw(&scene_list_);
@@ -343,42 +362,16 @@ void SceneView::Show(ViewContext& ctx) {
     return;
   }
   const gw::GridWorld& world = ws.world();
-  ImGuiIO& io = ImGui::GetIO();
-  const ImVec2 pos = ImGui::GetCursorScreenPos();
-  ImVec2 size = ImGui::GetContentRegionAvail();
-  size.x = std::max(size.x, 50.0f);
-  size.y = std::max(size.y, 50.0f);
-  Camera2D& camera = ws.camera();
-  camera.viewport = {pos.x, pos.y, size.x, size.y};
   const float font = ImGui::GetFontSize();
-  const bool teach = ws.learning().teach();
-  if (ws.TakeFitRequest() || !fitted_ || teach != fitted_teach_) {
-    // leave room for the caption above the world and the legend below it, and in Teach mode for
-    // the banner under the caption (two lines of 1.3× text)
-    const float side = font * 0.8f;
-    const float banner = teach ? std::round(std::round(font * 1.3f) * 1.2f) * 2.0f + font * 0.5f + 6.0f : 0.0f;
-    camera.FitWithMargins({0, 0}, {static_cast<float>(world.width), static_cast<float>(world.height)}, side,
-                          font * 2.2f + banner, side, font * 4.6f);
-    fitted_ = true;
-    fitted_teach_ = teach;
-  }
-
-  ImGui::InvisibleButton("scene", size,
-                         ImGuiButtonFlags_MouseButtonLeft | ImGuiButtonFlags_MouseButtonRight |
-                             ImGuiButtonFlags_MouseButtonMiddle);
-  const bool hovered = ImGui::IsItemHovered();
-  const bool active = ImGui::IsItemActive();
-  const Vec2 mouse_world = camera.ScreenToWorld({io.MousePos.x, io.MousePos.y});
+  const Canvas canvas = BeginCanvas(ctx, {0, 0}, {static_cast<float>(world.width), static_cast<float>(world.height)},
+                                    font * 4.6f, ws.tool() == Tool::kPan);
+  const ImVec2 pos(canvas.pos.x, canvas.pos.y);
+  const bool hovered = canvas.hovered;
+  const Vec2 mouse_world = canvas.mouse_world;
+  Camera2D& camera = ws.camera();
   const gw::Cell cell{static_cast<int>(std::floor(mouse_world.x)), static_cast<int>(std::floor(mouse_world.y))};
   const gw::Cell clamped{std::clamp(cell.x, 0, world.width - 1), std::clamp(cell.y, 0, world.height - 1)};
   ws.SetHovered(hovered && world.Contains(cell) ? std::optional<gw::Cell>(cell) : std::nullopt);
-
-  // pan and zoom
-  const bool pan_drag = active && (ImGui::IsMouseDragging(ImGuiMouseButton_Right, 0.0f) ||
-                                   ImGui::IsMouseDragging(ImGuiMouseButton_Middle, 0.0f) ||
-                                   (ws.tool() == Tool::kPan && ImGui::IsMouseDragging(ImGuiMouseButton_Left, 0.0f)));
-  if (pan_drag) camera.Pan(io.MouseDelta.x, io.MouseDelta.y);
-  if (hovered && io.MouseWheel != 0.0f) camera.ZoomAt({io.MousePos.x, io.MousePos.y}, std::pow(1.2f, io.MouseWheel));
 
   // tools: left button only
   if (hovered && ImGui::IsMouseClicked(ImGuiMouseButton_Left) && world.Contains(cell) && ws.tool() != Tool::kPan) {
@@ -394,7 +387,7 @@ void SceneView::Show(ViewContext& ctx) {
 
   // draw
   ImDrawList* dl = ImGui::GetWindowDrawList();
-  const ImVec2 hi(pos.x + size.x, pos.y + size.y);
+  const ImVec2 hi(canvas.hi.x, canvas.hi.y);
   dl->PushClipRect(pos, hi, true);
   // no background fill: the frame's clear colour shows through (llvmpipe pays for every pixel filled)
   ctx.renderer.Draw(ws.fill_layer(), camera, dl);

@@ -51,6 +51,13 @@ class SceneView {
   void Show(ViewContext& ctx);
 
  private:
+  // the scene's rectangle, the pointer over it, after fitting the camera (on request) and panning
+  struct Canvas {
+    Vec2 pos, hi;  // the scene's corners on the screen
+    bool hovered = false;
+    Vec2 mouse_world;
+  };
+  Canvas BeginCanvas(ViewContext& ctx, Vec2 lo, Vec2 hi, float bottom_margin, bool left_pans);
   void ShowTask(ViewContext& ctx, TaskSession& task);  // a task other than the gridworld
   engine::DrawList scene_list_;  // the task's drawing this frame (kept: its buffers are reused)
   bool left_down_ = false;

@@ -15,7 +15,7 @@ target_compile_definitions(gui_headless_tests PRIVATE
   APPRENTICE_GOLDEN_DIR="${PROJECT_SOURCE_DIR}/tests/golden"
   APPRENTICE_TEST_OUT="${CMAKE_CURRENT_BINARY_DIR}/out")
 add_dependencies(gui_headless_tests apprentice)
-target_sources(gui_headless_tests PRIVATE golden.cpp)  # the golden comparison (golden.h)
+target_sources(gui_headless_tests PRIVATE golden.cpp run_script.cpp)  # the golden comparison (golden.h), RunScript
 gtest_discover_tests(gui_headless_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
 # the learning plots on a real learning history (Abbeel & Ng on the 32 × 32 world), rendered

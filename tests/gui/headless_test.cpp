@@ -14,6 +14,7 @@
 #include <string>
 
 #include "golden.h"
+#include "run_script.h"
 #include "gui/image_io.h"
 #include "tasks/gridworld/gridworld.h"
 
@@ -25,37 +26,11 @@ namespace {
 using apprentice::gui::testing::kChannelThreshold;  // tolerances: golden.h
 
 const std::string kExe = APPRENTICE_EXE;
-const std::string kScripts = APPRENTICE_TEST_SCRIPTS;
 const std::string kGoldens = APPRENTICE_GOLDEN_DIR;
 
-struct RunResult {
-  int rc = -1;
-  std::string out;
-  std::string stderr_text;
-  json report;
-};
-
-std::string Slurp(const std::string& path) {
-  std::ifstream in(path);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
-RunResult RunScript(const std::string& script, const std::string& name, const std::string& prefix = "",
-              const std::string& mode = "--headless") {
-  RunResult r;
-  r.out = (fs::path(APPRENTICE_TEST_OUT) / name).string();
-  fs::remove_all(r.out);
-  fs::create_directories(r.out);
-  const std::string err = r.out + "/stderr.txt";
-  // run inside the output folder, so paths typed into the UI's file dialogs land there too
-  const std::string cmd = "cd '" + r.out + "' && " + prefix + "'" + kExe + "' " + mode + " --script '" + kScripts + "/" + script + "' --out '" +
-                          r.out + "' --size 1280x800 2>'" + err + "'";
-  const int status = std::system(cmd.c_str());
-  r.rc = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.stderr_text = Slurp(err);
-  if (fs::exists(r.out + "/report.json")) r.report = json::parse(Slurp(r.out + "/report.json"), nullptr, false);
-  return r;
-}
+using apprentice::gui::testing::RunResult;
+using apprentice::gui::testing::RunScript;
+using apprentice::gui::testing::Slurp;
 
 std::set<std::pair<int, int>> Cells(const json& cells) {
   std::set<std::pair<int, int>> out;

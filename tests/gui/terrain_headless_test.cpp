@@ -11,38 +11,15 @@
 #include <string>
 
 #include "golden.h"
+#include "run_script.h"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
 
 namespace {
 
-struct RunResult {
-  int rc = -1;
-  std::string stderr_text;
-  json report;
-};
-
-std::string Slurp(const std::string& path) {
-  std::ifstream in(path);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
-// as headless_test.cpp's RunScript, headless only
-RunResult RunScript(const std::string& script, const std::string& name) {
-  RunResult r;
-  const std::string out = (fs::path(APPRENTICE_TEST_OUT) / name).string();
-  fs::remove_all(out);
-  fs::create_directories(out);
-  const std::string err = out + "/stderr.txt";
-  const std::string cmd = "cd '" + out + "' && '" + std::string(APPRENTICE_EXE) + "' --headless --script '" +
-                          APPRENTICE_TEST_SCRIPTS + "/" + script + "' --out '" + out + "' --size 1280x800 2>'" + err + "'";
-  const int status = std::system(cmd.c_str());
-  r.rc = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.stderr_text = Slurp(err);
-  if (fs::exists(out + "/report.json")) r.report = json::parse(Slurp(out + "/report.json"), nullptr, false);
-  return r;
-}
+using apprentice::gui::testing::RunResult;
+using apprentice::gui::testing::RunScript;
 
 TEST(TerrainGoldens, PaintLabelAndCrossMatchTheirGoldens) {
   const RunResult r = RunScript("goldens-terrain.txt", "goldens-terrain");
