@@ -498,7 +498,19 @@ Result<ln::LearnedMetrics> Learning::Metrics(const LearnerRun& run) const {
   if (!run.snapshot) return Error{"not started"};
   if (run.snapshot->state == ln::RunnerState::kRunning || run.snapshot->state == ln::RunnerState::kIdle)
     return Error{"computed when the run stops"};
-  if (!run.mdp) return Error{"this task has no tabular MDP to evaluate on"};
+  if (!run.mdp) {
+    // no MDP to evaluate a policy on (the parking lot, the terrain): the distance to μ_E of the
+    // learned behaviour's μ as the learner measured it with its planner (Abbeel & Ng's mixture);
+    // a learner whose records hold loss-augmented plans (MMP, HAL) reports none for its result
+    const Eigen::VectorXd& mu = run.snapshot->learned.mu_mix;
+    if (mu.size() == 0 || mu.size() != run.mu_expert.size())
+      return Error{"none: this learner reports no μ of its result, and the task has no MDP to evaluate it on"};
+    ln::LearnedMetrics m;
+    m.mu_mix = mu;
+    m.mu_distance_l2 = (run.mu_expert - mu).norm();
+    m.mu_distance_linf = (run.mu_expert - mu).cwiseAbs().maxCoeff();
+    return m;
+  }
   for (MetricsCache& c : metrics_cache_)
     if (c.run == &run) {
       if (c.version != run.snapshot->version) {

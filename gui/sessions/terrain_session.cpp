@@ -673,7 +673,12 @@ std::vector<LegendEntry> TerrainSession::Legend(bool learned) const {
   // "learned (hal, 40 iterations on training)" → "learned crossing"
   auto name = [](const TerrainCrossing& c) { return c.weights_name.substr(0, c.weights_name.find(' ')) + " crossing"; };
   const bool crossing = crossing_ && crossing_->map_version == map_version_;
-  if (learned) out.push_back({PackRgba(255, 255, 255), "planned under the iteration's w"});
+  if (learned) {
+    // DrawFootholdCost's ramp: dark blue cheap → yellow → red dear
+    out.push_back({PackRgba(20, 30, 90), "cheap foothold", true});
+    out.push_back({PackRgba(200, 30, 30), "dear foothold", true});
+    out.push_back({PackRgba(255, 255, 255), "plan under the iteration's w"});
+  }
   else if (crossing) out.push_back({PackRgba(255, 255, 255), name(*crossing_)});
   if (crossing) {
     out.push_back({PackRgba(60, 140, 255), "foothold", true});

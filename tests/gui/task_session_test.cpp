@@ -71,6 +71,7 @@ class FakeSession final : public TaskSession {
     if (!run) return run.error();
     Result<std::unique_ptr<ln::Learner>> learner = BuildRegistryLearner(**run);
     if (!learner) return learner.error();
+    if (without_mdp) (*run)->mdp.reset();  // as a task without one (this session keeps it alive)
     return BuiltRun{std::move(*run), std::move(*learner)};
   }
   std::optional<Status> Command(const std::vector<std::string>&, const CommandPaths&) override { return std::nullopt; }
@@ -82,6 +83,7 @@ class FakeSession final : public TaskSession {
   std::string path, saved, opened, built_with;
   int undos = 0;
   uint64_t version = 1;
+  bool without_mdp = false;
   double ticked = 0.0;
 };
 
@@ -151,6 +153,33 @@ TEST(TaskSession, LearningUsesTheSessionsCatalogAndGoesStaleWithItsDocument) {
   ws.SetTask(nullptr);
   EXPECT_FALSE(L.HasRun());
   EXPECT_EQ(L.catalog().size(), ln::Learners().size());
+}
+
+TEST(TaskSession, WithoutAnMdpTheMetricsAreTheLearnersOwnDistanceToMuE) {
+  Workspace ws;
+  auto owned = std::make_unique<FakeSession>();
+  FakeSession& fake = *owned;
+  {
+    Workspace expert;
+    ASSERT_TRUE(expert.OpenPreset("toy-navigation").ok());
+    ASSERT_TRUE(expert.AddExpertDemo().ok());
+    fake.doc = expert.doc();
+  }
+  fake.without_mdp = true;
+  ws.SetTask(std::move(owned));
+  Learning& L = ws.learning();
+  ASSERT_TRUE(L.SelectLearner("max-margin").ok());
+  ASSERT_TRUE(ws.LearnRun().ok());
+  ASSERT_TRUE(L.WaitFinished(60.0).ok());
+  ASSERT_NE(L.run(), nullptr);
+  ASSERT_EQ(L.run()->mdp, nullptr);
+  const Result<ln::LearnedMetrics> m = L.Metrics(*L.run());
+  ASSERT_TRUE(m.ok()) << m.error().message;
+  const ln::LearnedResult& learned = L.run()->snapshot->learned;
+  ASSERT_EQ(learned.mu_mix.size(), L.run()->mu_expert.size());
+  EXPECT_DOUBLE_EQ(m->mu_distance_l2, (L.run()->mu_expert - learned.mu_mix).norm());
+  EXPECT_DOUBLE_EQ(m->mu_distance_linf, (L.run()->mu_expert - learned.mu_mix).cwiseAbs().maxCoeff());
+  EXPECT_FALSE(m->has_truth) << "no MDP: no value or policy agreement";
 }
 
 TEST(TaskSession, TheRegistryListsEveryTask) {
