@@ -316,9 +316,11 @@ class LearnerView final : public View {
     Tooltip("Each learner with its default parameters (the chosen learner with the form's).");
     const auto& runs = L.compare();
     if (runs.empty()) return;
-    ImGui::Checkbox("Show learned paths in the scene", &ws.overlays().rollouts);
-    Tooltip("Each learner's learned behaviour followed from the start cell, in its colour below (a mixture is shown "
-            "by one of its policies; the scene's legend says which). View ▸ Overlays has the same switch.");
+    if (!ws.task()) {  // the gridworld draws each compared learner's path; the other tasks do not (yet)
+      ImGui::Checkbox("Show learned paths in the scene", &ws.overlays().rollouts);
+      Tooltip("Each learner's learned behaviour followed from the start cell, in its colour below (a mixture is shown "
+              "by one of its policies; the scene's legend says which). View ▸ Overlays has the same switch.");
+    }
     if (ImGui::BeginTable("compare", 2, ImGuiTableFlags_RowBg | ImGuiTableFlags_BordersInnerH)) {
       ImGui::TableSetupColumn("learner", ImGuiTableColumnFlags_WidthFixed, ImGui::CalcTextSize("maxcausalent").x);
       ImGui::TableSetupColumn("result and metrics", ImGuiTableColumnFlags_WidthStretch);
