@@ -1175,19 +1175,9 @@ Result<BuiltRun> ParkingSession::BuildRun(const learners::LearnerInfo& info, con
   run->planner = std::make_unique<PublishingPlanner>(std::move(inner), data);
   BuiltRun built;
   if (info.id == "mmp") {
-    // after LearnStyleMmp (tasks/parking_lot/learning.cpp), one lot: the feasible rewards are
-    // w ≤ 0 with w_length ≤ −ℓ − 10⁻³, so the loss-augmented plan is its cost's best response
-    learners::MmpOptions mo;
-    mo.rate = get("rate");
-    mo.regularization = get("lambda");
-    mo.max_iterations = run->budget;
+    // as LearnStyleMmp (tasks/parking_lot/learning.cpp), on this one lot
     const double l = get("loss");
-    const double length_cap = -l - 1e-3;
-    mo.projection = [length_cap](const Eigen::VectorXd& w) {
-      Eigen::VectorXd p = w.cwiseMin(0.0);
-      p[pk::kLength] = std::min(p[pk::kLength], length_cap);
-      return p;
-    };
+    const learners::MmpOptions mo = pk::ParkingMmpOptions(get("rate"), get("lambda"), run->budget, l);
     learners::MmpWorld world;
     world.planner = run->planner.get();
     world.mu_expert = run->mu_expert;

@@ -259,6 +259,22 @@ Result<StyleReport> LearnStyle(const LotPlanner& training, const std::string& st
   return report;
 }
 
+learners::MmpOptions ParkingMmpOptions(double rate, double regularization, int iterations, double loss) {
+  learners::MmpOptions mo;
+  mo.rate = rate;
+  mo.regularization = regularization;
+  mo.max_iterations = iterations;
+  // the feasible rewards: every feature is a cost (w ≤ 0), and a metre costs more than the loss
+  // can pay back (w_length ≤ −ℓ − 10⁻³), so the loss-augmented plan is the exact best response
+  const double length_cap = -loss - 1e-3;
+  mo.projection = [length_cap](const Eigen::VectorXd& w) {
+    Eigen::VectorXd p = w.cwiseMin(0.0);
+    p[kLength] = std::min(p[kLength], length_cap);
+    return p;
+  };
+  return mo;
+}
+
 Result<StyleReport> LearnStyleMmp(const std::vector<TrainingLot>& training, const std::string& style,
                                   const std::vector<const LotPlanner*>& tests,
                                   const StyleExperimentOptions& options) {
@@ -280,18 +296,8 @@ Result<StyleReport> LearnStyleMmp(const std::vector<TrainingLot>& training, cons
     worlds.push_back(world);
   }
   report.mu_demo = worlds[0].mu_expert;
-  learners::MmpOptions mo;
-  mo.rate = options.mmp_rate;
-  mo.regularization = options.mmp_regularization;
-  mo.max_iterations = options.learner_iterations;
-  // the feasible rewards: every feature is a cost (w ≤ 0), and a metre costs more than the loss
-  // can pay back (w_length ≤ −ℓ − 10⁻³), so the loss-augmented plan is the exact best response
-  const double length_cap = -options.mmp_loss - 1e-3;
-  mo.projection = [length_cap](const Eigen::VectorXd& w) {
-    Eigen::VectorXd p = w.cwiseMin(0.0);
-    p[kLength] = std::min(p[kLength], length_cap);
-    return p;
-  };
+  const learners::MmpOptions mo =
+      ParkingMmpOptions(options.mmp_rate, options.mmp_regularization, options.learner_iterations, options.mmp_loss);
   auto learner = learners::MmpLearner::Create(worlds, mo);
   if (!learner) return Error{style + ": " + learner.error().message};
   std::stop_source never;

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/learners/mmp.h"
 #include "engine/learners/planner.h"
 #include "tasks/parking_lot/car.h"
 #include "tasks/parking_lot/planner.h"
@@ -141,6 +142,11 @@ struct TrainingLot {
   const LotPlanner* planner = nullptr;
   std::vector<Demonstration> demos;
 };
+
+/// Maximum Margin Planning's options in the parking lot: α_t = rate/√t, λ, the iteration budget,
+/// and the projection onto the rewards a cost planner can take under loss ℓ per normalised metre
+/// (w ≤ 0, w_length ≤ −ℓ − 10⁻³), where the loss-augmented plan is the exact best response.
+learners::MmpOptions ParkingMmpOptions(double rate, double regularization, int iterations, double loss);
 
 /// Maximum Margin Planning (engine/learners/mmp.h) across several training lots sharing one w,
 /// then the test lots under the learned cost. The report's training numbers are the first lot's;
