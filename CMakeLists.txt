@@ -57,46 +57,12 @@ add_library(apprentice_learners STATIC
   engine/learners/mwal.cpp
   engine/learners/metrics.cpp
   engine/learners/registry.cpp
+  engine/learners/run.cpp
 )
 target_link_libraries(apprentice_learners PUBLIC apprentice_engine)
 
-# tasks/: one folder per task, depending on engine/
-add_library(apprentice_tasks STATIC
-  tasks/gridworld/gridworld.cpp
-  tasks/gridworld/gridworld_draw.cpp
-  tasks/gridworld/gridworld_editor.cpp
-)
-target_link_libraries(apprentice_tasks PUBLIC apprentice_engine)
-
-# tasks/parking_lot/: lot model, path features, Box2D car, OMPL planner, the learners' planner
-find_package(box2d REQUIRED)
-find_package(ompl REQUIRED)
-list(GET OMPL_LIBRARIES 0 APPRENTICE_OMPL_CORE_LIB)  # libompl.so only (see ../shared/TOOLCHAIN.md §3)
-add_library(apprentice_parking_lot STATIC
-  tasks/parking_lot/lot.cpp
-  tasks/parking_lot/features.cpp
-  tasks/parking_lot/planner.cpp
-  tasks/parking_lot/hybrid_astar.cpp
-  tasks/parking_lot/car.cpp
-  tasks/parking_lot/learning.cpp
-  tasks/parking_lot/lot_draw.cpp
-)
-target_include_directories(apprentice_parking_lot SYSTEM PUBLIC ${OMPL_INCLUDE_DIRS})
-target_link_libraries(apprentice_parking_lot PUBLIC apprentice_learners box2d::box2d ${APPRENTICE_OMPL_CORE_LIB})
-
-# tasks/terrain/: height maps and their editor, the quadruped and its judge, foothold and body-path
-# features, the A* body planner, hierarchical apprenticeship learning (engine-only dependencies + libpng)
-find_package(PNG REQUIRED)
-add_library(apprentice_terrain STATIC
-  tasks/terrain/terrain.cpp
-  tasks/terrain/features.cpp
-  tasks/terrain/planner.cpp
-  tasks/terrain/quadruped.cpp
-  tasks/terrain/demonstration.cpp
-  tasks/terrain/hal.cpp
-  tasks/terrain/presets.cpp
-)
-target_link_libraries(apprentice_terrain PUBLIC apprentice_learners PRIVATE PNG::PNG)
+# tasks/: the Task interface, one folder per task (each with its own CMakeLists.txt), the registry
+add_subdirectory(tasks)
 
 # the one executable: batch subcommands always; the workbench when APPRENTICE_GUI is on
 add_library(apprentice_cli STATIC
@@ -107,14 +73,14 @@ add_library(apprentice_cli STATIC
   cli/parking_commands.cpp
   cli/terrain_commands.cpp
 )
-target_link_libraries(apprentice_cli PUBLIC apprentice_tasks apprentice_learners apprentice_parking_lot apprentice_terrain)
+target_link_libraries(apprentice_cli PUBLIC apprentice_tasks)
 add_executable(apprentice cli/main.cpp)
 target_link_libraries(apprentice PRIVATE apprentice_cli)
 
 if(APPRENTICE_GUI)
   # gui/CMakeLists.txt defines the library apprentice_gui (platform layer, renderer, views)
   add_subdirectory(gui)
-  target_link_libraries(apprentice PRIVATE apprentice_gui)
+  target_link_libraries(apprentice PRIVATE apprentice_workbench)
   target_compile_definitions(apprentice PRIVATE APPRENTICE_WITH_GUI=1)
 endif()
 

@@ -1,9 +1,9 @@
 find_package(benchmark REQUIRED)
 add_executable(apprentice_bench solvers_bench.cpp)
-target_link_libraries(apprentice_bench PRIVATE apprentice_tasks benchmark::benchmark)
+target_link_libraries(apprentice_bench PRIVATE apprentice_gridworld benchmark::benchmark)
 
 add_executable(learners_bench learners_bench.cpp)
-target_link_libraries(learners_bench PRIVATE apprentice_learners apprentice_tasks benchmark::benchmark)
+target_link_libraries(learners_bench PRIVATE apprentice_learners apprentice_gridworld benchmark::benchmark)
 target_compile_definitions(learners_bench PRIVATE APPRENTICE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 add_executable(parking_lot_bench parking_lot_bench.cpp)

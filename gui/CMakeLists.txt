@@ -27,11 +27,7 @@ add_library(apprentice_gui STATIC
   image_io.cpp
   plan_worker.cpp
   script.cpp
-  task_registry.cpp
-  sessions/parking_session.cpp
-  sessions/terrain_session.cpp
-  views/parking_views.cpp
-  views/terrain_views.cpp
+  task_views.cpp
   workbench_main.cpp
   platform/egl_platform.cpp
   platform/glfw_platform.cpp
@@ -48,5 +44,14 @@ add_library(apprentice_gui STATIC
 target_include_directories(apprentice_gui PUBLIC ${PROJECT_SOURCE_DIR} PRIVATE /usr/include/imgui/backends)
 target_compile_definitions(apprentice_gui PRIVATE APPRENTICE_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
 target_link_libraries(apprentice_gui
-  PUBLIC apprentice_tasks apprentice_learners apprentice_parking_lot apprentice_terrain
+  PUBLIC apprentice_tasks
   PRIVATE PkgConfig::IMGUI glfw OpenGL::OpenGL OpenGL::EGL Threads::Threads ${CMAKE_DL_LIBS})
+
+# the workbench as executables link it: apprentice_gui and every task's views library, linked whole
+# so that their static RegisterTaskViews calls are kept (gui/task_views.h)
+get_property(task_views GLOBAL PROPERTY APPRENTICE_TASK_VIEWS)
+add_library(apprentice_workbench INTERFACE)
+foreach(views IN LISTS task_views)
+  target_link_libraries(apprentice_workbench INTERFACE "$<LINK_LIBRARY:WHOLE_ARCHIVE,${views}>")
+endforeach()
+target_link_libraries(apprentice_workbench INTERFACE apprentice_gui)

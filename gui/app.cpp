@@ -15,7 +15,8 @@
 #include "gui/image_io.h"
 #include "gui/platform/gl.h"
 #include "gui/platform/keys.h"
-#include "gui/task_registry.h"
+#include "gui/task_views.h"
+#include "tasks/registry.h"
 
 namespace apprentice::gui {
 
@@ -38,7 +39,7 @@ bool Pressed(int key, bool repeat = false) { return ImGui::IsKeyPressed(key, rep
 
 }  // namespace
 
-App::App(Platform& platform) : platform_(platform), panels_(MakePanelViews()) { start_seconds_ = NowSeconds(); }
+App::App(Platform& platform) : platform_(platform), panels_(TaskViews(tasks::Tasks().front().id)) { start_seconds_ = NowSeconds(); }
 
 App::~App() {
   renderer_.reset();
@@ -351,7 +352,7 @@ void App::ShowMenuBar() {
     ImGui::EndMenu();
   }
   if (ImGui::BeginMenu("Task")) {
-    for (const TaskInfo& t : Tasks()) {
+    for (const tasks::TaskInfo& t : tasks::Tasks()) {
       if (ImGui::MenuItem(t.label.c_str(), nullptr, t.id == ws_.TaskId())) {
         const std::string id = t.id;
         // leaving a task other than the gridworld drops its session (the gridworld's document stays)
@@ -485,11 +486,11 @@ void App::HandleLearnKeys() {
 }
 
 Status App::SwitchTask(const std::string& id) {
-  const TaskInfo* info = FindTask(id);
-  if (!info) return Error{"unknown task \"" + id + "\" (" + TaskIds() + ")"};
+  const tasks::TaskInfo* info = tasks::FindTask(id);
+  if (!info) return Error{"unknown task \"" + id + "\" (" + tasks::TaskIds() + ")"};
   if (id == ws_.TaskId()) return Status::Ok();
   ws_.SetTask(info->make ? info->make() : nullptr);
-  panels_ = info->views();
+  panels_ = TaskViews(id);
   if (!panels_.empty()) ws_.SetPanel(panels_.front()->Tab());
   return Status::Ok();
 }

@@ -79,7 +79,7 @@ class App {
   void CleanAutosave() {
     if (autosaver_) autosaver_->Clean();
   }
-  /// Switches the workbench to task `id` (gui/task_registry.h): its session, its side-panel tabs,
+  /// Switches the workbench to task `id` (tasks/registry.h): its session, its side-panel tabs,
   /// its learners. Between frames only (menus defer it). Fails on an unknown id.
   Status SwitchTask(const std::string& id);
   /// Sets the reference time for `stats().startup_ms` (default: App construction).

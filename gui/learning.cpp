@@ -8,7 +8,6 @@
 
 #include "engine/learners/tabular_planner.h"
 
-#include <sys/resource.h>
 
 namespace apprentice::gui {
 
@@ -139,7 +138,7 @@ Result<std::unique_ptr<LearnerRun>> BuildGridworldRun(const gw::Document& doc,
   run->document_version = document_version;
   run->mdp = std::move(mdp);
   run->demonstrations = demos;
-  run->world = std::make_shared<const gw::GridWorld>(doc.world);
+  run->task_data = std::make_shared<const gw::GridWorld>(doc.world);
   run->planner = std::make_unique<ln::TabularPlanner>(*run->mdp);
   return run;
 }
@@ -215,27 +214,6 @@ LearnedPath PolicyPath(const gw::GridWorld& world, const engine::Policy* policy,
   path.reaches_goal = !path.states.empty() && world.goal && world.goal_terminal &&
                       world.CellOf(path.states.back()) == *world.goal;
   return path;
-}
-
-void StartRun(LearnerRun& run, std::unique_ptr<ln::Learner> learner, bool paused) {
-  if (!run.runner) run.runner = std::make_unique<ln::LearnerRunner>();
-  run.runner->Start(std::move(learner), paused);
-  // the learner thread yields the cores to the frame (and llvmpipe's render threads): on Linux a
-  // thread's nice value is its own, and commands run on the learner thread before its next iteration
-  run.runner->Post([](ln::Learner&) { (void)setpriority(PRIO_PROCESS, 0, 10); });
-  run.snapshot = run.runner->Latest();
-}
-
-namespace {
-}  // namespace
-
-Result<std::unique_ptr<ln::Learner>> BuildRegistryLearner(const LearnerRun& run) {
-  ln::LearningProblem problem;
-  problem.planner = run.planner.get();
-  problem.mu_expert = run.mu_expert;
-  problem.mdp = run.mdp.get();
-  problem.demonstrations = &run.demonstrations;
-  return ln::MakeLearner(run.learner_id, run.params, problem);
 }
 
 Learning::Learning() : catalog_(ln::Learners()), info_(&catalog_[1]), params_(ln::DefaultParams(*info_)) {}  // projection
@@ -364,8 +342,9 @@ void Learning::Update() {
   for (auto& c : compare_) {
     if (c->runner) c->snapshot = c->runner->Latest();
     // its rollout, once: the learned behaviour no longer changes
-    if (!c->path_done && c->world && c->snapshot && Ended(c->snapshot->state)) {
-      c->path = ComputeLearnedPath(*c->world, c->snapshot->learned);
+    const auto world = ln::TaskData<const gw::GridWorld>(*c);
+    if (!c->path_done && world && c->snapshot && Ended(c->snapshot->state)) {
+      c->path = ComputeLearnedPath(*world, c->snapshot->learned);
       c->path_done = true;
     }
   }
@@ -421,7 +400,8 @@ const LearnedPath& Learning::SelectedPath() const {
   if (snapshot && snapshot == path_snapshot_ && k == path_selected_) return selected_path_;
   path_snapshot_ = snapshot, path_selected_ = k;
   selected_path_ = LearnedPath{};
-  if (!run_ || !run_->world || !snapshot || k < 0) return selected_path_;
+  const auto world = run_ ? ln::TaskData<const gw::GridWorld>(*run_) : nullptr;
+  if (!world || !snapshot || k < 0) return selected_path_;
   const auto& policies = run_->snapshot->learned.policies;
   if (policies.empty()) return selected_path_;
   // Abbeel & Ng and MWAL find one policy per iteration, π(k) in record k; the iteration where
@@ -430,14 +410,14 @@ const LearnedPath& Learning::SelectedPath() const {
   const bool per_iteration = id == "max-margin" || id == "projection" || id == "mwal";
   if (per_iteration) {
     if (k < static_cast<int>(policies.size()) && records()[static_cast<size_t>(k)]->mu.size() > 0)
-      selected_path_ = PolicyPath(*run_->world, policies[static_cast<size_t>(k)].get(), k,
+      selected_path_ = PolicyPath(*world, policies[static_cast<size_t>(k)].get(), k,
                                   "π(" + std::to_string(k) + "), found in iteration " + std::to_string(k));
     else
-      selected_path_ = ComputeLearnedPath(*run_->world, snapshot->learned);
+      selected_path_ = ComputeLearnedPath(*world, snapshot->learned);
   } else {
     const int last = static_cast<int>(policies.size()) - 1;
     const bool past = k + 1 < static_cast<int>(records().size());
-    selected_path_ = PolicyPath(*run_->world, policies.back().get(), last,
+    selected_path_ = PolicyPath(*world, policies.back().get(), last,
                                 past ? "its latest policy (no policy is kept per iteration)" : "its policy");
   }
   return selected_path_;

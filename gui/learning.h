@@ -20,6 +20,7 @@
 #include "engine/learners/metrics.h"
 #include "engine/learners/planner.h"
 #include "engine/learners/registry.h"
+#include "engine/learners/run.h"
 #include "engine/mdp.h"
 #include "engine/result.h"
 #include "engine/trajectory.h"
@@ -28,18 +29,12 @@
 namespace apprentice::gui {
 
 namespace gw = tasks::gridworld;
-using RecordPtr = std::shared_ptr<const learners::IterationRecord>;
-
-/// A learned behaviour's path over the world (Compare's rollouts): the intended moves of one
-/// policy from the world's first start cell. Thread contract: a value.
-struct LearnedPath {
-  std::vector<engine::StateId> states;  ///< from the start cell; empty: no policy to follow
-  int policy_index = -1;                ///< which of LearnedResult::policies was followed
-  /// Which policy, for the legend: "its policy", "π(4), closest to μ_E", "π(2), largest λ 0.41";
-  /// ", most likely actions" is added for a stochastic policy.
-  std::string policy;
-  bool reaches_goal = false;            ///< ends on a terminal goal
-};
+using learners::BuiltRun;
+using learners::LearnedPath;
+using learners::LearnerRun;
+using learners::RecordPtr;
+using learners::BuildRegistryLearner;
+using learners::StartRun;
 
 /// The path of `learned`'s behaviour from gw::DefaultStart(world) (at most 2·(width+height)
 /// cells, as the report's greedy path). A mixture (drawn once at t = 0) is represented by one of
@@ -51,47 +46,14 @@ LearnedPath ComputeLearnedPath(const gw::GridWorld& world, const learners::Learn
 /// `label` names it in the legend. Empty when the policy is null or does not match the world.
 LearnedPath PolicyPath(const gw::GridWorld& world, const engine::Policy* policy, int index, std::string label);
 
-/// One learning run and everything its learner refers to, kept alive while its thread runs.
-/// Built on the UI thread; afterwards only `runner` touches the learner. Members are destroyed in
-/// reverse order, so the runner (declared last) joins its thread before the planner goes.
-struct LearnerRun {
-  std::string learner_id;
-  learners::ParamValues params;
-  std::vector<std::string> feature_names;
-  Eigen::VectorXd mu_expert;     ///< in the planner's scaling
-  bool scaled = true;            ///< μ multiplied by (1−γ)
-  Eigen::VectorXd true_weights;  ///< empty when unknown
-  int budget = 0;                ///< the iteration budget (for the progress bar)
-  uint64_t document_version = 0; ///< of the document it was built from
-  std::shared_ptr<const engine::TabularMdp> mdp;  ///< null for tasks without one
-  std::vector<engine::Trajectory> demonstrations;
-  /// The world it was built from (for its learned path); null for tasks other than the gridworld.
-  std::shared_ptr<const gw::GridWorld> world;
-  /// Compare only: the learned behaviour's path, computed once when the run has ended
-  /// (Learning::Update); `path_done` says it was.
-  LearnedPath path;
-  bool path_done = false;
-  /// Whatever else the task's planner refers to or publishes (its lot, its planned paths behind a
-  /// mutex, …); the task that built the run knows its type. Outlives `planner` and `runner`.
-  std::shared_ptr<void> task_data;
-  std::unique_ptr<learners::Planner> planner;
-  /// The newest snapshot the UI has taken (never null once started).
-  std::shared_ptr<const learners::LearnerSnapshot> snapshot;
-  std::unique_ptr<learners::LearnerRunner> runner;  // last: joined first
-};
+/// The gridworld a run of the built-in gridworld was built from (its task data), or null.
+inline std::shared_ptr<const gw::GridWorld> GridworldOf(const LearnerRun& run) {
+  return learners::TaskData<const gw::GridWorld>(run);
+}
 
-/// A run and its learner, built on the UI thread and not started yet.
-struct BuiltRun {
-  std::unique_ptr<LearnerRun> run;
-  std::unique_ptr<learners::Learner> learner;
-};
 /// What the workspace hands Learning to build a run of one learner on its current document (the
-/// gridworld's BuildGridworldRun, or a TaskSession's BuildRun).
+/// gridworld's BuildGridworldRun, or a Task's BuildRun).
 using RunBuilder = std::function<Result<BuiltRun>(const learners::LearnerInfo& info, const learners::ParamValues& params)>;
-/// The registry's learner for a run (learners::MakeLearner over its planner, μ_E, demonstrations
-/// and MDP).
-Result<std::unique_ptr<learners::Learner>> BuildRegistryLearner(const LearnerRun& run);
-
 /// Builds a run of learner `id` with `params` from a gridworld document: μ_E from its
 /// demonstrations (discounted, scaled by 1−γ), a TabularPlanner over `mdp`. Fails with a message
 /// a teacher can act on when there are no demonstrations, a demonstration is empty, the world has
@@ -100,9 +62,6 @@ Result<std::unique_ptr<LearnerRun>> BuildGridworldRun(const gw::Document& doc,
                                                       std::shared_ptr<const engine::TabularMdp> mdp,
                                                       const std::string& id, const learners::ParamValues& params,
                                                       uint64_t document_version);
-/// Starts `run` with `learner` on a new runner (paused: nothing runs until Resume/StepOnce).
-void StartRun(LearnerRun& run, std::unique_ptr<learners::Learner> learner, bool paused);
-
 /// A few plain-language sentences on what the learner did in `record` (Teach mode). `previous` is
 /// the record before it (null for the first).
 std::string ExplainIteration(const std::string& learner_id, const learners::IterationRecord& record,

@@ -101,10 +101,10 @@ Json LearnerReport(const Workspace& ws) {
     j["run"] = RunJson(L, *run, true);
     j["selected_iteration"] = L.selected();
     j["selected_weights"] = VectorJson(L.SelectedWeights());
-    if (run->world) {
+    if (const auto world = GridworldOf(*run)) {
       const LearnedPath& path = L.SelectedPath();
       Json cells = Json::array();
-      for (engine::StateId s : path.states) cells.push_back(CellJson(run->world->CellOf(s)));
+      for (engine::StateId s : path.states) cells.push_back(CellJson(world->CellOf(s)));
       j["selected_path"] = {{"cells", cells}, {"policy_index", path.policy_index}, {"policy", path.policy},
                             {"reaches_goal", path.reaches_goal}};
     }
@@ -116,9 +116,10 @@ Json LearnerReport(const Workspace& ws) {
   Json compare = Json::array();
   for (const auto& run : L.compare()) {
     Json c = RunJson(L, *run, false);
-    if (run->path_done && run->world) {
+    const auto world = GridworldOf(*run);
+    if (run->path_done && world) {
       Json cells = Json::array();
-      for (engine::StateId s : run->path.states) cells.push_back(CellJson(run->world->CellOf(s)));
+      for (engine::StateId s : run->path.states) cells.push_back(CellJson(world->CellOf(s)));
       c["path"] = {{"cells", cells}, {"policy_index", run->path.policy_index}, {"policy", run->path.policy},
                    {"reaches_goal", run->path.reaches_goal}};
     }
@@ -273,7 +274,7 @@ Status ScriptRunner::Execute(const ScriptLine& line) {
     return Frames(1);
   }
   // the active task's own commands come first (docs/workbench.md, per task)
-  if (TaskSession* task = ws.task()) {
+  if (Task* task = ws.task()) {
     const CommandPaths paths{[this](const std::string& p) { return InputPath(p); },
                              [this](const std::string& p) { return OutputPath(p); }};
     if (std::optional<Status> s = task->Command(w, paths)) {
@@ -748,7 +749,7 @@ Json ScriptRunner::Report() const {
   for (const Shot& s : shots_) shots.push_back({{"name", s.name}, {"file", s.file}, {"line", s.line}, {"frame", s.frame}});
   r["screenshots"] = shots;
   r["task"] = ws.TaskId();
-  if (const TaskSession* task = ws.task()) r[ws.TaskId()] = task->Report();
+  if (const Task* task = ws.task()) r[ws.TaskId()] = task->Report();
   Json jw;
   jw["name"] = world.name;
   jw["width"] = world.width;

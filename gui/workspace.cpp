@@ -114,7 +114,7 @@ void Workspace::Reset(gw::Document doc, std::string path) {
 
 Workspace::~Workspace() = default;
 
-void Workspace::SetTask(std::unique_ptr<TaskSession> session) {
+void Workspace::SetTask(std::unique_ptr<Task> session) {
   learning_.Reset();
   task_ = std::move(session);
   task_version_ = task_ ? task_->DocumentVersion() : 0;
@@ -135,7 +135,7 @@ std::vector<Preset> Workspace::TaskPresets() const {
 
 RunBuilder Workspace::Builder() {
   if (task_) {
-    TaskSession* session = task_.get();
+    Task* session = task_.get();
     return [session](const learners::LearnerInfo& info, const learners::ParamValues& params) {
       return session->BuildRun(info, params);
     };

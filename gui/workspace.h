@@ -18,14 +18,20 @@
 #include "gui/learning.h"
 #include "gui/plan_worker.h"
 #include "gui/render/camera.h"
-#include "gui/task_session.h"
 #include "tasks/gridworld/gridworld.h"
 #include "tasks/gridworld/gridworld_draw.h"
 #include "tasks/gridworld/gridworld_editor.h"
+#include "tasks/task.h"
 
 namespace apprentice::gui {
 
 namespace gw = tasks::gridworld;
+using engine::KeyInput;
+using tasks::CommandPaths;
+using tasks::LegendEntry;
+using tasks::ParseNumber;
+using tasks::Task;
+using tasks::TaskPreset;
 
 /// Editing and demonstrating tools of the scene view.
 enum class Tool { kPan, kBrush, kRect, kFill, kStart, kGoal, kDemo };
@@ -70,7 +76,7 @@ const std::vector<Preset>& Presets();
 
 /// See the file comment. UI thread only.
 ///
-/// The active task: the gridworld is built in (task() is null); another task is a TaskSession the
+/// The active task: the gridworld is built in (task() is null); another task is a Task the
 /// workspace owns, and then the document operations below (files, undo, dirty, presets, learning)
 /// go to it, while the gridworld's document waits unchanged underneath.
 class Workspace {
@@ -80,12 +86,12 @@ class Workspace {
 
   // ---- the task ----
   /// The active task other than the gridworld, or null.
-  TaskSession* task() const { return task_.get(); }
+  Task* task() const { return task_.get(); }
   /// "gridworld" or the session's id.
   std::string TaskId() const { return task_ ? task_->Id() : "gridworld"; }
   /// Switches to `session` (null: back to the gridworld): the learner catalog becomes the task's,
   /// the run is reset, the camera fits the new world.
-  void SetTask(std::unique_ptr<TaskSession> session);
+  void SetTask(std::unique_ptr<Task> session);
   /// The world's name: the gridworld's or the session's document.
   std::string DocumentName() const { return task_ ? task_->DocumentName() : doc_.world.name; }
   bool CanUndo() const { return task_ ? task_->CanUndo() : history_.CanUndo(); }
@@ -262,7 +268,7 @@ class Workspace {
   void Reset(gw::Document doc, std::string path);
   RunBuilder Builder();
 
-  std::unique_ptr<TaskSession> task_;
+  std::unique_ptr<Task> task_;
   uint64_t task_version_ = 0;  // the session's DocumentVersion() Learning last heard of
 
   gw::Document doc_;

@@ -17,7 +17,7 @@ add_executable(task_tests
   tasks/gridworld_test.cpp
   tasks/gridworld_files_test.cpp
 )
-target_link_libraries(task_tests PRIVATE apprentice_tasks GTest::gtest_main)
+target_link_libraries(task_tests PRIVATE apprentice_gridworld GTest::gtest_main)
 target_compile_definitions(task_tests PRIVATE APPRENTICE_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
 gtest_discover_tests(task_tests DISCOVERY_TIMEOUT 60)
 
@@ -40,7 +40,7 @@ add_executable(learner_tests
   engine/learners/tabular_planner_test.cpp
   engine/learners/registry_test.cpp
 )
-target_link_libraries(learner_tests PRIVATE apprentice_learners apprentice_tasks GTest::gtest_main)
+target_link_libraries(learner_tests PRIVATE apprentice_learners apprentice_gridworld GTest::gtest_main)
 target_include_directories(learner_tests PRIVATE ${PROJECT_SOURCE_DIR})
 # learned-behaviour metrics and the iteration-records CSV
 target_sources(learner_tests PRIVATE engine/learners/metrics_test.cpp engine/learners/results_io_csv_test.cpp)
@@ -48,7 +48,7 @@ gtest_discover_tests(learner_tests DISCOVERY_TIMEOUT 60)
 
 # the learner thread (also built and run under ThreadSanitizer by ./build.sh test)
 add_executable(runner_tests engine/learners/learner_runner_test.cpp)
-target_link_libraries(runner_tests PRIVATE apprentice_learners apprentice_tasks GTest::gtest_main)
+target_link_libraries(runner_tests PRIVATE apprentice_learners apprentice_gridworld GTest::gtest_main)
 gtest_discover_tests(runner_tests DISCOVERY_TIMEOUT 60)
 
 # the workbench: unit tests, headless screenshot tests (EGL) and a real window under Xvfb

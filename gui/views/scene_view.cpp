@@ -98,8 +98,9 @@ void DrawRollouts(const ViewContext& ctx, const ImVec2& lo, const ImVec2& hi, co
   std::vector<Entry> entries;
   // only paths over the world as it is: an edit since the run makes them stale
   auto current = [&](const LearnerRun& run) {
-    return run.world && run.document_version == ws.document_version() && run.world->width == world.width &&
-           run.world->height == world.height;
+    const auto built = GridworldOf(run);
+    return built && run.document_version == ws.document_version() && built->width == world.width &&
+           built->height == world.height;
   };
   const Learning& L = ws.learning();
   if (ws.overlays().learned_path && L.run() && current(*L.run()) && !L.SelectedPath().states.empty())
@@ -203,7 +204,7 @@ void DrawTeachBanner(const ViewContext& ctx, const ImVec2& lo, const ImVec2& hi,
   if (large) ImGui::PopFont();
 }
 
-// The keys a task session gets this frame (TaskSession::Keys): none while a text field or a popup
+// The keys a task session gets this frame (Task::Keys): none while a text field or a popup
 // has the keyboard
 KeyInput TaskKeys() {
   KeyInput k;
@@ -307,7 +308,7 @@ SceneView::Canvas SceneView::BeginCanvas(ViewContext& ctx, Vec2 lo, Vec2 hi, flo
   return c;
 }
 
-void SceneView::ShowTask(ViewContext& ctx, TaskSession& task) {
+void SceneView::ShowTask(ViewContext& ctx, Task& task) {
   Workspace& ws = ctx.ws;
   ImGuiIO& io = ImGui::GetIO();
   const auto [lo, hi_world] = task.Bounds();
@@ -357,7 +358,7 @@ void SceneView::ShowTask(ViewContext& ctx, TaskSession& task) {
 
 void SceneView::Show(ViewContext& ctx) {
   Workspace& ws = ctx.ws;
-  if (TaskSession* task = ws.task()) {
+  if (Task* task = ws.task()) {
     ShowTask(ctx, *task);
     return;
   }

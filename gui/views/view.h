@@ -58,7 +58,7 @@ class SceneView {
     Vec2 mouse_world;
   };
   Canvas BeginCanvas(ViewContext& ctx, Vec2 lo, Vec2 hi, float bottom_margin, bool left_pans);
-  void ShowTask(ViewContext& ctx, TaskSession& task);  // a task other than the gridworld
+  void ShowTask(ViewContext& ctx, Task& task);  // a task other than the gridworld
   engine::DrawList scene_list_;  // the task's drawing this frame (kept: its buffers are reused)
   bool left_down_ = false;
   bool fitted_ = false;

@@ -2,13 +2,13 @@
 # (EGL off-screen, and GLFW under xvfb-run) and compare screenshots with tests/golden/*.png.
 add_executable(gui_unit_tests editor_test.cpp gui_unit_test.cpp views_smoke_test.cpp learning_test.cpp
   task_session_test.cpp)
-target_link_libraries(gui_unit_tests PRIVATE apprentice_gui PkgConfig::IMGUI GTest::gtest_main)
+target_link_libraries(gui_unit_tests PRIVATE apprentice_workbench PkgConfig::IMGUI GTest::gtest_main)
 # the learning plots' mathematics (no GL)
 target_sources(gui_unit_tests PRIVATE plot_math_test.cpp)
 gtest_discover_tests(gui_unit_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(gui_headless_tests headless_test.cpp)
-target_link_libraries(gui_headless_tests PRIVATE apprentice_gui GTest::gtest_main)
+target_link_libraries(gui_headless_tests PRIVATE apprentice_workbench GTest::gtest_main)
 target_compile_definitions(gui_headless_tests PRIVATE
   APPRENTICE_EXE="$<TARGET_FILE:apprentice>"
   APPRENTICE_TEST_SCRIPTS="${CMAKE_CURRENT_SOURCE_DIR}/scripts"
@@ -23,7 +23,7 @@ gtest_discover_tests(gui_headless_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 
 find_package(OpenGL REQUIRED COMPONENTS OpenGL)
 add_executable(gui_plot_tests learning_plots_test.cpp golden.cpp)
 target_include_directories(gui_plot_tests PRIVATE /usr/include/imgui/backends)
-target_link_libraries(gui_plot_tests PRIVATE apprentice_gui PkgConfig::IMGUI OpenGL::OpenGL GTest::gtest_main)
+target_link_libraries(gui_plot_tests PRIVATE apprentice_workbench PkgConfig::IMGUI OpenGL::OpenGL GTest::gtest_main)
 target_compile_definitions(gui_plot_tests PRIVATE
   APPRENTICE_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets"
   APPRENTICE_GOLDEN_DIR="${PROJECT_SOURCE_DIR}/tests/golden"

@@ -11,12 +11,16 @@
 
 #include "gui/learning.h"
 #include "gui/platform/keys.h"
-#include "gui/sessions/parking_session.h"
+#include "tasks/parking_lot/session.h"
 
 namespace apprentice::gui {
 namespace {
 
 namespace fs = std::filesystem;
+using tasks::parking::ParkingTask;
+using namespace tasks::parking;
+using engine::KeyInput;
+using tasks::CommandPaths;
 
 std::string LotText(const pk::Lot& lot) { return pk::LotToJson(lot).dump(); }
 
@@ -26,13 +30,13 @@ std::string TempDir() {
   return dir.string();
 }
 
-void Click(ParkingSession& s, double x, double y, KeyInput keys = {}) {
+void Click(ParkingTask& s, double x, double y, KeyInput keys = {}) {
   const engine::Vec2 p{static_cast<float>(x), static_cast<float>(y)};
   s.PointerDown(p, keys);
   s.PointerUp(p, keys);
 }
 
-void Drag(ParkingSession& s, double x0, double y0, double x1, double y1) {
+void Drag(ParkingTask& s, double x0, double y0, double x1, double y1) {
   s.PointerDown({static_cast<float>(x0), static_cast<float>(y0)}, {});
   for (int i = 1; i <= 4; ++i)
     s.PointerDrag({static_cast<float>(x0 + (x1 - x0) * i / 4), static_cast<float>(y0 + (y1 - y0) * i / 4)}, {});
@@ -40,7 +44,7 @@ void Drag(ParkingSession& s, double x0, double y0, double x1, double y1) {
 }
 
 // drives for `seconds` at 60 frames a second with the given keys held
-void DriveFor(ParkingSession& s, double seconds, KeyInput keys) {
+void DriveFor(ParkingTask& s, double seconds, KeyInput keys) {
   const int frames = static_cast<int>(std::lround(seconds * 60));
   for (int i = 0; i < frames; ++i) {
     s.Keys(keys, 1.0 / 60);
@@ -49,7 +53,7 @@ void DriveFor(ParkingSession& s, double seconds, KeyInput keys) {
   }
 }
 
-const learners::LearnerInfo& Learner(const ParkingSession& s, const std::string& id) {
+const learners::LearnerInfo& Learner(const ParkingTask& s, const std::string& id) {
   static std::vector<learners::LearnerInfo> catalog;
   catalog = s.Learners();
   for (const auto& info : catalog)
@@ -59,25 +63,25 @@ const learners::LearnerInfo& Learner(const ParkingSession& s, const std::string&
 }
 
 TEST(ParkingSession, EditsAndUndoRedoRestoreTheExactLot) {
-  ParkingSession s;
+  ParkingTask s;
   const std::string original = LotText(s.lot());
   const size_t obstacles = s.lot().obstacles.size();
   EXPECT_FALSE(s.Dirty());
 
-  s.SetTool(ParkingSession::Tool::kCar);
+  s.SetTool(ParkingTask::Tool::kCar);
   Click(s, 20.2, 20.9);  // snapped to (20, 21)
   ASSERT_EQ(s.lot().obstacles.size(), obstacles + 1);
   EXPECT_DOUBLE_EQ(s.lot().obstacles.back().box.center.x(), 20.0);
   EXPECT_DOUBLE_EQ(s.lot().obstacles.back().box.center.y(), 21.0);
   EXPECT_TRUE(s.Dirty());
   ASSERT_TRUE(s.RotateSelection(15).ok());
-  s.SetTool(ParkingSession::Tool::kSelect);
+  s.SetTool(ParkingTask::Tool::kSelect);
   Drag(s, 20, 21, 23, 22);  // moves the new car by (3, 1)
   EXPECT_DOUBLE_EQ(s.lot().obstacles.back().box.center.x(), 23.0);
   EXPECT_DOUBLE_EQ(s.lot().obstacles.back().box.center.y(), 22.0);
   ASSERT_TRUE(s.DuplicateSelection().ok());
   ASSERT_TRUE(s.DeleteSelection().ok());
-  s.SetTool(ParkingSession::Tool::kLane);
+  s.SetTool(ParkingTask::Tool::kLane);
   Drag(s, 5, 20, 15, 20);
   EXPECT_EQ(s.lot().lanes.back().to.x(), 15.0);
   const std::string edited = LotText(s.lot());
@@ -96,11 +100,11 @@ TEST(ParkingSession, EditsAndUndoRedoRestoreTheExactLot) {
 }
 
 TEST(ParkingSession, DeletingAGoalTakesItsDemonstrationsAndRenumbersTheRest) {
-  ParkingSession s;
+  ParkingTask s;
   ASSERT_TRUE(s.ChooseStyle("nice").ok());
   ASSERT_EQ(s.demos().size(), 2u);
   ASSERT_EQ(s.demos()[1].goal, 1);
-  s.Select({ParkingSession::Selection::Kind::kGoal, 0});
+  s.Select({ParkingTask::Selection::Kind::kGoal, 0});
   ASSERT_TRUE(s.DeleteSelection().ok());
   ASSERT_EQ(s.lot().goals.size(), 1u);
   ASSERT_EQ(s.demos().size(), 1u);
@@ -112,14 +116,14 @@ TEST(ParkingSession, DeletingAGoalTakesItsDemonstrationsAndRenumbersTheRest) {
   // Shift turns snapping off
   KeyInput shift;
   shift.shift = true;
-  s.SetTool(ParkingSession::Tool::kCar);
+  s.SetTool(ParkingTask::Tool::kCar);
   Click(s, 20.3, 21.2, shift);
   EXPECT_NEAR(s.lot().obstacles.back().box.center.x(), 20.3, 1e-6);
 }
 
 TEST(ParkingSession, SaveAndOpenRoundTripTheLotAndTheDemonstrations) {
-  ParkingSession s;
-  s.SetTool(ParkingSession::Tool::kCar);
+  ParkingTask s;
+  s.SetTool(ParkingTask::Tool::kCar);
   Click(s, 30, 20);
   ASSERT_TRUE(s.ChooseStyle("reverse").ok());
   const std::string dir = TempDir();
@@ -129,7 +133,7 @@ TEST(ParkingSession, SaveAndOpenRoundTripTheLotAndTheDemonstrations) {
   const std::string lot = LotText(s.lot());
   const auto demos = s.demos();
 
-  ParkingSession t;
+  ParkingTask t;
   ASSERT_TRUE(t.Open(dir + "/lot.json").ok());
   EXPECT_EQ(LotText(t.lot()), lot);
   ASSERT_TRUE(t.OpenDemonstrations(dir + "/demos.json").ok());
@@ -149,11 +153,11 @@ TEST(ParkingSession, SaveAndOpenRoundTripTheLotAndTheDemonstrations) {
 }
 
 TEST(ParkingSession, ValidationMessagesOfAGoalInAnObstacleAndAnEmptyLot) {
-  ParkingSession s;
+  ParkingTask s;
   ASSERT_TRUE(s.Validity().ok());
   // a goal spot dropped on the first parked car
   const pk::Vec2 car = s.lot().obstacles[0].box.center;
-  s.SetTool(ParkingSession::Tool::kGoal);
+  s.SetTool(ParkingTask::Tool::kGoal);
   Click(s, car.x(), car.y());
   ASSERT_FALSE(s.Validity().ok());
   EXPECT_EQ(s.Validity().error().message, s.lot().Validate().error().message);
@@ -181,7 +185,7 @@ TEST(ParkingSession, ValidationMessagesOfAGoalInAnObstacleAndAnEmptyLot) {
 }
 
 TEST(ParkingSession, DrivingForwardRecordsAtTenHertz) {
-  ParkingSession s;
+  ParkingTask s;
   const pk::Pose start = s.lot().start;
   ASSERT_TRUE(s.BeginDrive().ok());
   KeyInput up;
@@ -211,7 +215,7 @@ TEST(ParkingSession, DrivingForwardRecordsAtTenHertz) {
 
 TEST(ParkingSession, ACollisionIsFlaggedOrDiscarded) {
   for (bool keep : {true, false}) {
-    ParkingSession s;
+    ParkingTask s;
     ASSERT_TRUE(s.BeginDrive().ok());
     KeyInput up;
     up.up = true;
@@ -232,17 +236,17 @@ TEST(ParkingSession, ACollisionIsFlaggedOrDiscarded) {
 }
 
 TEST(ParkingSession, LearningWithoutDemonstrationsSaysWhatToDo) {
-  ParkingSession s;
+  ParkingTask s;
   const Result<BuiltRun> run = s.BuildRun(Learner(s, "projection"), {});
   ASSERT_FALSE(run.ok());
   EXPECT_EQ(run.error().message, "no demonstrations to learn from: drive one (Demos tab) or load a style");
 }
 
 TEST(ParkingSession, AWalledInGoalIsReportedBeforeLearning) {
-  ParkingSession s;
+  ParkingTask s;
   ASSERT_TRUE(s.ChooseStyle("nice").ok());
   // a parked car across the mouth of north-6 (between the row's cars at x = 19.0 and 24.6)
-  s.SetTool(ParkingSession::Tool::kCar);
+  s.SetTool(ParkingTask::Tool::kCar);
   Click(s, 21.8, 23.5);
   ASSERT_TRUE(s.RotateSelection(-90).ok());
   ASSERT_TRUE(s.Validity().ok()) << s.Validity().error().message;
@@ -253,7 +257,7 @@ TEST(ParkingSession, AWalledInGoalIsReportedBeforeLearning) {
 }
 
 TEST(ParkingSession, LearnersAreTheNonTabularOnesAndMmp) {
-  ParkingSession s;
+  ParkingTask s;
   std::vector<std::string> ids;
   for (const auto& info : s.Learners()) ids.push_back(info.id);
   EXPECT_EQ(ids, (std::vector<std::string>{"projection", "max-margin", "mmp"}));
@@ -286,7 +290,7 @@ TEST(ParkingSession, FindRecordBehaviourMatchesMuThenWeights) {
 }
 
 TEST(ParkingSession, AShortLearningRunPublishesWhatDrawLearnedDraws) {
-  ParkingSession s;
+  ParkingTask s;
   ASSERT_TRUE(s.ChooseStyle("reverse").ok());
   learners::ParamValues params{{"iterations", 2}};
   Result<BuiltRun> built = s.BuildRun(Learner(s, "projection"), params);
@@ -327,7 +331,7 @@ TEST(ParkingSession, AShortLearningRunPublishesWhatDrawLearnedDraws) {
 }
 
 TEST(ParkingSession, TheSceneReadsPublishedPlansWhileTheLearnerThreadPlans) {
-  ParkingSession s;
+  ParkingTask s;
   ASSERT_TRUE(s.ChooseStyle("sloppy").ok());
   Result<BuiltRun> built = s.BuildRun(Learner(s, "max-margin"), {{"iterations", 2}});
   ASSERT_TRUE(built.ok()) << built.error().message;
@@ -348,12 +352,12 @@ TEST(ParkingSession, TheSceneReadsPublishedPlansWhileTheLearnerThreadPlans) {
 }
 
 TEST(ParkingSession, ScriptCommandsAndExpectations) {
-  ParkingSession s;
+  ParkingTask s;
   const CommandPaths paths{[](const std::string& p) { return p; }, [](const std::string& p) { return TempDir() + "/" + p; }};
   auto run = [&](std::vector<std::string> w) { return *s.Command(w, paths); };
   EXPECT_FALSE(s.Command({"open", "preset", "x"}, paths).has_value());  // not a parking command
   EXPECT_TRUE(run({"parking", "tool", "car"}).ok());
-  EXPECT_EQ(s.tool(), ParkingSession::Tool::kCar);
+  EXPECT_EQ(s.tool(), ParkingTask::Tool::kCar);
   EXPECT_FALSE(run({"parking", "tool", "spanner"}).ok());
   EXPECT_TRUE(run({"parking", "style", "nice"}).ok());
   EXPECT_TRUE(run({"parking", "expect", "demos", "2"}).ok());

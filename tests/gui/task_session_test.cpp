@@ -1,11 +1,12 @@
-// The workspace's dispatch to a TaskSession (gui/task_session.h), with a fake session whose runs are
+// The workspace's dispatch to a Task (gui/task_session.h), with a fake session whose runs are
 // the gridworld's: files, undo, dirty and presets go to the session; its learner catalog replaces
 // the registry's; a change of its document version makes the run stale; leaving it brings the
 // gridworld's document back untouched.
 
 #include <gtest/gtest.h>
 
-#include "gui/task_registry.h"
+#include "gui/task_views.h"
+#include "tasks/registry.h"
 #include "gui/workspace.h"
 #include "tasks/gridworld/gridworld.h"
 
@@ -14,7 +15,7 @@ namespace {
 
 namespace ln = learners;
 
-class FakeSession final : public TaskSession {
+class FakeSession final : public Task {
  public:
   FakeSession() {
     doc.world = gw::ToyNavigationWorld();
@@ -87,7 +88,7 @@ class FakeSession final : public TaskSession {
   double ticked = 0.0;
 };
 
-TEST(TaskSession, TheWorkspaceHandsDocumentOperationsToTheSession) {
+TEST(Task, TheWorkspaceHandsDocumentOperationsToTheSession) {
   Workspace ws;
   ASSERT_TRUE(ws.OpenPreset("toy-navigation").ok());
   const std::string grid_name = ws.DocumentName();
@@ -121,7 +122,7 @@ TEST(TaskSession, TheWorkspaceHandsDocumentOperationsToTheSession) {
   EXPECT_TRUE(ws.OpenPreset("toy-navigation").ok());
 }
 
-TEST(TaskSession, LearningUsesTheSessionsCatalogAndGoesStaleWithItsDocument) {
+TEST(Task, LearningUsesTheSessionsCatalogAndGoesStaleWithItsDocument) {
   Workspace ws;
   const std::string before = ws.learning().info().id;  // the registry's default (projection)
   auto owned = std::make_unique<FakeSession>();
@@ -155,7 +156,7 @@ TEST(TaskSession, LearningUsesTheSessionsCatalogAndGoesStaleWithItsDocument) {
   EXPECT_EQ(L.catalog().size(), ln::Learners().size());
 }
 
-TEST(TaskSession, WithoutAnMdpTheMetricsAreTheLearnersOwnDistanceToMuE) {
+TEST(Task, WithoutAnMdpTheMetricsAreTheLearnersOwnDistanceToMuE) {
   Workspace ws;
   auto owned = std::make_unique<FakeSession>();
   FakeSession& fake = *owned;
@@ -182,21 +183,21 @@ TEST(TaskSession, WithoutAnMdpTheMetricsAreTheLearnersOwnDistanceToMuE) {
   EXPECT_FALSE(m->has_truth) << "no MDP: no value or policy agreement";
 }
 
-TEST(TaskSession, TheRegistryListsEveryTask) {
-  ASSERT_NE(FindTask("gridworld"), nullptr);
-  EXPECT_EQ(FindTask("gridworld")->make, nullptr);
+TEST(Task, TheRegistryListsEveryTask) {
+  ASSERT_NE(tasks::FindTask("gridworld"), nullptr);
+  EXPECT_EQ(tasks::FindTask("gridworld")->make, nullptr);
   for (const char* id : {"parking-lot", "terrain"}) {
-    const TaskInfo* info = FindTask(id);
+    const tasks::TaskInfo* info = tasks::FindTask(id);
     ASSERT_NE(info, nullptr) << id;
-    std::unique_ptr<TaskSession> session = info->make();
+    std::unique_ptr<Task> session = info->make();
     ASSERT_NE(session, nullptr) << id;
     EXPECT_EQ(session->Id(), id);
     EXPECT_FALSE(session->Dirty()) << id << ": a fresh session has nothing to save";
     EXPECT_FALSE(session->Presets().empty()) << id;
-    EXPECT_FALSE(info->views().empty()) << id;
+    EXPECT_FALSE(TaskViews(id).empty()) << id;
   }
-  EXPECT_EQ(FindTask("nope"), nullptr);
-  EXPECT_EQ(TaskIds(), "gridworld, parking-lot, terrain");
+  EXPECT_EQ(tasks::FindTask("nope"), nullptr);
+  EXPECT_EQ(tasks::TaskIds(), "gridworld, parking-lot, terrain");
 }
 
 }  // namespace

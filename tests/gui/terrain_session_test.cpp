@@ -12,7 +12,7 @@
 #include <stop_token>
 
 #include "gui/image_io.h"
-#include "gui/sessions/terrain_session.h"
+#include "tasks/terrain/session.h"
 #include "tasks/terrain/features.h"
 
 namespace apprentice::gui {
@@ -20,6 +20,10 @@ namespace {
 
 namespace fs = std::filesystem;
 namespace tr = tasks::terrain;
+using namespace tasks::terrain;
+using learners::BuiltRun;
+using engine::KeyInput;
+using tasks::CommandPaths;
 
 fs::path TempDir() {
   const fs::path d = fs::temp_directory_path() / ("terrain_session_test_" + std::to_string(getpid()));
@@ -27,7 +31,7 @@ fs::path TempDir() {
   return d;
 }
 
-const learners::LearnerInfo& Info(const TerrainSession& s, const std::string& id, std::vector<learners::LearnerInfo>* keep) {
+const learners::LearnerInfo& Info(const TerrainTask& s, const std::string& id, std::vector<learners::LearnerInfo>* keep) {
   *keep = s.Learners();
   for (const auto& i : *keep)
     if (i.id == id) return i;
@@ -36,7 +40,7 @@ const learners::LearnerInfo& Info(const TerrainSession& s, const std::string& id
 }
 
 TEST(TerrainSession, OpensTheTrainingBoardWithItsDemonstration) {
-  TerrainSession s;
+  TerrainTask s;
   EXPECT_EQ(s.map().name, "training");
   EXPECT_EQ(s.map().width, 256);
   EXPECT_GE(s.demonstration().body_path.size(), 2u);
@@ -49,7 +53,7 @@ TEST(TerrainSession, OpensTheTrainingBoardWithItsDemonstration) {
 }
 
 TEST(TerrainSession, BrushDragIsOneUndoStepAndUndoRestoresTheExactHeights) {
-  TerrainSession s;
+  TerrainTask s;
   const std::vector<float> before = s.map().heights;
   const uint64_t v0 = s.DocumentVersion();
   s.SetTool(TerrainTool::kRaise);
@@ -95,7 +99,7 @@ TEST(TerrainSession, BrushDragIsOneUndoStepAndUndoRestoresTheExactHeights) {
 }
 
 TEST(TerrainSession, PrimitivesStampTheirRectangleAsOneUndoStepEach) {
-  TerrainSession s;
+  TerrainTask s;
   const std::vector<float> before = s.map().heights;
   const TerrainTool tools[] = {TerrainTool::kStep, TerrainTool::kStairs, TerrainTool::kRamp, TerrainTool::kRocks,
                                TerrainTool::kGap};
@@ -124,7 +128,7 @@ TEST(TerrainSession, PrimitivesStampTheirRectangleAsOneUndoStepEach) {
 }
 
 TEST(TerrainSession, PngImportRefusesEightBitAndNonSquareImagesAndKeepsTheDocument) {
-  TerrainSession s;
+  TerrainTask s;
   const fs::path dir = TempDir();
   // an 8-bit RGBA image
   Image img;
@@ -157,7 +161,7 @@ TEST(TerrainSession, PngImportRefusesEightBitAndNonSquareImagesAndKeepsTheDocume
 }
 
 TEST(TerrainSession, ATerrainFileWithANanHeightIsRefusedAndTheDocumentKept) {
-  TerrainSession s;
+  TerrainTask s;
   const fs::path dir = TempDir();
   // NaN cannot be written in JSON: it serialises to null
   engine::Json j = engine::Json::parse(tr::SerializeTerrain(tr::HeightMap::Flat(4, 4, 0.02)));
@@ -173,7 +177,7 @@ TEST(TerrainSession, ATerrainFileWithANanHeightIsRefusedAndTheDocumentKept) {
 }
 
 TEST(TerrainSession, DemonstrationFilesAreValidatedAgainstTheMap) {
-  TerrainSession s;
+  TerrainTask s;
   const fs::path dir = TempDir();
   ASSERT_TRUE(s.SaveDemonstrations((dir / "demo.json").string()));
   ASSERT_TRUE(s.OpenDemonstrations((dir / "demo.json").string()));
@@ -189,7 +193,7 @@ TEST(TerrainSession, DemonstrationFilesAreValidatedAgainstTheMap) {
 }
 
 TEST(TerrainSession, AWaypointOffTheMapIsRefused) {
-  TerrainSession s;
+  TerrainTask s;
   s.ClearPath();
   Status st = s.AddWaypoint({-0.2, 1.0});
   ASSERT_FALSE(st);
@@ -211,7 +215,7 @@ TEST(TerrainSession, AWaypointOffTheMapIsRefused) {
 }
 
 TEST(TerrainSession, LabellingRefusesCellsOutsideTheAreaAndSkipsAndUndoes) {
-  TerrainSession s;
+  TerrainTask s;
   ASSERT_TRUE(s.BeginLabelling());
   const tr::LabelSession* ls = s.label_session();
   ASSERT_NE(ls, nullptr);
@@ -241,7 +245,7 @@ TEST(TerrainSession, LabellingRefusesCellsOutsideTheAreaAndSkipsAndUndoes) {
 }
 
 TEST(TerrainSession, BuildRunSaysWhatIsMissing) {
-  TerrainSession s;
+  TerrainTask s;
   std::vector<learners::LearnerInfo> keep;
   s.ClearPath();
   Result<BuiltRun> r = s.BuildRun(Info(s, "hal", &keep), {});
@@ -257,7 +261,7 @@ TEST(TerrainSession, BuildRunSaysWhatIsMissing) {
 }
 
 TEST(TerrainSession, AShortHalRunGivesRecordsThatDrawLearnedShows) {
-  TerrainSession s;
+  TerrainTask s;
   std::vector<learners::LearnerInfo> keep;
   Result<BuiltRun> built = s.BuildRun(Info(s, "hal", &keep), {{"iterations", 4}});
   ASSERT_TRUE(built) << built.error().message;
@@ -279,7 +283,7 @@ TEST(TerrainSession, AShortHalRunGivesRecordsThatDrawLearnedShows) {
 }
 
 TEST(TerrainSession, LearnedWeightsCrossATestTerrainTheFlatWeightsFailOn) {
-  TerrainSession s;
+  TerrainTask s;
   ASSERT_FALSE(s.Cross(true));  // nothing learned yet
   {
     std::vector<learners::LearnerInfo> keep;
@@ -312,7 +316,7 @@ TEST(TerrainSession, LearnedWeightsCrossATestTerrainTheFlatWeightsFailOn) {
 }
 
 TEST(TerrainSession, TheCrossToolTakesAClickedStartAndGoal) {
-  TerrainSession s;
+  TerrainTask s;
   ASSERT_TRUE(s.OpenPreset("test-stairs"));
   s.SetTool(TerrainTool::kCross);
   s.PointerDownMetres({0.4, 1.0});
@@ -336,7 +340,7 @@ TEST(TerrainSession, TheCrossToolTakesAClickedStartAndGoal) {
 }
 
 TEST(TerrainSession, ScriptCommandsDriveTheTools) {
-  TerrainSession s;
+  TerrainTask s;
   const CommandPaths paths{[](const std::string& p) { return p; }, [](const std::string& p) { return p; }};
   EXPECT_FALSE(s.Command({"tool", "raise"}, paths).has_value());  // the workbench's
   EXPECT_TRUE(*s.Command({"terrain", "tool", "stairs"}, paths));

@@ -10,7 +10,8 @@
 #include <cmath>
 #include <cstdio>
 
-#include "gui/sessions/terrain_session.h"
+#include "gui/task_views.h"
+#include "tasks/terrain/session.h"
 #include "gui/views/plots.h"
 #include "gui/views/view.h"
 #include "tasks/terrain/features.h"
@@ -19,6 +20,10 @@
 namespace apprentice::gui {
 
 namespace tr = tasks::terrain;
+using tr::CrossingSummary;
+using tr::LearnedBox;
+using tr::TerrainTask;
+using tr::TerrainTool;
 
 namespace {
 
@@ -28,11 +33,11 @@ void Heading(const char* text) {
   ImGui::Separator();
 }
 
-void PumpMessages(ViewContext& ctx, TerrainSession& s) {
-  for (const TerrainSession::Message& m : s.TakeMessages()) ctx.ws.Say(m.text, m.error);
+void PumpMessages(ViewContext& ctx, TerrainTask& s) {
+  for (const TerrainTask::Message& m : s.TakeMessages()) ctx.ws.Say(m.text, m.error);
 }
 
-TerrainSession* SessionOf(ViewContext& ctx) { return dynamic_cast<TerrainSession*>(ctx.ws.task()); }
+TerrainTask* SessionOf(ViewContext& ctx) { return dynamic_cast<TerrainTask*>(ctx.ws.task()); }
 
 const ImVec4 kGood(0.10f, 0.55f, 0.15f, 1.0f), kBad(0.80f, 0.10f, 0.10f, 1.0f);
 
@@ -40,15 +45,15 @@ const ImVec4 kGood(0.10f, 0.55f, 0.15f, 1.0f), kBad(0.80f, 0.10f, 0.10f, 1.0f);
 class TerrainView : public View {
  public:
   void Show(ViewContext& ctx) override {
-    TerrainSession* s = SessionOf(ctx);
+    TerrainTask* s = SessionOf(ctx);
     if (!s) return;
     PumpMessages(ctx, *s);
     ShowTerrain(ctx, *s);
   }
-  virtual void ShowTerrain(ViewContext& ctx, TerrainSession& s) = 0;
+  virtual void ShowTerrain(ViewContext& ctx, TerrainTask& s) = 0;
 };
 
-bool ToolButton(TerrainSession& s, TerrainTool t, const char* label, float width, const char* help) {
+bool ToolButton(TerrainTask& s, TerrainTool t, const char* label, float width, const char* help) {
   const bool selected = s.tool() == t;
   if (selected) ImGui::PushStyleColor(ImGuiCol_Button, ImGui::GetStyleColorVec4(ImGuiCol_ButtonActive));
   const bool pressed = ImGui::Button(label, ImVec2(width, 0));
@@ -62,7 +67,7 @@ class EditView final : public TerrainView {
  public:
   const char* Title() const override { return "Edit"; }
   PanelTab Tab() const override { return PanelTab::kEdit; }
-  void ShowTerrain(ViewContext& ctx, TerrainSession& s) override {
+  void ShowTerrain(ViewContext& ctx, TerrainTask& s) override {
     const float third = (ImGui::GetContentRegionAvail().x - 2 * ImGui::GetStyle().ItemSpacing.x) / 3.0f;
     Heading("Brushes (a drag is one undo step)");
     struct B {
@@ -80,7 +85,7 @@ class EditView final : public TerrainView {
       if (i++ % 3) ImGui::SameLine();
       ToolButton(s, b.t, b.label, third, b.help);
     }
-    TerrainSession::BrushSettings& br = s.brush();
+    TerrainTask::BrushSettings& br = s.brush();
     float radius = static_cast<float>(br.radius * 100), strength = static_cast<float>(br.strength * 100),
           blend = static_cast<float>(br.blend);
     if (ImGui::SliderFloat("radius (cm)", &radius, 2, 50, "%.0f")) br.radius = radius / 100.0;
@@ -101,7 +106,7 @@ class EditView final : public TerrainView {
       if (i++ % 3) ImGui::SameLine();
       ToolButton(s, b.t, b.label, third, b.help);
     }
-    TerrainSession::PrimitiveSettings& p = s.primitive();
+    TerrainTask::PrimitiveSettings& p = s.primitive();
     float height = static_cast<float>(p.height * 100), prad = static_cast<float>(p.radius * 100);
     if (ImGui::SliderFloat("height (cm)", &height, 1, 40, "%.0f")) p.height = height / 100.0;
     ImGui::SliderInt("count", &p.count, 1, 200);
@@ -147,7 +152,7 @@ class DemonstrateView final : public TerrainView {
  public:
   const char* Title() const override { return "Demonstrate"; }
   PanelTab Tab() const override { return PanelTab::kDemos; }
-  void ShowTerrain(ViewContext& ctx, TerrainSession& s) override {
+  void ShowTerrain(ViewContext& ctx, TerrainTask& s) override {
     const float half = (ImGui::GetContentRegionAvail().x - ImGui::GetStyle().ItemSpacing.x) * 0.5f;
     const tr::Demonstration& d = s.demonstration();
     Heading("1. Body path");
@@ -222,7 +227,7 @@ class DemonstrateView final : public TerrainView {
     ImGui::Spacing();
     ImGui::TextWrapped("Scene: magenta = body path, white dot = nominal foothold, orange = the foothold chosen. "
                        "File ▸ demonstrations open and save the path with its labels.");
-    const TerrainSession::Message& m = s.last_message();
+    const TerrainTask::Message& m = s.last_message();
     if (!m.text.empty()) {
       ImGui::Spacing();
       if (m.error) ImGui::PushStyleColor(ImGuiCol_Text, kBad);
@@ -234,7 +239,7 @@ class DemonstrateView final : public TerrainView {
  private:
   // A 9 × 9-cell search area is a few pixels on a whole 5 m board: while labelling, the scene zooms
   // to the robot (± 45 cells) and follows it from step to step; afterwards the whole board again.
-  void FollowTheStep(ViewContext& ctx, TerrainSession& s) {
+  void FollowTheStep(ViewContext& ctx, TerrainTask& s) {
     const tr::LabelSession* ls = s.label_session();
     if (!ls) {
       if (followed_ >= 0) ctx.ws.RequestFit();
@@ -304,7 +309,7 @@ class ProfileView final : public TerrainView {
  public:
   const char* Title() const override { return "Profile"; }
   PanelTab Tab() const override { return PanelTab::kView; }
-  void ShowTerrain(ViewContext&, TerrainSession& s) override {
+  void ShowTerrain(ViewContext&, TerrainTask& s) override {
     Heading("Elevation along a path");
     const bool can_cross = s.CrossingCurrent() && s.crossing()->execution.body_path.size() >= 2;
     if (!can_cross) of_crossing_ = false;
@@ -342,7 +347,7 @@ class CrossView final : public TerrainView {
  public:
   const char* Title() const override { return "Cross"; }
   PanelTab Tab() const override { return PanelTab::kWeights; }
-  void ShowTerrain(ViewContext& ctx, TerrainSession& s) override {
+  void ShowTerrain(ViewContext& ctx, TerrainTask& s) override {
     const float half = (ImGui::GetContentRegionAvail().x - ImGui::GetStyle().ItemSpacing.x) * 0.5f;
     const LearnedBox::Value learned = s.learned_box()->Get();
     const bool have = learned.weights.size() == tr::kNumWeights;
@@ -450,7 +455,7 @@ class LearnView final : public View {
   const char* Title() const override { return inner_->Title(); }
   PanelTab Tab() const override { return inner_->Tab(); }
   void Show(ViewContext& ctx) override {
-    if (TerrainSession* s = SessionOf(ctx)) PumpMessages(ctx, *s);
+    if (TerrainTask* s = SessionOf(ctx)) PumpMessages(ctx, *s);
     inner_->Show(ctx);
   }
 
@@ -459,6 +464,8 @@ class LearnView final : public View {
 };
 
 }  // namespace
+
+namespace {
 
 std::vector<std::unique_ptr<View>> MakeTerrainViews() {
   std::vector<std::unique_ptr<View>> views;
@@ -469,5 +476,10 @@ std::vector<std::unique_ptr<View>> MakeTerrainViews() {
   views.push_back(std::make_unique<CrossView>());
   return views;
 }
+
+// the task's tabs, found by its registry id (gui/task_views.h)
+const bool kRegistered = RegisterTaskViews("terrain", &MakeTerrainViews);
+
+}  // namespace
 
 }  // namespace apprentice::gui

@@ -3,8 +3,8 @@
 // 2008): the lot and its demonstrations as one undoable document, the edit tools, keyboard driving
 // of the Box2D car with recording at 10 Hz, replay, learning runs over ParkingLotPlanner whose
 // planned behaviours are published from the learner thread, and "plan here with the learned
-// weights" on a background thread. No ImGui here (task_session.h); the tabs are in
-// gui/views/parking_views.cpp and read this class. UI thread only, except where noted.
+// weights" on a background thread. No ImGui here (tasks/task.h); the tabs are in
+// tasks/parking_lot/views/parking_views.cpp and read this class. UI thread only, except where noted.
 
 #include <Eigen/Core>
 #include <future>
@@ -14,21 +14,18 @@
 #include <string>
 #include <vector>
 
-#include "gui/task_session.h"
+#include "tasks/task.h"
 #include "tasks/parking_lot/car.h"
 #include "tasks/parking_lot/learning.h"
 #include "tasks/parking_lot/lot.h"
 #include "tasks/parking_lot/planner.h"
 
-namespace apprentice::gui {
+namespace apprentice::tasks::parking {
 
-class View;
-namespace pk = tasks::parking;
+namespace pk = ::apprentice::tasks::parking;
 
 /// A session on the shipped training lot.
-std::unique_ptr<TaskSession> MakeParkingSession();
-/// Its side-panel tabs (gui/views/parking_views.cpp), the Learn tab among them.
-std::vector<std::unique_ptr<View>> MakeParkingViews();
+std::unique_ptr<Task> MakeParkingTask();
 
 /// One behaviour a learning run planned (a path per goal), as the learner thread published it.
 /// Thread contract: immutable once published.
@@ -101,7 +98,7 @@ class PublishingPlanner final : public learners::Planner {
 pk::PlannerOptions ParkingLearnOptions();
 
 /// The parking-lot session. See the file comment.
-class ParkingSession final : public TaskSession {
+class ParkingTask final : public Task {
  public:
   enum class Tool { kSelect, kCar, kIsland, kLane, kStart, kGoal };
   /// What is selected in the lot.
@@ -138,10 +135,10 @@ class ParkingSession final : public TaskSession {
     double seconds = 0.0;
   };
 
-  ParkingSession();
-  ~ParkingSession() override;
+  ParkingTask();
+  ~ParkingTask() override;
 
-  // ---- TaskSession ----
+  // ---- Task ----
   std::string Id() const override { return "parking-lot"; }
   std::string DocumentName() const override { return doc_.lot.name; }
   bool Dirty() const override { return doc_.lot_id != saved_lot_id_ || doc_.demos_id != saved_demos_id_; }
@@ -162,7 +159,7 @@ class ParkingSession final : public TaskSession {
   uint64_t DocumentVersion() const override { return version_; }
   std::array<engine::Vec2, 2> Bounds() const override;
   void Draw(engine::DrawList* out) override;
-  void DrawLearned(const LearnerRun& run, const RecordPtr& record, engine::DrawList* out) override;
+  void DrawLearned(const learners::LearnerRun& run, const learners::RecordPtr& record, engine::DrawList* out) override;
   std::string Caption() const override;
   std::vector<LegendEntry> Legend(bool learned) const override;
   std::string StatusText() const override;
@@ -174,7 +171,7 @@ class ParkingSession final : public TaskSession {
   void Tick(double dt) override;
   std::vector<std::pair<std::string, std::string>> KeyHelp() const override;
   std::vector<learners::LearnerInfo> Learners() const override;
-  Result<BuiltRun> BuildRun(const learners::LearnerInfo& info, const learners::ParamValues& params) override;
+  Result<learners::BuiltRun> BuildRun(const learners::LearnerInfo& info, const learners::ParamValues& params) override;
   std::optional<Status> Command(const std::vector<std::string>& words, const CommandPaths& paths) override;
   engine::Json Report() const override;
 
@@ -250,7 +247,7 @@ class ParkingSession final : public TaskSession {
   /// True when the learned plan was planned in the lot as it is now.
   bool LearnedPlanCurrent() const { return learned_plan_ && learned_plan_->document_version == doc_.lot_id; }
   /// The behaviour of `record` in `run` (FindRecordBehaviour over its published store).
-  ParkingBehaviourPtr RecordBehaviour(const LearnerRun& run, const learners::IterationRecord& record) const;
+  ParkingBehaviourPtr RecordBehaviour(const learners::LearnerRun& run, const learners::IterationRecord& record) const;
   /// The last run this session built (kept after it ends or goes stale).
   const std::shared_ptr<ParkingRunData>& last_run() const { return last_run_; }
 
@@ -327,4 +324,4 @@ class ParkingSession final : public TaskSession {
   std::optional<LearnedPlan> learned_plan_;
 };
 
-}  // namespace apprentice::gui
+}  // namespace apprentice::tasks::parking

@@ -1,7 +1,8 @@
 // The parking-lot task's side-panel tabs: Edit (lot presets, tools, the selection, validation),
 // Demos (styles, driving with its HUD, replay, the list), Features (the demonstration against the
 // timeline's planned behaviour and against the learned cost planned in this lot) and the shared
-// Learn tab. ImGui only: every action goes through ParkingSession (gui/sessions/parking_session.h).
+// Learn tab. ImGui only: every action goes through ParkingTask (tasks/parking_lot/session.h).
+// Registered for the task "parking-lot" (gui/task_views.h).
 
 #include <imgui.h>
 
@@ -9,14 +10,19 @@
 #include <cstdio>
 #include <string>
 
-#include "gui/sessions/parking_session.h"
+#include "gui/task_views.h"
 #include "gui/views/view.h"
+#include "tasks/parking_lot/session.h"
 
 namespace apprentice::gui {
 
+using tasks::parking::ParkingBehaviourPtr;
+using tasks::parking::ParkingTask;
+namespace pk = tasks::parking;
+
 namespace {
 
-using Tool = ParkingSession::Tool;
+using Tool = ParkingTask::Tool;
 
 void Heading(const char* text) {
   ImGui::Spacing();
@@ -24,7 +30,7 @@ void Heading(const char* text) {
   ImGui::Separator();
 }
 
-ParkingSession* Session(ViewContext& ctx) { return dynamic_cast<ParkingSession*>(ctx.ws.task()); }
+ParkingTask* Session(ViewContext& ctx) { return dynamic_cast<ParkingTask*>(ctx.ws.task()); }
 
 void Report(ViewContext& ctx, const Status& s) {
   if (!s) ctx.Fail(s.error().message);
@@ -42,7 +48,7 @@ void Legend() {
   ImGui::TextColored(ImVec4(0, 130 / 255.f, 120 / 255.f, 1), "plan's car");
 }
 
-void SessionMessage(const ParkingSession& s) {
+void SessionMessage(const ParkingTask& s) {
   if (s.message().empty()) return;
   if (s.message_is_error()) ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(0.85f, 0.2f, 0.15f, 1.0f));
   ImGui::TextWrapped("%s", s.message().c_str());
@@ -117,7 +123,7 @@ class ParkingEditView final : public View {
   const char* Title() const override { return "Edit"; }
   PanelTab Tab() const override { return PanelTab::kEdit; }
   void Show(ViewContext& ctx) override {
-    ParkingSession* s = Session(ctx);
+    ParkingTask* s = Session(ctx);
     if (!s) return;
     const pk::Lot& lot = s->lot();
 
@@ -167,8 +173,8 @@ class ParkingEditView final : public View {
     ImGui::TextDisabled("snapping 0.5 m and 15° (hold Shift: off)");
 
     Heading("Selection");
-    const ParkingSession::Selection& sel = s->selection();
-    using K = ParkingSession::Selection::Kind;
+    const ParkingTask::Selection& sel = s->selection();
+    using K = ParkingTask::Selection::Kind;
     switch (sel.kind) {
       case K::kNone: ImGui::TextDisabled("nothing selected (Select tool: click something)"); break;
       case K::kObstacle: ImGui::Text("obstacle %d (%s)", sel.index + 1, lot.obstacles[sel.index].kind.c_str()); break;
@@ -217,7 +223,7 @@ class ParkingDemosView final : public View {
   const char* Title() const override { return "Demos"; }
   PanelTab Tab() const override { return PanelTab::kDemos; }
   void Show(ViewContext& ctx) override {
-    ParkingSession* s = Session(ctx);
+    ParkingTask* s = Session(ctx);
     if (!s) return;
     const pk::Lot& lot = s->lot();
 
@@ -297,8 +303,8 @@ class ParkingDemosView final : public View {
   }
 
  private:
-  static void ShowDrive(ViewContext& ctx, ParkingSession& s) {
-    const ParkingSession::Drive& d = *s.drive();
+  static void ShowDrive(ViewContext& ctx, ParkingTask& s) {
+    const ParkingTask::Drive& d = *s.drive();
     Heading("Driving");
     // the HUD: big enough to read on a projector
     ImGui::Text("speed %.1f m/s   gear %s   time %.1f s", std::abs(d.sim->speed()), d.controls.reverse ? "REVERSE" : "forward",
@@ -332,7 +338,7 @@ class ParkingFeaturesView final : public View {
   const char* Title() const override { return "Features"; }
   PanelTab Tab() const override { return PanelTab::kWeights; }
   void Show(ViewContext& ctx) override {
-    ParkingSession* s = Session(ctx);
+    ParkingTask* s = Session(ctx);
     if (!s) return;
     const Learning& L = ctx.ws.learning();
     std::vector<std::string> columns;
@@ -410,6 +416,8 @@ class ParkingFeaturesView final : public View {
 
 }  // namespace
 
+namespace {
+
 std::vector<std::unique_ptr<View>> MakeParkingViews() {
   std::vector<std::unique_ptr<View>> views;
   views.push_back(std::make_unique<ParkingEditView>());
@@ -418,5 +426,10 @@ std::vector<std::unique_ptr<View>> MakeParkingViews() {
   views.push_back(MakeLearnerView());
   return views;
 }
+
+// the task's tabs, found by its registry id (gui/task_views.h)
+const bool kRegistered = RegisterTaskViews("parking-lot", &MakeParkingViews);
+
+}  // namespace
 
 }  // namespace apprentice::gui

@@ -15,19 +15,16 @@
 #include <utility>
 #include <vector>
 
-#include "gui/task_session.h"
+#include "tasks/task.h"
 #include "tasks/terrain/demonstration.h"
 #include "tasks/terrain/hal.h"
 #include "tasks/terrain/terrain.h"
 
-namespace apprentice::gui {
+namespace apprentice::tasks::terrain {
 
-class View;
 
 /// A session on the shipped training board.
-std::unique_ptr<TaskSession> MakeTerrainSession();
-/// Its side-panel tabs (gui/views/terrain_views.cpp), the Learn tab among them.
-std::vector<std::unique_ptr<View>> MakeTerrainViews();
+std::unique_ptr<Task> MakeTerrainTask();
 
 /// The tools of the terrain scene (keys in parentheses; L and K stay the workbench's).
 enum class TerrainTool {
@@ -94,11 +91,11 @@ struct CrossingSummary {
 };
 
 /// See the file comment. UI thread only (the learner thread touches only LearnedBox).
-class TerrainSession final : public TaskSession {
+class TerrainTask final : public Task {
  public:
-  TerrainSession();
+  TerrainTask();
 
-  // ---- TaskSession ----
+  // ---- Task ----
   std::string Id() const override { return "terrain"; }
   std::string DocumentName() const override { return map_.name; }
   bool Dirty() const override;
@@ -119,7 +116,7 @@ class TerrainSession final : public TaskSession {
   uint64_t DocumentVersion() const override { return version_; }
   std::array<engine::Vec2, 2> Bounds() const override;
   void Draw(engine::DrawList* out) override;
-  void DrawLearned(const LearnerRun& run, const RecordPtr& record, engine::DrawList* out) override;
+  void DrawLearned(const learners::LearnerRun& run, const learners::RecordPtr& record, engine::DrawList* out) override;
   std::string Caption() const override;
   std::vector<LegendEntry> Legend(bool learned) const override;
   std::string StatusText() const override;
@@ -131,7 +128,7 @@ class TerrainSession final : public TaskSession {
   void Tick(double dt) override;
   std::vector<std::pair<std::string, std::string>> KeyHelp() const override;
   std::vector<learners::LearnerInfo> Learners() const override;
-  Result<BuiltRun> BuildRun(const learners::LearnerInfo& info, const learners::ParamValues& params) override;
+  Result<learners::BuiltRun> BuildRun(const learners::LearnerInfo& info, const learners::ParamValues& params) override;
   std::optional<Status> Command(const std::vector<std::string>& words, const CommandPaths& paths) override;
   engine::Json Report() const override;
 
@@ -300,4 +297,4 @@ class TerrainSession final : public TaskSession {
   Message last_message_;
 };
 
-}  // namespace apprentice::gui
+}  // namespace apprentice::tasks::terrain

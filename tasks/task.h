@@ -1,12 +1,15 @@
 #pragma once
-// A task other than the built-in gridworld, as the workbench drives it (DESIGN.md: tasks/ own
-// their worlds; gui/ shows them): its document (world + demonstrations) with undo and files, the
-// scene it draws onto an engine::DrawList, the mouse and keyboard input of its tools, its side-panel
-// tabs (gui/task_registry.h) and the learning runs it builds for the shared Learn tab.
+// A task as every host drives it (DESIGN.md, "A task is a plug-in"): its document (world +
+// demonstrations) with undo and files, the scene it draws onto an engine::DrawList, the mouse and
+// keyboard input of its tools, the learning runs it builds, the capabilities it offers to
+// imitation learning, its script commands and its section of the report.
 //
-// The session itself calls no ImGui and no GL: the scene view hands it pointer events in world
-// coordinates and the keys held this frame, so the same session is driven by a person, a script
-// or a unit test. UI thread only; learner threads are reached through the runs it builds.
+// A task calls no ImGui and no GL: the workbench's scene view hands it pointer events in world
+// coordinates and the keys held this frame, so the same task is driven by a person, a script or a
+// unit test, and the conformance suite (tests/tasks/conformance_test.cpp) runs over every
+// registered task (tasks/registry.h). Where a task needs a side panel of its own, it registers
+// ImGui views from tasks/NAME/views/ (gui/task_views.h). UI thread only; learner threads are
+// reached through the runs it builds.
 
 #include <array>
 #include <cstdint>
@@ -18,26 +21,16 @@
 #include <vector>
 
 #include "engine/draw_list.h"
+#include "engine/imitation/environment.h"
+#include "engine/input.h"
 #include "engine/json_io.h"
 #include "engine/learners/registry.h"
+#include "engine/learners/run.h"
 #include "engine/result.h"
-#include "gui/learning.h"
 
-namespace apprentice::gui {
+namespace apprentice::tasks {
 
-/// The keys the scene passes to a session each frame (only while no text field has the keyboard
-/// and no popup is open): the arrows (or W/S/A/D) held now, and the keys pressed this frame (with
-/// repeats). L, K, 0, F1 and Ctrl+… stay the workbench's (learn, step, fit, help, files, undo).
-struct KeyInput {
-  bool up = false, down = false, left = false, right = false;  ///< arrows or W/S/A/D
-  bool shift = false, ctrl = false;
-  std::vector<int> pressed;  ///< key indices of gui/platform/keys.h ('A'..'Z', keys::kEnter, ...)
-  bool Pressed(int key) const {
-    for (int k : pressed)
-      if (k == key) return true;
-    return false;
-  }
-};
+using engine::KeyInput;
 
 /// How a script's file arguments resolve: inputs against the script's folder, outputs into its
 /// output folder.
@@ -48,6 +41,10 @@ struct CommandPaths {
 
 /// A script's number: the whole word, finite ("expected a number, got \"x\"" otherwise).
 Result<double> ParseNumber(const std::string& word);
+
+/// A file of the shipped assets/ folder: under $APPRENTICE_ASSETS when set, else under the source
+/// tree's assets/ the program was built from ("parking_lot/training.json").
+std::string AssetPath(const std::string& relative);
 
 /// One entry of the scene's legend: a line or a dot in `color` (0xAABBGGRR) and what it means.
 struct LegendEntry {
@@ -63,11 +60,11 @@ struct TaskPreset {
 };
 
 /// See the file comment.
-class TaskSession {
+class Task {
  public:
-  virtual ~TaskSession() = default;
+  virtual ~Task() = default;
 
-  /// "parking-lot", "terrain" (scripts: `task ID`).
+  /// "parking-lot", "terrain" (scripts: `task ID`); the registry's id (tasks/registry.h).
   virtual std::string Id() const = 0;
 
   // ---- document and files ----
@@ -104,7 +101,7 @@ class TaskSession {
   virtual void Draw(engine::DrawList* out) = 0;
   /// The learned behaviour at the timeline's iteration `record` of `run` (the planned path of
   /// that iteration's weights): drawn when View ▸ "learned path" is on and the run is current.
-  virtual void DrawLearned(const LearnerRun& run, const RecordPtr& record, engine::DrawList* out) {
+  virtual void DrawLearned(const learners::LearnerRun& run, const learners::RecordPtr& record, engine::DrawList* out) {
     (void)run, (void)record, (void)out;
   }
   /// One line over the scene: "training · 40×30 m · nice demonstrations".
@@ -138,7 +135,15 @@ class TaskSession {
   /// Builds a run of learner `info` with `params` on the current document (not started), with
   /// run->document_version = DocumentVersion(); fails with a message a teacher can act on (no
   /// demonstrations, a goal the planner cannot reach, …).
-  virtual Result<BuiltRun> BuildRun(const learners::LearnerInfo& info, const learners::ParamValues& params) = 0;
+  virtual Result<learners::BuiltRun> BuildRun(const learners::LearnerInfo& info, const learners::ParamValues& params) = 0;
+
+  // ---- imitation learning (engine/imitation/environment.h); each one optional ----
+  /// A new environment on the current document (null: the task offers none).
+  virtual std::unique_ptr<imitation::Environment> MakeEnvironment() const { return nullptr; }
+  /// The task's algorithmic supervisor for environments MakeEnvironment made (null: none).
+  virtual std::unique_ptr<imitation::Expert> MakeExpert() const { return nullptr; }
+  /// How a person's keys become the environment's actions (null: none).
+  virtual const imitation::HumanControl* Human() const { return nullptr; }
 
   // ---- scripts and the report ----
   /// A script command of this task (docs/workbench.md), tried before the general ones: nullopt
@@ -149,4 +154,4 @@ class TaskSession {
   virtual engine::Json Report() const = 0;
 };
 
-}  // namespace apprentice::gui
+}  // namespace apprentice::tasks

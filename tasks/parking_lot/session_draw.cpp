@@ -1,0 +1,191 @@
+// The parking-lot task's scene: the lot, the demonstrations, the car, tool previews, the planned
+// behaviour of the timeline's iteration, the legend, caption and status (session.h).
+
+#include "tasks/parking_lot/session.h"
+
+#include "tasks/parking_lot/session_internal.h"
+
+namespace apprentice::tasks::parking {
+
+using namespace detail;
+
+// ---- drawing ----
+
+namespace {
+
+void Outline(const std::vector<pk::Vec2>& pts, uint32_t color, float width, engine::DrawList* out) {
+  engine::Polyline l;
+  for (const pk::Vec2& p : pts) l.points.push_back(V(p));
+  l.color = color;
+  l.width = width;
+  l.closed = true;
+  out->polylines.push_back(std::move(l));
+}
+
+// the replayed pose at time t (linear between samples, the heading the short way round)
+pk::DemoSample SampleAt(const pk::Demonstration& d, double t) {
+  const auto& s = d.samples;
+  if (s.empty()) return {};
+  const double at = s.front().t + t;
+  if (at <= s.front().t) return s.front();
+  for (size_t i = 1; i < s.size(); ++i) {
+    if (s[i].t < at) continue;
+    const double u = (at - s[i - 1].t) / std::max(1e-9, s[i].t - s[i - 1].t);
+    pk::DemoSample r = s[i - 1];
+    r.pose.x += u * (s[i].pose.x - r.pose.x);
+    r.pose.y += u * (s[i].pose.y - r.pose.y);
+    r.pose.theta += u * pk::WrapAngle(s[i].pose.theta - r.pose.theta);
+    return r;
+  }
+  return s.back();
+}
+
+constexpr uint32_t kSelection = engine::PackRgba(255, 140, 0);
+constexpr uint32_t kFaintPath = engine::PackRgba(90, 90, 110, 150);
+constexpr uint32_t kLearnedCar = engine::PackRgba(130, 40, 170);
+constexpr uint32_t kPlanCar = engine::PackRgba(0, 130, 120);
+
+}  // namespace
+
+void ParkingTask::Draw(engine::DrawList* out) {
+  const pk::Lot& lot = doc_.lot;
+  if (lot.boundary.size() >= 3) pk::DrawLot(lot, out);
+  // the demonstrations: the selected one in the path colours (forward blue, reverse red, cusps
+  // yellow), the others as faint lines so the lot stays readable
+  for (int i = 0; i < static_cast<int>(doc_.demos.size()); ++i) {
+    if (i == selected_demo_ || driving()) continue;
+    engine::Polyline l;
+    for (const pk::DemoSample& s : doc_.demos[i].samples) l.points.push_back(V(s.pose.Position()));
+    l.color = kFaintPath;
+    l.width = 2.0f;
+    out->polylines.push_back(std::move(l));
+  }
+  if (!driving() && selected_demo_ >= 0 && selected_demo_ < static_cast<int>(doc_.demos.size())) {
+    const pk::Demonstration& d = doc_.demos[selected_demo_];
+    pk::DrawPath(d.ToPath(), out);
+    const pk::DemoSample s = SampleAt(d, replay_t_);
+    pk::DrawCar(lot.car, s.pose, s.collision ? engine::PackRgba(220, 40, 40) : engine::PackRgba(30, 100, 220), out,
+                s.controls.steer);
+  }
+  // the learned plan in this lot
+  if (learned_plan_ && learned_plan_->document_version == doc_.lot_id && learned_plan_->result) {
+    for (const pk::PlanResult& plan : learned_plan_->result->plans) {
+      pk::DrawPath(plan.path, out);
+      if (!plan.path.empty()) pk::DrawCar(lot.car, plan.path.back().pose, kPlanCar, out);
+    }
+  }
+  // the selection and the tool previews
+  if (selection_.kind == Selection::Kind::kObstacle && selection_.index < static_cast<int>(lot.obstacles.size()))
+    Outline(lot.obstacles[selection_.index].Outline(), kSelection, 3.0f, out);
+  else if (selection_.kind == Selection::Kind::kGoal && selection_.index < static_cast<int>(lot.goals.size()))
+    Outline(Footprint(lot.car, lot.goals[selection_.index].pose), kSelection, 3.0f, out);
+  else if (selection_.kind == Selection::Kind::kStart)
+    Outline(Footprint(lot.car, lot.start), kSelection, 3.0f, out);
+  else if (selection_.kind == Selection::Kind::kLane && selection_.index < static_cast<int>(lot.lanes.size()))
+    out->segments.push_back({V(lot.lanes[selection_.index].from), V(lot.lanes[selection_.index].to), kSelection, 4.0f});
+  if (tool_ == Tool::kIsland && !island_.empty()) {
+    engine::Polyline l;
+    for (const pk::Vec2& p : island_) l.points.push_back(V(p));
+    if (hover_) l.points.push_back(*hover_);
+    l.color = kSelection;
+    l.width = 2.5f;
+    out->polylines.push_back(l);
+    for (const pk::Vec2& p : island_) out->discs.push_back({V(p), 0.25f, kSelection});
+  }
+  if (tool_ == Tool::kLane && gesture_label_ == "add lane" && (gesture_now_ - gesture_start_).norm() > 0.5)
+    out->segments.push_back({V(gesture_start_), V(gesture_now_), kSelection, 3.0f});
+  // the car being driven, its trail, and a label over it (speed and gear)
+  if (drive_) {
+    pk::DrawPath(drive_->demo.ToPath(), out);
+    const pk::Pose pose = drive_->sim->pose();
+    pk::DrawCar(lot.car, pose, drive_->sim->touching() ? engine::PackRgba(220, 40, 40) : engine::PackRgba(30, 100, 220),
+                out, drive_->controls.steer);
+    // the HUD over the car: gear, speed, time, then the driven path's features a teacher reads
+    const Eigen::VectorXd phi = DriveFeatures();
+    const double length = phi[pk::kLength] * (doc_.lot.Bounds()[1] - doc_.lot.Bounds()[0]).sum();  // × L_ref
+    const double reverse = phi[pk::kLength] > 0 ? 100.0 * phi[pk::kReverseLength] / phi[pk::kLength] : 0.0;
+    double top = pose.y;  // just over the car's highest corner, whatever its heading
+    for (const pk::Vec2& c : Footprint(lot.car, pose)) top = std::max(top, c.y());
+    engine::Text t;
+    t.anchor = {static_cast<float>(pose.x), static_cast<float>(top + 1.9)};
+    t.text = std::string(drive_->controls.reverse ? "R" : "D") + "  " + Fixed(std::abs(drive_->sim->speed())) + " m/s  " +
+             Fixed(drive_->sim->time()) + " s";
+    t.color = engine::PackRgba(20, 20, 20);
+    out->texts.push_back(t);
+    t.anchor.y -= 1.15f;
+    const long cusps = std::lround(phi[pk::kCusps] * 10.0);  // the feature counts cusps per 10
+    t.text = Fixed(length) + " m · " + Fixed(reverse, 0) + " % reverse · " + std::to_string(cusps) + (cusps == 1 ? " cusp" : " cusps");
+    t.size = 0.85f;
+    out->texts.push_back(t);
+  }
+}
+
+ParkingBehaviourPtr ParkingTask::RecordBehaviour(const learners::LearnerRun& run, const learners::IterationRecord& record) const {
+  auto data = learners::TaskData<ParkingRunData>(run);
+  if (!data) return nullptr;
+  return FindRecordBehaviour(data->Snapshot(), record, data->mu_demo);
+}
+
+void ParkingTask::DrawLearned(const learners::LearnerRun& run, const learners::RecordPtr& record, engine::DrawList* out) {
+  if (!record) return;
+  ParkingBehaviourPtr b = RecordBehaviour(run, *record);
+  if (!b) return;
+  for (const pk::PlanResult& plan : b->planned.plans) {
+    pk::DrawPath(plan.path, out);
+    if (!plan.path.empty()) pk::DrawCar(doc_.lot.car, plan.path.back().pose, kLearnedCar, out);
+  }
+}
+
+std::vector<LegendEntry> ParkingTask::Legend(bool learned) const {
+  const pk::LotDrawStyle style;
+  std::vector<LegendEntry> out = {{style.lane, "lane, one way"}, {style.goal, "goal spot"}};
+  const bool selected = !driving() && selected_demo_ >= 0 && selected_demo_ < static_cast<int>(doc_.demos.size());
+  const bool plan_here = learned_plan_ && learned_plan_->document_version == doc_.lot_id && learned_plan_->result;
+  if (selected || driving() || learned || plan_here) {
+    out.push_back({style.forward, "forward"});
+    out.push_back({style.reverse, "reverse"});
+    out.push_back({style.cusp, "cusp", true});
+  }
+  const bool others = !driving() && static_cast<int>(doc_.demos.size()) > (selected ? 1 : 0);
+  if (others) out.push_back({kFaintPath, selected ? "other demonstrations" : "demonstrations"});
+  if (learned) out.push_back({kLearnedCar, "plan at the timeline's iteration", true});
+  if (plan_here) out.push_back({kPlanCar, "planned here, learned cost", true});
+  return out;
+}
+
+std::string ParkingTask::Caption() const {
+  std::string c = doc_.lot.name;
+  if (doc_.lot.boundary.size() >= 3) {
+    const auto b = doc_.lot.Bounds();
+    c += " · " + Fixed(b[1].x() - b[0].x(), 0) + "×" + Fixed(b[1].y() - b[0].y(), 0) + " m";
+  }
+  c += " · " + (doc_.demos.empty() ? std::string("no demonstrations") : doc_.demos_label);
+  if (driving()) c += " · driving";
+  if (planning()) c += " · planning…";
+  if (learned_plan_ && learned_plan_->document_version == doc_.lot_id && learned_plan_->result)
+    c += " · planned with the learned " + learned_plan_->style + " cost";
+  return c;
+}
+
+std::string ParkingTask::StatusText() const {
+  if (const Status& v = Validity(); !v) return "invalid lot: " + v.error().message;
+  if (driving()) return message_;
+  std::string s = std::string("tool: ") + ToolName(tool_);
+  if (hover_) s += " · (" + Fixed(hover_->x) + ", " + Fixed(hover_->y) + ") m";
+  if (!message_.empty()) s += " · " + message_;
+  return s;
+}
+
+std::vector<std::pair<std::string, std::string>> ParkingTask::KeyHelp() const {
+  return {{"↑ / W, ↓ / S", "throttle, brake (driving)"},
+          {"← → / A D", "steer (driving)"},
+          {"R", "reverse gear on / off (driving)"},
+          {"Enter, Esc", "end the drive, cancel it; close an island"},
+          {"V C I N T G", "tools: select, car, island, lane, start, goal"},
+          {"Q / E", "rotate the selection by 15°"},
+          {"Delete", "delete the selection"},
+          {"Shift", "no snapping (0.5 m, 15°)"},
+          {"Space", "play / pause the replay"}};
+}
+
+}  // namespace apprentice::tasks::parking

@@ -1,0 +1,169 @@
+// The parking-lot task's learning: the learners it offers, the runs it builds over
+// ParkingLotPlanner, and the learned cost planned in the open lot on a background thread (session.h).
+
+#include "tasks/parking_lot/session.h"
+
+#include "tasks/parking_lot/session_internal.h"
+
+namespace apprentice::tasks::parking {
+
+using namespace detail;
+
+// ---- learning ----
+
+std::vector<learners::LearnerInfo> ParkingTask::Learners() const {
+  // The Abbeel & Ng learners work on any learners::Planner. MWAL assumes features where more is
+  // better (w ≥ 0); every parking feature is a cost, so CostFromReward would turn each of its w
+  // into the length-only cost: left out. MaxEnt needs a tabular MDP. The registry marks MMP
+  // tabular (its per-cell loss); here it is built on the parking planner's path-level loss.
+  std::vector<learners::LearnerInfo> out;
+  const learners::LearnerInfo* mmp = nullptr;
+  for (const learners::LearnerInfo& info : learners::Learners()) {
+    if (info.id == "mmp") mmp = &info;
+    if (info.needs_tabular || info.id == "mwal") continue;
+    out.push_back(info);
+  }
+  std::stable_partition(out.begin(), out.end(), [](const learners::LearnerInfo& i) { return i.id == "projection"; });
+  if (mmp) {
+    learners::LearnerInfo m = *mmp;
+    m.needs_tabular = false;
+    m.description = "Subgradient descent on the structured hinge: plan with a loss for driving off the demonstrated path, step w towards μ_E.";
+    for (learners::ParamSpec& p : m.params)
+      if (p.name == "rate") p.default_value = 1.0;  // the style experiment's α_t = 1/√t
+    learners::ParamSpec loss;
+    loss.name = "loss";
+    loss.label = "loss ℓ";
+    loss.kind = learners::ParamKind::kDouble;
+    loss.default_value = 0.1;
+    loss.min = 0.0;
+    loss.max = 10.0;
+    loss.tooltip = "Loss per normalised metre driven farther than 1.5 m from the demonstration of that goal.";
+    m.params.push_back(loss);
+    out.push_back(std::move(m));
+  }
+  return out;
+}
+
+std::shared_ptr<const pk::LotPlanner> ParkingTask::LotPlannerNow() {
+  // the distance field and the collision checker take a moment: one per lot, kept while the lot is
+  if (!lot_planner_ || lot_planner_id_ != doc_.lot_id) {
+    auto planner = std::make_shared<const pk::LotPlanner>(doc_.lot);
+    // GoalDistance is the planner's only lazily filled cache: filling it here leaves nothing for
+    // two runs on this lot (Compare beside the current run) to race on, and hybrid A* sets no
+    // process-wide state, so concurrent Plan calls are then safe
+    for (int g = 0; g < static_cast<int>(doc_.lot.goals.size()); ++g) (void)planner->GoalDistance(g);
+    lot_planner_ = std::move(planner);
+    lot_planner_id_ = doc_.lot_id;
+  }
+  return lot_planner_;
+}
+
+Result<learners::BuiltRun> ParkingTask::BuildRun(const learners::LearnerInfo& info, const learners::ParamValues& params) {
+  if (driving()) return Error{"finish the drive first (Enter keeps it, Escape cancels it)"};
+  if (const Status& v = Validity(); !v) return Error{"the lot is not valid: " + v.error().message};
+  if (doc_.demos.empty()) return Error{"no demonstrations to learn from: drive one (Demos tab) or load a style"};
+  if (Status s = learners::CheckParams(info, params); !s) return s.error();
+  auto data = std::make_shared<ParkingRunData>();
+  data->lot_planner = LotPlannerNow();
+  // a walled-in spot fails every plan: say so now rather than from the learner thread
+  for (int g = 0; g < static_cast<int>(doc_.lot.goals.size()); ++g)
+    if (data->lot_planner->GoalDistance(g).Unreachable(doc_.lot.start.Position()))
+      return Error{"goal " + std::to_string(g + 1) + " \"" + doc_.lot.goals[g].name +
+                   "\" cannot be reached from the start: no way there keeps the car's centre half its width clear of "
+                   "obstacles (the spot is walled in); move an obstacle or the goal (Edit tab)"};
+  data->demos = doc_.demos;
+  data->mu_demo = pk::DemonstrationFeatures(data->lot_planner->features(), data->demos);
+  data->lot_name = doc_.lot.name;
+  auto inner = std::make_unique<pk::ParkingLotPlanner>(*data->lot_planner, ParkingLearnOptions());
+  auto get = [&](const std::string& name) {
+    auto it = params.find(name);
+    if (it != params.end()) return it->second;
+    const learners::ParamSpec* p = info.Param(name);
+    return p ? p->default_value : 0.0;
+  };
+  if (info.id == "mmp") {
+    if (Status s = inner->SetDemonstrations(data->demos); !s)
+      return Error{"Maximum Margin Planning needs a demonstration of every goal: " + s.error().message};
+  }
+  auto run = std::make_unique<learners::LearnerRun>();
+  run->learner_id = info.id;
+  run->params = params;
+  run->feature_names = pk::FeatureNames();
+  run->mu_expert = data->mu_demo;
+  run->scaled = true;
+  run->budget = static_cast<int>(get("iterations"));
+  run->document_version = DocumentVersion();
+  run->task_data = data;
+  run->planner = std::make_unique<PublishingPlanner>(std::move(inner), data);
+  learners::BuiltRun built;
+  if (info.id == "mmp") {
+    // as LearnStyleMmp (tasks/parking_lot/learning.cpp), on this one lot
+    const double l = get("loss");
+    const learners::MmpOptions mo = pk::ParkingMmpOptions(get("rate"), get("lambda"), run->budget, l);
+    learners::MmpWorld world;
+    world.planner = run->planner.get();
+    world.mu_expert = run->mu_expert;
+    world.state_loss = Eigen::VectorXd::Constant(1, l);
+    auto learner = learners::MmpLearner::Create({world}, mo);
+    if (!learner) return learner.error();
+    built.learner = std::move(*learner);
+  } else {
+    Result<std::unique_ptr<learners::Learner>> learner = BuildRegistryLearner(*run);
+    if (!learner) return learner.error();
+    built.learner = std::move(*learner);
+  }
+  last_run_ = data;
+  built.run = std::move(run);
+  return built;
+}
+
+// ---- the learned cost in this lot ----
+
+Status ParkingTask::PlanLearned() {
+  if (plan_future_.valid()) return Error{"already planning: wait for it"};
+  if (!last_run_) return Error{"nothing learned yet: learn in a lot with demonstrations first (Learn tab)"};
+  ParkingBehaviourPtr best = ClosestBehaviour(last_run_->Snapshot(), last_run_->mu_demo);
+  if (!best) return Error{"the learning run has not planned anything yet: let it run an iteration"};
+  if (const Status& v = Validity(); !v) return Error{"the lot is not valid: " + v.error().message};
+  LearnedPlan job;
+  job.lot_name = doc_.lot.name;
+  job.document_version = doc_.lot_id;
+  job.cost = best->planned.cost;
+  // the style of the demonstrations it learned from (one name when they share it)
+  job.style = last_run_->demos.empty() ? "demonstrated" : last_run_->demos.front().style;
+  for (const pk::Demonstration& d : last_run_->demos)
+    if (d.style != job.style) job.style = "mixed";
+  const pk::Lot lot = doc_.lot;
+  // a fresh LotPlanner on the worker thread: LotPlanner is not thread safe and a learning run may
+  // still be planning with the cached one
+  plan_future_ = std::async(std::launch::async, [lot, job]() mutable {
+    const auto t0 = std::chrono::steady_clock::now();
+    pk::LotPlanner planner(lot);
+    pk::ParkingLotPlanner lp(planner, ParkingLearnOptions());  // the experiment's test_planner is the same
+    job.result = lp.PlanAll(job.cost);
+    job.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return job;
+  });
+  Say("planning " + doc_.lot.name + " with the learned weights…");
+  return Status::Ok();
+}
+
+void ParkingTask::PollPlan() {
+  if (!plan_future_.valid() || plan_future_.wait_for(std::chrono::seconds(0)) != std::future_status::ready) return;
+  learned_plan_ = plan_future_.get();
+  if (learned_plan_->result)
+    Say("planned " + learned_plan_->lot_name + " with the learned weights");  // the time is in the report
+  else
+    Say("planning with the learned weights failed: " + learned_plan_->result.error().message, true);
+}
+
+Status ParkingTask::WaitPlan(double seconds) {
+  if (!plan_future_.valid()) return learned_plan_ ? Status::Ok() : Error{"no plan was started (parking plan-learned)"};
+  if (plan_future_.wait_for(std::chrono::duration<double>(seconds)) != std::future_status::ready)
+    return Error{"the plan did not finish within " + Fixed(seconds, 0) + " s"};
+  PollPlan();
+  if (!learned_plan_->result) return learned_plan_->result.error();
+  return Status::Ok();
+}
+
+}  // namespace apprentice::tasks::parking

@@ -1,0 +1,29 @@
+#include "tasks/registry.h"
+
+#include "tasks/parking_lot/session.h"
+#include "tasks/terrain/session.h"
+
+namespace apprentice::tasks {
+
+const std::vector<TaskInfo>& Tasks() {
+  static const std::vector<TaskInfo> kTasks = {
+      {"gridworld", "Gridworld (Abbeel & Ng navigation)", nullptr},
+      {"parking-lot", "Parking lot (driving styles)", &parking::MakeParkingTask},
+      {"terrain", "Terrain and quadruped (hierarchical)", &terrain::MakeTerrainTask},
+  };
+  return kTasks;
+}
+
+const TaskInfo* FindTask(const std::string& id) {
+  for (const TaskInfo& t : Tasks())
+    if (t.id == id) return &t;
+  return nullptr;
+}
+
+std::string TaskIds() {
+  std::string ids;
+  for (const TaskInfo& t : Tasks()) ids += (ids.empty() ? "" : ", ") + t.id;
+  return ids;
+}
+
+}  // namespace apprentice::tasks

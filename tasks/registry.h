@@ -1,0 +1,30 @@
+#pragma once
+// Every task the workbench, the CLI and the conformance suite offer, one line each in
+// tasks/registry.cpp (the way the Box2D testbed registers its samples): id, label and a factory
+// of a Task on its default preset. The gridworld is built into the workbench for now (its entry
+// has no factory), until it is a Task like the others.
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "tasks/task.h"
+
+namespace apprentice::tasks {
+
+/// One task. Thread contract: immutable.
+struct TaskInfo {
+  std::string id;     ///< "gridworld", "parking-lot", "terrain" (scripts: `task ID`)
+  std::string label;  ///< the Task menu's entry
+  /// A new task on its default preset; null for the gridworld (built into the workbench).
+  std::unique_ptr<Task> (*make)() = nullptr;
+};
+
+/// Every task, the gridworld first.
+const std::vector<TaskInfo>& Tasks();
+/// The task `id`, or null.
+const TaskInfo* FindTask(const std::string& id);
+/// "gridworld, parking-lot, terrain" (for messages).
+std::string TaskIds();
+
+}  // namespace apprentice::tasks
