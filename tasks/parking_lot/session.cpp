@@ -97,13 +97,11 @@ std::vector<TaskPreset> ParkingTask::Presets() const {
 
 void ParkingTask::ReplaceDocument(Doc doc) {
   CancelDrive();
-  doc.lot_id = next_id_++;
-  doc.demos_id = next_id_++;
+  doc.lot_id = versions_.NewId();
+  doc.demos_id = versions_.NewId();
   doc_ = std::move(doc);
-  saved_lot_id_ = doc_.lot_id;
-  saved_demos_id_ = doc_.demos_id;
-  undo_.clear();
-  redo_.clear();
+  versions_.Saved({doc_.lot_id, doc_.demos_id});
+  undo_.Clear();
   selection_ = {};
   island_.clear();
   selected_demo_ = doc_.demos.empty() ? -1 : 0;
@@ -152,7 +150,7 @@ Status ParkingTask::Open(const std::string& path) {
 Status ParkingTask::Save(const std::string& path) {
   if (Status s = pk::SaveLot(path, doc_.lot); !s) return s;  // validates, then writes atomically
   path_ = path;
-  saved_lot_id_ = doc_.lot_id;
+  versions_.SavedWorld(doc_.lot_id);
   Say("saved the lot to " + path);
   return Status::Ok();
 }
@@ -165,7 +163,7 @@ Status ParkingTask::OpenDemonstrations(const std::string& path) {
   doc_.demos_label = std::to_string(doc_.demos.size()) + " from " + std::filesystem::path(path).filename().string();
   Commit(std::move(before), "open demonstrations", false, true);
   demos_path_ = path;
-  saved_demos_id_ = doc_.demos_id;
+  versions_.SavedDemos(doc_.demos_id);
   selected_demo_ = doc_.demos.empty() ? -1 : 0;
   return Status::Ok();
 }
@@ -174,53 +172,41 @@ Status ParkingTask::SaveDemonstrations(const std::string& path) {
   if (doc_.demos.empty()) return Error{"no demonstrations to save: drive one (Demos tab) or load a style"};
   if (Status s = pk::SaveDemonstrations(path, doc_.lot.name, doc_.demos); !s) return s;
   demos_path_ = path;
-  saved_demos_id_ = doc_.demos_id;
+  versions_.SavedDemos(doc_.demos_id);
   Say("saved " + std::to_string(doc_.demos.size()) + " demonstration(s) to " + path);
   return Status::Ok();
 }
 
 void ParkingTask::Commit(Doc before, std::string label, bool lot_changed, bool demos_changed) {
-  if (lot_changed) doc_.lot_id = next_id_++;
-  if (demos_changed) doc_.demos_id = next_id_++;
+  if (lot_changed) doc_.lot_id = versions_.NewId();
+  if (demos_changed) doc_.demos_id = versions_.NewId();
   Say(label);  // the status names the last edit (the actions that say more overwrite it)
-  undo_.push_back({std::move(before), std::move(label)});
-  if (undo_.size() > 200) undo_.erase(undo_.begin());
-  redo_.clear();
+  undo_.Push(std::move(before), std::move(label));
   Changed();
 }
 
 bool ParkingTask::Undo() {
-  if (undo_.empty() || driving()) return false;
+  return Restore(/*undo=*/true);
+}
+
+bool ParkingTask::Restore(bool undo) {
+  if (!(undo ? undo_.CanUndo() : undo_.CanRedo()) || driving()) return false;
   gesture_before_.reset();  // Ctrl+Z in the middle of a drag: the drag's release must not commit
-  Snapshot s = std::move(undo_.back());
-  undo_.pop_back();
-  redo_.push_back({std::move(doc_), s.label});
-  doc_ = std::move(s.doc);
+  auto restored = undo ? undo_.Undo(std::move(doc_)) : undo_.Redo(std::move(doc_));
+  doc_ = std::move(restored->first);
   selection_ = {};
   if (selected_demo_ >= static_cast<int>(doc_.demos.size())) selected_demo_ = static_cast<int>(doc_.demos.size()) - 1;
   Changed();
-  Say("undid " + s.label);
+  Say((undo ? "undid " : "redid ") + restored->second);
   return true;
 }
 
-bool ParkingTask::Redo() {
-  if (redo_.empty() || driving()) return false;
-  gesture_before_.reset();
-  Snapshot s = std::move(redo_.back());
-  redo_.pop_back();
-  undo_.push_back({std::move(doc_), s.label});
-  doc_ = std::move(s.doc);
-  selection_ = {};
-  if (selected_demo_ >= static_cast<int>(doc_.demos.size())) selected_demo_ = static_cast<int>(doc_.demos.size()) - 1;
-  Changed();
-  Say("redid " + s.label);
-  return true;
-}
+bool ParkingTask::Redo() { return Restore(/*undo=*/false); }
 
 const Status& ParkingTask::Validity() const {
-  if (validity_version_ != version_) {
+  if (validity_version_ != versions_.version()) {
     validity_ = doc_.lot.Validate();
-    validity_version_ = version_;
+    validity_version_ = versions_.version();
   }
   return validity_;
 }

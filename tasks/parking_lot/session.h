@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "tasks/document.h"
 #include "tasks/task.h"
 #include "tasks/parking_lot/car.h"
 #include "tasks/parking_lot/learning.h"
@@ -141,7 +142,7 @@ class ParkingTask final : public Task {
   // ---- Task ----
   std::string Id() const override { return "parking-lot"; }
   std::string DocumentName() const override { return doc_.lot.name; }
-  bool Dirty() const override { return doc_.lot_id != saved_lot_id_ || doc_.demos_id != saved_demos_id_; }
+  bool Dirty() const override { return versions_.Dirty({doc_.lot_id, doc_.demos_id}); }
   std::string Path() const override { return path_; }
   std::string DemonstrationsPath() const override { return demos_path_; }
   std::vector<TaskPreset> Presets() const override;
@@ -150,13 +151,13 @@ class ParkingTask final : public Task {
   Status Save(const std::string& path) override;
   Status OpenDemonstrations(const std::string& path) override;
   Status SaveDemonstrations(const std::string& path) override;
-  bool CanUndo() const override { return !undo_.empty(); }
-  bool CanRedo() const override { return !redo_.empty(); }
-  std::string UndoLabel() const override { return undo_.empty() ? "" : undo_.back().label; }
-  std::string RedoLabel() const override { return redo_.empty() ? "" : redo_.back().label; }
+  bool CanUndo() const override { return undo_.CanUndo(); }
+  bool CanRedo() const override { return undo_.CanRedo(); }
+  std::string UndoLabel() const override { return undo_.UndoLabel(); }
+  std::string RedoLabel() const override { return undo_.RedoLabel(); }
   bool Undo() override;
   bool Redo() override;
-  uint64_t DocumentVersion() const override { return version_; }
+  uint64_t DocumentVersion() const override { return versions_.version(); }
   std::array<engine::Vec2, 2> Bounds() const override;
   void Draw(engine::DrawList* out) override;
   void DrawLearned(const learners::LearnerRun& run, const learners::RecordPtr& record, engine::DrawList* out) override;
@@ -256,14 +257,11 @@ class ParkingTask final : public Task {
   bool message_is_error() const { return message_error_; }
 
  private:
-  struct Snapshot {
-    Doc doc;
-    std::string label;
-  };
   void Say(std::string text, bool error = false) { message_ = std::move(text), message_error_ = error; }
   /// Records `before` as an undo step and marks the document changed.
   void Commit(Doc before, std::string label, bool lot_changed, bool demos_changed);
-  void Changed() { ++version_; }
+  void Changed() { versions_.Changed(); }
+  bool Restore(bool undo);  // Undo or Redo
   void ReplaceDocument(Doc doc);
   Selection HitTest(const pk::Vec2& p) const;
   pk::Vec2 Snap(const pk::Vec2& p, const KeyInput& keys) const;
@@ -279,10 +277,8 @@ class ParkingTask final : public Task {
   void PollPlan();
 
   Doc doc_;
-  std::vector<Snapshot> undo_, redo_;
-  uint64_t next_id_ = 1;
-  uint64_t saved_lot_id_ = 0, saved_demos_id_ = 0;
-  uint64_t version_ = 1;
+  UndoStack<Doc> undo_;
+  DocumentVersions versions_;
   std::string path_, demos_path_;
   std::string style_;
   std::string message_;
