@@ -57,6 +57,7 @@ add_library(apprentice_learners STATIC
   engine/learners/mwal.cpp
   engine/learners/metrics.cpp
   engine/learners/registry.cpp
+  engine/learners/explain.cpp
 )
 target_link_libraries(apprentice_learners PUBLIC apprentice_engine)
 

@@ -4,6 +4,7 @@
 // response Maximum Margin Planning needs, and (optionally) the tabular MDP MaxEnt needs.
 
 #include <Eigen/Core>
+#include <functional>
 #include <memory>
 #include <stop_token>
 #include <string>
@@ -13,6 +14,7 @@
 #include "engine/policy.h"
 #include "engine/result.h"
 #include "engine/learners/learner.h"
+#include "engine/trajectory.h"
 
 namespace apprentice::learners {
 
@@ -23,6 +25,16 @@ struct BestResponse {
   double value = 0.0;          ///< E_D[V(s_0)] under the (loss-augmented) reward, same scaling
   double loss = 0.0;           ///< loss-augmented calls: l·d(π) (same scaling); else 0
   PlannerStats stats;
+};
+
+/// What a planner supplies for Maximum Margin Planning (Ratliff, Bagnell & Zinkevich 2006): the
+/// loss l_i of its training world (the paper's eq. 3, the term the loss-augmented plan adds to
+/// w·φ) and, where the loss-augmented plan is the exact best response only for some rewards, the
+/// projection onto them (the paper's §3.1 step 3, MmpOptions::projection). Thread contract: a value.
+struct LossAugmentation {
+  Eigen::VectorXd loss;  ///< MmpWorld::state_loss: what SolveLossAugmented takes as `state_loss`
+  /// Onto the rewards this planner's loss-augmented plan is exact for; empty: every reward.
+  std::function<Eigen::VectorXd(const Eigen::VectorXd&)> projection;
 };
 
 /// A task's planner as the learners see it. Thread contract: not thread safe (a planner keeps
@@ -47,6 +59,17 @@ class Planner {
   virtual Result<BestResponse> SolveLossAugmented(const Eigen::VectorXd& w,
                                                   const Eigen::VectorXd& state_loss,
                                                   std::stop_token stop) = 0;
+  /// Maximum Margin Planning's loss for these demonstrations, `loss_weight` per unit of the
+  /// planner's loss (LossAugmentation). A tabular planner charges `loss_weight` for every state the
+  /// demonstrations do not visit (OffPathLoss); a planner with a path-level loss ignores
+  /// `demonstrations` (null where the task has no state sequences) and uses the demonstrations it
+  /// was given. The default: an Error, this planner offers no loss-augmented planning, and a
+  /// task built on it does not offer MMP (Capabilities::loss_augmented).
+  virtual Result<LossAugmentation> MmpLoss(const std::vector<engine::Trajectory>* demonstrations,
+                                           double loss_weight) const {
+    (void)demonstrations, (void)loss_weight;
+    return Error{"this task's planner offers no loss-augmented planning (Maximum Margin Planning)"};
+  }
   /// μ of an arbitrary behaviour (e.g. the random initial policy of Abbeel & Ng).
   virtual Result<Eigen::VectorXd> Evaluate(const engine::Policy& policy) = 0;
   /// A seeded random deterministic behaviour (Abbeel & Ng's π(0)).

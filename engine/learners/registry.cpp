@@ -1,10 +1,12 @@
 #include "engine/learners/registry.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
 
 #include "engine/learners/abbeel_ng.h"
+#include "engine/learners/explain.h"
 #include "engine/learners/maxent.h"
 #include "engine/learners/mmp.h"
 #include "engine/learners/mwal.h"
@@ -36,63 +38,181 @@ ParamSpec Seed() {
   return Int("seed", "seed", 0, 0, 9007199254740991.0, "Seed of the random initial policy π(0): the same seed gives the same run.");
 }
 
-std::vector<LearnerInfo> BuildLearners() {
+template <typename T>
+Result<std::unique_ptr<Learner>> Upcast(Result<std::unique_ptr<T>> r) {
+  if (!r) return r.error();
+  return std::unique_ptr<Learner>(std::move(*r));
+}
+
+int Iters(const ParamValues& v) { return static_cast<int>(v.at("iterations")); }
+
+// Abbeel & Ng 2004, §3: the max-margin and projection methods
+LearnerFactory AbbeelNg(AbbeelNgMethod method) {
+  return [method](const LearnerInfo&, const ParamValues& v, const LearningProblem& problem) {
+    AbbeelNgOptions o;
+    o.method = method;
+    o.epsilon = v.at("epsilon");
+    o.max_iterations = Iters(v);
+    o.seed = static_cast<uint64_t>(v.at("seed"));
+    return Upcast(AbbeelNgLearner::Create(*problem.planner, problem.mu_expert, o));
+  };
+}
+
+// Syed & Schapire 2007, Algorithm 1
+Result<std::unique_ptr<Learner>> MakeMwal(const LearnerInfo&, const ParamValues& v, const LearningProblem& problem) {
+  MwalOptions o;
+  o.iterations = Iters(v);
+  return Upcast(MwalLearner::Create(*problem.planner, problem.mu_expert, o));
+}
+
+// Ratliff et al. 2006: one training world whose loss l (eq. 3) and feasible rewards (§3.1 step 3)
+// the task's planner supplies; `loss` per unit of it where the task declares that parameter, else 1
+Result<std::unique_ptr<Learner>> MakeMmp(const LearnerInfo&, const ParamValues& v, const LearningProblem& problem) {
+  const auto loss_weight = v.find("loss");
+  Result<LossAugmentation> loss =
+      problem.planner->MmpLoss(problem.demonstrations, loss_weight != v.end() ? loss_weight->second : 1.0);
+  if (!loss) return Error{"Maximum margin planning: " + loss.error().message};
+  MmpOptions o;
+  o.rate = v.at("rate");
+  o.regularization = v.at("lambda");
+  o.max_iterations = Iters(v);
+  o.projection = std::move(loss->projection);
+  return Upcast(MmpLearner::Create({{problem.planner, problem.mu_expert, std::move(loss->loss), 1.0}}, o));
+}
+
+// Ziebart et al. 2008 (MaxEnt) and 2010 (the causal variant)
+LearnerFactory MaxEnt(MaxEntVariant variant) {
+  return [variant](const LearnerInfo&, const ParamValues& v, const LearningProblem& problem) {
+    MaxEntOptions o;
+    o.variant = variant;
+    o.optimizer = v.at("optimizer") == 0.0 ? MaxEntOptimizer::kAdam : MaxEntOptimizer::kGradientAscent;
+    o.learning_rate = v.at("rate");
+    o.gradient_tolerance = v.at("epsilon");
+    o.max_iterations = Iters(v);
+    if (variant == MaxEntVariant::kMaxEnt) {
+      o.horizon = static_cast<int>(v.at("horizon"));
+      o.require_terminal = v.at("require_terminal") != 0.0;
+    }
+    return Upcast(MaxEntLearner::Create(*problem.mdp, *problem.demonstrations, o));
+  };
+}
+
+// the explanation functions take what they use
+ExplainFn Explain(std::string (*f)(const IterationRecord&, const std::vector<std::string>&)) {
+  return [f](const IterationRecord& r, const IterationRecord*, const std::vector<std::string>& names,
+             const Eigen::VectorXd&) { return f(r, names); };
+}
+CaptionFn Caption(std::string (*f)(const IterationRecord&)) {
+  return [f](const IterationRecord& r, const IterationRecord*) { return f(r); };
+}
+
+LearnerInfo MaxMarginInfo(const std::string& an_eps) {
+  LearnerInfo i;
+  i.id = "max-margin";
+  i.label = "Max-margin (Abbeel & Ng 2004)";
+  i.description = "Each iteration solves a QP for the w (‖w‖ ≤ 1) that best separates μ_E from every μ(j) found so far, then plans under it.";
+  i.params = {Iterations("Budget of RL calls (planner solves) after the random π(0)."),
+              Double("epsilon", "stop at margin ε", 1e-3, 1e-15, 1000.0, true, an_eps), Seed()};
+  i.make = AbbeelNg(AbbeelNgMethod::kMaxMargin);
+  i.explain = Explain(ExplainMaxMargin);
+  i.caption = Caption(CaptionMaxMargin);
+  i.random_first_iteration = true;
+  i.policy_per_iteration = true;
+  return i;
+}
+
+LearnerInfo ProjectionInfo() {
+  LearnerInfo i;
+  i.id = "projection";
+  i.label = "Projection (Abbeel & Ng 2004)";
+  i.description = "Each iteration projects μ_E onto the line from μ̄(i−1) to μ(i); w = μ_E − μ̄ points from the projection to the expert.";
+  i.params = {Iterations("Budget of RL calls (planner solves) after the random π(0)."),
+              Double("epsilon", "stop at margin ε", 1e-3, 1e-15, 1000.0, true,
+                     "Stop once t(i) = ‖μ_E − μ̄(i−1)‖ is at most ε (μ scaled by 1−γ)."),
+              Seed()};
+  i.make = AbbeelNg(AbbeelNgMethod::kProjection);
+  i.explain = Explain(ExplainProjection);
+  i.caption = Caption(CaptionProjection);
+  i.random_first_iteration = true;
+  i.policy_per_iteration = true;
+  i.step = FeatureSpaceStep::kMuBarArrow;
+  return i;
+}
+
+LearnerInfo MwalInfo() {
+  LearnerInfo i;
+  i.id = "mwal";
+  i.label = "MWAL (Syed & Schapire 2007)";
+  i.description = "A game against the expert: multiplicative weights over the features, planning a best response each round.";
+  i.params = {Iterations("T, the number of rounds; it also fixes the step β = 1/(1 + √(2 ln k / T)).")};
+  i.requirements.features_more_is_better = true;
+  i.make = MakeMwal;
+  i.explain = Explain(ExplainMwal);
+  i.caption = Caption(CaptionMwal);
+  i.policy_per_iteration = true;
+  return i;
+}
+
+LearnerInfo MmpInfo() {
+  LearnerInfo i;
+  i.id = "mmp";
+  i.label = "Maximum margin planning (Ratliff et al. 2006)";
+  i.description = "Subgradient descent on the structured hinge: plan with a loss for leaving the demonstrated cells, step w towards μ_E.";
+  i.params = {Iterations("Subgradient steps."),
+              Double("rate", "step size r", 0.1, 1e-6, 100.0, true, "r in the step size α_t = r/√t."),
+              Double("lambda", "regulariser λ", 0.01, 0.0, 100.0, false,
+                     "L2 regulariser (λ/2)‖w‖²; the slack weight is C = 1/λ.")};
+  i.needs_tabular = true;  // deprecated: as before
+  i.requirements.loss_augmented = true;
+  i.make = MakeMmp;
+  i.explain = Explain(ExplainMmp);
+  i.caption = Caption(CaptionMmp);
+  return i;
+}
+
+LearnerInfo MaxEntInfo(bool causal) {
+  const ParamSpec optimizer = Choice("optimizer", "optimizer", 0, {"adam", "gradient"},
+                                     "adam: Adam steps (robust to the features' scale); gradient: θ ← θ + α(μ_D − E[φ]).");
+  LearnerInfo i;
+  i.id = causal ? "maxcausalent" : "maxent";
+  i.label = causal ? "Maximum causal entropy IRL (Ziebart et al. 2010)" : "Maximum entropy IRL (Ziebart et al. 2008)";
+  i.description = causal ? "Soft value iteration (a softmax Bellman backup), the discounted visitation of its soft policy, then a gradient step."
+                         : "Backward pass (partition function), forward pass (state visitation), then a gradient step θ ← θ + α(μ_D − E[φ]).";
+  i.params = {Iterations(causal ? "Gradient steps (each one soft-Bellman solve + visitation)."
+                                : "Gradient steps (each one backward + forward pass)."),
+              Double("rate", "learning rate α", 0.1, 1e-6, 100.0, true, "Step size of the optimiser."),
+              Double("epsilon", "stop at ‖gradient‖ ≤", 1e-3, 1e-15, 1000.0, true,
+                     "Stop once the gradient's norm ‖μ_D − E[φ]‖ is at most this."),
+              optimizer};
+  if (!causal) {
+    i.params.push_back(Int("horizon", "path length T", 0, 0, 100000,
+                           "States per path in the backward and forward passes; 0 = the longest demonstration."));
+    i.params.push_back(Bool("require_terminal", "paths must end at the goal", false,
+                            "Count only paths that end in a terminal state (Ziebart's goal-conditioned form)."));
+  }
+  i.needs_tabular = true;  // deprecated: as before
+  i.requirements.tabular_mdp = true;
+  i.make = MaxEnt(causal ? MaxEntVariant::kMaxCausalEnt : MaxEntVariant::kMaxEnt);
+  i.explain = [causal](const IterationRecord& r, const IterationRecord*, const std::vector<std::string>& names,
+                       const Eigen::VectorXd&) { return ExplainMaxEnt(r, names, causal); };
+  i.caption = [causal](const IterationRecord&, const IterationRecord*) { return CaptionMaxEnt(causal); };
+  i.step = FeatureSpaceStep::kNone;
+  return i;
+}
+
+LearnerRegistry BuildDefault() {
   const std::string an_eps =
       "Stop once the margin t(i) = max_w min_j w·(μ_E − μ(j)) is at most ε (μ scaled by 1−γ, so every "
       "component lies in [0, 1]).";
-  std::vector<LearnerInfo> v;
-  v.push_back({"max-margin",
-               "Max-margin (Abbeel & Ng 2004)",
-               "Each iteration solves a QP for the w (‖w‖ ≤ 1) that best separates μ_E from every μ(j) found so far, then plans under it.",
-               {Iterations("Budget of RL calls (planner solves) after the random π(0)."),
-                Double("epsilon", "stop at margin ε", 1e-3, 1e-15, 1000.0, true, an_eps), Seed()},
-               false});
-  v.push_back({"projection",
-               "Projection (Abbeel & Ng 2004)",
-               "Each iteration projects μ_E onto the line from μ̄(i−1) to μ(i); w = μ_E − μ̄ points from the projection to the expert.",
-               {Iterations("Budget of RL calls (planner solves) after the random π(0)."),
-                Double("epsilon", "stop at margin ε", 1e-3, 1e-15, 1000.0, true,
-                       "Stop once t(i) = ‖μ_E − μ̄(i−1)‖ is at most ε (μ scaled by 1−γ)."),
-                Seed()},
-               false});
-  v.push_back({"mwal",
-               "MWAL (Syed & Schapire 2007)",
-               "A game against the expert: multiplicative weights over the features, planning a best response each round.",
-               {Iterations("T, the number of rounds; it also fixes the step β = 1/(1 + √(2 ln k / T)).")},
-               false});
-  v.push_back({"mmp",
-               "Maximum margin planning (Ratliff et al. 2006)",
-               "Subgradient descent on the structured hinge: plan with a loss for leaving the demonstrated cells, step w towards μ_E.",
-               {Iterations("Subgradient steps."),
-                Double("rate", "step size r", 0.1, 1e-6, 100.0, true, "r in the step size α_t = r/√t."),
-                Double("lambda", "regulariser λ", 0.01, 0.0, 100.0, false,
-                       "L2 regulariser (λ/2)‖w‖²; the slack weight is C = 1/λ.")},
-               true});
-  const ParamSpec optimizer = Choice("optimizer", "optimizer", 0, {"adam", "gradient"},
-                                     "adam: Adam steps (robust to the features' scale); gradient: θ ← θ + α(μ_D − E[φ]).");
-  v.push_back({"maxent",
-               "Maximum entropy IRL (Ziebart et al. 2008)",
-               "Backward pass (partition function), forward pass (state visitation), then a gradient step θ ← θ + α(μ_D − E[φ]).",
-               {Iterations("Gradient steps (each one backward + forward pass)."),
-                Double("rate", "learning rate α", 0.1, 1e-6, 100.0, true, "Step size of the optimiser."),
-                Double("epsilon", "stop at ‖gradient‖ ≤", 1e-3, 1e-15, 1000.0, true,
-                       "Stop once the gradient's norm ‖μ_D − E[φ]‖ is at most this."),
-                optimizer,
-                Int("horizon", "path length T", 0, 0, 100000,
-                    "States per path in the backward and forward passes; 0 = the longest demonstration."),
-                Bool("require_terminal", "paths must end at the goal", false,
-                     "Count only paths that end in a terminal state (Ziebart's goal-conditioned form).")},
-               true});
-  v.push_back({"maxcausalent",
-               "Maximum causal entropy IRL (Ziebart et al. 2010)",
-               "Soft value iteration (a softmax Bellman backup), the discounted visitation of its soft policy, then a gradient step.",
-               {Iterations("Gradient steps (each one soft-Bellman solve + visitation)."),
-                Double("rate", "learning rate α", 0.1, 1e-6, 100.0, true, "Step size of the optimiser."),
-                Double("epsilon", "stop at ‖gradient‖ ≤", 1e-3, 1e-15, 1000.0, true,
-                       "Stop once the gradient's norm ‖μ_D − E[φ]‖ is at most this."),
-                optimizer},
-               true});
-  return v;
+  LearnerRegistry r;
+  r.Register(MaxMarginInfo(an_eps));
+  r.Register(ProjectionInfo());
+  r.Register(MwalInfo());
+  r.Register(MmpInfo());
+  r.Register(MaxEntInfo(false));
+  r.Register(MaxEntInfo(true));
+  (void)r.SetPreferred("projection");
+  return r;
 }
 
 std::string Number(double v) {
@@ -109,12 +229,6 @@ double Get(const LearnerInfo& info, const ParamValues& values, const std::string
   return p ? p->default_value : 0.0;
 }
 
-template <typename T>
-Result<std::unique_ptr<Learner>> Upcast(Result<std::unique_ptr<T>> r) {
-  if (!r) return r.error();
-  return std::unique_ptr<Learner>(std::move(*r));
-}
-
 }  // namespace
 
 const ParamSpec* LearnerInfo::Param(const std::string& name) const {
@@ -123,22 +237,101 @@ const ParamSpec* LearnerInfo::Param(const std::string& name) const {
   return nullptr;
 }
 
-const std::vector<LearnerInfo>& Learners() {
-  static const std::vector<LearnerInfo> learners = BuildLearners();
-  return learners;
+ParamSpec* LearnerInfo::MutableParam(const std::string& name) {
+  for (ParamSpec& p : params)
+    if (p.name == name) return &p;
+  return nullptr;
 }
 
-const LearnerInfo* FindLearner(const std::string& id) {
-  for (const LearnerInfo& l : Learners())
+bool Capabilities::Meets(const Requirements& r) const {
+  return (!r.tabular_mdp || has_mdp) && (!r.loss_augmented || loss_augmented) &&
+         (!r.features_more_is_better || features_more_is_better);
+}
+
+void LearnerRegistry::Register(LearnerInfo info) {
+  for (LearnerInfo& l : learners_)
+    if (l.id == info.id) {
+      l = std::move(info);
+      return;
+    }
+  learners_.push_back(std::move(info));
+}
+
+const LearnerInfo* LearnerRegistry::Find(const std::string& id) const {
+  for (const LearnerInfo& l : learners_)
     if (l.id == id) return &l;
   return nullptr;
 }
 
-std::string LearnerIds() {
+std::string LearnerRegistry::Ids() const {
   std::string s;
-  for (const LearnerInfo& l : Learners()) s += (s.empty() ? "" : ", ") + l.id;
+  for (const LearnerInfo& l : learners_) s += (s.empty() ? "" : ", ") + l.id;
   return s;
 }
+
+std::vector<LearnerInfo> LearnerRegistry::Offered(const Capabilities& offered) const {
+  std::vector<LearnerInfo> out;
+  for (const LearnerInfo& l : learners_)
+    if (offered.Meets(l.requirements)) out.push_back(l);
+  return out;
+}
+
+Status LearnerRegistry::Adjust(const std::string& id, const std::function<void(LearnerInfo&)>& change) {
+  for (LearnerInfo& l : learners_)
+    if (l.id == id) {
+      change(l);
+      return Status::Ok();
+    }
+  return Error{"no learner \"" + id + "\" to adjust (" + Ids() + ")"};
+}
+
+Status LearnerRegistry::WithDefault(const std::string& id, const std::string& param, double value) {
+  std::string missing;
+  Status s = Adjust(id, [&](LearnerInfo& l) {
+    ParamSpec* p = l.MutableParam(param);
+    if (!p) {
+      missing = l.id + " has no parameter \"" + param + "\"";
+      return;
+    }
+    p->default_value = value;
+    p->min = std::min(p->min, value);
+    p->max = std::max(p->max, value);
+  });
+  if (!s) return s;
+  if (!missing.empty()) return Error{missing};
+  return Status::Ok();
+}
+
+Status LearnerRegistry::MoveToFront(const std::string& id) {
+  auto it = std::find_if(learners_.begin(), learners_.end(), [&](const LearnerInfo& l) { return l.id == id; });
+  if (it == learners_.end()) return Error{"no learner \"" + id + "\" (" + Ids() + ")"};
+  std::rotate(learners_.begin(), it, it + 1);
+  return Status::Ok();
+}
+
+Status LearnerRegistry::SetPreferred(const std::string& id) {
+  if (!Find(id)) return Error{"no learner \"" + id + "\" (" + Ids() + ")"};
+  preferred_ = id;
+  return Status::Ok();
+}
+
+Result<std::unique_ptr<Learner>> LearnerRegistry::Make(const std::string& id, const ParamValues& values,
+                                                       const LearningProblem& problem) const {
+  const LearnerInfo* info = Find(id);
+  if (!info) return Error{"unknown learner \"" + id + "\" (" + Ids() + ")"};
+  return MakeLearner(*info, values, problem);
+}
+
+const LearnerRegistry& DefaultRegistry() {
+  static const LearnerRegistry registry = BuildDefault();
+  return registry;
+}
+
+const std::vector<LearnerInfo>& Learners() { return DefaultRegistry().All(); }
+
+const LearnerInfo* FindLearner(const std::string& id) { return DefaultRegistry().Find(id); }
+
+std::string LearnerIds() { return DefaultRegistry().Ids(); }
 
 ParamValues DefaultParams(const LearnerInfo& info) {
   ParamValues v;
@@ -218,49 +411,21 @@ engine::Json ParamsJson(const LearnerInfo& info, const ParamValues& values) {
   return j;
 }
 
+Result<std::unique_ptr<Learner>> MakeLearner(const LearnerInfo& info, const ParamValues& values,
+                                             const LearningProblem& problem) {
+  if (Status s = CheckParams(info, values); !s) return s.error();
+  if (!problem.planner) return Error{info.label + ": no planner for this task"};
+  if (info.requirements.tabular_mdp && (!problem.mdp || !problem.demonstrations))
+    return Error{info.label + " needs a tabular MDP and its demonstrations; this task has none"};
+  if (!info.make) return Error{info.label + ": the task builds this learner itself (it has no factory)"};
+  ParamValues full = DefaultParams(info);
+  for (const auto& [name, v] : values) full[name] = v;
+  return info.make(info, full, problem);
+}
+
 Result<std::unique_ptr<Learner>> MakeLearner(const std::string& id, const ParamValues& values,
                                              const LearningProblem& problem) {
-  const LearnerInfo* info = FindLearner(id);
-  if (!info) return Error{"unknown learner \"" + id + "\" (" + LearnerIds() + ")"};
-  if (Status s = CheckParams(*info, values); !s) return s.error();
-  if (!problem.planner) return Error{info->label + ": no planner for this task"};
-  if (info->needs_tabular && (!problem.mdp || !problem.demonstrations))
-    return Error{info->label + " needs a tabular MDP and its demonstrations; this task has none"};
-  auto get = [&](const std::string& name) { return Get(*info, values, name); };
-  const int iterations = static_cast<int>(get("iterations"));
-  if (id == "max-margin" || id == "projection") {
-    AbbeelNgOptions o;
-    o.method = id == "max-margin" ? AbbeelNgMethod::kMaxMargin : AbbeelNgMethod::kProjection;
-    o.epsilon = get("epsilon");
-    o.max_iterations = iterations;
-    o.seed = static_cast<uint64_t>(get("seed"));
-    return Upcast(AbbeelNgLearner::Create(*problem.planner, problem.mu_expert, o));
-  }
-  if (id == "mwal") {
-    MwalOptions o;
-    o.iterations = iterations;
-    return Upcast(MwalLearner::Create(*problem.planner, problem.mu_expert, o));
-  }
-  if (id == "mmp") {
-    MmpOptions o;
-    o.rate = get("rate");
-    o.regularization = get("lambda");
-    o.max_iterations = iterations;
-    return Upcast(MmpLearner::Create(
-        {{problem.planner, problem.mu_expert, OffPathLoss(problem.mdp->num_states(), *problem.demonstrations), 1.0}}, o));
-  }
-  // maxent, maxcausalent
-  MaxEntOptions o;
-  o.variant = id == "maxent" ? MaxEntVariant::kMaxEnt : MaxEntVariant::kMaxCausalEnt;
-  o.optimizer = get("optimizer") == 0.0 ? MaxEntOptimizer::kAdam : MaxEntOptimizer::kGradientAscent;
-  o.learning_rate = get("rate");
-  o.gradient_tolerance = get("epsilon");
-  o.max_iterations = iterations;
-  if (o.variant == MaxEntVariant::kMaxEnt) {
-    o.horizon = static_cast<int>(get("horizon"));
-    o.require_terminal = get("require_terminal") != 0.0;
-  }
-  return Upcast(MaxEntLearner::Create(*problem.mdp, *problem.demonstrations, o));
+  return DefaultRegistry().Make(id, values, problem);
 }
 
 }  // namespace apprentice::learners

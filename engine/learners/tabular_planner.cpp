@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "engine/learners/linear_solve.h"
+#include "engine/learners/mmp.h"
 #include "engine/numeric.h"
 
 #include "engine/rng.h"
@@ -104,6 +105,16 @@ TabularPlanner::TabularPlanner(const engine::TabularMdp& mdp, TabularPlannerOpti
 
 Result<BestResponse> TabularPlanner::Solve(const Eigen::VectorXd& w, std::stop_token stop) {
   return SolveWith(w, nullptr, std::move(stop));
+}
+
+Result<LossAugmentation> TabularPlanner::MmpLoss(const std::vector<engine::Trajectory>* demonstrations,
+                                                 double loss_weight) const {
+  if (!demonstrations || demonstrations->empty())
+    return Error{"Maximum Margin Planning needs the demonstrations' states for its loss"};
+  if (!(loss_weight >= 0.0) || !std::isfinite(loss_weight)) return Error{"the loss weight must be finite and >= 0"};
+  LossAugmentation out;
+  out.loss = OffPathLoss(mdp_.num_states(), *demonstrations, loss_weight);
+  return out;
 }
 
 Result<BestResponse> TabularPlanner::SolveLossAugmented(const Eigen::VectorXd& w,

@@ -48,6 +48,11 @@ class TabularPlanner final : public Planner {
   Result<BestResponse> SolveLossAugmented(const Eigen::VectorXd& w,
                                           const Eigen::VectorXd& state_loss,
                                           std::stop_token stop) override;
+  /// Ratliff et al.'s per-state loss: `loss_weight` on every state no demonstration visits, 0 on
+  /// the visited ones (OffPathLoss); every reward is feasible (no projection). Fails without
+  /// demonstrations or on a negative or non-finite weight.
+  Result<LossAugmentation> MmpLoss(const std::vector<engine::Trajectory>* demonstrations,
+                                   double loss_weight) const override;
   Result<Eigen::VectorXd> Evaluate(const engine::Policy& policy) override;
   engine::Policy RandomBehaviour(uint64_t seed) const override;
   const engine::TabularMdp* Mdp() const override { return &mdp_; }

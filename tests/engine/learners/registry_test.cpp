@@ -7,6 +7,8 @@
 
 #include <set>
 
+#include "engine/learners/explain.h"
+#include "engine/learners/mmp.h"
 #include "engine/learners/tabular_planner.h"
 #include "engine/trajectory.h"
 #include "tasks/gridworld/gridworld.h"
@@ -168,6 +170,193 @@ TEST(Registry, RequireTerminalReachesMaxEnt) {
   auto rb = (*goal_paths)->Step({});
   ASSERT_TRUE(ra.ok() && rb.ok());
   EXPECT_GT(((*ra)->mu - (*rb)->mu).norm(), 1e-6);
+}
+
+std::vector<std::string> IdsOf(const std::vector<LearnerInfo>& v) {
+  std::vector<std::string> ids;
+  for (const LearnerInfo& i : v) ids.push_back(i.id);
+  return ids;
+}
+
+TEST(Registry, DefaultRegistryHasOneEntryPerLearnerInMenuOrder) {
+  EXPECT_EQ(IdsOf(DefaultRegistry().All()),
+            (std::vector<std::string>{"max-margin", "projection", "mwal", "mmp", "maxent", "maxcausalent"}));
+  EXPECT_EQ(&Learners(), &DefaultRegistry().All());  // the free functions are the default registry
+  EXPECT_EQ(LearnerIds(), DefaultRegistry().Ids());
+  EXPECT_EQ(DefaultRegistry().Preferred(), "projection");
+  for (const LearnerInfo& info : Learners()) {
+    SCOPED_TRACE(info.id);
+    EXPECT_TRUE(static_cast<bool>(info.make));
+    EXPECT_TRUE(static_cast<bool>(info.explain));
+    EXPECT_TRUE(static_cast<bool>(info.caption));
+  }
+}
+
+TEST(Registry, OfferedKeepsTheLearnersWhoseRequirementsATaskMeets) {
+  const LearnerRegistry& r = DefaultRegistry();
+  Capabilities none;  // a planner and nothing more: Abbeel & Ng only
+  EXPECT_EQ(IdsOf(r.Offered(none)), (std::vector<std::string>{"max-margin", "projection"}));
+  Capabilities mdp;
+  mdp.has_mdp = true;  // no loss-augmented planning: no MMP
+  EXPECT_EQ(IdsOf(r.Offered(mdp)), (std::vector<std::string>{"max-margin", "projection", "maxent", "maxcausalent"}));
+  Capabilities costs;  // the parking lot: loss-augmented, no MDP (no MaxEnt), costs only (no MWAL)
+  costs.loss_augmented = true;
+  EXPECT_EQ(IdsOf(r.Offered(costs)), (std::vector<std::string>{"max-margin", "projection", "mmp"}));
+  Capabilities all;
+  all.has_mdp = all.loss_augmented = all.features_more_is_better = true;
+  EXPECT_EQ(IdsOf(r.Offered(all)), IdsOf(r.All()));
+  EXPECT_TRUE(FindLearner("mwal")->requirements.features_more_is_better);
+  EXPECT_TRUE(FindLearner("mmp")->requirements.loss_augmented);
+  EXPECT_FALSE(FindLearner("mmp")->requirements.tabular_mdp);
+  EXPECT_TRUE(FindLearner("maxcausalent")->requirements.tabular_mdp);
+}
+
+TEST(Registry, ATaskAdjustsItsCopyAndMakeDispatchesThroughTheEntry) {
+  LearnerRegistry r = DefaultRegistry();
+  ASSERT_TRUE(r.WithDefault("mmp", "rate", 1.0).ok());
+  ASSERT_TRUE(r.Adjust("mmp", [](LearnerInfo& m) { m.description = "mine"; }).ok());
+  ASSERT_TRUE(r.MoveToFront("projection").ok());
+  EXPECT_FALSE(r.WithDefault("mmp", "nope", 1.0).ok());
+  EXPECT_FALSE(r.Adjust("nope", [](LearnerInfo&) {}).ok());
+  EXPECT_EQ(r.Find("mmp")->Param("rate")->default_value, 1.0);
+  EXPECT_EQ(r.Find("mmp")->description, "mine");
+  EXPECT_EQ(r.All().front().id, "projection");
+  EXPECT_EQ(FindLearner("mmp")->Param("rate")->default_value, 0.1);  // the default registry is untouched
+  // a learner registered under a new id is built by its own factory, not by its id
+  int built = 0;
+  LearnerInfo custom = *FindLearner("projection");
+  custom.id = "custom";
+  const LearnerFactory projection = custom.make;
+  custom.make = [&built, projection](const LearnerInfo& info, const ParamValues& v, const LearningProblem& p) {
+    ++built;
+    EXPECT_EQ(v.at("iterations"), 30);  // the defaults are filled in
+    return projection(info, v, p);
+  };
+  r.Register(custom);
+  auto tiny = MakeTiny();
+  auto learner = r.Make("custom", {}, tiny->Problem());
+  ASSERT_TRUE(learner.ok()) << learner.error().message;
+  EXPECT_EQ(built, 1);
+  EXPECT_EQ(r.All().back().id, "custom");
+  r.Register(custom);  // the same id again replaces it
+  EXPECT_EQ(r.All().size(), 7u);
+  EXPECT_FALSE(MakeLearner("custom", {}, tiny->Problem()).ok());  // not in the default registry
+  custom.make = nullptr;
+  EXPECT_FALSE(MakeLearner(custom, {}, tiny->Problem()).ok());
+}
+
+// MMP through the registry: the tabular planner supplies Ratliff et al.'s per-cell loss (one unit
+// off the demonstrated cells), and the run is the one built by hand with OffPathLoss
+TEST(Registry, MmpThroughTheRegistryEqualsMmpWithTheHandMadeCellLoss) {
+  auto a = MakeTiny(), b = MakeTiny();
+  auto via = MakeLearner("mmp", {{"iterations", 4}}, a->Problem());
+  ASSERT_TRUE(via.ok()) << via.error().message;
+  MmpOptions o;
+  o.rate = 0.1;
+  o.regularization = 0.01;
+  o.max_iterations = 4;
+  auto direct = MmpLearner::Create({{b->planner.get(), b->mu_e, OffPathLoss(b->mdp.num_states(), b->demos), 1.0}}, o);
+  ASSERT_TRUE(direct.ok()) << direct.error().message;
+  for (int t = 0; t < 4; ++t) {
+    SCOPED_TRACE(t);
+    auto ra = (*via)->Step({});
+    auto rb = (*direct)->Step({});
+    ASSERT_TRUE(ra.ok() && rb.ok());
+    EXPECT_EQ((*ra)->weights, (*rb)->weights);
+    EXPECT_EQ((*ra)->mu, (*rb)->mu);
+    EXPECT_EQ((*ra)->objective, (*rb)->objective);
+    EXPECT_EQ((*ra)->extras, (*rb)->extras);
+  }
+  EXPECT_EQ((*via)->Learned().weights, (*direct)->Learned().weights);
+  // the tabular planner's loss is OffPathLoss, scaled by the loss weight
+  Result<LossAugmentation> loss = a->planner->MmpLoss(&a->demos, 2.0);
+  ASSERT_TRUE(loss.ok());
+  EXPECT_EQ(loss->loss, OffPathLoss(a->mdp.num_states(), a->demos, 2.0));
+  EXPECT_FALSE(static_cast<bool>(loss->projection));
+  EXPECT_FALSE(a->planner->MmpLoss(nullptr, 1.0).ok());
+}
+
+// a planner with no loss-augmented planning of its own (Planner's default MmpLoss)
+class PlainPlanner final : public Planner {
+ public:
+  explicit PlainPlanner(Planner& inner) : inner_(inner) {}
+  const std::vector<std::string>& FeatureNames() const override { return inner_.FeatureNames(); }
+  double Gamma() const override { return inner_.Gamma(); }
+  bool Scaled() const override { return inner_.Scaled(); }
+  Result<BestResponse> Solve(const Eigen::VectorXd& w, std::stop_token s) override { return inner_.Solve(w, s); }
+  Result<BestResponse> SolveLossAugmented(const Eigen::VectorXd& w, const Eigen::VectorXd& l, std::stop_token s) override {
+    return inner_.SolveLossAugmented(w, l, s);
+  }
+  Result<Eigen::VectorXd> Evaluate(const engine::Policy& p) override { return inner_.Evaluate(p); }
+  engine::Policy RandomBehaviour(uint64_t seed) const override { return inner_.RandomBehaviour(seed); }
+
+ private:
+  Planner& inner_;
+};
+
+TEST(Registry, MmpNeedsAPlannerThatSuppliesItsLoss) {
+  auto tiny = MakeTiny();
+  PlainPlanner plain(*tiny->planner);
+  LearningProblem p = tiny->Problem();
+  p.planner = &plain;
+  auto r = MakeLearner("mmp", {}, p);
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.error().message.find("loss-augmented"), std::string::npos) << r.error().message;
+  EXPECT_TRUE(MakeLearner("projection", {}, p).ok());
+}
+
+// Teach mode's words come from each learner's entry, with today's wording
+TEST(Registry, EachLearnerExplainsAndCaptionsItsOwnIterations) {
+  const std::vector<std::string> names{"a", "b"};
+  const Eigen::VectorXd mu_e = Eigen::Vector2d(0.5, 0.5);
+  IterationRecord r;
+  r.iteration = 3;
+  r.weights = Eigen::Vector2d(0.25, -0.5);
+  r.mu = Eigen::Vector2d(0.4, 0.6);
+  r.objective_name = "margin";
+  r.objective = 0.042;
+  r.extras = {{"c", 0.42}, {"mix_distance", 0.01}, {"beta", 0.7}, {"hinge", 0.2}, {"alpha", 0.05},
+              {"grad_norm", 1.5}, {"step", 0.03}};
+  auto explain = [&](const std::string& id) { return FindLearner(id)->explain(r, nullptr, names, mu_e); };
+  auto caption = [&](const std::string& id) { return FindLearner(id)->caption(r, nullptr); };
+  EXPECT_NE(explain("max-margin").find("Solved the max-margin QP: the weights w = (a +0.25, b -0.5) with ‖w‖ ≤ 1"),
+            std::string::npos) << explain("max-margin");
+  EXPECT_NE(explain("max-margin").find("Then the planner found the best policy under w: μ(3) = (a +0.4, b +0.6)."),
+            std::string::npos);
+  EXPECT_NE(explain("projection").find("Projected μ_E onto the line from μ̄(1) to μ(2): μ̄ moved a fraction c = 0.42"),
+            std::string::npos) << explain("projection");
+  EXPECT_NE(explain("projection").find("The best mixture of the policies so far is 0.01 from μ_E."), std::string::npos);
+  EXPECT_NE(explain("mwal").find("Round 3: the feature weights w = (a +0.25, b -0.5) come from multiplicative updates."),
+            std::string::npos) << explain("mwal");
+  EXPECT_NE(explain("mwal").find("β^G (β = 0.7)"), std::string::npos);
+  EXPECT_NE(explain("mmp").find("one unit of loss for every cell off the demonstrations"), std::string::npos);
+  EXPECT_NE(explain("mmp").find("is 0.2. Took a subgradient step of size α = 0.05 (‖g‖ = 1.5)"), std::string::npos)
+      << explain("mmp");
+  EXPECT_NE(explain("maxent").find("Visitation pass under θ = (a +0.25, b -0.5): the backward pass"), std::string::npos);
+  EXPECT_NE(explain("maxent").find("Took a step of length 0.03 along it."), std::string::npos);
+  EXPECT_NE(explain("maxcausalent").find("Soft value iteration under θ"), std::string::npos);
+  EXPECT_EQ(caption("max-margin"), "solved the QP for w; new policy π(3)");
+  EXPECT_EQ(caption("projection"), "μ̄ moved toward μ_E (c = 0.42)");
+  EXPECT_EQ(caption("mwal"), "multiplicative weight update (β = 0.7)");
+  EXPECT_EQ(caption("mmp"), "loss-augmented plan, subgradient step α = 0.05");
+  EXPECT_EQ(caption("maxent"), "visitation pass, gradient μ_E − E[φ]");
+  EXPECT_EQ(caption("maxcausalent"), "soft value iteration, gradient μ_E − E[φ]");
+  // Abbeel & Ng's iteration 0 is the random π(0), and their stopping iteration plans nothing
+  r.iteration = 0;
+  EXPECT_EQ(caption("projection"), "random policy π(0) and its μ(0)");
+  EXPECT_NE(explain("max-margin").find("Iteration 0: drew a random policy π(0)"), std::string::npos);
+  r.iteration = 2;
+  r.converged = true;
+  EXPECT_NE(explain("projection").find("t ≤ ε, so the learner stops: no policy is planned."), std::string::npos);
+  // the per-learner facts the workbench reads instead of ids
+  EXPECT_TRUE(FindLearner("max-margin")->random_first_iteration);
+  EXPECT_FALSE(FindLearner("mwal")->random_first_iteration);
+  EXPECT_TRUE(FindLearner("mwal")->policy_per_iteration);
+  EXPECT_FALSE(FindLearner("mmp")->policy_per_iteration);
+  EXPECT_EQ(FindLearner("projection")->step, FeatureSpaceStep::kMuBarArrow);
+  EXPECT_EQ(FindLearner("maxent")->step, FeatureSpaceStep::kNone);
+  EXPECT_EQ(FindLearner("mmp")->step, FeatureSpaceStep::kNewMu);
+  EXPECT_NE(GenericExplanation(r, names, mu_e).find("Iteration 2: margin = 0.042"), std::string::npos);
 }
 
 }  // namespace
