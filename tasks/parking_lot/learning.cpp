@@ -178,6 +178,20 @@ Result<learners::BestResponse> ParkingLotPlanner::SolveLossAugmented(const Eigen
   return out;
 }
 
+Result<learners::LossAugmentation> ParkingLotPlanner::MmpLoss(const std::vector<engine::Trajectory>* demonstrations,
+                                                               double loss_weight) const {
+  (void)demonstrations;  // the loss is path-level, against the lot's own demonstrations
+  if (!(loss_weight >= 0 && std::isfinite(loss_weight)))
+    return Error{"the parking lot's loss is one value >= 0, the loss per normalised metre off the demonstration"};
+  if (losses_.empty())
+    return Error{"Maximum Margin Planning in \"" + planner_.lot().name +
+                 "\" needs its demonstrations for the loss (ParkingLotPlanner::SetDemonstrations)"};
+  learners::LossAugmentation out;
+  out.loss = Eigen::VectorXd::Constant(1, loss_weight);
+  out.projection = MmpFeasibleRewards(loss_weight);
+  return out;
+}
+
 Result<Eigen::VectorXd> ParkingLotPlanner::Evaluate(const engine::Policy& policy) {
   if (policy.num_states() != 1 || !policy.IsDeterministic() || policy.Action(0) < 0 ||
       policy.Action(0) >= static_cast<int>(behaviours_.size()))
@@ -259,21 +273,56 @@ Result<StyleReport> LearnStyle(const LotPlanner& training, const std::string& st
   return report;
 }
 
+std::function<Eigen::VectorXd(const Eigen::VectorXd&)> MmpFeasibleRewards(double loss) {
+  // the feasible rewards: every feature is a cost (w ≤ 0), and a metre costs more than the loss
+  // can pay back (w_length ≤ −ℓ − 10⁻³), so the loss-augmented plan is the exact best response
+  const double length_cap = -loss - 1e-3;
+  return [length_cap](const Eigen::VectorXd& w) {
+    Eigen::VectorXd p = w.cwiseMin(0.0);
+    p[kLength] = std::min(p[kLength], length_cap);
+    return p;
+  };
+}
+
 learners::MmpOptions ParkingMmpOptions(double rate, double regularization, int iterations, double loss) {
   learners::MmpOptions mo;
   mo.rate = rate;
   mo.regularization = regularization;
   mo.max_iterations = iterations;
-  // the feasible rewards: every feature is a cost (w ≤ 0), and a metre costs more than the loss
-  // can pay back (w_length ≤ −ℓ − 10⁻³), so the loss-augmented plan is the exact best response
-  const double length_cap = -loss - 1e-3;
-  mo.projection = [length_cap](const Eigen::VectorXd& w) {
-    Eigen::VectorXd p = w.cwiseMin(0.0);
-    p[kLength] = std::min(p[kLength], length_cap);
-    return p;
-  };
+  mo.projection = MmpFeasibleRewards(loss);
   return mo;
 }
+
+learners::Capabilities ParkingCapabilities() {
+  learners::Capabilities c;
+  c.has_mdp = false;
+  c.loss_augmented = true;
+  c.features_more_is_better = false;
+  return c;
+}
+
+learners::LearnerRegistry ParkingLearners() {
+  learners::LearnerRegistry r = learners::DefaultRegistry();
+  (void)r.MoveToFront("projection");
+  (void)r.WithDefault("mmp", "rate", StyleExperimentOptions{}.mmp_rate);  // the style experiment's α_t = 1/√t
+  (void)r.Adjust("mmp", [](learners::LearnerInfo& m) {
+    m.description =
+        "Subgradient descent on the structured hinge: plan with a loss for driving off the demonstrated path, step w towards μ_E.";
+    m.needs_tabular = false;  // deprecated field: the parking planner supplies the loss
+    learners::ParamSpec loss;
+    loss.name = "loss";
+    loss.label = "loss ℓ";
+    loss.kind = learners::ParamKind::kDouble;
+    loss.default_value = StyleExperimentOptions{}.mmp_loss;
+    loss.min = 0.0;
+    loss.max = 10.0;
+    loss.tooltip = "Loss per normalised metre driven farther than 1.5 m from the demonstration of that goal.";
+    m.params.push_back(loss);
+  });
+  return r;
+}
+
+std::vector<learners::LearnerInfo> ParkingOfferedLearners() { return ParkingLearners().Offered(ParkingCapabilities()); }
 
 Result<StyleReport> LearnStyleMmp(const std::vector<TrainingLot>& training, const std::string& style,
                                   const std::vector<const LotPlanner*>& tests,
@@ -292,7 +341,9 @@ Result<StyleReport> LearnStyleMmp(const std::vector<TrainingLot>& training, cons
     learners::MmpWorld world;
     world.planner = planners.back().get();
     world.mu_expert = DemonstrationFeatures(t.planner->features(), t.demos);
-    world.state_loss = Eigen::VectorXd::Constant(1, options.mmp_loss);
+    Result<learners::LossAugmentation> loss = planners.back()->MmpLoss(nullptr, options.mmp_loss);
+    if (!loss) return Error{style + ": " + loss.error().message};
+    world.state_loss = loss->loss;  // {ℓ}
     worlds.push_back(world);
   }
   report.mu_demo = worlds[0].mu_expert;

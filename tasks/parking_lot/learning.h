@@ -10,12 +10,14 @@
 // planner can minimise otherwise (a positive weight would ask for an infinitely long path).
 
 #include <Eigen/Core>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "engine/learners/mmp.h"
 #include "engine/learners/planner.h"
+#include "engine/learners/registry.h"
 #include "tasks/parking_lot/car.h"
 #include "tasks/parking_lot/planner.h"
 
@@ -73,6 +75,13 @@ class ParkingLotPlanner final : public learners::Planner {
   /// `value` = w·μ + loss.
   Result<learners::BestResponse> SolveLossAugmented(const Eigen::VectorXd& w, const Eigen::VectorXd& state_loss,
                                                     std::stop_token stop) override;
+  /// Maximum Margin Planning's loss here (Planner::MmpLoss): `state_loss` = {ℓ} for
+  /// SolveLossAugmented, with ℓ = `loss_weight`, and the projection onto the rewards a cost
+  /// planner can take under it (MmpFeasibleRewards). `demonstrations` is ignored: the loss is
+  /// measured against the lot's demonstrations given to SetDemonstrations (an Error before, or on
+  /// ℓ < 0).
+  Result<learners::LossAugmentation> MmpLoss(const std::vector<engine::Trajectory>* demonstrations,
+                                             double loss_weight) const override;
   /// The lot's demonstrations for the loss (at least one per goal; the first of each goal is
   /// used) and the band's half width (m). Fails when a goal has no demonstration.
   Status SetDemonstrations(const std::vector<Demonstration>& demos, double band = 1.5);
@@ -147,6 +156,20 @@ struct TrainingLot {
 /// and the projection onto the rewards a cost planner can take under loss ℓ per normalised metre
 /// (w ≤ 0, w_length ≤ −ℓ − 10⁻³), where the loss-augmented plan is the exact best response.
 learners::MmpOptions ParkingMmpOptions(double rate, double regularization, int iterations, double loss);
+/// That projection alone: w ↦ min(w, 0) with w_length ≤ −ℓ − 10⁻³.
+std::function<Eigen::VectorXd(const Eigen::VectorXd&)> MmpFeasibleRewards(double loss);
+
+/// What the parking lot offers the learners: no tabular MDP, loss-augmented planning
+/// (ParkingLotPlanner::MmpLoss), and features that are all costs (so no MWAL).
+learners::Capabilities ParkingCapabilities();
+/// The engine's learners as the parking lot adjusts them: projection first (the style
+/// experiment's learner), and MMP with the style experiment's defaults (rate 1, so α_t = 1/√t, λ
+/// 0.01) and its loss ℓ as a parameter "loss" (0.1 per normalised metre farther than 1.5 m from
+/// the demonstration of that goal), so the registry builds the same MmpOptions as
+/// ParkingMmpOptions.
+learners::LearnerRegistry ParkingLearners();
+/// ParkingLearners().Offered(ParkingCapabilities()): projection, max-margin, mmp.
+std::vector<learners::LearnerInfo> ParkingOfferedLearners();
 
 /// Maximum Margin Planning (engine/learners/mmp.h) across several training lots sharing one w,
 /// then the test lots under the learned cost. The report's training numbers are the first lot's;
