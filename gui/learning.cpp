@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <numeric>
 
+#include "engine/learners/explain.h"
 #include "engine/learners/tabular_planner.h"
 
 #include <sys/resource.h>
@@ -15,11 +16,6 @@ namespace apprentice::gui {
 namespace ln = learners;
 
 namespace {
-
-std::string Short(const std::string& name) {
-  const auto colon = name.find(':');
-  return colon == std::string::npos ? name : name.substr(colon + 1);
-}
 
 std::string Num(double v) {
   char buf[32];
@@ -34,76 +30,21 @@ std::chrono::milliseconds Millis(double seconds) {
 }  // namespace
 
 std::string FormatVector(const std::vector<std::string>& names, const Eigen::VectorXd& v) {
-  if (v.size() == 0) return "(none)";
-  std::vector<int> order(static_cast<size_t>(v.size()));
-  std::iota(order.begin(), order.end(), 0);
-  const bool many = v.size() > 6;
-  if (many) {
-    std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return std::abs(v[a]) > std::abs(v[b]); });
-    order.resize(4);
-  }
-  std::string s;
-  for (int i : order) {
-    char buf[96];
-    if (i < static_cast<int>(names.size()))
-      std::snprintf(buf, sizeof buf, "%s %+.3g", Short(names[static_cast<size_t>(i)]).c_str(), v[i]);
-    else
-      std::snprintf(buf, sizeof buf, "#%d %+.3g", i, v[i]);
-    s += (s.empty() ? "" : ", ") + std::string(buf);
-  }
-  if (many) s += ", … (" + std::to_string(v.size() - 4) + " more)";
-  return s;
+  return ln::FormatVector(names, v);
 }
 
-std::string ExplainIteration(const std::string& id, const ln::IterationRecord& r, const ln::IterationRecord* previous,
+std::string ExplainIteration(const ln::LearnerInfo& info, const ln::IterationRecord& r, const ln::IterationRecord* previous,
                              const std::vector<std::string>& names, const Eigen::VectorXd& mu_expert) {
-  const std::string i = std::to_string(r.iteration);
-  const std::string w = FormatVector(names, r.weights);
-  const std::string mu = FormatVector(names, r.mu);
-  const std::string gap = r.mu.size() == mu_expert.size() && r.mu.size() ? Num((mu_expert - r.mu).norm()) : "?";
-  std::string s;
-  if (id == "max-margin" || id == "projection") {
-    if (r.iteration == 0)
-      return "Iteration 0: drew a random policy π(0) and computed its feature expectations μ(0) = (" + mu +
-             "). Its distance to the expert's μ_E is " + Num(r.objective) + ".";
-    if (id == "max-margin") {
-      s = "Solved the max-margin QP: the weights w = (" + w + ") with ‖w‖ ≤ 1 make the expert beat every policy found so far "
-          "by the largest margin, t = " + Num(r.objective) + ".";
-    } else {
-      const double c = r.Extra("c", -1.0);
-      s = c >= 0 ? "Projected μ_E onto the line from μ̄(" + std::to_string(r.iteration - 2) + ") to μ(" +
-                       std::to_string(r.iteration - 1) + "): μ̄ moved a fraction c = " + Num(c) + " of the way. "
-                 : "Started μ̄ at μ(0). ";
-      s += "The new weights point from μ̄ to the expert: w = μ_E − μ̄ = (" + w + "), and t = ‖μ_E − μ̄‖ = " +
-           Num(r.objective) + ".";
-    }
-    if (r.converged) return s + " t ≤ ε, so the learner stops: no policy is planned.";
-    return s + " Then the planner found the best policy under w: μ(" + i + ") = (" + mu + "). The best mixture of "
-               "the policies so far is " + Num(r.Extra("mix_distance")) + " from μ_E.";
-  }
-  if (id == "mwal") {
-    return "Round " + i + ": the feature weights w = (" + w + ") come from multiplicative updates. The planner found the "
-           "best policy under w, μ = (" + mu + "); each feature's weight is then multiplied by β^G (β = " +
-           Num(r.Extra("beta")) + "), so features on which the learner already beats the expert count less next round. "
-           "Worst feature gap of the average policy: " + Num(r.objective) + ".";
-  }
-  if (id == "mmp") {
-    return "Iteration " + i + ": planned with the loss-augmented reward w·φ + l (one unit of loss for every cell off the "
-           "demonstrations) under w = (" + w + "). The hinge — how much that plan beats the demonstration — is " +
-           Num(r.Extra("hinge")) + ". Took a subgradient step of size α = " + Num(r.Extra("alpha")) + " (‖g‖ = " +
-           Num(r.Extra("grad_norm")) + ") towards the demonstration's features.";
-  }
-  if (id == "maxent" || id == "maxcausalent") {
-    s = id == "maxent" ? "Visitation pass under θ = (" + w + "): the backward pass (partition function) and the "
-                         "forward pass (state visitation) give the expected features E[φ] = (" + mu + "). "
-                       : "Soft value iteration under θ = (" + w + ") gave a soft policy; its discounted visitation "
-                         "gives the expected features E[φ] = (" + mu + "). ";
-    s += "Gradient = μ_E − E[φ], ‖gradient‖ = " + Num(r.objective) + ".";
-    if (r.converged) return s + " It is below the tolerance: stop.";
-    return s + " Took a step of length " + Num(r.Extra("step")) + " along it.";
-  }
-  (void)previous;
-  return "Iteration " + i + ": " + r.objective_name + " = " + Num(r.objective) + ", w = (" + w + "), ‖μ_E − μ‖ = " + gap + ".";
+  if (info.explain) return info.explain(r, previous, names, mu_expert);
+  return ln::GenericExplanation(r, names, mu_expert);
+}
+
+ln::Capabilities GridworldCapabilities() {
+  ln::Capabilities c;
+  c.has_mdp = true;
+  c.loss_augmented = true;
+  c.features_more_is_better = true;
+  return c;
 }
 
 Result<std::unique_ptr<LearnerRun>> BuildGridworldRun(const gw::Document& doc,
@@ -144,25 +85,9 @@ Result<std::unique_ptr<LearnerRun>> BuildGridworldRun(const gw::Document& doc,
   return run;
 }
 
-std::string CaptionIteration(const std::string& id, const ln::IterationRecord& r, const ln::IterationRecord* previous) {
-  std::string what;
-  if (id == "max-margin" || id == "projection") {
-    if (r.iteration == 0) what = "random policy π(0) and its μ(0)";
-    else if (id == "max-margin") what = "solved the QP for w; new policy π(" + std::to_string(r.iteration) + ")";
-    else if (r.Extra("c", -1.0) >= 0) what = "μ̄ moved toward μ_E (c = " + Num(r.Extra("c")) + ")";
-    else what = "μ̄ starts at μ(0)";
-  } else if (id == "mwal") {
-    what = "multiplicative weight update (β = " + Num(r.Extra("beta")) + ")";
-  } else if (id == "mmp") {
-    what = "loss-augmented plan, subgradient step α = " + Num(r.Extra("alpha"));
-  } else if (id == "maxent") {
-    what = "visitation pass, gradient μ_E − E[φ]";
-  } else if (id == "maxcausalent") {
-    what = "soft value iteration, gradient μ_E − E[φ]";
-  } else {
-    what = "one iteration";
-  }
-  std::string s = "Iteration " + std::to_string(r.iteration) + " · " + id + ": " + what;
+std::string CaptionIteration(const ln::LearnerInfo& info, const ln::IterationRecord& r, const ln::IterationRecord* previous) {
+  const std::string what = info.caption ? info.caption(r, previous) : "one iteration";
+  std::string s = "Iteration " + std::to_string(r.iteration) + " · " + info.id + ": " + what;
   std::string objective = r.objective_name;  // "grad_norm" reads "grad norm" (and '_' stays markup)
   std::replace(objective.begin(), objective.end(), '_', ' ');
   if (previous && previous->objective_name == r.objective_name)
@@ -227,23 +152,35 @@ void StartRun(LearnerRun& run, std::unique_ptr<ln::Learner> learner, bool paused
 }
 
 namespace {
-}  // namespace
 
-Result<std::unique_ptr<ln::Learner>> BuildRegistryLearner(const LearnerRun& run) {
+ln::LearningProblem ProblemOf(const LearnerRun& run) {
   ln::LearningProblem problem;
   problem.planner = run.planner.get();
   problem.mu_expert = run.mu_expert;
   problem.mdp = run.mdp.get();
   problem.demonstrations = &run.demonstrations;
-  return ln::MakeLearner(run.learner_id, run.params, problem);
+  return problem;
 }
 
-Learning::Learning() : catalog_(ln::Learners()), info_(&catalog_[1]), params_(ln::DefaultParams(*info_)) {}  // projection
+}  // namespace
+
+Result<std::unique_ptr<ln::Learner>> BuildRegistryLearner(const LearnerRun& run) {
+  return ln::MakeLearner(run.learner_id, run.params, ProblemOf(run));
+}
+
+Result<std::unique_ptr<ln::Learner>> BuildRegistryLearner(const LearnerRun& run, const ln::LearnerInfo& info) {
+  return ln::MakeLearner(info, run.params, ProblemOf(run));
+}
+
+Learning::Learning()
+    : catalog_(ln::DefaultRegistry().Offered(GridworldCapabilities())),
+      info_(Find(ln::DefaultRegistry().Preferred()) ? Find(ln::DefaultRegistry().Preferred()) : &catalog_.front()),
+      params_(ln::DefaultParams(*info_)) {}
 
 Learning::~Learning() = default;  // the runs' runners join their threads
 
 void Learning::SetCatalog(std::vector<ln::LearnerInfo> catalog) {
-  if (catalog.empty()) catalog = ln::Learners();
+  if (catalog.empty()) catalog = ln::DefaultRegistry().Offered(GridworldCapabilities());
   const std::string current = info_->id;
   Reset();
   catalog_ = std::move(catalog);
@@ -258,6 +195,13 @@ const ln::LearnerInfo* Learning::Find(const std::string& id) const {
   for (const ln::LearnerInfo& info : catalog_)
     if (info.id == id) return &info;
   return nullptr;
+}
+
+const ln::LearnerInfo& Learning::RunInfo(const LearnerRun& run) const {
+  if (const ln::LearnerInfo* info = Find(run.learner_id)) return *info;
+  unlisted_ = ln::LearnerInfo{};
+  unlisted_.id = run.learner_id;
+  return unlisted_;
 }
 
 std::string Learning::CatalogIds() const {
@@ -426,9 +370,7 @@ const LearnedPath& Learning::SelectedPath() const {
   if (policies.empty()) return selected_path_;
   // Abbeel & Ng and MWAL find one policy per iteration, π(k) in record k; the iteration where
   // Abbeel & Ng stop plans nothing, and shows the learned mixture's representative instead
-  const std::string& id = run_->learner_id;
-  const bool per_iteration = id == "max-margin" || id == "projection" || id == "mwal";
-  if (per_iteration) {
+  if (RunInfo(*run_).policy_per_iteration) {
     if (k < static_cast<int>(policies.size()) && records()[static_cast<size_t>(k)]->mu.size() > 0)
       selected_path_ = PolicyPath(*run_->world, policies[static_cast<size_t>(k)].get(), k,
                                   "π(" + std::to_string(k) + "), found in iteration " + std::to_string(k));
@@ -455,8 +397,7 @@ Eigen::VectorXd Learning::SelectedWeights() const {
 
 int Learning::IterationsDone() const {
   if (!run_ || records().empty()) return 0;
-  const bool pi0 = run_->learner_id == "max-margin" || run_->learner_id == "projection";
-  return pi0 ? records().back()->iteration : static_cast<int>(records().size());
+  return RunInfo(*run_).random_first_iteration ? records().back()->iteration : static_cast<int>(records().size());
 }
 
 float Learning::Progress() const {
@@ -483,7 +424,7 @@ std::string Learning::TeachCaption() const {
   if (!r || !run_) return "";
   const int k = selected();
   const ln::IterationRecord* prev = k > 0 ? records()[static_cast<size_t>(k - 1)].get() : nullptr;
-  return CaptionIteration(run_->learner_id, *r, prev);
+  return CaptionIteration(RunInfo(*run_), *r, prev);
 }
 
 std::string Learning::Explanation() const {
@@ -491,7 +432,7 @@ std::string Learning::Explanation() const {
   if (!r || !run_) return "";
   const int k = selected();
   const ln::IterationRecord* prev = k > 0 ? records()[static_cast<size_t>(k - 1)].get() : nullptr;
-  return ExplainIteration(run_->learner_id, *r, prev, run_->feature_names, run_->mu_expert);
+  return ExplainIteration(RunInfo(*run_), *r, prev, run_->feature_names, run_->mu_expert);
 }
 
 Result<ln::LearnedMetrics> Learning::Metrics(const LearnerRun& run) const {

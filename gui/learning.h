@@ -88,9 +88,16 @@ struct BuiltRun {
 /// What the workspace hands Learning to build a run of one learner on its current document (the
 /// gridworld's BuildGridworldRun, or a TaskSession's BuildRun).
 using RunBuilder = std::function<Result<BuiltRun>(const learners::LearnerInfo& info, const learners::ParamValues& params)>;
-/// The registry's learner for a run (learners::MakeLearner over its planner, μ_E, demonstrations
-/// and MDP).
+/// The default registry's learner for a run (learners::MakeLearner over its planner, μ_E,
+/// demonstrations and MDP).
 Result<std::unique_ptr<learners::Learner>> BuildRegistryLearner(const LearnerRun& run);
+/// The same through `info`'s factory (a task's adjusted entry, e.g. the parking lot's MMP with
+/// its "loss" parameter).
+Result<std::unique_ptr<learners::Learner>> BuildRegistryLearner(const LearnerRun& run, const learners::LearnerInfo& info);
+
+/// What the gridworld offers: its TabularMdp, loss-augmented planning (TabularPlanner::MmpLoss)
+/// and indicator features where w ≥ 0 is meaningful, so every engine learner.
+learners::Capabilities GridworldCapabilities();
 
 /// Builds a run of learner `id` with `params` from a gridworld document: μ_E from its
 /// demonstrations (discounted, scaled by 1−γ), a TabularPlanner over `mdp`. Fails with a message
@@ -103,18 +110,21 @@ Result<std::unique_ptr<LearnerRun>> BuildGridworldRun(const gw::Document& doc,
 /// Starts `run` with `learner` on a new runner (paused: nothing runs until Resume/StepOnce).
 void StartRun(LearnerRun& run, std::unique_ptr<learners::Learner> learner, bool paused);
 
-/// A few plain-language sentences on what the learner did in `record` (Teach mode). `previous` is
-/// the record before it (null for the first).
-std::string ExplainIteration(const std::string& learner_id, const learners::IterationRecord& record,
+/// A few plain-language sentences on what the learner did in `record` (Teach mode): the learner's
+/// own LearnerInfo::explain, or learners::GenericExplanation when it has none. `previous` is the
+/// record before it (null for the first).
+std::string ExplainIteration(const learners::LearnerInfo& info, const learners::IterationRecord& record,
                              const learners::IterationRecord* previous,
                              const std::vector<std::string>& feature_names, const Eigen::VectorXd& mu_expert);
 /// One line for the scene's Teach banner: "Iteration 3 · projection: μ̄ moved toward μ_E (c = 0.42)"
-/// and, when there is a previous record, "margin 0.041 → 0.029" (the records' objective).
+/// (the phrase is the learner's LearnerInfo::caption, "one iteration" without one) and, when there
+/// is a previous record, "margin 0.041 → 0.029" (the records' objective).
 /// Two lines separated by '\n'. Written in the plots' markup (PlotText): '_' only as a subscript
 /// ("μ_E"), a combining macron for μ̄; objective names read with spaces ("grad norm").
-std::string CaptionIteration(const std::string& learner_id, const learners::IterationRecord& record,
+std::string CaptionIteration(const learners::LearnerInfo& info, const learners::IterationRecord& record,
                              const learners::IterationRecord* previous);
-/// "path +0.12, grass −0.30, …" (the largest |v| first when there are more than six).
+/// "path +0.12, grass −0.30, …" (the largest |v| first when there are more than six;
+/// learners::FormatVector).
 std::string FormatVector(const std::vector<std::string>& names, const Eigen::VectorXd& v);
 
 /// See the file comment. UI thread only.
@@ -126,12 +136,16 @@ class Learning {
   Learning& operator=(const Learning&) = delete;
 
   // ---- the learner and its parameters ----
-  /// The learners offered (the registry's by default; a task sets its own). Resets the run and
-  /// selects the first when the current learner is not among them.
+  /// The learners offered: those the task's Capabilities meet (the gridworld's by default; a task
+  /// sets its own, already filtered). Resets the run and selects the first when the current
+  /// learner is not among them.
   void SetCatalog(std::vector<learners::LearnerInfo> catalog);
   const std::vector<learners::LearnerInfo>& catalog() const { return catalog_; }
   /// The catalog's entry for `id`, or null.
   const learners::LearnerInfo* Find(const std::string& id) const;
+  /// The catalog's entry for the run's learner (a bare entry with its id when the catalog has
+  /// none: generic Teach words, no π(0), a new μ per step).
+  const learners::LearnerInfo& RunInfo(const LearnerRun& run) const;
   /// The catalog's ids, "a, b, c" (for messages).
   std::string CatalogIds() const;
   const learners::LearnerInfo& info() const { return *info_; }
@@ -186,8 +200,9 @@ class Learning {
   std::string StatusLine() const;
   /// True when the document changed under the run (it was stopped).
   bool stale() const { return stale_; }
-  /// Iterations done against the budget: the last record's number for Abbeel & Ng (whose
-  /// iteration 0 is the random π(0), before the budget's RL calls), else the number of records.
+  /// Iterations done against the budget: the last record's number for a learner whose record 0 is
+  /// the random π(0) before the budget's RL calls (LearnerInfo::random_first_iteration: Abbeel &
+  /// Ng), else the number of records.
   int IterationsDone() const;
   /// IterationsDone() / the budget, in [0, 1].
   float Progress() const;
@@ -196,8 +211,8 @@ class Learning {
   /// The Teach banner's caption of the selected iteration (CaptionIteration; "" without one).
   std::string TeachCaption() const;
   /// The learned behaviour's path at the timeline's iteration, for the scene's "learned path"
-  /// overlay: the policy found in that iteration when the learner keeps one per iteration (Abbeel &
-  /// Ng, MWAL; at the iteration where Abbeel & Ng stop, which plans nothing, the learned mixture's
+  /// overlay: the policy found in that iteration when the learner keeps one per iteration
+  /// (LearnerInfo::policy_per_iteration: Abbeel & Ng, MWAL; at the iteration where Abbeel & Ng stop, which plans nothing, the learned mixture's
   /// policy as in ComputeLearnedPath), else its latest policy (MaxEnt, MMP). Empty without a
   /// gridworld run or a policy.
   /// Computed on first use after the snapshot or the timeline changed (O(states)), then cached.
@@ -243,6 +258,7 @@ class Learning {
   static bool Ended(learners::RunnerState s);
 
   std::vector<learners::LearnerInfo> catalog_;
+  mutable learners::LearnerInfo unlisted_;  // RunInfo's entry for a learner the catalog lacks
   const learners::LearnerInfo* info_;  // into catalog_
   learners::ParamValues params_;
   std::unique_ptr<LearnerRun> run_;

@@ -53,6 +53,16 @@ Eigen::VectorXd Normalized(const Eigen::VectorXd& v) {
   return m > 1e-12 ? Eigen::VectorXd(v / m) : Eigen::VectorXd(Eigen::VectorXd::Zero(v.size()));
 }
 
+// the engine's step of an iteration as the feature-space plot highlights it
+StepHighlight Highlight(ln::FeatureSpaceStep step) {
+  switch (step) {
+    case ln::FeatureSpaceStep::kMuBarArrow: return StepHighlight::kMuBarArrow;
+    case ln::FeatureSpaceStep::kNone: return StepHighlight::kNone;
+    case ln::FeatureSpaceStep::kNewMu: return StepHighlight::kNewMu;
+  }
+  return StepHighlight::kNewMu;
+}
+
 class LearnerView final : public View {
  public:
   const char* Title() const override { return "Learn"; }
@@ -61,7 +71,7 @@ class LearnerView final : public View {
   void Show(ViewContext& ctx) override {
     Workspace& ws = ctx.ws;
     Learning& L = ws.learning();
-    ShowChooser(ctx, L);
+    ShowChooser(L);
     ShowControls(ctx, L);
     ShowTimeline(ws, L);
     if (L.teach()) ShowTeach(L);
@@ -86,13 +96,9 @@ class LearnerView final : public View {
           // feature space's option rows and legend take about seven lines above its canvas
           const float font = ImGui::GetFontSize();
           const float h = (ImGui::GetContentRegionAvail().y - ImGui::GetFrameHeightWithSpacing() * 2.5f) * 0.5f;
-          // Teach: projection's step is μ̄ moving; Abbeel & Ng's max-margin, MWAL and MMP add a new μ_i;
-          // MaxEnt's gradient step has no point of its own in this picture (the banner says it)
-          const std::string& id = run->learner_id;
-          fs_options_.highlight = !L.teach()                                   ? StepHighlight::kNone
-                                  : id == "projection"                         ? StepHighlight::kMuBarArrow
-                                  : id == "maxent" || id == "maxcausalent"     ? StepHighlight::kNone
-                                                                               : StepHighlight::kNewMu;
+          // Teach: the learner's own step (projection: μ̄ moving; max-margin, MWAL, MMP: a new μ_i;
+          // MaxEnt's gradient step has no point of its own in this picture, the banner says it)
+          fs_options_.highlight = L.teach() ? Highlight(L.RunInfo(*run).step) : StepHighlight::kNone;
           FeatureSpacePlot("feature-space", run->feature_names, run->mu_expert, L.records(), L.selected(), fs_options_,
                            std::max(font * 20, h));
           std::vector<RunSeries> series{{run->learner_id, &L.records(), run->mu_expert, 0}};
@@ -112,14 +118,12 @@ class LearnerView final : public View {
   }
 
  private:
-  void ShowChooser(ViewContext& ctx, Learning& L) {
+  void ShowChooser(Learning& L) {
     ImGui::SetNextItemWidth(-1);
     if (ImGui::BeginCombo("##learner", L.info().label.c_str())) {
       for (const ln::LearnerInfo& info : L.catalog()) {
-        const bool tabular_ok = !info.needs_tabular || (ctx.ws.mdp() && !ctx.ws.task());
-        if (!tabular_ok) ImGui::BeginDisabled();
+        // the catalog holds what the task offers (its Capabilities meet the learner's Requirements)
         if (ImGui::Selectable(info.label.c_str(), info.id == L.info().id)) (void)L.SelectLearner(info.id);
-        if (!tabular_ok) ImGui::EndDisabled();
         Tooltip(info.description.c_str());
       }
       ImGui::EndCombo();
@@ -262,7 +266,8 @@ class LearnerView final : public View {
     if (!param_error_.empty()) ImGui::TextColored(ImVec4(0.8f, 0.05f, 0.05f, 1.0f), "%s", param_error_.c_str());
     if (ImGui::Button("Defaults")) (void)L.SelectLearner(info.id), param_error_.clear();
     Tooltip("Every parameter back to the learner's declared default.");
-    if (info.needs_tabular) ImGui::TextDisabled("Needs the task's tabular MDP.");
+    if (info.requirements.tabular_mdp) ImGui::TextDisabled("Needs the task's tabular MDP.");
+    if (info.requirements.loss_augmented) ImGui::TextDisabled("Needs the task's loss-augmented planner.");
   }
 
   void ShowWeights(Workspace& ws, Learning& L) {
@@ -322,7 +327,9 @@ class LearnerView final : public View {
               "by one of its policies; the scene's legend says which). View ▸ Overlays has the same switch.");
     }
     if (ImGui::BeginTable("compare", 2, ImGuiTableFlags_RowBg | ImGuiTableFlags_BordersInnerH)) {
-      ImGui::TableSetupColumn("learner", ImGuiTableColumnFlags_WidthFixed, ImGui::CalcTextSize("maxcausalent").x);
+      float id_width = 0;  // the engine's longest learner id
+      for (const ln::LearnerInfo& info : ln::Learners()) id_width = std::max(id_width, ImGui::CalcTextSize(info.id.c_str()).x);
+      ImGui::TableSetupColumn("learner", ImGuiTableColumnFlags_WidthFixed, id_width);
       ImGui::TableSetupColumn("result and metrics", ImGuiTableColumnFlags_WidthStretch);
       ImGui::TableHeadersRow();
       for (size_t r = 0; r < runs.size(); ++r) {

@@ -232,6 +232,66 @@ TEST(Learning, TeachRunsOneIterationAtATimeAndExplainsIt) {
   }
 }
 
+// A task's own learner (no id the workbench knows): Teach's words, the progress count and the
+// defaults come from its catalog entry, not from its id
+TEST(Learning, TeachWordsAndProgressComeFromTheCatalogEntry) {
+  Workspace ws;
+  const int k = static_cast<int>(ws.feature_names().size());
+  Learning& L = ws.learning();
+  // the gridworld offers every engine learner and starts on the registry's preferred one
+  EXPECT_EQ(L.catalog().size(), ln::DefaultRegistry().All().size());
+  EXPECT_EQ(L.info().id, ln::DefaultRegistry().Preferred());
+  ln::LearnerInfo mine;
+  mine.id = "stub";
+  mine.label = "Stub";
+  mine.params = {{"iterations", "iterations", ln::ParamKind::kInt, 4, 1, 10, false, {}, "steps"}};
+  mine.explain = [](const ln::IterationRecord& r, const ln::IterationRecord* prev, const std::vector<std::string>&,
+                    const Eigen::VectorXd&) {
+    return "stub step " + std::to_string(r.iteration) + (prev ? " after one" : " first");
+  };
+  mine.caption = [](const ln::IterationRecord& r, const ln::IterationRecord*) {
+    return "stubbed " + std::to_string(r.iteration);
+  };
+  mine.random_first_iteration = true;
+  ln::LearnerInfo plain = mine;
+  plain.id = "plain";
+  plain.explain = nullptr;
+  plain.caption = nullptr;
+  plain.random_first_iteration = false;
+  L.SetCatalog({mine, plain});
+  ASSERT_EQ(L.info().id, "stub");  // the first, since projection is not offered
+  auto start = [&](const std::string& id) {
+    auto run = std::make_unique<LearnerRun>();
+    run->learner_id = id;
+    run->feature_names = ws.feature_names();
+    run->mu_expert = Eigen::VectorXd::Zero(k);
+    run->budget = 4;
+    run->document_version = ws.document_version();
+    L.Start(std::move(run), std::make_unique<StubLearner>(k, 4), /*paused=*/true);
+    for (int i = 0; i < 3; ++i) {
+      const int64_t before = L.version();
+      L.run()->runner->StepOnce();
+      ASSERT_GT(L.WaitForNewer(before, 10.0)->version, before);
+      ws.Update();
+    }
+  };
+  start("stub");
+  ASSERT_EQ(L.records().size(), 3u);
+  EXPECT_EQ(L.Explanation(), "stub step 2 after one");
+  EXPECT_EQ(L.TeachCaption().rfind("Iteration 2 · stub: stubbed 2\nstub ", 0), 0u) << L.TeachCaption();
+  EXPECT_EQ(L.IterationsDone(), 2);  // record 0 is its π(0): the last record's number
+  start("plain");
+  EXPECT_EQ(L.IterationsDone(), 3);  // one per record
+  EXPECT_EQ(L.Explanation().rfind("Iteration 2: stub = ", 0), 0u) << L.Explanation();  // the generic sentence
+  EXPECT_EQ(L.TeachCaption().rfind("Iteration 2 · plain: one iteration\n", 0), 0u) << L.TeachCaption();
+  // the engine learners keep today's banner through their entries
+  const ln::IterationRecord& r = *L.records().back();
+  EXPECT_EQ(CaptionIteration(*ln::FindLearner("mwal"), r, nullptr).rfind("Iteration 2 · mwal: multiplicative weight update", 0), 0u);
+  EXPECT_NE(ExplainIteration(*ln::FindLearner("mmp"), r, nullptr, ws.feature_names(), Eigen::VectorXd::Zero(k))
+                .find("one unit of loss for every cell off the demonstrations"),
+            std::string::npos);
+}
+
 TEST(Learning, CompareRunsEachLearnerOnTheSameDemonstrations) {
   Workspace ws;
   ASSERT_TRUE(ws.AddExpertDemo().ok());
