@@ -95,6 +95,7 @@ add_library(apprentice_terrain STATIC
   tasks/terrain/quadruped.cpp
   tasks/terrain/demonstration.cpp
   tasks/terrain/hal.cpp
+  tasks/terrain/hal_learners.cpp
   tasks/terrain/presets.cpp
 )
 target_link_libraries(apprentice_terrain PUBLIC apprentice_learners PRIVATE PNG::PNG)

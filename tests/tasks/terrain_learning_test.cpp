@@ -14,6 +14,7 @@
 #include "engine/learners/learner_runner.h"
 #include "engine/rng.h"
 #include "tasks/terrain/hal.h"
+#include "tasks/terrain/hal_learners.h"
 #include "tasks/terrain/presets.h"
 
 namespace apprentice::tasks::terrain {
@@ -346,6 +347,35 @@ TEST(TerrainPresets, ShippedFilesEqualTheGenerator) {
     }
   }
   EXPECT_FALSE(MakePreset("moon"));
+}
+
+// HAL as registry entries: three variants with the workbench's parameters, each explaining its
+// own iterations (no factory: the session builds HAL from the terrain's demonstration)
+TEST(HalLearners, RegistersThreeVariantsWithTheirOwnTeachWords) {
+  const learners::LearnerRegistry r = HalLearners();
+  EXPECT_EQ(r.Ids(), "hal, hal-footsteps, hal-body");
+  EXPECT_EQ(HalVariantOf("hal-body"), HalVariant::kBodyOnly);
+  EXPECT_EQ(HalVariantOf("hal-footsteps"), HalVariant::kFootstepsOnly);
+  EXPECT_EQ(HalVariantOf("hal"), HalVariant::kHierarchical);
+  learners::IterationRecord rec;
+  rec.iteration = 4;
+  rec.weights = Eigen::VectorXd::Zero(2);
+  rec.extras = {{"body_hinge", 0.5}, {"footstep_hinge", 0.25}, {"footstep_violations", 3}, {"alpha", 1}, {"grad_norm", 2}};
+  for (const learners::LearnerInfo& info : r.All()) {
+    SCOPED_TRACE(info.id);
+    EXPECT_FALSE(static_cast<bool>(info.make));
+    EXPECT_EQ(info.Param("iterations")->default_value, 150);
+    EXPECT_EQ(info.Param("rate")->default_value, 2.0);
+    EXPECT_EQ(info.Param("path_loss")->default_value, 0.5);
+    const std::string text = info.explain(rec, nullptr, {"a", "b"}, Eigen::VectorXd());
+    EXPECT_NE(text.find("Iteration 4: under w = (a +0, b +0)"), std::string::npos) << text;
+    EXPECT_EQ(text.find("body hinge 0.5") != std::string::npos, info.id != "hal-footsteps") << text;
+    EXPECT_EQ(text.find("footstep hinge 0.25") != std::string::npos, info.id != "hal-body") << text;
+    EXPECT_NE(info.caption(rec, nullptr).find("subgradient step α = 1"), std::string::npos);
+    EXPECT_FALSE(info.random_first_iteration);
+    EXPECT_EQ(info.step, learners::FeatureSpaceStep::kNewMu);
+  }
+  EXPECT_FALSE(learners::MakeLearner(*r.Find("hal"), {}, learners::LearningProblem{}).ok());
 }
 
 }  // namespace
