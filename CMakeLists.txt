@@ -58,6 +58,7 @@ add_library(apprentice_learners STATIC
   engine/learners/metrics.cpp
   engine/learners/registry.cpp
   engine/learners/run.cpp
+  engine/learners/explain.cpp
 )
 target_link_libraries(apprentice_learners PUBLIC apprentice_engine)
 

@@ -4,13 +4,25 @@
 
 namespace apprentice::learners {
 
-Result<std::unique_ptr<Learner>> BuildRegistryLearner(const LearnerRun& run) {
+namespace {
+
+LearningProblem ProblemOf(const LearnerRun& run) {
   LearningProblem problem;
   problem.planner = run.planner.get();
   problem.mu_expert = run.mu_expert;
   problem.mdp = run.mdp.get();
   problem.demonstrations = &run.demonstrations;
-  return MakeLearner(run.learner_id, run.params, problem);
+  return problem;
+}
+
+}  // namespace
+
+Result<std::unique_ptr<Learner>> BuildRegistryLearner(const LearnerRun& run) {
+  return MakeLearner(run.learner_id, run.params, ProblemOf(run));
+}
+
+Result<std::unique_ptr<Learner>> BuildRegistryLearner(const LearnerRun& run, const LearnerInfo& info) {
+  return MakeLearner(info, run.params, ProblemOf(run));
 }
 
 void StartRun(LearnerRun& run, std::unique_ptr<Learner> learner, bool paused) {

@@ -77,8 +77,12 @@ struct BuiltRun {
   std::unique_ptr<Learner> learner;
 };
 
-/// The registry's learner for a run (MakeLearner over its planner, μ_E, demonstrations and MDP).
+/// The default registry's learner for a run (MakeLearner over its planner, μ_E, demonstrations
+/// and MDP).
 Result<std::unique_ptr<Learner>> BuildRegistryLearner(const LearnerRun& run);
+/// The same through `info`'s factory (a task's adjusted entry, e.g. the parking lot's MMP with its
+/// "loss" parameter).
+Result<std::unique_ptr<Learner>> BuildRegistryLearner(const LearnerRun& run, const LearnerInfo& info);
 
 /// Starts `run` with `learner` on a new runner (paused: nothing runs until Resume/StepOnce). The
 /// learner thread runs at a lower priority than the UI (nice 10).

@@ -84,6 +84,11 @@ class PublishingPlanner final : public learners::Planner {
   Result<learners::BestResponse> Solve(const Eigen::VectorXd& w, std::stop_token stop) override;
   Result<learners::BestResponse> SolveLossAugmented(const Eigen::VectorXd& w, const Eigen::VectorXd& state_loss,
                                                     std::stop_token stop) override;
+  /// The inner planner's path-level loss (ParkingLotPlanner::MmpLoss).
+  Result<learners::LossAugmentation> MmpLoss(const std::vector<engine::Trajectory>* demonstrations,
+                                             double loss_weight) const override {
+    return inner_->MmpLoss(demonstrations, loss_weight);
+  }
   Result<Eigen::VectorXd> Evaluate(const engine::Policy& policy) override { return inner_->Evaluate(policy); }
   engine::Policy RandomBehaviour(uint64_t seed) const override;
   pk::ParkingLotPlanner& inner() { return *inner_; }

@@ -11,7 +11,6 @@
 #include <filesystem>
 #include <sstream>
 #include "engine/input.h"
-#include "engine/learners/mmp.h"
 #include "tasks/parking_lot/hybrid_astar.h"
 #include "tasks/parking_lot/lot_draw.h"
 

@@ -12,36 +12,10 @@ using namespace detail;
 // ---- learning ----
 
 std::vector<learners::LearnerInfo> ParkingTask::Learners() const {
-  // The Abbeel & Ng learners work on any learners::Planner. MWAL assumes features where more is
-  // better (w ≥ 0); every parking feature is a cost, so CostFromReward would turn each of its w
-  // into the length-only cost: left out. MaxEnt needs a tabular MDP. The registry marks MMP
-  // tabular (its per-cell loss); here it is built on the parking planner's path-level loss.
-  std::vector<learners::LearnerInfo> out;
-  const learners::LearnerInfo* mmp = nullptr;
-  for (const learners::LearnerInfo& info : learners::Learners()) {
-    if (info.id == "mmp") mmp = &info;
-    if (info.needs_tabular || info.id == "mwal") continue;
-    out.push_back(info);
-  }
-  std::stable_partition(out.begin(), out.end(), [](const learners::LearnerInfo& i) { return i.id == "projection"; });
-  if (mmp) {
-    learners::LearnerInfo m = *mmp;
-    m.needs_tabular = false;
-    m.description = "Subgradient descent on the structured hinge: plan with a loss for driving off the demonstrated path, step w towards μ_E.";
-    for (learners::ParamSpec& p : m.params)
-      if (p.name == "rate") p.default_value = 1.0;  // the style experiment's α_t = 1/√t
-    learners::ParamSpec loss;
-    loss.name = "loss";
-    loss.label = "loss ℓ";
-    loss.kind = learners::ParamKind::kDouble;
-    loss.default_value = 0.1;
-    loss.min = 0.0;
-    loss.max = 10.0;
-    loss.tooltip = "Loss per normalised metre driven farther than 1.5 m from the demonstration of that goal.";
-    m.params.push_back(loss);
-    out.push_back(std::move(m));
-  }
-  return out;
+  // what the parking lot offers (tasks/parking_lot/learning.h): no tabular MDP (no MaxEnt), features
+  // that are all costs (no MWAL), loss-augmented planning on its path-level loss (MMP, with the
+  // style experiment's defaults and its loss ℓ); projection first
+  return pk::ParkingOfferedLearners();
 }
 
 std::shared_ptr<const pk::LotPlanner> ParkingTask::LotPlannerNow() {
@@ -81,7 +55,8 @@ Result<learners::BuiltRun> ParkingTask::BuildRun(const learners::LearnerInfo& in
     const learners::ParamSpec* p = info.Param(name);
     return p ? p->default_value : 0.0;
   };
-  if (info.id == "mmp") {
+  if (info.requirements.loss_augmented) {
+    // Maximum Margin Planning's loss is measured against each goal's demonstration
     if (Status s = inner->SetDemonstrations(data->demos); !s)
       return Error{"Maximum Margin Planning needs a demonstration of every goal: " + s.error().message};
   }
@@ -95,23 +70,12 @@ Result<learners::BuiltRun> ParkingTask::BuildRun(const learners::LearnerInfo& in
   run->document_version = DocumentVersion();
   run->task_data = data;
   run->planner = std::make_unique<PublishingPlanner>(std::move(inner), data);
+  // every learner through its catalog entry (MMP: the planner supplies the loss {ℓ} and the
+  // feasible rewards, so the learner is LearnStyleMmp's on this one lot)
+  Result<std::unique_ptr<learners::Learner>> learner = learners::BuildRegistryLearner(*run, info);
+  if (!learner) return learner.error();
   learners::BuiltRun built;
-  if (info.id == "mmp") {
-    // as LearnStyleMmp (tasks/parking_lot/learning.cpp), on this one lot
-    const double l = get("loss");
-    const learners::MmpOptions mo = pk::ParkingMmpOptions(get("rate"), get("lambda"), run->budget, l);
-    learners::MmpWorld world;
-    world.planner = run->planner.get();
-    world.mu_expert = run->mu_expert;
-    world.state_loss = Eigen::VectorXd::Constant(1, l);
-    auto learner = learners::MmpLearner::Create({world}, mo);
-    if (!learner) return learner.error();
-    built.learner = std::move(*learner);
-  } else {
-    Result<std::unique_ptr<learners::Learner>> learner = BuildRegistryLearner(*run);
-    if (!learner) return learner.error();
-    built.learner = std::move(*learner);
-  }
+  built.learner = std::move(*learner);
   last_run_ = data;
   built.run = std::move(run);
   return built;

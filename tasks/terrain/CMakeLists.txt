@@ -9,6 +9,7 @@ add_library(apprentice_terrain STATIC
   quadruped.cpp
   demonstration.cpp
   hal.cpp
+  hal_learners.cpp
   presets.cpp
   session.cpp
   session_edit.cpp

@@ -12,6 +12,7 @@
 #include <utility>
 #include "engine/input.h"
 #include "tasks/terrain/features.h"
+#include "tasks/terrain/hal_learners.h"
 #include "tasks/terrain/presets.h"
 
 namespace apprentice::tasks::terrain {
@@ -65,12 +66,6 @@ inline engine::Polyline Circle(Vec2 c, float r, uint32_t color, float width) {
   return p;
 }
 
-// The variant behind each learner of the catalog
-inline tr::HalVariant VariantOf(const std::string& id) {
-  if (id == "hal-footsteps") return tr::HalVariant::kFootstepsOnly;
-  if (id == "hal-body") return tr::HalVariant::kBodyOnly;
-  return tr::HalVariant::kHierarchical;
-}
 
 // What the run keeps alive: the model its problem points into.
 struct RunData {

@@ -17,25 +17,8 @@ using namespace detail;
 // ---- learning ----
 
 std::vector<ln::LearnerInfo> TerrainTask::Learners() const {
-  auto params = [](int iterations) {
-    std::vector<ln::ParamSpec> p;
-    p.push_back({"iterations", "iterations", ln::ParamKind::kInt, static_cast<double>(iterations), 1, 2000, true, {},
-                 "Projected-subgradient steps; the best w (lowest objective) is kept."});
-    p.push_back({"rate", "step size α", ln::ParamKind::kDouble, 2.0, 0.01, 50, true, {},
-                 "α_t = rate / √t: larger moves the weights faster and less steadily."});
-    p.push_back({"regularization", "regularization λ", ln::ParamKind::kDouble, 0.01, 0.0, 1.0, false, {},
-                 "(λ/2)‖w‖²: larger keeps the weights small (and the costs closer to flat)."});
-    p.push_back({"path_loss", "path loss", ln::ParamKind::kDouble, 0.5, 0.0, 5.0, false, {},
-                 "Loss per metre off the demonstrated body path (Maximum Margin Planning's loss augmentation)."});
-    return p;
-  };
-  return {
-      {"hal", "HAL: body path + footsteps",
-       "Kolter, Abbeel & Ng 2007: one weight vector under both the body-path and the footstep max-margin constraints.", params(150), false},
-      {"hal-footsteps", "HAL: footstep labels only", "The footstep constraints alone (C_b = 0).", params(150), false},
-      {"hal-body", "HAL: body path only", "The body-path constraints alone (C_f = 0), as Maximum Margin Planning.",
-       params(150), false},
-  };
+  // HAL's three variants, each explaining its own iterations (tasks/terrain/hal_learners.h)
+  return tr::HalLearners().All();
 }
 
 std::shared_ptr<const tr::TerrainModel> TerrainTask::Model() {
@@ -48,7 +31,7 @@ std::shared_ptr<const tr::TerrainModel> TerrainTask::Model() {
 
 Result<learners::BuiltRun> TerrainTask::BuildRun(const ln::LearnerInfo& info, const ln::ParamValues& params) {
   if (Status s = ln::CheckParams(info, params); !s) return s.error();
-  const tr::HalVariant variant = VariantOf(info.id);
+  const tr::HalVariant variant = tr::HalVariantOf(info.id);
   if (demo_.body_path.size() < 2)
     return Error{"no body path to learn from: draw one (Demonstrate tab, Path tool P), or open the training preset"};
   if (variant != tr::HalVariant::kBodyOnly && demo_.labels.empty())
