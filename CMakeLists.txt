@@ -62,6 +62,7 @@ target_link_libraries(apprentice_learners PUBLIC apprentice_engine)
 
 # tasks/: one folder per task, depending on engine/
 add_library(apprentice_tasks STATIC
+  tasks/command_table.cpp
   tasks/gridworld/gridworld.cpp
   tasks/gridworld/gridworld_draw.cpp
   tasks/gridworld/gridworld_editor.cpp

@@ -1,11 +1,10 @@
 #include "gui/task_registry.h"
 
-#include <cmath>
 #include <cstdlib>
-#include <stdexcept>
 
 #include "gui/sessions/parking_session.h"
 #include "gui/sessions/terrain_session.h"
+#include "tasks/command_table.h"
 
 namespace apprentice::gui {
 
@@ -24,16 +23,8 @@ const TaskInfo* FindTask(const std::string& id) {
   return nullptr;
 }
 
-Result<double> ParseNumber(const std::string& word) {
-  try {
-    size_t used = 0;
-    const double v = std::stod(word, &used);
-    if (used != word.size() || !std::isfinite(v)) throw std::invalid_argument(word);
-    return v;
-  } catch (...) {
-    return Error{"expected a number, got \"" + word + "\""};
-  }
-}
+// one parser for every script number (tasks/command_table.h)
+Result<double> ParseNumber(const std::string& word) { return tasks::ParseNumber(word); }
 
 std::string AssetPath(const std::string& relative) {
   const char* env = std::getenv("APPRENTICE_ASSETS");
