@@ -27,6 +27,8 @@ add_library(apprentice_gui STATIC
   image_io.cpp
   plan_worker.cpp
   script.cpp
+  script_commands.cpp
+  script_report.cpp
   task_registry.cpp
   sessions/parking_session.cpp
   sessions/terrain_session.cpp

@@ -3,6 +3,10 @@
 // world or cell coordinates) and commands (open, tool, weights, overlay, screenshot, ...) run
 // through the same App::Frame a person drives. Writes PNG screenshots and a JSON report; any
 // error stops the script with its line number.
+//
+// The runner, the script's words and its frames are here (gui/script.cpp); the general commands
+// are a tasks::CommandTable (gui/script_commands.cpp), tried after the active task's own
+// (TaskSession::Command); the report is gui/script_report.cpp.
 
 #include <string>
 #include <vector>
@@ -10,6 +14,7 @@
 #include "engine/json_io.h"
 #include "engine/result.h"
 #include "gui/app.h"
+#include "tasks/command_table.h"
 
 namespace apprentice::gui {
 
@@ -28,20 +33,31 @@ struct ScriptOptions {
   std::string out_dir;      ///< screenshots, saved files and report.json go here (created)
 };
 
+class ScriptRunner;
+
+/// The general script commands (docs/workbench.md's list), running on `runner`. With null, the
+/// table is for its names, usages and help only: its handlers must not run.
+tasks::CommandTable ScriptCommandTable(ScriptRunner* runner);
+
 /// Runs a script on `app`. UI thread only.
 class ScriptRunner {
  public:
   ScriptRunner(App& app, ScriptOptions options);
+  ScriptRunner(const ScriptRunner&) = delete;  // its command table points at it
+  ScriptRunner& operator=(const ScriptRunner&) = delete;
   /// Runs every line; on failure the error is "FILE:LINE: message". The report is written either way.
   Status Run(const std::vector<ScriptLine>& lines);
   /// The report as JSON (also written to out_dir/report.json by Run).
   engine::Json Report() const;
 
  private:
+  friend tasks::CommandTable ScriptCommandTable(ScriptRunner* runner);
+
   Status Execute(const ScriptLine& line);
   void Advance(int n);  // runs n frames with the scripted input
   Status Frames(int n);  // Advance, as a Status for `return Frames(1);`
-  Status MoveTo(const std::vector<std::string>& w, size_t at, float* x, float* y) const;
+  // the screen position of (x, y) in `space`: "screen" pixels, "world" units or "cell" centres
+  Status MoveTo(const std::string& space, double x, double y, float* sx, float* sy) const;
   Status Screenshot(const std::string& name, int line);
   std::string InputPath(const std::string& p) const;
   std::string OutputPath(const std::string& p) const;
@@ -49,6 +65,10 @@ class ScriptRunner {
   App& app_;
   ScriptOptions options_;
   ScriptedInput input_;
+  tasks::CommandTable commands_;  // ScriptCommandTable(this)
+  tasks::CommandPaths paths_;     // InputPath, OutputPath
+  int line_ = 0;                  // the line being run (screenshots record it)
+  bool list_commands_ = false;    // `commands`: the report lists the table
   struct Shot {
     std::string name, file;
     int line = 0;

@@ -3,6 +3,9 @@
 add_executable(gui_unit_tests editor_test.cpp gui_unit_test.cpp views_smoke_test.cpp learning_test.cpp
   task_session_test.cpp)
 target_link_libraries(gui_unit_tests PRIVATE apprentice_gui PkgConfig::IMGUI GTest::gtest_main)
+# the general script commands' table against docs/workbench.md (no App, no GL)
+target_sources(gui_unit_tests PRIVATE script_commands_test.cpp)
+target_compile_definitions(gui_unit_tests PRIVATE APPRENTICE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # the learning plots' mathematics (no GL)
 target_sources(gui_unit_tests PRIVATE plot_math_test.cpp)
 gtest_discover_tests(gui_unit_tests DISCOVERY_TIMEOUT 60)

@@ -81,6 +81,29 @@ TEST(Headless, ScriptErrorsExitNonZeroWithTheLineNumber) {
   EXPECT_TRUE(r.report["screenshots"].empty());
 }
 
+// `commands` lists the general command table in the report; a bad argument fails before the
+// command runs, naming the command and the argument's range
+TEST(Headless, CommandsListTheTableAndBadArgumentsNameTheirRange) {
+  const RunResult r = RunScript("commands.txt", "commands");
+  EXPECT_EQ(r.rc, 1);
+  EXPECT_NE(r.stderr_text.find("commands.txt:4: drag: steps must be an integer in [1, 100000], got \"2000000000\""),
+            std::string::npos)
+      << r.stderr_text;
+  ASSERT_TRUE(r.report.is_object());
+  EXPECT_EQ(r.report["error"]["line"], 4);
+  EXPECT_EQ(r.report["frames"], 2) << "the bad drag ran no frames";
+  const json& commands = r.report["commands"];
+  ASSERT_TRUE(commands.is_array());
+  std::set<std::string> names;
+  for (const json& c : commands) {
+    names.insert(c["name"].get<std::string>());
+    EXPECT_EQ(c["usage"].get<std::string>().rfind(c["name"].get<std::string>(), 0), 0u) << c;
+    EXPECT_FALSE(c["help"].get<std::string>().empty()) << c;
+  }
+  for (const char* name : {"commands", "open preset", "drag", "screenshot", "learn", "learn run", "wait converged", "expect"})
+    EXPECT_TRUE(names.count(name)) << name;
+}
+
 TEST(Headless, BadUsageAndMissingFiles) {
   EXPECT_EQ(WEXITSTATUS(std::system(("'" + kExe + "' --headless 2>/dev/null").c_str())), 2);
   EXPECT_EQ(WEXITSTATUS(std::system(("'" + kExe + "' --headless --script /nonexistent --out /tmp/x 2>/dev/null").c_str())), 1);

@@ -1,0 +1,444 @@
+// The general script commands as a table (docs/workbench.md, "Script format"): each entry declares
+// its name, its typed arguments and a help line, so the table checks the words before the handler
+// runs. The active task's own commands (TaskSession::Command) are tried before these, except
+// `task`. Handlers that change what is shown run one frame after, as a person's action would.
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <functional>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "gui/platform/keys.h"
+#include "gui/script.h"
+#include "gui/task_registry.h"
+
+namespace apprentice::gui {
+
+using tasks::ArgSpec;
+using tasks::CommandArgs;
+using tasks::CommandSpec;
+using tasks::CommandTable;
+
+namespace {
+
+int ButtonIndex(const std::string& s) {
+  if (s == "right") return 1;
+  if (s == "middle") return 2;
+  return 0;  // left
+}
+
+const std::vector<std::string> kSpaces{"screen", "world", "cell"};
+const std::vector<std::string> kButtons{"left", "right", "middle"};
+
+std::vector<std::string> TaskIdList() {
+  std::vector<std::string> ids;
+  for (const TaskInfo& t : Tasks()) ids.push_back(t.id);
+  return ids;
+}
+
+}  // namespace
+
+CommandTable ScriptCommandTable(ScriptRunner* r) {
+  CommandTable t;
+  t.set_unknown_hint(" (see docs/workbench.md)");
+  auto ws = [r]() -> Workspace& { return r->app_.workspace(); };
+  auto frame = [r]() { return r->Frames(1); };
+  // a command that does `action` and then runs one frame
+  auto then_frame = [frame](std::function<Status(const CommandArgs&)> action) {
+    return [action, frame](const CommandArgs& a) -> Status {
+      if (Status s = action(a); !s) return s;
+      return frame();
+    };
+  };
+  auto add = [&t](std::string name, std::vector<ArgSpec> args, std::string help, std::function<Status(const CommandArgs&)> handler) {
+    t.Add(CommandSpec{std::move(name), std::move(args), std::move(help), std::move(handler)});
+  };
+
+  // ---- the task and the files ----
+  add("task", {ArgSpec::Choice("ID", TaskIdList())}, "switch the task (its own commands are then tried first)",
+      then_frame([r](const CommandArgs& a) { return r->app_.SwitchTask(a.Word("ID")); }));
+  add("open preset", {ArgSpec::Word("NAME")}, "open a preset of the active task",
+      then_frame([ws](const CommandArgs& a) { return ws().OpenPreset(a.Word("NAME")); }));
+  add("open scenario", {ArgSpec::PathIn()}, "load a scenario (and its .demos.json)",
+      then_frame([ws](const CommandArgs& a) { return ws().OpenScenario(a.Path("FILE")); }));
+  add("open demos", {ArgSpec::PathIn()}, "load demonstrations of the current world",
+      then_frame([ws](const CommandArgs& a) { return ws().OpenDemonstrations(a.Path("FILE")); }));
+  add("save scenario", {ArgSpec::PathOut()}, "save the scenario atomically (into --out when relative)",
+      [ws](const CommandArgs& a) { return ws().SaveScenario(a.Path("FILE")); });
+  add("save demos", {ArgSpec::PathOut()}, "save the demonstrations atomically",
+      [ws](const CommandArgs& a) { return ws().SaveDemonstrations(a.Path("FILE")); });
+  add("save result", {ArgSpec::PathOut()}, "save the run as a learning-result file",
+      [ws](const CommandArgs& a) { return ws().SaveLearningResult(a.Path("FILE")); });
+
+  // ---- editing ----
+  add("tool", {ArgSpec::Choice("NAME", {"demo", "brush", "rect", "fill", "start", "goal", "pan", "rectangle", "demonstrate"})},
+      "choose the editing tool", then_frame([ws](const CommandArgs& a) -> Status {
+        ws().SetTool(*ParseTool(a.Word("NAME")));
+        return Status::Ok();
+      }));
+  add("terrain", {ArgSpec::Word("N|NAME")}, "the terrain to paint (numbers from 1, or its name)",
+      then_frame([ws](const CommandArgs& a) -> Status {
+        const std::string& w = a.Word("N|NAME");
+        const auto& terrains = ws().world().terrains;
+        for (size_t i = 0; i < terrains.size(); ++i)
+          if (terrains[i].name == w) return ws().SetBrushTerrain(static_cast<int>(i)), Status::Ok();
+        Result<tasks::ArgValue> n = tasks::ParseArg(ArgSpec::Int("N", 1, static_cast<int>(terrains.size())), w);
+        if (!n) return Error{"no terrain \"" + w + "\" (1.." + std::to_string(terrains.size()) + " or a name)"};
+        ws().SetBrushTerrain(n->integer - 1);
+        return Status::Ok();
+      }));
+  add("weights true", {}, "set every what-if weight to the true weights (re-plans)",
+      then_frame([ws](const CommandArgs&) { return ws().ResetWeights(), Status::Ok(); }));
+  add("weights zeros", {}, "set every what-if weight to 0",
+      then_frame([ws](const CommandArgs&) { return ws().SetWeights(Eigen::VectorXd::Zero(ws().weights().size())); }));
+  add("weights", {ArgSpec::Rest("W")}, "set the what-if weights W1 W2 … (one per feature)",
+      then_frame([ws](const CommandArgs& a) -> Status {
+        const std::vector<std::string>& words = a.Rest("W");
+        Eigen::VectorXd v(static_cast<int>(words.size()));
+        for (size_t i = 0; i < words.size(); ++i) {
+          Result<tasks::ArgValue> x = a.Parse(ArgSpec::Number("W"), words[i]);
+          if (!x) return x.error();
+          v[static_cast<int>(i)] = x->number;
+        }
+        return ws().SetWeights(v);
+      }));
+  add("weight", {ArgSpec::Word("FEATURE"), ArgSpec::Number("VALUE")}, "set one what-if weight (terrain:rocks or rocks)",
+      then_frame([ws](const CommandArgs& a) { return ws().SetWeight(a.Word("FEATURE"), a.Number("VALUE")); }));
+
+  // ---- what the scene shows, appearance ----
+  add("overlay", {ArgSpec::Choice("FILL", {"terrain", "reward", "heatmap", "value"})}, "what colours the cells",
+      then_frame([ws](const CommandArgs& a) -> Status {
+        const std::string& f = a.Word("FILL");
+        ws().overlays().fill = f == "terrain" ? CellFill::kTerrain : f == "value" ? CellFill::kValue : CellFill::kReward;
+        return Status::Ok();
+      }));
+  struct Layer {
+    const char* name;
+    bool Overlays::*member;
+    const char* help;
+  };
+  for (const Layer& layer : {Layer{"arrows", &Overlays::arrows, "the greedy policy's arrows"},
+                             Layer{"demos", &Overlays::demos, "the demonstrations"},
+                             Layer{"numbers", &Overlays::numbers, "numbers in the cells"},
+                             Layer{"rollouts", &Overlays::rollouts, "Compare's learned paths in the scene (on by default)"},
+                             Layer{"path", &Overlays::learned_path, "the learned path at the timeline's iteration (off by default)"}}) {
+    add(std::string("overlay ") + layer.name, {ArgSpec::OnOff()}, std::string("show or hide ") + layer.help,
+        then_frame([ws, member = layer.member](const CommandArgs& a) {
+          ws().overlays().*member = a.On("on|off");
+          return Status::Ok();
+        }));
+  }
+  add("panel", {ArgSpec::Choice("TAB", {"edit", "demos", "weights", "learn", "view"})}, "select a side-panel tab",
+      then_frame([ws](const CommandArgs& a) -> Status {
+        static const std::map<std::string, PanelTab> kTabs{{"edit", PanelTab::kEdit},       {"demos", PanelTab::kDemos},
+                                                           {"weights", PanelTab::kWeights}, {"learn", PanelTab::kLearn},
+                                                           {"view", PanelTab::kView}};
+        ws().SetPanel(kTabs.at(a.Word("TAB")));
+        return Status::Ok();
+      }));
+  add("theme", {ArgSpec::Choice("THEME", {"light", "dark"})}, "the colour theme",
+      then_frame([r](const CommandArgs& a) { return r->app_.settings().dark = a.Word("THEME") == "dark", Status::Ok(); }));
+  add("font-scale", {ArgSpec::Number("X", 0.5, 3)}, "scale the text",
+      then_frame([r](const CommandArgs& a) {
+        return r->app_.settings().font_scale = static_cast<float>(a.Number("X")), Status::Ok();
+      }));
+  add("help", {ArgSpec::OnOff()}, "show or hide the keyboard-shortcut overlay (F1)",
+      then_frame([r](const CommandArgs& a) { return r->app_.settings().show_help = a.On("on|off"), Status::Ok(); }));
+  add("commands", {}, "list these commands with their usages in the report (\"commands\")",
+      [r](const CommandArgs&) { return r->list_commands_ = true, Status::Ok(); });
+
+  // ---- camera and pointer ----
+  add("fit", {}, "fit the world into the scene", then_frame([ws](const CommandArgs&) { return ws().RequestFit(), Status::Ok(); }));
+  add("zoom",
+      {ArgSpec::Positive("FACTOR"), ArgSpec::Choice("SPACE", kSpaces).Optional(), ArgSpec::Number("X").Optional(),
+       ArgSpec::Number("Y").Optional()},
+      "zoom by FACTOR around a point (default: the scene's centre)", then_frame([r, ws](const CommandArgs& a) -> Status {
+        const Camera2D& c = ws().camera();
+        float x = c.viewport.x + c.viewport.w * 0.5f, y = c.viewport.y + c.viewport.h * 0.5f;
+        if (a.Has("SPACE") != a.Has("X") || a.Has("X") != a.Has("Y")) return a.Fail("the point needs screen|world|cell X Y");
+        if (a.Has("SPACE"))
+          if (Status s = r->MoveTo(a.Word("SPACE"), a.Number("X"), a.Number("Y"), &x, &y); !s) return s;
+        ws().camera().ZoomAt({x, y}, static_cast<float>(a.Number("FACTOR")));
+        return Status::Ok();
+      }));
+  const std::vector<ArgSpec> point{ArgSpec::Choice("SPACE", kSpaces), ArgSpec::Number("X"), ArgSpec::Number("Y")};
+  add("move", point, "move the pointer", then_frame([r](const CommandArgs& a) {
+        return r->MoveTo(a.Word("SPACE"), a.Number("X"), a.Number("Y"), &r->input_.mouse_x, &r->input_.mouse_y);
+      }));
+  for (const char* name : {"down", "up"}) {
+    const bool down = name == std::string("down");
+    add(name, {ArgSpec::Choice("BUTTON", kButtons).Optional("left")}, down ? "press a mouse button" : "release a mouse button",
+        then_frame([r, down](const CommandArgs& a) { return r->input_.buttons[ButtonIndex(a.Word("BUTTON"))] = down, Status::Ok(); }));
+  }
+  std::vector<ArgSpec> click = point;
+  click.push_back(ArgSpec::Choice("BUTTON", kButtons).Optional("left"));
+  add("click", click, "move, press, release", [r](const CommandArgs& a) -> Status {
+    float x, y;
+    if (Status s = r->MoveTo(a.Word("SPACE"), a.Number("X"), a.Number("Y"), &x, &y); !s) return s;
+    const int b = ButtonIndex(a.Word("BUTTON"));
+    r->input_.mouse_x = x, r->input_.mouse_y = y;
+    r->Advance(1);
+    r->input_.buttons[b] = true;
+    r->Advance(1);
+    r->input_.buttons[b] = false;
+    return r->Frames(1);
+  });
+  add("drag",
+      {ArgSpec::Choice("SPACE0", kSpaces), ArgSpec::Number("X0"), ArgSpec::Number("Y0"), ArgSpec::Choice("SPACE1", kSpaces).Optional(),
+       ArgSpec::Number("X1"), ArgSpec::Number("Y1"), ArgSpec::Choice("BUTTON", kButtons).Optional("left"),
+       ArgSpec::Int("N", 1, 100000).Keyword("steps")},
+      "press at the first point, move in N steps (default 8) to the second (in the first's space unless it names one), release",
+      [r](const CommandArgs& a) -> Status {
+        float x0, y0, x1, y1;
+        if (Status s = r->MoveTo(a.Word("SPACE0"), a.Number("X0"), a.Number("Y0"), &x0, &y0); !s) return s;
+        const std::string& space1 = a.Has("SPACE1") ? a.Word("SPACE1") : a.Word("SPACE0");
+        if (Status s = r->MoveTo(space1, a.Number("X1"), a.Number("Y1"), &x1, &y1); !s) return s;
+        const int b = ButtonIndex(a.Word("BUTTON"));
+        const int steps = a.Has("steps") ? a.Int("steps") : 8;
+        r->input_.mouse_x = x0, r->input_.mouse_y = y0;
+        r->Advance(1);
+        r->input_.buttons[b] = true;
+        r->Advance(1);
+        for (int i = 1; i <= steps; ++i) {
+          r->input_.mouse_x = x0 + (x1 - x0) * i / steps;
+          r->input_.mouse_y = y0 + (y1 - y0) * i / steps;
+          r->Advance(1);
+        }
+        r->input_.buttons[b] = false;
+        return r->Frames(1);
+      });
+  add("wheel", {ArgSpec::Number("N")}, "scroll N notches (positive zooms in)",
+      then_frame([r](const CommandArgs& a) { return r->input_.wheel = static_cast<float>(a.Number("N")), Status::Ok(); }));
+
+  // ---- keys and text ----
+  for (const char* name : {"key", "keydown", "keyup"}) {
+    const std::string cmd = name;
+    const char* help = cmd == "key" ? "press and release each key (combinations as ctrl+z)" : cmd == "keydown" ? "hold keys" : "release keys";
+    add(cmd, {ArgSpec::Rest("NAME")}, help, [r, cmd](const CommandArgs& a) -> Status {
+      for (const std::string& word : a.Rest("NAME")) {
+        std::vector<int> combo;
+        std::stringstream parts(word);
+        std::string part;
+        while (std::getline(parts, part, '+')) {
+          const int k = keys::KeyFromName(part.empty() ? "=" : part);
+          if (k < 0) return Error{"unknown key \"" + part + "\""};
+          combo.push_back(k);
+        }
+        if (cmd != "keyup") {
+          for (int k : combo) r->input_.keys[k] = true;
+          r->Advance(1);
+        }
+        if (cmd != "keydown") {
+          for (int k : combo) r->input_.keys[k] = false;
+          r->Advance(1);
+        }
+      }
+      return Status::Ok();
+    });
+  }
+  add("text", {ArgSpec::Word("\"…\"")}, "type characters into the focused text field",
+      then_frame([r](const CommandArgs& a) { return r->input_.text = a.Word("\"…\""), Status::Ok(); }));
+  add("frames", {ArgSpec::Int("N", 0, 100000)}, "run N frames with the input unchanged",
+      [r](const CommandArgs& a) { return r->Frames(a.Int("N")); });
+
+  // ---- waiting ----
+  add("wait plan", {}, "block until the plan for the current weights is published", then_frame([ws](const CommandArgs&) -> Status {
+        if (!ws().WaitForPlan(120.0)) return Error{"the plan did not finish within 120 s"};
+        return Status::Ok();
+      }));
+  add("wait converged", {ArgSpec::Positive("SECONDS").Optional("120")},
+      "resume the run and block until the learner ends (default 120 s)",
+      then_frame([ws](const CommandArgs& a) { return ws().learning().WaitFinished(a.Number("SECONDS")); }));
+
+  // ---- undo, demonstrations, replay ----
+  add("undo", {}, "undo the last edit", then_frame([ws](const CommandArgs&) -> Status {
+        return ws().Undo() ? Status::Ok() : Status(Error{"nothing to undo"});
+      }));
+  add("redo", {}, "redo the last undone edit", then_frame([ws](const CommandArgs&) -> Status {
+        return ws().Redo() ? Status::Ok() : Status(Error{"nothing to redo"});
+      }));
+  add("demo finish", {}, "finish the path being laid", then_frame([ws](const CommandArgs&) -> Status {
+        if (!ws().FinishDemo()) return Error{ws().message().text};
+        return Status::Ok();
+      }));
+  add("demo cancel", {}, "cancel the path being laid", then_frame([ws](const CommandArgs&) { return ws().CancelDemo(), Status::Ok(); }));
+  add("demo expert", {}, "add the expert's demonstration", then_frame([ws](const CommandArgs&) { return ws().AddExpertDemo(); }));
+  for (const char* name : {"select", "delete"}) {
+    const bool select = name == std::string("select");
+    add(std::string("demo ") + name, {ArgSpec::Int("I")},
+        select ? "select demonstration I (from 1)" : "delete demonstration I (from 1)",
+        then_frame([ws, select](const CommandArgs& a) -> Status {
+          const int n = static_cast<int>(ws().doc().demos.trajectories.size());
+          const int i = a.Int("I");
+          if (i < 1 || i > n) return Error{"no demonstration " + a.Word("I") + " (1.." + std::to_string(n) + ")"};
+          if (select) ws().SelectDemo(i - 1);
+          else ws().DeleteDemo(i - 1);
+          return Status::Ok();
+        }));
+  }
+  add("replay", {ArgSpec::Choice("STATE", {"play", "pause"})}, "play or pause the selected demonstration",
+      then_frame([ws](const CommandArgs& a) -> Status {
+        const bool play = a.Word("STATE") == "play";
+        if (play && ws().selected_demo() < 0) return Error{"no demonstration is selected"};
+        ws().SetPlaying(play);
+        return Status::Ok();
+      }));
+  add("timeline", {ArgSpec::Number("STEP")}, "set the replay's position", then_frame([ws](const CommandArgs& a) -> Status {
+        if (ws().selected_demo() < 0) return Error{"no demonstration is selected"};
+        ws().SetPlaying(false);
+        ws().SetTimeline(static_cast<float>(a.Number("STEP")));
+        return Status::Ok();
+      }));
+
+  // ---- learning ----
+  add("learner", {ArgSpec::Word("NAME"), ArgSpec::Rest("param=value").Optional()},
+      "choose the learner; its parameters go back to their defaults, then each param=value is set",
+      then_frame([ws](const CommandArgs& a) -> Status {
+        Learning& L = ws().learning();
+        if (Status s = L.SelectLearner(a.Word("NAME")); !s) return s;
+        for (const std::string& p : a.Rest("param=value")) {
+          const auto eq = p.find('=');
+          if (eq == std::string::npos || eq == 0) return Error{"expected param=value, got \"" + p + "\""};
+          if (Status s = L.SetParamText(p.substr(0, eq), p.substr(eq + 1)); !s) return s;
+        }
+        return Status::Ok();
+      }));
+  add("learn", {ArgSpec::Int("N", 1, 100000)}, "run exactly N more iterations, waiting for each",
+      then_frame([ws](const CommandArgs& a) { return ws().LearnIterations(a.Int("N"), 600.0); }));
+  add("learn run", {}, "the Learn tab's Run (in Teach mode: one iteration)", then_frame([ws](const CommandArgs&) { return ws().LearnRun(); }));
+  add("learn pause", {}, "pause after the current iteration",
+      then_frame([ws](const CommandArgs&) { return ws().learning().Pause(), Status::Ok(); }));
+  // one iteration, waited for, so what follows sees it
+  add("learn step", {}, "run one iteration and wait for it", then_frame([ws](const CommandArgs&) { return ws().LearnIterations(1, 120.0); }));
+  add("learn reset", {}, "forget the run", then_frame([ws](const CommandArgs&) { return ws().learning().Reset(), Status::Ok(); }));
+  add("learn cancel", {}, "stop the run now, keeping its iterations",
+      then_frame([ws](const CommandArgs&) { return ws().learning().Cancel(), Status::Ok(); }));
+  add("learn tab", {ArgSpec::Choice("TAB", {"parameters", "weights", "plots", "compare"})}, "select the Learn tab's inner tab",
+      then_frame([ws](const CommandArgs& a) -> Status {
+        static const std::map<std::string, LearnTab> kTabs{{"parameters", LearnTab::kParameters}, {"weights", LearnTab::kWeights},
+                                                           {"plots", LearnTab::kPlots}, {"compare", LearnTab::kCompare}};
+        ws().SetLearnTab(kTabs.at(a.Word("TAB")));
+        return Status::Ok();
+      }));
+  add("learn scene", {ArgSpec::Choice("WEIGHTS", {"learned", "what-if"})},
+      "the scene shows the learned weights of the timeline's iteration, or the what-if weights",
+      then_frame([ws](const CommandArgs& a) { return ws().SetSceneFollowsLearner(a.Word("WEIGHTS") == "learned"), Status::Ok(); }));
+  add("iteration", {ArgSpec::Int("K")}, "move the timeline to iteration K (0-based)", then_frame([ws](const CommandArgs& a) -> Status {
+        Learning& L = ws().learning();
+        const int n = static_cast<int>(L.records().size());
+        if (n == 0) return Error{"no iterations yet (learn N, learn run)"};
+        if (a.Int("K") < 0 || a.Int("K") >= n) return Error{"no iteration " + a.Word("K") + " (0.." + std::to_string(n - 1) + ")"};
+        L.Select(a.Int("K"));
+        return Status::Ok();
+      }));
+  add("iteration last", {}, "make the timeline follow the newest iteration", then_frame([ws](const CommandArgs&) -> Status {
+        Learning& L = ws().learning();
+        if (L.records().empty()) return Error{"no iterations yet (learn N, learn run)"};
+        L.SelectLast();
+        return Status::Ok();
+      }));
+  add("teach", {ArgSpec::OnOff()}, "Teach mode", then_frame([ws](const CommandArgs& a) { return ws().learning().SetTeach(a.On("on|off")), Status::Ok(); }));
+  add("compare", {ArgSpec::Rest("NAME")},
+      "run each learner on the current demonstrations and wait for all ([timeout=SECONDS] among them, default 600 s)",
+      then_frame([ws](const CommandArgs& a) -> Status {
+        std::vector<std::string> ids;
+        double timeout = 600.0;
+        for (const std::string& w : a.Rest("NAME")) {
+          if (w.rfind("timeout=", 0) == 0) {
+            Result<tasks::ArgValue> t = a.Parse(ArgSpec::Positive("timeout"), w.substr(8));
+            if (!t) return t.error();
+            timeout = t->number;
+          } else {
+            ids.push_back(w);
+          }
+        }
+        if (Status s = ws().Compare(ids); !s) return s;
+        return ws().learning().WaitCompare(timeout);
+      }));
+  add("export iterations", {ArgSpec::PathOut("FILE.csv")}, "the run's iteration records as CSV",
+      [ws](const CommandArgs& a) { return ws().ExportIterations(a.Path("FILE.csv")); });
+  // what the window does (every 30 s): here for tests of autosave and recovery; a script that ends
+  // without `autosave clean` leaves its autosave behind, as a crash would
+  add("autosave", {ArgSpec::PathOut("DIR"), ArgSpec::Positive("SECONDS").Optional("30")},
+      "autosave into DIR every SECONDS (default 30), and offer an autosave found there",
+      then_frame([r](const CommandArgs& a) { return r->app_.EnableAutosave(a.Path("DIR"), a.Number("SECONDS")), Status::Ok(); }));
+  add("autosave clean", {}, "remove the autosave, as a clean exit does",
+      then_frame([r](const CommandArgs&) { return r->app_.CleanAutosave(), Status::Ok(); }));
+
+  // ---- checks and measurements ----
+  add("screenshot", {ArgSpec::Word("NAME")}, "wait for the plan, run 2 settling frames, capture the next one to NAME.png",
+      [r](const CommandArgs& a) { return r->Screenshot(a.Word("NAME"), r->line_); });
+  add("expect",
+      {ArgSpec::Choice("WHAT", {"task", "demos", "undo", "dirty", "tool", "fill", "recording", "error", "learner", "learner-state",
+                                "iterations"}),
+       ArgSpec::Word("VALUE")},
+      "fail unless WHAT has VALUE", [r, ws](const CommandArgs& a) -> Status {
+        const std::string& what = a.Word("WHAT");
+        Workspace& w = ws();
+        std::string actual;
+        if (what == "task") actual = w.TaskId();
+        else if (what == "demos") actual = std::to_string(w.doc().demos.trajectories.size());
+        else if (what == "undo") actual = std::to_string(w.history().UndoDepth());
+        else if (what == "dirty") actual = w.Dirty() ? "true" : "false";
+        else if (what == "tool") actual = ToolName(w.tool());
+        else if (what == "fill") actual = FillName(w.overlays().fill);
+        else if (what == "recording") actual = std::to_string(w.recorder().Cells().size());
+        else if (what == "error") actual = r->app_.last_error().empty() ? "none" : "some";
+        else if (what == "learner-state") actual = w.learning().stale() ? "stale" : learners::RunnerStateName(w.learning().state());
+        else if (what == "iterations") actual = std::to_string(w.learning().records().size());
+        else actual = w.learning().info().id;  // learner
+        if (actual != a.Word("VALUE")) return Error{"expected " + what + " " + a.Word("VALUE") + ", found " + actual};
+        return Status::Ok();
+      });
+  add("bench", {ArgSpec::Int("FRAMES", 1, 100000), ArgSpec::Choice("VARIANT", {"replan", "learn"}).Optional()},
+      "time FRAMES frames (replan: a weight changes every frame; learn: the chosen learner runs meanwhile)",
+      [r, ws](const CommandArgs& a) -> Status {
+        const int n = a.Int("FRAMES");
+        const std::string variant = a.Has("VARIANT") ? a.Word("VARIANT") : "";
+        const bool replan = variant == "replan";
+        const bool learn = variant == "learn";
+        Workspace& w = ws();
+        Learning& L = w.learning();
+        const FrameStats& stats = r->app_.stats();
+        size_t iterations_before = 0;
+        if (learn) {
+          // the chosen learner iterates on its own thread while the frames are timed
+          L.SetTeach(false);
+          if (Status s = w.LearnRun(); !s) return s;
+          iterations_before = L.records().size();
+        }
+        const size_t first = stats.frame_ms.size();
+        for (int i = 0; i < n; ++i) {
+          if (replan && w.weights().size() > 0) w.SetWeightAt(0, w.weights()[0] + ((i % 2) ? 0.01 : -0.01));
+          r->Advance(1);
+        }
+        auto since = [first](const std::vector<double>& v) {
+          return std::vector<double>(v.begin() + static_cast<std::ptrdiff_t>(first), v.end());
+        };
+        const std::vector<double> ms = since(stats.frame_ms);
+        ScriptRunner::Bench b;
+        b.frames = n;
+        Percentiles(ms, &b.median_ms, &b.p99_ms, &b.max_ms);
+        double sum = 0;
+        for (double x : ms) sum += x;
+        b.mean_ms = sum / ms.size();
+        double unused1, unused2;
+        Percentiles(since(stats.ui_ms), &b.ui_median_ms, &unused1, &unused2);
+        Percentiles(since(stats.render_ms), &b.render_median_ms, &unused1, &unused2);
+        b.variant = variant.empty() ? "plain" : variant;
+        if (learn) {
+          b.learner = L.info().id;
+          b.learner_state = learners::RunnerStateName(L.state());
+          b.iterations = static_cast<int>(L.records().size() - std::min(iterations_before, L.records().size()));
+          L.Pause();
+        }
+        r->benches_.push_back(b);
+        return Status::Ok();
+      });
+  return t;
+}
+
+}  // namespace apprentice::gui

@@ -1,0 +1,210 @@
+// The script's JSON report (docs/workbench.md, "The JSON report"): the world, the plan, the
+// demonstrations, the learner and its runs, timings, screenshots and — after `commands` — the
+// general command table.
+
+#include <cstdio>
+
+#include "engine/json_io.h"
+#include "gui/script.h"
+
+namespace apprentice::gui {
+
+using engine::Json;
+
+namespace {
+
+Json CellJson(gw::Cell c) { return Json::array({c.x, c.y}); }
+
+Json VectorJson(const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); }
+
+Json MetricsJson(const Result<learners::LearnedMetrics>& m) {
+  if (!m) return Json{{"error", m.error().message}};
+  Json j{{"mu_distance_l2", m->mu_distance_l2}, {"mu_distance_linf", m->mu_distance_linf}, {"has_truth", m->has_truth}};
+  if (m->has_truth) {
+    j["value_expert"] = m->value_expert;
+    j["value_learned"] = m->value_learned;
+    j["value_difference"] = m->value_difference;
+    j["policy_agreement"] = m->policy_agreement;
+  }
+  return j;
+}
+
+Json RunJson(const Learning& L, const LearnerRun& run, bool iterations) {
+  Json j;
+  j["id"] = run.learner_id;
+  if (const learners::LearnerInfo* info = L.Find(run.learner_id)) j["params"] = learners::ParamsJson(*info, run.params);
+  j["state"] = run.snapshot ? learners::RunnerStateName(run.snapshot->state) : "waiting";
+  j["features"] = run.feature_names;
+  j["mu_expert"] = VectorJson(run.mu_expert);
+  const auto& history = run.snapshot ? run.snapshot->history : std::vector<RecordPtr>{};
+  j["iteration_count"] = history.size();
+  if (iterations) {
+    Json list = Json::array();
+    for (const RecordPtr& r : history)
+      list.push_back({{"iteration", r->iteration}, {"objective_name", r->objective_name}, {"objective", r->objective},
+                      {"weights", VectorJson(r->weights)}, {"converged", r->converged}});
+    j["iterations"] = list;
+  }
+  if (run.snapshot) {
+    j["learned_weights"] = VectorJson(run.snapshot->learned.weights);
+    j["converged"] = run.snapshot->learned.converged;
+  }
+  j["metrics"] = MetricsJson(L.Metrics(run));
+  return j;
+}
+
+Json LearnerReport(const Workspace& ws) {
+  const Learning& L = ws.learning();
+  Json j;
+  j["learner"] = L.info().id;
+  j["params"] = learners::ParamsJson(L.info(), L.params());
+  j["teach"] = L.teach();
+  j["scene_follows"] = L.scene_follows();
+  j["stale"] = L.stale();
+  j["state"] = L.stale() ? "stale" : learners::RunnerStateName(L.state());
+  j["status"] = L.StatusLine();
+  if (const LearnerRun* run = L.run()) {
+    j["run"] = RunJson(L, *run, true);
+    j["selected_iteration"] = L.selected();
+    j["selected_weights"] = VectorJson(L.SelectedWeights());
+    if (run->world) {
+      const LearnedPath& path = L.SelectedPath();
+      Json cells = Json::array();
+      for (engine::StateId s : path.states) cells.push_back(CellJson(run->world->CellOf(s)));
+      j["selected_path"] = {{"cells", cells}, {"policy_index", path.policy_index}, {"policy", path.policy},
+                            {"reaches_goal", path.reaches_goal}};
+    }
+    if (L.teach()) {
+      j["explanation"] = L.Explanation();
+      j["caption"] = L.TeachCaption();
+    }
+  }
+  Json compare = Json::array();
+  for (const auto& run : L.compare()) {
+    Json c = RunJson(L, *run, false);
+    if (run->path_done && run->world) {
+      Json cells = Json::array();
+      for (engine::StateId s : run->path.states) cells.push_back(CellJson(run->world->CellOf(s)));
+      c["path"] = {{"cells", cells}, {"policy_index", run->path.policy_index}, {"policy", run->path.policy},
+                   {"reaches_goal", run->path.reaches_goal}};
+    }
+    compare.push_back(c);
+  }
+  j["compare"] = compare;
+  return j;
+}
+
+}  // namespace
+
+Json ScriptRunner::Report() const {
+  App& app = const_cast<App&>(app_);
+  Workspace& ws = app.workspace();
+  const gw::GridWorld& world = ws.world();
+  Json r;
+  r["format"] = "apprentice.workbench-report";
+  r["version"] = 1;
+  r["script"] = options_.script_path;
+  r["ok"] = error_.empty();
+  if (!error_.empty()) r["error"] = {{"line", error_line_}, {"message", error_}};
+  r["platform"] = app.platform().Describe();
+  const Int2 fb = app.platform().FramebufferSize();
+  r["size"] = Json::array({fb.x, fb.y});
+  r["frames"] = app.stats().frames;
+  Json shots = Json::array();
+  for (const Shot& s : shots_) shots.push_back({{"name", s.name}, {"file", s.file}, {"line", s.line}, {"frame", s.frame}});
+  r["screenshots"] = shots;
+  r["task"] = ws.TaskId();
+  if (const TaskSession* task = ws.task()) r[ws.TaskId()] = task->Report();
+  Json jw;
+  jw["name"] = world.name;
+  jw["width"] = world.width;
+  jw["height"] = world.height;
+  char digest[20];
+  std::snprintf(digest, sizeof digest, "%016llx", static_cast<unsigned long long>(gw::Digest(world)));
+  jw["digest"] = digest;
+  jw["goal"] = world.goal ? CellJson(*world.goal) : Json();
+  Json starts = Json::array();
+  for (const gw::Cell& c : world.starts) starts.push_back(CellJson(c));
+  jw["starts"] = starts;
+  Json counts = Json::object();
+  for (size_t t = 0; t < world.terrains.size(); ++t) {
+    int n = 0;
+    for (int s = 0; s < world.NumCells(); ++s) n += world.TerrainAt(world.CellOf(s)) == static_cast<int>(t);
+    counts[world.terrains[t].name] = n;
+  }
+  jw["terrain_counts"] = counts;
+  r["world"] = jw;
+  r["path"] = ws.path();
+  r["dirty"] = ws.Dirty();
+  r["undo_depth"] = ws.history().UndoDepth();
+  r["redo_depth"] = ws.history().RedoDepth();
+  r["tool"] = ToolName(ws.tool());
+  r["overlays"] = {{"fill", FillName(ws.overlays().fill)}, {"arrows", ws.overlays().arrows},
+                   {"demos", ws.overlays().demos}, {"numbers", ws.overlays().numbers},
+                   {"rollouts", ws.overlays().rollouts},
+                   {"path", ws.overlays().learned_path}};
+  Json weights;
+  weights["features"] = ws.feature_names();
+  weights["what_if"] = std::vector<double>(ws.weights().data(), ws.weights().data() + ws.weights().size());
+  if (ws.HasTrueWeights())
+    weights["true"] = std::vector<double>(world.true_weights.data(), world.true_weights.data() + world.true_weights.size());
+  r["weights"] = weights;
+  if (auto plan = ws.plan()) {
+    Json p;
+    p["current"] = !ws.PlanPending();
+    p["sweeps"] = plan->sweeps;
+    p["converged"] = plan->converged;
+    p["millis"] = plan->millis;
+    const gw::Cell start = gw::DefaultStart(world);
+    if (plan->values.size() == world.NumCells()) {
+      p["start"] = CellJson(start);
+      p["value_at_start"] = plan->values[world.StateOf(start)];
+      p["greedy_at_start"] = gw::ActionNames()[plan->greedy.Action(world.StateOf(start))];
+      const engine::Trajectory greedy = gw::GreedyPath(world, plan->greedy, start, 2 * (world.width + world.height));
+      Json path = Json::array();
+      for (engine::StateId s : greedy.states) path.push_back(CellJson(world.CellOf(s)));
+      p["greedy_path"] = path;
+      p["value_min"] = plan->values.minCoeff();
+      p["value_max"] = plan->values.maxCoeff();
+    }
+    r["plan"] = p;
+  }
+  Json demos = Json::array();
+  for (const auto& t : ws.doc().demos.trajectories) {
+    Json cells = Json::array(), actions = Json::array();
+    for (engine::StateId s : t.states) cells.push_back(CellJson(world.CellOf(s)));
+    for (int a : t.actions) actions.push_back(gw::ActionNames()[a]);
+    demos.push_back({{"length", t.states.size()}, {"cells", cells}, {"actions", actions}});
+  }
+  r["demonstrations"] = demos;
+  r["selected_demonstration"] = ws.selected_demo() + 1;
+  Json recording = Json::array();
+  for (const gw::Cell& c : ws.recorder().Cells()) recording.push_back(CellJson(c));
+  r["recording"] = recording;
+  r["message"] = ws.message().text;
+  r["last_error"] = app.last_error();
+  Json timing;
+  timing["startup_ms"] = app.stats().startup_ms;
+  std::vector<double> ms = app.stats().frame_ms;
+  if (!ms.empty()) ms.erase(ms.begin());  // frame 1 compiles shaders; startup_ms covers it
+  double median, p99, max;
+  Percentiles(ms, &median, &p99, &max);
+  timing["frame_ms_median"] = median;
+  timing["frame_ms_p99"] = p99;
+  timing["frame_ms_max"] = max;
+  Json benches = Json::array();
+  for (const Bench& b : benches_)
+  {
+    Json jb{{"frames", b.frames}, {"variant", b.variant}, {"median_ms", b.median_ms}, {"p99_ms", b.p99_ms}, {"max_ms", b.max_ms},
+            {"mean_ms", b.mean_ms}, {"ui_median_ms", b.ui_median_ms}, {"render_median_ms", b.render_median_ms}};
+    if (b.variant == "learn") jb["learner"] = {{"id", b.learner}, {"iterations_during_bench", b.iterations}, {"state_after", b.learner_state}};
+    benches.push_back(jb);
+  }
+  timing["bench"] = benches;
+  r["timing"] = timing;
+  if (list_commands_) r["commands"] = commands_.HelpJson();  // `commands`
+  r["learner"] = LearnerReport(ws);
+  return r;
+}
+
+}  // namespace apprentice::gui
