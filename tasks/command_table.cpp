@@ -222,7 +222,10 @@ Result<ArgValue> CommandArgs::Parse(const ArgSpec& arg, const std::string& word)
 
 std::string CommandSpec::Usage() const {
   std::string u = name;
-  for (const ArgSpec& a : args) u += " " + a.Usage();
+  for (const ArgSpec& a : args) {
+    u += ' ';  // (one append each: GCC 12 warns falsely about `u += " " + …`)
+    u += a.Usage();
+  }
   return u;
 }
 
