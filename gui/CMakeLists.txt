@@ -27,6 +27,8 @@ add_library(apprentice_gui STATIC
   image_io.cpp
   plan_worker.cpp
   script.cpp
+  script_commands.cpp
+  script_report.cpp
   task_views.cpp
   workbench_main.cpp
   platform/egl_platform.cpp

@@ -6,8 +6,9 @@
 # apprentice_add_task(); registry.cpp has one line per task. Adding a task: one add_subdirectory
 # line here and one line in registry.cpp (docs/architecture.md, "Adding a task").
 
-# what every task builds on: the Task interface's helpers (ParseNumber, AssetPath)
-add_library(apprentice_task_api STATIC task.cpp)
+# what every task builds on: the Task interface's helpers (AssetPath) and the command table
+# (command_table.h: ParseNumber, typed arguments, help)
+add_library(apprentice_task_api STATIC task.cpp command_table.cpp)
 target_compile_definitions(apprentice_task_api PRIVATE APPRENTICE_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
 target_link_libraries(apprentice_task_api PUBLIC apprentice_learners)
 

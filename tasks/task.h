@@ -27,20 +27,11 @@
 #include "engine/learners/registry.h"
 #include "engine/learners/run.h"
 #include "engine/result.h"
+#include "tasks/command_table.h"  // ParseNumber, the typed arguments of script commands
 
 namespace apprentice::tasks {
 
 using engine::KeyInput;
-
-/// How a script's file arguments resolve: inputs against the script's folder, outputs into its
-/// output folder.
-struct CommandPaths {
-  std::function<std::string(const std::string&)> input;
-  std::function<std::string(const std::string&)> output;
-};
-
-/// A script's number: the whole word, finite ("expected a number, got \"x\"" otherwise).
-Result<double> ParseNumber(const std::string& word);
 
 /// A file of the shipped assets/ folder: under $APPRENTICE_ASSETS when set, else under the source
 /// tree's assets/ the program was built from ("parking_lot/training.json").
