@@ -1,21 +1,18 @@
 #pragma once
 // Re-plans with value iteration off the UI thread whenever the what-if weights or the world
-// change (STYLE.md §4 in miniature): requests in, immutable snapshots out. A newer request
-// cancels the one being solved. The UI never waits on it, except `WaitFor` in scripts and tests.
+// change, on an engine::LatestWorker (engine/worker.h): requests in, immutable snapshots out. A
+// newer request cancels the one being solved. The UI never waits on it, except `WaitFor` in
+// scripts and tests.
 
 #include <Eigen/Core>
 #include <chrono>
-#include <condition_variable>
 #include <cstdint>
 #include <memory>
-#include <mutex>
-#include <optional>
-#include <stop_token>
 #include <string>
-#include <thread>
 
 #include "engine/mdp.h"
 #include "engine/policy.h"
+#include "engine/worker.h"
 
 namespace apprentice::gui {
 
@@ -32,41 +29,25 @@ struct PlanSnapshot {
   std::string status;            ///< "ok", or what went wrong
 };
 
-/// One worker thread. Request/Latest/WaitFor may be called from any thread; the destructor
-/// cancels the current solve and joins (it returns within one value-iteration sweep).
+/// The gridworld's what-if planning on an engine::LatestWorker (one thread, the newest request
+/// wins). Request/Latest/WaitFor may be called from any thread; the destructor cancels the current
+/// solve and joins (it returns within one value-iteration sweep).
 class PlanWorker {
  public:
-  PlanWorker();
-  ~PlanWorker();
-  PlanWorker(const PlanWorker&) = delete;
-  PlanWorker& operator=(const PlanWorker&) = delete;
-
   /// Asks for a plan of `mdp` under `weights` (which must have mdp->num_features() entries);
   /// supersedes and cancels any earlier request. Returns the request id.
   uint64_t Request(std::shared_ptr<const engine::TabularMdp> mdp, Eigen::VectorXd weights);
   /// The newest published plan (null before the first one).
-  std::shared_ptr<const PlanSnapshot> Latest() const;
+  std::shared_ptr<const PlanSnapshot> Latest() const { return worker_.Latest(); }
   /// Blocks until the plan for request `id` (or a newer one) is published, or the timeout passes.
-  bool WaitFor(uint64_t id, std::chrono::milliseconds timeout) const;
+  bool WaitFor(uint64_t id, std::chrono::milliseconds timeout) const {
+    return worker_.WaitFor(id, timeout) && worker_.LatestId() >= id;
+  }
   /// True while a request is waiting or being solved.
-  bool Busy() const;
+  bool Busy() const { return worker_.Busy(); }
 
  private:
-  struct Job {
-    uint64_t id = 0;
-    std::shared_ptr<const engine::TabularMdp> mdp;
-    Eigen::VectorXd weights;
-  };
-  void Loop(std::stop_token stop);
-
-  mutable std::mutex mutex_;  // guards everything below except thread_
-  mutable std::condition_variable_any changed_;
-  std::optional<Job> pending_;
-  std::stop_source running_;  // cancels the solve in progress
-  bool solving_ = false;
-  uint64_t next_id_ = 1;
-  std::shared_ptr<const PlanSnapshot> latest_;
-  std::jthread thread_;  // last: started after the members above exist
+  engine::LatestWorker<PlanSnapshot> worker_;
 };
 
 }  // namespace apprentice::gui

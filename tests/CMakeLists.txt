@@ -47,8 +47,8 @@ target_include_directories(learner_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_sources(learner_tests PRIVATE engine/learners/metrics_test.cpp engine/learners/results_io_csv_test.cpp)
 gtest_discover_tests(learner_tests DISCOVERY_TIMEOUT 60)
 
-# the learner thread (also built and run under ThreadSanitizer by ./build.sh test)
-add_executable(runner_tests engine/learners/learner_runner_test.cpp)
+# the learner thread and the background worker (also built and run under ThreadSanitizer by ./build.sh test)
+add_executable(runner_tests engine/learners/learner_runner_test.cpp engine/worker_test.cpp)  # + the background worker
 target_link_libraries(runner_tests PRIVATE apprentice_learners apprentice_gridworld GTest::gtest_main)
 gtest_discover_tests(runner_tests DISCOVERY_TIMEOUT 60)
 

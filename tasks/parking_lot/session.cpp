@@ -85,9 +85,7 @@ ParkingTask::ParkingTask() {
   if (Status s = OpenPreset("training"); !s) Say(s.error().message, true);
 }
 
-ParkingTask::~ParkingTask() {
-  if (plan_future_.valid()) plan_future_.wait();  // the planning thread refers to nothing of ours, but finish it
-}
+ParkingTask::~ParkingTask() = default;  // the plan worker joins (its job refers to nothing of ours)
 
 std::vector<TaskPreset> ParkingTask::Presets() const {
   return {{"training", "Training lot"},         {"training-2", "Training lot 2"},

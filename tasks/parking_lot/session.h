@@ -7,13 +7,13 @@
 // tasks/parking_lot/views/parking_views.cpp and read this class. UI thread only, except where noted.
 
 #include <Eigen/Core>
-#include <future>
 #include <memory>
 #include <mutex>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "engine/worker.h"
 #include "tasks/document.h"
 #include "tasks/task.h"
 #include "tasks/parking_lot/car.h"
@@ -246,7 +246,7 @@ class ParkingTask final : public Task {
   bool HasLearnedCost() const { return last_run_ != nullptr && ClosestBehaviour(last_run_->Snapshot(), last_run_->mu_demo) != nullptr; }
   /// Starts planning the current lot under the last learned cost on a background thread.
   Status PlanLearned();
-  bool planning() const { return plan_future_.valid(); }
+  bool planning() const { return plan_worker_.Busy(); }
   /// Waits for the background plan (scripts and tests only).
   Status WaitPlan(double seconds);
   const std::optional<LearnedPlan>& learned_plan() const { return learned_plan_; }
@@ -321,8 +321,10 @@ class ParkingTask final : public Task {
   std::shared_ptr<const pk::LotPlanner> lot_planner_;
 
   std::shared_ptr<ParkingRunData> last_run_;
-  std::future<LearnedPlan> plan_future_;
+  uint64_t plan_request_ = 0;    // the last PlanLearned request (0: none)
+  uint64_t polled_request_ = 0;  // the result PollPlan last took
   std::optional<LearnedPlan> learned_plan_;
+  engine::LatestWorker<LearnedPlan> plan_worker_;  // last: joined first
 };
 
 }  // namespace apprentice::tasks::parking

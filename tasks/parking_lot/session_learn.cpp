@@ -84,7 +84,7 @@ Result<learners::BuiltRun> ParkingTask::BuildRun(const learners::LearnerInfo& in
 // ---- the learned cost in this lot ----
 
 Status ParkingTask::PlanLearned() {
-  if (plan_future_.valid()) return Error{"already planning: wait for it"};
+  if (plan_worker_.Busy()) return Error{"already planning: wait for it"};
   if (!last_run_) return Error{"nothing learned yet: learn in a lot with demonstrations first (Learn tab)"};
   ParkingBehaviourPtr best = ClosestBehaviour(last_run_->Snapshot(), last_run_->mu_demo);
   if (!best) return Error{"the learning run has not planned anything yet: let it run an iteration"};
@@ -99,22 +99,24 @@ Status ParkingTask::PlanLearned() {
     if (d.style != job.style) job.style = "mixed";
   const pk::Lot lot = doc_.lot;
   // a fresh LotPlanner on the worker thread: LotPlanner is not thread safe and a learning run may
-  // still be planning with the cached one
-  plan_future_ = std::async(std::launch::async, [lot, job]() mutable {
+  // still be planning with the cached one. Hybrid A* has no cancellation point: a plan runs to its
+  // end (0.07–0.2 s on the shipped lots), and Busy() refuses a second one meanwhile.
+  plan_request_ = plan_worker_.Request([lot, job](uint64_t, std::stop_token) mutable -> std::shared_ptr<const LearnedPlan> {
     const auto t0 = std::chrono::steady_clock::now();
     pk::LotPlanner planner(lot);
     pk::ParkingLotPlanner lp(planner, ParkingLearnOptions());  // the experiment's test_planner is the same
     job.result = lp.PlanAll(job.cost);
     job.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    return job;
+    return std::make_shared<const LearnedPlan>(std::move(job));
   });
   Say("planning " + doc_.lot.name + " with the learned weights…");
   return Status::Ok();
 }
 
 void ParkingTask::PollPlan() {
-  if (!plan_future_.valid() || plan_future_.wait_for(std::chrono::seconds(0)) != std::future_status::ready) return;
-  learned_plan_ = plan_future_.get();
+  if (plan_worker_.LatestId() == polled_request_) return;
+  polled_request_ = plan_worker_.LatestId();
+  learned_plan_ = *plan_worker_.Latest();
   if (learned_plan_->result)
     Say("planned " + learned_plan_->lot_name + " with the learned weights");  // the time is in the report
   else
@@ -122,8 +124,8 @@ void ParkingTask::PollPlan() {
 }
 
 Status ParkingTask::WaitPlan(double seconds) {
-  if (!plan_future_.valid()) return learned_plan_ ? Status::Ok() : Error{"no plan was started (parking plan-learned)"};
-  if (plan_future_.wait_for(std::chrono::duration<double>(seconds)) != std::future_status::ready)
+  if (plan_request_ == 0) return Error{"no plan was started (parking plan-learned)"};
+  if (!plan_worker_.WaitFor(plan_request_, std::chrono::duration<double>(seconds)))
     return Error{"the plan did not finish within " + Fixed(seconds, 0) + " s"};
   PollPlan();
   if (!learned_plan_->result) return learned_plan_->result.error();

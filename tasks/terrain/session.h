@@ -15,6 +15,7 @@
 #include <utility>
 #include <vector>
 
+#include "engine/worker.h"
 #include "tasks/task.h"
 #include "tasks/terrain/demonstration.h"
 #include "tasks/terrain/hal.h"
@@ -191,10 +192,16 @@ class TerrainTask final : public Task {
   /// The model of the open map (features, body grid), built once per map version (~20 ms).
   std::shared_ptr<const tasks::terrain::TerrainModel> Model();
   /// Crosses the open map with the learned weights (`learned` true) or the flat ones, from the
-  /// clicked start/goal or else EvaluationPairs(map)[pair]; starts the stepping animation.
+  /// clicked start/goal or else EvaluationPairs(map)[pair], on the background worker: a bad request
+  /// fails at once; the crossing (and its stepping animation) arrives in a later Tick.
   Status Cross(bool learned, int pair = 2);
-  /// Every EvaluationPairs crossing with the learned and the flat weights (the comparison table).
+  /// Every EvaluationPairs crossing with the learned and the flat weights (the comparison table),
+  /// on the background worker likewise.
   Status CompareCrossings();
+  /// True while a crossing or the comparison is being computed.
+  bool crossing_busy() const { return cross_worker_.Busy() || compare_worker_.Busy(); }
+  /// Waits for the requested crossing and comparison and takes them (scripts and tests only).
+  Status WaitCrossings(double seconds);
   const std::optional<TerrainCrossing>& crossing() const { return crossing_; }
   /// The crossing before the last one when it used other weights on the same map (drawn in orange
   /// beside it: learned against flat at a glance).
@@ -278,6 +285,8 @@ class TerrainTask final : public Task {
   std::vector<CrossingSummary> comparison_;
   uint64_t comparison_version_ = 0;
   std::optional<tasks::terrain::Point> cross_start_, cross_goal_;
+  void PollCrossings();  // takes what the workers published
+  uint64_t cross_request_ = 0, cross_taken_ = 0, compare_request_ = 0, compare_taken_ = 0;
 
   // caches of what Draw shows
   engine::DrawList field_cache_;
@@ -295,6 +304,12 @@ class TerrainTask final : public Task {
 
   std::vector<Message> messages_;
   Message last_message_;
+  struct Comparison {
+    std::vector<CrossingSummary> rows;
+    uint64_t map_version = 0;
+  };
+  engine::LatestWorker<TerrainCrossing> cross_worker_;  // last: joined first
+  engine::LatestWorker<Comparison> compare_worker_;
 };
 
 }  // namespace apprentice::tasks::terrain

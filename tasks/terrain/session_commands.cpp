@@ -113,7 +113,9 @@ Status TerrainTask::CommandImpl(const std::vector<std::string>& w, const Command
     double pair = 2;
     if (w.size() > 3)
       if (Status s = number(3, &pair); !s) return s;
-    return Cross(w[2] == "learned", static_cast<int>(pair));
+    // a script's crossing is there when the command returns (docs/workbench-terrain.md)
+    if (Status s = Cross(w[2] == "learned", static_cast<int>(pair)); !s) return s;
+    return WaitCrossings(120);
   }
   if (c == "cross-ends") {
     double v[4];
@@ -129,7 +131,10 @@ Status TerrainTask::CommandImpl(const std::vector<std::string>& w, const Command
     FinishCrossingAnimation();
     return Status::Ok();
   }
-  if (c == "compare") return CompareCrossings();
+  if (c == "compare") {
+    if (Status s = CompareCrossings(); !s) return s;
+    return WaitCrossings(300);
+  }
   if (c == "import") {
     if (w.size() < 3) return Error{"terrain import FILE.png"};
     return Open(paths.input(w[2]));

@@ -243,6 +243,7 @@ void TerrainTask::Keys(const KeyInput& input, double) {
 }
 
 void TerrainTask::Tick(double dt) {
+  PollCrossings();
   if (!crossing_ || !crossing_->playing) return;
   // the robot walks about eight footsteps a second
   const double n = static_cast<double>(crossing_->execution.steps.size());

@@ -98,13 +98,40 @@ Status TerrainTask::Cross(bool learned, int pair) {
   c.weights_name = name;
   c.weights = w;
   c.start = start, c.goal = goal;
-  c.execution = tr::Execute(*Model(), q_, w, start, goal);
   c.map_version = map_version_;
-  c.playing = !c.execution.steps.empty();
-  if (CrossingCurrent() && crossing_->weights_name != c.weights_name) previous_ = std::move(crossing_);
-  else if (!(previous_ && previous_->map_version == map_version_ && previous_->weights_name != c.weights_name)) previous_.reset();
-  crossing_ = std::move(c);
-  Say(std::string("crossing with the ") + name + " weights: " + CrossingResult(), !crossing_->execution.success);
+  // the plan and the footsteps on the worker (a crossing takes tens of milliseconds); the model and
+  // the parameters are immutable values it shares
+  cross_request_ = cross_worker_.Request([c, model = Model(), q = q_](uint64_t, std::stop_token) mutable {
+    c.execution = tr::Execute(*model, q, c.weights, c.start, c.goal);
+    c.playing = !c.execution.steps.empty();
+    return std::make_shared<const TerrainCrossing>(std::move(c));
+  });
+  Say("crossing with the " + name + " weights…");
+  return Status::Ok();
+}
+
+void TerrainTask::PollCrossings() {
+  if (cross_worker_.LatestId() != cross_taken_) {
+    cross_taken_ = cross_worker_.LatestId();
+    TerrainCrossing c = *cross_worker_.Latest();
+    if (CrossingCurrent() && crossing_->weights_name != c.weights_name) previous_ = std::move(crossing_);
+    else if (!(previous_ && previous_->map_version == map_version_ && previous_->weights_name != c.weights_name)) previous_.reset();
+    crossing_ = std::move(c);
+    Say("crossing with the " + crossing_->weights_name + " weights: " + CrossingResult(), !crossing_->execution.success);
+  }
+  if (compare_worker_.LatestId() != compare_taken_) {
+    compare_taken_ = compare_worker_.LatestId();
+    comparison_ = compare_worker_.Latest()->rows;
+    comparison_version_ = compare_worker_.Latest()->map_version;
+  }
+}
+
+Status TerrainTask::WaitCrossings(double seconds) {
+  const auto timeout = std::chrono::duration<double>(seconds);
+  if ((cross_request_ && !cross_worker_.WaitFor(cross_request_, timeout)) ||
+      (compare_request_ && !compare_worker_.WaitFor(compare_request_, timeout)))
+    return Error{"the crossing did not finish within " + Fixed(seconds, 0) + " s"};
+  PollCrossings();
   return Status::Ok();
 }
 
@@ -115,20 +142,23 @@ Status TerrainTask::CompareCrossings() {
   const LearnedBox::Value v = learned_->Get();
   if (learned.size() == tr::kNumWeights) sets.push_back({"learned (" + v.learner + ")", learned});
   sets.push_back({"flat", tr::FlatWeights()});
-  auto model = Model();
-  comparison_.clear();
-  for (const auto& [n, w] : sets) {
-    CrossingSummary row{n};
-    for (const auto& [s, g] : tr::EvaluationPairs(map_)) {
-      const tr::Execution e = tr::Execute(*model, q_, w, s, g);
-      ++row.crossings;
-      row.successes += e.success;
-      row.bad_footholds += e.bad_footholds;
-      row.falls += e.fell;
+  compare_request_ = compare_worker_.Request([sets, pairs = tr::EvaluationPairs(map_), model = Model(), q = q_,
+                                               version = map_version_](uint64_t, std::stop_token) {
+    auto out = std::make_shared<Comparison>();
+    out->map_version = version;
+    for (const auto& [n, w] : sets) {
+      CrossingSummary row{n};
+      for (const auto& [s, g] : pairs) {
+        const tr::Execution e = tr::Execute(*model, q, w, s, g);
+        ++row.crossings;
+        row.successes += e.success;
+        row.bad_footholds += e.bad_footholds;
+        row.falls += e.fell;
+      }
+      out->rows.push_back(row);
     }
-    comparison_.push_back(row);
-  }
-  comparison_version_ = map_version_;
+    return std::shared_ptr<const Comparison>(std::move(out));
+  });
   return Status::Ok();
 }
 

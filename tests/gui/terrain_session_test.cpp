@@ -294,18 +294,21 @@ TEST(TerrainSession, LearnedWeightsCrossATestTerrainTheFlatWeightsFailOn) {
   }  // the run is gone; the session keeps its weights
   ASSERT_TRUE(s.OpenPreset("test-rocks"));
   ASSERT_TRUE(s.Cross(true, 2));
+  ASSERT_TRUE(s.WaitCrossings(60));
   ASSERT_TRUE(s.crossing());
   EXPECT_TRUE(s.crossing()->execution.success) << s.CrossingResult();
   EXPECT_TRUE(s.crossing()->playing);
   for (int k = 0; k < 5; ++k) s.Tick(0.05);
   EXPECT_NEAR(s.crossing()->position, 2.0, 1e-9);  // eight steps a second
   ASSERT_TRUE(s.Cross(false, 2));
+  ASSERT_TRUE(s.WaitCrossings(60));
   EXPECT_FALSE(s.crossing()->execution.success) << s.CrossingResult();
   EXPECT_GT(s.crossing()->execution.bad_footholds, 2);
   ASSERT_TRUE(s.previous_crossing());  // the learned crossing stays beside the flat one
   EXPECT_TRUE(s.previous_crossing()->execution.success);
   EXPECT_NE(s.PreviousResult().find("crossed"), std::string::npos) << s.PreviousResult();
   ASSERT_TRUE(s.CompareCrossings());
+  ASSERT_TRUE(s.WaitCrossings(120));
   ASSERT_EQ(s.comparison().size(), 2u);
   EXPECT_EQ(s.comparison()[0].successes, 5) << s.comparison()[0].weights_name;
   EXPECT_EQ(s.comparison()[1].successes, 0);
@@ -325,6 +328,7 @@ TEST(TerrainSession, TheCrossToolTakesAClickedStartAndGoal) {
   s.PointerUpMetres({4.7, 4.0});
   ASSERT_TRUE(s.cross_start() && s.cross_goal());
   ASSERT_TRUE(s.Cross(false));
+  ASSERT_TRUE(s.WaitCrossings(60));
   EXPECT_NEAR(s.crossing()->start.x, 0.4, 1e-9);
   EXPECT_NEAR(s.crossing()->goal.y, 4.0, 1e-9);
   ASSERT_TRUE(s.crossing()->execution.planned);
