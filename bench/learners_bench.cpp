@@ -2,8 +2,8 @@
 //
 //   build-learners/bench/learners_bench --benchmark_repetitions=3 --benchmark_report_aggregates_only=true
 //
-// BM_RefIrlPy runs /usr/bin/python3 ../shared/bench/ref_irl.py in the same process run (path from
-// APPRENTICE_REF_IRL, default ../shared/bench/ref_irl.py beside the checkout) and reports its median iteration time.
+// BM_RefIrlPy runs /usr/bin/python3 bench/ref_irl.py in the same process run (path from
+// APPRENTICE_REF_IRL, default bench/ref_irl.py in the checkout) and reports its median iteration time.
 
 #include <benchmark/benchmark.h>
 
@@ -252,7 +252,7 @@ BENCHMARK(BM_MaxEntIteration128_Warm)->Unit(benchmark::kMillisecond)->Iterations
 
 void BM_RefIrlPy_MaxEntIteration128(benchmark::State& state) {
   const char* env = std::getenv("APPRENTICE_REF_IRL");
-  const std::string script = env ? env : APPRENTICE_SOURCE_DIR "/../shared/bench/ref_irl.py";
+  const std::string script = env ? env : APPRENTICE_SOURCE_DIR "/bench/ref_irl.py";
   const std::string cmd = "/usr/bin/python3 " + script +
                           " --algo maxent --n 128 --gamma 0.99 --iters 1 --trajs 50 --horizon 256 2>/dev/null";
   for (auto _ : state) {

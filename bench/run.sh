@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Runs Apprentice's solver benchmarks and the Python baseline (../shared/bench/ref_irl.py,
+# Runs Apprentice's solver benchmarks and the Python baseline (bench/ref_irl.py,
 # numpy + scipy.sparse) on the same worlds in the same run, and prints medians and ratios.
 #   bench/run.sh [--quick]     (--quick: sizes up to 128 only)
 # Needs: build/bench/apprentice_bench (./build.sh bench builds it) and, for the baseline,
@@ -15,7 +15,7 @@ echo "apprentice_bench ($filter), 3 repetitions, medians" >&2
 build/bench/apprentice_bench --benchmark_filter="$filter" --benchmark_repetitions=3 \
   --benchmark_report_aggregates_only=true --benchmark_format=json >"$out/solvers.json"
 
-ref=../shared/bench/ref_irl.py
+ref=bench/ref_irl.py
 : >"$out/ref.jsonl"
 if [ -f "$ref" ] && /usr/bin/python3 -c 'import numpy, scipy' 2>/dev/null; then
   for n in $sizes; do

@@ -1,4 +1,4 @@
-// Solver benchmarks on the ../shared/bench/ref_irl.py world ("GW-slip"): N×N grid, 4 actions,
+// Solver benchmarks on the bench/ref_irl.py world ("GW-slip"): N×N grid, 4 actions,
 // slip 0.3 (intended move 0.775), off-grid moves stay, reward 1 at the far corner s = S−1,
 // γ = 0.99, Bellman residual 1e-6, values from zero. bench/run.sh runs the Python baseline on
 // the same worlds in the same run and prints the ratios.

@@ -20,7 +20,7 @@
 // discounted occupancy from the demonstrations' start distribution, and μ_D = (1−γ) × the
 // discounted empirical feature counts (scaled, like Abbeel & Ng). With `visitation_horizon` L > 0
 // the forward pass is instead Σ_{t<L} D_t (undiscounted, stationary π) against the first L states'
-// counts — the "GPIRL" form ../shared/bench/ref_irl.py uses.
+// counts — the "GPIRL" form bench/ref_irl.py uses.
 
 #include <Eigen/Core>
 #include <memory>

@@ -5,7 +5,7 @@
 // Cells (x, y) with x = 0..W−1 to the east and y = 0..H−1 to the north; state s = x + W·y.
 // Actions 0 east (+x), 1 north (+y), 2 west (−x), 3 south (−y), and 4 stay when there are five.
 // With probability `slip` the chosen action is replaced by one drawn uniformly from all actions
-// (so the intended move happens with probability 1 − slip + slip/A, as in ../shared/bench); a
+// (so the intended move happens with probability 1 − slip + slip/A, as in bench/ref_irl.py); a
 // move off the grid leaves the agent where it is.
 
 #include <Eigen/Core>
