@@ -56,11 +56,12 @@ std::optional<Status> ParkingTask::Command(const std::vector<std::string>& w, co
     return Status::Ok();
   }
   if (c == "demo") {
-    Result<double> i = ParseNumber(arg(3));
-    if ((arg(2) != "select" && arg(2) != "delete") || !i) return usage("demo select|delete N (from 1)");
-    const int k = static_cast<int>(*i) - 1;
-    if (k < 0 || k >= static_cast<int>(doc_.demos.size()))
+    if ((arg(2) != "select" && arg(2) != "delete") || !ParseNumber(arg(3))) return usage("demo select|delete N (from 1)");
+    // range-checked before the cast (1e300 is an error, not undefined behaviour)
+    Result<ArgValue> i = ParseArg(ArgSpec::Int("N", 1, std::max(1, static_cast<int>(doc_.demos.size()))), arg(3));
+    if (!i || doc_.demos.empty())
       return Status(Error{"no demonstration " + arg(3) + " (1.." + std::to_string(doc_.demos.size()) + ")"});
+    const int k = i->integer - 1;
     if (arg(2) == "select") return SelectDemo(k), Status::Ok();
     return DeleteDemo(k);
   }
@@ -73,13 +74,13 @@ std::optional<Status> ParkingTask::Command(const std::vector<std::string>& w, co
       if (arg(2) != name) continue;
       int idx = 0;
       if (kind != Selection::Kind::kStart && kind != Selection::Kind::kNone) {
-        Result<double> i = ParseNumber(arg(3));
-        if (!i) return usage("select obstacle|goal|lane N (from 1) | select start|none");
-        idx = static_cast<int>(*i) - 1;
+        if (!ParseNumber(arg(3))) return usage("select obstacle|goal|lane N (from 1) | select start|none");
         const int n = static_cast<int>(kind == Selection::Kind::kObstacle ? doc_.lot.obstacles.size()
                                        : kind == Selection::Kind::kGoal   ? doc_.lot.goals.size()
                                                                           : doc_.lot.lanes.size());
-        if (idx < 0 || idx >= n) return Status(Error{"no " + arg(2) + " " + arg(3) + " (1.." + std::to_string(n) + ")"});
+        Result<ArgValue> i = ParseArg(ArgSpec::Int("N", 1, std::max(1, n)), arg(3));
+        if (!i || n == 0) return Status(Error{"no " + arg(2) + " " + arg(3) + " (1.." + std::to_string(n) + ")"});
+        idx = i->integer - 1;
       }
       selection_ = {kind, kind == Selection::Kind::kNone ? -1 : idx};
       return Status::Ok();

@@ -82,7 +82,10 @@ Status TerrainTask::CommandImpl(const std::vector<std::string>& w, const Command
     double x, y;
     if (Status s = number(2, &x); !s) return s;
     if (Status s = number(3, &y); !s) return s;
-    return c == "label" ? LabelAt({x, y}) : LabelCell({static_cast<int>(x), static_cast<int>(y)});
+    if (c == "label") return LabelAt({x, y});
+    // cells are range-checked before the cast (1e300 is an error, not undefined behaviour)
+    if (!(std::abs(x) < 1e6 && std::abs(y) < 1e6)) return Error{"label-cell: no cell (" + w[2] + ", " + w[3] + ")"};
+    return LabelCell({static_cast<int>(x), static_cast<int>(y)});
   }
   if (c == "label-nominal") {  // labels the current step's nominal cell (scripts and demos)
     if (!labeling_ || labeling_->Finished()) return Error{"not labelling, or every step is done"};
@@ -114,6 +117,7 @@ Status TerrainTask::CommandImpl(const std::vector<std::string>& w, const Command
     if (w.size() > 3)
       if (Status s = number(3, &pair); !s) return s;
     // a script's crossing is there when the command returns (docs/workbench-terrain.md)
+    if (!(pair >= 0 && pair < 1e6)) return Error{"start/goal pair " + w[3] + " does not exist"};
     if (Status s = Cross(w[2] == "learned", static_cast<int>(pair)); !s) return s;
     return WaitCrossings(120);
   }
