@@ -65,14 +65,13 @@ target_link_libraries(apprentice_learners PUBLIC apprentice_engine)
 # tasks/: the Task interface, one folder per task (each with its own CMakeLists.txt), the registry
 add_subdirectory(tasks)
 
-# the one executable: batch subcommands always; the workbench when APPRENTICE_GUI is on
+# the one executable: batch subcommands always (the general ones in cli/, each task's from its
+# folder through tasks/registry.h); the workbench when APPRENTICE_GUI is on
 add_library(apprentice_cli STATIC
-  cli/args.cpp
   cli/commands.cpp
   cli/learn_commands.cpp
+  cli/task_commands.cpp
   cli/png_plot.cpp
-  cli/parking_commands.cpp
-  cli/terrain_commands.cpp
 )
 target_link_libraries(apprentice_cli PUBLIC apprentice_tasks)
 add_executable(apprentice cli/main.cpp)

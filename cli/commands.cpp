@@ -7,23 +7,26 @@
 #include <filesystem>
 #include <functional>
 #include <map>
+#include <set>
 #include <sstream>
 
-#include "cli/args.h"
-#include "cli/command.h"
 #include "cli/learn_commands.h"
-#include "cli/parking_commands.h"
-#include "cli/terrain_commands.h"
+#include "cli/task_commands.h"
+#include "engine/assert.h"
 #include "engine/json_io.h"
 #include "engine/solvers.h"
 #include "engine/trajectory.h"
 #include "engine/visitation.h"
+#include "tasks/batch/args.h"
+#include "tasks/batch/command.h"
 #include "tasks/gridworld/gridworld.h"
+#include "tasks/registry.h"
 
 namespace apprentice::cli {
 namespace {
 
 using engine::Json;
+using namespace tasks::batch;
 namespace gw = tasks::gridworld;
 
 constexpr const char* kVersionText = "apprentice 0.1.0";
@@ -111,7 +114,7 @@ engine::ValueIterationResult SolveExpert(const engine::TabularMdp& mdp, const Ei
 }
 
 int Generate(const Args& a, std::ostream& out, std::ostream& err) {
-  if (a.Positional().size() != 1 || a.Positional()[0] != "gridworld")
+  if (a.Positional().size() != 1 || a.Positional()[0] != tasks::DefaultTask().id)
     throw CommandError{"generate needs a task: apprentice generate gridworld --preset ... --out FILE", 2};
   const std::string preset = a.Get("preset");
   gw::GridWorld world;
@@ -203,7 +206,7 @@ Json SolutionJson(const gw::GridWorld& world, const engine::TabularMdp& mdp,
   }
   return Json{{"format", "apprentice.solution"},
               {"version", 1},
-              {"task", "gridworld"},
+              {"task", tasks::DefaultTask().id},
               {"scenario", world.name},
               {"weights", VectorJson(weights)},
               {"feature_names", mdp.feature_names},
@@ -215,6 +218,8 @@ Json SolutionJson(const gw::GridWorld& world, const engine::TabularMdp& mdp,
 }
 
 int Solve(const Args& a, std::ostream& out, std::ostream& err) {
+  if (const tasks::TaskInfo& task = TaskArg(a); !ServedByScenarioCommands(task)) NoGenericCommand("solve", task);
+  RequireOption(a, "scenario", "S");
   const double tolerance = DoubleArg(a, "tolerance");
   if (!(tolerance > 0.0)) throw CommandError{"--tolerance must be > 0", 2};
   const std::string path = a.Get("scenario");
@@ -344,8 +349,10 @@ std::map<std::string, Command> FoundationCommands() {
       {"solve",
        {CommandSpec("apprentice solve --scenario S [--weights W] [--out FILE]",
                     "Value iteration under the true weights (or W), then the greedy policy's exact "
-                    "feature expectations. Prints a summary; --out writes values and policy.",
-                    {{"scenario", "S", "scenario file", "", true},
+                    "feature expectations. Prints a summary; --out writes values and policy. The "
+                    "default task's only: --task ID names the commands another task offers instead.",
+                    {{"task", "ID", "the task (" + tasks::TaskIds() + ")", tasks::DefaultTask().id},
+                     {"scenario", "S", "scenario file (required)"},
                      {"weights", "W", "weights file (format apprentice.weights); default: the "
                                       "scenario's true weights"},
                      {"tolerance", "T", "Bellman residual to stop at", "1e-8"},
@@ -368,12 +375,19 @@ std::map<std::string, Command> FoundationCommands() {
   };
 }
 
+// every command: the general ones, then each task's own (TaskInfo::commands); a task's command
+// may not shadow another command
 const std::map<std::string, Command>& Commands() {
   static const std::map<std::string, Command> commands = [] {
     std::map<std::string, Command> all = FoundationCommands();
     AddLearnCommands(all);
-    AddParkingCommands(all);
-    AddTerrainCommands(all);
+    for (const tasks::TaskInfo& task : tasks::Tasks()) {
+      if (!task.commands) continue;
+      for (TaskCommand& c : task.commands()) {
+        const bool added = all.emplace(c.name, std::move(c.command)).second;
+        APPRENTICE_ASSERT(added && "a task's batch command has the name of another command");
+      }
+    }
     return all;
   }();
   return commands;
@@ -383,9 +397,24 @@ std::string MainHelp() {
   std::ostringstream os;
   os << "usage: apprentice <command> [options]\n\n"
         "Apprentice: learning reward weights from demonstrations.\n\ncommands:\n";
+  std::set<std::string> of_tasks;
+  for (const tasks::TaskInfo& task : tasks::Tasks())
+    if (task.commands)
+      for (const TaskCommand& c : task.commands()) of_tasks.insert(c.name);
   for (const auto& [name, cmd] : Commands()) {
     (void)cmd;
-    os << "  " << name << "\n";
+    if (!of_tasks.count(name)) os << "  " << name << "\n";
+  }
+  os << "\nlearn, solve and evaluate take --task ID (" << tasks::TaskIds() << "; default "
+     << tasks::DefaultTask().id << ").\n";
+  for (const tasks::TaskInfo& task : tasks::Tasks()) {
+    if (!task.commands) continue;
+    os << "\n" << task.label << ", --task " << task.id << ":\n";
+    for (const TaskCommand& c : task.commands()) {
+      std::string left = "  " + c.name;
+      left.resize(std::max<size_t>(left.size() + 2, 22), ' ');
+      os << left << c.brief << "\n";
+    }
   }
   os << "\nRun 'apprentice <command> --help' for a command's options.\n";
   return os.str();

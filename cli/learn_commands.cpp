@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "cli/png_plot.h"
+#include "cli/task_commands.h"
 #include "engine/json_io.h"
 #include "engine/learners/abbeel_ng.h"
 #include "engine/learners/maxent.h"
@@ -22,11 +23,13 @@
 #include "engine/trajectory.h"
 #include "engine/visitation.h"
 #include "tasks/gridworld/gridworld.h"
+#include "tasks/registry.h"
 
 namespace apprentice::cli {
 namespace {
 
 using engine::Json;
+using namespace tasks::batch;
 namespace gw = tasks::gridworld;
 namespace ln = learners;
 
@@ -113,6 +116,15 @@ std::string ProgressLine(const std::string& algo, const ln::IterationRecord& r) 
 }
 
 int Learn(const Args& a, std::ostream& out, std::ostream& err) {
+  const tasks::TaskInfo& task = TaskArg(a);
+  if (!ServedByScenarioCommands(task)) return LearnTask(task, a, out, err);
+  if (a.Has("preset") || a.Has("world") || !a.Positional().empty())
+    throw CommandError{"--preset, --world and name=value parameters are for --task ID (" + tasks::DefaultTask().id +
+                           " learns from --scenario S --demos D with --iterations, --epsilon, ...)",
+                       2};
+  RequireOption(a, "scenario", "S");
+  RequireOption(a, "demos", "D");
+  RequireOption(a, "out", "R");
   const auto t0 = std::chrono::steady_clock::now();
   Session s;
   const std::string scenario_path = a.Get("scenario");
@@ -176,6 +188,9 @@ int Learn(const Args& a, std::ostream& out, std::ostream& err) {
 }
 
 int Evaluate(const Args& a, std::ostream& out, std::ostream& err) {
+  if (const tasks::TaskInfo& task = TaskArg(a); !ServedByScenarioCommands(task)) NoGenericCommand("evaluate", task);
+  RequireOption(a, "scenario", "S");
+  RequireOption(a, "result", "R");
   const std::string scenario_path = a.Get("scenario");
   const std::string result_path = a.Get("result");
   const gw::GridWorld world = Unwrap(gw::LoadScenario(scenario_path));
@@ -467,13 +482,23 @@ void AddLearnCommands(std::map<std::string, Command>& commands) {
   commands.emplace(
       "learn",
       Command{CommandSpec("apprentice learn --scenario S --demos D --algo A [--iterations K] "
-                          "[--epsilon E] [--seed N] [--require-terminal] --out R [--csv FILE]",
+                          "[--epsilon E] [--seed N] [--require-terminal] --out R [--csv FILE]\n"
+                          "       apprentice learn --task ID [--preset P | --world FILE] [--demos D] --algo A "
+                          "[name=value ...] [--out R] [--csv FILE]",
                           "Learns reward weights from demonstrations. One progress line per "
                           "iteration on stderr, a JSON summary on stdout, the full run in R. "
-                          "Feature expectations are scaled by (1 - gamma) (Abbeel & Ng's units).",
-                          {{"scenario", "S", "scenario file", "", true},
-                           {"demos", "D", "demonstrations file (recorded in S)", "", true},
-                           {"algo", "A", kAlgorithms, "", true},
+                          "Feature expectations are scaled by (1 - gamma) (Abbeel & Ng's units).\n\n"
+                          "With --task ID (another task than the default): the task's preset P (default: "
+                          "its first) or world FILE, its demonstrations D (else the preset's own), one of "
+                          "the learners the task offers, its parameters as name=value (iterations=5); "
+                          "prints the whole run (format apprentice.learning_result, with \"task\") on "
+                          "stdout, and writes it to R too when given.",
+                          {{"task", "ID", "the task (" + tasks::TaskIds() + ")", tasks::DefaultTask().id},
+                           {"scenario", "S", "scenario file (required without --task)"},
+                           {"demos", "D", "demonstrations file (recorded in S; required without --task)"},
+                           {"preset", "P", "--task: the task's preset to learn on"},
+                           {"world", "FILE", "--task: the task's world file to learn on"},
+                           {"algo", "A", std::string(kAlgorithms) + "; with --task: one the task offers", "", true},
                            {"iterations", "K", "iteration budget (planner calls)", "30"},
                            {"epsilon", "E", "Abbeel & Ng: stop at margin t <= E; MaxEnt: stop at "
                                             "gradient norm <= E", "0.001"},
@@ -482,7 +507,7 @@ void AddLearnCommands(std::map<std::string, Command>& commands) {
                            {"lambda", "L", "MMP: L2 regulariser (slack weight C = 1/L)", "0.01"},
                            {"require-terminal", "", "MaxEnt: count only paths that end in a terminal "
                                                     "state (Ziebart's goal-conditioned form)"},
-                           {"out", "R", "result file to write", "", true},
+                           {"out", "R", "result file to write (required without --task)"},
                            {"csv", "FILE", "also write the iteration records as CSV"}}),
               Learn});
   commands.emplace(
@@ -490,9 +515,11 @@ void AddLearnCommands(std::map<std::string, Command>& commands) {
       Command{CommandSpec("apprentice evaluate --scenario S --result R",
                           "Evaluates a learned (mixed) policy exactly: its feature-expectation "
                           "distance to the demonstrations and, when S has true weights, its true "
-                          "value against the expert's (all scaled by 1 - gamma).",
-                          {{"scenario", "S", "scenario file", "", true},
-                           {"result", "R", "result file written by apprentice learn", "", true}}),
+                          "value against the expert's (all scaled by 1 - gamma). The default task's "
+                          "only: --task ID names the commands another task offers instead.",
+                          {{"task", "ID", "the task (" + tasks::TaskIds() + ")", tasks::DefaultTask().id},
+                           {"scenario", "S", "scenario file (required)"},
+                           {"result", "R", "result file written by apprentice learn (required)"}}),
               Evaluate});
   commands.emplace(
       "reproduce",

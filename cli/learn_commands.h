@@ -4,11 +4,11 @@
 #include <map>
 #include <string>
 
-#include "cli/command.h"
+#include "tasks/batch/command.h"
 
 namespace apprentice::cli {
 
 /// Adds the learning subcommands to `commands`.
-void AddLearnCommands(std::map<std::string, Command>& commands);
+void AddLearnCommands(std::map<std::string, tasks::batch::Command>& commands);
 
 }  // namespace apprentice::cli

@@ -1,6 +1,8 @@
 #include "tasks/registry.h"
 
+#include "tasks/parking_lot/commands.h"
 #include "tasks/parking_lot/session.h"
+#include "tasks/terrain/commands.h"
 #include "tasks/terrain/session.h"
 
 namespace apprentice::tasks {
@@ -8,11 +10,13 @@ namespace apprentice::tasks {
 const std::vector<TaskInfo>& Tasks() {
   static const std::vector<TaskInfo> kTasks = {
       {"gridworld", "Gridworld (Abbeel & Ng navigation)", nullptr},
-      {"parking-lot", "Parking lot (driving styles)", &parking::MakeParkingTask},
-      {"terrain", "Terrain and quadruped (hierarchical)", &terrain::MakeTerrainTask},
+      {"parking-lot", "Parking lot (driving styles)", &parking::MakeParkingTask, &parking::BatchCommands},
+      {"terrain", "Terrain and quadruped (hierarchical)", &terrain::MakeTerrainTask, &terrain::BatchCommands},
   };
   return kTasks;
 }
+
+const TaskInfo& DefaultTask() { return Tasks().front(); }
 
 const TaskInfo* FindTask(const std::string& id) {
   for (const TaskInfo& t : Tasks())

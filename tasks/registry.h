@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "tasks/batch/command.h"
 #include "tasks/task.h"
 
 namespace apprentice::tasks {
@@ -18,10 +19,16 @@ struct TaskInfo {
   std::string label;  ///< the Task menu's entry
   /// A new task on its default preset; null for the gridworld (built into the workbench).
   std::unique_ptr<Task> (*make)() = nullptr;
+  /// The task's own batch subcommands (`apprentice parking-learn ...`; tasks/NAME/commands.h),
+  /// listed under the task by `apprentice --help`; null: none.
+  std::vector<batch::TaskCommand> (*commands)() = nullptr;
 };
 
 /// Every task, the gridworld first.
 const std::vector<TaskInfo>& Tasks();
+/// The task the CLI's scenario commands serve (generate, demonstrate, features, solve, and learn,
+/// evaluate without --task): the first entry, the gridworld.
+const TaskInfo& DefaultTask();
 /// The task `id`, or null.
 const TaskInfo* FindTask(const std::string& id);
 /// "gridworld, parking-lot, terrain" (for messages).

@@ -17,6 +17,7 @@ add_library(apprentice_parking_lot STATIC
   session_draw.cpp
   session_learn.cpp
   session_commands.cpp
+  commands.cpp
 )
 target_include_directories(apprentice_parking_lot SYSTEM PUBLIC ${OMPL_INCLUDE_DIRS})
 target_link_libraries(apprentice_parking_lot PUBLIC apprentice_task_api box2d::box2d ${APPRENTICE_OMPL_CORE_LIB})

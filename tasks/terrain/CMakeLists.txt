@@ -16,6 +16,7 @@ add_library(apprentice_terrain STATIC
   session_draw.cpp
   session_learn.cpp
   session_commands.cpp
+  commands.cpp
 )
 target_link_libraries(apprentice_terrain PUBLIC apprentice_task_api PRIVATE PNG::PNG)
 

@@ -1,15 +1,17 @@
-#include "cli/parking_commands.h"
+#include "tasks/parking_lot/commands.h"
 
 #include <cstdio>
 
 #include "engine/json_io.h"
 #include "tasks/parking_lot/learning.h"
 
-namespace apprentice::cli {
+namespace apprentice::tasks::parking {
 namespace {
 
+using namespace batch;  // Args, Command, CommandError, Unwrap, Check, IntArg, DoubleArg
+
 using engine::Json;
-namespace pk = tasks::parking;
+namespace pk = ::apprentice::tasks::parking;
 
 Json FeatureJson(const Eigen::VectorXd& v) {
   Json j = Json::object();
@@ -180,9 +182,12 @@ int CheckLot(const Args& args, std::ostream& out, std::ostream& /*err*/) {
 
 }  // namespace
 
-void AddParkingCommands(std::map<std::string, Command>& commands) {
-  commands.emplace(
-      "parking-record",
+std::vector<batch::TaskCommand> BatchCommands() {
+  using batch::Command;
+  using batch::CommandSpec;
+  std::vector<batch::TaskCommand> commands;
+  commands.push_back(batch::TaskCommand{
+      "parking-record", "record the three styles' demonstrations by planning and driving a lot",
       Command{CommandSpec("apprentice parking-record [--assets DIR] [--lot NAME] [--margin M] [--iterations N] "
                           "[--planner P] [--expansions N] [--steers N]",
                           "Plans each goal of DIR/NAME.json under the three styles' costs, drives "
@@ -195,9 +200,9 @@ void AddParkingCommands(std::map<std::string, Command>& commands) {
                            {"iterations", "N", "BIT* iterations per goal", "4000"},
                            {"planner", "P", "bitstar or hybrid-astar", "bitstar"},
                            {"expansions", "N", "hybrid-A* expansions per goal", "5000"}}),
-              Record});
-  commands.emplace(
-      "parking-check",
+              Record}});
+  commands.push_back(batch::TaskCommand{
+      "parking-check", "check a lot (and demonstrations) the way the planner and learners need them",
       Command{CommandSpec("apprentice parking-check --lot FILE [--demos FILE] [--planner P] [--iterations N] "
                           "[--expansions N]",
                           "Checks a parking lot (its boundary, obstacles, start and goals; every goal "
@@ -208,9 +213,9 @@ void AddParkingCommands(std::map<std::string, Command>& commands) {
                            {"planner", "P", "bitstar or hybrid-astar", "hybrid-astar"},
                            {"iterations", "N", "BIT* iterations per goal", "1500"},
                            {"expansions", "N", "hybrid-A* expansions per goal", "5000"}}),
-              CheckLot});
-  commands.emplace(
-      "parking-learn",
+              CheckLot}});
+  commands.push_back(batch::TaskCommand{
+      "parking-learn", "learn each style in the training lot, plan the test lots under it",
       Command{CommandSpec("apprentice parking-learn [--assets DIR] [--algo A] [--planner P] [--iterations N] "
                           "[--plan-iterations N] [--test-iterations N] [--expansions N]",
                           "Learns each style from its demonstrations (Abbeel & Ng projection on path "
@@ -224,7 +229,8 @@ void AddParkingCommands(std::map<std::string, Command>& commands) {
                            {"iterations", "N", "learner iterations", "20"},
                            {"plan-iterations", "N", "BIT* iterations per goal while learning", "1500"},
                            {"test-iterations", "N", "BIT* iterations per goal in the test lots", "4000"}}),
-              Learn});
+              Learn}});
+  return commands;
 }
 
-}  // namespace apprentice::cli
+}  // namespace apprentice::tasks::parking

@@ -1,4 +1,4 @@
-#include "cli/terrain_commands.h"
+#include "tasks/terrain/commands.h"
 
 #include <chrono>
 #include <cstdio>
@@ -8,11 +8,13 @@
 #include "tasks/terrain/hal.h"
 #include "tasks/terrain/presets.h"
 
-namespace apprentice::cli {
+namespace apprentice::tasks::terrain {
 namespace {
 
+using namespace batch;  // Args, Command, CommandError, Unwrap, Check, IntArg, DoubleArg
+
 using engine::Json;
-namespace tr = tasks::terrain;
+namespace tr = ::apprentice::tasks::terrain;
 
 Json WeightsJson(const Eigen::VectorXd& w) {
   Json j = Json::object();
@@ -131,16 +133,20 @@ int Convert(const Args& args, std::ostream& out, std::ostream& err) {
 
 }  // namespace
 
-void AddTerrainCommands(std::map<std::string, Command>& commands) {
-  commands.emplace("terrain-generate",
-                   Command{CommandSpec("apprentice terrain-generate [--out DIR]",
-                                       "Writes the terrain presets (training board, test terrains) and the "
-                                       "training board's demonstration (the hidden teacher's body path and 20 "
-                                       "footstep labels) into DIR, deterministically.",
-                                       {{"out", "DIR", "output folder", "assets/terrain"}}),
-                           Generate});
-  commands.emplace(
-      "terrain-learn",
+std::vector<batch::TaskCommand> BatchCommands() {
+  using batch::Command;
+  using batch::CommandSpec;
+  std::vector<batch::TaskCommand> commands;
+  commands.push_back(batch::TaskCommand{
+      "terrain-generate", "write the terrain presets and the training demonstration",
+      Command{CommandSpec("apprentice terrain-generate [--out DIR]",
+                          "Writes the terrain presets (training board, test terrains) and the "
+                          "training board's demonstration (the hidden teacher's body path and 20 "
+                          "footstep labels) into DIR, deterministically.",
+                          {{"out", "DIR", "output folder", "assets/terrain"}}),
+              Generate}});
+  commands.push_back(batch::TaskCommand{
+      "terrain-learn", "hierarchical apprenticeship learning on one terrain",
       Command{CommandSpec("apprentice terrain-learn [--assets DIR] [--terrain FILE] [--demo FILE] [--variant V] "
                           "[--iterations N] [--out FILE]",
                           "Hierarchical apprenticeship learning on a terrain from a body path and footstep "
@@ -151,23 +157,25 @@ void AddTerrainCommands(std::map<std::string, Command>& commands) {
                            {"variant", "V", "hierarchical, footsteps-only, body-only or flat", "hierarchical"},
                            {"iterations", "N", "subgradient iterations", "150"},
                            {"out", "FILE", "also save the weights file here"}}),
-              Learn});
-  commands.emplace(
-      "terrain-evaluate",
+              Learn}});
+  commands.push_back(batch::TaskCommand{
+      "terrain-evaluate", "learn the four variants and cross every test terrain with each",
       Command{CommandSpec("apprentice terrain-evaluate [--assets DIR] [--iterations N]",
                           "Learns the four variants (hierarchical, footsteps-only, body-only, flat) on the "
                           "training board and crosses every test terrain at five start/goal pairs with each; "
                           "prints JSON (with the markdown table) on stdout and the table on stderr.",
                           {{"assets", "DIR", "folder of the terrain presets", "assets/terrain"},
                            {"iterations", "N", "subgradient iterations per learned variant", "150"}}),
-              Evaluate});
-  commands.emplace("terrain-convert",
-                   Command{CommandSpec("apprentice terrain-convert --in FILE --out FILE",
-                                       "Converts a height map between terrain JSON and 16-bit grayscale PNG "
-                                       "(by extension); the PNG keeps the height range in a text chunk.",
-                                       {{"in", "FILE", "terrain .json or .png", "", true},
-                                        {"out", "FILE", "terrain .json or .png", "", true}}),
-                           Convert});
+              Evaluate}});
+  commands.push_back(batch::TaskCommand{
+      "terrain-convert", "convert a height map between terrain JSON and 16-bit PNG",
+      Command{CommandSpec("apprentice terrain-convert --in FILE --out FILE",
+                          "Converts a height map between terrain JSON and 16-bit grayscale PNG "
+                          "(by extension); the PNG keeps the height range in a text chunk.",
+                          {{"in", "FILE", "terrain .json or .png", "", true},
+                           {"out", "FILE", "terrain .json or .png", "", true}}),
+              Convert}});
+  return commands;
 }
 
-}  // namespace apprentice::cli
+}  // namespace apprentice::tasks::terrain

@@ -1,6 +1,12 @@
 #pragma once
-// A small declarative command-line parser: each subcommand declares its options, which give
+// A small declarative command-line parser: each batch subcommand declares its options, which give
 // both the parsing and the --help text.
+//
+// Why tasks/batch/: each task contributes its own batch commands (tasks/NAME/commands.cpp, listed
+// by tasks/registry.h), so their plumbing must sit at or below tasks/ and must not depend on cli/
+// (the executable, which depends on every task). engine/ is mathematics only and has no business
+// with command lines, so the lowest sensible layer is the task API itself (apprentice_task_api,
+// beside command_table.h, which does the same job for script commands). No GL, no ImGui.
 
 #include <map>
 #include <optional>
@@ -9,7 +15,7 @@
 
 #include "engine/result.h"
 
-namespace apprentice::cli {
+namespace apprentice::tasks::batch {
 
 struct OptionSpec {
   OptionSpec(std::string name_, std::string value_name_, std::string help_,
@@ -54,4 +60,4 @@ class CommandSpec {
   std::vector<OptionSpec> options_;
 };
 
-}  // namespace apprentice::cli
+}  // namespace apprentice::tasks::batch

@@ -1,16 +1,18 @@
 #pragma once
-// What a subcommand is, and the error plumbing every subcommand shares. Subcommands live in
-// files of their own (commands.cpp, learn_commands.cpp, ...) and are listed in commands.cpp.
+// What a batch subcommand is (`apprentice NAME [options]`), and the error plumbing every one
+// shares. The general commands live in cli/ (commands.cpp, learn_commands.cpp, ...); each task's
+// own commands live in its folder (tasks/NAME/commands.cpp) and reach the executable through the
+// registry (tasks/registry.h TaskInfo::commands). See args.h for why this sits in tasks/batch/.
 
 #include <functional>
 #include <ostream>
 #include <string>
 #include <utility>
 
-#include "cli/args.h"
 #include "engine/result.h"
+#include "tasks/batch/args.h"
 
-namespace apprentice::cli {
+namespace apprentice::tasks::batch {
 
 /// A failed step: printed as one line "apprentice <command>: error: <message>", exit `code`.
 struct CommandError {
@@ -46,4 +48,12 @@ struct Command {
   std::function<int(const Args&, std::ostream& out, std::ostream& err)> run;
 };
 
-}  // namespace apprentice::cli
+/// A batch command a task contributes (TaskInfo::commands): `apprentice NAME ...`, listed under
+/// its task in `apprentice --help`. Thread contract: a value.
+struct TaskCommand {
+  std::string name;   ///< "parking-learn" (unique across every command of the executable)
+  std::string brief;  ///< one line for `apprentice --help`
+  Command command;
+};
+
+}  // namespace apprentice::tasks::batch

@@ -1,11 +1,11 @@
-#include "cli/args.h"
+#include "tasks/batch/args.h"
 
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
 #include <sstream>
 
-namespace apprentice::cli {
+namespace apprentice::tasks::batch {
 
 std::string Args::Get(const std::string& name) const {
   if (auto it = values_.find(name); it != values_.end()) return it->second;
@@ -92,4 +92,4 @@ std::string CommandSpec::Help() const {
   return os.str();
 }
 
-}  // namespace apprentice::cli
+}  // namespace apprentice::tasks::batch
