@@ -10,7 +10,7 @@ set -euo pipefail
 cd "$(dirname "$0")"
 
 PACKAGES=(
-  build-essential cmake ninja-build pkg-config
+  build-essential cmake ninja-build pkg-config ccache
   libeigen3-dev nlohmann-json3-dev libgtest-dev libbenchmark-dev
   libimgui-dev libstb-dev libglfw3-dev libegl-dev libopengl-dev libgl-dev libgl1-mesa-dri libegl-mesa0
   libbox2d-dev libompl-dev libpng-dev
@@ -32,13 +32,18 @@ install_packages() {
   "${sudo[@]}" env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "${missing[@]}"
 }
 
+# ccache keeps compiled objects between builds and between clones: paths under this checkout are
+# hashed relative to it (CCACHE_BASEDIR), so a fresh clone of the same sources compiles in minutes
+export CCACHE_BASEDIR="$PWD"
+launcher() { command -v ccache >/dev/null 2>&1 && echo -DCMAKE_CXX_COMPILER_LAUNCHER=ccache || true; }
+
 # configure (once) and build a folder: build_dir NAME cmake-args...
 build_dir() {
   local dir=$1
   shift
   if [ ! -f "$dir/CMakeCache.txt" ]; then
     say "configuring $dir"
-    cmake -S . -B "$dir" -G Ninja "$@" >/dev/null
+    cmake -S . -B "$dir" -G Ninja $(launcher) "$@" >/dev/null
   fi
   say "building $dir"
   cmake --build "$dir" -- -j"$(nproc)"
@@ -78,7 +83,7 @@ case "$cmd" in
     ASAN_OPTIONS=detect_leaks=1:abort_on_error=0 UBSAN_OPTIONS=print_stacktrace=1 \
       ctest --test-dir build-asan --output-on-failure -j"$(nproc)"
     if [ ! -f build-tsan/CMakeCache.txt ]; then
-      cmake -S . -B build-tsan -G Ninja "${SANITIZER_FLAGS[@]}" -DAPPRENTICE_TSAN=ON \
+      cmake -S . -B build-tsan -G Ninja $(launcher) "${SANITIZER_FLAGS[@]}" -DAPPRENTICE_TSAN=ON \
         -DAPPRENTICE_GUI=OFF -DAPPRENTICE_BENCHMARKS=OFF >/dev/null
     fi
     say "building and running the learner-thread tests under ThreadSanitizer"
