@@ -40,6 +40,8 @@ add_library(apprentice_gui STATIC
   views/plot_math.cpp
   views/learner_view.cpp
   views/learning_plots.cpp
+  views/feature_space_plot.cpp
+  views/convergence_plot.cpp
   views/scene_view.cpp
   ${font_source}
 )
