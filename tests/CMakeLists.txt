@@ -17,6 +17,7 @@ add_executable(task_tests
   tasks/gridworld_test.cpp
   tasks/gridworld_files_test.cpp
   tasks/command_table_test.cpp
+  tasks/gridworld_environment_test.cpp
 )
 target_link_libraries(task_tests PRIVATE apprentice_gridworld apprentice_task_api GTest::gtest_main)
 target_compile_definitions(task_tests PRIVATE APPRENTICE_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")

@@ -4,6 +4,7 @@ add_library(apprentice_gridworld STATIC
   gridworld.cpp
   gridworld_draw.cpp
   gridworld_editor.cpp
+  environment.cpp
 )
 target_link_libraries(apprentice_gridworld PUBLIC apprentice_engine)
 apprentice_add_task(apprentice_gridworld)

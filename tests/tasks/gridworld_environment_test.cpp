@@ -1,0 +1,196 @@
+// The gridworld's imitation capabilities (tasks/gridworld/environment.h): the expert's rollout on
+// a hand-made world, seeded repeatability, clones, the keys, and the slip frequency of a
+// stochastic world against its MDP.
+
+#include "tasks/gridworld/environment.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <set>
+
+#include "engine/rng.h"
+
+namespace apprentice::tasks::gridworld {
+namespace {
+
+namespace im = imitation;
+
+// 5 × 3 cells, start (0, 0), terminal goal (4, 0), a wall of rocks at x = 2 for y = 0, 1:
+//   y=2  . . . . .
+//   y=1  . . R . .
+//   y=0  S . R . G
+// ground −1, rocks −10, goal +10, γ = 0.95. Through the rocks is 4 steps (−1, −10, −1, +10);
+// around them is up 2, east 4, down 2 = 8 steps (seven −1, then +10): discounted, the detour is
+// worth ≈ +0.96 against ≈ −2.83 through the rocks, so the optimal episode takes 8 steps.
+GridWorld DetourWorld() {
+  GridWorld w;
+  w.name = "detour";
+  w.width = 5;
+  w.height = 3;
+  w.gamma = 0.95;
+  w.terrains = {{"ground", 0xff808080}, {"rocks", 0xff404040}, {"goal", 0xff00ffff}};
+  w.terrain.assign(w.NumCells(), 0);
+  w.terrain[w.StateOf({2, 0})] = 1;
+  w.terrain[w.StateOf({2, 1})] = 1;
+  w.terrain[w.StateOf({4, 0})] = 2;
+  w.goal = Cell{4, 0};
+  w.starts = {{0, 0}};
+  w.true_weights = Eigen::Vector3d(-1.0, -10.0, 10.0);
+  return w;
+}
+
+std::unique_ptr<GridEnvironment> MakeEnv(const GridWorld& w) {
+  auto env = GridEnvironment::Make(w);
+  EXPECT_TRUE(env.ok()) << env.error().message;
+  return std::move(*env);
+}
+
+TEST(GridEnvironment, SpacesAndObservation) {
+  auto env = MakeEnv(DetourWorld());
+  ASSERT_EQ(env->Actions().discrete, 4);
+  EXPECT_EQ(env->Actions().names, (std::vector<std::string>{"east", "north", "west", "south"}));
+  EXPECT_EQ(env->ObservationNames(),
+            (std::vector<std::string>{"terrain:ground", "terrain:rocks", "terrain:goal", "x", "y"}));
+  EXPECT_EQ(env->MaxSteps(), 16);
+  env->Reset(7);
+  EXPECT_EQ(env->cell(), (Cell{0, 0}));
+  EXPECT_EQ(env->Observe(), (Eigen::VectorXd(5) << 1, 0, 0, 0, 0).finished());
+  env->Step({1, {}});  // north to (0, 1)
+  env->Step({0, {}});  // east to (1, 1)
+  env->Step({0, {}});  // east to (2, 1): rocks
+  EXPECT_EQ(env->Observe(), (Eigen::VectorXd(5) << 0, 1, 0, 0.5, 0.5).finished());
+  // refused: out of range, nothing changes
+  const uint64_t before = env->StateDigest();
+  const im::StepOutcome refused = env->Step({7, {}});
+  EXPECT_FALSE(refused.done);
+  EXPECT_EQ(env->StateDigest(), before);
+  EXPECT_EQ(env->steps(), 3);
+}
+
+TEST(GridEnvironment, ExpertTakesTheShortestSafeRoute) {
+  const GridWorld w = DetourWorld();
+  auto env = MakeEnv(w);
+  auto expert = GridExpert::Make(w);
+  ASSERT_TRUE(expert.ok()) << expert.error().message;
+  env->Reset(1);
+  std::vector<Cell> cells{env->cell()};
+  im::StepOutcome out;
+  while (!out.done) {
+    Result<im::Action> a = (*expert)->Act(*env);
+    ASSERT_TRUE(a.ok()) << a.error().message;
+    out = env->Step(*a);
+    cells.push_back(env->cell());
+  }
+  EXPECT_TRUE(out.success);
+  EXPECT_EQ(env->steps(), 8);
+  EXPECT_EQ(cells.back(), (Cell{4, 0}));
+  for (const Cell& c : cells) EXPECT_FALSE(c.x == 2 && c.y < 2) << "entered the rocks at " << c.x << "," << c.y;
+  // a step after the end changes nothing
+  const uint64_t end = env->StateDigest();
+  EXPECT_TRUE(env->Step({0, {}}).done);
+  EXPECT_EQ(env->StateDigest(), end);
+}
+
+TEST(GridExpert, FailsClearlyWithoutTrueWeights) {
+  GridWorld w = DetourWorld();
+  w.true_weights.resize(0);
+  auto expert = GridExpert::Make(w);
+  ASSERT_FALSE(expert.ok());
+  EXPECT_NE(expert.error().message.find("no true weights"), std::string::npos) << expert.error().message;
+}
+
+TEST(GridEnvironment, SeededRolloutsRepeatAndClonesContinue) {
+  GridWorld w = AbbeelNgWorld(3, 16, 4, 0.3, 0.99);
+  auto env = MakeEnv(w);
+  auto policy = [](const im::Environment& e) {
+    const auto& g = static_cast<const GridEnvironment&>(e);
+    return im::Action{(g.state() * 7 + g.steps()) % 4, {}};
+  };
+  const auto a = im::RolloutDigests(*env, 42, policy);
+  const auto b = im::RolloutDigests(*env, 42, policy);
+  const auto c = im::RolloutDigests(*env, 43, policy);
+  EXPECT_EQ(a, b);
+  EXPECT_NE(a, c);
+  EXPECT_EQ(static_cast<int>(a.size()), env->MaxSteps() + 1);
+
+  env->Reset(5);
+  for (int t = 0; t < 5; ++t) env->Step(policy(*env));
+  std::unique_ptr<im::Environment> copy = env->Clone();
+  EXPECT_EQ(copy->StateDigest(), env->StateDigest());
+  for (int t = 0; t < 30; ++t) {
+    const im::Action act = policy(*env);
+    const im::StepOutcome o1 = env->Step(act), o2 = copy->Step(act);
+    ASSERT_EQ(env->StateDigest(), copy->StateDigest()) << "step " << t;
+    EXPECT_EQ(o1.done, o2.done);
+  }
+}
+
+TEST(GridEnvironment, SeedPicksAmongSeveralStarts) {
+  GridWorld w = DetourWorld();
+  w.starts = {{0, 0}, {0, 2}, {4, 2}};
+  auto env = MakeEnv(w);
+  std::set<int> seen;
+  for (uint64_t seed = 0; seed < 20; ++seed) {
+    env->Reset(seed);
+    seen.insert(env->state());
+    env->Reset(seed);
+    EXPECT_EQ(*seen.find(env->state()), env->state());
+  }
+  EXPECT_EQ(seen, (std::set<int>{w.StateOf({0, 0}), w.StateOf({0, 2}), w.StateOf({4, 2})}));
+}
+
+TEST(GridEnvironment, SlipFrequencyMatchesTheMdp) {
+  const GridWorld w = AbbeelNgWorld(11, 16, 4, 0.3, 0.99);
+  auto env = MakeEnv(w);
+  const engine::TabularMdp& mdp = env->mdp();
+  engine::Rng pick(99);
+  double expected = 0.0, variance = 0.0;
+  int slips = 0, steps = 0;
+  env->Reset(2024);
+  for (int n = 0; n < 20000; ++n) {
+    if (env->done()) env->Reset(2024 + n);
+    const engine::StateId s = env->state();
+    const int a = static_cast<int>(pick.UniformInt(4));
+    const engine::StateId intended = w.StateOf(w.Move(env->cell(), a));
+    double p = 0.0;  // P(s' = intended | s, a)
+    const auto succ = mdp.transitions.Successors(s);
+    for (int j = 0; j < static_cast<int>(succ.size()); ++j)
+      if (succ[j] == intended) p = mdp.transitions.Probability(s, a, j);
+    env->Step({a, {}});
+    slips += env->state() != intended;
+    expected += 1.0 - p;
+    variance += p * (1.0 - p);
+    ++steps;
+  }
+  // in the interior, 1 − p = 0.3 · 3/4 = 0.225
+  EXPECT_NEAR(expected / steps, 0.225, 0.02);
+  EXPECT_LT(std::abs(slips - expected), 3.0 * std::sqrt(variance)) << slips << " slips, expected " << expected;
+}
+
+TEST(GridHumanControl, ArrowsAndLettersArePressesNotHolds) {
+  auto env = MakeEnv(DetourWorld());
+  GridHumanControl human;
+  auto press = [](int key) {
+    engine::KeyInput k;
+    k.pressed = {key};
+    return k;
+  };
+  namespace keys = engine::keys;
+  const std::pair<int, int> cases[] = {{keys::kRight, 0}, {keys::kUp, 1}, {keys::kLeft, 2}, {keys::kDown, 3},
+                                       {'D', 0},          {'W', 1},       {'A', 2},         {'S', 3}};
+  for (const auto& [key, action] : cases) {
+    const auto a = human.FromKeys(press(key), *env);
+    ASSERT_TRUE(a.has_value()) << key;
+    EXPECT_EQ(a->index, action) << key;
+  }
+  EXPECT_FALSE(human.FromKeys(engine::KeyInput{}, *env).has_value());
+  engine::KeyInput held;
+  held.up = held.right = true;  // held, not pressed this frame: no step
+  EXPECT_FALSE(human.FromKeys(held, *env).has_value());
+  EXPECT_FALSE(human.FromKeys(press(keys::kSpace), *env).has_value());  // no "stay" with four actions
+  EXPECT_FALSE(human.KeyHelp().empty());
+}
+
+}  // namespace
+}  // namespace apprentice::tasks::gridworld
