@@ -11,6 +11,8 @@ add_library(apprentice_parking_lot STATIC
   car.cpp
   learning.cpp
   lot_draw.cpp
+  environment.cpp
+  expert.cpp
   session.cpp
   session_edit.cpp
   session_drive.cpp

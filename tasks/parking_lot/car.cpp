@@ -104,6 +104,13 @@ double CarSim::speed() const {
   return b2Dot(f, car_->GetLinearVelocity());
 }
 
+Vec2 CarSim::velocity() const {
+  const b2Vec2 v = car_->GetLinearVelocity();
+  return {v.x, v.y};
+}
+
+double CarSim::angular_velocity() const { return car_->GetAngularVelocity(); }
+
 void CarSim::Step(const CarControls& in) {
   const double throttle = std::clamp(in.throttle, 0.0, 1.0);
   const double brake = std::clamp(in.brake, 0.0, 1.0);

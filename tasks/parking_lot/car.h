@@ -59,6 +59,9 @@ class CarSim {
   Pose pose() const;
   /// Speed along the heading (negative when rolling backwards), m/s.
   double speed() const;
+  /// The car's linear velocity (m/s, world frame) and yaw rate (rad/s).
+  Vec2 velocity() const;
+  double angular_velocity() const;
   /// True when the car touched an obstacle or the boundary during the last step.
   bool touching() const { return touching_; }
   /// True once the car has touched anything since construction.

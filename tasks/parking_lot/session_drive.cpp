@@ -3,6 +3,7 @@
 
 #include "tasks/parking_lot/session.h"
 
+#include "tasks/parking_lot/environment.h"
 #include "tasks/parking_lot/session_internal.h"
 
 namespace apprentice::tasks::parking {
@@ -15,7 +16,7 @@ void ParkingTask::Keys(const KeyInput& keys, double dt) {
   (void)dt;  // Tick steps the physics; Keys only takes the keys
   held_ = keys;
   if (driving()) {
-    if (keys.Pressed('R')) ToggleReverse();
+    ApplyGearKey(keys, &drive_->controls);  // R
     if (keys.Pressed(engine::keys::kEnter) || keys.Pressed(engine::keys::kKeypadEnter)) {
       if (Status s = EndDrive(); !s) Say(s.error().message, true);
     }
@@ -81,13 +82,8 @@ void ParkingTask::Tick(double dt) {
   PollPlan();
   if (drive_ && !drive_->ended) {
     Drive& d = *drive_;
-    // the keys set the controls; steering eases towards the held direction so a tap is not full lock
-    const double target = (held_.left ? 1.0 : 0.0) - (held_.right ? 1.0 : 0.0);
-    const double rate = 2.5;  // of full lock per second
-    const double step = rate * std::min(dt, 0.1);
-    d.controls.steer += std::clamp(target - d.controls.steer, -step, step);
-    d.controls.throttle = held_.up ? 1.0 : 0.0;
-    d.controls.brake = held_.down ? 1.0 : 0.0;
+    // the keys set the controls (environment.h: the same mapping as ParkingHumanControl's)
+    ApplyHeldDriveKeys(held_, dt, &d.controls);
     // the physics runs at its fixed step whatever the frame rate (an accumulator, at most 0.25 s a frame)
     d.accumulator += std::min(dt, 0.25);
     while (d.accumulator >= d.sim->dt() - 1e-9) {  // the tolerance: 60 frames of 1/60 s are 60 steps

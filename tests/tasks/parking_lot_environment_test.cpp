@@ -1,0 +1,173 @@
+// The parking lot's imitation capabilities (tasks/parking_lot/environment.h): range rays on a
+// hand-made lot, seeded repeatability, clones (in free space and in contact), the expert's drive
+// on the training lot, and the keys against the session's own drive.
+
+#include "tasks/parking_lot/environment.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "tasks/parking_lot/session.h"
+#include "parking_lot_test_util.h"
+
+namespace apprentice::tasks::parking {
+namespace {
+
+namespace im = imitation;
+constexpr double kPi = 3.14159265358979323846;
+
+// 30 × 20 m, a wall (a 2 m box, 10 m tall) whose west face is at x = 20, the car (4.5 × 1.9 m) at
+// (10, 10) facing east: its front bumper is at x = 12.25, 7.75 m from the wall; its rear bumper is
+// 7.75 m from the boundary at x = 0; its left side 9.05 m from the boundary at y = 20.
+Lot WallLot() {
+  Lot lot;
+  lot.name = "wall";
+  lot.boundary = {{0, 0}, {30, 0}, {30, 20}, {0, 20}};
+  Obstacle wall;
+  wall.kind = "curb";
+  wall.box = {Vec2(21, 10), 0.0, 2.0, 10.0};
+  lot.obstacles = {wall};
+  lot.start = {10, 10, 0};
+  lot.goals = {{"spot", {5, 16, 0}}};
+  return lot;
+}
+
+TEST(ParkingRanges, FrontRayReadsTheWallDistance) {
+  const Lot lot = WallLot();
+  ASSERT_TRUE(lot.Validate().ok()) << lot.Validate().error().message;
+  const std::vector<double> r = RangeReadings(lot, lot.start, 16, 20.0);
+  ASSERT_EQ(r.size(), 16u);
+  EXPECT_NEAR(r[0], 7.75, 0.01);   // ahead: the wall
+  EXPECT_NEAR(r[8], 7.75, 0.01);   // behind: the boundary at x = 0
+  EXPECT_NEAR(r[4], 9.05, 0.01);   // left: y = 20
+  EXPECT_NEAR(r[12], 9.05, 0.01);  // right: y = 0
+  // facing north, the front ray reads the boundary at y = 20
+  EXPECT_NEAR(RangeReadings(lot, {10, 10, kPi / 2}, 16, 20.0)[0], 7.75, 0.01);
+  // the environment observes the same rays, then speed and the goal in the car's frame
+  auto env = ParkingEnvironment::Make(lot, 0);
+  ASSERT_TRUE(env.ok()) << env.error().message;
+  const Eigen::VectorXd obs = (*env)->Observe();
+  ASSERT_EQ(obs.size(), static_cast<int>((*env)->ObservationNames().size()));
+  EXPECT_NEAR(obs[0], 7.75, ParkingEnvironment::kStartJitter + 0.01);  // the start is jittered
+  EXPECT_EQ(obs[16], 0.0);                                              // at rest
+}
+
+// a fixed open-loop driver: forward with a weave
+im::Action Weave(const im::Environment& e) {
+  const auto& car = static_cast<const ParkingEnvironment&>(e);
+  CarControls c;
+  c.throttle = car.steps() < 30 ? 0.6 : 0.2;
+  c.steer = std::sin(0.1 * car.steps());
+  c.brake = car.steps() > 60 ? 0.5 : 0.0;
+  return ParkingEnvironment::ToAction(c);
+}
+
+TEST(ParkingEnvironment, SeededRolloutsRepeat) {
+  auto env = ParkingEnvironment::Make(test_util::Load("training"), 0);
+  ASSERT_TRUE(env.ok()) << env.error().message;
+  const auto a = im::RolloutDigests(**env, 7, Weave);
+  const auto b = im::RolloutDigests(**env, 7, Weave);
+  const auto c = im::RolloutDigests(**env, 8, Weave);
+  EXPECT_EQ(a, b);
+  EXPECT_NE(a, c);
+  (*env)->Reset(9);
+  const Pose start = (*env)->lot().start, p = (*env)->pose();
+  EXPECT_LE(std::abs(p.x - start.x), ParkingEnvironment::kStartJitter + 1e-5);
+  EXPECT_LE(std::abs(p.y - start.y), ParkingEnvironment::kStartJitter + 1e-5);
+  EXPECT_LE(std::abs(WrapAngle(p.theta - start.theta)), ParkingEnvironment::kStartJitterAngle + 1e-5);
+}
+
+void ExpectCloneContinues(ParkingEnvironment& env, int steps_before, const im::Action& push) {
+  for (int t = 0; t < steps_before; ++t) env.Step(push);
+  std::unique_ptr<im::Environment> copy = env.Clone();
+  ASSERT_EQ(copy->StateDigest(), env.StateDigest());
+  for (int t = 0; t < 50; ++t) {
+    const im::Action act = Weave(env);
+    const im::StepOutcome o1 = env.Step(act), o2 = copy->Step(act);
+    ASSERT_EQ(env.StateDigest(), copy->StateDigest()) << "step " << t;
+    ASSERT_EQ(o1.collision, o2.collision) << "step " << t;
+  }
+}
+
+TEST(ParkingEnvironment, CloneContinuesIdentically) {
+  auto env = ParkingEnvironment::Make(test_util::Load("training"), 0);
+  ASSERT_TRUE(env.ok());
+  (*env)->Reset(3);
+  ExpectCloneContinues(**env, 20, Weave(**env));
+}
+
+TEST(ParkingEnvironment, CloneInContactContinuesIdentically) {
+  auto env = ParkingEnvironment::Make(WallLot(), 0);
+  ASSERT_TRUE(env.ok());
+  (*env)->Reset(1);
+  CarControls full;
+  full.throttle = 1.0;
+  int t = 0;
+  for (; t < 100 && (*env)->collisions() == 0; ++t) (*env)->Step(ParkingEnvironment::ToAction(full));
+  ASSERT_GT((*env)->collisions(), 0) << "never reached the wall";
+  ExpectCloneContinues(**env, 2, ParkingEnvironment::ToAction(full));  // pressed against the wall
+}
+
+TEST(ParkingExpert, DrivesTheTrainingLotToGoalZero) {
+  auto env = ParkingEnvironment::Make(test_util::Load("training"), 0);
+  ASSERT_TRUE(env.ok());
+  ParkingExpert expert;
+  (*env)->Reset(0);
+  im::StepOutcome out;
+  while (!out.done) {
+    Result<im::Action> a = expert.Act(**env);
+    ASSERT_TRUE(a.ok()) << a.error().message;
+    out = (*env)->Step(*a);
+  }
+  const Pose p = (*env)->pose(), g = (*env)->goal_pose();
+  EXPECT_TRUE(out.success) << "ended after " << (*env)->steps() << " steps at (" << p.x << ", " << p.y << ", "
+                           << p.theta << "), goal (" << g.x << ", " << g.y << ", " << g.theta << "), speed "
+                           << (*env)->speed();
+  EXPECT_EQ((*env)->collisions(), 0);
+  EXPECT_LT((*env)->steps(), (*env)->MaxSteps());
+  EXPECT_GE(expert.plans(), 1);
+  std::printf("expert: %d steps, %d plan(s), %d collision step(s)\n", (*env)->steps(), expert.plans(),
+              (*env)->collisions());
+}
+
+TEST(ParkingHumanControl, KeysGiveTheSessionsDriveControls) {
+  ParkingTask task;
+  ASSERT_TRUE(task.OpenPreset("training").ok());
+  ASSERT_TRUE(task.BeginDrive().ok());
+  auto env = ParkingEnvironment::Make(test_util::Load("training"), 0);
+  ASSERT_TRUE(env.ok());
+  ParkingHumanControl human;
+  EXPECT_FALSE(human.FromKeys(KeyInput{}, **env).has_value());  // hands off
+  std::vector<KeyInput> frames(12);
+  frames[0].up = true;
+  frames[1].up = frames[1].left = true;
+  frames[2].left = true;
+  frames[3].pressed = {'R'};
+  frames[4].up = frames[4].right = true;
+  frames[5].down = true;
+  frames[6].right = true;
+  frames[7].pressed = {'R'};
+  frames[7].up = true;
+  CarControls expected;
+  for (const double dt : {1.0 / 60.0, 0.1}) {
+    for (const KeyInput& k : frames) {
+      task.Keys(k, dt);
+      task.Tick(dt);
+      expected = DriveControlsFromKeys(k, expected, dt);
+      ASSERT_EQ(task.drive()->controls, expected);
+      // the environment's human control: the same mapping over one 1/10 s step
+      const CarControls before = (*env)->controls();
+      const std::optional<im::Action> a = human.FromKeys(k, **env);
+      const bool any = k.up || k.down || k.left || k.right || k.Pressed('R');
+      ASSERT_EQ(a.has_value(), any);
+      if (!a) continue;
+      EXPECT_EQ(ParkingEnvironment::ToControls(*a), DriveControlsFromKeys(k, before, 0.1));
+      (*env)->Step(*a);
+      EXPECT_EQ((*env)->controls(), DriveControlsFromKeys(k, before, 0.1));
+    }
+  }
+}
+
+}  // namespace
+}  // namespace apprentice::tasks::parking
