@@ -13,6 +13,7 @@
 #include <set>
 #include <string>
 
+#include "tasks/parking_lot/environment.h"
 #include "tasks/parking_lot/learning.h"
 
 namespace {
@@ -20,6 +21,8 @@ namespace {
 using namespace apprentice::tasks::parking;
 
 const std::string kAssets = APPRENTICE_ASSETS_DIR "/parking_lot/";
+
+Lot LoadTrainingLot() { return LoadLot(kAssets + "training.json").value(); }
 
 const LotPlanner& Planner(const std::string& name) {
   static std::map<std::string, std::unique_ptr<LotPlanner>> cache;
@@ -225,6 +228,64 @@ BENCHMARK(BM_ParkingLearnMmp)
     ->ArgsProduct({{static_cast<int>(PlannerAlgorithm::kBitStar), static_cast<int>(PlannerAlgorithm::kHybridAStar)}, {0, 1, 2}})
     ->Unit(benchmark::kSecond)
     ->Iterations(1);
+
+// ---- imitation capabilities (environment.h) ----
+
+// the expert's plan at the start of an episode (the first Act after Reset: LotPlanner of the
+// margin lot from the car's pose, then hybrid A* under "nice")
+void BM_ParkingExpertPlan(benchmark::State& state) {
+  auto env = ParkingEnvironment::Make(LoadTrainingLot(), 0).value();
+  int plans = 0;
+  for (auto _ : state) {
+    ParkingExpert expert;
+    env->Reset(0);
+    benchmark::DoNotOptimize(expert.Act(*env).value().value[0]);
+    plans += expert.plans();
+  }
+  state.counters["plans_per_act"] = static_cast<double>(plans) / state.iterations();
+}
+BENCHMARK(BM_ParkingExpertPlan)->Unit(benchmark::kMillisecond);
+
+// one Act on the cached plan (pure pursuit), 30 steps into the episode
+void BM_ParkingExpertAct(benchmark::State& state) {
+  auto env = ParkingEnvironment::Make(LoadTrainingLot(), 0).value();
+  ParkingExpert expert;
+  env->Reset(0);
+  for (int t = 0; t < 30; ++t) env->Step(expert.Act(*env).value());
+  for (auto _ : state) benchmark::DoNotOptimize(expert.Act(*env).value().value[0]);
+  state.counters["plans"] = expert.plans();
+}
+BENCHMARK(BM_ParkingExpertAct)->Unit(benchmark::kMicrosecond);
+
+// one environment step (6 Box2D steps) and one observation (16 rays)
+void BM_ParkingEnvironmentStep(benchmark::State& state) {
+  auto env = ParkingEnvironment::Make(LoadTrainingLot(), 0).value();
+  CarControls c;
+  c.throttle = 0.3;
+  c.steer = 0.2;
+  const auto action = ParkingEnvironment::ToAction(c);
+  for (auto _ : state) {
+    if (env->steps() >= 100) {
+      state.PauseTiming();
+      env->Reset(0);
+      state.ResumeTiming();
+    }
+    env->Step(action);
+    benchmark::DoNotOptimize(env->Observe()[0]);
+  }
+}
+BENCHMARK(BM_ParkingEnvironmentStep)->Unit(benchmark::kMicrosecond);
+
+// Clone after `range(0)` steps (it replays them)
+void BM_ParkingEnvironmentClone(benchmark::State& state) {
+  auto env = ParkingEnvironment::Make(LoadTrainingLot(), 0).value();
+  ParkingExpert expert;
+  env->Reset(0);
+  for (int t = 0; t < state.range(0) && !env->done(); ++t) env->Step(expert.Act(*env).value());
+  for (auto _ : state) benchmark::DoNotOptimize(env->Clone()->StateDigest());
+  state.counters["steps"] = env->steps();
+}
+BENCHMARK(BM_ParkingEnvironmentClone)->Arg(0)->Arg(150)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 

@@ -6,6 +6,7 @@
 
 #include "tasks/parking_lot/session.h"
 
+#include "tasks/parking_lot/environment.h"
 #include "tasks/parking_lot/session_internal.h"
 
 namespace apprentice::tasks::parking {
@@ -301,6 +302,33 @@ Status ParkingTask::DeleteDemo(int i) {
   Commit(std::move(before), "delete demonstration " + std::to_string(i + 1), false, true);
   if (selected_demo_ >= static_cast<int>(doc_.demos.size())) selected_demo_ = static_cast<int>(doc_.demos.size()) - 1;
   return Status::Ok();
+}
+
+// ---- imitation learning ----
+
+int ParkingTask::ImitationGoal() const {
+  const int goals = static_cast<int>(doc_.lot.goals.size());
+  if (selection_.kind == Selection::Kind::kGoal && selection_.index >= 0 && selection_.index < goals)
+    return selection_.index;
+  return 0;
+}
+
+std::unique_ptr<imitation::Environment> ParkingTask::MakeEnvironment() const {
+  if (!Validity() || doc_.lot.goals.empty()) return nullptr;
+  Result<std::unique_ptr<pk::ParkingEnvironment>> env = pk::ParkingEnvironment::Make(doc_.lot, ImitationGoal());
+  if (!env) return nullptr;
+  return std::move(*env);
+}
+
+std::unique_ptr<imitation::Expert> ParkingTask::MakeExpert() const {
+  if (!Validity() || doc_.lot.goals.empty()) return nullptr;
+  Eigen::VectorXd cost = pk::StyleCost(style_);  // empty for no or an unknown style: the expert's "nice"
+  return std::make_unique<pk::ParkingExpert>(std::move(cost));
+}
+
+const imitation::HumanControl* ParkingTask::Human() const {
+  static const pk::ParkingHumanControl kHuman;
+  return &kHuman;
 }
 
 }  // namespace apprentice::tasks::parking

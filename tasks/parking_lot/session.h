@@ -178,6 +178,12 @@ class ParkingTask final : public Task {
   std::vector<std::pair<std::string, std::string>> KeyHelp() const override;
   std::vector<learners::LearnerInfo> Learners() const override;
   Result<learners::BuiltRun> BuildRun(const learners::LearnerInfo& info, const learners::ParamValues& params) override;
+  /// Imitation learning (environment.h) on the open lot, driving to ImitationGoal(); null while the
+  /// lot is not valid or has no goal. The expert plans under the chosen style's cost ("nice" when
+  /// none is chosen).
+  std::unique_ptr<imitation::Environment> MakeEnvironment() const override;
+  std::unique_ptr<imitation::Expert> MakeExpert() const override;
+  const imitation::HumanControl* Human() const override;
   std::optional<Status> Command(const std::vector<std::string>& words, const CommandPaths& paths) override;
   engine::Json Report() const override;
 
@@ -191,6 +197,8 @@ class ParkingTask final : public Task {
   static const char* ToolName(Tool t);
   static std::optional<Tool> ParseTool(const std::string& name);
   const Selection& selection() const { return selection_; }
+  /// The goal the imitation capabilities drive to: the selected goal spot, else goal 0.
+  int ImitationGoal() const;
   void Select(Selection s) { selection_ = s; }
   /// Rotates the selection by `degrees` (one undo step).
   Status RotateSelection(double degrees);

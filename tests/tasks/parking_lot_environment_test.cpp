@@ -169,5 +169,21 @@ TEST(ParkingHumanControl, KeysGiveTheSessionsDriveControls) {
   }
 }
 
+TEST(ParkingTask, OffersTheImitationCapabilities) {
+  ParkingTask task;
+  ASSERT_TRUE(task.OpenPreset("training").ok());
+  std::unique_ptr<im::Environment> env = task.MakeEnvironment();
+  ASSERT_NE(env, nullptr);
+  EXPECT_EQ(static_cast<const ParkingEnvironment&>(*env).goal(), 0);
+  EXPECT_EQ(env->Actions().Dimensions(), 4);
+  EXPECT_NE(task.MakeExpert(), nullptr);
+  ASSERT_NE(task.Human(), nullptr);
+  EXPECT_FALSE(task.Human()->KeyHelp().empty());
+  task.Select({ParkingTask::Selection::Kind::kGoal, 1});
+  if (task.lot().goals.size() > 1) {
+    EXPECT_EQ(static_cast<const ParkingEnvironment&>(*task.MakeEnvironment()).goal(), 1);
+  }
+}
+
 }  // namespace
 }  // namespace apprentice::tasks::parking
