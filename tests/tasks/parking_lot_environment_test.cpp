@@ -109,8 +109,10 @@ TEST(ParkingEnvironment, CloneInContactContinuesIdentically) {
   ExpectCloneContinues(**env, 2, ParkingEnvironment::ToAction(full));  // pressed against the wall
 }
 
-TEST(ParkingExpert, DrivesTheTrainingLotToGoalZero) {
-  auto env = ParkingEnvironment::Make(test_util::Load("training"), 0);
+class ParkingExpertGoal : public ::testing::TestWithParam<int> {};
+
+TEST_P(ParkingExpertGoal, DrivesTheTrainingLotToTheGoal) {
+  auto env = ParkingEnvironment::Make(test_util::Load("training"), GetParam());
   ASSERT_TRUE(env.ok());
   ParkingExpert expert;
   (*env)->Reset(0);
@@ -127,9 +129,11 @@ TEST(ParkingExpert, DrivesTheTrainingLotToGoalZero) {
   EXPECT_EQ((*env)->collisions(), 0);
   EXPECT_LT((*env)->steps(), (*env)->MaxSteps());
   EXPECT_GE(expert.plans(), 1);
-  std::printf("expert: %d steps, %d plan(s), %d collision step(s)\n", (*env)->steps(), expert.plans(),
-              (*env)->collisions());
+  std::printf("expert, goal %d: %d steps, %d plan(s), %d collision step(s)\n", GetParam(), (*env)->steps(),
+              expert.plans(), (*env)->collisions());
 }
+// goal 0: the north row; goal 1: the spot behind the start (the "nice" plan drives a lap forward)
+INSTANTIATE_TEST_SUITE_P(Training, ParkingExpertGoal, ::testing::Values(0, 1));
 
 TEST(ParkingHumanControl, KeysGiveTheSessionsDriveControls) {
   ParkingTask task;
