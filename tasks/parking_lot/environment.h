@@ -127,7 +127,8 @@ class ParkingEnvironment final : public imitation::Environment {
 };
 
 /// The expert: the task's planner (hybrid A*, LotPlanner) under a cost — by default the "nice"
-/// style's (StyleCost) — plans from the car's pose to the goal when an episode starts, and again
+/// style's (StyleCost) — plans from the car's pose to the goal when an episode starts (the first
+/// Act, or an environment whose seed, start or step count shows another episode), and again
 /// when the car is more than kReplanDistance off the plan (at most once per kReplanInterval
 /// steps); pure pursuit (Coulter 1992) tracks the plan's forward and reverse runs with the same
 /// law as DriveAlong. The plan is made on the lot with the car grown by kPlanMargin (so tracking

@@ -58,7 +58,8 @@ Status ParkingExpert::Replan(const ParkingEnvironment& env) {
 Result<imitation::Action> ParkingExpert::Act(const imitation::Environment& base) {
   const auto* env = dynamic_cast<const ParkingEnvironment*>(&base);
   if (!env) return Error{"the parking expert acts only in a parking-lot environment"};
-  const bool new_episode = env->steps() == 0 || env->steps() < last_step_ || env->seed() != episode_seed_ ||
+  // a new episode (or an environment behind the one it tracked): plan again from where the car is
+  const bool new_episode = env->steps() < last_step_ || env->seed() != episode_seed_ ||
                            !(env->start() == episode_start_) || runs_.empty();
   last_step_ = env->steps();
   const Pose p = env->pose();
