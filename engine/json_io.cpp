@@ -158,6 +158,16 @@ Status LoadJsonText(const std::string& text, const std::string& name,
       return Error{name + ": the file is empty; expected a JSON document"};
     return Error{name + ": " + LineColumn(text, e.byte == 0 ? 0 : e.byte - 1) +
                  ": not valid JSON (" + detail + ")"};
+  } catch (const Json::out_of_range& e) {
+    // a number beyond double's range (1e999): nlohmann reports it as out_of_range.406, not as a
+    // parse error, and without a position
+    std::string what = e.what();
+    const size_t bracket = what.find("] ");
+    return Error{name + ": not valid JSON (" + (bracket == std::string::npos ? what : what.substr(bracket + 2)) + ")"};
+  } catch (const Json::exception& e) {
+    return Error{name + ": not valid JSON (" + std::string(e.what()) + ")"};
+  } catch (const std::bad_alloc&) {
+    return Error{name + ": out of memory while parsing"};
   }
   try {
     load(JsonCursor(root, ""));

@@ -80,6 +80,16 @@ TEST(LoadJson, TruncatedFilesFailCleanly) {
   for (size_t cut = 0; cut < full.size(); ++cut) MessageOf(full.substr(0, cut));
 }
 
+TEST(LoadJson, HugeNumbersAndDeepNestingFailCleanly) {
+  // issue 19: nlohmann reports 1e999 as out_of_range (not a parse error); it must not escape
+  const std::string huge = MessageOf(R"({"format": "test.doc", "version": 1, "items": [{"n": 1e999}]})");
+  EXPECT_NE(huge.find("doc.json: not valid JSON"), std::string::npos) << huge;
+  EXPECT_NE(huge.find("1e999"), std::string::npos) << huge;
+  EXPECT_NE(MessageOf("1e999").find("doc.json"), std::string::npos);
+  const std::string deep = std::string(10000, '[') + std::string(10000, ']');
+  EXPECT_NE(MessageOf(deep).find("doc.json: at /"), std::string::npos) << "parsed, then refused as no object";
+}
+
 TEST(LoadJsonDocument, MissingFileIsAnError) {
   Status st = LoadJsonDocument("/nonexistent/x.json", [](const JsonCursor&) {});
   ASSERT_FALSE(st.ok());
