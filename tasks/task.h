@@ -84,6 +84,23 @@ class Task {
   /// older version is stopped and marked stale (Learning::DocumentChanged).
   virtual uint64_t DocumentVersion() const = 0;
 
+  // ---- edits without a pointer (the conformance suite, fuzzers, scripts) ----
+  /// The kinds of edit this task's tools make ("add-parked-car", "brush", "waypoint", …), one per
+  /// tool family, so a host that knows nothing of the task can drive each of them. Script commands
+  /// (Command) are no substitute: their arguments are task-specific (a point on this map, a goal
+  /// of this lot), so a generic driver cannot write a valid one. Every registered task should
+  /// list at least one kind; the conformance suite fails a task that lists none.
+  virtual std::vector<std::string> EditKinds() const { return {}; }
+  /// Makes one edit of `kind` on the current document as its tool would (one undo step, labelled;
+  /// the document Dirty and its version changed); `seed` picks where, deterministically, among
+  /// the places where the edit keeps the document valid. Fails with a message, changing nothing,
+  /// when the kind is unknown or does not apply to this document (deleting a demonstration where
+  /// there is none).
+  virtual Status ApplyEdit(const std::string& kind, uint64_t seed) {
+    (void)seed;
+    return Error{Id() + ": no edit \"" + kind + "\" (this task lists no edit kinds)"};
+  }
+
   // ---- the scene ----
   /// The world box the camera fits: {lo, hi} in world units.
   virtual std::array<engine::Vec2, 2> Bounds() const = 0;

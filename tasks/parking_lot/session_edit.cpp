@@ -367,3 +367,71 @@ void ParkingTask::PointerUp(engine::Vec2 pv, const KeyInput& keys) {
 }
 
 }  // namespace apprentice::tasks::parking
+
+// ---- edits without a pointer (Task::ApplyEdit) ----
+
+namespace apprentice::tasks::parking {
+
+namespace {
+
+// splitmix64: the seeded places an edit tries, in [0, 1)
+double Unit(uint64_t seed, uint64_t k) {
+  uint64_t z = seed * 0x9e3779b97f4a7c15ull + k * 0xbf58476d1ce4e5b9ull + 0x94d049bb133111ebull;
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+  return static_cast<double>((z ^ (z >> 31)) >> 11) * 0x1.0p-53;
+}
+
+}  // namespace
+
+std::vector<std::string> ParkingTask::EditKinds() const {
+  return {"add-parked-car", "move-start", "add-goal", "choose-style", "delete-demonstration"};
+}
+
+Status ParkingTask::ApplyEdit(const std::string& kind, uint64_t seed) {
+  if (driving()) return Error{"finish the drive first (Enter keeps it, Escape cancels)"};
+  if (kind == "choose-style") return ChooseStyle(pk::StyleNames()[seed % pk::StyleNames().size()]);
+  if (kind == "delete-demonstration") {
+    if (doc_.demos.empty()) return Error{"delete-demonstration: the lot has no demonstrations"};
+    return DeleteDemo(static_cast<int>(seed % doc_.demos.size()));
+  }
+  const auto known = EditKinds();
+  if (std::find(known.begin(), known.end(), kind) == known.end())
+    return Error{"no parking-lot edit \"" + kind + "\" (add-parked-car, move-start, add-goal, choose-style, delete-demonstration)"};
+  if (doc_.lot.boundary.size() < 3) return Error{kind + ": the lot has no boundary"};
+  // the seeded places, snapped as the tools snap, until one keeps the lot valid (what a person
+  // placing it would do: the tools let an invalid lot be drawn, but an edit to test should not)
+  const auto [lo, hi] = doc_.lot.Bounds();
+  for (uint64_t k = 0; k < 64; ++k) {
+    const pk::Vec2 p(lo.x() + Unit(seed, 2 * k) * (hi.x() - lo.x()), lo.y() + Unit(seed, 2 * k + 1) * (hi.y() - lo.y()));
+    const pk::Vec2 s = Snap(p, {});
+    pk::Lot lot = doc_.lot;
+    std::string label;
+    if (kind == "add-parked-car") {
+      pk::Obstacle o;
+      o.kind = "car";
+      o.box = {s, kPi / 2, 4.8, 2.0};  // as the car tool places it
+      lot.obstacles.push_back(o);
+      label = "add parked car";
+    } else if (kind == "move-start") {
+      if ((s - lot.start.Position()).norm() < kSnapMetres) continue;
+      lot.start.x = s.x(), lot.start.y = s.y();
+      label = "move the start";
+    } else {
+      pk::GoalSpot g;
+      g.name = "spot-" + std::to_string(lot.goals.size() + 1);
+      g.pose = {s.x(), s.y(), kPi / 2};
+      lot.goals.push_back(g);
+      label = "add goal";
+    }
+    if (!lot.Validate()) continue;
+    Doc before = doc_;
+    doc_.lot = std::move(lot);
+    selection_ = {};
+    Commit(std::move(before), label, true, false);
+    return Status::Ok();
+  }
+  return Error{kind + ": no place in the lot keeps it valid"};
+}
+
+}  // namespace apprentice::tasks::parking

@@ -114,6 +114,9 @@ class TerrainTask final : public Task {
   bool Undo() override;
   bool Redo() override;
   uint64_t DocumentVersion() const override { return version_; }
+  /// brush, primitive, waypoint, footstep-label (session_edit.cpp).
+  std::vector<std::string> EditKinds() const override;
+  Status ApplyEdit(const std::string& kind, uint64_t seed) override;
   std::array<engine::Vec2, 2> Bounds() const override;
   void Draw(engine::DrawList* out) override;
   void DrawLearned(const learners::LearnerRun& run, const learners::RecordPtr& record, engine::DrawList* out) override;

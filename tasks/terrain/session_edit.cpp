@@ -259,3 +259,67 @@ const std::vector<tr::ProfileSample>& TerrainTask::Profile() {
 }
 
 }  // namespace apprentice::tasks::terrain
+
+// ---- edits without a pointer (Task::ApplyEdit) ----
+
+namespace apprentice::tasks::terrain {
+
+namespace {
+
+// splitmix64: the seeded places an edit uses, in [0, 1)
+double Unit(uint64_t seed, uint64_t k) {
+  uint64_t z = seed * 0x9e3779b97f4a7c15ull + k * 0xbf58476d1ce4e5b9ull + 0x94d049bb133111ebull;
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+  return static_cast<double>((z ^ (z >> 31)) >> 11) * 0x1.0p-53;
+}
+
+}  // namespace
+
+std::vector<std::string> TerrainTask::EditKinds() const { return {"brush", "primitive", "waypoint", "footstep-label"}; }
+
+Status TerrainTask::ApplyEdit(const std::string& kind, uint64_t seed) {
+  if (stroking_ || rect_a_) return Error{"finish the drag first"};
+  // a seeded point of the map's inner 80 % (a brush or a rectangle then lies on it)
+  auto point = [&](uint64_t k) {
+    return tr::Point{map_.WidthMetres() * (0.1 + 0.8 * Unit(seed, 2 * k)), map_.HeightMetres() * (0.1 + 0.8 * Unit(seed, 2 * k + 1))};
+  };
+  const uint64_t ids = next_id_;  // every undo step takes a new id (Push)
+  const TerrainTool tool = tool_;
+  if (kind == "brush" || kind == "primitive") {
+    if (labeling_ && labeling_->NumLabels() > 0) return Error{kind + ": finish or cancel the labelling first"};
+    CancelLabelling();
+    const tr::Point a = point(0);
+    if (kind == "brush") {
+      tool_ = TerrainTool::kRaise;  // one dab, one stroke
+      PointerDownMetres(a);
+      PointerUpMetres(a);
+    } else {
+      tool_ = TerrainTool::kStep;  // a rectangle of a tenth of the map beside a
+      const tr::Point b{std::min(a.x + 0.1 * map_.WidthMetres(), map_.WidthMetres()),
+                        std::min(a.y + 0.1 * map_.HeightMetres(), map_.HeightMetres())};
+      PointerDownMetres(a);
+      PointerDragMetres(b);
+      PointerUpMetres(b);
+    }
+    tool_ = tool;
+  } else if (kind == "waypoint") {
+    if (Status s = AddWaypoint(point(0)); !s) return s;
+  } else if (kind == "footstep-label") {
+    // relabels the body path: one label on a seeded one of its first steps, then Finish
+    if (Status s = BeginLabelling(); !s) return Error{"footstep-label: " + s.error().message};
+    const size_t skip = seed % std::min<size_t>(3, labeling_->Steps().size());
+    for (size_t k = 0; k < skip; ++k) labeling_->Skip();
+    Status s = LabelCell(labeling_->Current().nominal);
+    if (s) s = FinishLabelling();
+    CancelLabelling();
+    tool_ = tool;
+    if (!s) return s;
+  } else {
+    return Error{"no terrain edit \"" + kind + "\" (brush, primitive, waypoint, footstep-label)"};
+  }
+  if (next_id_ == ids) return Error{kind + ": the edit changed nothing here"};
+  return Status::Ok();
+}
+
+}  // namespace apprentice::tasks::terrain
