@@ -83,3 +83,10 @@ target_compile_definitions(terrain_tests PRIVATE
   APPRENTICE_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
 add_dependencies(terrain_tests apprentice)
 gtest_discover_tests(terrain_tests DISCOVERY_TIMEOUT 60)
+
+# the conformance suite: the same checks over every registered task with a factory (no GL)
+add_executable(conformance_tests tasks/conformance_test.cpp tasks/conformance_checks.cpp)
+target_link_libraries(conformance_tests PRIVATE apprentice_tasks GTest::gtest_main)
+target_include_directories(conformance_tests PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(conformance_tests PRIVATE APPRENTICE_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
+gtest_discover_tests(conformance_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
