@@ -23,8 +23,9 @@ RunResult RunScript(const std::string& script, const std::string& name, const st
   fs::remove_all(r.out);
   fs::create_directories(r.out);
   const std::string err = r.out + "/stderr.txt";
+  const std::string file = script.starts_with('/') ? script : std::string(APPRENTICE_TEST_SCRIPTS) + "/" + script;
   const std::string cmd = "cd '" + r.out + "' && " + prefix + "'" + std::string(APPRENTICE_EXE) + "' " + mode +
-                          " --script '" + std::string(APPRENTICE_TEST_SCRIPTS) + "/" + script + "' --out '" + r.out +
+                          " --script '" + file + "' --out '" + r.out +
                           "' --size 1280x800 2>'" + err + "'";
   const int status = std::system(cmd.c_str());
   r.rc = WIFEXITED(status) ? WEXITSTATUS(status) : -1;

@@ -18,7 +18,7 @@ struct RunResult {
 /// The whole file (empty when it cannot be read).
 std::string Slurp(const std::string& path);
 
-/// Runs SCRIPT into a fresh APPRENTICE_TEST_OUT/NAME, inside that folder (so paths typed into the
+/// Runs SCRIPT (under tests/gui/scripts, or an absolute path) into a fresh APPRENTICE_TEST_OUT/NAME, inside that folder (so paths typed into the
 /// UI's file dialogs land there too), with `prefix` before the executable (e.g. "xvfb-run -a ")
 /// and `mode` ("--headless", or "" for a window).
 RunResult RunScript(const std::string& script, const std::string& name, const std::string& prefix = "",

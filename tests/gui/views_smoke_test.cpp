@@ -1,18 +1,23 @@
 // STYLE.md §6.4: every view runs for 30 frames on ImGui's null backend (no GL, no window), over
-// every preset and overlay, with the pointer sweeping the scene and the tools in use.
+// every preset and overlay, with the pointer sweeping the scene and the tools in use; and every
+// registered task's tabs (tasks/registry.h, gui/task_views.h) over each of its presets, with no
+// line per task (an entry without a factory is the workspace's built-in gridworld).
 
 #include <gtest/gtest.h>
 #include <imgui.h>
 
 #include "gui/embedded_font.h"
+#include "gui/task_views.h"
 #include "gui/views/view.h"
+#include "tasks/registry.h"
 
 namespace apprentice::gui {
 namespace {
 
 void Fail(void*, const std::string& text) { ADD_FAILURE() << "a view reported: " << text; }
 
-TEST(Views, EveryViewRunsThirtyFramesOnTheNullBackend) {
+// ImGui on the null renderer: the font atlas built, nothing uploaded
+ImGuiIO& NullBackend() {
   ImGui::CreateContext();
   ImGuiIO& io = ImGui::GetIO();
   io.IniFilename = nullptr;
@@ -24,6 +29,14 @@ TEST(Views, EveryViewRunsThirtyFramesOnTheNullBackend) {
   io.Fonts->GetTexDataAsRGBA32(&pixels, &w, &h);  // the null renderer: build the atlas, upload nothing
   io.DisplaySize = ImVec2(1280, 800);
   io.DeltaTime = 1.0f / 60.0f;
+  // as the app's OpenGL 3 renderer (GL ≥ 3.2) declares: a draw list may pass 65,536 vertices
+  // (a task's scene or panels reach that; without the flag ImGui asserts), drawn with a vertex offset
+  io.BackendFlags |= ImGuiBackendFlags_RendererHasVtxOffset;
+  return io;
+}
+
+TEST(Views, EveryViewRunsThirtyFramesOnTheNullBackend) {
+  ImGuiIO& io = NullBackend();
   {
     Workspace ws;
     UiSettings settings;
@@ -75,6 +88,56 @@ TEST(Views, EveryViewRunsThirtyFramesOnTheNullBackend) {
       }
     }
     EXPECT_TRUE(ws.Undo() || !ws.history().CanUndo());
+  }
+  ImGui::DestroyContext();
+}
+
+TEST(Views, EveryTasksViewsRunOnTheNullBackend) {
+  ImGuiIO& io = NullBackend();
+  {
+    UiSettings settings;
+    DrawListRenderer renderer(/*gl_textures=*/false);
+    for (const tasks::TaskInfo& info : tasks::Tasks()) {
+      SCOPED_TRACE(info.id);
+      Workspace ws;
+      SceneView scene;
+      ws.SetTask(info.make ? info.make() : nullptr);
+      ASSERT_EQ(ws.TaskId(), info.id);
+      auto panels = TaskViews(info.id);
+      ASSERT_FALSE(panels.empty());
+      const std::vector<Preset> presets = ws.TaskPresets();
+      ASSERT_FALSE(presets.empty());
+      for (const Preset& preset : presets) {
+        SCOPED_TRACE(preset.id);
+        ASSERT_TRUE(ws.OpenPreset(preset.id).ok());
+        for (int frame = 0; frame < 12; ++frame) {
+          ws.SetPanel(panels[static_cast<size_t>(frame) % panels.size()]->Tab());  // each tab in front in turn
+          io.MousePos = ImVec2(60.0f + frame * 60.0f, 100.0f + frame * 50.0f);
+          io.MouseDown[0] = frame % 3 == 1;
+          ImGui::NewFrame();
+          ws.Update();
+          renderer.BeginFrame();
+          ViewContext ctx{ws, renderer, settings, &Fail, nullptr};
+          ImGui::SetNextWindowPos(ImVec2(0, 0));
+          ImGui::SetNextWindowSize(ImVec2(840, 800));
+          ImGui::Begin("scene");
+          scene.Show(ctx);
+          ImGui::End();
+          ImGui::SetNextWindowPos(ImVec2(840, 0));
+          ImGui::SetNextWindowSize(ImVec2(440, 800));
+          ImGui::Begin("panels");
+          for (auto& view : panels) {
+            ImGui::PushID(view->Title());
+            view->Show(ctx);
+            ImGui::PopID();
+          }
+          ImGui::End();
+          ImGui::Render();
+          EXPECT_GT(ImGui::GetDrawData()->TotalVtxCount, 0);
+        }
+      }
+      io.MouseDown[0] = false;
+    }
   }
   ImGui::DestroyContext();
 }
