@@ -170,33 +170,61 @@ Path Demonstration::ToPath() const {
   return path;
 }
 
-namespace {
-
-// one run of constant direction of a reference path, with its cumulative arc length
-struct Run {
-  bool reverse = false;
-  std::vector<Pose> poses;
-  std::vector<double> s;
-};
-
-std::vector<Run> SplitRuns(const Path& ref) {
-  std::vector<Run> runs;
+std::vector<DriveRun> SplitRuns(const Path& ref) {
+  std::vector<DriveRun> runs;
   for (size_t i = 1; i < ref.size(); ++i) {
     if (runs.empty() || runs.back().reverse != ref[i].reverse) {
-      Run r;
+      DriveRun r;
       r.reverse = ref[i].reverse;
       r.poses.push_back(ref[i - 1].pose);
       r.s.push_back(0.0);
       runs.push_back(r);
     }
-    Run& r = runs.back();
+    DriveRun& r = runs.back();
     r.s.push_back(r.s.back() + std::hypot(ref[i].pose.x - r.poses.back().x, ref[i].pose.y - r.poses.back().y));
     r.poses.push_back(ref[i].pose);
   }
   return runs;
 }
 
-}  // namespace
+
+CarControls PursueRun(const DriveRun& r, size_t idx, const Pose& p, double u, double remaining, double rho,
+                      const DriverOptions& opt) {
+  const Vec2 pos = p.Position();
+  const double dir = r.reverse ? -1.0 : 1.0;
+  CarControls controls;
+  // the look-ahead point; past the run's end, extend along its final heading
+  const double lookahead = opt.lookahead + opt.lookahead_per_speed * std::abs(u);
+  size_t k = idx;
+  while (k + 1 < r.poses.size() && r.s[k] - r.s[idx] < lookahead) ++k;
+  Vec2 target = r.poses[k].Position();
+  const double short_by = lookahead - (r.s[k] - r.s[idx]);
+  if (k + 1 == r.poses.size() && short_by > 0) {
+    const double th = r.poses[k].theta;
+    target += dir * short_by * Vec2(std::cos(th), std::sin(th));
+  }
+  const double travel = r.reverse ? p.theta + std::numbers::pi : p.theta;
+  const Vec2 d = target - pos;
+  const double alpha = WrapAngle(std::atan2(d.y(), d.x()) - travel);
+  const double kappa = 2.0 * std::sin(alpha) / std::max(0.5, d.norm());
+  controls.reverse = r.reverse;
+  controls.steer = std::clamp(dir * kappa * rho, -1.0, 1.0);
+  const double cruise = r.reverse ? opt.reverse_speed : opt.cruise_speed;
+  // distance still to go, measured along the run's final heading (negative once past the end)
+  const Pose& end = r.poses.back();
+  const double ahead = dir * ((end.x - p.x) * std::cos(end.theta) + (end.y - p.y) * std::sin(end.theta));
+  const double to_go = std::max(std::min(ahead, remaining + 0.5), 0.0);
+  const double target_speed = ahead < 0.05 ? 0.0 : std::min(cruise, std::sqrt(2.0 * opt.decel * to_go) + 0.1);
+  if (u < -0.05) {
+    controls.throttle = 0.0;
+    controls.brake = 1.0;
+  } else {
+    controls.throttle = std::clamp(2.0 * (target_speed - u), 0.0, 1.0);
+    controls.brake = std::clamp(2.0 * (u - target_speed), 0.0, 1.0);
+  }
+  return controls;
+}
+
 
 Demonstration DriveAlong(const Lot& lot, const Path& reference, const std::string& style, int goal,
                          const DriverOptions& opt, double rate) {
@@ -205,7 +233,7 @@ Demonstration DriveAlong(const Lot& lot, const Path& reference, const std::strin
   demo.style = style;
   demo.goal = goal;
   demo.rate = rate;
-  const std::vector<Run> runs = SplitRuns(reference);
+  const std::vector<DriveRun> runs = SplitRuns(reference);
   const int record_every = std::max(1, static_cast<int>(std::lround(1.0 / (rate * sim.dt()))));
   const double rho = lot.car.min_turn_radius;
   size_t run = 0, idx = 0;
@@ -215,7 +243,7 @@ Demonstration DriveAlong(const Lot& lot, const Path& reference, const std::strin
   };
   record();
   for (long step = 0; !runs.empty() && sim.time() < opt.max_time; ++step) {
-    const Run& r = runs[run];
+    const DriveRun& r = runs[run];
     const Pose p = sim.pose();
     const Vec2 pos = p.Position();
     const double dir = r.reverse ? -1.0 : 1.0;
@@ -236,35 +264,7 @@ Demonstration DriveAlong(const Lot& lot, const Path& reference, const std::strin
       idx = 0;
       continue;
     }
-    // the look-ahead point; past the run's end, extend along its final heading
-    const double lookahead = opt.lookahead + opt.lookahead_per_speed * std::abs(u);
-    size_t k = idx;
-    while (k + 1 < r.poses.size() && r.s[k] - r.s[idx] < lookahead) ++k;
-    Vec2 target = r.poses[k].Position();
-    const double short_by = lookahead - (r.s[k] - r.s[idx]);
-    if (k + 1 == r.poses.size() && short_by > 0) {
-      const double th = r.poses[k].theta;
-      target += dir * short_by * Vec2(std::cos(th), std::sin(th));
-    }
-    const double travel = r.reverse ? p.theta + std::numbers::pi : p.theta;
-    const Vec2 d = target - pos;
-    const double alpha = WrapAngle(std::atan2(d.y(), d.x()) - travel);
-    const double kappa = 2.0 * std::sin(alpha) / std::max(0.5, d.norm());
-    controls.reverse = r.reverse;
-    controls.steer = std::clamp(dir * kappa * rho, -1.0, 1.0);
-    const double cruise = r.reverse ? opt.reverse_speed : opt.cruise_speed;
-    // distance still to go, measured along the run's final heading (negative once past the end)
-    const Pose& end = r.poses.back();
-    const double ahead = dir * ((end.x - p.x) * std::cos(end.theta) + (end.y - p.y) * std::sin(end.theta));
-    const double to_go = std::max(std::min(ahead, remaining + 0.5), 0.0);
-    const double target_speed = ahead < 0.05 ? 0.0 : std::min(cruise, std::sqrt(2.0 * opt.decel * to_go) + 0.1);
-    if (u < -0.05) {
-      controls.throttle = 0.0;
-      controls.brake = 1.0;
-    } else {
-      controls.throttle = std::clamp(2.0 * (target_speed - u), 0.0, 1.0);
-      controls.brake = std::clamp(2.0 * (u - target_speed), 0.0, 1.0);
-    }
+    controls = PursueRun(r, idx, p, u, remaining, rho, opt);
     sim.Step(controls);
     if ((step + 1) % record_every == 0) record();
   }

@@ -113,6 +113,22 @@ struct DriverOptions {
   double max_time = 120.0;       ///< s
 };
 
+/// One run of constant direction of a reference path, with its cumulative arc length.
+struct DriveRun {
+  bool reverse = false;
+  std::vector<Pose> poses;
+  std::vector<double> s;
+};
+/// The runs of one direction of `reference` (split at every cusp).
+std::vector<DriveRun> SplitRuns(const Path& reference);
+/// One control step of pure pursuit (Coulter 1992) on run `r`: steer onto the arc through the
+/// look-ahead point ahead of index `idx` (the nearest reference point), with the speed planned to
+/// stop at the run's end. `u` is the speed in the run's direction, `remaining` the arc length left
+/// after `idx`, `rho` the car's minimum turning radius. DriveAlong and the parking expert both
+/// drive with it.
+CarControls PursueRun(const DriveRun& r, size_t idx, const Pose& pose, double u, double remaining, double rho,
+                      const DriverOptions& opt);
+
 /// Drives the car along `reference` (from the lot's start) and records at `rate` Hz. The
 /// recording ends at the goal or after max_time (reached_goal false).
 Demonstration DriveAlong(const Lot& lot, const Path& reference, const std::string& style, int goal,

@@ -150,17 +150,12 @@ class ParkingExpert final : public imitation::Expert {
   int plans() const { return plans_; }
 
  private:
-  struct Run {
-    bool reverse = false;
-    std::vector<Pose> poses;
-    std::vector<double> s;
-  };
   Status Replan(const ParkingEnvironment& env);
   Eigen::VectorXd cost_;
   PlannerOptions options_;
   DriverOptions driver_;
   Path plan_;
-  std::vector<Run> runs_;
+  std::vector<DriveRun> runs_;
   size_t run_ = 0, idx_ = 0;
   uint64_t episode_seed_ = 0;
   Pose episode_start_;

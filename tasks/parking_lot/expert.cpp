@@ -34,19 +34,7 @@ Status ParkingExpert::Replan(const ParkingEnvironment& env) {
     plan_ = std::move(plan->path);
     ++plans_;
     // the plan's runs of one direction, with their arc lengths (as DriveAlong splits its reference)
-    runs_.clear();
-    for (size_t i = 1; i < plan_.size(); ++i) {
-      if (runs_.empty() || runs_.back().reverse != plan_[i].reverse) {
-        Run r;
-        r.reverse = plan_[i].reverse;
-        r.poses.push_back(plan_[i - 1].pose);
-        r.s.push_back(0.0);
-        runs_.push_back(r);
-      }
-      Run& r = runs_.back();
-      r.s.push_back(r.s.back() + std::hypot(plan_[i].pose.x - r.poses.back().x, plan_[i].pose.y - r.poses.back().y));
-      r.poses.push_back(plan_[i].pose);
-    }
+    runs_ = SplitRuns(plan_);
     run_ = idx_ = 0;
     last_plan_step_ = env.steps();
     return Status::Ok();
@@ -82,7 +70,7 @@ Result<imitation::Action> ParkingExpert::Act(const imitation::Environment& base)
   const double rho = env->lot().car.min_turn_radius;
   CarControls controls;
   for (;;) {
-    const Run& r = runs_[run_];
+    const DriveRun& r = runs_[run_];
     const double dir = r.reverse ? -1.0 : 1.0;
     while (idx_ + 1 < r.poses.size() &&
            (r.poses[idx_ + 1].Position() - pos).norm() <= (r.poses[idx_].Position() - pos).norm())
@@ -101,33 +89,7 @@ Result<imitation::Action> ParkingExpert::Act(const imitation::Environment& base)
       idx_ = 0;
       continue;
     }
-    const double lookahead = opt.lookahead + opt.lookahead_per_speed * std::abs(u);
-    size_t k = idx_;
-    while (k + 1 < r.poses.size() && r.s[k] - r.s[idx_] < lookahead) ++k;
-    Vec2 target = r.poses[k].Position();
-    const double short_by = lookahead - (r.s[k] - r.s[idx_]);
-    if (k + 1 == r.poses.size() && short_by > 0) {
-      const double th = r.poses[k].theta;
-      target += dir * short_by * Vec2(std::cos(th), std::sin(th));
-    }
-    const double travel = r.reverse ? p.theta + std::numbers::pi : p.theta;
-    const Vec2 d = target - pos;
-    const double alpha = WrapAngle(std::atan2(d.y(), d.x()) - travel);
-    const double kappa = 2.0 * std::sin(alpha) / std::max(0.5, d.norm());
-    controls.reverse = r.reverse;
-    controls.steer = std::clamp(dir * kappa * rho, -1.0, 1.0);
-    const double cruise = r.reverse ? opt.reverse_speed : opt.cruise_speed;
-    const Pose& end = r.poses.back();
-    const double ahead = dir * ((end.x - p.x) * std::cos(end.theta) + (end.y - p.y) * std::sin(end.theta));
-    const double to_go = std::max(std::min(ahead, remaining + 0.5), 0.0);
-    const double target_speed = ahead < 0.05 ? 0.0 : std::min(cruise, std::sqrt(2.0 * opt.decel * to_go) + 0.1);
-    if (u < -0.05) {
-      controls.throttle = 0.0;
-      controls.brake = 1.0;
-    } else {
-      controls.throttle = std::clamp(2.0 * (target_speed - u), 0.0, 1.0);
-      controls.brake = std::clamp(2.0 * (u - target_speed), 0.0, 1.0);
-    }
+    controls = PursueRun(r, idx_, p, u, remaining, rho, opt);
     return ParkingEnvironment::ToAction(controls);
   }
 }
