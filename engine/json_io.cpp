@@ -144,8 +144,42 @@ void CheckHeader(const JsonCursor& root, std::string_view format, int64_t max_ve
                                                  std::to_string(max_version) + ")"};
 }
 
+namespace {
+
+// Files nest a few levels deep; a hostile one can nest a million. nlohmann parses deep nesting,
+// but describing or dumping it recurses once per level and overflows the stack (10,000 levels under
+// AddressSanitizer), so deeper documents are refused before they are parsed. Returns the byte of
+// the first bracket past the limit, or npos.
+constexpr int kMaxJsonDepth = 256;
+
+size_t TooDeepAt(const std::string& text) {
+  int depth = 0;
+  bool in_string = false, escaped = false;
+  for (size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (in_string) {
+      if (escaped) escaped = false;
+      else if (c == '\\') escaped = true;
+      else if (c == '"') in_string = false;
+      continue;
+    }
+    if (c == '"') in_string = true;
+    else if (c == '[' || c == '{') {
+      if (++depth > kMaxJsonDepth) return i;
+    } else if (c == ']' || c == '}') {
+      --depth;
+    }
+  }
+  return std::string::npos;
+}
+
+}  // namespace
+
 Status LoadJsonText(const std::string& text, const std::string& name,
                     const std::function<void(const JsonCursor&)>& load) {
+  if (const size_t at = TooDeepAt(text); at != std::string::npos)
+    return Error{name + ": " + LineColumn(text, at) + ": nested deeper than " + std::to_string(kMaxJsonDepth) +
+                 " levels; no Apprentice file nests like this"};
   Json root;
   try {
     root = Json::parse(text);

@@ -86,8 +86,20 @@ TEST(LoadJson, HugeNumbersAndDeepNestingFailCleanly) {
   EXPECT_NE(huge.find("doc.json: not valid JSON"), std::string::npos) << huge;
   EXPECT_NE(huge.find("1e999"), std::string::npos) << huge;
   EXPECT_NE(MessageOf("1e999").find("doc.json"), std::string::npos);
+  // deep nesting is refused before parsing (describing it would recurse once per level and
+  // overflow the stack under AddressSanitizer), with the place of the first bracket too deep
   const std::string deep = std::string(10000, '[') + std::string(10000, ']');
-  EXPECT_NE(MessageOf(deep).find("doc.json: at /"), std::string::npos) << "parsed, then refused as no object";
+  const std::string deep_message = MessageOf(deep);
+  EXPECT_NE(deep_message.find("doc.json: line 1, column 257"), std::string::npos) << deep_message;
+  EXPECT_NE(deep_message.find("nested deeper than 256 levels"), std::string::npos) << deep_message;
+  std::string objects;
+  for (int k = 0; k < 100000; ++k) objects += "{\"a\":";
+  EXPECT_NE(MessageOf(objects + "1" + std::string(100000, '}')).find("nested deeper than 256"), std::string::npos);
+  // brackets inside strings do not count, and 256 levels are fine (refused later as no object)
+  const std::string in_string = "{\"format\": \"" + std::string(1000, '[') + "\\\"" + std::string(1000, '{') + "\"}";
+  EXPECT_EQ(MessageOf(in_string).find("nested deeper"), std::string::npos) << MessageOf(in_string);
+  const std::string at_limit = std::string(256, '[') + std::string(256, ']');
+  EXPECT_NE(MessageOf(at_limit).find("doc.json: at /"), std::string::npos) << MessageOf(at_limit);
 }
 
 TEST(LoadJsonDocument, MissingFileIsAnError) {
