@@ -25,7 +25,6 @@ add_library(apprentice_gui STATIC
   learning.cpp
   workspace.cpp
   image_io.cpp
-  plan_worker.cpp
   script.cpp
   script_commands.cpp
   script_report.cpp

@@ -334,6 +334,7 @@ void App::ShowMenuBar() {
   if (ImGui::BeginMenu("View")) {
     Overlays& o = ws_.overlays();
     if (!ws_.task()) {  // the gridworld's cell colours and overlays
+      gw::Overlays& o = ws_.gridworld().overlays();
       if (ImGui::MenuItem("Terrain", "T", o.fill == CellFill::kTerrain)) o.fill = CellFill::kTerrain;
       if (ImGui::MenuItem("Reward heatmap", "W", o.fill == CellFill::kReward)) o.fill = CellFill::kReward;
       if (ImGui::MenuItem("Value function", "V", o.fill == CellFill::kValue)) o.fill = CellFill::kValue;
@@ -375,28 +376,7 @@ void App::ShowMenuBar() {
 }
 
 void App::ShowStatusBar() {
-  const gw::GridWorld& w = ws_.world();
-  std::string left;
-  if (ws_.task()) {
-    left = ws_.task()->StatusText();
-  } else if (auto c = ws_.hovered()) {
-    char buf[160];
-    const int t = w.TerrainAt(*c);
-    std::snprintf(buf, sizeof buf, "cell (%d, %d) · %s", c->x, c->y,
-                  t < static_cast<int>(w.terrains.size()) ? w.terrains[t].name.c_str() : "?");
-    left = buf;
-    const engine::StateId s = w.StateOf(*c);
-    if (ws_.rewards().size() == w.NumCells()) {
-      std::snprintf(buf, sizeof buf, " · r = %.2f", ws_.rewards()[s]);
-      left += buf;
-    }
-    if (auto plan = ws_.plan(); plan && plan->values.size() == w.NumCells()) {
-      std::snprintf(buf, sizeof buf, " · V = %.2f", plan->values[s]);
-      left += buf;
-    }
-  } else {
-    left = "tool: " + std::string(ToolName(ws_.tool()));
-  }
+  std::string left = ws_.active().StatusText();
   if (ws_.Dirty()) left += "  ·  unsaved";
   ImGui::AlignTextToFramePadding();
   ImGui::TextUnformatted(left.c_str());
@@ -441,10 +421,10 @@ void App::HandleShortcuts() {
   } const tools[] = {{'D', Tool::kDemo}, {'B', Tool::kBrush}, {'R', Tool::kRect}, {'F', Tool::kFill},
                      {'S', Tool::kStart}, {'G', Tool::kGoal}, {'H', Tool::kPan}};
   for (const auto& t : tools)
-    if (Pressed(t.key)) ws_.SetTool(t.tool);
+    if (Pressed(t.key)) ws_.gridworld().SetTool(t.tool);
   for (int k = 1; k <= 9; ++k)
-    if (Pressed('0' + k)) ws_.SetBrushTerrain(k - 1);
-  Overlays& o = ws_.overlays();
+    if (Pressed('0' + k)) ws_.gridworld().SetBrushTerrain(k - 1);
+  gw::Overlays& o = ws_.gridworld().overlays();
   if (Pressed('T')) o.fill = CellFill::kTerrain;
   if (Pressed('W')) o.fill = CellFill::kReward;
   if (Pressed('V')) o.fill = CellFill::kValue;
@@ -453,20 +433,20 @@ void App::HandleShortcuts() {
   if (Pressed('N')) o.numbers = !o.numbers;
   if (Pressed('0')) ws_.RequestFit();
   if (Pressed(keys::kF1)) settings_.show_help = !settings_.show_help;
-  if (Pressed(keys::kRight, true)) ws_.DriveDemo(0);
-  if (Pressed(keys::kUp, true)) ws_.DriveDemo(1);
-  if (Pressed(keys::kLeft, true)) ws_.DriveDemo(2);
-  if (Pressed(keys::kDown, true)) ws_.DriveDemo(3);
-  if (Pressed(keys::kEnter) || Pressed(keys::kKeypadEnter)) ws_.FinishDemo();
+  if (Pressed(keys::kRight, true)) ws_.gridworld().DriveDemo(0);
+  if (Pressed(keys::kUp, true)) ws_.gridworld().DriveDemo(1);
+  if (Pressed(keys::kLeft, true)) ws_.gridworld().DriveDemo(2);
+  if (Pressed(keys::kDown, true)) ws_.gridworld().DriveDemo(3);
+  if (Pressed(keys::kEnter) || Pressed(keys::kKeypadEnter)) ws_.gridworld().FinishDemo();
   if (Pressed(keys::kEscape)) {
     if (settings_.show_help)
       settings_.show_help = false;
     else
-      ws_.CancelDemo();
+      ws_.gridworld().CancelDemo();
   }
-  if (Pressed(keys::kBackspace, true)) ws_.PopDemoCell();
-  if (Pressed(keys::kDelete)) ws_.DeleteDemo(ws_.selected_demo());
-  if (Pressed(keys::kSpace)) ws_.SetPlaying(!ws_.playing());
+  if (Pressed(keys::kBackspace, true)) ws_.gridworld().PopDemoCell();
+  if (Pressed(keys::kDelete)) ws_.gridworld().DeleteDemo(ws_.gridworld().selected_demo());
+  if (Pressed(keys::kSpace)) ws_.gridworld().SetPlaying(!ws_.gridworld().playing());
   HandleLearnKeys();
 }
 

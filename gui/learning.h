@@ -25,6 +25,7 @@
 #include "engine/result.h"
 #include "engine/trajectory.h"
 #include "tasks/gridworld/gridworld_editor.h"
+#include "tasks/gridworld/learning.h"
 
 namespace apprentice::gui {
 
@@ -36,36 +37,16 @@ using learners::RecordPtr;
 using learners::BuildRegistryLearner;
 using learners::StartRun;
 
-/// The path of `learned`'s behaviour from gw::DefaultStart(world) (at most 2·(width+height)
-/// cells, as the report's greedy path). A mixture (drawn once at t = 0) is represented by one of
-/// its policies: the closest single policy to μ_E (Abbeel & Ng's alternative) when the learner
-/// names one, else the one with the largest λ; a stochastic policy follows its most likely action.
-/// O(states) work; empty when there is no policy or its size does not match the world.
-LearnedPath ComputeLearnedPath(const gw::GridWorld& world, const learners::LearnedResult& learned);
-/// The path of one policy (its most likely action where it is stochastic) from the world's start;
-/// `label` names it in the legend. Empty when the policy is null or does not match the world.
-LearnedPath PolicyPath(const gw::GridWorld& world, const engine::Policy* policy, int index, std::string label);
-
-/// The gridworld a run of the built-in gridworld was built from (its task data), or null.
-inline std::shared_ptr<const gw::GridWorld> GridworldOf(const LearnerRun& run) {
-  return learners::TaskData<const gw::GridWorld>(run);
-}
+// the gridworld's learning helpers (tasks/gridworld/learning.h), by their old names
+using gw::BuildGridworldRun;
+using gw::ComputeLearnedPath;
+using gw::GridworldCapabilities;
+using gw::GridworldOf;
+using gw::PolicyPath;
 
 /// What the workspace hands Learning to build a run of one learner on its current document (the
 /// gridworld's BuildGridworldRun, or a Task's BuildRun).
 using RunBuilder = std::function<Result<BuiltRun>(const learners::LearnerInfo& info, const learners::ParamValues& params)>;
-/// What the gridworld offers: its TabularMdp, loss-augmented planning (TabularPlanner::MmpLoss)
-/// and indicator features where w ≥ 0 is meaningful, so every engine learner.
-learners::Capabilities GridworldCapabilities();
-
-/// Builds a run of learner `id` with `params` from a gridworld document: μ_E from its
-/// demonstrations (discounted, scaled by 1−γ), a TabularPlanner over `mdp`. Fails with a message
-/// a teacher can act on when there are no demonstrations, a demonstration is empty, the world has
-/// no MDP or a parameter is bad. The learner is not started.
-Result<std::unique_ptr<LearnerRun>> BuildGridworldRun(const gw::Document& doc,
-                                                      std::shared_ptr<const engine::TabularMdp> mdp,
-                                                      const std::string& id, const learners::ParamValues& params,
-                                                      uint64_t document_version);
 /// A few plain-language sentences on what the learner did in `record` (Teach mode): the learner's
 /// own LearnerInfo::explain, or learners::GenericExplanation when it has none. `previous` is the
 /// record before it (null for the first).

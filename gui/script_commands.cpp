@@ -76,24 +76,24 @@ CommandTable ScriptCommandTable(ScriptRunner* r) {
   // ---- editing ----
   add("tool", {ArgSpec::Choice("NAME", {"demo", "brush", "rect", "fill", "start", "goal", "pan", "rectangle", "demonstrate"})},
       "choose the editing tool", then_frame([ws](const CommandArgs& a) -> Status {
-        ws().SetTool(*ParseTool(a.Word("NAME")));
+        ws().gridworld().SetTool(*ParseTool(a.Word("NAME")));
         return Status::Ok();
       }));
   add("terrain", {ArgSpec::Word("N|NAME")}, "the terrain to paint (numbers from 1, or its name)",
       then_frame([ws](const CommandArgs& a) -> Status {
         const std::string& w = a.Word("N|NAME");
-        const auto& terrains = ws().world().terrains;
+        const auto& terrains = ws().gridworld().world().terrains;
         for (size_t i = 0; i < terrains.size(); ++i)
-          if (terrains[i].name == w) return ws().SetBrushTerrain(static_cast<int>(i)), Status::Ok();
+          if (terrains[i].name == w) return ws().gridworld().SetBrushTerrain(static_cast<int>(i)), Status::Ok();
         Result<tasks::ArgValue> n = tasks::ParseArg(ArgSpec::Int("N", 1, static_cast<int>(terrains.size())), w);
         if (!n) return Error{"no terrain \"" + w + "\" (1.." + std::to_string(terrains.size()) + " or a name)"};
-        ws().SetBrushTerrain(n->integer - 1);
+        ws().gridworld().SetBrushTerrain(n->integer - 1);
         return Status::Ok();
       }));
   add("weights true", {}, "set every what-if weight to the true weights (re-plans)",
-      then_frame([ws](const CommandArgs&) { return ws().ResetWeights(), Status::Ok(); }));
+      then_frame([ws](const CommandArgs&) { return ws().gridworld().ResetWeights(), Status::Ok(); }));
   add("weights zeros", {}, "set every what-if weight to 0",
-      then_frame([ws](const CommandArgs&) { return ws().SetWeights(Eigen::VectorXd::Zero(ws().weights().size())); }));
+      then_frame([ws](const CommandArgs&) { return ws().gridworld().SetWeights(Eigen::VectorXd::Zero(ws().gridworld().weights().size())); }));
   add("weights", {ArgSpec::Rest("W")}, "set the what-if weights W1 W2 … (one per feature)",
       then_frame([ws](const CommandArgs& a) -> Status {
         const std::vector<std::string>& words = a.Rest("W");
@@ -103,31 +103,31 @@ CommandTable ScriptCommandTable(ScriptRunner* r) {
           if (!x) return x.error();
           v[static_cast<int>(i)] = x->number;
         }
-        return ws().SetWeights(v);
+        return ws().gridworld().SetWeights(v);
       }));
   add("weight", {ArgSpec::Word("FEATURE"), ArgSpec::Number("VALUE")}, "set one what-if weight (terrain:rocks or rocks)",
-      then_frame([ws](const CommandArgs& a) { return ws().SetWeight(a.Word("FEATURE"), a.Number("VALUE")); }));
+      then_frame([ws](const CommandArgs& a) { return ws().gridworld().SetWeight(a.Word("FEATURE"), a.Number("VALUE")); }));
 
   // ---- what the scene shows, appearance ----
   add("overlay", {ArgSpec::Choice("FILL", {"terrain", "reward", "heatmap", "value"})}, "what colours the cells",
       then_frame([ws](const CommandArgs& a) -> Status {
         const std::string& f = a.Word("FILL");
-        ws().overlays().fill = f == "terrain" ? CellFill::kTerrain : f == "value" ? CellFill::kValue : CellFill::kReward;
+        ws().gridworld().overlays().fill = f == "terrain" ? CellFill::kTerrain : f == "value" ? CellFill::kValue : CellFill::kReward;
         return Status::Ok();
       }));
   struct Layer {
     const char* name;
-    bool Overlays::*member;
+    bool gw::Overlays::*member;
     const char* help;
   };
-  for (const Layer& layer : {Layer{"arrows", &Overlays::arrows, "the greedy policy's arrows"},
-                             Layer{"demos", &Overlays::demos, "the demonstrations"},
-                             Layer{"numbers", &Overlays::numbers, "numbers in the cells"},
-                             Layer{"rollouts", &Overlays::rollouts, "Compare's learned paths in the scene (on by default)"},
-                             Layer{"path", &Overlays::learned_path, "the learned path at the timeline's iteration (off by default)"}}) {
+  for (const Layer& layer : {Layer{"arrows", &gw::Overlays::arrows, "the greedy policy's arrows"},
+                             Layer{"demos", &gw::Overlays::demos, "the demonstrations"},
+                             Layer{"numbers", &gw::Overlays::numbers, "numbers in the cells"},
+                             Layer{"rollouts", &gw::Overlays::rollouts, "Compare's learned paths in the scene (on by default)"},
+                             Layer{"path", nullptr, "the learned path at the timeline's iteration (off by default)"}}) {
     add(std::string("overlay ") + layer.name, {ArgSpec::OnOff()}, std::string("show or hide ") + layer.help,
         then_frame([ws, member = layer.member](const CommandArgs& a) {
-          ws().overlays().*member = a.On("on|off");
+          (member ? ws().gridworld().overlays().*member : ws().overlays().learned_path) = a.On("on|off");
           return Status::Ok();
         }));
   }
@@ -261,35 +261,35 @@ CommandTable ScriptCommandTable(ScriptRunner* r) {
         return ws().Redo() ? Status::Ok() : Status(Error{"nothing to redo"});
       }));
   add("demo finish", {}, "finish the path being laid", then_frame([ws](const CommandArgs&) -> Status {
-        if (!ws().FinishDemo()) return Error{ws().message().text};
+        if (!ws().gridworld().FinishDemo()) return Error{ws().message().text};
         return Status::Ok();
       }));
-  add("demo cancel", {}, "cancel the path being laid", then_frame([ws](const CommandArgs&) { return ws().CancelDemo(), Status::Ok(); }));
-  add("demo expert", {}, "add the expert's demonstration", then_frame([ws](const CommandArgs&) { return ws().AddExpertDemo(); }));
+  add("demo cancel", {}, "cancel the path being laid", then_frame([ws](const CommandArgs&) { return ws().gridworld().CancelDemo(), Status::Ok(); }));
+  add("demo expert", {}, "add the expert's demonstration", then_frame([ws](const CommandArgs&) { return ws().gridworld().AddExpertDemo(); }));
   for (const char* name : {"select", "delete"}) {
     const bool select = name == std::string("select");
     add(std::string("demo ") + name, {ArgSpec::Int("I")},
         select ? "select demonstration I (from 1)" : "delete demonstration I (from 1)",
         then_frame([ws, select](const CommandArgs& a) -> Status {
-          const int n = static_cast<int>(ws().doc().demos.trajectories.size());
+          const int n = static_cast<int>(ws().gridworld().doc().demos.trajectories.size());
           const int i = a.Int("I");
           if (i < 1 || i > n) return Error{"no demonstration " + a.Word("I") + " (1.." + std::to_string(n) + ")"};
-          if (select) ws().SelectDemo(i - 1);
-          else ws().DeleteDemo(i - 1);
+          if (select) ws().gridworld().SelectDemo(i - 1);
+          else ws().gridworld().DeleteDemo(i - 1);
           return Status::Ok();
         }));
   }
   add("replay", {ArgSpec::Choice("STATE", {"play", "pause"})}, "play or pause the selected demonstration",
       then_frame([ws](const CommandArgs& a) -> Status {
         const bool play = a.Word("STATE") == "play";
-        if (play && ws().selected_demo() < 0) return Error{"no demonstration is selected"};
-        ws().SetPlaying(play);
+        if (play && ws().gridworld().selected_demo() < 0) return Error{"no demonstration is selected"};
+        ws().gridworld().SetPlaying(play);
         return Status::Ok();
       }));
   add("timeline", {ArgSpec::Number("STEP")}, "set the replay's position", then_frame([ws](const CommandArgs& a) -> Status {
-        if (ws().selected_demo() < 0) return Error{"no demonstration is selected"};
-        ws().SetPlaying(false);
-        ws().SetTimeline(static_cast<float>(a.Number("STEP")));
+        if (ws().gridworld().selected_demo() < 0) return Error{"no demonstration is selected"};
+        ws().gridworld().SetPlaying(false);
+        ws().gridworld().SetTimeline(static_cast<float>(a.Number("STEP")));
         return Status::Ok();
       }));
 
@@ -380,12 +380,12 @@ CommandTable ScriptCommandTable(ScriptRunner* r) {
         Workspace& w = ws();
         std::string actual;
         if (what == "task") actual = w.TaskId();
-        else if (what == "demos") actual = std::to_string(w.doc().demos.trajectories.size());
-        else if (what == "undo") actual = std::to_string(w.history().UndoDepth());
+        else if (what == "demos") actual = std::to_string(w.gridworld().doc().demos.trajectories.size());
+        else if (what == "undo") actual = std::to_string(w.gridworld().history().UndoDepth());
         else if (what == "dirty") actual = w.Dirty() ? "true" : "false";
-        else if (what == "tool") actual = ToolName(w.tool());
-        else if (what == "fill") actual = FillName(w.overlays().fill);
-        else if (what == "recording") actual = std::to_string(w.recorder().Cells().size());
+        else if (what == "tool") actual = ToolName(w.gridworld().tool());
+        else if (what == "fill") actual = FillName(w.gridworld().overlays().fill);
+        else if (what == "recording") actual = std::to_string(w.gridworld().recorder().Cells().size());
         else if (what == "error") actual = r->app_.last_error().empty() ? "none" : "some";
         else if (what == "learner-state") actual = w.learning().stale() ? "stale" : learners::RunnerStateName(w.learning().state());
         else if (what == "iterations") actual = std::to_string(w.learning().records().size());
@@ -412,7 +412,7 @@ CommandTable ScriptCommandTable(ScriptRunner* r) {
         }
         const size_t first = stats.frame_ms.size();
         for (int i = 0; i < n; ++i) {
-          if (replan && w.weights().size() > 0) w.SetWeightAt(0, w.weights()[0] + ((i % 2) ? 0.01 : -0.01));
+          if (replan && w.gridworld().weights().size() > 0) w.gridworld().SetWeightAt(0, w.gridworld().weights()[0] + ((i % 2) ? 0.01 : -0.01));
           r->Advance(1);
         }
         auto since = [first](const std::vector<double>& v) {

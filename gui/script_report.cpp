@@ -100,7 +100,6 @@ Json LearnerReport(const Workspace& ws) {
 Json ScriptRunner::Report() const {
   App& app = const_cast<App&>(app_);
   Workspace& ws = app.workspace();
-  const gw::GridWorld& world = ws.world();
   Json r;
   r["format"] = "apprentice.workbench-report";
   r["version"] = 1;
@@ -116,72 +115,10 @@ Json ScriptRunner::Report() const {
   r["screenshots"] = shots;
   r["task"] = ws.TaskId();
   if (const Task* task = ws.task()) r[ws.TaskId()] = task->Report();
-  Json jw;
-  jw["name"] = world.name;
-  jw["width"] = world.width;
-  jw["height"] = world.height;
-  char digest[20];
-  std::snprintf(digest, sizeof digest, "%016llx", static_cast<unsigned long long>(gw::Digest(world)));
-  jw["digest"] = digest;
-  jw["goal"] = world.goal ? CellJson(*world.goal) : Json();
-  Json starts = Json::array();
-  for (const gw::Cell& c : world.starts) starts.push_back(CellJson(c));
-  jw["starts"] = starts;
-  Json counts = Json::object();
-  for (size_t t = 0; t < world.terrains.size(); ++t) {
-    int n = 0;
-    for (int s = 0; s < world.NumCells(); ++s) n += world.TerrainAt(world.CellOf(s)) == static_cast<int>(t);
-    counts[world.terrains[t].name] = n;
-  }
-  jw["terrain_counts"] = counts;
-  r["world"] = jw;
-  r["path"] = ws.path();
-  r["dirty"] = ws.Dirty();
-  r["undo_depth"] = ws.history().UndoDepth();
-  r["redo_depth"] = ws.history().RedoDepth();
-  r["tool"] = ToolName(ws.tool());
-  r["overlays"] = {{"fill", FillName(ws.overlays().fill)}, {"arrows", ws.overlays().arrows},
-                   {"demos", ws.overlays().demos}, {"numbers", ws.overlays().numbers},
-                   {"rollouts", ws.overlays().rollouts},
-                   {"path", ws.overlays().learned_path}};
-  Json weights;
-  weights["features"] = ws.feature_names();
-  weights["what_if"] = std::vector<double>(ws.weights().data(), ws.weights().data() + ws.weights().size());
-  if (ws.HasTrueWeights())
-    weights["true"] = std::vector<double>(world.true_weights.data(), world.true_weights.data() + world.true_weights.size());
-  r["weights"] = weights;
-  if (auto plan = ws.plan()) {
-    Json p;
-    p["current"] = !ws.PlanPending();
-    p["sweeps"] = plan->sweeps;
-    p["converged"] = plan->converged;
-    p["millis"] = plan->millis;
-    const gw::Cell start = gw::DefaultStart(world);
-    if (plan->values.size() == world.NumCells()) {
-      p["start"] = CellJson(start);
-      p["value_at_start"] = plan->values[world.StateOf(start)];
-      p["greedy_at_start"] = gw::ActionNames()[plan->greedy.Action(world.StateOf(start))];
-      const engine::Trajectory greedy = gw::GreedyPath(world, plan->greedy, start, 2 * (world.width + world.height));
-      Json path = Json::array();
-      for (engine::StateId s : greedy.states) path.push_back(CellJson(world.CellOf(s)));
-      p["greedy_path"] = path;
-      p["value_min"] = plan->values.minCoeff();
-      p["value_max"] = plan->values.maxCoeff();
-    }
-    r["plan"] = p;
-  }
-  Json demos = Json::array();
-  for (const auto& t : ws.doc().demos.trajectories) {
-    Json cells = Json::array(), actions = Json::array();
-    for (engine::StateId s : t.states) cells.push_back(CellJson(world.CellOf(s)));
-    for (int a : t.actions) actions.push_back(gw::ActionNames()[a]);
-    demos.push_back({{"length", t.states.size()}, {"cells", cells}, {"actions", actions}});
-  }
-  r["demonstrations"] = demos;
-  r["selected_demonstration"] = ws.selected_demo() + 1;
-  Json recording = Json::array();
-  for (const gw::Cell& c : ws.recorder().Cells()) recording.push_back(CellJson(c));
-  r["recording"] = recording;
+  // the gridworld's fields at the top level, as report.json has always had them, while any task is active
+  const Json gridworld = ws.gridworld().Report();
+  for (const auto& item : gridworld.items()) r[item.key()] = item.value();
+  r["overlays"]["path"] = ws.overlays().learned_path;
   r["message"] = ws.message().text;
   r["last_error"] = app.last_error();
   Json timing;

@@ -50,6 +50,15 @@ struct TaskPreset {
   std::string label;
 };
 
+/// What a host lends a task, each part optional: the line of its status bar where the task's
+/// messages show ("opened …", errors), and word of each document change as it happens (a host
+/// also polls DocumentVersion() once a frame; the hook lets it act within the change, e.g. stop a
+/// learning run before the message that follows the edit).
+struct TaskHost {
+  std::function<void(const std::string& text, bool error)> say;
+  std::function<void()> document_changed;
+};
+
 /// See the file comment.
 class Task {
  public:
@@ -143,6 +152,16 @@ class Task {
   virtual std::optional<Status> Command(const std::vector<std::string>& words, const CommandPaths& paths) = 0;
   /// This task's section of report.json.
   virtual engine::Json Report() const = 0;
+
+  // ---- the host ----
+  /// The host's hooks (a task that reports through its own StatusText needs none).
+  void SetHost(TaskHost host) { host_ = std::move(host); }
+
+ protected:
+  const TaskHost& host() const { return host_; }
+
+ private:
+  TaskHost host_;
 };
 
 }  // namespace apprentice::tasks

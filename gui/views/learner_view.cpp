@@ -322,7 +322,7 @@ class LearnerView final : public View {
     const auto& runs = L.compare();
     if (runs.empty()) return;
     if (!ws.task()) {  // the gridworld draws each compared learner's path; the other tasks do not (yet)
-      ImGui::Checkbox("Show learned paths in the scene", &ws.overlays().rollouts);
+      ImGui::Checkbox("Show learned paths in the scene", &ws.gridworld().overlays().rollouts);
       Tooltip("Each learner's learned behaviour followed from the start cell, in its colour below (a mixture is shown "
               "by one of its policies; the scene's legend says which). View ▸ Overlays has the same switch.");
     }

@@ -46,16 +46,16 @@ class EditPanel final : public View {
   PanelTab Tab() const override { return PanelTab::kEdit; }
   void Show(ViewContext& ctx) override {
     Workspace& ws = ctx.ws;
-    const gw::GridWorld& world = ws.world();
+    const gw::GridWorld& world = ws.gridworld().world();
     Heading("Tool");
     const float half = (ImGui::GetContentRegionAvail().x - ImGui::GetStyle().ItemSpacing.x) * 0.5f;
     int i = 0;
     for (const ToolEntry& t : kTools) {
       char label[64];
       std::snprintf(label, sizeof label, "%s  (%s)", t.label, t.key);
-      const bool selected = ws.tool() == t.tool;
+      const bool selected = ws.gridworld().tool() == t.tool;
       if (selected) ImGui::PushStyleColor(ImGuiCol_Button, ImGui::GetStyleColorVec4(ImGuiCol_ButtonActive));
-      if (ImGui::Button(label, ImVec2(half, 0))) ws.SetTool(t.tool);
+      if (ImGui::Button(label, ImVec2(half, 0))) ws.gridworld().SetTool(t.tool);
       if (selected) ImGui::PopStyleColor();
       Tooltip(t.help);
       if (++i % 2) ImGui::SameLine();
@@ -65,29 +65,29 @@ class EditPanel final : public View {
     Heading("Terrain to paint");
     for (int k = 0; k < static_cast<int>(world.terrains.size()); ++k) {
       ImGui::PushID(k);
-      const bool selected = ws.brush_terrain() == k;
+      const bool selected = ws.gridworld().brush_terrain() == k;
       if (ImGui::ColorButton("##swatch", ToVec4(world.terrains[k].color), ImGuiColorEditFlags_NoTooltip,
                              ImVec2(ImGui::GetFrameHeight() * 1.4f, ImGui::GetFrameHeight())))
-        ws.SetBrushTerrain(k);
+        ws.gridworld().SetBrushTerrain(k);
       ImGui::SameLine();
       char label[96];
       std::snprintf(label, sizeof label, "%d  %s", k + 1, world.terrains[k].name.c_str());
-      if (ImGui::Selectable(label, selected, 0, ImVec2(0, ImGui::GetFrameHeight()))) ws.SetBrushTerrain(k);
+      if (ImGui::Selectable(label, selected, 0, ImVec2(0, ImGui::GetFrameHeight()))) ws.gridworld().SetBrushTerrain(k);
       Tooltip("Select this terrain for the brush, rectangle and fill tools (keys 1-9).");
       ImGui::PopID();
     }
 
     Heading("Undo");
-    ImGui::BeginDisabled(!ws.history().CanUndo());
+    ImGui::BeginDisabled(!ws.gridworld().history().CanUndo());
     if (ImGui::Button("Undo (Ctrl+Z)")) ws.Undo();
     ImGui::EndDisabled();
-    Tooltip(ws.history().CanUndo() ? ("Undo: " + ws.history().UndoLabel()).c_str() : "Nothing to undo");
+    Tooltip(ws.gridworld().history().CanUndo() ? ("Undo: " + ws.gridworld().history().UndoLabel()).c_str() : "Nothing to undo");
     ImGui::SameLine();
-    ImGui::BeginDisabled(!ws.history().CanRedo());
+    ImGui::BeginDisabled(!ws.gridworld().history().CanRedo());
     if (ImGui::Button("Redo (Ctrl+Y)")) ws.Redo();
     ImGui::EndDisabled();
-    Tooltip(ws.history().CanRedo() ? ("Redo: " + ws.history().RedoLabel()).c_str() : "Nothing to redo");
-    ImGui::TextDisabled("%zu edit(s) to undo", ws.history().UndoDepth());
+    Tooltip(ws.gridworld().history().CanRedo() ? ("Redo: " + ws.gridworld().history().RedoLabel()).c_str() : "Nothing to redo");
+    ImGui::TextDisabled("%zu edit(s) to undo", ws.gridworld().history().UndoDepth());
 
     Heading("Size");
     if (width_ <= 0 || last_version_ != ws.document_version()) {
@@ -122,27 +122,27 @@ class DemosPanel final : public View {
   void Show(ViewContext& ctx) override {
     Workspace& ws = ctx.ws;
     Heading("Lay a demonstration");
-    if (ws.recorder().Empty()) {
+    if (ws.gridworld().recorder().Empty()) {
       ImGui::TextWrapped("With the Demonstrate tool (D), click cells or drive with the arrow keys.");
     } else {
-      ImGui::Text("Path: %zu cells", ws.recorder().Cells().size());
-      if (ImGui::Button("Finish (Enter)")) ws.FinishDemo();
+      ImGui::Text("Path: %zu cells", ws.gridworld().recorder().Cells().size());
+      if (ImGui::Button("Finish (Enter)")) ws.gridworld().FinishDemo();
       Tooltip("Add the path to the demonstrations.");
       ImGui::SameLine();
-      if (ImGui::Button("Cancel (Esc)")) ws.CancelDemo();
+      if (ImGui::Button("Cancel (Esc)")) ws.gridworld().CancelDemo();
       ImGui::SameLine();
-      if (ImGui::Button("Back (⌫)")) ws.PopDemoCell();
+      if (ImGui::Button("Back (⌫)")) ws.gridworld().PopDemoCell();
       Tooltip("Remove the last cell (Backspace).");
     }
-    ImGui::BeginDisabled(!ws.HasTrueWeights());
+    ImGui::BeginDisabled(!ws.gridworld().HasTrueWeights());
     if (ImGui::Button("Add expert demonstration")) {
-      if (Status s = ws.AddExpertDemo(); !s) ctx.Fail(s.error().message);
+      if (Status s = ws.gridworld().AddExpertDemo(); !s) ctx.Fail(s.error().message);
     }
     ImGui::EndDisabled();
-    Tooltip(ws.HasTrueWeights() ? "The greedy path of the optimal policy under the scenario's true weights."
+    Tooltip(ws.gridworld().HasTrueWeights() ? "The greedy path of the optimal policy under the scenario's true weights."
                                 : "Only for scenarios with known true weights.");
 
-    const auto& demos = ws.doc().demos.trajectories;
+    const auto& demos = ws.gridworld().doc().demos.trajectories;
     char heading[64];
     std::snprintf(heading, sizeof heading, "Demonstrations (%zu)", demos.size());
     Heading(heading);
@@ -156,25 +156,25 @@ class DemosPanel final : public View {
         const ImVec2 p = ImGui::GetCursorScreenPos();
         const float h = ImGui::GetTextLineHeight();
         ImGui::GetWindowDrawList()->AddRectFilled(ImVec2(p.x, p.y + h * 0.2f), ImVec2(p.x + h * 0.9f, p.y + h * 0.8f),
-                                                  DemoColor(i, ws.selected_demo() == i));
+                                                  DemoColor(i, ws.gridworld().selected_demo() == i));
         ImGui::SetCursorScreenPos(ImVec2(p.x + h * 1.2f, p.y));
-        if (ImGui::Selectable(label, ws.selected_demo() == i)) ws.SelectDemo(i);
+        if (ImGui::Selectable(label, ws.gridworld().selected_demo() == i)) ws.gridworld().SelectDemo(i);
       }
       if (demos.empty()) ImGui::TextDisabled("none yet");
     }
     ImGui::EndChild();
-    ImGui::BeginDisabled(ws.selected_demo() < 0);
-    if (ImGui::Button("Delete (Del)")) ws.DeleteDemo(ws.selected_demo());
+    ImGui::BeginDisabled(ws.gridworld().selected_demo() < 0);
+    if (ImGui::Button("Delete (Del)")) ws.gridworld().DeleteDemo(ws.gridworld().selected_demo());
     Tooltip("Delete the selected demonstration (undoable).");
     ImGui::SameLine();
-    if (ImGui::Button(ws.playing() ? "Pause (Space)" : "Play (Space)")) ws.SetPlaying(!ws.playing());
+    if (ImGui::Button(ws.gridworld().playing() ? "Pause (Space)" : "Play (Space)")) ws.gridworld().SetPlaying(!ws.gridworld().playing());
     Tooltip("Replay the selected demonstration.");
-    float t = ws.timeline();
-    const int length = ws.TimelineLength();
+    float t = ws.gridworld().timeline();
+    const int length = ws.gridworld().TimelineLength();
     ImGui::SetNextItemWidth(-1);
     if (ImGui::SliderFloat("##timeline", &t, 0.0f, std::max(0.0f, length - 1.0f), "step %.0f")) {
-      ws.SetPlaying(false);
-      ws.SetTimeline(t);
+      ws.gridworld().SetPlaying(false);
+      ws.gridworld().SetTimeline(t);
     }
     Tooltip("Scrub through the selected demonstration.");
     ImGui::EndDisabled();
@@ -187,24 +187,24 @@ class WeightsPanel final : public View {
   PanelTab Tab() const override { return PanelTab::kWeights; }
   void Show(ViewContext& ctx) override {
     Workspace& ws = ctx.ws;
-    const auto& names = ws.feature_names();
-    const Eigen::VectorXd& w = ws.weights();
+    const auto& names = ws.gridworld().feature_names();
+    const Eigen::VectorXd& w = ws.gridworld().weights();
     if (range_version_ != ws.document_version() || range_ <= 0) {
       double m = 1.0;
-      if (ws.HasTrueWeights()) m = std::max(m, ws.world().true_weights.cwiseAbs().maxCoeff());
+      if (ws.gridworld().HasTrueWeights()) m = std::max(m, ws.gridworld().world().true_weights.cwiseAbs().maxCoeff());
       if (w.size()) m = std::max(m, w.cwiseAbs().maxCoeff());
       range_ = static_cast<float>(m <= 1 ? 1.0 : std::ceil(m * 1.2));
       range_version_ = ws.document_version();
     }
     Heading("What-if weights");
     ImGui::TextWrapped("Set the reward weights by hand: the value function and the greedy policy are re-planned at once.");
-    if (ImGui::Button("True weights")) ws.ResetWeights();
-    Tooltip(ws.HasTrueWeights() ? "Back to the scenario's true weights." : "This scenario has no true weights: all zeros.");
+    if (ImGui::Button("True weights")) ws.gridworld().ResetWeights();
+    Tooltip(ws.gridworld().HasTrueWeights() ? "Back to the scenario's true weights." : "This scenario has no true weights: all zeros.");
     ImGui::SameLine();
-    if (ImGui::Button("Zeros")) (void)ws.SetWeights(Eigen::VectorXd::Zero(w.size()));
+    if (ImGui::Button("Zeros")) (void)ws.gridworld().SetWeights(Eigen::VectorXd::Zero(w.size()));
     Tooltip("Every weight 0.");
     const float plot_h = ImGui::GetFontSize() * 9.0f;
-    WeightBars("weights", names, w, ws.HasTrueWeights() ? ws.world().true_weights : Eigen::VectorXd(), plot_h,
+    WeightBars("weights", names, w, ws.gridworld().HasTrueWeights() ? ws.gridworld().world().true_weights : Eigen::VectorXd(), plot_h,
                "what-if", "true");
     const float sliders_h = std::max(ImGui::GetFrameHeightWithSpacing() * 2,
                                      ImGui::GetContentRegionAvail().y - ImGui::GetTextLineHeightWithSpacing() * 3.2f);
@@ -213,20 +213,20 @@ class WeightsPanel final : public View {
         ImGui::PushID(i);
         float v = static_cast<float>(w[i]);
         ImGui::SetNextItemWidth(ImGui::GetContentRegionAvail().x * 0.55f);
-        if (ImGui::SliderFloat(names[i].c_str(), &v, -range_, range_, "%.2f")) ws.SetWeightAt(i, v);
+        if (ImGui::SliderFloat(names[i].c_str(), &v, -range_, range_, "%.2f")) ws.gridworld().SetWeightAt(i, v);
         Tooltip("Drag to change this feature's weight; Ctrl+click to type a value.");
         ImGui::PopID();
       }
     }
     ImGui::EndChild();
     Heading("Plan");
-    auto plan = ws.plan();
+    auto plan = ws.gridworld().plan();
     if (!plan) {
       ImGui::TextDisabled("planning…");
     } else {
       ImGui::Text("%s: %d sweeps, %.1f ms%s", plan->converged ? "Converged" : "Stopped", plan->sweeps, plan->millis,
-                  ws.PlanPending() ? "  (re-planning…)" : "");
-      const gw::GridWorld& world = ws.world();
+                  ws.gridworld().PlanPending() ? "  (re-planning…)" : "");
+      const gw::GridWorld& world = ws.gridworld().world();
       const gw::Cell start = gw::DefaultStart(world);
       if (plan->values.size() == world.NumCells())
         ImGui::Text("V(start %d,%d) = %.2f", start.x, start.y, plan->values[world.StateOf(start)]);
@@ -244,7 +244,7 @@ class DisplayPanel final : public View {
   PanelTab Tab() const override { return PanelTab::kView; }
   void Show(ViewContext& ctx) override {
     Workspace& ws = ctx.ws;
-    Overlays& o = ws.overlays();
+    gw::Overlays& o = ws.gridworld().overlays();
     Heading("Cell colours");
     int fill = static_cast<int>(o.fill);
     ImGui::RadioButton("Terrain (T)", &fill, 0);

@@ -33,9 +33,9 @@ ImRect DrawLegend(const ViewContext& ctx, const ImVec2& lo, const ImVec2& hi) {
   const float font = ImGui::GetFontSize();
   const float pad = font * 0.5f;
   const ImU32 bg = IM_COL32(255, 255, 255, 235), fg = IM_COL32(20, 20, 20, 255);
-  const CellFill fill = ws.overlays().fill;
+  const CellFill fill = ws.gridworld().overlays().fill;
   if (fill == CellFill::kTerrain) {
-    const auto& terrains = ws.world().terrains;
+    const auto& terrains = ws.gridworld().world().terrains;
     if (terrains.size() < 2) return ImRect(lo, lo);
     // one row of swatches, so the legend stays below the world
     const float row = font * 1.3f;
@@ -55,7 +55,7 @@ ImRect DrawLegend(const ViewContext& ctx, const ImVec2& lo, const ImVec2& hi) {
     }
     return ImRect(p, ImVec2(p.x + size.x, p.y + size.y));
   }
-  const gw::ColorScale& scale = ws.fill_scale();
+  const gw::ColorScale& scale = ws.gridworld().fill_scale();
   const char* caption = fill == CellFill::kReward ? "reward r(s) = w·φ(s)" : "value V*(s) under w";
   const float bar_w = std::min(font * 15.0f, (hi.x - lo.x) * 0.45f), bar_h = font * 0.9f;
   const ImVec2 size(bar_w + 2 * pad + font * 2.0f, font * 3.4f + 2 * pad);
@@ -89,7 +89,7 @@ ImRect DrawLegend(const ViewContext& ctx, const ImVec2& lo, const ImVec2& hi) {
 // at the bottom right — above the cell legend `taken` when both would not fit side by side
 void DrawRollouts(const ViewContext& ctx, const ImVec2& lo, const ImVec2& hi, const ImRect& taken) {
   const Workspace& ws = ctx.ws;
-  const gw::GridWorld& world = ws.world();
+  const gw::GridWorld& world = ws.gridworld().world();
   struct Entry {
     const LearnedPath* path;
     ImU32 color;
@@ -105,7 +105,7 @@ void DrawRollouts(const ViewContext& ctx, const ImVec2& lo, const ImVec2& hi, co
   const Learning& L = ws.learning();
   if (ws.overlays().learned_path && L.run() && current(*L.run()) && !L.SelectedPath().states.empty())
     entries.push_back({&L.SelectedPath(), IM_COL32(255, 204, 0, 255), "learned"});
-  if (ws.overlays().rollouts) {
+  if (ws.gridworld().overlays().rollouts) {
     const auto& runs = L.compare();
     for (int i = 0; i < static_cast<int>(runs.size()); ++i) {
       const LearnerRun& run = *runs[static_cast<size_t>(i)];
@@ -362,28 +362,28 @@ void SceneView::Show(ViewContext& ctx) {
     ShowTask(ctx, *task);
     return;
   }
-  const gw::GridWorld& world = ws.world();
+  const gw::GridWorld& world = ws.gridworld().world();
   const float font = ImGui::GetFontSize();
   const Canvas canvas = BeginCanvas(ctx, {0, 0}, {static_cast<float>(world.width), static_cast<float>(world.height)},
-                                    font * 4.6f, ws.tool() == Tool::kPan);
+                                    font * 4.6f, ws.gridworld().tool() == Tool::kPan);
   const ImVec2 pos(canvas.pos.x, canvas.pos.y);
   const bool hovered = canvas.hovered;
   const Vec2 mouse_world = canvas.mouse_world;
   Camera2D& camera = ws.camera();
-  const gw::Cell cell{static_cast<int>(std::floor(mouse_world.x)), static_cast<int>(std::floor(mouse_world.y))};
-  const gw::Cell clamped{std::clamp(cell.x, 0, world.width - 1), std::clamp(cell.y, 0, world.height - 1)};
-  ws.SetHovered(hovered && world.Contains(cell) ? std::optional<gw::Cell>(cell) : std::nullopt);
+  GridworldTask& grid = ws.gridworld();
+  grid.Hover(hovered ? std::optional<Vec2>(mouse_world) : std::nullopt);
 
-  // tools: left button only
-  if (hovered && ImGui::IsMouseClicked(ImGuiMouseButton_Left) && world.Contains(cell) && ws.tool() != Tool::kPan) {
+  // tools: left button only (the task takes presses inside the world, clamps drags to it)
+  const KeyInput no_keys;
+  if (hovered && ImGui::IsMouseClicked(ImGuiMouseButton_Left)) {
     left_down_ = true;
-    ws.PointerDown(cell);
+    grid.PointerDown(mouse_world, no_keys);
   } else if (left_down_ && ImGui::IsMouseDown(ImGuiMouseButton_Left)) {
-    ws.PointerDrag(clamped);
+    grid.PointerDrag(mouse_world, no_keys);
   }
   if (left_down_ && !ImGui::IsMouseDown(ImGuiMouseButton_Left)) {
     left_down_ = false;
-    ws.PointerUp(clamped);
+    grid.PointerUp(mouse_world, no_keys);
   }
 
   // draw
@@ -391,22 +391,14 @@ void SceneView::Show(ViewContext& ctx) {
   const ImVec2 hi(canvas.hi.x, canvas.hi.y);
   dl->PushClipRect(pos, hi, true);
   // no background fill: the frame's clear colour shows through (llvmpipe pays for every pixel filled)
-  ctx.renderer.Draw(ws.fill_layer(), camera, dl);
-  if (ws.overlays().arrows) {
-    const int stride = std::max(1, static_cast<int>(std::ceil(26.0f / camera.pixels_per_unit)));
-    ctx.renderer.Draw(ws.arrows_layer(stride), camera, dl);
+  ctx.renderer.Draw(ws.gridworld().fill_layer(), camera, dl);
+  if (ws.gridworld().overlays().arrows) {
+    ctx.renderer.Draw(grid.arrows_layer(GridworldTask::ArrowStride(camera.pixels_per_unit)), camera, dl);
   }
-  ctx.renderer.Draw(ws.DynamicLayer(), camera, dl);
+  ctx.renderer.Draw(ws.gridworld().DynamicLayer(), camera, dl);
 
   // caption
-  std::string caption = world.name + "  ·  " + std::to_string(world.width) + "×" + std::to_string(world.height);
-  switch (ws.overlays().fill) {
-    case CellFill::kTerrain: caption += "  ·  terrain"; break;
-    case CellFill::kReward: caption += "  ·  reward under " + ws.WeightsSource(); break;
-    case CellFill::kValue: caption += "  ·  value under " + ws.WeightsSource(); break;
-  }
-  if (ws.overlays().arrows) caption += " + greedy policy";
-  if (ws.PlanPending() && (ws.overlays().fill == CellFill::kValue || ws.overlays().arrows)) caption += "  (planning…)";
+  const std::string caption = ws.gridworld().Caption();
   const ImVec2 cs = ImGui::CalcTextSize(caption.c_str());
   const ImU32 caption_bg = ImGui::GetColorU32(ImGuiCol_WindowBg, 0.85f);
   dl->AddRectFilled(ImVec2(pos.x + 6, pos.y + 4), ImVec2(pos.x + 14 + cs.x, pos.y + 8 + cs.y), caption_bg, 4.0f);

@@ -5,7 +5,7 @@
 #include <chrono>
 
 #include "gui/image_io.h"
-#include "gui/plan_worker.h"
+#include "tasks/gridworld/plan_worker.h"
 #include "gui/render/camera.h"
 #include "gui/script.h"
 #include "tasks/gridworld/gridworld.h"
@@ -76,7 +76,7 @@ TEST(PlanWorker, PublishesTheNewestRequestAndStopsQuickly) {
   auto mdp = std::make_shared<const engine::TabularMdp>(*tasks::gridworld::BuildMdp(world));
   const auto t0 = std::chrono::steady_clock::now();
   {
-    PlanWorker worker;
+    gw::PlanWorker worker;
     worker.Request(mdp, world.true_weights);
     const uint64_t last = worker.Request(mdp, world.true_weights * 2.0);  // supersedes the first
     ASSERT_TRUE(worker.WaitFor(last, std::chrono::seconds(60)));
@@ -94,7 +94,7 @@ TEST(PlanWorker, PublishesTheNewestRequestAndStopsQuickly) {
 TEST(PlanWorker, RejectsMismatchedWeights) {
   auto world = tasks::gridworld::ToyNavigationWorld();
   auto mdp = std::make_shared<const engine::TabularMdp>(*tasks::gridworld::BuildMdp(world));
-  PlanWorker worker;
+  gw::PlanWorker worker;
   const uint64_t id = worker.Request(mdp, Eigen::VectorXd::Zero(2));
   ASSERT_TRUE(worker.WaitFor(id, std::chrono::seconds(10)));
   EXPECT_NE(worker.Latest()->status, "ok");

@@ -130,8 +130,8 @@ TEST(Task, LearningUsesTheSessionsCatalogAndGoesStaleWithItsDocument) {
   {
     Workspace expert;  // the toy world's expert demonstration, as the Demos tab adds it
     ASSERT_TRUE(expert.OpenPreset("toy-navigation").ok());
-    ASSERT_TRUE(expert.AddExpertDemo().ok());
-    fake.doc = expert.doc();
+    ASSERT_TRUE(expert.gridworld().AddExpertDemo().ok());
+    fake.doc = expert.gridworld().doc();
   }
   ws.SetTask(std::move(owned));
   Learning& L = ws.learning();
@@ -163,8 +163,8 @@ TEST(Task, WithoutAnMdpTheMetricsAreTheLearnersOwnDistanceToMuE) {
   {
     Workspace expert;
     ASSERT_TRUE(expert.OpenPreset("toy-navigation").ok());
-    ASSERT_TRUE(expert.AddExpertDemo().ok());
-    fake.doc = expert.doc();
+    ASSERT_TRUE(expert.gridworld().AddExpertDemo().ok());
+    fake.doc = expert.gridworld().doc();
   }
   fake.without_mdp = true;
   ws.SetTask(std::move(owned));

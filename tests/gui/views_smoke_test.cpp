@@ -32,23 +32,23 @@ TEST(Views, EveryViewRunsThirtyFramesOnTheNullBackend) {
     auto panels = MakePanelViews();
     ASSERT_EQ(panels.size(), 5u);  // Edit, Demos, Weights, Learn, View
     const Tool tools[] = {Tool::kBrush, Tool::kRect, Tool::kFill, Tool::kStart, Tool::kGoal, Tool::kDemo, Tool::kPan};
-    for (const Preset& preset : Presets()) {
+    for (const TaskPreset& preset : ws.gridworld().Presets()) {
       SCOPED_TRACE(preset.id);
       ASSERT_TRUE(ws.OpenPreset(preset.id).ok());
       ASSERT_TRUE(ws.WaitForPlan(60.0));
       if (preset.id == "toy-navigation") {
         // the Learn tab with a run on its timeline (Teach on: its explanation box too)
-        ASSERT_TRUE(ws.AddExpertDemo().ok());
+        ASSERT_TRUE(ws.gridworld().AddExpertDemo().ok());
         ws.learning().SetTeach(true);
         ASSERT_TRUE(ws.LearnIterations(3, 60.0).ok());
         ASSERT_TRUE(ws.Compare({"projection", "maxent"}).ok());  // the Compare tab's table and plots
         ASSERT_TRUE(ws.learning().WaitCompare(60.0).ok());
       }
       for (int frame = 0; frame < 30; ++frame) {
-        ws.overlays().fill = static_cast<CellFill>(frame % 3);
-        ws.overlays().arrows = frame % 2 == 0;
-        ws.overlays().numbers = frame % 4 < 2;
-        ws.SetTool(tools[frame % 7]);
+        ws.gridworld().overlays().fill = static_cast<CellFill>(frame % 3);
+        ws.gridworld().overlays().arrows = frame % 2 == 0;
+        ws.gridworld().overlays().numbers = frame % 4 < 2;
+        ws.gridworld().SetTool(tools[frame % 7]);
         ws.SetLearnTab(static_cast<LearnTab>(1 + frame % 4));  // every inner tab of the Learn view
         io.MousePos = ImVec2(40.0f + frame * 25.0f, 120.0f + frame * 15.0f);
         io.MouseDown[0] = frame % 3 == 1;
@@ -74,7 +74,7 @@ TEST(Views, EveryViewRunsThirtyFramesOnTheNullBackend) {
         EXPECT_GT(ImGui::GetDrawData()->TotalVtxCount, 0);
       }
     }
-    EXPECT_TRUE(ws.Undo() || !ws.history().CanUndo());
+    EXPECT_TRUE(ws.Undo() || !ws.gridworld().history().CanUndo());
   }
   ImGui::DestroyContext();
 }

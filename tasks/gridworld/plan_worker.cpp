@@ -1,8 +1,8 @@
-#include "gui/plan_worker.h"
+#include "tasks/gridworld/plan_worker.h"
 
 #include "engine/solvers.h"
 
-namespace apprentice::gui {
+namespace apprentice::tasks::gridworld {
 
 uint64_t PlanWorker::Request(std::shared_ptr<const engine::TabularMdp> mdp, Eigen::VectorXd weights) {
   auto job = [mdp = std::move(mdp), weights = std::move(weights)](uint64_t id, std::stop_token cancel)
@@ -33,4 +33,4 @@ uint64_t PlanWorker::Request(std::shared_ptr<const engine::TabularMdp> mdp, Eige
   return worker_.Request(std::move(job));
 }
 
-}  // namespace apprentice::gui
+}  // namespace apprentice::tasks::gridworld

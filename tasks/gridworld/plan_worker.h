@@ -14,7 +14,7 @@
 #include "engine/policy.h"
 #include "engine/worker.h"
 
-namespace apprentice::gui {
+namespace apprentice::tasks::gridworld {
 
 /// The plan for one request. Immutable once published; safe to read from any thread.
 struct PlanSnapshot {
@@ -50,4 +50,4 @@ class PlanWorker {
   engine::LatestWorker<PlanSnapshot> worker_;
 };
 
-}  // namespace apprentice::gui
+}  // namespace apprentice::tasks::gridworld

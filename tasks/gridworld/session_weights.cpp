@@ -1,0 +1,113 @@
+// GridworldTask: the what-if weights, their plan on the PlanWorker, and the learning runs it
+// builds (tasks/gridworld/learning.h).
+
+#include <chrono>
+#include <cmath>
+
+#include "engine/learners/registry.h"
+#include "tasks/gridworld/learning.h"
+#include "tasks/gridworld/session.h"
+
+namespace apprentice::tasks::gridworld {
+
+namespace {
+
+std::string StripPrefix(const std::string& name) {
+  const auto colon = name.find(':');
+  return colon == std::string::npos ? name : name.substr(colon + 1);
+}
+
+}  // namespace
+
+Status GridworldTask::SetWeights(const Eigen::VectorXd& weights) {
+  if (weights.size() != static_cast<int>(feature_names().size()))
+    return Error{"expected " + std::to_string(feature_names().size()) + " weights, got " + std::to_string(weights.size())};
+  if (!weights.allFinite()) return Error{"weights must be finite numbers"};
+  UserSetWeights();
+  weights_ = weights;
+  RequestPlan();
+  return Status::Ok();
+}
+
+Status GridworldTask::SetWeight(const std::string& feature, double value) {
+  const auto& names = feature_names();
+  for (size_t i = 0; i < names.size(); ++i) {
+    if (names[i] == feature || StripPrefix(names[i]) == feature) {
+      SetWeightAt(static_cast<int>(i), value);
+      return Status::Ok();
+    }
+  }
+  std::string list;
+  for (size_t i = 0; i < names.size() && i < 6; ++i) list += (i ? ", " : "") + names[i];
+  return Error{"no feature \"" + feature + "\" (features: " + list + (names.size() > 6 ? ", ..." : "") + ")"};
+}
+
+void GridworldTask::SetWeightAt(int index, double value) {
+  if (index < 0 || index >= weights_.size() || !std::isfinite(value)) return;
+  UserSetWeights();
+  weights_[index] = value;
+  RequestPlan();
+}
+
+void GridworldTask::ResetWeights() {
+  UserSetWeights();
+  ApplyTrueWeights();
+}
+
+void GridworldTask::ApplyTrueWeights() {
+  const int k = static_cast<int>(feature_names().size());
+  weights_ = HasTrueWeights() ? doc_.world.true_weights : Eigen::VectorXd::Zero(k);
+  RequestPlan();
+}
+
+void GridworldTask::UserSetWeights() {
+  if (user_weights_hook_) user_weights_hook_();
+}
+
+void GridworldTask::ShowWeights(const Eigen::VectorXd& weights) {
+  if (weights.size() != weights_.size()) return;
+  weights_ = weights;
+  RequestPlan();
+}
+
+void GridworldTask::RequestPlan() {
+  if (!mdp_) return;
+  rewards_ = StateRewards(*mdp_, weights_);
+  ++rewards_version_;
+  plan_request_ = worker_.Request(mdp_, weights_);
+}
+
+bool GridworldTask::WaitForPlan(double seconds) {
+  if (!mdp_) return true;
+  return worker_.WaitFor(plan_request_, std::chrono::milliseconds(static_cast<int64_t>(seconds * 1000)));
+}
+
+void GridworldTask::Update() {
+  plan_ = worker_.Latest();
+  const uint64_t plan_id = plan_ ? plan_->request : 0;
+  const bool overlays_changed = overlays_.fill != built_overlays_.fill || overlays_.numbers != built_overlays_.numbers ||
+                                (overlays_.numbers && overlays_.arrows != built_overlays_.arrows);
+  const bool needs_plan = overlays_.fill == CellFill::kValue;
+  if (built_document_ != document_version_ || built_rewards_ != rewards_version_ || overlays_changed ||
+      (needs_plan && built_plan_ != plan_id)) {
+    RebuildFill();
+    built_document_ = document_version_;
+    built_rewards_ = rewards_version_;
+    built_plan_ = plan_id;
+    built_overlays_ = overlays_;
+  }
+}
+
+std::vector<learners::LearnerInfo> GridworldTask::Learners() const {
+  return learners::DefaultRegistry().Offered(GridworldCapabilities());
+}
+
+Result<learners::BuiltRun> GridworldTask::BuildRun(const learners::LearnerInfo& info, const learners::ParamValues& params) {
+  Result<std::unique_ptr<learners::LearnerRun>> run = BuildGridworldRun(doc_, mdp_, info.id, params, document_version_);
+  if (!run) return run.error();
+  Result<std::unique_ptr<learners::Learner>> learner = learners::BuildRegistryLearner(**run);
+  if (!learner) return learner.error();
+  return learners::BuiltRun{std::move(*run), std::move(*learner)};
+}
+
+}  // namespace apprentice::tasks::gridworld
