@@ -206,7 +206,7 @@ bool App::Frame(const ScriptedInput* input) {
     });
   }
   for (auto& action : std::exchange(deferred_, {})) action();
-  if (autosaver_ && !recovery_ && !ws_.task()) {  // autosave keeps the gridworld's document
+  if (autosaver_ && !recovery_ && dynamic_cast<const GridworldTask*>(ws_.task())) {  // autosave keeps the gridworld's document
     if (Status s = autosaver_->Tick(ws_, NowSeconds()); !s) ws_.Say(s.error().message, true);
   }
   const double t1 = NowSeconds();
@@ -333,16 +333,9 @@ void App::ShowMenuBar() {
   }
   if (ImGui::BeginMenu("View")) {
     Overlays& o = ws_.overlays();
-    if (!ws_.task()) {  // the gridworld's cell colours and overlays
-      gw::Overlays& o = ws_.gridworld().overlays();
-      if (ImGui::MenuItem("Terrain", "T", o.fill == CellFill::kTerrain)) o.fill = CellFill::kTerrain;
-      if (ImGui::MenuItem("Reward heatmap", "W", o.fill == CellFill::kReward)) o.fill = CellFill::kReward;
-      if (ImGui::MenuItem("Value function", "V", o.fill == CellFill::kValue)) o.fill = CellFill::kValue;
-      ImGui::Separator();
-      ImGui::MenuItem("Greedy-policy arrows", "A", &o.arrows);
-      ImGui::MenuItem("Demonstrations", "M", &o.demos);
-      ImGui::MenuItem("Numbers in cells", "N", &o.numbers);
-      ImGui::MenuItem("Compare's learned paths", nullptr, &o.rollouts);
+    if (TaskViewMenu items = FindTaskViewMenu(ws_.TaskId())) {
+      ViewContext ctx{ws_, *renderer_, settings_, &ReportErrorThunk, this};
+      items(ctx, ws_.active());
     }
     ImGui::MenuItem("Learned path at the timeline's iteration", nullptr, &o.learned_path);
     ImGui::Separator();
@@ -356,14 +349,10 @@ void App::ShowMenuBar() {
     for (const tasks::TaskInfo& t : tasks::Tasks()) {
       if (ImGui::MenuItem(t.label.c_str(), nullptr, t.id == ws_.TaskId())) {
         const std::string id = t.id;
-        // leaving a task other than the gridworld drops its session (the gridworld's document stays)
-        auto go = [this, id] {
+        // every task visited stays as it was left, unsaved changes included (quit asks)
+        deferred_.push_back([this, id] {
           if (Status s = SwitchTask(id); !s) ReportError(s.error().message);
-        };
-        if (ws_.task() && ws_.Dirty() && id != ws_.TaskId())
-          ConfirmDiscard("switch to " + t.label, go);
-        else
-          deferred_.push_back(go);
+        });
       }
     }
     ImGui::EndMenu();
@@ -407,46 +396,10 @@ void App::HandleShortcuts() {
     if (Pressed('-')) settings_.font_scale = std::max(0.75f, settings_.font_scale - 0.25f);
     return;
   }
-  if (ws_.task()) {
-    // the session takes every other key through the scene (SceneView); these stay the workbench's
-    if (Pressed('0')) ws_.RequestFit();
-    if (Pressed(keys::kF1)) settings_.show_help = !settings_.show_help;
-    if (Pressed(keys::kEscape) && settings_.show_help) settings_.show_help = false;
-    HandleLearnKeys();
-    return;
-  }
-  struct {
-    int key;
-    Tool tool;
-  } const tools[] = {{'D', Tool::kDemo}, {'B', Tool::kBrush}, {'R', Tool::kRect}, {'F', Tool::kFill},
-                     {'S', Tool::kStart}, {'G', Tool::kGoal}, {'H', Tool::kPan}};
-  for (const auto& t : tools)
-    if (Pressed(t.key)) ws_.gridworld().SetTool(t.tool);
-  for (int k = 1; k <= 9; ++k)
-    if (Pressed('0' + k)) ws_.gridworld().SetBrushTerrain(k - 1);
-  gw::Overlays& o = ws_.gridworld().overlays();
-  if (Pressed('T')) o.fill = CellFill::kTerrain;
-  if (Pressed('W')) o.fill = CellFill::kReward;
-  if (Pressed('V')) o.fill = CellFill::kValue;
-  if (Pressed('A')) o.arrows = !o.arrows;
-  if (Pressed('M')) o.demos = !o.demos;
-  if (Pressed('N')) o.numbers = !o.numbers;
+  // the task takes every other key through the scene (SceneView, Task::Keys); these stay the workbench's
   if (Pressed('0')) ws_.RequestFit();
   if (Pressed(keys::kF1)) settings_.show_help = !settings_.show_help;
-  if (Pressed(keys::kRight, true)) ws_.gridworld().DriveDemo(0);
-  if (Pressed(keys::kUp, true)) ws_.gridworld().DriveDemo(1);
-  if (Pressed(keys::kLeft, true)) ws_.gridworld().DriveDemo(2);
-  if (Pressed(keys::kDown, true)) ws_.gridworld().DriveDemo(3);
-  if (Pressed(keys::kEnter) || Pressed(keys::kKeypadEnter)) ws_.gridworld().FinishDemo();
-  if (Pressed(keys::kEscape)) {
-    if (settings_.show_help)
-      settings_.show_help = false;
-    else
-      ws_.gridworld().CancelDemo();
-  }
-  if (Pressed(keys::kBackspace, true)) ws_.gridworld().PopDemoCell();
-  if (Pressed(keys::kDelete)) ws_.gridworld().DeleteDemo(ws_.gridworld().selected_demo());
-  if (Pressed(keys::kSpace)) ws_.gridworld().SetPlaying(!ws_.gridworld().playing());
+  if (Pressed(keys::kEscape) && settings_.show_help) settings_.show_help = false;
   HandleLearnKeys();
 }
 
@@ -469,7 +422,7 @@ Status App::SwitchTask(const std::string& id) {
   const tasks::TaskInfo* info = tasks::FindTask(id);
   if (!info) return Error{"unknown task \"" + id + "\" (" + tasks::TaskIds() + ")"};
   if (id == ws_.TaskId()) return Status::Ok();
-  ws_.SetTask(info->make ? info->make() : nullptr);
+  if (Status s = ws_.SwitchTask(id); !s) return s;
   panels_ = TaskViews(id);
   if (!panels_.empty()) ws_.SetPanel(panels_.front()->Tab());
   return Status::Ok();
@@ -482,30 +435,18 @@ void App::ShowHelp() {
   ImGui::SetNextWindowBgAlpha(0.97f);
   if (ImGui::Begin("Keyboard shortcuts (F1 or Esc to close)", &settings_.show_help,
                    ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoCollapse | ImGuiWindowFlags_NoSavedSettings)) {
+    // the task's keys, the learner's (unless the task placed them among its own), then the workbench's
+    static const char* const kLearnKeys[2] = {"L  /  K", "learner: run or pause (Teach: next step)  /  one step"};
     static const char* const kRows[][2] = {
-        {"D  B  R  F  S  G  H", "tools: demonstrate, brush, rectangle, fill, start, goal, pan"},
-        {"1 … 9", "terrain to paint"},
-        {"← ↑ → ↓", "drive the demonstration one cell"},
-        {"Enter  /  Esc  /  Backspace", "finish  /  cancel  /  step back the demonstration"},
-        {"Delete  /  Space", "delete  /  replay the selected demonstration"},
-        {"L  /  K", "learner: run or pause (Teach: next step)  /  one step"},
-        {"T  W  V", "cells show terrain, reward heatmap, value function"},
-        {"A  M  N", "toggle policy arrows, demonstrations, numbers"},
         {"wheel  /  right-drag  /  0", "zoom  /  pan  /  fit the world"},
         {"Ctrl+Z  /  Ctrl+Y", "undo  /  redo"},
         {"Ctrl+O  /  Ctrl+S", "open  /  save the scenario"},
         {"Ctrl+=  /  Ctrl+-", "larger  /  smaller text"},
     };
-    // a task other than the gridworld lists its own keys, then the workbench's (the last four rows;
-    // "A M N" before them are the gridworld's overlays)
-    std::vector<std::pair<std::string, std::string>> rows;
-    if (ws_.task()) {
-      rows = ws_.task()->KeyHelp();
-      for (size_t k = std::size(kRows) - 4; k < std::size(kRows); ++k) rows.emplace_back(kRows[k][0], kRows[k][1]);
-      rows.insert(rows.end() - 4, {"L  /  K", "learner: run or pause (Teach: next step)  /  one step"});
-    } else {
-      for (const auto& row : kRows) rows.emplace_back(row[0], row[1]);
-    }
+    std::vector<std::pair<std::string, std::string>> rows = ws_.active().KeyHelp();
+    if (std::none_of(rows.begin(), rows.end(), [](const auto& row) { return row.first == kLearnKeys[0]; }))
+      rows.emplace_back(kLearnKeys[0], kLearnKeys[1]);
+    for (const auto& row : kRows) rows.emplace_back(row[0], row[1]);
     if (ImGui::BeginTable("keys", 2, ImGuiTableFlags_RowBg | ImGuiTableFlags_BordersInnerV)) {
       for (const auto& [keys, what] : rows) {
         ImGui::TableNextRow();
@@ -575,7 +516,10 @@ void App::ShowPopups() {
                           recovery_->path.empty() ? "" : (" · " + recovery_->path).c_str());
     }
     if (ImGui::Button("Recover (Enter)") || ImGui::IsKeyPressed(keys::kEnter)) {
-      if (recovery_) ws_.OpenRecovered(std::move(recovery_->doc), recovery_->path);
+      if (auto* grid = recovery_ ? dynamic_cast<GridworldTask*>(ws_.task()) : nullptr) {
+        grid->OpenRecovered(std::move(recovery_->doc), recovery_->path);
+        ws_.RequestFit();
+      }
       recovery_.reset();
       ImGui::CloseCurrentPopup();
     }

@@ -92,7 +92,9 @@ Status Autosaver::Tick(const Workspace& ws, double now_seconds) {
   last_save_ = now_seconds;
   const int64_t unix_now =
       std::chrono::duration_cast<std::chrono::seconds>(std::chrono::system_clock::now().time_since_epoch()).count();
-  Status s = WriteRecovery(dir_, ws.gridworld().doc(), ws.path(), unix_now);
+  const auto* grid = dynamic_cast<const GridworldTask*>(ws.task());
+  if (!grid) return Status::Ok();
+  Status s = WriteRecovery(dir_, grid->doc(), ws.path(), unix_now);
   if (!s) {
     if (failed_) return Status::Ok();  // said once
     failed_ = true;

@@ -5,30 +5,81 @@
 #include <filesystem>
 
 #include "engine/learners/results_io.h"
+#include "tasks/registry.h"
 
 namespace apprentice::gui {
 
-Workspace::Workspace() : gridworld_(std::make_unique<GridworldTask>()) {
-  tasks::TaskHost host;
-  host.say = [this](const std::string& text, bool error) { Say(text, error); };
-  host.document_changed = [this] { GridworldChanged(); };
-  gridworld_->SetHost(std::move(host));
-  gridworld_->SetUserWeightsHook([this] { UserSetWeights(); });
-  (void)OpenPreset("toy-navigation");
+Workspace::Workspace() {
+  (void)SwitchTask(tasks::Tasks().front().id);
+  message_ = {};
+  (void)OpenPreset(active().Presets().front().id);
 }
 
 Workspace::~Workspace() = default;
 
+Task* Workspace::FindTask(const std::string& id) const {
+  auto it = tasks_.find(id);
+  return it == tasks_.end() ? nullptr : it->second.get();
+}
+
+GridworldTask& Workspace::gridworld() const { return dynamic_cast<GridworldTask&>(*FindTask("gridworld")); }
+
+void Workspace::Hook(Task* task) {
+  tasks::TaskHost host;
+  host.say = [this, task](const std::string& text, bool error) {
+    if (task == task_) Say(text, error);
+  };
+  host.document_changed = [this, task] { DocumentChanged(task); };
+  host.scene_taken_over = [this, task] {
+    if (task == task_) SceneTakenOver();
+  };
+  task->SetHost(std::move(host));
+}
+
+Status Workspace::SwitchTask(const std::string& id) {
+  if (task_ && id == task_->Id()) return Status::Ok();
+  if (Task* kept = FindTask(id)) {
+    Activate(kept);
+    Say("back to the " + id + " · " + DocumentName());
+    return Status::Ok();
+  }
+  const tasks::TaskInfo* info = tasks::FindTask(id);
+  if (!info || !info->make) return Error{"unknown task \"" + id + "\" (" + tasks::TaskIds() + ")"};
+  std::unique_ptr<Task> made = info->make();
+  Task* task = made.get();
+  Hook(task);
+  tasks_[id] = std::move(made);
+  Activate(task);
+  message_ = {};  // a session reports its own state in the status bar; an old message would outlive its meaning
+  return Status::Ok();
+}
+
 void Workspace::SetTask(std::unique_ptr<Task> session) {
+  if (!session) {
+    (void)SwitchTask(tasks::Tasks().front().id);
+    return;
+  }
+  Task* task = session.get();
+  Hook(task);
+  tasks_[task->Id()] = std::move(session);
+  task_ = nullptr;
+  Activate(task);
+  message_ = {};
+}
+
+void Workspace::Activate(Task* task) {
   learning_.Reset();
-  task_ = std::move(session);
-  task_version_ = task_ ? task_->DocumentVersion() : 0;
-  learning_.SetCatalog(active().Learners());
-  applied_record_.reset();
+  task_ = task;
+  task_version_ = task_->DocumentVersion();
+  learning_.SetCatalog(task_->Learners());
+  refresh_learning_ = true;
   RequestFit();
-  // a session reports its own state in the status bar; an old message would outlive its meaning
-  if (task_) message_ = {};
-  else Say("back to the gridworld · " + DocumentName());
+}
+
+bool Workspace::AnythingUnsaved() const {
+  for (const auto& [id, task] : tasks_)
+    if (task->Dirty()) return true;
+  return false;
 }
 
 std::vector<Preset> Workspace::TaskPresets() const {
@@ -38,7 +89,7 @@ std::vector<Preset> Workspace::TaskPresets() const {
 }
 
 RunBuilder Workspace::Builder() {
-  Task* session = &active();
+  Task* session = task_;
   return [session](const learners::LearnerInfo& info, const learners::ParamValues& params) {
     return session->BuildRun(info, params);
   };
@@ -48,11 +99,6 @@ Status Workspace::OpenPreset(const std::string& id) {
   if (Status s = active().OpenPreset(id); !s) return s;
   RequestFit();
   return Status::Ok();
-}
-
-void Workspace::OpenRecovered(gw::Document doc, std::string path) {
-  gridworld_->OpenRecovered(std::move(doc), std::move(path));
-  RequestFit();
 }
 
 Status Workspace::OpenScenario(const std::string& path) {
@@ -80,99 +126,68 @@ void Workspace::RememberRecent(const std::string& path) {
   while (recent_.size() > 8) recent_.pop_back();
 }
 
-Status Workspace::Resize(int width, int height) {
-  if (Status s = gridworld_->Resize(width, height); !s) return s;
-  RequestFit();
-  return Status::Ok();
-}
-
-// the gridworld's document changed (an edit, undo, open): a run of the old one stops at once
-void Workspace::GridworldChanged() {
-  if (task_) return;
+// a task told of a change as it happened (an edit, undo, open): a run of the old document stops
+// at once, before the message of the edit that follows
+void Workspace::DocumentChanged(Task* task) {
+  if (task != task_) return;
+  task_version_ = task_->DocumentVersion();
   const bool was_stale = learning_.stale();
-  learning_.DocumentChanged(gridworld_->DocumentVersion());
+  learning_.DocumentChanged(task_version_);
   if (learning_.stale() && !was_stale) Say("the world or the demonstrations changed: the learning run was stopped (press Run to learn again)");
 }
 
-bool Workspace::WaitForPlan(double seconds) {
-  const bool ok = gridworld_->WaitForPlan(seconds);
-  Update();
-  return ok;
-}
-
-void Workspace::Update() {
-  if (task_ && task_->DocumentVersion() != task_version_) {
-    task_version_ = task_->DocumentVersion();
-    learning_.DocumentChanged(task_version_);
-  }
-  learning_.Update();
-  if (task_) return;  // the gridworld's plan and layers wait until it is active again
-  FollowLearner();
-  gridworld_->SetWeightsSource(WeightsSource());
-  gridworld_->Update();
-}
-
-void Workspace::UserSetWeights() {
+void Workspace::SceneTakenOver() {
   if (learning_.HasRun() && learning_.scene_follows()) {
     learning_.SetSceneFollows(false);
     Say("the scene shows the what-if weights now (Learn tab: \"Scene shows the learned weights\" to follow the timeline again)");
   }
 }
 
-void Workspace::FollowLearner() {
-  if (!learning_.scene_follows()) return;
-  RecordPtr r = learning_.SelectedRecord();
-  if (!r || r == applied_record_ || r->weights.size() != gridworld_->weights().size() || !r->weights.allFinite()) return;
-  if (learning_.run()->feature_names != gridworld_->feature_names()) return;  // a stale run of another world
-  applied_record_ = r;
-  // w ≈ 0 (projection once μ̄ reaches μ_E) is shown as exactly 0, not as amplified round-off
-  gridworld_->ShowWeights(r->weights.cwiseAbs().maxCoeff() < 1e-12 ? Eigen::VectorXd::Zero(r->weights.size()) : r->weights);
-  applied_weights_ = gridworld_->weights();
+bool Workspace::WaitForPlan(double seconds) {
+  const bool ok = task_->WaitForBackground(seconds);
+  Update();
+  return ok;
+}
+
+void Workspace::Update() {
+  if (task_->DocumentVersion() != task_version_) {
+    task_version_ = task_->DocumentVersion();
+    learning_.DocumentChanged(task_version_);
+  }
+  learning_.Update();
+  task_->ShowLearning(learning_.run(), learning_.SelectedRecord(), learning_.scene_follows(), std::exchange(refresh_learning_, false));
 }
 
 void Workspace::SetSceneFollowsLearner(bool on) {
   learning_.SetSceneFollows(on);
-  applied_record_.reset();
-  FollowLearner();
-}
-
-std::string Workspace::WeightsSource() const {
-  if (learning_.scene_follows() && applied_record_ && learning_.run() && applied_weights_.size() == gridworld_->weights().size() &&
-      applied_weights_ == gridworld_->weights())
-    return "the weights of iteration " + std::to_string(applied_record_->iteration);
-  return "the what-if weights";
+  task_->ShowLearning(learning_.run(), learning_.SelectedRecord(), learning_.scene_follows(), true);
 }
 
 Status Workspace::LearnRun() {
   if (Status s = learning_.Run(Builder()); !s) return s;
-  if (task_) {
+  if (task_->LearningStarted(true, learning_.scene_follows())) {
     overlays_.learned_path = true;  // the planned behaviour of each iteration, over the world
     return Status::Ok();
   }
-  gw::Overlays& cells = gridworld_->overlays();
-  if (learning_.scene_follows() && cells.fill == CellFill::kTerrain) {
-    cells.fill = CellFill::kReward;  // what a teacher wants to see: the learned reward and its policy
-    cells.arrows = true;
-  }
-  applied_record_.reset();
+  refresh_learning_ = true;
   Update();
   return Status::Ok();
 }
 
 Status Workspace::LearnStep() {
   if (Status s = learning_.Step(Builder()); !s) return s;
-  if (task_) {
+  if (task_->LearningStarted(false, learning_.scene_follows())) {
     overlays_.learned_path = true;
     return Status::Ok();
   }
-  applied_record_.reset();
+  refresh_learning_ = true;
   Update();
   return Status::Ok();
 }
 
 Status Workspace::LearnIterations(int n, double seconds) {
   if (Status s = learning_.StepAndWait(n, seconds, Builder()); !s) return s;
-  if (task_) overlays_.learned_path = true;
+  if (task_->LearningStarted(false, learning_.scene_follows())) overlays_.learned_path = true;
   Update();
   return Status::Ok();
 }
@@ -195,9 +210,7 @@ Status Workspace::SaveLearningResult(const std::string& path) const {
   if (const learners::LearnerInfo* info = learning_.Find(run->learner_id))
     out.options = learners::ParamsJson(*info, run->params);
   out.scenario = DocumentName();
-  char digest[20];
-  std::snprintf(digest, sizeof digest, "%016llx", static_cast<unsigned long long>(gw::Digest(gridworld_->world())));
-  out.scenario_digest = learning_.stale() || task_ ? "" : digest;
+  out.scenario_digest = learning_.stale() ? "" : task_->DocumentDigest();
   out.feature_names = run->feature_names;
   out.gamma = run->mdp ? run->mdp->gamma : 0.99;
   out.scaled = run->scaled;

@@ -8,6 +8,7 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <deque>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -62,33 +63,36 @@ struct Preset {
 
 /// See the file comment. UI thread only.
 ///
-/// The active task: the gridworld (task() is null) or another Task the workspace owns; the
-/// document operations below go to the active one, while the gridworld's document waits
-/// unchanged underneath.
+/// The workspace keeps one instance of each task visited (id → Task): switching away keeps a
+/// task's document, unsaved changes included, until the program ends. The active task is never
+/// null; the first registered task (tasks/registry.h) is active at start.
 class Workspace {
  public:
   Workspace();
   ~Workspace();
 
   // ---- the task ----
-  /// The active task other than the gridworld, or null.
-  Task* task() const { return task_.get(); }
-  /// The active task, the gridworld included.
-  Task& active() const { return task_ ? *task_ : *gridworld_; }
-  /// The gridworld (active or waiting underneath).
-  GridworldTask& gridworld() { return *gridworld_; }
-  const GridworldTask& gridworld() const { return *gridworld_; }
-  std::string TaskId() const { return active().Id(); }
-  /// Switches to `session` (null: back to the gridworld): the learner catalog becomes the task's,
-  /// the run is reset, the camera fits the new world.
+  /// The active task (never null).
+  Task* task() const { return task_; }
+  Task& active() const { return *task_; }
+  /// The instance of task `id` when it was visited, else null.
+  Task* FindTask(const std::string& id) const;
+  std::string TaskId() const { return task_->Id(); }
+  /// The gridworld's instance, for the script commands and report fields that have not moved into
+  /// its Command and Report yet (gui/script_commands.cpp, gui/script_report.cpp; to go).
+  GridworldTask& gridworld() const;
+  /// Makes task `id` active, creating it on its first visit (the registry's factory): the learner
+  /// catalog becomes the task's, the run is reset, the camera fits its world.
+  Status SwitchTask(const std::string& id);
+  /// Makes `session` the instance of its id and active (tests; null: back to the first registered task).
   void SetTask(std::unique_ptr<Task> session);
   std::string DocumentName() const { return active().DocumentName(); }
   bool CanUndo() const { return active().CanUndo(); }
   bool CanRedo() const { return active().CanRedo(); }
   std::string UndoLabel() const { return active().UndoLabel(); }
   std::string RedoLabel() const { return active().RedoLabel(); }
-  /// The active document is unsaved, or the gridworld's is (it stays while another task is active).
-  bool AnythingUnsaved() const { return Dirty() || gridworld_->Dirty(); }
+  /// Some task's document is unsaved (the active one or one switched away from).
+  bool AnythingUnsaved() const;
   /// The active task's presets (File ▸ New).
   std::vector<Preset> TaskPresets() const;
 
@@ -104,9 +108,6 @@ class Workspace {
   Status OpenScenario(const std::string& path);
   /// Saves the scenario atomically; on failure nothing is lost and the document stays unsaved.
   Status SaveScenario(const std::string& path);
-  /// Replaces the gridworld's document by one recovered from an autosave; it stays unsaved
-  /// (dirty) and remembers `path` (the file it came from, "" for none).
-  void OpenRecovered(gw::Document doc, std::string path);
   /// Loads demonstrations recorded in this world (replacing the list, undoably).
   Status OpenDemonstrations(const std::string& path);
   Status SaveDemonstrations(const std::string& path);
@@ -115,12 +116,10 @@ class Workspace {
   void SetRecent(std::deque<std::string> recent) { recent_ = std::move(recent); }
   bool Undo() { return active().Undo(); }
   bool Redo() { return active().Redo(); }
-  /// The gridworld's Resize; the camera fits the new size.
-  Status Resize(int width, int height);
-
   /// Advances the active task by `dt` seconds (called every frame).
   void Tick(float dt) { active().Tick(dt); }
-  /// Blocks until the gridworld's plan for its current weights is in (scripts, tests). False on timeout.
+  /// Blocks until the active task's background work is done (Task::WaitForBackground), then
+  /// updates (scripts, tests). False on timeout.
   bool WaitForPlan(double seconds);
   /// Call once per frame: picks up learning's snapshots and new plans.
   void Update();
@@ -134,12 +133,9 @@ class Workspace {
   /// Scripts: exactly n more iterations, waiting for each.
   Status LearnIterations(int n, double seconds);
   Status Compare(const std::vector<std::string>& ids);
-  /// The scene's heatmap and arrows show the learned weights of the timeline's iteration (on) or
-  /// the what-if weights (off). Setting a what-if weight by hand turns it off while a run exists.
+  /// The scene shows what was learned at the timeline's iteration (on) or the task's own state
+  /// (off: e.g. the gridworld's what-if weights). Setting those by hand turns it off while a run exists.
   void SetSceneFollowsLearner(bool on);
-  /// What the scene's weights are, for captions: "the what-if weights" or "the weights of
-  /// iteration 7" (the learner's, at the timeline).
-  std::string WeightsSource() const;
   /// The run's iteration records as CSV (learners::SaveIterationRecordsCsv).
   Status ExportIterations(const std::string& path) const;
   /// The run as a learning-result file (learners::SaveLearningRun).
@@ -166,20 +162,20 @@ class Workspace {
   uint64_t document_version() const { return active().DocumentVersion(); }
 
  private:
-  void FollowLearner();
-  void GridworldChanged();
-  void UserSetWeights();
+  void Activate(Task* task);
+  void Hook(Task* task);
+  void DocumentChanged(Task* task);
+  void SceneTakenOver();
   void RememberRecent(const std::string& path);
   RunBuilder Builder();
 
-  std::unique_ptr<GridworldTask> gridworld_;
-  std::unique_ptr<Task> task_;
-  uint64_t task_version_ = 0;  // the session's DocumentVersion() Learning last heard of
+  std::map<std::string, std::unique_ptr<Task>> tasks_;  // every task visited, by id
+  Task* task_ = nullptr;                                 // the active one, in tasks_
+  uint64_t task_version_ = 0;  // the active task's DocumentVersion() Learning last heard of
+  bool refresh_learning_ = true;  // ShowLearning's `refresh` on the next Update
   std::deque<std::string> recent_;
 
   Learning learning_;
-  RecordPtr applied_record_;  // the learned record whose weights the scene shows
-  Eigen::VectorXd applied_weights_;  // what was applied from it
 
   Overlays overlays_;
   PanelTab panel_ = PanelTab::kWeights;

@@ -1,5 +1,6 @@
 #include "tasks/registry.h"
 
+#include "tasks/gridworld/session.h"
 #include "tasks/parking_lot/session.h"
 #include "tasks/terrain/session.h"
 
@@ -7,7 +8,7 @@ namespace apprentice::tasks {
 
 const std::vector<TaskInfo>& Tasks() {
   static const std::vector<TaskInfo> kTasks = {
-      {"gridworld", "Gridworld (Abbeel & Ng navigation)", nullptr},
+      {"gridworld", "Gridworld (Abbeel & Ng navigation)", &gridworld::MakeGridworldTask},
       {"parking-lot", "Parking lot (driving styles)", &parking::MakeParkingTask},
       {"terrain", "Terrain and quadruped (hierarchical)", &terrain::MakeTerrainTask},
   };

@@ -57,6 +57,15 @@ struct TaskPreset {
 struct TaskHost {
   std::function<void(const std::string& text, bool error)> say;
   std::function<void()> document_changed;
+  /// A person or a script set by hand what the scene shows of learning (e.g. what-if weights):
+  /// the host stops showing the learner's (ShowLearning's scene_follows becomes false).
+  std::function<void()> scene_taken_over;
+};
+
+/// How the scene view hosts a task's world.
+struct SceneOptions {
+  float bottom_margin_lines = 2.6f;  ///< room under the world for the legend, in lines of text
+  bool left_drag_pans = false;       ///< the left button pans (a pan tool), not only right/middle
 };
 
 /// See the file comment.
@@ -104,6 +113,15 @@ class Task {
   virtual void DrawLearned(const learners::LearnerRun& run, const learners::RecordPtr& record, engine::DrawList* out) {
     (void)run, (void)record, (void)out;
   }
+  /// Instead of Draw: cached layers painted one over the other, each in its own painter's order
+  /// (fields, polygons, discs, segments, polylines, text), so that one layer's text stays under the
+  /// next one's shapes; `pixels_per_unit` is the camera's zoom. False: the task draws with Draw.
+  virtual bool DrawLayers(float pixels_per_unit, std::vector<const engine::DrawList*>* layers) {
+    (void)pixels_per_unit, (void)layers;
+    return false;
+  }
+  /// How the scene view frames the world and treats the left button (read every frame).
+  virtual SceneOptions Scene() const { return {}; }
   /// One line over the scene: "training · 40×30 m · nice demonstrations".
   virtual std::string Caption() const = 0;
   /// What the colours of the scene mean now, drawn in one row under the world (empty: none).
@@ -136,6 +154,31 @@ class Task {
   /// run->document_version = DocumentVersion(); fails with a message a teacher can act on (no
   /// demonstrations, a goal the planner cannot reach, …).
   virtual Result<learners::BuiltRun> BuildRun(const learners::LearnerInfo& info, const learners::ParamValues& params) = 0;
+
+  /// Once a frame while the task is active, after the host's learning picked up its snapshots:
+  /// the run (null: none), the record its timeline selects (null: none) and whether the scene shows
+  /// what was learned there (the Learn tab's "Scene shows the learned weights"); `refresh`: show
+  /// the record again even when it is the one shown last (a new run, following switched back on).
+  virtual void ShowLearning(const learners::LearnerRun* run, const learners::RecordPtr& record, bool scene_follows,
+                            bool refresh) {
+    (void)run, (void)record, (void)scene_follows, (void)refresh;
+  }
+  /// A person or a script ran (`run`) or stepped the learner: true when the host should turn on its
+  /// "learned path" overlay (the default); a task that shows learning its own way returns false.
+  virtual bool LearningStarted(bool run, bool scene_follows) {
+    (void)run, (void)scene_follows;
+    return true;
+  }
+  /// The switch for drawing Compare's learned paths in the scene (null: the task draws none).
+  virtual bool* ComparedPathsSwitch() { return nullptr; }
+  /// A digest of the world for a learning-result file ("" when the task has none).
+  virtual std::string DocumentDigest() const { return ""; }
+  /// Blocks until background work that changes what the scene shows is done (scripts, before a
+  /// screenshot or a report); false on timeout.
+  virtual bool WaitForBackground(double seconds) {
+    (void)seconds;
+    return true;
+  }
 
   // ---- imitation learning (engine/imitation/environment.h); each one optional ----
   /// A new environment on the current document (null: the task offers none).

@@ -321,8 +321,8 @@ class LearnerView final : public View {
     Tooltip("Each learner with its default parameters (the chosen learner with the form's).");
     const auto& runs = L.compare();
     if (runs.empty()) return;
-    if (!ws.task()) {  // the gridworld draws each compared learner's path; the other tasks do not (yet)
-      ImGui::Checkbox("Show learned paths in the scene", &ws.gridworld().overlays().rollouts);
+    if (bool* paths = ws.task()->ComparedPathsSwitch()) {  // a task that draws each compared learner's path
+      ImGui::Checkbox("Show learned paths in the scene", paths);
       Tooltip("Each learner's learned behaviour followed from the start cell, in its colour below (a mixture is shown "
               "by one of its policies; the scene's legend says which). View ▸ Overlays has the same switch.");
     }

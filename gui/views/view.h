@@ -39,8 +39,6 @@ class View {
   virtual void Show(ViewContext& ctx) = 0;
 };
 
-/// The side-panel views in tab order: Edit, Demos, Weights, Learn, View.
-std::vector<std::unique_ptr<View>> MakePanelViews();
 /// The Learn tab (gui/views/learner_view.cpp).
 std::unique_ptr<View> MakeLearnerView();
 
@@ -58,8 +56,9 @@ class SceneView {
     Vec2 mouse_world;
   };
   Canvas BeginCanvas(ViewContext& ctx, Vec2 lo, Vec2 hi, float bottom_margin, bool left_pans);
-  void ShowTask(ViewContext& ctx, Task& task);  // a task other than the gridworld
+  void ShowTask(ViewContext& ctx, Task& task);
   engine::DrawList scene_list_;  // the task's drawing this frame (kept: its buffers are reused)
+  std::vector<const engine::DrawList*> layers_;  // or its layers (Task::DrawLayers)
   bool left_down_ = false;
   bool fitted_ = false;
   bool fitted_teach_ = false;  // fitted with room for Teach's banner

@@ -1,5 +1,6 @@
 # tasks/gridworld/: the grid, its files, drawing and the editor's document, its learning runs, the
-# what-if plan (plan_worker.cpp) and the gridworld Task (session*.cpp). No GL, no ImGui.
+# what-if plan (plan_worker.cpp) and the gridworld Task (session*.cpp): no GL, no ImGui; views/ holds its
+# side-panel tabs, View-menu items and scene overlay (ImGui, workbench only).
 add_library(apprentice_gridworld STATIC
   gridworld.cpp
   gridworld_draw.cpp
@@ -13,4 +14,9 @@ add_library(apprentice_gridworld STATIC
   session_commands.cpp
 )
 target_link_libraries(apprentice_gridworld PUBLIC apprentice_task_api apprentice_engine)
-apprentice_add_task(apprentice_gridworld)
+
+if(APPRENTICE_GUI)
+  add_library(apprentice_gridworld_views STATIC views/gridworld_views.cpp views/gridworld_scene.cpp)
+  target_link_libraries(apprentice_gridworld_views PUBLIC apprentice_gridworld apprentice_gui PRIVATE PkgConfig::IMGUI)
+endif()
+apprentice_add_task(apprentice_gridworld VIEWS apprentice_gridworld_views)

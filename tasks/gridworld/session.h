@@ -91,6 +91,14 @@ class GridworldTask final : public Task {
   void Keys(const KeyInput& keys, double dt) override;
   void Tick(double dt) override;
   std::vector<std::pair<std::string, std::string>> KeyHelp() const override;
+  bool DrawLayers(float pixels_per_unit, std::vector<const engine::DrawList*>* layers) override;
+  SceneOptions Scene() const override;
+  void ShowLearning(const learners::LearnerRun* run, const learners::RecordPtr& record, bool scene_follows,
+                    bool refresh) override;
+  bool LearningStarted(bool run, bool scene_follows) override;
+  bool* ComparedPathsSwitch() override { return &overlays_.rollouts; }
+  std::string DocumentDigest() const override;
+  bool WaitForBackground(double seconds) override { return WaitForPlan(seconds); }
   std::vector<learners::LearnerInfo> Learners() const override;
   Result<learners::BuiltRun> BuildRun(const learners::LearnerInfo& info, const learners::ParamValues& params) override;
   std::optional<Status> Command(const std::vector<std::string>& words, const CommandPaths& paths) override;
@@ -156,7 +164,7 @@ class GridworldTask final : public Task {
   bool HasTrueWeights() const {
     return doc_.world.true_weights.size() == static_cast<int>(feature_names().size()) && !feature_names().empty();
   }
-  /// Set by a person or a script (the host hears of it through SetUserWeightsHook): every weight
+  /// Set by a person or a script (the host hears of it: TaskHost::scene_taken_over): every weight
   /// (sizes must match), one by name or index, or the true weights. Each re-plans.
   Status SetWeights(const Eigen::VectorXd& weights);
   Status SetWeight(const std::string& feature, double value);
@@ -164,10 +172,9 @@ class GridworldTask final : public Task {
   void ResetWeights();
   /// Shows `weights` (a learner's, sizes matching) without counting as a person's change.
   void ShowWeights(const Eigen::VectorXd& weights);
-  /// Called when a person or a script sets weights (the workbench stops following the learner).
-  void SetUserWeightsHook(std::function<void()> hook) { user_weights_hook_ = std::move(hook); }
-  /// What the caption says the weights are ("the what-if weights", "the weights of iteration 7").
-  void SetWeightsSource(std::string source) { weights_source_ = std::move(source); }
+  /// What the scene's weights are, for the caption: "the what-if weights" or "the weights of
+  /// iteration 7" (the learner's, at the timeline; ShowLearning).
+  std::string WeightsSource() const;
   const Eigen::VectorXd& rewards() const { return rewards_; }
   std::shared_ptr<const PlanSnapshot> plan() const { return plan_; }
   bool PlanPending() const { return !plan_ || plan_->request != plan_request_; }
@@ -226,8 +233,10 @@ class GridworldTask final : public Task {
   PlanWorker worker_;
   uint64_t plan_request_ = 0;
   std::shared_ptr<const PlanSnapshot> plan_;
-  std::function<void()> user_weights_hook_;
-  std::string weights_source_ = "the what-if weights";
+  bool scene_follows_ = true;              // ShowLearning's: the scene shows the learner's weights
+  bool has_run_ = false;                   // a run exists (ShowLearning)
+  learners::RecordPtr applied_record_;     // the learned record whose weights the scene shows
+  Eigen::VectorXd applied_weights_;        // what was applied from it
 
   Overlays overlays_;
   Overlays built_overlays_;
@@ -241,6 +250,7 @@ class GridworldTask final : public Task {
   engine::DrawList terrain_layer_;
   engine::DrawList fill_layer_;
   engine::DrawList arrows_;
+  engine::DrawList dynamic_;  // DrawLayers' dynamic layer this frame
   int arrows_stride_ = 0;
   bool arrows_compact_ = false;
   uint64_t arrows_plan_ = 0;

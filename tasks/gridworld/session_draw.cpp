@@ -46,13 +46,29 @@ void GridworldTask::Draw(engine::DrawList* out) {
   Append(DynamicLayer(), out);
 }
 
+bool GridworldTask::DrawLayers(float pixels_per_unit, std::vector<const engine::DrawList*>* layers) {
+  // no background fill: the frame's clear colour shows through (llvmpipe pays for every pixel filled)
+  layers->push_back(&fill_layer_);
+  if (overlays_.arrows) layers->push_back(&arrows_layer(ArrowStride(pixels_per_unit)));
+  dynamic_ = DynamicLayer();
+  layers->push_back(&dynamic_);
+  return true;
+}
+
+SceneOptions GridworldTask::Scene() const {
+  SceneOptions o;
+  o.bottom_margin_lines = 4.6f;  // the colour scale's box under the world
+  o.left_drag_pans = tool_ == Tool::kPan;
+  return o;
+}
+
 std::string GridworldTask::Caption() const {
   const GridWorld& world = doc_.world;
   std::string caption = world.name + "  ·  " + std::to_string(world.width) + "×" + std::to_string(world.height);
   switch (overlays_.fill) {
     case CellFill::kTerrain: caption += "  ·  terrain"; break;
-    case CellFill::kReward: caption += "  ·  reward under " + weights_source_; break;
-    case CellFill::kValue: caption += "  ·  value under " + weights_source_; break;
+    case CellFill::kReward: caption += "  ·  reward under " + WeightsSource(); break;
+    case CellFill::kValue: caption += "  ·  value under " + WeightsSource(); break;
   }
   if (overlays_.arrows) caption += " + greedy policy";
   if (PlanPending() && (overlays_.fill == CellFill::kValue || overlays_.arrows)) caption += "  (planning…)";
@@ -85,6 +101,7 @@ std::vector<std::pair<std::string, std::string>> GridworldTask::KeyHelp() const 
           {"← ↑ → ↓", "drive the demonstration one cell"},
           {"Enter  /  Esc  /  Backspace", "finish  /  cancel  /  step back the demonstration"},
           {"Delete  /  Space", "delete  /  replay the selected demonstration"},
+          {"L  /  K", "learner: run or pause (Teach: next step)  /  one step"},
           {"T  W  V", "cells show terrain, reward heatmap, value function"},
           {"A  M  N", "toggle policy arrows, demonstrations, numbers"}};
 }

@@ -3,6 +3,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 
 #include "engine/learners/registry.h"
 #include "tasks/gridworld/learning.h"
@@ -61,7 +62,44 @@ void GridworldTask::ApplyTrueWeights() {
 }
 
 void GridworldTask::UserSetWeights() {
-  if (user_weights_hook_) user_weights_hook_();
+  if (host().scene_taken_over) host().scene_taken_over();
+}
+
+void GridworldTask::ShowLearning(const learners::LearnerRun* run, const learners::RecordPtr& record, bool scene_follows,
+                                 bool refresh) {
+  scene_follows_ = scene_follows;
+  has_run_ = run != nullptr;
+  if (refresh) applied_record_.reset();
+  const learners::RecordPtr& r = record;
+  if (scene_follows && r && r != applied_record_ && r->weights.size() == weights_.size() && r->weights.allFinite() &&
+      run->feature_names == feature_names()) {  // not a stale run of another world
+    applied_record_ = r;
+    // w ≈ 0 (projection once μ̄ reaches μ_E) is shown as exactly 0, not as amplified round-off
+    ShowWeights(r->weights.cwiseAbs().maxCoeff() < 1e-12 ? Eigen::VectorXd::Zero(r->weights.size()) : r->weights);
+    applied_weights_ = weights_;
+  }
+  Update();
+}
+
+std::string GridworldTask::WeightsSource() const {
+  if (scene_follows_ && applied_record_ && has_run_ && applied_weights_.size() == weights_.size() &&
+      applied_weights_ == weights_)
+    return "the weights of iteration " + std::to_string(applied_record_->iteration);
+  return "the what-if weights";
+}
+
+bool GridworldTask::LearningStarted(bool run, bool scene_follows) {
+  if (run && scene_follows && overlays_.fill == CellFill::kTerrain) {
+    overlays_.fill = CellFill::kReward;  // what a teacher wants to see: the learned reward and its policy
+    overlays_.arrows = true;
+  }
+  return false;  // the learned reward and policy show in the cells; the learned path is the View menu's
+}
+
+std::string GridworldTask::DocumentDigest() const {
+  char digest[20];
+  std::snprintf(digest, sizeof digest, "%016llx", static_cast<unsigned long long>(Digest(doc_.world)));
+  return digest;
 }
 
 void GridworldTask::ShowWeights(const Eigen::VectorXd& weights) {

@@ -110,7 +110,7 @@ TEST(Learning, AZeroWeightIterationShowsAsExactlyZero) {
   ASSERT_LT(L.SelectedWeights().cwiseAbs().maxCoeff(), 1e-12) << L.SelectedWeights().transpose();
   ws.Update();
   EXPECT_EQ(ws.gridworld().weights(), Eigen::VectorXd::Zero(4));
-  EXPECT_EQ(ws.WeightsSource(), "the weights of iteration " + std::to_string(L.SelectedRecord()->iteration));
+  EXPECT_EQ(ws.gridworld().WeightsSource(), "the weights of iteration " + std::to_string(L.SelectedRecord()->iteration));
 }
 
 TEST(Learning, RefusesWithoutDemonstrationsAndNamesAnEmptyOne) {
@@ -161,7 +161,7 @@ TEST(Learning, LearnsOnTheToyWorldAndGoesStaleWhenTheDocumentChanges) {
   ASSERT_TRUE(ws.OpenPreset("abbeel-ng-32").ok());
   EXPECT_TRUE(L.stale());
   EXPECT_TRUE(L.scene_follows());
-  EXPECT_EQ(ws.WeightsSource(), "the what-if weights");  // the old run's weights do not fit this world
+  EXPECT_EQ(ws.gridworld().WeightsSource(), "the what-if weights");  // the old run's weights do not fit this world
 }
 
 TEST(Learning, TheLearnedPathFollowsTheTimeline) {
@@ -409,7 +409,7 @@ TEST_F(Autosave, SavesWhileDirtyAndRecoversAfterACrash) {
   EXPECT_GT(r.saved_at, 1600000000);
   EXPECT_EQ(r.When().size(), 16u);  // "YYYY-MM-DD HH:MM"
   Workspace next;
-  next.OpenRecovered(r.doc, r.path);
+  next.gridworld().OpenRecovered(r.doc, r.path);
   EXPECT_TRUE(next.Dirty());
   EXPECT_EQ(next.gridworld().doc().demos.trajectories.size(), 2u);
   EXPECT_EQ(next.gridworld().world().TerrainAt({1, 1}), 2);

@@ -184,9 +184,7 @@ TEST(Task, WithoutAnMdpTheMetricsAreTheLearnersOwnDistanceToMuE) {
 }
 
 TEST(Task, TheRegistryListsEveryTask) {
-  ASSERT_NE(tasks::FindTask("gridworld"), nullptr);
-  EXPECT_EQ(tasks::FindTask("gridworld")->make, nullptr);
-  for (const char* id : {"parking-lot", "terrain"}) {
+  for (const char* id : {"gridworld", "parking-lot", "terrain"}) {
     const tasks::TaskInfo* info = tasks::FindTask(id);
     ASSERT_NE(info, nullptr) << id;
     std::unique_ptr<Task> session = info->make();

@@ -5,6 +5,7 @@
 #include <imgui.h>
 
 #include "gui/embedded_font.h"
+#include "gui/task_views.h"
 #include "gui/views/view.h"
 
 namespace apprentice::gui {
@@ -29,7 +30,7 @@ TEST(Views, EveryViewRunsThirtyFramesOnTheNullBackend) {
     UiSettings settings;
     DrawListRenderer renderer(/*gl_textures=*/false);
     SceneView scene;
-    auto panels = MakePanelViews();
+    auto panels = TaskViews("gridworld");
     ASSERT_EQ(panels.size(), 5u);  // Edit, Demos, Weights, Learn, View
     const Tool tools[] = {Tool::kBrush, Tool::kRect, Tool::kFill, Tool::kStart, Tool::kGoal, Tool::kDemo, Tool::kPan};
     for (const TaskPreset& preset : ws.gridworld().Presets()) {

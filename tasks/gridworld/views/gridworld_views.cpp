@@ -1,6 +1,7 @@
-// The side-panel views: Edit (tools, terrain palette, resize, undo), Demos (laying, list, replay,
-// expert), Weights (what-if sliders and bars, plan status), View (overlays, theme, font scale); the
-// Learn tab lives in learner_view.cpp.
+// The gridworld's side-panel tabs: Edit (tools, terrain palette, resize, undo), Demos (laying,
+// list, replay, expert), Weights (what-if sliders and bars, plan status), the shared Learn tab
+// (gui/views/learner_view.cpp), View (overlays, theme, font scale); and its View-menu items. They
+// read and change the task (tasks/gridworld/session.h), registered by its id (gui/task_views.h).
 
 #include <imgui.h>
 #include <imgui_stdlib.h>
@@ -9,12 +10,16 @@
 #include <cmath>
 #include <cstdio>
 
+#include "gui/task_views.h"
 #include "gui/views/plots.h"
 #include "gui/views/view.h"
+#include "tasks/gridworld/session.h"
 
 namespace apprentice::gui {
 
 namespace {
+
+GridworldTask* Grid(ViewContext& ctx) { return dynamic_cast<GridworldTask*>(ctx.ws.task()); }
 
 void Heading(const char* text) {
   ImGui::Spacing();
@@ -46,16 +51,18 @@ class EditPanel final : public View {
   PanelTab Tab() const override { return PanelTab::kEdit; }
   void Show(ViewContext& ctx) override {
     Workspace& ws = ctx.ws;
-    const gw::GridWorld& world = ws.gridworld().world();
+    GridworldTask* grid = Grid(ctx);
+    if (!grid) return;
+    const gw::GridWorld& world = grid->world();
     Heading("Tool");
     const float half = (ImGui::GetContentRegionAvail().x - ImGui::GetStyle().ItemSpacing.x) * 0.5f;
     int i = 0;
     for (const ToolEntry& t : kTools) {
       char label[64];
       std::snprintf(label, sizeof label, "%s  (%s)", t.label, t.key);
-      const bool selected = ws.gridworld().tool() == t.tool;
+      const bool selected = grid->tool() == t.tool;
       if (selected) ImGui::PushStyleColor(ImGuiCol_Button, ImGui::GetStyleColorVec4(ImGuiCol_ButtonActive));
-      if (ImGui::Button(label, ImVec2(half, 0))) ws.gridworld().SetTool(t.tool);
+      if (ImGui::Button(label, ImVec2(half, 0))) grid->SetTool(t.tool);
       if (selected) ImGui::PopStyleColor();
       Tooltip(t.help);
       if (++i % 2) ImGui::SameLine();
@@ -65,29 +72,29 @@ class EditPanel final : public View {
     Heading("Terrain to paint");
     for (int k = 0; k < static_cast<int>(world.terrains.size()); ++k) {
       ImGui::PushID(k);
-      const bool selected = ws.gridworld().brush_terrain() == k;
+      const bool selected = grid->brush_terrain() == k;
       if (ImGui::ColorButton("##swatch", ToVec4(world.terrains[k].color), ImGuiColorEditFlags_NoTooltip,
                              ImVec2(ImGui::GetFrameHeight() * 1.4f, ImGui::GetFrameHeight())))
-        ws.gridworld().SetBrushTerrain(k);
+        grid->SetBrushTerrain(k);
       ImGui::SameLine();
       char label[96];
       std::snprintf(label, sizeof label, "%d  %s", k + 1, world.terrains[k].name.c_str());
-      if (ImGui::Selectable(label, selected, 0, ImVec2(0, ImGui::GetFrameHeight()))) ws.gridworld().SetBrushTerrain(k);
+      if (ImGui::Selectable(label, selected, 0, ImVec2(0, ImGui::GetFrameHeight()))) grid->SetBrushTerrain(k);
       Tooltip("Select this terrain for the brush, rectangle and fill tools (keys 1-9).");
       ImGui::PopID();
     }
 
     Heading("Undo");
-    ImGui::BeginDisabled(!ws.gridworld().history().CanUndo());
+    ImGui::BeginDisabled(!grid->history().CanUndo());
     if (ImGui::Button("Undo (Ctrl+Z)")) ws.Undo();
     ImGui::EndDisabled();
-    Tooltip(ws.gridworld().history().CanUndo() ? ("Undo: " + ws.gridworld().history().UndoLabel()).c_str() : "Nothing to undo");
+    Tooltip(grid->history().CanUndo() ? ("Undo: " + grid->history().UndoLabel()).c_str() : "Nothing to undo");
     ImGui::SameLine();
-    ImGui::BeginDisabled(!ws.gridworld().history().CanRedo());
+    ImGui::BeginDisabled(!grid->history().CanRedo());
     if (ImGui::Button("Redo (Ctrl+Y)")) ws.Redo();
     ImGui::EndDisabled();
-    Tooltip(ws.gridworld().history().CanRedo() ? ("Redo: " + ws.gridworld().history().RedoLabel()).c_str() : "Nothing to redo");
-    ImGui::TextDisabled("%zu edit(s) to undo", ws.gridworld().history().UndoDepth());
+    Tooltip(grid->history().CanRedo() ? ("Redo: " + grid->history().RedoLabel()).c_str() : "Nothing to redo");
+    ImGui::TextDisabled("%zu edit(s) to undo", grid->history().UndoDepth());
 
     Heading("Size");
     if (width_ <= 0 || last_version_ != ws.document_version()) {
@@ -101,7 +108,8 @@ class EditPanel final : public View {
     ImGui::SetNextItemWidth(ImGui::GetFontSize() * 6);
     ImGui::InputInt("height", &height_);
     if (ImGui::Button("Resize")) {
-      if (Status s = ws.Resize(width_, height_); !s) ctx.Fail(s.error().message);
+      if (Status s = grid->Resize(width_, height_); !s) ctx.Fail(s.error().message);
+      else ws.RequestFit();
     }
     Tooltip("Keeps the terrain that fits; starts, goal and demonstrations outside are dropped (undoable).");
 
@@ -121,28 +129,30 @@ class DemosPanel final : public View {
   PanelTab Tab() const override { return PanelTab::kDemos; }
   void Show(ViewContext& ctx) override {
     Workspace& ws = ctx.ws;
+    GridworldTask* grid = Grid(ctx);
+    if (!grid) return;
     Heading("Lay a demonstration");
-    if (ws.gridworld().recorder().Empty()) {
+    if (grid->recorder().Empty()) {
       ImGui::TextWrapped("With the Demonstrate tool (D), click cells or drive with the arrow keys.");
     } else {
-      ImGui::Text("Path: %zu cells", ws.gridworld().recorder().Cells().size());
-      if (ImGui::Button("Finish (Enter)")) ws.gridworld().FinishDemo();
+      ImGui::Text("Path: %zu cells", grid->recorder().Cells().size());
+      if (ImGui::Button("Finish (Enter)")) grid->FinishDemo();
       Tooltip("Add the path to the demonstrations.");
       ImGui::SameLine();
-      if (ImGui::Button("Cancel (Esc)")) ws.gridworld().CancelDemo();
+      if (ImGui::Button("Cancel (Esc)")) grid->CancelDemo();
       ImGui::SameLine();
-      if (ImGui::Button("Back (⌫)")) ws.gridworld().PopDemoCell();
+      if (ImGui::Button("Back (⌫)")) grid->PopDemoCell();
       Tooltip("Remove the last cell (Backspace).");
     }
-    ImGui::BeginDisabled(!ws.gridworld().HasTrueWeights());
+    ImGui::BeginDisabled(!grid->HasTrueWeights());
     if (ImGui::Button("Add expert demonstration")) {
-      if (Status s = ws.gridworld().AddExpertDemo(); !s) ctx.Fail(s.error().message);
+      if (Status s = grid->AddExpertDemo(); !s) ctx.Fail(s.error().message);
     }
     ImGui::EndDisabled();
-    Tooltip(ws.gridworld().HasTrueWeights() ? "The greedy path of the optimal policy under the scenario's true weights."
+    Tooltip(grid->HasTrueWeights() ? "The greedy path of the optimal policy under the scenario's true weights."
                                 : "Only for scenarios with known true weights.");
 
-    const auto& demos = ws.gridworld().doc().demos.trajectories;
+    const auto& demos = grid->doc().demos.trajectories;
     char heading[64];
     std::snprintf(heading, sizeof heading, "Demonstrations (%zu)", demos.size());
     Heading(heading);
@@ -156,25 +166,25 @@ class DemosPanel final : public View {
         const ImVec2 p = ImGui::GetCursorScreenPos();
         const float h = ImGui::GetTextLineHeight();
         ImGui::GetWindowDrawList()->AddRectFilled(ImVec2(p.x, p.y + h * 0.2f), ImVec2(p.x + h * 0.9f, p.y + h * 0.8f),
-                                                  DemoColor(i, ws.gridworld().selected_demo() == i));
+                                                  DemoColor(i, grid->selected_demo() == i));
         ImGui::SetCursorScreenPos(ImVec2(p.x + h * 1.2f, p.y));
-        if (ImGui::Selectable(label, ws.gridworld().selected_demo() == i)) ws.gridworld().SelectDemo(i);
+        if (ImGui::Selectable(label, grid->selected_demo() == i)) grid->SelectDemo(i);
       }
       if (demos.empty()) ImGui::TextDisabled("none yet");
     }
     ImGui::EndChild();
-    ImGui::BeginDisabled(ws.gridworld().selected_demo() < 0);
-    if (ImGui::Button("Delete (Del)")) ws.gridworld().DeleteDemo(ws.gridworld().selected_demo());
+    ImGui::BeginDisabled(grid->selected_demo() < 0);
+    if (ImGui::Button("Delete (Del)")) grid->DeleteDemo(grid->selected_demo());
     Tooltip("Delete the selected demonstration (undoable).");
     ImGui::SameLine();
-    if (ImGui::Button(ws.gridworld().playing() ? "Pause (Space)" : "Play (Space)")) ws.gridworld().SetPlaying(!ws.gridworld().playing());
+    if (ImGui::Button(grid->playing() ? "Pause (Space)" : "Play (Space)")) grid->SetPlaying(!grid->playing());
     Tooltip("Replay the selected demonstration.");
-    float t = ws.gridworld().timeline();
-    const int length = ws.gridworld().TimelineLength();
+    float t = grid->timeline();
+    const int length = grid->TimelineLength();
     ImGui::SetNextItemWidth(-1);
     if (ImGui::SliderFloat("##timeline", &t, 0.0f, std::max(0.0f, length - 1.0f), "step %.0f")) {
-      ws.gridworld().SetPlaying(false);
-      ws.gridworld().SetTimeline(t);
+      grid->SetPlaying(false);
+      grid->SetTimeline(t);
     }
     Tooltip("Scrub through the selected demonstration.");
     ImGui::EndDisabled();
@@ -187,24 +197,26 @@ class WeightsPanel final : public View {
   PanelTab Tab() const override { return PanelTab::kWeights; }
   void Show(ViewContext& ctx) override {
     Workspace& ws = ctx.ws;
-    const auto& names = ws.gridworld().feature_names();
-    const Eigen::VectorXd& w = ws.gridworld().weights();
+    GridworldTask* grid = Grid(ctx);
+    if (!grid) return;
+    const auto& names = grid->feature_names();
+    const Eigen::VectorXd& w = grid->weights();
     if (range_version_ != ws.document_version() || range_ <= 0) {
       double m = 1.0;
-      if (ws.gridworld().HasTrueWeights()) m = std::max(m, ws.gridworld().world().true_weights.cwiseAbs().maxCoeff());
+      if (grid->HasTrueWeights()) m = std::max(m, grid->world().true_weights.cwiseAbs().maxCoeff());
       if (w.size()) m = std::max(m, w.cwiseAbs().maxCoeff());
       range_ = static_cast<float>(m <= 1 ? 1.0 : std::ceil(m * 1.2));
       range_version_ = ws.document_version();
     }
     Heading("What-if weights");
     ImGui::TextWrapped("Set the reward weights by hand: the value function and the greedy policy are re-planned at once.");
-    if (ImGui::Button("True weights")) ws.gridworld().ResetWeights();
-    Tooltip(ws.gridworld().HasTrueWeights() ? "Back to the scenario's true weights." : "This scenario has no true weights: all zeros.");
+    if (ImGui::Button("True weights")) grid->ResetWeights();
+    Tooltip(grid->HasTrueWeights() ? "Back to the scenario's true weights." : "This scenario has no true weights: all zeros.");
     ImGui::SameLine();
-    if (ImGui::Button("Zeros")) (void)ws.gridworld().SetWeights(Eigen::VectorXd::Zero(w.size()));
+    if (ImGui::Button("Zeros")) (void)grid->SetWeights(Eigen::VectorXd::Zero(w.size()));
     Tooltip("Every weight 0.");
     const float plot_h = ImGui::GetFontSize() * 9.0f;
-    WeightBars("weights", names, w, ws.gridworld().HasTrueWeights() ? ws.gridworld().world().true_weights : Eigen::VectorXd(), plot_h,
+    WeightBars("weights", names, w, grid->HasTrueWeights() ? grid->world().true_weights : Eigen::VectorXd(), plot_h,
                "what-if", "true");
     const float sliders_h = std::max(ImGui::GetFrameHeightWithSpacing() * 2,
                                      ImGui::GetContentRegionAvail().y - ImGui::GetTextLineHeightWithSpacing() * 3.2f);
@@ -213,20 +225,20 @@ class WeightsPanel final : public View {
         ImGui::PushID(i);
         float v = static_cast<float>(w[i]);
         ImGui::SetNextItemWidth(ImGui::GetContentRegionAvail().x * 0.55f);
-        if (ImGui::SliderFloat(names[i].c_str(), &v, -range_, range_, "%.2f")) ws.gridworld().SetWeightAt(i, v);
+        if (ImGui::SliderFloat(names[i].c_str(), &v, -range_, range_, "%.2f")) grid->SetWeightAt(i, v);
         Tooltip("Drag to change this feature's weight; Ctrl+click to type a value.");
         ImGui::PopID();
       }
     }
     ImGui::EndChild();
     Heading("Plan");
-    auto plan = ws.gridworld().plan();
+    auto plan = grid->plan();
     if (!plan) {
       ImGui::TextDisabled("planning…");
     } else {
       ImGui::Text("%s: %d sweeps, %.1f ms%s", plan->converged ? "Converged" : "Stopped", plan->sweeps, plan->millis,
-                  ws.gridworld().PlanPending() ? "  (re-planning…)" : "");
-      const gw::GridWorld& world = ws.gridworld().world();
+                  grid->PlanPending() ? "  (re-planning…)" : "");
+      const gw::GridWorld& world = grid->world();
       const gw::Cell start = gw::DefaultStart(world);
       if (plan->values.size() == world.NumCells())
         ImGui::Text("V(start %d,%d) = %.2f", start.x, start.y, plan->values[world.StateOf(start)]);
@@ -244,7 +256,9 @@ class DisplayPanel final : public View {
   PanelTab Tab() const override { return PanelTab::kView; }
   void Show(ViewContext& ctx) override {
     Workspace& ws = ctx.ws;
-    gw::Overlays& o = ws.gridworld().overlays();
+    GridworldTask* grid = Grid(ctx);
+    if (!grid) return;
+    gw::Overlays& o = grid->overlays();
     Heading("Cell colours");
     int fill = static_cast<int>(o.fill);
     ImGui::RadioButton("Terrain (T)", &fill, 0);
@@ -281,7 +295,24 @@ class DisplayPanel final : public View {
 
 }  // namespace
 
-std::vector<std::unique_ptr<View>> MakePanelViews() {
+namespace {
+
+// View ▸ the cell colours and overlays
+void ViewMenu(ViewContext&, Task& task) {
+  auto* grid = dynamic_cast<GridworldTask*>(&task);
+  if (!grid) return;
+  gw::Overlays& o = grid->overlays();
+  if (ImGui::MenuItem("Terrain", "T", o.fill == CellFill::kTerrain)) o.fill = CellFill::kTerrain;
+  if (ImGui::MenuItem("Reward heatmap", "W", o.fill == CellFill::kReward)) o.fill = CellFill::kReward;
+  if (ImGui::MenuItem("Value function", "V", o.fill == CellFill::kValue)) o.fill = CellFill::kValue;
+  ImGui::Separator();
+  ImGui::MenuItem("Greedy-policy arrows", "A", &o.arrows);
+  ImGui::MenuItem("Demonstrations", "M", &o.demos);
+  ImGui::MenuItem("Numbers in cells", "N", &o.numbers);
+  ImGui::MenuItem("Compare's learned paths", nullptr, &o.rollouts);
+}
+
+std::vector<std::unique_ptr<View>> MakeGridworldViews() {
   std::vector<std::unique_ptr<View>> views;
   views.push_back(std::make_unique<EditPanel>());
   views.push_back(std::make_unique<DemosPanel>());
@@ -290,5 +321,10 @@ std::vector<std::unique_ptr<View>> MakePanelViews() {
   views.push_back(std::make_unique<DisplayPanel>());
   return views;
 }
+
+const bool kRegistered = RegisterTaskViews("gridworld", &MakeGridworldViews) &&
+                         RegisterTaskViewMenu("gridworld", &ViewMenu);
+
+}  // namespace
 
 }  // namespace apprentice::gui
