@@ -206,7 +206,7 @@ bool App::Frame(const ScriptedInput* input) {
     });
   }
   for (auto& action : std::exchange(deferred_, {})) action();
-  if (autosaver_ && !recovery_ && dynamic_cast<const GridworldTask*>(ws_.task())) {  // autosave keeps the gridworld's document
+  if (autosaver_ && !recovery_) {  // the active task's document, when it keeps an autosave
     if (Status s = autosaver_->Tick(ws_, NowSeconds()); !s) ws_.Say(s.error().message, true);
   }
   const double t1 = NowSeconds();
@@ -418,6 +418,15 @@ void App::HandleLearnKeys() {
   }
 }
 
+void App::AdoptTask(std::unique_ptr<tasks::Task> session) {
+  const std::string id = session->Id();
+  const bool same = id == ws_.TaskId();
+  ws_.SetTask(std::move(session));
+  if (same) return;
+  panels_ = TaskViews(id);
+  if (!panels_.empty()) ws_.SetPanel(panels_.front()->Tab());
+}
+
 Status App::SwitchTask(const std::string& id) {
   const tasks::TaskInfo* info = tasks::FindTask(id);
   if (!info) return Error{"unknown task \"" + id + "\" (" + tasks::TaskIds() + ")"};
@@ -511,14 +520,14 @@ void App::ShowPopups() {
     popup_open_ = true;
     if (recovery_) {
       ImGui::TextWrapped("The workbench did not exit cleanly. Recover unsaved work from %s?", recovery_->When().c_str());
-      ImGui::TextDisabled("%s · %zu demonstration(s)%s", recovery_->doc.world.name.c_str(),
-                          recovery_->doc.demos.trajectories.size(),
+      ImGui::TextDisabled("%s%s", recovery_->session->Summary().c_str(),
                           recovery_->path.empty() ? "" : (" · " + recovery_->path).c_str());
     }
     if (ImGui::Button("Recover (Enter)") || ImGui::IsKeyPressed(keys::kEnter)) {
-      if (auto* grid = recovery_ ? dynamic_cast<GridworldTask*>(ws_.task()) : nullptr) {
-        grid->OpenRecovered(std::move(recovery_->doc), recovery_->path);
-        ws_.RequestFit();
+      if (recovery_) {
+        const std::string path = recovery_->path;
+        AdoptTask(std::move(recovery_->session));
+        ws_.Say("recovered unsaved work" + (path.empty() ? std::string() : " of " + path) + ": save it to keep it");
       }
       recovery_.reset();
       ImGui::CloseCurrentPopup();

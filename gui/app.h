@@ -82,6 +82,8 @@ class App {
   /// Switches the workbench to task `id` (tasks/registry.h): its session, its side-panel tabs,
   /// its learners. Between frames only (menus defer it). Fails on an unknown id.
   Status SwitchTask(const std::string& id);
+  /// Makes `session` the instance of its task and active (a recovered autosave), with its tabs.
+  void AdoptTask(std::unique_ptr<tasks::Task> session);
   /// Sets the reference time for `stats().startup_ms` (default: App construction).
   void SetStartTime(double steady_seconds) { start_seconds_ = steady_seconds; }
 

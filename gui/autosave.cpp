@@ -7,11 +7,11 @@
 
 #include "engine/json_io.h"
 #include "gui/workspace.h"
+#include "tasks/registry.h"
 
 namespace apprentice::gui {
 
 namespace fs = std::filesystem;
-namespace gw = tasks::gridworld;
 
 namespace {
 constexpr const char* kInfoFormat = "apprentice.recovery";
@@ -38,18 +38,16 @@ std::string Recovery::When() const {
   return buf;
 }
 
-Status WriteRecovery(const std::string& dir, const gw::Document& doc, const std::string& path, int64_t unix_seconds) {
+Status WriteRecovery(const std::string& dir, const tasks::Task& task, const std::string& path, int64_t unix_seconds) {
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec) return Error{"autosave: cannot create " + dir + " (" + ec.message() + ")"};
   const fs::path d(dir);
   fs::remove(d / "info.json", ec);  // the marker goes first and comes back last
-  if (Status s = gw::SaveScenario((d / "scenario.json").string(), doc.world); !s) return Error{"autosave: " + s.error().message};
-  gw::DemonstrationSet demos = doc.demos;
-  demos.scenario_digest = gw::Digest(doc.world);
-  if (Status s = gw::SaveDemonstrations((d / "scenario.demos.json").string(), doc.world, demos); !s)
+  if (Status s = task.WriteRecoveryCopy((d / "scenario.json").string(), (d / "scenario.demos.json").string()); !s)
     return Error{"autosave: " + s.error().message};
-  const engine::Json info{{"format", kInfoFormat}, {"version", 1}, {"saved_at", unix_seconds}, {"path", path}};
+  const engine::Json info{{"format", kInfoFormat}, {"version", 1}, {"saved_at", unix_seconds}, {"path", path},
+                          {"task", task.Id()}};
   if (Status s = engine::SaveJson((d / "info.json").string(), info); !s) return Error{"autosave: " + s.error().message};
   return Status::Ok();
 }
@@ -59,18 +57,19 @@ std::optional<Result<Recovery>> ReadRecovery(const std::string& dir) {
   std::error_code ec;
   if (!fs::exists(d / "info.json", ec)) return std::nullopt;
   Recovery r;
+  std::string id = tasks::Tasks().front().id;  // autosaves from before info.json named the task
   Status st = engine::LoadJsonDocument((d / "info.json").string(), [&](const engine::JsonCursor& root) {
     engine::CheckHeader(root, kInfoFormat, 1);
     r.saved_at = root["saved_at"].Int(0, INT64_MAX);
     r.path = root["path"].String();
+    if (auto task = root.Find("task")) id = task->String();
   });
   if (!st) return Result<Recovery>(st.error());
-  Result<gw::GridWorld> world = gw::LoadScenario((d / "scenario.json").string());
-  if (!world) return Result<Recovery>(world.error());
-  r.doc.world = std::move(*world);
-  Result<gw::DemonstrationSet> demos = gw::LoadDemonstrations((d / "scenario.demos.json").string(), r.doc.world);
-  if (!demos) return Result<Recovery>(demos.error());
-  r.doc.demos = std::move(*demos);
+  const tasks::TaskInfo* info = tasks::FindTask(id);
+  if (!info || !info->make) return Result<Recovery>(Error{"the autosave is of an unknown task \"" + id + "\""});
+  r.session = info->make();
+  if (Status s = r.session->OpenRecovered((d / "scenario.json").string(), (d / "scenario.demos.json").string(), r.path); !s)
+    return Result<Recovery>(s.error());
   return Result<Recovery>(std::move(r));
 }
 
@@ -84,6 +83,7 @@ void RemoveRecovery(const std::string& dir) {
 }
 
 Status Autosaver::Tick(const Workspace& ws, double now_seconds) {
+  if (!ws.active().Autosaves()) return Status::Ok();
   if (!ws.Dirty()) {
     if (has_files_) RemoveRecovery(dir_), has_files_ = false;
     return Status::Ok();
@@ -92,9 +92,7 @@ Status Autosaver::Tick(const Workspace& ws, double now_seconds) {
   last_save_ = now_seconds;
   const int64_t unix_now =
       std::chrono::duration_cast<std::chrono::seconds>(std::chrono::system_clock::now().time_since_epoch()).count();
-  const auto* grid = dynamic_cast<const GridworldTask*>(ws.task());
-  if (!grid) return Status::Ok();
-  Status s = WriteRecovery(dir_, grid->doc(), ws.path(), unix_now);
+  Status s = WriteRecovery(dir_, ws.active(), ws.path(), unix_now);
   if (!s) {
     if (failed_) return Status::Ok();  // said once
     failed_ = true;

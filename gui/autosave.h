@@ -1,16 +1,19 @@
 #pragma once
-// Autosave and crash recovery (docs/workbench.md "Autosave"): while the document (world +
-// demonstrations) has unsaved changes, it is written every few seconds to a recovery folder under
-// $XDG_STATE_HOME/apprentice (default ~/.local/state/apprentice); a clean exit, or saving, removes
-// it. On the next start the workbench offers "Recover unsaved work from <time>?". No ImGui here.
-// UI thread only.
+// Autosave and crash recovery (docs/workbench.md "Autosave"): while the active task's document
+// (world + demonstrations) has unsaved changes, the task writes a copy every few seconds to a
+// recovery folder under $XDG_STATE_HOME/apprentice (default ~/.local/state/apprentice;
+// Task::WriteRecoveryCopy), with info.json naming the task; a clean exit, or saving, removes it. On
+// the next start the workbench offers "Recover unsaved work from <time>?" and the task opens the
+// copy (Task::OpenRecovered). Tasks that keep no autosave (Task::Autosaves) are skipped. No ImGui
+// here. UI thread only.
 
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 
 #include "engine/result.h"
-#include "tasks/gridworld/gridworld_editor.h"
+#include "tasks/task.h"
 
 namespace apprentice::gui {
 
@@ -19,20 +22,20 @@ class Workspace;
 /// $XDG_STATE_HOME/apprentice/recovery, else $HOME/.local/state/apprentice/recovery.
 std::string DefaultRecoveryDir();
 
-/// What an autosave holds.
+/// What an autosave holds: a new instance of its task with the recovered document open (unsaved).
 struct Recovery {
-  tasks::gridworld::Document doc;
+  std::unique_ptr<tasks::Task> session;
   std::string path;       ///< the scenario file the work belonged to ("" when never saved)
   int64_t saved_at = 0;   ///< seconds since the Unix epoch
   /// "2026-12-13 21:04" (local time), for the question to the user.
   std::string When() const;
 };
 
-/// Writes `doc` into `dir` atomically: scenario.json and scenario.demos.json (engine::SaveJson), then
-/// info.json last, so a crash half-way leaves either the previous autosave or none.
-Status WriteRecovery(const std::string& dir, const tasks::gridworld::Document& doc, const std::string& path,
-                     int64_t unix_seconds);
-/// Reads an autosave: nullopt when there is none; an Error when it is unreadable (it is left in place).
+/// Writes `task`'s document into `dir`: scenario.json and scenario.demos.json (each atomically),
+/// then info.json last, so a crash half-way leaves either the previous autosave or none.
+Status WriteRecovery(const std::string& dir, const tasks::Task& task, const std::string& path, int64_t unix_seconds);
+/// Reads an autosave into a new instance of its task (the first registered one when info.json
+/// names none): nullopt when there is none; an Error when it is unreadable (it is left in place).
 std::optional<Result<Recovery>> ReadRecovery(const std::string& dir);
 /// Removes the autosave (no error when there is none).
 void RemoveRecovery(const std::string& dir);

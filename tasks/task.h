@@ -180,6 +180,25 @@ class Task {
     return true;
   }
 
+  // ---- autosave (the workbench's recovery folder, gui/autosave.h); optional ----
+  /// True when the task writes recovery copies (WriteRecoveryCopy) and opens them (OpenRecovered).
+  virtual bool Autosaves() const { return false; }
+  /// Writes the document to `world_path` and `demos_path` (atomically, each) without changing its
+  /// files, its saved state or its undo history.
+  virtual Status WriteRecoveryCopy(const std::string& world_path, const std::string& demos_path) const {
+    (void)world_path, (void)demos_path;
+    return Error{"this task keeps no autosave"};
+  }
+  /// Opens what WriteRecoveryCopy wrote, replacing the document: it stays unsaved (dirty) and
+  /// remembers `original_path` (the file the work belonged to, "" for none) for Save.
+  virtual Status OpenRecovered(const std::string& world_path, const std::string& demos_path,
+                               const std::string& original_path) {
+    (void)world_path, (void)demos_path, (void)original_path;
+    return Error{"this task keeps no autosave"};
+  }
+  /// One line on the document for the recovery question: "toy-navigation · 2 demonstration(s)".
+  virtual std::string Summary() const { return DocumentName(); }
+
   // ---- imitation learning (engine/imitation/environment.h); each one optional ----
   /// A new environment on the current document (null: the task offers none).
   virtual std::unique_ptr<imitation::Environment> MakeEnvironment() const { return nullptr; }

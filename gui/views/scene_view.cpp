@@ -55,8 +55,8 @@ void DrawTeachBanner(const ViewContext& ctx, const ImVec2& lo, const ImVec2& hi,
 }
 
 // The keys a task session gets this frame (Task::Keys): none while a text field or a popup
-// has the keyboard
-KeyInput TaskKeys() {
+// has the keyboard; Esc closes the shortcut overlay when it is shown (App::HandleShortcuts)
+KeyInput TaskKeys(bool help_shown) {
   KeyInput k;
   const ImGuiIO& io = ImGui::GetIO();
   if (io.WantTextInput || ImGui::IsPopupOpen("", ImGuiPopupFlags_AnyPopupId | ImGuiPopupFlags_AnyPopupLevel)) return k;
@@ -74,7 +74,7 @@ KeyInput TaskKeys() {
   for (int key = '1'; key <= '9'; ++key)
     if (ImGui::IsKeyPressed(key, true)) k.pressed.push_back(key);
   for (int key : kOthers)
-    if (ImGui::IsKeyPressed(key, true)) k.pressed.push_back(key);
+    if (ImGui::IsKeyPressed(key, true) && !(help_shown && key == keys::kEscape)) k.pressed.push_back(key);
   return k;
 }
 
@@ -170,7 +170,7 @@ void SceneView::ShowTask(ViewContext& ctx, Task& task) {
   const bool hovered = canvas.hovered;
   const Vec2 mouse_world = canvas.mouse_world;
   Camera2D& camera = ws.camera();
-  const KeyInput keys = TaskKeys();
+  const KeyInput keys = TaskKeys(ctx.settings.show_help);
   task.Hover(hovered ? std::optional<Vec2>(mouse_world) : std::nullopt);
   if (hovered && ImGui::IsMouseClicked(ImGuiMouseButton_Left)) {
     left_down_ = true;

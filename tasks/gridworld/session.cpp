@@ -126,6 +126,29 @@ void GridworldTask::OpenRecovered(Document doc, std::string path) {
   Say("recovered unsaved work" + (path_.empty() ? std::string() : " of " + path_) + ": save it to keep it");
 }
 
+Status GridworldTask::WriteRecoveryCopy(const std::string& world_path, const std::string& demos_path) const {
+  if (Status s = SaveScenario(world_path, doc_.world); !s) return s;
+  DemonstrationSet demos = doc_.demos;
+  demos.scenario_digest = Digest(doc_.world);
+  return gridworld::SaveDemonstrations(demos_path, doc_.world, demos);
+}
+
+Status GridworldTask::OpenRecovered(const std::string& world_path, const std::string& demos_path,
+                                    const std::string& original_path) {
+  Result<GridWorld> world = LoadScenario(world_path);
+  if (!world) return world.error();
+  Document doc{std::move(*world), {}};
+  Result<DemonstrationSet> demos = LoadDemonstrations(demos_path, doc.world);
+  if (!demos) return demos.error();
+  doc.demos = std::move(*demos);
+  OpenRecovered(std::move(doc), original_path);
+  return Status::Ok();
+}
+
+std::string GridworldTask::Summary() const {
+  return doc_.world.name + " · " + std::to_string(doc_.demos.trajectories.size()) + " demonstration(s)";
+}
+
 Status GridworldTask::Open(const std::string& path) {
   Result<GridWorld> world = LoadScenario(path);
   if (!world) return world.error();

@@ -99,6 +99,11 @@ class GridworldTask final : public Task {
   bool* ComparedPathsSwitch() override { return &overlays_.rollouts; }
   std::string DocumentDigest() const override;
   bool WaitForBackground(double seconds) override { return WaitForPlan(seconds); }
+  bool Autosaves() const override { return true; }
+  Status WriteRecoveryCopy(const std::string& world_path, const std::string& demos_path) const override;
+  Status OpenRecovered(const std::string& world_path, const std::string& demos_path,
+                       const std::string& original_path) override;
+  std::string Summary() const override;
   std::vector<learners::LearnerInfo> Learners() const override;
   Result<learners::BuiltRun> BuildRun(const learners::LearnerInfo& info, const learners::ParamValues& params) override;
   std::optional<Status> Command(const std::vector<std::string>& words, const CommandPaths& paths) override;

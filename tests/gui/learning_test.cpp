@@ -377,6 +377,8 @@ class Autosave : public ::testing::Test {
   std::string old_;
 };
 
+const gw::GridworldTask& Recovered(const Recovery& r) { return dynamic_cast<const gw::GridworldTask&>(*r.session); }
+
 TEST_F(Autosave, SavesWhileDirtyAndRecoversAfterACrash) {
   const std::string dir = DefaultRecoveryDir();
   EXPECT_EQ(dir, (dir_ / "apprentice" / "recovery").string());
@@ -393,23 +395,24 @@ TEST_F(Autosave, SavesWhileDirtyAndRecoversAfterACrash) {
     // a later change is written only once the interval has passed
     ASSERT_TRUE(ws.gridworld().AddExpertDemo().ok());
     ASSERT_TRUE(saver.Tick(ws, 12.0).ok());
-    EXPECT_EQ(ReadRecovery(dir)->value().doc.demos.trajectories.size(), 1u);
+    EXPECT_EQ(Recovered(ReadRecovery(dir)->value()).doc().demos.trajectories.size(), 1u);
     ASSERT_TRUE(saver.Tick(ws, 16.0).ok());
-    EXPECT_EQ(ReadRecovery(dir)->value().doc.demos.trajectories.size(), 2u);
+    EXPECT_EQ(Recovered(ReadRecovery(dir)->value()).doc().demos.trajectories.size(), 2u);
     world_name = ws.gridworld().world().name;
     // the "crash": the workspace goes away without Clean()
   }
   auto found = ReadRecovery(dir);
   ASSERT_TRUE(found.has_value());
   ASSERT_TRUE(found->ok()) << found->error().message;
-  const Recovery& r = found->value();
-  EXPECT_EQ(r.doc.world.name, world_name);
-  EXPECT_EQ(r.doc.world.TerrainAt({1, 1}), 2);
-  EXPECT_EQ(r.doc.demos.trajectories.size(), 2u);
+  Recovery& r = found->value();
+  EXPECT_EQ(Recovered(r).world().name, world_name);
+  EXPECT_EQ(Recovered(r).world().TerrainAt({1, 1}), 2);
+  EXPECT_EQ(Recovered(r).doc().demos.trajectories.size(), 2u);
+  EXPECT_TRUE(r.session->Dirty()) << "recovered work is unsaved";
   EXPECT_GT(r.saved_at, 1600000000);
   EXPECT_EQ(r.When().size(), 16u);  // "YYYY-MM-DD HH:MM"
   Workspace next;
-  next.gridworld().OpenRecovered(r.doc, r.path);
+  next.SetTask(std::move(r.session));
   EXPECT_TRUE(next.Dirty());
   EXPECT_EQ(next.gridworld().doc().demos.trajectories.size(), 2u);
   EXPECT_EQ(next.gridworld().world().TerrainAt({1, 1}), 2);
