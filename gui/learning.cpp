@@ -26,6 +26,16 @@ std::chrono::milliseconds Millis(double seconds) {
   return std::chrono::milliseconds(static_cast<int64_t>(std::max(0.0, seconds) * 1000.0));
 }
 
+// before a task sets its catalog: what a tabular MDP with loss-augmented planning and indicator
+// features offers, so every engine learner
+ln::Capabilities TabularCapabilities() {
+  ln::Capabilities c;
+  c.has_mdp = true;
+  c.loss_augmented = true;
+  c.features_more_is_better = true;
+  return c;
+}
+
 }  // namespace
 
 std::string FormatVector(const std::vector<std::string>& names, const Eigen::VectorXd& v) {
@@ -52,14 +62,14 @@ std::string CaptionIteration(const ln::LearnerInfo& info, const ln::IterationRec
 }
 
 Learning::Learning()
-    : catalog_(ln::DefaultRegistry().Offered(GridworldCapabilities())),
+    : catalog_(ln::DefaultRegistry().Offered(TabularCapabilities())),
       info_(Find(ln::DefaultRegistry().Preferred()) ? Find(ln::DefaultRegistry().Preferred()) : &catalog_.front()),
       params_(ln::DefaultParams(*info_)) {}
 
 Learning::~Learning() = default;  // the runs' runners join their threads
 
 void Learning::SetCatalog(std::vector<ln::LearnerInfo> catalog) {
-  if (catalog.empty()) catalog = ln::DefaultRegistry().Offered(GridworldCapabilities());
+  if (catalog.empty()) catalog = ln::DefaultRegistry().Offered(TabularCapabilities());
   const std::string current = info_->id;
   Reset();
   catalog_ = std::move(catalog);
@@ -187,11 +197,11 @@ void Learning::Update() {
   for (auto& c : compare_) {
     if (c->runner) c->snapshot = c->runner->Latest();
     // its rollout, once: the learned behaviour no longer changes
-    const auto world = ln::TaskData<const gw::GridWorld>(*c);
-    if (!c->path_done && world && c->snapshot && Ended(c->snapshot->state)) {
-      c->path = ComputeLearnedPath(*world, c->snapshot->learned);
-      c->path_done = true;
-    }
+    if (!c->path_done && paths_ && c->snapshot && Ended(c->snapshot->state))
+      if (std::optional<LearnedPath> path = paths_->LearnedPathOf(*c, c->snapshot->learned)) {
+        c->path = std::move(*path);
+        c->path_done = true;
+      }
   }
   if (compare_next_ < compare_.size()) {
     const bool busy = compare_next_ > 0 && compare_[compare_next_ - 1]->runner &&
@@ -245,23 +255,24 @@ const LearnedPath& Learning::SelectedPath() const {
   if (snapshot && snapshot == path_snapshot_ && k == path_selected_) return selected_path_;
   path_snapshot_ = snapshot, path_selected_ = k;
   selected_path_ = LearnedPath{};
-  const auto world = run_ ? ln::TaskData<const gw::GridWorld>(*run_) : nullptr;
-  if (!world || !snapshot || k < 0) return selected_path_;
+  if (!paths_ || !run_ || !snapshot || k < 0) return selected_path_;
   const auto& policies = run_->snapshot->learned.policies;
   if (policies.empty()) return selected_path_;
   // Abbeel & Ng and MWAL find one policy per iteration, π(k) in record k; the iteration where
   // Abbeel & Ng stop plans nothing, and shows the learned mixture's representative instead
   if (RunInfo(*run_).policy_per_iteration) {
     if (k < static_cast<int>(policies.size()) && records()[static_cast<size_t>(k)]->mu.size() > 0)
-      selected_path_ = PolicyPath(*world, policies[static_cast<size_t>(k)].get(), k,
-                                  "π(" + std::to_string(k) + "), found in iteration " + std::to_string(k));
+      selected_path_ = paths_->PolicyPathOf(*run_, policies[static_cast<size_t>(k)].get(), k,
+                                            "π(" + std::to_string(k) + "), found in iteration " + std::to_string(k))
+                           .value_or(LearnedPath{});
     else
-      selected_path_ = ComputeLearnedPath(*world, snapshot->learned);
+      selected_path_ = paths_->LearnedPathOf(*run_, snapshot->learned).value_or(LearnedPath{});
   } else {
     const int last = static_cast<int>(policies.size()) - 1;
     const bool past = k + 1 < static_cast<int>(records().size());
-    selected_path_ = PolicyPath(*world, policies.back().get(), last,
-                                past ? "its latest policy (no policy is kept per iteration)" : "its policy");
+    selected_path_ = paths_->PolicyPathOf(*run_, policies.back().get(), last,
+                                          past ? "its latest policy (no policy is kept per iteration)" : "its policy")
+                         .value_or(LearnedPath{});
   }
   return selected_path_;
 }

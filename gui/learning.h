@@ -4,8 +4,8 @@
 // timeline's selected iteration, Teach mode, and Compare (several learners on the same
 // demonstrations, run one after another so the two cores stay free for the UI).
 //
-// A run is written against learners::Planner + μ_E (LearnerRun), so a task other than the
-// gridworld plugs in by building a LearnerRun; BuildGridworldRun does it for the gridworld.
+// A run is written against learners::Planner + μ_E (LearnerRun), so any task plugs in by building
+// a LearnerRun (Task::BuildRun); the task follows its runs' policies in its world (SetPaths).
 // Thread contract: UI thread only; the learner threads are reached only through their runners'
 // immutable snapshots.
 
@@ -24,25 +24,16 @@
 #include "engine/mdp.h"
 #include "engine/result.h"
 #include "engine/trajectory.h"
-#include "tasks/gridworld/gridworld_editor.h"
-#include "tasks/gridworld/learning.h"
+#include "tasks/task.h"
 
 namespace apprentice::gui {
 
-namespace gw = tasks::gridworld;
 using learners::BuiltRun;
 using learners::LearnedPath;
 using learners::LearnerRun;
 using learners::RecordPtr;
 using learners::BuildRegistryLearner;
 using learners::StartRun;
-
-// the gridworld's learning helpers (tasks/gridworld/learning.h), by their old names
-using gw::BuildGridworldRun;
-using gw::ComputeLearnedPath;
-using gw::GridworldCapabilities;
-using gw::GridworldOf;
-using gw::PolicyPath;
 
 /// What the workspace hands Learning to build a run of one learner on its current document (the
 /// gridworld's BuildGridworldRun, or a Task's BuildRun).
@@ -186,7 +177,15 @@ class Learning {
   /// The runner's WaitForNewer (tests of "one frame" latency).
   std::shared_ptr<const learners::LearnerSnapshot> WaitForNewer(int64_t version, double seconds) const;
 
+  /// The task whose runs these are: it follows their policies in its world (SelectedPath, Compare's
+  /// paths; Task::LearnedPathOf). Null: no paths.
+  void SetPaths(const tasks::Task* task) {
+    paths_ = task;
+    path_snapshot_.reset(), path_selected_ = -2;
+  }
+
  private:
+  const tasks::Task* paths_ = nullptr;
   // SelectedPath's cache: the snapshot and timeline position it was computed for
   mutable LearnedPath selected_path_;
   mutable std::shared_ptr<const learners::LearnerSnapshot> path_snapshot_;

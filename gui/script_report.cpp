@@ -13,7 +13,6 @@ using engine::Json;
 
 namespace {
 
-Json CellJson(gw::Cell c) { return Json::array({c.x, c.y}); }
 
 Json VectorJson(const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); }
 
@@ -67,11 +66,9 @@ Json LearnerReport(const Workspace& ws) {
     j["run"] = RunJson(L, *run, true);
     j["selected_iteration"] = L.selected();
     j["selected_weights"] = VectorJson(L.SelectedWeights());
-    if (const auto world = GridworldOf(*run)) {
-      const LearnedPath& path = L.SelectedPath();
-      Json cells = Json::array();
-      for (engine::StateId s : path.states) cells.push_back(CellJson(world->CellOf(s)));
-      j["selected_path"] = {{"cells", cells}, {"policy_index", path.policy_index}, {"policy", path.policy},
+    const LearnedPath& path = L.SelectedPath();
+    if (std::optional<Json> cells = ws.active().PathStatesJson(*run, path)) {
+      j["selected_path"] = {{"cells", *cells}, {"policy_index", path.policy_index}, {"policy", path.policy},
                             {"reaches_goal", path.reaches_goal}};
     }
     if (L.teach()) {
@@ -82,11 +79,9 @@ Json LearnerReport(const Workspace& ws) {
   Json compare = Json::array();
   for (const auto& run : L.compare()) {
     Json c = RunJson(L, *run, false);
-    const auto world = GridworldOf(*run);
-    if (run->path_done && world) {
-      Json cells = Json::array();
-      for (engine::StateId s : run->path.states) cells.push_back(CellJson(world->CellOf(s)));
-      c["path"] = {{"cells", cells}, {"policy_index", run->path.policy_index}, {"policy", run->path.policy},
+    std::optional<Json> cells = run->path_done ? ws.active().PathStatesJson(*run, run->path) : std::nullopt;
+    if (cells) {
+      c["path"] = {{"cells", *cells}, {"policy_index", run->path.policy_index}, {"policy", run->path.policy},
                    {"reaches_goal", run->path.reaches_goal}};
     }
     compare.push_back(c);

@@ -72,6 +72,7 @@ void Workspace::Activate(Task* task) {
   task_ = task;
   task_version_ = task_->DocumentVersion();
   learning_.SetCatalog(task_->Learners());
+  learning_.SetPaths(task_);
   refresh_learning_ = true;
   RequestFit();
 }

@@ -169,6 +169,26 @@ class Task {
     (void)run, (void)scene_follows;
     return true;
   }
+  /// The path `learned` (of a run this task built) takes from the world's start, a mixture shown by
+  /// its representative policy: the learned path at the timeline and Compare's paths (the host's
+  /// Learning caches them). nullopt: the task has no such paths.
+  virtual std::optional<learners::LearnedPath> LearnedPathOf(const learners::LearnerRun& run,
+                                                             const learners::LearnedResult& learned) const {
+    (void)run, (void)learned;
+    return std::nullopt;
+  }
+  /// The path of one of `run`'s policies (index `index`), named `label` in the legend.
+  virtual std::optional<learners::LearnedPath> PolicyPathOf(const learners::LearnerRun& run, const engine::Policy* policy,
+                                                            int index, std::string label) const {
+    (void)run, (void)policy, (void)index, (void)label;
+    return std::nullopt;
+  }
+  /// A path of LearnedPathOf or PolicyPathOf as report.json lists its states (the gridworld: its
+  /// cells as [x, y]); nullopt when the task has no such paths.
+  virtual std::optional<engine::Json> PathStatesJson(const learners::LearnerRun& run, const learners::LearnedPath& path) const {
+    (void)run, (void)path;
+    return std::nullopt;
+  }
   /// The switch for drawing Compare's learned paths in the scene (null: the task draws none).
   virtual bool* ComparedPathsSwitch() { return nullptr; }
   /// A digest of the world for a learning-result file ("" when the task has none).

@@ -96,6 +96,12 @@ class GridworldTask final : public Task {
   void ShowLearning(const learners::LearnerRun* run, const learners::RecordPtr& record, bool scene_follows,
                     bool refresh) override;
   bool LearningStarted(bool run, bool scene_follows) override;
+  std::optional<learners::LearnedPath> LearnedPathOf(const learners::LearnerRun& run,
+                                                     const learners::LearnedResult& learned) const override;
+  std::optional<learners::LearnedPath> PolicyPathOf(const learners::LearnerRun& run, const engine::Policy* policy,
+                                                    int index, std::string label) const override;
+  std::optional<engine::Json> PathStatesJson(const learners::LearnerRun& run,
+                                             const learners::LearnedPath& path) const override;
   bool* ComparedPathsSwitch() override { return &overlays_.rollouts; }
   std::string DocumentDigest() const override;
   bool WaitForBackground(double seconds) override { return WaitForPlan(seconds); }

@@ -4,6 +4,7 @@
 
 #include <cstdio>
 
+#include "tasks/gridworld/learning.h"
 #include "tasks/gridworld/session.h"
 
 namespace apprentice::tasks::gridworld {
@@ -15,6 +16,14 @@ namespace {
 Json CellJson(Cell c) { return Json::array({c.x, c.y}); }
 
 }  // namespace
+
+std::optional<Json> GridworldTask::PathStatesJson(const learners::LearnerRun& run, const learners::LearnedPath& path) const {
+  const auto world = GridworldOf(run);
+  if (!world) return std::nullopt;
+  Json cells = Json::array();
+  for (engine::StateId s : path.states) cells.push_back(CellJson(world->CellOf(s)));
+  return cells;
+}
 
 std::optional<Status> GridworldTask::Command(const std::vector<std::string>&, const CommandPaths&) { return std::nullopt; }
 

@@ -136,6 +136,20 @@ void GridworldTask::Update() {
   }
 }
 
+std::optional<learners::LearnedPath> GridworldTask::LearnedPathOf(const learners::LearnerRun& run,
+                                                                  const learners::LearnedResult& learned) const {
+  const auto world = GridworldOf(run);  // the world the run was built in
+  if (!world) return std::nullopt;
+  return ComputeLearnedPath(*world, learned);
+}
+
+std::optional<learners::LearnedPath> GridworldTask::PolicyPathOf(const learners::LearnerRun& run, const engine::Policy* policy,
+                                                                 int index, std::string label) const {
+  const auto world = GridworldOf(run);
+  if (!world) return std::nullopt;
+  return PolicyPath(*world, policy, index, std::move(label));
+}
+
 std::vector<learners::LearnerInfo> GridworldTask::Learners() const {
   return learners::DefaultRegistry().Offered(GridworldCapabilities());
 }

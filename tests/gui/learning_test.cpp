@@ -11,6 +11,7 @@
 #include <fstream>
 
 #include "engine/learners/results_io.h"
+#include "tasks/gridworld/learning.h"
 #include "gui/autosave.h"
 #include "gui/learning.h"
 #include "gui/workspace.h"
@@ -181,7 +182,7 @@ TEST(Learning, TheLearnedPathFollowsTheTimeline) {
     EXPECT_NE(path.policy.find("iteration " + std::to_string(k)), std::string::npos) << path.policy;
     ASSERT_FALSE(path.states.empty());
     EXPECT_EQ(world.CellOf(path.states.front()), gw::DefaultStart(world));
-    const LearnedPath direct = PolicyPath(world, L.run()->snapshot->learned.policies[static_cast<size_t>(k)].get(), k, "");
+    const LearnedPath direct = gw::PolicyPath(world, L.run()->snapshot->learned.policies[static_cast<size_t>(k)].get(), k, "");
     EXPECT_EQ(path.states, direct.states);
   }
   // the expert's own demonstration is matched once the margin is small: the last policy reaches the goal

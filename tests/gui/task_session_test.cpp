@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include "tasks/gridworld/learning.h"
 #include "gui/task_views.h"
 #include "tasks/registry.h"
 #include "gui/workspace.h"
@@ -68,7 +69,7 @@ class FakeSession final : public Task {
   }
   Result<BuiltRun> BuildRun(const ln::LearnerInfo& info, const ln::ParamValues& params) override {
     built_with = info.id;
-    Result<std::unique_ptr<LearnerRun>> run = BuildGridworldRun(doc, mdp, info.id, params, version);
+    Result<std::unique_ptr<LearnerRun>> run = gw::BuildGridworldRun(doc, mdp, info.id, params, version);
     if (!run) return run.error();
     Result<std::unique_ptr<ln::Learner>> learner = BuildRegistryLearner(**run);
     if (!learner) return learner.error();
