@@ -36,7 +36,7 @@ using learners::BuildRegistryLearner;
 using learners::StartRun;
 
 /// What the workspace hands Learning to build a run of one learner on its current document (the
-/// gridworld's BuildGridworldRun, or a Task's BuildRun).
+/// active task's BuildRun).
 using RunBuilder = std::function<Result<BuiltRun>(const learners::LearnerInfo& info, const learners::ParamValues& params)>;
 /// A few plain-language sentences on what the learner did in `record` (Teach mode): the learner's
 /// own LearnerInfo::explain, or learners::GenericExplanation when it has none. `previous` is the
@@ -64,8 +64,8 @@ class Learning {
   Learning& operator=(const Learning&) = delete;
 
   // ---- the learner and its parameters ----
-  /// The learners offered: those the task's Capabilities meet (the gridworld's by default; a task
-  /// sets its own, already filtered). Resets the run and selects the first when the current
+  /// The learners offered: those the task's Capabilities meet (every tabular learner until the
+  /// workspace sets the active task's, already filtered). Resets the run and selects the first when the current
   /// learner is not among them.
   void SetCatalog(std::vector<learners::LearnerInfo> catalog);
   const std::vector<learners::LearnerInfo>& catalog() const { return catalog_; }
@@ -141,8 +141,8 @@ class Learning {
   /// The learned behaviour's path at the timeline's iteration, for the scene's "learned path"
   /// overlay: the policy found in that iteration when the learner keeps one per iteration
   /// (LearnerInfo::policy_per_iteration: Abbeel & Ng, MWAL; at the iteration where Abbeel & Ng stop, which plans nothing, the learned mixture's
-  /// policy as in ComputeLearnedPath), else its latest policy (MaxEnt, MMP). Empty without a
-  /// gridworld run or a policy.
+  /// policy, Task::LearnedPathOf), else its latest policy (MaxEnt, MMP). Empty without a task
+  /// that follows policies (SetPaths) or without a policy.
   /// Computed on first use after the snapshot or the timeline changed (O(states)), then cached.
   const LearnedPath& SelectedPath() const;
   /// Metrics of a run's learned result (ComputeMetrics); computed once the run has stopped

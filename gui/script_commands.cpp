@@ -74,63 +74,9 @@ CommandTable ScriptCommandTable(ScriptRunner* r) {
       [ws](const CommandArgs& a) { return ws().SaveLearningResult(a.Path("FILE")); });
 
   // ---- editing ----
-  add("tool", {ArgSpec::Choice("NAME", {"demo", "brush", "rect", "fill", "start", "goal", "pan", "rectangle", "demonstrate"})},
-      "choose the editing tool", then_frame([ws](const CommandArgs& a) -> Status {
-        ws().gridworld().SetTool(*ParseTool(a.Word("NAME")));
-        return Status::Ok();
-      }));
-  add("terrain", {ArgSpec::Word("N|NAME")}, "the terrain to paint (numbers from 1, or its name)",
-      then_frame([ws](const CommandArgs& a) -> Status {
-        const std::string& w = a.Word("N|NAME");
-        const auto& terrains = ws().gridworld().world().terrains;
-        for (size_t i = 0; i < terrains.size(); ++i)
-          if (terrains[i].name == w) return ws().gridworld().SetBrushTerrain(static_cast<int>(i)), Status::Ok();
-        Result<tasks::ArgValue> n = tasks::ParseArg(ArgSpec::Int("N", 1, static_cast<int>(terrains.size())), w);
-        if (!n) return Error{"no terrain \"" + w + "\" (1.." + std::to_string(terrains.size()) + " or a name)"};
-        ws().gridworld().SetBrushTerrain(n->integer - 1);
-        return Status::Ok();
-      }));
-  add("weights true", {}, "set every what-if weight to the true weights (re-plans)",
-      then_frame([ws](const CommandArgs&) { return ws().gridworld().ResetWeights(), Status::Ok(); }));
-  add("weights zeros", {}, "set every what-if weight to 0",
-      then_frame([ws](const CommandArgs&) { return ws().gridworld().SetWeights(Eigen::VectorXd::Zero(ws().gridworld().weights().size())); }));
-  add("weights", {ArgSpec::Rest("W")}, "set the what-if weights W1 W2 … (one per feature)",
-      then_frame([ws](const CommandArgs& a) -> Status {
-        const std::vector<std::string>& words = a.Rest("W");
-        Eigen::VectorXd v(static_cast<int>(words.size()));
-        for (size_t i = 0; i < words.size(); ++i) {
-          Result<tasks::ArgValue> x = a.Parse(ArgSpec::Number("W"), words[i]);
-          if (!x) return x.error();
-          v[static_cast<int>(i)] = x->number;
-        }
-        return ws().gridworld().SetWeights(v);
-      }));
-  add("weight", {ArgSpec::Word("FEATURE"), ArgSpec::Number("VALUE")}, "set one what-if weight (terrain:rocks or rocks)",
-      then_frame([ws](const CommandArgs& a) { return ws().gridworld().SetWeight(a.Word("FEATURE"), a.Number("VALUE")); }));
-
   // ---- what the scene shows, appearance ----
-  add("overlay", {ArgSpec::Choice("FILL", {"terrain", "reward", "heatmap", "value"})}, "what colours the cells",
-      then_frame([ws](const CommandArgs& a) -> Status {
-        const std::string& f = a.Word("FILL");
-        ws().gridworld().overlays().fill = f == "terrain" ? CellFill::kTerrain : f == "value" ? CellFill::kValue : CellFill::kReward;
-        return Status::Ok();
-      }));
-  struct Layer {
-    const char* name;
-    bool gw::Overlays::*member;
-    const char* help;
-  };
-  for (const Layer& layer : {Layer{"arrows", &gw::Overlays::arrows, "the greedy policy's arrows"},
-                             Layer{"demos", &gw::Overlays::demos, "the demonstrations"},
-                             Layer{"numbers", &gw::Overlays::numbers, "numbers in the cells"},
-                             Layer{"rollouts", &gw::Overlays::rollouts, "Compare's learned paths in the scene (on by default)"},
-                             Layer{"path", nullptr, "the learned path at the timeline's iteration (off by default)"}}) {
-    add(std::string("overlay ") + layer.name, {ArgSpec::OnOff()}, std::string("show or hide ") + layer.help,
-        then_frame([ws, member = layer.member](const CommandArgs& a) {
-          (member ? ws().gridworld().overlays().*member : ws().overlays().learned_path) = a.On("on|off");
-          return Status::Ok();
-        }));
-  }
+  add("overlay path", {ArgSpec::OnOff()}, "show or hide the learned path at the timeline's iteration (off by default)",
+      then_frame([ws](const CommandArgs& a) { return ws().overlays().learned_path = a.On("on|off"), Status::Ok(); }));
   add("panel", {ArgSpec::Choice("TAB", {"edit", "demos", "weights", "learn", "view"})}, "select a side-panel tab",
       then_frame([ws](const CommandArgs& a) -> Status {
         static const std::map<std::string, PanelTab> kTabs{{"edit", PanelTab::kEdit},       {"demos", PanelTab::kDemos},
@@ -260,39 +206,6 @@ CommandTable ScriptCommandTable(ScriptRunner* r) {
   add("redo", {}, "redo the last undone edit", then_frame([ws](const CommandArgs&) -> Status {
         return ws().Redo() ? Status::Ok() : Status(Error{"nothing to redo"});
       }));
-  add("demo finish", {}, "finish the path being laid", then_frame([ws](const CommandArgs&) -> Status {
-        if (!ws().gridworld().FinishDemo()) return Error{ws().message().text};
-        return Status::Ok();
-      }));
-  add("demo cancel", {}, "cancel the path being laid", then_frame([ws](const CommandArgs&) { return ws().gridworld().CancelDemo(), Status::Ok(); }));
-  add("demo expert", {}, "add the expert's demonstration", then_frame([ws](const CommandArgs&) { return ws().gridworld().AddExpertDemo(); }));
-  for (const char* name : {"select", "delete"}) {
-    const bool select = name == std::string("select");
-    add(std::string("demo ") + name, {ArgSpec::Int("I")},
-        select ? "select demonstration I (from 1)" : "delete demonstration I (from 1)",
-        then_frame([ws, select](const CommandArgs& a) -> Status {
-          const int n = static_cast<int>(ws().gridworld().doc().demos.trajectories.size());
-          const int i = a.Int("I");
-          if (i < 1 || i > n) return Error{"no demonstration " + a.Word("I") + " (1.." + std::to_string(n) + ")"};
-          if (select) ws().gridworld().SelectDemo(i - 1);
-          else ws().gridworld().DeleteDemo(i - 1);
-          return Status::Ok();
-        }));
-  }
-  add("replay", {ArgSpec::Choice("STATE", {"play", "pause"})}, "play or pause the selected demonstration",
-      then_frame([ws](const CommandArgs& a) -> Status {
-        const bool play = a.Word("STATE") == "play";
-        if (play && ws().gridworld().selected_demo() < 0) return Error{"no demonstration is selected"};
-        ws().gridworld().SetPlaying(play);
-        return Status::Ok();
-      }));
-  add("timeline", {ArgSpec::Number("STEP")}, "set the replay's position", then_frame([ws](const CommandArgs& a) -> Status {
-        if (ws().gridworld().selected_demo() < 0) return Error{"no demonstration is selected"};
-        ws().gridworld().SetPlaying(false);
-        ws().gridworld().SetTimeline(static_cast<float>(a.Number("STEP")));
-        return Status::Ok();
-      }));
-
   // ---- learning ----
   add("learner", {ArgSpec::Word("NAME"), ArgSpec::Rest("param=value").Optional()},
       "choose the learner; its parameters go back to their defaults, then each param=value is set",
@@ -380,12 +293,12 @@ CommandTable ScriptCommandTable(ScriptRunner* r) {
         Workspace& w = ws();
         std::string actual;
         if (what == "task") actual = w.TaskId();
-        else if (what == "demos") actual = std::to_string(w.gridworld().doc().demos.trajectories.size());
-        else if (what == "undo") actual = std::to_string(w.gridworld().history().UndoDepth());
         else if (what == "dirty") actual = w.Dirty() ? "true" : "false";
-        else if (what == "tool") actual = ToolName(w.gridworld().tool());
-        else if (what == "fill") actual = FillName(w.gridworld().overlays().fill);
-        else if (what == "recording") actual = std::to_string(w.gridworld().recorder().Cells().size());
+        else if (what == "demos" || what == "undo" || what == "tool" || what == "fill" || what == "recording") {
+          std::optional<std::string> value = w.active().ExpectValue(what);
+          if (!value) return Error{"expect " + what + ": the " + w.TaskId() + " task has no such value"};
+          actual = *value;
+        }
         else if (what == "error") actual = r->app_.last_error().empty() ? "none" : "some";
         else if (what == "learner-state") actual = w.learning().stale() ? "stale" : learners::RunnerStateName(w.learning().state());
         else if (what == "iterations") actual = std::to_string(w.learning().records().size());
@@ -412,7 +325,7 @@ CommandTable ScriptCommandTable(ScriptRunner* r) {
         }
         const size_t first = stats.frame_ms.size();
         for (int i = 0; i < n; ++i) {
-          if (replan && w.gridworld().weights().size() > 0) w.gridworld().SetWeightAt(0, w.gridworld().weights()[0] + ((i % 2) ? 0.01 : -0.01));
+          if (replan) w.active().BenchReplanStep(i);
           r->Advance(1);
         }
         auto since = [first](const std::vector<double>& v) {

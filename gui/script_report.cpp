@@ -6,6 +6,7 @@
 
 #include "engine/json_io.h"
 #include "gui/script.h"
+#include "tasks/registry.h"
 
 namespace apprentice::gui {
 
@@ -109,10 +110,14 @@ Json ScriptRunner::Report() const {
   for (const Shot& s : shots_) shots.push_back({{"name", s.name}, {"file", s.file}, {"line", s.line}, {"frame", s.frame}});
   r["screenshots"] = shots;
   r["task"] = ws.TaskId();
-  if (const Task* task = ws.task()) r[ws.TaskId()] = task->Report();
-  // the gridworld's fields at the top level, as report.json has always had them, while any task is active
-  const Json gridworld = ws.gridworld().Report();
-  for (const auto& item : gridworld.items()) r[item.key()] = item.value();
+  // the first registered task's fields at the top level, as report.json had them before there were
+  // other tasks, whichever is active; another active task's under its id
+  const std::string first = tasks::Tasks().front().id;
+  if (ws.TaskId() != first) r[ws.TaskId()] = ws.task()->Report();
+  if (const Task* top = ws.FindTask(first)) {
+    const Json fields = top->Report();
+    for (const auto& item : fields.items()) r[item.key()] = item.value();
+  }
   r["overlays"]["path"] = ws.overlays().learned_path;
   r["message"] = ws.message().text;
   r["last_error"] = app.last_error();
@@ -135,7 +140,11 @@ Json ScriptRunner::Report() const {
   }
   timing["bench"] = benches;
   r["timing"] = timing;
-  if (list_commands_) r["commands"] = commands_.HelpJson();  // `commands`
+  if (list_commands_) {  // `commands`: the general table, then the active task's
+    r["commands"] = commands_.HelpJson();
+    if (const tasks::CommandTable* own = ws.task()->Commands())
+      for (const Json& c : own->HelpJson()) r["commands"].push_back(c);
+  }
   r["learner"] = LearnerReport(ws);
   return r;
 }

@@ -22,8 +22,6 @@ Task* Workspace::FindTask(const std::string& id) const {
   return it == tasks_.end() ? nullptr : it->second.get();
 }
 
-GridworldTask& Workspace::gridworld() const { return dynamic_cast<GridworldTask&>(*FindTask("gridworld")); }
-
 void Workspace::Hook(Task* task) {
   tasks::TaskHost host;
   host.say = [this, task](const std::string& text, bool error) {

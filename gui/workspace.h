@@ -1,9 +1,9 @@
 #pragma once
 // The workbench's state and every operation on it that a menu, a shortcut, a view or a script
 // can trigger: the active task's document (files, undo/redo, dirty), learning (gui/learning.h),
-// the camera, the side panel's tabs, the status bar's message and the recent files. The
-// gridworld's own state and operations live in its Task (tasks/gridworld/session.h); nothing
-// here calls ImGui or GL. UI thread only.
+// the camera, the side panel's tabs, the status bar's message and the recent files. Each task's
+// own state and operations live in its Task (tasks/task.h); nothing here calls ImGui or GL. UI
+// thread only.
 
 #include <Eigen/Core>
 #include <cstdint>
@@ -17,20 +17,11 @@
 #include "engine/draw_list.h"
 #include "gui/learning.h"
 #include "gui/render/camera.h"
-#include "tasks/gridworld/session.h"
 #include "tasks/task.h"
 
 namespace apprentice::gui {
 
-namespace gw = tasks::gridworld;
 using engine::KeyInput;
-using gw::CellFill;
-using gw::DemoColor;
-using gw::FillName;
-using gw::GridworldTask;
-using gw::ParseTool;
-using gw::Tool;
-using gw::ToolName;
 using tasks::CommandPaths;
 using tasks::LegendEntry;
 using tasks::ParseNumber;
@@ -43,8 +34,7 @@ enum class PanelTab { kEdit, kDemos, kWeights, kLearn, kView };
 /// The Learn tab's inner tabs (kNone: leave the selection alone).
 enum class LearnTab { kNone, kParameters, kWeights, kPlots, kCompare };
 
-/// What the scene shows of learning, for every task (the gridworld's cell overlays are its own:
-/// GridworldTask::overlays()).
+/// What the scene shows of learning, for every task (a task's own overlays are its own).
 struct Overlays {
   bool learned_path = false;  ///< the learned behaviour's path at the timeline's iteration
 };
@@ -78,9 +68,6 @@ class Workspace {
   /// The instance of task `id` when it was visited, else null.
   Task* FindTask(const std::string& id) const;
   std::string TaskId() const { return task_->Id(); }
-  /// The gridworld's instance, for the script commands and report fields that have not moved into
-  /// its Command and Report yet (gui/script_commands.cpp, gui/script_report.cpp; to go).
-  GridworldTask& gridworld() const;
   /// Makes task `id` active, creating it on its first visit (the registry's factory): the learner
   /// catalog becomes the task's, the run is reset, the camera fits its world.
   Status SwitchTask(const std::string& id);

@@ -232,6 +232,15 @@ class Task {
   /// when `words` is not one of its commands. Commands that need frames to pass return and let
   /// the script's own `frames N` run them.
   virtual std::optional<Status> Command(const std::vector<std::string>& words, const CommandPaths& paths) = 0;
+  /// The table of this task's commands when it has one (`commands` lists it after the general ones).
+  virtual const CommandTable* Commands() const { return nullptr; }
+  /// A value `expect WHAT VALUE` compares (demos, undo, tool, fill, recording); nullopt: none.
+  virtual std::optional<std::string> ExpectValue(const std::string& what) const {
+    (void)what;
+    return std::nullopt;
+  }
+  /// One frame of `bench N replan`: change what the task plans in the background.
+  virtual void BenchReplanStep(int frame) { (void)frame; }
   /// This task's section of report.json.
   virtual engine::Json Report() const = 0;
 

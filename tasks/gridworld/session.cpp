@@ -75,6 +75,7 @@ GridworldTask::~GridworldTask() = default;
 std::unique_ptr<Task> MakeGridworldTask() { return std::make_unique<GridworldTask>(); }
 
 void GridworldTask::Say(std::string text, bool error) {
+  last_message_ = text;
   if (host().say) host().say(text, error);
 }
 

@@ -114,6 +114,11 @@ class GridworldTask final : public Task {
   Result<learners::BuiltRun> BuildRun(const learners::LearnerInfo& info, const learners::ParamValues& params) override;
   std::optional<Status> Command(const std::vector<std::string>& words, const CommandPaths& paths) override;
   engine::Json Report() const override;
+  const CommandTable* Commands() const override;
+  std::optional<std::string> ExpectValue(const std::string& what) const override;
+  void BenchReplanStep(int frame) override;
+  /// What the task said last (the status bar's message).
+  const std::string& last_message() const { return last_message_; }
 
   // ---- document ----
   const Document& doc() const { return doc_; }
@@ -218,6 +223,8 @@ class GridworldTask final : public Task {
   void UserSetWeights();
   void Reset(Document doc, std::string path);
 
+  mutable std::unique_ptr<CommandTable> commands_;  // GridworldCommandTable, built on first use
+  std::string last_message_;
   Document doc_;
   EditHistory history_;
   int64_t saved_revision_ = 0;
@@ -267,6 +274,9 @@ class GridworldTask final : public Task {
   uint64_t arrows_plan_ = 0;
   ColorScale fill_scale_;
 };
+
+/// The gridworld's script commands, acting on `task` (null: only for their names and arguments).
+CommandTable GridworldCommandTable(GridworldTask* task);
 
 /// The registry's factory (tasks/registry.h).
 std::unique_ptr<Task> MakeGridworldTask();

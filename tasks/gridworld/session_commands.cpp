@@ -1,8 +1,12 @@
-// GridworldTask: its script commands (none of its own yet: the workbench's general table still
-// holds the gridworld's — tool, terrain, weights, overlay, demo, replay) and its part of
-// report.json (the world, the document, tools, overlays, weights, plan, demonstrations).
+// GridworldTask: its script commands as a table (tool, terrain, weights, weight, overlay, demo,
+// replay, timeline: docs/workbench.md's "Script format" lists them with the general ones; the
+// script runs one frame after each), its `expect` values and its part of report.json (the world,
+// the document, tools, overlays, weights, plan, demonstrations).
 
+#include <Eigen/Core>
 #include <cstdio>
+#include <functional>
+#include <memory>
 
 #include "tasks/gridworld/learning.h"
 #include "tasks/gridworld/session.h"
@@ -10,6 +14,9 @@
 namespace apprentice::tasks::gridworld {
 
 using engine::Json;
+using tasks::ArgSpec;
+using tasks::CommandArgs;
+using tasks::CommandSpec;
 
 namespace {
 
@@ -25,7 +32,128 @@ std::optional<Json> GridworldTask::PathStatesJson(const learners::LearnerRun& ru
   return cells;
 }
 
-std::optional<Status> GridworldTask::Command(const std::vector<std::string>&, const CommandPaths&) { return std::nullopt; }
+CommandTable GridworldCommandTable(GridworldTask* g) {
+  CommandTable t;
+  auto then_frame = [](auto handler) { return handler; };  // the script runs a frame after each task command
+  auto add = [&t](std::string name, std::vector<ArgSpec> args, std::string help, std::function<Status(const CommandArgs&)> handler) {
+    t.Add(CommandSpec{std::move(name), std::move(args), std::move(help), std::move(handler)});
+  };
+  add("tool", {ArgSpec::Choice("NAME", {"demo", "brush", "rect", "fill", "start", "goal", "pan", "rectangle", "demonstrate"})},
+      "choose the editing tool", then_frame([g](const CommandArgs& a) -> Status {
+        g->SetTool(*ParseTool(a.Word("NAME")));
+        return Status::Ok();
+      }));
+  add("terrain", {ArgSpec::Word("N|NAME")}, "the terrain to paint (numbers from 1, or its name)",
+      then_frame([g](const CommandArgs& a) -> Status {
+        const std::string& w = a.Word("N|NAME");
+        const auto& terrains = g->world().terrains;
+        for (size_t i = 0; i < terrains.size(); ++i)
+          if (terrains[i].name == w) return g->SetBrushTerrain(static_cast<int>(i)), Status::Ok();
+        Result<tasks::ArgValue> n = tasks::ParseArg(ArgSpec::Int("N", 1, static_cast<int>(terrains.size())), w);
+        if (!n) return Error{"no terrain \"" + w + "\" (1.." + std::to_string(terrains.size()) + " or a name)"};
+        g->SetBrushTerrain(n->integer - 1);
+        return Status::Ok();
+      }));
+  add("weights true", {}, "set every what-if weight to the true weights (re-plans)",
+      then_frame([g](const CommandArgs&) { return g->ResetWeights(), Status::Ok(); }));
+  add("weights zeros", {}, "set every what-if weight to 0",
+      then_frame([g](const CommandArgs&) { return g->SetWeights(Eigen::VectorXd::Zero(g->weights().size())); }));
+  add("weights", {ArgSpec::Rest("W")}, "set the what-if weights W1 W2 … (one per feature)",
+      then_frame([g](const CommandArgs& a) -> Status {
+        const std::vector<std::string>& words = a.Rest("W");
+        Eigen::VectorXd v(static_cast<int>(words.size()));
+        for (size_t i = 0; i < words.size(); ++i) {
+          Result<tasks::ArgValue> x = a.Parse(ArgSpec::Number("W"), words[i]);
+          if (!x) return x.error();
+          v[static_cast<int>(i)] = x->number;
+        }
+        return g->SetWeights(v);
+      }));
+  add("weight", {ArgSpec::Word("FEATURE"), ArgSpec::Number("VALUE")}, "set one what-if weight (terrain:rocks or rocks)",
+      then_frame([g](const CommandArgs& a) { return g->SetWeight(a.Word("FEATURE"), a.Number("VALUE")); }));
+
+  add("overlay", {ArgSpec::Choice("FILL", {"terrain", "reward", "heatmap", "value"})}, "what colours the cells",
+      then_frame([g](const CommandArgs& a) -> Status {
+        const std::string& f = a.Word("FILL");
+        g->overlays().fill = f == "terrain" ? CellFill::kTerrain : f == "value" ? CellFill::kValue : CellFill::kReward;
+        return Status::Ok();
+      }));
+  struct Layer {
+    const char* name;
+    bool Overlays::*member;
+    const char* help;
+  };
+  for (const Layer& layer : {Layer{"arrows", &Overlays::arrows, "the greedy policy's arrows"},
+                             Layer{"demos", &Overlays::demos, "the demonstrations"},
+                             Layer{"numbers", &Overlays::numbers, "numbers in the cells"},
+                             Layer{"rollouts", &Overlays::rollouts, "Compare's learned paths in the scene (on by default)"}}) {
+    add(std::string("overlay ") + layer.name, {ArgSpec::OnOff()}, std::string("show or hide ") + layer.help,
+        then_frame([g, member = layer.member](const CommandArgs& a) {
+          g->overlays().*member = a.On("on|off");
+          return Status::Ok();
+        }));
+  }
+  add("demo finish", {}, "finish the path being laid", then_frame([g](const CommandArgs&) -> Status {
+        if (!g->FinishDemo()) return Error{g->last_message()};
+        return Status::Ok();
+      }));
+  add("demo cancel", {}, "cancel the path being laid", then_frame([g](const CommandArgs&) { return g->CancelDemo(), Status::Ok(); }));
+  add("demo expert", {}, "add the expert's demonstration", then_frame([g](const CommandArgs&) { return g->AddExpertDemo(); }));
+  for (const char* name : {"select", "delete"}) {
+    const bool select = name == std::string("select");
+    add(std::string("demo ") + name, {ArgSpec::Int("I")},
+        select ? "select demonstration I (from 1)" : "delete demonstration I (from 1)",
+        then_frame([g, select](const CommandArgs& a) -> Status {
+          const int n = static_cast<int>(g->doc().demos.trajectories.size());
+          const int i = a.Int("I");
+          if (i < 1 || i > n) return Error{"no demonstration " + a.Word("I") + " (1.." + std::to_string(n) + ")"};
+          if (select) g->SelectDemo(i - 1);
+          else g->DeleteDemo(i - 1);
+          return Status::Ok();
+        }));
+  }
+  add("replay", {ArgSpec::Choice("STATE", {"play", "pause"})}, "play or pause the selected demonstration",
+      then_frame([g](const CommandArgs& a) -> Status {
+        const bool play = a.Word("STATE") == "play";
+        if (play && g->selected_demo() < 0) return Error{"no demonstration is selected"};
+        g->SetPlaying(play);
+        return Status::Ok();
+      }));
+  add("timeline", {ArgSpec::Number("STEP")}, "set the replay's position", then_frame([g](const CommandArgs& a) -> Status {
+        if (g->selected_demo() < 0) return Error{"no demonstration is selected"};
+        g->SetPlaying(false);
+        g->SetTimeline(static_cast<float>(a.Number("STEP")));
+        return Status::Ok();
+      }));
+
+  return t;
+}
+
+std::optional<Status> GridworldTask::Command(const std::vector<std::string>& words, const CommandPaths& paths) {
+  if (!commands_) commands_ = std::make_unique<CommandTable>(GridworldCommandTable(this));
+  // `overlay path on|off` is the workbench's (the learned path of any task)
+  if (words.size() >= 2 && words[0] == "overlay" && words[1] == "path") return std::nullopt;
+  if (!commands_->Find(words)) return std::nullopt;
+  return commands_->Dispatch(words, paths);
+}
+
+const CommandTable* GridworldTask::Commands() const {
+  if (!commands_) commands_ = std::make_unique<CommandTable>(GridworldCommandTable(const_cast<GridworldTask*>(this)));
+  return commands_.get();
+}
+
+std::optional<std::string> GridworldTask::ExpectValue(const std::string& what) const {
+  if (what == "demos") return std::to_string(doc_.demos.trajectories.size());
+  if (what == "undo") return std::to_string(history_.UndoDepth());
+  if (what == "tool") return ToolName(tool_);
+  if (what == "fill") return FillName(overlays_.fill);
+  if (what == "recording") return std::to_string(recorder_.Cells().size());
+  return std::nullopt;
+}
+
+void GridworldTask::BenchReplanStep(int frame) {
+  if (weights_.size() > 0) SetWeightAt(0, weights_[0] + ((frame % 2) ? 0.01 : -0.01));
+}
 
 // the report's fields in the order report.json has always had them (the host writes them at its top level)
 Json GridworldTask::Report() const {

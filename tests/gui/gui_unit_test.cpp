@@ -8,6 +8,7 @@
 #include "tasks/gridworld/plan_worker.h"
 #include "gui/render/camera.h"
 #include "gui/script.h"
+#include "tests/gui/gridworld_of.h"
 #include "tasks/gridworld/gridworld.h"
 
 namespace apprentice::gui {

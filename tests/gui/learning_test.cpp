@@ -15,6 +15,7 @@
 #include "gui/autosave.h"
 #include "gui/learning.h"
 #include "gui/workspace.h"
+#include "tests/gui/gridworld_of.h"
 
 namespace apprentice::gui {
 namespace {
@@ -63,11 +64,11 @@ void FramesUntil(Workspace& ws, size_t n) {
 
 TEST(Learning, TheNextFrameShowsTheIterationTheLearnerJustPublished) {
   Workspace ws;
-  const int k = static_cast<int>(ws.gridworld().feature_names().size());
+  const int k = static_cast<int>(Grid(ws).feature_names().size());
   ASSERT_EQ(k, 4);
   auto run = std::make_unique<LearnerRun>();
   run->learner_id = "stub";
-  run->feature_names = ws.gridworld().feature_names();
+  run->feature_names = Grid(ws).feature_names();
   run->mu_expert = Eigen::VectorXd::Zero(k);
   run->budget = 6;
   run->document_version = ws.document_version();
@@ -83,35 +84,35 @@ TEST(Learning, TheNextFrameShowsTheIterationTheLearnerJustPublished) {
     ASSERT_EQ(L.records().size(), static_cast<size_t>(i + 1));
     EXPECT_EQ(L.selected(), i);  // the timeline follows the newest iteration
     // and the scene follows the timeline: the what-if weights are the learned ones
-    ASSERT_EQ(ws.gridworld().weights().size(), k);
-    EXPECT_EQ(ws.gridworld().weights()[0], i);
-    EXPECT_EQ(ws.gridworld().weights()[1], -i);
+    ASSERT_EQ(Grid(ws).weights().size(), k);
+    EXPECT_EQ(Grid(ws).weights()[0], i);
+    EXPECT_EQ(Grid(ws).weights()[1], -i);
   }
   // the stub is done after its 6th iteration: that publish already says "finished"
   EXPECT_EQ(L.state(), ln::RunnerState::kFinished);
   // revisiting an iteration moves the scene back to its weights
   L.Select(2);
   ws.Update();
-  EXPECT_EQ(ws.gridworld().weights()[0], 2);
+  EXPECT_EQ(Grid(ws).weights()[0], 2);
   // a hand-set what-if weight takes the scene back from the learner
-  ws.gridworld().SetWeightAt(0, 7.0);
+  Grid(ws).SetWeightAt(0, 7.0);
   EXPECT_FALSE(L.scene_follows());
   L.Select(4);
   ws.Update();
-  EXPECT_EQ(ws.gridworld().weights()[0], 7.0);
+  EXPECT_EQ(Grid(ws).weights()[0], 7.0);
 }
 
 TEST(Learning, AZeroWeightIterationShowsAsExactlyZero) {
   // one expert demonstration: projection reaches μ_E exactly, so its last w is round-off around 0
   Workspace ws;
-  ASSERT_TRUE(ws.gridworld().AddExpertDemo().ok());
+  ASSERT_TRUE(Grid(ws).AddExpertDemo().ok());
   ASSERT_TRUE(ws.LearnIterations(30, 60.0).ok());
   Learning& L = ws.learning();
   ASSERT_EQ(L.state(), ln::RunnerState::kFinished);
   ASSERT_LT(L.SelectedWeights().cwiseAbs().maxCoeff(), 1e-12) << L.SelectedWeights().transpose();
   ws.Update();
-  EXPECT_EQ(ws.gridworld().weights(), Eigen::VectorXd::Zero(4));
-  EXPECT_EQ(ws.gridworld().WeightsSource(), "the weights of iteration " + std::to_string(L.SelectedRecord()->iteration));
+  EXPECT_EQ(Grid(ws).weights(), Eigen::VectorXd::Zero(4));
+  EXPECT_EQ(Grid(ws).WeightsSource(), "the weights of iteration " + std::to_string(L.SelectedRecord()->iteration));
 }
 
 TEST(Learning, RefusesWithoutDemonstrationsAndNamesAnEmptyOne) {
@@ -120,7 +121,7 @@ TEST(Learning, RefusesWithoutDemonstrationsAndNamesAnEmptyOne) {
   ASSERT_FALSE(s.ok());
   EXPECT_NE(s.error().message.find("no demonstrations"), std::string::npos) << s.error().message;
   EXPECT_FALSE(ws.learning().HasRun());
-  ws.gridworld().Edit("empty demo", [](gw::Document& d) { d.demos.trajectories.push_back({}); });
+  Grid(ws).Edit("empty demo", [](gw::Document& d) { d.demos.trajectories.push_back({}); });
   s = ws.LearnRun();
   ASSERT_FALSE(s.ok());
   EXPECT_NE(s.error().message.find("demonstration 1 is empty"), std::string::npos) << s.error().message;
@@ -132,7 +133,7 @@ TEST(Learning, RefusesWithoutDemonstrationsAndNamesAnEmptyOne) {
 
 TEST(Learning, LearnsOnTheToyWorldAndGoesStaleWhenTheDocumentChanges) {
   Workspace ws;
-  ASSERT_TRUE(ws.gridworld().AddExpertDemo().ok());
+  ASSERT_TRUE(Grid(ws).AddExpertDemo().ok());
   Learning& L = ws.learning();
   ASSERT_TRUE(L.SelectLearner("maxent").ok());  // 30 iterations: still going after 5
   ASSERT_TRUE(ws.LearnIterations(3, 60.0).ok());
@@ -149,7 +150,7 @@ TEST(Learning, LearnsOnTheToyWorldAndGoesStaleWhenTheDocumentChanges) {
   EXPECT_EQ(L.selected(), 1);
   EXPECT_FALSE(L.follows_newest());
   // an edit under the run stops it and marks it stale; its records stay
-  ASSERT_TRUE(ws.gridworld().AddExpertDemo().ok());
+  ASSERT_TRUE(Grid(ws).AddExpertDemo().ok());
   EXPECT_TRUE(L.stale());
   EXPECT_EQ(L.state(), ln::RunnerState::kStopped);
   EXPECT_EQ(L.records().size(), 5u);
@@ -162,17 +163,17 @@ TEST(Learning, LearnsOnTheToyWorldAndGoesStaleWhenTheDocumentChanges) {
   ASSERT_TRUE(ws.OpenPreset("abbeel-ng-32").ok());
   EXPECT_TRUE(L.stale());
   EXPECT_TRUE(L.scene_follows());
-  EXPECT_EQ(ws.gridworld().WeightsSource(), "the what-if weights");  // the old run's weights do not fit this world
+  EXPECT_EQ(Grid(ws).WeightsSource(), "the what-if weights");  // the old run's weights do not fit this world
 }
 
 TEST(Learning, TheLearnedPathFollowsTheTimeline) {
   Workspace ws;
-  ASSERT_TRUE(ws.gridworld().AddExpertDemo().ok());
+  ASSERT_TRUE(Grid(ws).AddExpertDemo().ok());
   Learning& L = ws.learning();
   EXPECT_TRUE(L.SelectedPath().states.empty());  // no run yet
   ASSERT_TRUE(L.SelectLearner("projection").ok());
   ASSERT_TRUE(ws.LearnIterations(4, 60.0).ok());
-  const gw::GridWorld& world = ws.gridworld().world();
+  const gw::GridWorld& world = Grid(ws).world();
   ASSERT_EQ(L.records().size(), 4u);
   // Abbeel & Ng keep one policy per iteration: the path is that iteration's policy, π(k)
   for (int k = 0; k < 4; ++k) {
@@ -204,7 +205,7 @@ TEST(Learning, TheLearnedPathFollowsTheTimeline) {
 
 TEST(Learning, TeachRunsOneIterationAtATimeAndExplainsIt) {
   Workspace ws;
-  ASSERT_TRUE(ws.gridworld().AddExpertDemo().ok());
+  ASSERT_TRUE(Grid(ws).AddExpertDemo().ok());
   Learning& L = ws.learning();
   for (const char* id : {"max-margin", "projection", "mwal", "mmp", "maxent", "maxcausalent"}) {
     SCOPED_TRACE(id);
@@ -237,7 +238,7 @@ TEST(Learning, TeachRunsOneIterationAtATimeAndExplainsIt) {
 // defaults come from its catalog entry, not from its id
 TEST(Learning, TeachWordsAndProgressComeFromTheCatalogEntry) {
   Workspace ws;
-  const int k = static_cast<int>(ws.gridworld().feature_names().size());
+  const int k = static_cast<int>(Grid(ws).feature_names().size());
   Learning& L = ws.learning();
   // the gridworld offers every engine learner and starts on the registry's preferred one
   EXPECT_EQ(L.catalog().size(), ln::DefaultRegistry().All().size());
@@ -264,7 +265,7 @@ TEST(Learning, TeachWordsAndProgressComeFromTheCatalogEntry) {
   auto start = [&](const std::string& id) {
     auto run = std::make_unique<LearnerRun>();
     run->learner_id = id;
-    run->feature_names = ws.gridworld().feature_names();
+    run->feature_names = Grid(ws).feature_names();
     run->mu_expert = Eigen::VectorXd::Zero(k);
     run->budget = 4;
     run->document_version = ws.document_version();
@@ -288,14 +289,14 @@ TEST(Learning, TeachWordsAndProgressComeFromTheCatalogEntry) {
   // the engine learners keep today's banner through their entries
   const ln::IterationRecord& r = *L.records().back();
   EXPECT_EQ(CaptionIteration(*ln::FindLearner("mwal"), r, nullptr).rfind("Iteration 2 · mwal: multiplicative weight update", 0), 0u);
-  EXPECT_NE(ExplainIteration(*ln::FindLearner("mmp"), r, nullptr, ws.gridworld().feature_names(), Eigen::VectorXd::Zero(k))
+  EXPECT_NE(ExplainIteration(*ln::FindLearner("mmp"), r, nullptr, Grid(ws).feature_names(), Eigen::VectorXd::Zero(k))
                 .find("one unit of loss for every cell off the demonstrations"),
             std::string::npos);
 }
 
 TEST(Learning, CompareRunsEachLearnerOnTheSameDemonstrations) {
   Workspace ws;
-  ASSERT_TRUE(ws.gridworld().AddExpertDemo().ok());
+  ASSERT_TRUE(Grid(ws).AddExpertDemo().ok());
   Learning& L = ws.learning();
   ASSERT_TRUE(L.SetParam("iterations", 5).ok());  // the current learner (projection) keeps the form
   ASSERT_TRUE(ws.Compare({"projection", "maxent"}).ok());
@@ -313,7 +314,7 @@ TEST(Learning, CompareRunsEachLearnerOnTheSameDemonstrations) {
   // one demonstration and the default budget, need not — the two-demonstration toy scripts of
   // headless_test.cpp check that every learner's does)
   ws.Update();
-  const gw::GridWorld& world = ws.gridworld().world();
+  const gw::GridWorld& world = Grid(ws).world();
   ASSERT_TRUE(world.goal.has_value());
   for (const auto& run : L.compare()) {
     SCOPED_TRACE(run->learner_id);
@@ -336,14 +337,14 @@ TEST(Learning, SavesTheResultAndExportsTheIterations) {
   Status s = ws.ExportIterations((dir / "none.csv").string());
   ASSERT_FALSE(s.ok());
   EXPECT_NE(s.error().message.find("run a learner first"), std::string::npos);
-  ASSERT_TRUE(ws.gridworld().AddExpertDemo().ok());
+  ASSERT_TRUE(Grid(ws).AddExpertDemo().ok());
   ASSERT_TRUE(ws.LearnIterations(2, 60.0).ok());
   ASSERT_TRUE(ws.SaveLearningResult((dir / "r.json").string()).ok());
   auto run = ln::LoadLearningRun((dir / "r.json").string());
   ASSERT_TRUE(run.ok()) << run.error().message;
   EXPECT_EQ(run->algorithm, "projection");
   EXPECT_EQ(run->history.size(), 2u);
-  EXPECT_EQ(run->feature_names, ws.gridworld().feature_names());
+  EXPECT_EQ(run->feature_names, Grid(ws).feature_names());
   EXPECT_EQ(run->options["iterations"], 30);
   // CSV through learners::SaveIterationRecordsCsv: a header naming the iteration column, or (while
   // that is a placeholder) its error, passed on, with no file left behind
@@ -389,17 +390,17 @@ TEST_F(Autosave, SavesWhileDirtyAndRecoversAfterACrash) {
     Autosaver saver(dir, 5.0);
     ASSERT_TRUE(saver.Tick(ws, 0.0).ok());
     EXPECT_FALSE(ReadRecovery(dir).has_value()) << "a clean document is not autosaved";
-    ASSERT_TRUE(ws.gridworld().AddExpertDemo().ok());
-    ws.gridworld().Edit("paint", [](gw::Document& d) { gw::PaintCell(&d.world, {1, 1}, 2); });
+    ASSERT_TRUE(Grid(ws).AddExpertDemo().ok());
+    Grid(ws).Edit("paint", [](gw::Document& d) { gw::PaintCell(&d.world, {1, 1}, 2); });
     ASSERT_TRUE(saver.Tick(ws, 10.0).ok());
     ASSERT_TRUE(ReadRecovery(dir).has_value());
     // a later change is written only once the interval has passed
-    ASSERT_TRUE(ws.gridworld().AddExpertDemo().ok());
+    ASSERT_TRUE(Grid(ws).AddExpertDemo().ok());
     ASSERT_TRUE(saver.Tick(ws, 12.0).ok());
     EXPECT_EQ(Recovered(ReadRecovery(dir)->value()).doc().demos.trajectories.size(), 1u);
     ASSERT_TRUE(saver.Tick(ws, 16.0).ok());
     EXPECT_EQ(Recovered(ReadRecovery(dir)->value()).doc().demos.trajectories.size(), 2u);
-    world_name = ws.gridworld().world().name;
+    world_name = Grid(ws).world().name;
     // the "crash": the workspace goes away without Clean()
   }
   auto found = ReadRecovery(dir);
@@ -415,8 +416,8 @@ TEST_F(Autosave, SavesWhileDirtyAndRecoversAfterACrash) {
   Workspace next;
   next.SetTask(std::move(r.session));
   EXPECT_TRUE(next.Dirty());
-  EXPECT_EQ(next.gridworld().doc().demos.trajectories.size(), 2u);
-  EXPECT_EQ(next.gridworld().world().TerrainAt({1, 1}), 2);
+  EXPECT_EQ(Grid(next).doc().demos.trajectories.size(), 2u);
+  EXPECT_EQ(Grid(next).world().TerrainAt({1, 1}), 2);
   // saving (no longer dirty) removes the autosave; so does a clean exit
   Autosaver saver(dir, 5.0);
   ASSERT_TRUE(saver.Tick(next, 100.0).ok());

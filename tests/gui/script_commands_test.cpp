@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "gui/script.h"
+#include "tasks/gridworld/session.h"
 
 namespace apprentice::gui {
 namespace {
@@ -113,19 +114,24 @@ const tasks::CommandSpec* Resolve(const tasks::CommandTable& table, const Words&
   return spec;
 }
 
+// the general table and the gridworld's (its commands are listed in the same table of the docs)
 TEST(ScriptCommands, EveryTableCommandIsDocumentedAndEveryDocumentedOneExists) {
   const tasks::CommandTable table = ScriptCommandTable(nullptr);
+  const tasks::CommandTable grid = tasks::gridworld::GridworldCommandTable(nullptr);
   const std::vector<Words> documented = DocumentedCommands();
   ASSERT_GT(documented.size(), 40u) << "docs/workbench.md's \"Script format\" table was not found";
-  std::set<std::string> covered;
+  std::set<const tasks::CommandSpec*> covered;
   std::string not_in_table;
   for (const Words& d : documented) {
-    if (const tasks::CommandSpec* spec = Resolve(table, d)) covered.insert(spec->name);
+    const tasks::CommandSpec* spec = Resolve(table, d);
+    if (!spec) spec = Resolve(grid, d);
+    if (spec) covered.insert(spec);
     else not_in_table += "\n  " + Join(d);
   }
   std::string not_documented;
-  for (const tasks::CommandSpec& spec : table.Specs())
-    if (!covered.count(spec.name)) not_documented += "\n  " + spec.Usage();
+  for (const tasks::CommandTable* t : {&table, &grid})
+    for (const tasks::CommandSpec& spec : t->Specs())
+      if (!covered.count(&spec)) not_documented += "\n  " + spec.Usage();
   EXPECT_TRUE(not_in_table.empty()) << "documented in docs/workbench.md but not a script command:" << not_in_table;
   EXPECT_TRUE(not_documented.empty()) << "script commands missing from docs/workbench.md's command list:" << not_documented;
 }
@@ -136,9 +142,16 @@ std::string ParseError(const Words& w) {
   return args ? "(ok)" : args.error().message;
 }
 
+// the gridworld's commands (tasks/gridworld/session_commands.cpp)
+std::string GridParseError(const Words& w) {
+  const tasks::CommandTable table = tasks::gridworld::GridworldCommandTable(nullptr);
+  Result<tasks::CommandArgs> args = table.Parse(w);
+  return args ? "(ok)" : args.error().message;
+}
+
 TEST(ScriptCommands, ArgumentsAreCheckedBeforeAnyHandlerRuns) {
   EXPECT_EQ(ParseError({"no-such-command", "1", "2"}), "unknown command \"no-such-command\" (see docs/workbench.md)");
-  EXPECT_EQ(ParseError({"tool", "x"}),
+  EXPECT_EQ(GridParseError({"tool", "x"}),
             "tool: expected one of demo, brush, rect, fill, start, goal, pan, rectangle, demonstrate, got \"x\"");
   EXPECT_EQ(ParseError({"drag", "cell", "0", "0", "cell", "3", "0", "steps", "2000000000"}),
             "drag: steps must be an integer in [1, 100000], got \"2000000000\"");
@@ -150,7 +163,7 @@ TEST(ScriptCommands, ArgumentsAreCheckedBeforeAnyHandlerRuns) {
   EXPECT_EQ(ParseError({"open", "bogus", "x"}).rfind("open: expected one of preset, scenario, demos, got \"bogus\"", 0), 0u);
   EXPECT_EQ(ParseError({"drag", "cell", "0", "0", "cell", "3", "0", "right", "steps", "4"}), "(ok)");
   EXPECT_EQ(ParseError({"drag", "world", "30", "40", "120", "60"}), "(ok)");
-  EXPECT_EQ(ParseError({"overlay", "heatmap"}), "(ok)");
+  EXPECT_EQ(GridParseError({"overlay", "heatmap"}), "(ok)");
   EXPECT_EQ(ParseError({"wait", "converged"}), "(ok)");
   EXPECT_EQ(ParseError({"learner", "maxent", "epsilon=1e-4"}), "(ok)");
 }

@@ -9,6 +9,7 @@
 #include "gui/task_views.h"
 #include "tasks/registry.h"
 #include "gui/workspace.h"
+#include "tests/gui/gridworld_of.h"
 #include "tasks/gridworld/gridworld.h"
 
 namespace apprentice::gui {
@@ -131,8 +132,8 @@ TEST(Task, LearningUsesTheSessionsCatalogAndGoesStaleWithItsDocument) {
   {
     Workspace expert;  // the toy world's expert demonstration, as the Demos tab adds it
     ASSERT_TRUE(expert.OpenPreset("toy-navigation").ok());
-    ASSERT_TRUE(expert.gridworld().AddExpertDemo().ok());
-    fake.doc = expert.gridworld().doc();
+    ASSERT_TRUE(Grid(expert).AddExpertDemo().ok());
+    fake.doc = Grid(expert).doc();
   }
   ws.SetTask(std::move(owned));
   Learning& L = ws.learning();
@@ -164,8 +165,8 @@ TEST(Task, WithoutAnMdpTheMetricsAreTheLearnersOwnDistanceToMuE) {
   {
     Workspace expert;
     ASSERT_TRUE(expert.OpenPreset("toy-navigation").ok());
-    ASSERT_TRUE(expert.gridworld().AddExpertDemo().ok());
-    fake.doc = expert.gridworld().doc();
+    ASSERT_TRUE(Grid(expert).AddExpertDemo().ok());
+    fake.doc = Grid(expert).doc();
   }
   fake.without_mdp = true;
   ws.SetTask(std::move(owned));

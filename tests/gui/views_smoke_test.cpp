@@ -7,6 +7,7 @@
 #include "gui/embedded_font.h"
 #include "gui/task_views.h"
 #include "gui/views/view.h"
+#include "tests/gui/gridworld_of.h"
 
 namespace apprentice::gui {
 namespace {
@@ -33,23 +34,23 @@ TEST(Views, EveryViewRunsThirtyFramesOnTheNullBackend) {
     auto panels = TaskViews("gridworld");
     ASSERT_EQ(panels.size(), 5u);  // Edit, Demos, Weights, Learn, View
     const Tool tools[] = {Tool::kBrush, Tool::kRect, Tool::kFill, Tool::kStart, Tool::kGoal, Tool::kDemo, Tool::kPan};
-    for (const TaskPreset& preset : ws.gridworld().Presets()) {
+    for (const TaskPreset& preset : Grid(ws).Presets()) {
       SCOPED_TRACE(preset.id);
       ASSERT_TRUE(ws.OpenPreset(preset.id).ok());
       ASSERT_TRUE(ws.WaitForPlan(60.0));
       if (preset.id == "toy-navigation") {
         // the Learn tab with a run on its timeline (Teach on: its explanation box too)
-        ASSERT_TRUE(ws.gridworld().AddExpertDemo().ok());
+        ASSERT_TRUE(Grid(ws).AddExpertDemo().ok());
         ws.learning().SetTeach(true);
         ASSERT_TRUE(ws.LearnIterations(3, 60.0).ok());
         ASSERT_TRUE(ws.Compare({"projection", "maxent"}).ok());  // the Compare tab's table and plots
         ASSERT_TRUE(ws.learning().WaitCompare(60.0).ok());
       }
       for (int frame = 0; frame < 30; ++frame) {
-        ws.gridworld().overlays().fill = static_cast<CellFill>(frame % 3);
-        ws.gridworld().overlays().arrows = frame % 2 == 0;
-        ws.gridworld().overlays().numbers = frame % 4 < 2;
-        ws.gridworld().SetTool(tools[frame % 7]);
+        Grid(ws).overlays().fill = static_cast<CellFill>(frame % 3);
+        Grid(ws).overlays().arrows = frame % 2 == 0;
+        Grid(ws).overlays().numbers = frame % 4 < 2;
+        Grid(ws).SetTool(tools[frame % 7]);
         ws.SetLearnTab(static_cast<LearnTab>(1 + frame % 4));  // every inner tab of the Learn view
         io.MousePos = ImVec2(40.0f + frame * 25.0f, 120.0f + frame * 15.0f);
         io.MouseDown[0] = frame % 3 == 1;
@@ -75,7 +76,7 @@ TEST(Views, EveryViewRunsThirtyFramesOnTheNullBackend) {
         EXPECT_GT(ImGui::GetDrawData()->TotalVtxCount, 0);
       }
     }
-    EXPECT_TRUE(ws.Undo() || !ws.gridworld().history().CanUndo());
+    EXPECT_TRUE(ws.Undo() || !Grid(ws).history().CanUndo());
   }
   ImGui::DestroyContext();
 }

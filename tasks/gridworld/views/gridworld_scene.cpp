@@ -17,6 +17,12 @@
 
 namespace apprentice::gui {
 
+namespace gw = tasks::gridworld;
+using gw::CellFill;
+using gw::DemoColor;
+using gw::GridworldTask;
+using gw::Tool;
+
 namespace {
 
 std::string Format(double v) {
