@@ -122,7 +122,8 @@ void App::ReportError(const std::string& text) {
 }
 
 void App::ConfirmDiscard(const std::string& what, std::function<void()> action) {
-  if (!ws_.Dirty()) {
+  // quitting drops every task's document, the others only the active one's
+  if (what == "quit" ? !ws_.AnythingUnsaved() : !ws_.Dirty()) {
     deferred_.push_back(std::move(action));
     return;
   }
