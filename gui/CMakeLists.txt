@@ -25,7 +25,6 @@ add_library(apprentice_gui STATIC
   learning.cpp
   workspace.cpp
   image_io.cpp
-  plan_worker.cpp
   script.cpp
   script_commands.cpp
   script_report.cpp
@@ -35,7 +34,6 @@ add_library(apprentice_gui STATIC
   platform/glfw_platform.cpp
   platform/keys.cpp
   render/draw_list_renderer.cpp
-  views/panels.cpp
   views/plots.cpp
   views/plot_math.cpp
   views/learner_view.cpp

@@ -122,7 +122,8 @@ void App::ReportError(const std::string& text) {
 }
 
 void App::ConfirmDiscard(const std::string& what, std::function<void()> action) {
-  if (!ws_.Dirty()) {
+  // quitting drops every task's document, the others only the active one's
+  if (what == "quit" ? !ws_.AnythingUnsaved() : !ws_.Dirty()) {
     deferred_.push_back(std::move(action));
     return;
   }
@@ -206,7 +207,7 @@ bool App::Frame(const ScriptedInput* input) {
     });
   }
   for (auto& action : std::exchange(deferred_, {})) action();
-  if (autosaver_ && !recovery_ && !ws_.task()) {  // autosave keeps the gridworld's document
+  if (autosaver_ && !recovery_) {  // the active task's document, when it keeps an autosave
     if (Status s = autosaver_->Tick(ws_, NowSeconds()); !s) ws_.Say(s.error().message, true);
   }
   const double t1 = NowSeconds();
@@ -333,15 +334,9 @@ void App::ShowMenuBar() {
   }
   if (ImGui::BeginMenu("View")) {
     Overlays& o = ws_.overlays();
-    if (!ws_.task()) {  // the gridworld's cell colours and overlays
-      if (ImGui::MenuItem("Terrain", "T", o.fill == CellFill::kTerrain)) o.fill = CellFill::kTerrain;
-      if (ImGui::MenuItem("Reward heatmap", "W", o.fill == CellFill::kReward)) o.fill = CellFill::kReward;
-      if (ImGui::MenuItem("Value function", "V", o.fill == CellFill::kValue)) o.fill = CellFill::kValue;
-      ImGui::Separator();
-      ImGui::MenuItem("Greedy-policy arrows", "A", &o.arrows);
-      ImGui::MenuItem("Demonstrations", "M", &o.demos);
-      ImGui::MenuItem("Numbers in cells", "N", &o.numbers);
-      ImGui::MenuItem("Compare's learned paths", nullptr, &o.rollouts);
+    if (TaskViewMenu items = FindTaskViewMenu(ws_.TaskId())) {
+      ViewContext ctx{ws_, *renderer_, settings_, &ReportErrorThunk, this};
+      items(ctx, ws_.active());
     }
     ImGui::MenuItem("Learned path at the timeline's iteration", nullptr, &o.learned_path);
     ImGui::Separator();
@@ -355,14 +350,10 @@ void App::ShowMenuBar() {
     for (const tasks::TaskInfo& t : tasks::Tasks()) {
       if (ImGui::MenuItem(t.label.c_str(), nullptr, t.id == ws_.TaskId())) {
         const std::string id = t.id;
-        // leaving a task other than the gridworld drops its session (the gridworld's document stays)
-        auto go = [this, id] {
+        // every task visited stays as it was left, unsaved changes included (quit asks)
+        deferred_.push_back([this, id] {
           if (Status s = SwitchTask(id); !s) ReportError(s.error().message);
-        };
-        if (ws_.task() && ws_.Dirty() && id != ws_.TaskId())
-          ConfirmDiscard("switch to " + t.label, go);
-        else
-          deferred_.push_back(go);
+        });
       }
     }
     ImGui::EndMenu();
@@ -375,28 +366,7 @@ void App::ShowMenuBar() {
 }
 
 void App::ShowStatusBar() {
-  const gw::GridWorld& w = ws_.world();
-  std::string left;
-  if (ws_.task()) {
-    left = ws_.task()->StatusText();
-  } else if (auto c = ws_.hovered()) {
-    char buf[160];
-    const int t = w.TerrainAt(*c);
-    std::snprintf(buf, sizeof buf, "cell (%d, %d) · %s", c->x, c->y,
-                  t < static_cast<int>(w.terrains.size()) ? w.terrains[t].name.c_str() : "?");
-    left = buf;
-    const engine::StateId s = w.StateOf(*c);
-    if (ws_.rewards().size() == w.NumCells()) {
-      std::snprintf(buf, sizeof buf, " · r = %.2f", ws_.rewards()[s]);
-      left += buf;
-    }
-    if (auto plan = ws_.plan(); plan && plan->values.size() == w.NumCells()) {
-      std::snprintf(buf, sizeof buf, " · V = %.2f", plan->values[s]);
-      left += buf;
-    }
-  } else {
-    left = "tool: " + std::string(ToolName(ws_.tool()));
-  }
+  std::string left = ws_.active().StatusText();
   if (ws_.Dirty()) left += "  ·  unsaved";
   ImGui::AlignTextToFramePadding();
   ImGui::TextUnformatted(left.c_str());
@@ -427,46 +397,10 @@ void App::HandleShortcuts() {
     if (Pressed('-')) settings_.font_scale = std::max(0.75f, settings_.font_scale - 0.25f);
     return;
   }
-  if (ws_.task()) {
-    // the session takes every other key through the scene (SceneView); these stay the workbench's
-    if (Pressed('0')) ws_.RequestFit();
-    if (Pressed(keys::kF1)) settings_.show_help = !settings_.show_help;
-    if (Pressed(keys::kEscape) && settings_.show_help) settings_.show_help = false;
-    HandleLearnKeys();
-    return;
-  }
-  struct {
-    int key;
-    Tool tool;
-  } const tools[] = {{'D', Tool::kDemo}, {'B', Tool::kBrush}, {'R', Tool::kRect}, {'F', Tool::kFill},
-                     {'S', Tool::kStart}, {'G', Tool::kGoal}, {'H', Tool::kPan}};
-  for (const auto& t : tools)
-    if (Pressed(t.key)) ws_.SetTool(t.tool);
-  for (int k = 1; k <= 9; ++k)
-    if (Pressed('0' + k)) ws_.SetBrushTerrain(k - 1);
-  Overlays& o = ws_.overlays();
-  if (Pressed('T')) o.fill = CellFill::kTerrain;
-  if (Pressed('W')) o.fill = CellFill::kReward;
-  if (Pressed('V')) o.fill = CellFill::kValue;
-  if (Pressed('A')) o.arrows = !o.arrows;
-  if (Pressed('M')) o.demos = !o.demos;
-  if (Pressed('N')) o.numbers = !o.numbers;
+  // the task takes every other key through the scene (SceneView, Task::Keys); these stay the workbench's
   if (Pressed('0')) ws_.RequestFit();
   if (Pressed(keys::kF1)) settings_.show_help = !settings_.show_help;
-  if (Pressed(keys::kRight, true)) ws_.DriveDemo(0);
-  if (Pressed(keys::kUp, true)) ws_.DriveDemo(1);
-  if (Pressed(keys::kLeft, true)) ws_.DriveDemo(2);
-  if (Pressed(keys::kDown, true)) ws_.DriveDemo(3);
-  if (Pressed(keys::kEnter) || Pressed(keys::kKeypadEnter)) ws_.FinishDemo();
-  if (Pressed(keys::kEscape)) {
-    if (settings_.show_help)
-      settings_.show_help = false;
-    else
-      ws_.CancelDemo();
-  }
-  if (Pressed(keys::kBackspace, true)) ws_.PopDemoCell();
-  if (Pressed(keys::kDelete)) ws_.DeleteDemo(ws_.selected_demo());
-  if (Pressed(keys::kSpace)) ws_.SetPlaying(!ws_.playing());
+  if (Pressed(keys::kEscape) && settings_.show_help) settings_.show_help = false;
   HandleLearnKeys();
 }
 
@@ -485,11 +419,20 @@ void App::HandleLearnKeys() {
   }
 }
 
+void App::AdoptTask(std::unique_ptr<tasks::Task> session) {
+  const std::string id = session->Id();
+  const bool same = id == ws_.TaskId();
+  ws_.SetTask(std::move(session));
+  if (same) return;
+  panels_ = TaskViews(id);
+  if (!panels_.empty()) ws_.SetPanel(panels_.front()->Tab());
+}
+
 Status App::SwitchTask(const std::string& id) {
   const tasks::TaskInfo* info = tasks::FindTask(id);
   if (!info) return Error{"unknown task \"" + id + "\" (" + tasks::TaskIds() + ")"};
   if (id == ws_.TaskId()) return Status::Ok();
-  ws_.SetTask(info->make ? info->make() : nullptr);
+  if (Status s = ws_.SwitchTask(id); !s) return s;
   panels_ = TaskViews(id);
   if (!panels_.empty()) ws_.SetPanel(panels_.front()->Tab());
   return Status::Ok();
@@ -502,30 +445,18 @@ void App::ShowHelp() {
   ImGui::SetNextWindowBgAlpha(0.97f);
   if (ImGui::Begin("Keyboard shortcuts (F1 or Esc to close)", &settings_.show_help,
                    ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoCollapse | ImGuiWindowFlags_NoSavedSettings)) {
+    // the task's keys, the learner's (unless the task placed them among its own), then the workbench's
+    static const char* const kLearnKeys[2] = {"L  /  K", "learner: run or pause (Teach: next step)  /  one step"};
     static const char* const kRows[][2] = {
-        {"D  B  R  F  S  G  H", "tools: demonstrate, brush, rectangle, fill, start, goal, pan"},
-        {"1 … 9", "terrain to paint"},
-        {"← ↑ → ↓", "drive the demonstration one cell"},
-        {"Enter  /  Esc  /  Backspace", "finish  /  cancel  /  step back the demonstration"},
-        {"Delete  /  Space", "delete  /  replay the selected demonstration"},
-        {"L  /  K", "learner: run or pause (Teach: next step)  /  one step"},
-        {"T  W  V", "cells show terrain, reward heatmap, value function"},
-        {"A  M  N", "toggle policy arrows, demonstrations, numbers"},
         {"wheel  /  right-drag  /  0", "zoom  /  pan  /  fit the world"},
         {"Ctrl+Z  /  Ctrl+Y", "undo  /  redo"},
         {"Ctrl+O  /  Ctrl+S", "open  /  save the scenario"},
         {"Ctrl+=  /  Ctrl+-", "larger  /  smaller text"},
     };
-    // a task other than the gridworld lists its own keys, then the workbench's (the last four rows;
-    // "A M N" before them are the gridworld's overlays)
-    std::vector<std::pair<std::string, std::string>> rows;
-    if (ws_.task()) {
-      rows = ws_.task()->KeyHelp();
-      for (size_t k = std::size(kRows) - 4; k < std::size(kRows); ++k) rows.emplace_back(kRows[k][0], kRows[k][1]);
-      rows.insert(rows.end() - 4, {"L  /  K", "learner: run or pause (Teach: next step)  /  one step"});
-    } else {
-      for (const auto& row : kRows) rows.emplace_back(row[0], row[1]);
-    }
+    std::vector<std::pair<std::string, std::string>> rows = ws_.active().KeyHelp();
+    if (std::none_of(rows.begin(), rows.end(), [](const auto& row) { return row.first == kLearnKeys[0]; }))
+      rows.emplace_back(kLearnKeys[0], kLearnKeys[1]);
+    for (const auto& row : kRows) rows.emplace_back(row[0], row[1]);
     if (ImGui::BeginTable("keys", 2, ImGuiTableFlags_RowBg | ImGuiTableFlags_BordersInnerV)) {
       for (const auto& [keys, what] : rows) {
         ImGui::TableNextRow();
@@ -590,12 +521,15 @@ void App::ShowPopups() {
     popup_open_ = true;
     if (recovery_) {
       ImGui::TextWrapped("The workbench did not exit cleanly. Recover unsaved work from %s?", recovery_->When().c_str());
-      ImGui::TextDisabled("%s · %zu demonstration(s)%s", recovery_->doc.world.name.c_str(),
-                          recovery_->doc.demos.trajectories.size(),
+      ImGui::TextDisabled("%s%s", recovery_->session->Summary().c_str(),
                           recovery_->path.empty() ? "" : (" · " + recovery_->path).c_str());
     }
     if (ImGui::Button("Recover (Enter)") || ImGui::IsKeyPressed(keys::kEnter)) {
-      if (recovery_) ws_.OpenRecovered(std::move(recovery_->doc), recovery_->path);
+      if (recovery_) {
+        const std::string path = recovery_->path;
+        AdoptTask(std::move(recovery_->session));
+        ws_.Say("recovered unsaved work" + (path.empty() ? std::string() : " of " + path) + ": save it to keep it");
+      }
       recovery_.reset();
       ImGui::CloseCurrentPopup();
     }

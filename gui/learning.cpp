@@ -26,6 +26,16 @@ std::chrono::milliseconds Millis(double seconds) {
   return std::chrono::milliseconds(static_cast<int64_t>(std::max(0.0, seconds) * 1000.0));
 }
 
+// before a task sets its catalog: what a tabular MDP with loss-augmented planning and indicator
+// features offers, so every engine learner
+ln::Capabilities TabularCapabilities() {
+  ln::Capabilities c;
+  c.has_mdp = true;
+  c.loss_augmented = true;
+  c.features_more_is_better = true;
+  return c;
+}
+
 }  // namespace
 
 std::string FormatVector(const std::vector<std::string>& names, const Eigen::VectorXd& v) {
@@ -36,52 +46,6 @@ std::string ExplainIteration(const ln::LearnerInfo& info, const ln::IterationRec
                              const std::vector<std::string>& names, const Eigen::VectorXd& mu_expert) {
   if (info.explain) return info.explain(r, previous, names, mu_expert);
   return ln::GenericExplanation(r, names, mu_expert);
-}
-
-ln::Capabilities GridworldCapabilities() {
-  ln::Capabilities c;
-  c.has_mdp = true;
-  c.loss_augmented = true;
-  c.features_more_is_better = true;
-  return c;
-}
-
-Result<std::unique_ptr<LearnerRun>> BuildGridworldRun(const gw::Document& doc,
-                                                      std::shared_ptr<const engine::TabularMdp> mdp,
-                                                      const std::string& id, const ln::ParamValues& params,
-                                                      uint64_t document_version) {
-  const ln::LearnerInfo* info = ln::FindLearner(id);
-  if (!info) return Error{"unknown learner \"" + id + "\" (" + ln::LearnerIds() + ")"};
-  if (Status s = ln::CheckParams(*info, params); !s) return s.error();
-  if (!mdp) return Error{"the world has no valid MDP, so there is nothing to learn in"};
-  const auto& demos = doc.demos.trajectories;
-  if (demos.empty())
-    return Error{"no demonstrations to learn from: lay one with the Demonstrate tool (Demos tab) or add an expert demonstration"};
-  for (size_t k = 0; k < demos.size(); ++k)
-    if (demos[k].states.empty())
-      return Error{"demonstration " + std::to_string(k + 1) + " is empty: delete it (Demos tab) before learning"};
-  if (mdp->num_features() == 0) return Error{"the world has no features to learn weights for"};
-  engine::EmpiricalOptions eo;
-  eo.gamma = mdp->gamma;
-  eo.scale = true;
-  Result<engine::FeatureExpectationEstimate> estimate = engine::EmpiricalFeatureExpectations(*mdp, demos, eo);
-  if (!estimate) return Error{"the demonstrations do not fit the world: " + estimate.error().message};
-  auto run = std::make_unique<LearnerRun>();
-  run->learner_id = id;
-  run->params = params;
-  run->feature_names = mdp->feature_names;
-  run->mu_expert = estimate->mu;
-  run->scaled = true;
-  if (doc.world.true_weights.size() == mdp->num_features()) run->true_weights = doc.world.true_weights;
-  const ln::ParamSpec* it = info->Param("iterations");
-  auto found = params.find("iterations");
-  run->budget = static_cast<int>(found != params.end() ? found->second : it ? it->default_value : 0);
-  run->document_version = document_version;
-  run->mdp = std::move(mdp);
-  run->demonstrations = demos;
-  run->task_data = std::make_shared<const gw::GridWorld>(doc.world);
-  run->planner = std::make_unique<ln::TabularPlanner>(*run->mdp);
-  return run;
 }
 
 std::string CaptionIteration(const ln::LearnerInfo& info, const ln::IterationRecord& r, const ln::IterationRecord* previous) {
@@ -97,59 +61,15 @@ std::string CaptionIteration(const ln::LearnerInfo& info, const ln::IterationRec
   return s;
 }
 
-LearnedPath ComputeLearnedPath(const gw::GridWorld& world, const ln::LearnedResult& learned) {
-  LearnedPath path;
-  const int n = static_cast<int>(learned.policies.size());
-  if (n == 0) {
-    path.policy = "no policy yet";
-    return path;
-  }
-  int k = 0;
-  if (n == 1) {
-    path.policy = "its policy";
-  } else if (learned.closest_single >= 0 && learned.closest_single < n) {
-    k = learned.closest_single;
-    path.policy = "π(" + std::to_string(k) + ")" + ", closest to μ_E";
-  } else if (learned.lambda.size() == n) {
-    learned.lambda.maxCoeff(&k);
-    path.policy = "π(" + std::to_string(k) + ")" + ", largest λ " + Num(learned.lambda[k]);
-  } else {
-    k = n - 1;
-    path.policy = "π(" + std::to_string(k) + ")" + ", the last";
-  }
-  return PolicyPath(world, learned.policies[static_cast<size_t>(k)].get(), k, std::move(path.policy));
-}
-
-LearnedPath PolicyPath(const gw::GridWorld& world, const engine::Policy* policy, int index, std::string label) {
-  LearnedPath path;
-  path.policy_index = index;
-  path.policy = std::move(label);
-  if (!policy || policy->num_states() != world.NumCells()) return path;
-  engine::Policy most_likely;
-  if (!policy->IsDeterministic()) {
-    // a stochastic policy (MaxEnt's soft-max): its most likely action in every state
-    std::vector<engine::ActionId> actions(static_cast<size_t>(policy->num_states()));
-    for (int s = 0; s < policy->num_states(); ++s) actions[static_cast<size_t>(s)] = policy->MostLikely(s);
-    most_likely = engine::Policy::Deterministic(std::move(actions), policy->num_actions());
-    policy = &most_likely;
-    path.policy = path.policy == "its policy" ? "most likely actions" : path.policy + ", most likely actions";
-  }
-  const gw::Cell start = gw::DefaultStart(world);
-  path.states = gw::GreedyPath(world, *policy, start, 2 * (world.width + world.height)).states;
-  path.reaches_goal = !path.states.empty() && world.goal && world.goal_terminal &&
-                      world.CellOf(path.states.back()) == *world.goal;
-  return path;
-}
-
 Learning::Learning()
-    : catalog_(ln::DefaultRegistry().Offered(GridworldCapabilities())),
+    : catalog_(ln::DefaultRegistry().Offered(TabularCapabilities())),
       info_(Find(ln::DefaultRegistry().Preferred()) ? Find(ln::DefaultRegistry().Preferred()) : &catalog_.front()),
       params_(ln::DefaultParams(*info_)) {}
 
 Learning::~Learning() = default;  // the runs' runners join their threads
 
 void Learning::SetCatalog(std::vector<ln::LearnerInfo> catalog) {
-  if (catalog.empty()) catalog = ln::DefaultRegistry().Offered(GridworldCapabilities());
+  if (catalog.empty()) catalog = ln::DefaultRegistry().Offered(TabularCapabilities());
   const std::string current = info_->id;
   Reset();
   catalog_ = std::move(catalog);
@@ -277,11 +197,11 @@ void Learning::Update() {
   for (auto& c : compare_) {
     if (c->runner) c->snapshot = c->runner->Latest();
     // its rollout, once: the learned behaviour no longer changes
-    const auto world = ln::TaskData<const gw::GridWorld>(*c);
-    if (!c->path_done && world && c->snapshot && Ended(c->snapshot->state)) {
-      c->path = ComputeLearnedPath(*world, c->snapshot->learned);
-      c->path_done = true;
-    }
+    if (!c->path_done && paths_ && c->snapshot && Ended(c->snapshot->state))
+      if (std::optional<LearnedPath> path = paths_->LearnedPathOf(*c, c->snapshot->learned)) {
+        c->path = std::move(*path);
+        c->path_done = true;
+      }
   }
   if (compare_next_ < compare_.size()) {
     const bool busy = compare_next_ > 0 && compare_[compare_next_ - 1]->runner &&
@@ -335,23 +255,24 @@ const LearnedPath& Learning::SelectedPath() const {
   if (snapshot && snapshot == path_snapshot_ && k == path_selected_) return selected_path_;
   path_snapshot_ = snapshot, path_selected_ = k;
   selected_path_ = LearnedPath{};
-  const auto world = run_ ? ln::TaskData<const gw::GridWorld>(*run_) : nullptr;
-  if (!world || !snapshot || k < 0) return selected_path_;
+  if (!paths_ || !run_ || !snapshot || k < 0) return selected_path_;
   const auto& policies = run_->snapshot->learned.policies;
   if (policies.empty()) return selected_path_;
   // Abbeel & Ng and MWAL find one policy per iteration, π(k) in record k; the iteration where
   // Abbeel & Ng stop plans nothing, and shows the learned mixture's representative instead
   if (RunInfo(*run_).policy_per_iteration) {
     if (k < static_cast<int>(policies.size()) && records()[static_cast<size_t>(k)]->mu.size() > 0)
-      selected_path_ = PolicyPath(*world, policies[static_cast<size_t>(k)].get(), k,
-                                  "π(" + std::to_string(k) + "), found in iteration " + std::to_string(k));
+      selected_path_ = paths_->PolicyPathOf(*run_, policies[static_cast<size_t>(k)].get(), k,
+                                            "π(" + std::to_string(k) + "), found in iteration " + std::to_string(k))
+                           .value_or(LearnedPath{});
     else
-      selected_path_ = ComputeLearnedPath(*world, snapshot->learned);
+      selected_path_ = paths_->LearnedPathOf(*run_, snapshot->learned).value_or(LearnedPath{});
   } else {
     const int last = static_cast<int>(policies.size()) - 1;
     const bool past = k + 1 < static_cast<int>(records().size());
-    selected_path_ = PolicyPath(*world, policies.back().get(), last,
-                                past ? "its latest policy (no policy is kept per iteration)" : "its policy");
+    selected_path_ = paths_->PolicyPathOf(*run_, policies.back().get(), last,
+                                          past ? "its latest policy (no policy is kept per iteration)" : "its policy")
+                         .value_or(LearnedPath{});
   }
   return selected_path_;
 }

@@ -4,8 +4,8 @@
 // timeline's selected iteration, Teach mode, and Compare (several learners on the same
 // demonstrations, run one after another so the two cores stay free for the UI).
 //
-// A run is written against learners::Planner + μ_E (LearnerRun), so a task other than the
-// gridworld plugs in by building a LearnerRun; BuildGridworldRun does it for the gridworld.
+// A run is written against learners::Planner + μ_E (LearnerRun), so any task plugs in by building
+// a LearnerRun (Task::BuildRun); the task follows its runs' policies in its world (SetPaths).
 // Thread contract: UI thread only; the learner threads are reached only through their runners'
 // immutable snapshots.
 
@@ -24,11 +24,10 @@
 #include "engine/mdp.h"
 #include "engine/result.h"
 #include "engine/trajectory.h"
-#include "tasks/gridworld/gridworld_editor.h"
+#include "tasks/task.h"
 
 namespace apprentice::gui {
 
-namespace gw = tasks::gridworld;
 using learners::BuiltRun;
 using learners::LearnedPath;
 using learners::LearnerRun;
@@ -36,36 +35,9 @@ using learners::RecordPtr;
 using learners::BuildRegistryLearner;
 using learners::StartRun;
 
-/// The path of `learned`'s behaviour from gw::DefaultStart(world) (at most 2·(width+height)
-/// cells, as the report's greedy path). A mixture (drawn once at t = 0) is represented by one of
-/// its policies: the closest single policy to μ_E (Abbeel & Ng's alternative) when the learner
-/// names one, else the one with the largest λ; a stochastic policy follows its most likely action.
-/// O(states) work; empty when there is no policy or its size does not match the world.
-LearnedPath ComputeLearnedPath(const gw::GridWorld& world, const learners::LearnedResult& learned);
-/// The path of one policy (its most likely action where it is stochastic) from the world's start;
-/// `label` names it in the legend. Empty when the policy is null or does not match the world.
-LearnedPath PolicyPath(const gw::GridWorld& world, const engine::Policy* policy, int index, std::string label);
-
-/// The gridworld a run of the built-in gridworld was built from (its task data), or null.
-inline std::shared_ptr<const gw::GridWorld> GridworldOf(const LearnerRun& run) {
-  return learners::TaskData<const gw::GridWorld>(run);
-}
-
 /// What the workspace hands Learning to build a run of one learner on its current document (the
-/// gridworld's BuildGridworldRun, or a Task's BuildRun).
+/// active task's BuildRun).
 using RunBuilder = std::function<Result<BuiltRun>(const learners::LearnerInfo& info, const learners::ParamValues& params)>;
-/// What the gridworld offers: its TabularMdp, loss-augmented planning (TabularPlanner::MmpLoss)
-/// and indicator features where w ≥ 0 is meaningful, so every engine learner.
-learners::Capabilities GridworldCapabilities();
-
-/// Builds a run of learner `id` with `params` from a gridworld document: μ_E from its
-/// demonstrations (discounted, scaled by 1−γ), a TabularPlanner over `mdp`. Fails with a message
-/// a teacher can act on when there are no demonstrations, a demonstration is empty, the world has
-/// no MDP or a parameter is bad. The learner is not started.
-Result<std::unique_ptr<LearnerRun>> BuildGridworldRun(const gw::Document& doc,
-                                                      std::shared_ptr<const engine::TabularMdp> mdp,
-                                                      const std::string& id, const learners::ParamValues& params,
-                                                      uint64_t document_version);
 /// A few plain-language sentences on what the learner did in `record` (Teach mode): the learner's
 /// own LearnerInfo::explain, or learners::GenericExplanation when it has none. `previous` is the
 /// record before it (null for the first).
@@ -92,8 +64,8 @@ class Learning {
   Learning& operator=(const Learning&) = delete;
 
   // ---- the learner and its parameters ----
-  /// The learners offered: those the task's Capabilities meet (the gridworld's by default; a task
-  /// sets its own, already filtered). Resets the run and selects the first when the current
+  /// The learners offered: those the task's Capabilities meet (every tabular learner until the
+  /// workspace sets the active task's, already filtered). Resets the run and selects the first when the current
   /// learner is not among them.
   void SetCatalog(std::vector<learners::LearnerInfo> catalog);
   const std::vector<learners::LearnerInfo>& catalog() const { return catalog_; }
@@ -169,8 +141,8 @@ class Learning {
   /// The learned behaviour's path at the timeline's iteration, for the scene's "learned path"
   /// overlay: the policy found in that iteration when the learner keeps one per iteration
   /// (LearnerInfo::policy_per_iteration: Abbeel & Ng, MWAL; at the iteration where Abbeel & Ng stop, which plans nothing, the learned mixture's
-  /// policy as in ComputeLearnedPath), else its latest policy (MaxEnt, MMP). Empty without a
-  /// gridworld run or a policy.
+  /// policy, Task::LearnedPathOf), else its latest policy (MaxEnt, MMP). Empty without a task
+  /// that follows policies (SetPaths) or without a policy.
   /// Computed on first use after the snapshot or the timeline changed (O(states)), then cached.
   const LearnedPath& SelectedPath() const;
   /// Metrics of a run's learned result (ComputeMetrics); computed once the run has stopped
@@ -205,7 +177,15 @@ class Learning {
   /// The runner's WaitForNewer (tests of "one frame" latency).
   std::shared_ptr<const learners::LearnerSnapshot> WaitForNewer(int64_t version, double seconds) const;
 
+  /// The task whose runs these are: it follows their policies in its world (SelectedPath, Compare's
+  /// paths; Task::LearnedPathOf). Null: no paths.
+  void SetPaths(const tasks::Task* task) {
+    paths_ = task;
+    path_snapshot_.reset(), path_selected_ = -2;
+  }
+
  private:
+  const tasks::Task* paths_ = nullptr;
   // SelectedPath's cache: the snapshot and timeline position it was computed for
   mutable LearnedPath selected_path_;
   mutable std::shared_ptr<const learners::LearnerSnapshot> path_snapshot_;

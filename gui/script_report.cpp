@@ -6,6 +6,7 @@
 
 #include "engine/json_io.h"
 #include "gui/script.h"
+#include "tasks/registry.h"
 
 namespace apprentice::gui {
 
@@ -13,7 +14,6 @@ using engine::Json;
 
 namespace {
 
-Json CellJson(gw::Cell c) { return Json::array({c.x, c.y}); }
 
 Json VectorJson(const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); }
 
@@ -67,11 +67,9 @@ Json LearnerReport(const Workspace& ws) {
     j["run"] = RunJson(L, *run, true);
     j["selected_iteration"] = L.selected();
     j["selected_weights"] = VectorJson(L.SelectedWeights());
-    if (const auto world = GridworldOf(*run)) {
-      const LearnedPath& path = L.SelectedPath();
-      Json cells = Json::array();
-      for (engine::StateId s : path.states) cells.push_back(CellJson(world->CellOf(s)));
-      j["selected_path"] = {{"cells", cells}, {"policy_index", path.policy_index}, {"policy", path.policy},
+    const LearnedPath& path = L.SelectedPath();
+    if (std::optional<Json> cells = ws.active().PathStatesJson(*run, path)) {
+      j["selected_path"] = {{"cells", *cells}, {"policy_index", path.policy_index}, {"policy", path.policy},
                             {"reaches_goal", path.reaches_goal}};
     }
     if (L.teach()) {
@@ -82,11 +80,9 @@ Json LearnerReport(const Workspace& ws) {
   Json compare = Json::array();
   for (const auto& run : L.compare()) {
     Json c = RunJson(L, *run, false);
-    const auto world = GridworldOf(*run);
-    if (run->path_done && world) {
-      Json cells = Json::array();
-      for (engine::StateId s : run->path.states) cells.push_back(CellJson(world->CellOf(s)));
-      c["path"] = {{"cells", cells}, {"policy_index", run->path.policy_index}, {"policy", run->path.policy},
+    std::optional<Json> cells = run->path_done ? ws.active().PathStatesJson(*run, run->path) : std::nullopt;
+    if (cells) {
+      c["path"] = {{"cells", *cells}, {"policy_index", run->path.policy_index}, {"policy", run->path.policy},
                    {"reaches_goal", run->path.reaches_goal}};
     }
     compare.push_back(c);
@@ -100,7 +96,6 @@ Json LearnerReport(const Workspace& ws) {
 Json ScriptRunner::Report() const {
   App& app = const_cast<App&>(app_);
   Workspace& ws = app.workspace();
-  const gw::GridWorld& world = ws.world();
   Json r;
   r["format"] = "apprentice.workbench-report";
   r["version"] = 1;
@@ -115,73 +110,15 @@ Json ScriptRunner::Report() const {
   for (const Shot& s : shots_) shots.push_back({{"name", s.name}, {"file", s.file}, {"line", s.line}, {"frame", s.frame}});
   r["screenshots"] = shots;
   r["task"] = ws.TaskId();
-  if (const Task* task = ws.task()) r[ws.TaskId()] = task->Report();
-  Json jw;
-  jw["name"] = world.name;
-  jw["width"] = world.width;
-  jw["height"] = world.height;
-  char digest[20];
-  std::snprintf(digest, sizeof digest, "%016llx", static_cast<unsigned long long>(gw::Digest(world)));
-  jw["digest"] = digest;
-  jw["goal"] = world.goal ? CellJson(*world.goal) : Json();
-  Json starts = Json::array();
-  for (const gw::Cell& c : world.starts) starts.push_back(CellJson(c));
-  jw["starts"] = starts;
-  Json counts = Json::object();
-  for (size_t t = 0; t < world.terrains.size(); ++t) {
-    int n = 0;
-    for (int s = 0; s < world.NumCells(); ++s) n += world.TerrainAt(world.CellOf(s)) == static_cast<int>(t);
-    counts[world.terrains[t].name] = n;
+  // the first registered task's fields at the top level, as report.json had them before there were
+  // other tasks, whichever is active; another active task's under its id
+  const std::string first = tasks::Tasks().front().id;
+  if (ws.TaskId() != first) r[ws.TaskId()] = ws.task()->Report();
+  if (const Task* top = ws.FindTask(first)) {
+    const Json fields = top->Report();
+    for (const auto& item : fields.items()) r[item.key()] = item.value();
   }
-  jw["terrain_counts"] = counts;
-  r["world"] = jw;
-  r["path"] = ws.path();
-  r["dirty"] = ws.Dirty();
-  r["undo_depth"] = ws.history().UndoDepth();
-  r["redo_depth"] = ws.history().RedoDepth();
-  r["tool"] = ToolName(ws.tool());
-  r["overlays"] = {{"fill", FillName(ws.overlays().fill)}, {"arrows", ws.overlays().arrows},
-                   {"demos", ws.overlays().demos}, {"numbers", ws.overlays().numbers},
-                   {"rollouts", ws.overlays().rollouts},
-                   {"path", ws.overlays().learned_path}};
-  Json weights;
-  weights["features"] = ws.feature_names();
-  weights["what_if"] = std::vector<double>(ws.weights().data(), ws.weights().data() + ws.weights().size());
-  if (ws.HasTrueWeights())
-    weights["true"] = std::vector<double>(world.true_weights.data(), world.true_weights.data() + world.true_weights.size());
-  r["weights"] = weights;
-  if (auto plan = ws.plan()) {
-    Json p;
-    p["current"] = !ws.PlanPending();
-    p["sweeps"] = plan->sweeps;
-    p["converged"] = plan->converged;
-    p["millis"] = plan->millis;
-    const gw::Cell start = gw::DefaultStart(world);
-    if (plan->values.size() == world.NumCells()) {
-      p["start"] = CellJson(start);
-      p["value_at_start"] = plan->values[world.StateOf(start)];
-      p["greedy_at_start"] = gw::ActionNames()[plan->greedy.Action(world.StateOf(start))];
-      const engine::Trajectory greedy = gw::GreedyPath(world, plan->greedy, start, 2 * (world.width + world.height));
-      Json path = Json::array();
-      for (engine::StateId s : greedy.states) path.push_back(CellJson(world.CellOf(s)));
-      p["greedy_path"] = path;
-      p["value_min"] = plan->values.minCoeff();
-      p["value_max"] = plan->values.maxCoeff();
-    }
-    r["plan"] = p;
-  }
-  Json demos = Json::array();
-  for (const auto& t : ws.doc().demos.trajectories) {
-    Json cells = Json::array(), actions = Json::array();
-    for (engine::StateId s : t.states) cells.push_back(CellJson(world.CellOf(s)));
-    for (int a : t.actions) actions.push_back(gw::ActionNames()[a]);
-    demos.push_back({{"length", t.states.size()}, {"cells", cells}, {"actions", actions}});
-  }
-  r["demonstrations"] = demos;
-  r["selected_demonstration"] = ws.selected_demo() + 1;
-  Json recording = Json::array();
-  for (const gw::Cell& c : ws.recorder().Cells()) recording.push_back(CellJson(c));
-  r["recording"] = recording;
+  r["overlays"]["path"] = ws.overlays().learned_path;
   r["message"] = ws.message().text;
   r["last_error"] = app.last_error();
   Json timing;
@@ -203,7 +140,11 @@ Json ScriptRunner::Report() const {
   }
   timing["bench"] = benches;
   r["timing"] = timing;
-  if (list_commands_) r["commands"] = commands_.HelpJson();  // `commands`
+  if (list_commands_) {  // `commands`: the general table, then the active task's
+    r["commands"] = commands_.HelpJson();
+    if (const tasks::CommandTable* own = ws.task()->Commands())
+      for (const Json& c : own->HelpJson()) r["commands"].push_back(c);
+  }
   r["learner"] = LearnerReport(ws);
   return r;
 }

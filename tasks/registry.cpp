@@ -1,5 +1,6 @@
 #include "tasks/registry.h"
 
+#include "tasks/gridworld/session.h"
 #include "tasks/parking_lot/commands.h"
 #include "tasks/parking_lot/session.h"
 #include "tasks/terrain/commands.h"
@@ -9,7 +10,7 @@ namespace apprentice::tasks {
 
 const std::vector<TaskInfo>& Tasks() {
   static const std::vector<TaskInfo> kTasks = {
-      {"gridworld", "Gridworld (Abbeel & Ng navigation)", nullptr},
+      {"gridworld", "Gridworld (Abbeel & Ng navigation)", &gridworld::MakeGridworldTask},
       {"parking-lot", "Parking lot (driving styles)", &parking::MakeParkingTask, &parking::BatchCommands},
       {"terrain", "Terrain and quadruped (hierarchical)", &terrain::MakeTerrainTask, &terrain::BatchCommands},
   };

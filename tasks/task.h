@@ -50,6 +50,24 @@ struct TaskPreset {
   std::string label;
 };
 
+/// What a host lends a task, each part optional: the line of its status bar where the task's
+/// messages show ("opened …", errors), and word of each document change as it happens (a host
+/// also polls DocumentVersion() once a frame; the hook lets it act within the change, e.g. stop a
+/// learning run before the message that follows the edit).
+struct TaskHost {
+  std::function<void(const std::string& text, bool error)> say;
+  std::function<void()> document_changed;
+  /// A person or a script set by hand what the scene shows of learning (e.g. what-if weights):
+  /// the host stops showing the learner's (ShowLearning's scene_follows becomes false).
+  std::function<void()> scene_taken_over;
+};
+
+/// How the scene view hosts a task's world.
+struct SceneOptions {
+  float bottom_margin_lines = 2.6f;  ///< room under the world for the legend, in lines of text
+  bool left_drag_pans = false;       ///< the left button pans (a pan tool), not only right/middle
+};
+
 /// See the file comment.
 class Task {
  public:
@@ -112,6 +130,15 @@ class Task {
   virtual void DrawLearned(const learners::LearnerRun& run, const learners::RecordPtr& record, engine::DrawList* out) {
     (void)run, (void)record, (void)out;
   }
+  /// Instead of Draw: cached layers painted one over the other, each in its own painter's order
+  /// (fields, polygons, discs, segments, polylines, text), so that one layer's text stays under the
+  /// next one's shapes; `pixels_per_unit` is the camera's zoom. False: the task draws with Draw.
+  virtual bool DrawLayers(float pixels_per_unit, std::vector<const engine::DrawList*>* layers) {
+    (void)pixels_per_unit, (void)layers;
+    return false;
+  }
+  /// How the scene view frames the world and treats the left button (read every frame).
+  virtual SceneOptions Scene() const { return {}; }
   /// One line over the scene: "training · 40×30 m · nice demonstrations".
   virtual std::string Caption() const = 0;
   /// What the colours of the scene mean now, drawn in one row under the world (empty: none).
@@ -145,6 +172,70 @@ class Task {
   /// demonstrations, a goal the planner cannot reach, …).
   virtual Result<learners::BuiltRun> BuildRun(const learners::LearnerInfo& info, const learners::ParamValues& params) = 0;
 
+  /// Once a frame while the task is active, after the host's learning picked up its snapshots:
+  /// the run (null: none), the record its timeline selects (null: none) and whether the scene shows
+  /// what was learned there (the Learn tab's "Scene shows the learned weights"); `refresh`: show
+  /// the record again even when it is the one shown last (a new run, following switched back on).
+  virtual void ShowLearning(const learners::LearnerRun* run, const learners::RecordPtr& record, bool scene_follows,
+                            bool refresh) {
+    (void)run, (void)record, (void)scene_follows, (void)refresh;
+  }
+  /// A person or a script ran (`run`) or stepped the learner: true when the host should turn on its
+  /// "learned path" overlay (the default); a task that shows learning its own way returns false.
+  virtual bool LearningStarted(bool run, bool scene_follows) {
+    (void)run, (void)scene_follows;
+    return true;
+  }
+  /// The path `learned` (of a run this task built) takes from the world's start, a mixture shown by
+  /// its representative policy: the learned path at the timeline and Compare's paths (the host's
+  /// Learning caches them). nullopt: the task has no such paths.
+  virtual std::optional<learners::LearnedPath> LearnedPathOf(const learners::LearnerRun& run,
+                                                             const learners::LearnedResult& learned) const {
+    (void)run, (void)learned;
+    return std::nullopt;
+  }
+  /// The path of one of `run`'s policies (index `index`), named `label` in the legend.
+  virtual std::optional<learners::LearnedPath> PolicyPathOf(const learners::LearnerRun& run, const engine::Policy* policy,
+                                                            int index, std::string label) const {
+    (void)run, (void)policy, (void)index, (void)label;
+    return std::nullopt;
+  }
+  /// A path of LearnedPathOf or PolicyPathOf as report.json lists its states (the gridworld: its
+  /// cells as [x, y]); nullopt when the task has no such paths.
+  virtual std::optional<engine::Json> PathStatesJson(const learners::LearnerRun& run, const learners::LearnedPath& path) const {
+    (void)run, (void)path;
+    return std::nullopt;
+  }
+  /// The switch for drawing Compare's learned paths in the scene (null: the task draws none).
+  virtual bool* ComparedPathsSwitch() { return nullptr; }
+  /// A digest of the world for a learning-result file ("" when the task has none).
+  virtual std::string DocumentDigest() const { return ""; }
+  /// Blocks until background work that changes what the scene shows is done (scripts, before a
+  /// screenshot or a report); false on timeout.
+  virtual bool WaitForBackground(double seconds) {
+    (void)seconds;
+    return true;
+  }
+
+  // ---- autosave (the workbench's recovery folder, gui/autosave.h); optional ----
+  /// True when the task writes recovery copies (WriteRecoveryCopy) and opens them (OpenRecovered).
+  virtual bool Autosaves() const { return false; }
+  /// Writes the document to `world_path` and `demos_path` (atomically, each) without changing its
+  /// files, its saved state or its undo history.
+  virtual Status WriteRecoveryCopy(const std::string& world_path, const std::string& demos_path) const {
+    (void)world_path, (void)demos_path;
+    return Error{"this task keeps no autosave"};
+  }
+  /// Opens what WriteRecoveryCopy wrote, replacing the document: it stays unsaved (dirty) and
+  /// remembers `original_path` (the file the work belonged to, "" for none) for Save.
+  virtual Status OpenRecovered(const std::string& world_path, const std::string& demos_path,
+                               const std::string& original_path) {
+    (void)world_path, (void)demos_path, (void)original_path;
+    return Error{"this task keeps no autosave"};
+  }
+  /// One line on the document for the recovery question: "toy-navigation · 2 demonstration(s)".
+  virtual std::string Summary() const { return DocumentName(); }
+
   // ---- imitation learning (engine/imitation/environment.h); each one optional ----
   /// A new environment on the current document (null: the task offers none).
   virtual std::unique_ptr<imitation::Environment> MakeEnvironment() const { return nullptr; }
@@ -158,8 +249,27 @@ class Task {
   /// when `words` is not one of its commands. Commands that need frames to pass return and let
   /// the script's own `frames N` run them.
   virtual std::optional<Status> Command(const std::vector<std::string>& words, const CommandPaths& paths) = 0;
+  /// The table of this task's commands when it has one (`commands` lists it after the general ones).
+  virtual const CommandTable* Commands() const { return nullptr; }
+  /// A value `expect WHAT VALUE` compares (demos, undo, tool, fill, recording); nullopt: none.
+  virtual std::optional<std::string> ExpectValue(const std::string& what) const {
+    (void)what;
+    return std::nullopt;
+  }
+  /// One frame of `bench N replan`: change what the task plans in the background.
+  virtual void BenchReplanStep(int frame) { (void)frame; }
   /// This task's section of report.json.
   virtual engine::Json Report() const = 0;
+
+  // ---- the host ----
+  /// The host's hooks (a task that reports through its own StatusText needs none).
+  void SetHost(TaskHost host) { host_ = std::move(host); }
+
+ protected:
+  const TaskHost& host() const { return host_; }
+
+ private:
+  TaskHost host_;
 };
 
 }  // namespace apprentice::tasks

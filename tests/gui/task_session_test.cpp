@@ -5,9 +5,11 @@
 
 #include <gtest/gtest.h>
 
+#include "tasks/gridworld/learning.h"
 #include "gui/task_views.h"
 #include "tasks/registry.h"
 #include "gui/workspace.h"
+#include "tests/gui/gridworld_of.h"
 #include "tasks/gridworld/gridworld.h"
 
 namespace apprentice::gui {
@@ -68,7 +70,7 @@ class FakeSession final : public Task {
   }
   Result<BuiltRun> BuildRun(const ln::LearnerInfo& info, const ln::ParamValues& params) override {
     built_with = info.id;
-    Result<std::unique_ptr<LearnerRun>> run = BuildGridworldRun(doc, mdp, info.id, params, version);
+    Result<std::unique_ptr<LearnerRun>> run = gw::BuildGridworldRun(doc, mdp, info.id, params, version);
     if (!run) return run.error();
     Result<std::unique_ptr<ln::Learner>> learner = BuildRegistryLearner(**run);
     if (!learner) return learner.error();
@@ -130,8 +132,8 @@ TEST(Task, LearningUsesTheSessionsCatalogAndGoesStaleWithItsDocument) {
   {
     Workspace expert;  // the toy world's expert demonstration, as the Demos tab adds it
     ASSERT_TRUE(expert.OpenPreset("toy-navigation").ok());
-    ASSERT_TRUE(expert.AddExpertDemo().ok());
-    fake.doc = expert.doc();
+    ASSERT_TRUE(Grid(expert).AddExpertDemo().ok());
+    fake.doc = Grid(expert).doc();
   }
   ws.SetTask(std::move(owned));
   Learning& L = ws.learning();
@@ -163,8 +165,8 @@ TEST(Task, WithoutAnMdpTheMetricsAreTheLearnersOwnDistanceToMuE) {
   {
     Workspace expert;
     ASSERT_TRUE(expert.OpenPreset("toy-navigation").ok());
-    ASSERT_TRUE(expert.AddExpertDemo().ok());
-    fake.doc = expert.doc();
+    ASSERT_TRUE(Grid(expert).AddExpertDemo().ok());
+    fake.doc = Grid(expert).doc();
   }
   fake.without_mdp = true;
   ws.SetTask(std::move(owned));
@@ -184,9 +186,7 @@ TEST(Task, WithoutAnMdpTheMetricsAreTheLearnersOwnDistanceToMuE) {
 }
 
 TEST(Task, TheRegistryListsEveryTask) {
-  ASSERT_NE(tasks::FindTask("gridworld"), nullptr);
-  EXPECT_EQ(tasks::FindTask("gridworld")->make, nullptr);
-  for (const char* id : {"parking-lot", "terrain"}) {
+  for (const char* id : {"gridworld", "parking-lot", "terrain"}) {
     const tasks::TaskInfo* info = tasks::FindTask(id);
     ASSERT_NE(info, nullptr) << id;
     std::unique_ptr<Task> session = info->make();
