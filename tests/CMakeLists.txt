@@ -91,4 +91,5 @@ add_executable(conformance_tests tasks/conformance_test.cpp tasks/conformance_ch
 target_link_libraries(conformance_tests PRIVATE apprentice_tasks GTest::gtest_main)
 target_include_directories(conformance_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(conformance_tests PRIVATE APPRENTICE_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
-gtest_discover_tests(conformance_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
+# hybrid A* under AddressSanitizer plans ~20× slower: the parking learners take minutes there
+gtest_discover_tests(conformance_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)

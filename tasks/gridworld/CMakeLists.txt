@@ -13,6 +13,7 @@ add_library(apprentice_gridworld STATIC
   session_weights.cpp
   session_draw.cpp
   session_commands.cpp
+  session_imitation.cpp
 )
 target_link_libraries(apprentice_gridworld PUBLIC apprentice_task_api apprentice_engine)
 

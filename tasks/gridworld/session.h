@@ -110,6 +110,11 @@ class GridworldTask final : public Task {
   Status OpenRecovered(const std::string& world_path, const std::string& demos_path,
                        const std::string& original_path) override;
   std::string Summary() const override;
+  std::vector<std::string> EditKinds() const override;
+  Status ApplyEdit(const std::string& kind, uint64_t seed) override;
+  std::unique_ptr<imitation::Environment> MakeEnvironment() const override;
+  std::unique_ptr<imitation::Expert> MakeExpert() const override;
+  const imitation::HumanControl* Human() const override;
   std::vector<learners::LearnerInfo> Learners() const override;
   Result<learners::BuiltRun> BuildRun(const learners::LearnerInfo& info, const learners::ParamValues& params) override;
   std::optional<Status> Command(const std::vector<std::string>& words, const CommandPaths& paths) override;

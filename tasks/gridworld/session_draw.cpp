@@ -41,6 +41,7 @@ std::array<engine::Vec2, 2> GridworldTask::Bounds() const {
 }
 
 void GridworldTask::Draw(engine::DrawList* out) {
+  Update();  // the cached layers, for a host that did not tick this frame (the conformance suite)
   Append(fill_layer_, out);
   if (overlays_.arrows) Append(arrows_layer(ArrowStride(pixels_per_unit_)), out);
   Append(DynamicLayer(), out);

@@ -286,15 +286,15 @@ AssertionResult CheckLearners(const TaskInfo& info) {
     ln::LearnerRun& run = *built->run;
     if (run.document_version != t->DocumentVersion()) return AssertionFailure() << where << ": run of another document version";
     ln::StartRun(run, std::move(built->learner), /*paused=*/false);
-    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(300);  // minutes under AddressSanitizer
     std::shared_ptr<const ln::LearnerSnapshot> snap = run.runner->Latest();
     while (!Terminal(snap->state) && snap->history.size() < 2 && std::chrono::steady_clock::now() < deadline)
       snap = run.runner->WaitForNewer(snap->version, std::chrono::milliseconds(500));
     run.runner->Stop();
     if (snap->state == ln::RunnerState::kFailed) return AssertionFailure() << where << ": failed: " << snap->status;
-    if (snap->history.empty()) return AssertionFailure() << where << ": no record within 60 s (" << snap->status << ")";
+    if (snap->history.empty()) return AssertionFailure() << where << ": no record within 300 s (" << snap->status << ")";
     if (snap->history.size() < 2 && !(snap->state == ln::RunnerState::kFinished || snap->history.back()->converged))
-      return AssertionFailure() << where << ": 1 record within 60 s and not finished (" << snap->status << ")";
+      return AssertionFailure() << where << ": 1 record within 300 s and not finished (" << snap->status << ")";
     for (const ln::RecordPtr& r : snap->history) {
       if (!r->weights.allFinite() || !r->mu.allFinite() || !std::isfinite(r->objective))
         return AssertionFailure() << where << ": iteration " << r->iteration << " has a non-finite w, μ or objective";
