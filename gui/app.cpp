@@ -1,3 +1,8 @@
+// The workbench's App (app.h): the frame, the menu bar, popups, the status bar and the global
+// shortcuts. About 600 lines, kept in one file because the menus, popups and shortcuts all act on
+// the same App state (pending popups, deferred actions); the next split is the menu bar into its
+// own file.
+
 #include "gui/app.h"
 
 #include <imgui.h>

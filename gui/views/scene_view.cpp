@@ -219,4 +219,10 @@ void Tooltip(const char* text) {
   if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", text);
 }
 
+void Heading(const char* text) {
+  ImGui::Spacing();
+  ImGui::TextColored(ImGui::GetStyleColorVec4(ImGuiCol_ButtonActive), "%s", text);
+  ImGui::Separator();
+}
+
 }  // namespace apprentice::gui

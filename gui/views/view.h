@@ -66,5 +66,7 @@ class SceneView {
 
 /// Shows a tooltip with `text` when the last item is hovered.
 void Tooltip(const char* text);
+/// A section heading in a side-panel tab: the text in the accent colour over a separator.
+void Heading(const char* text);
 
 }  // namespace apprentice::gui

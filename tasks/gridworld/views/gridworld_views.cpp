@@ -27,12 +27,6 @@ namespace {
 
 GridworldTask* Grid(ViewContext& ctx) { return dynamic_cast<GridworldTask*>(ctx.ws.task()); }
 
-void Heading(const char* text) {
-  ImGui::Spacing();
-  ImGui::TextColored(ImGui::GetStyleColorVec4(ImGuiCol_ButtonActive), "%s", text);
-  ImGui::Separator();
-}
-
 ImVec4 ToVec4(uint32_t c) { return ImGui::ColorConvertU32ToFloat4(c); }
 
 struct ToolEntry {
@@ -134,7 +128,6 @@ class DemosPanel final : public View {
   const char* Title() const override { return "Demos"; }
   PanelTab Tab() const override { return PanelTab::kDemos; }
   void Show(ViewContext& ctx) override {
-    Workspace& ws = ctx.ws;
     GridworldTask* grid = Grid(ctx);
     if (!grid) return;
     Heading("Lay a demonstration");

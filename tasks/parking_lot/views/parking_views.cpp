@@ -24,12 +24,6 @@ namespace {
 
 using Tool = ParkingTask::Tool;
 
-void Heading(const char* text) {
-  ImGui::Spacing();
-  ImGui::TextColored(ImGui::GetStyleColorVec4(ImGuiCol_ButtonActive), "%s", text);
-  ImGui::Separator();
-}
-
 ParkingTask* Session(ViewContext& ctx) { return dynamic_cast<ParkingTask*>(ctx.ws.task()); }
 
 void Report(ViewContext& ctx, const Status& s) {

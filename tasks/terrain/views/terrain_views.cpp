@@ -27,12 +27,6 @@ using tr::TerrainTool;
 
 namespace {
 
-void Heading(const char* text) {
-  ImGui::Spacing();
-  ImGui::TextColored(ImGui::GetStyleColorVec4(ImGuiCol_ButtonActive), "%s", text);
-  ImGui::Separator();
-}
-
 void PumpMessages(ViewContext& ctx, TerrainTask& s) {
   for (const TerrainTask::Message& m : s.TakeMessages()) ctx.ws.Say(m.text, m.error);
 }
