@@ -1,8 +1,7 @@
 #pragma once
 // Every task the workbench, the CLI and the conformance suite offer, one line each in
 // tasks/registry.cpp (the way the Box2D testbed registers its samples): id, label and a factory
-// of a Task on its default preset. The gridworld is built into the workbench for now (its entry
-// has no factory), until it is a Task like the others.
+// of a Task on its default preset, and the task's own batch commands. The gridworld is one of them.
 
 #include <memory>
 #include <string>
@@ -17,7 +16,7 @@ namespace apprentice::tasks {
 struct TaskInfo {
   std::string id;     ///< "gridworld", "parking-lot", "terrain" (scripts: `task ID`)
   std::string label;  ///< the Task menu's entry
-  /// A new task on its default preset; null for the gridworld (built into the workbench).
+  /// A new task on its default preset (every registered task has one; the conformance suite checks).
   std::unique_ptr<Task> (*make)() = nullptr;
   /// The task's own batch subcommands (`apprentice parking-learn ...`; tasks/NAME/commands.h),
   /// listed under the task by `apprentice --help`; null: none.

@@ -1,7 +1,7 @@
 // STYLE.md §6.4: every view runs for 30 frames on ImGui's null backend (no GL, no window), over
 // every preset and overlay, with the pointer sweeping the scene and the tools in use; and every
 // registered task's tabs (tasks/registry.h, gui/task_views.h) over each of its presets, with no
-// line per task (an entry without a factory is the workspace's built-in gridworld).
+// line per task.
 
 #include <gtest/gtest.h>
 #include <imgui.h>

@@ -1,7 +1,6 @@
-// The conformance suite (issue 11): every task of the registry (tasks/registry.h) that has a
-// factory passes the same checks (conformance_checks.h), with no line per task, so a task
-// registered tomorrow is checked by this file unchanged. Entries without a factory (the gridworld,
-// built into the workbench for now) are listed as skipped by Conformance.SkippedTasksAreReported.
+// The conformance suite (issue 11): every task of the registry (tasks/registry.h) passes the same
+// checks (conformance_checks.h), with no line per task, so a task registered tomorrow is checked by
+// this file unchanged; ConformanceRegistry.EveryTaskHasAFactory makes sure none is left out.
 // A deliberately broken test-only task, registered here as a TaskInfo of its own, fails every
 // check: the suite can fail.
 
@@ -72,13 +71,12 @@ TEST_P(Conformance, CorruptFilesFailNamingTheFileAndKeepTheDocument) {
 
 INSTANTIATE_TEST_SUITE_P(Registry, Conformance, ::testing::ValuesIn(TasksWithFactory()), TestName);
 
-TEST(ConformanceRegistry, SkippedTasksAreReported) {
+TEST(ConformanceRegistry, EveryTaskHasAFactory) {
   std::string skipped;
   for (const TaskInfo& t : Tasks())
     if (!t.make) skipped += (skipped.empty() ? "" : ", ") + t.id;
-  RecordProperty("skipped", skipped.empty() ? "none" : skipped);
-  if (!skipped.empty()) std::cout << "not checked (no factory in tasks/registry.cpp): " << skipped << "\n";
-  EXPECT_FALSE(TasksWithFactory().empty());
+  EXPECT_EQ(skipped, "") << "registered without a factory, so not checked by this suite";
+  EXPECT_EQ(TasksWithFactory().size(), Tasks().size());
 }
 
 // ---- a deliberately broken task: every check must fail on it ----
