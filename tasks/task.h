@@ -1,5 +1,5 @@
 #pragma once
-// A task as every host drives it (DESIGN.md, "A task is a plug-in"): its document (world +
+// A task as every host drives it (docs/architecture.md, "The Task"): its document (world +
 // demonstrations) with undo and files, the scene it draws onto an engine::DrawList, the mouse and
 // keyboard input of its tools, the learning runs it builds, the capabilities it offers to
 // imitation learning, its script commands and its section of the report.

@@ -1,5 +1,5 @@
 #pragma once
-// What imitation learning needs from a task (DESIGN.md, "What a learner needs from a task"): an
+// What imitation learning needs from a task (docs/architecture.md, "Capabilities a task offers"): an
 // Environment to roll a policy out in, an Expert to ask state by state, and the HumanControl that
 // turns a person's keys into the environment's actions (to demonstrate, to take over as in
 // HG-DAgger, or to answer a robot's request for help as in ThriftyDAgger). Behavioural cloning,

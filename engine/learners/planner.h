@@ -1,5 +1,5 @@
 #pragma once
-// The contract between a learner and a task (DESIGN.md, "What a learner needs from a task"):
+// The contract between a learner and a task (docs/architecture.md, "Capabilities a task offers"):
 // feature names, a best response under w with its feature expectations, the loss-augmented best
 // response Maximum Margin Planning needs, and (optionally) the tabular MDP MaxEnt needs.
 

@@ -42,8 +42,8 @@ struct ParamSpec {
 /// Parameter values by name; a missing name takes its declared default.
 using ParamValues = std::map<std::string, double>;
 
-/// What a learner requires of a task beyond a Planner (DESIGN.md "What a learner needs from a
-/// task"); a task offers a learner only when its Capabilities meet every requirement.
+/// What a learner requires of a task beyond a Planner (docs/architecture.md, "Capabilities a task
+/// offers"); a task offers a learner only when its Capabilities meet every requirement.
 /// Thread contract: a value.
 struct Requirements {
   /// The task's TabularMdp and its demonstrations as state sequences (MaxEnt and MaxCausalEnt:
