@@ -243,7 +243,7 @@ ParamSpec* LearnerInfo::MutableParam(const std::string& name) {
 
 bool Capabilities::Meets(const Requirements& r) const {
   return (!r.tabular_mdp || has_mdp) && (!r.loss_augmented || loss_augmented) &&
-         (!r.features_more_is_better || features_more_is_better);
+         (!r.features_more_is_better || features_more_is_better) && (!r.environment || has_environment);
 }
 
 void LearnerRegistry::Register(LearnerInfo info) {
@@ -412,7 +412,9 @@ engine::Json ParamsJson(const LearnerInfo& info, const ParamValues& values) {
 Result<std::unique_ptr<Learner>> MakeLearner(const LearnerInfo& info, const ParamValues& values,
                                              const LearningProblem& problem) {
   if (Status s = CheckParams(info, values); !s) return s.error();
-  if (!problem.planner) return Error{info.label + ": no planner for this task"};
+  if (!problem.planner && !info.requirements.no_planner) return Error{info.label + ": no planner for this task"};
+  if (info.requirements.environment && !problem.imitation)
+    return Error{info.label + " needs an environment and its expert; this task has none"};
   if (info.requirements.tabular_mdp && (!problem.mdp || !problem.demonstrations))
     return Error{info.label + " needs a tabular MDP and its demonstrations; this task has none"};
   if (!info.make) return Error{info.label + ": the task builds this learner itself (it has no factory)"};

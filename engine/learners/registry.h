@@ -21,6 +21,10 @@
 #include "engine/result.h"
 #include "engine/trajectory.h"
 
+namespace apprentice::imitation {
+struct ImitationProblem;
+}
+
 namespace apprentice::learners {
 
 enum class ParamKind { kInt, kDouble, kBool, kChoice };
@@ -56,6 +60,11 @@ struct Requirements {
   /// over the simplex of non-negative weights, Syed & Schapire 2007 §2); a task whose features
   /// are all costs (the parking lot) would plan every MWAL w as the shortest path.
   bool features_more_is_better = false;
+  /// An imitation::Environment with its Expert (and a person's keys) instead of a Planner: the
+  /// imitation learners (engine/imitation/learner.h; LearningProblem::imitation).
+  bool environment = false;
+  /// Only the imitation learners set it: a task without a Planner offers just them.
+  bool no_planner = false;
 };
 
 /// What a task offers its learners, filled by the task. Thread contract: a value.
@@ -63,6 +72,7 @@ struct Capabilities {
   bool has_mdp = false;                  ///< a TabularMdp and state-sequence demonstrations
   bool loss_augmented = false;           ///< its planner implements MmpLoss and SolveLossAugmented
   bool features_more_is_better = false;  ///< w ≥ 0 is a meaningful reward over its features
+  bool has_environment = false;  ///< Task::MakeEnvironment and MakeExpert give one
   /// True when every requirement is met.
   bool Meets(const Requirements& r) const;
 };
@@ -116,10 +126,13 @@ struct LearnerInfo {
 
 /// What every learner is built from; pointers must outlive the learner. Thread contract: a value.
 struct LearningProblem {
-  Planner* planner = nullptr;       ///< the task's best response (required)
+  Planner* planner = nullptr;       ///< the task's best response (required unless no_planner)
   Eigen::VectorXd mu_expert;        ///< μ̂_E in the planner's scaling
   const std::vector<engine::Trajectory>* demonstrations = nullptr;  ///< tabular tasks' demos
   const engine::TabularMdp* mdp = nullptr;  ///< nullptr when the task has none
+  /// The imitation learners' problem (environment, expert, person, demonstrations); nullptr for
+  /// the inverse-RL learners. Moved from by the factory.
+  imitation::ImitationProblem* imitation = nullptr;
 };
 
 /// A set of learners, in menu order: a value that a task copies, filters and adjusts (STYLE.md §2:
