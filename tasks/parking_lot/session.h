@@ -189,6 +189,8 @@ class ParkingTask final : public Task {
   std::unique_ptr<imitation::Expert> MakeExpert() const override;
   const imitation::HumanControl* Human() const override;
   std::optional<Status> Command(const std::vector<std::string>& words, const CommandPaths& paths) override;
+  /// `parking …` (session_commands.cpp; docs/workbench-parking.md lists them).
+  const CommandTable* Commands() const override;
   engine::Json Report() const override;
 
   // ---- what the tabs read and do ----
@@ -274,6 +276,9 @@ class ParkingTask final : public Task {
   bool message_is_error() const { return message_error_; }
 
  private:
+  CommandTable BuildCommandTable();
+  Status Expect(const CommandArgs& args) const;
+  mutable std::unique_ptr<CommandTable> commands_;  // built on first use (its handlers capture this)
   void Say(std::string text, bool error = false) { message_ = std::move(text), message_error_ = error; }
   /// Records `before` as an undo step and marks the document changed.
   void Commit(Doc before, std::string label, bool lot_changed, bool demos_changed);

@@ -11,128 +11,145 @@ using namespace detail;
 
 // ---- scripts and the report ----
 
-std::optional<Status> ParkingTask::Command(const std::vector<std::string>& w, const CommandPaths& paths) {
-  if (w.empty() || w[0] != "parking") return std::nullopt;
-  auto usage = [](const std::string& u) { return Status(Error{"usage: parking " + u}); };
-  if (w.size() < 2)
-    return usage("tool|style|preset|open|save|drive|gear|replay|select|demo|rotate|heading|duplicate|delete|two-way|close|plan-learned|wait-plan|expect …");
-  const std::string& c = w[1];
-  auto arg = [&](size_t i) -> std::string { return i < w.size() ? w[i] : ""; };
-  if (c == "tool") {
-    auto t = ParseTool(arg(2));
-    if (!t) return usage("tool select|car|island|lane|start|goal");
-    SetTool(*t);
-    return Status::Ok();
-  }
-  if (c == "style") return ChooseStyle(arg(2));
-  if (c == "preset") return OpenPreset(arg(2));
-  if (c == "open" || c == "save") {
-    if (w.size() < 4 || (w[2] != "lot" && w[2] != "demos")) return usage(c + " lot|demos FILE");
-    if (c == "open") return w[2] == "lot" ? Open(paths.input(w[3])) : OpenDemonstrations(paths.input(w[3]));
-    return w[2] == "lot" ? Save(paths.output(w[3])) : SaveDemonstrations(paths.output(w[3]));
-  }
-  if (c == "drive") {
-    const std::string a = arg(2);
-    if (a == "begin") return BeginDrive();
-    if (a == "end") return EndDrive();
-    if (a == "keep") return KeepDrive();
-    if (a == "discard") return DiscardDrive(), Status::Ok();
-    if (a == "cancel") return CancelDrive(), Status::Ok();
-    return usage("drive begin|end|keep|discard|cancel");
-  }
-  if (c == "gear") {
-    if (!drive_) return Status(Error{"not driving (parking drive begin)"});
-    if (arg(2) != "reverse" && arg(2) != "forward") return usage("gear reverse|forward");
-    drive_->controls.reverse = arg(2) == "reverse";
-    return Status::Ok();
-  }
-  if (c == "replay") {
-    if (selected_demo_ < 0) return Status(Error{"no demonstration is selected"});
-    if (arg(2) == "play" || arg(2) == "pause") return SetPlaying(arg(2) == "play"), Status::Ok();
-    Result<double> t = ParseNumber(arg(2));
-    if (!t) return usage("replay SECONDS|play|pause");
-    playing_ = false;
-    SetReplayTime(*t);
-    return Status::Ok();
-  }
-  if (c == "demo") {
-    if ((arg(2) != "select" && arg(2) != "delete") || !ParseNumber(arg(3))) return usage("demo select|delete N (from 1)");
-    // range-checked before the cast (1e300 is an error, not undefined behaviour)
-    Result<ArgValue> i = ParseArg(ArgSpec::Int("N", 1, std::max(1, static_cast<int>(doc_.demos.size()))), arg(3));
-    if (!i || doc_.demos.empty())
-      return Status(Error{"no demonstration " + arg(3) + " (1.." + std::to_string(doc_.demos.size()) + ")"});
-    const int k = i->integer - 1;
-    if (arg(2) == "select") return SelectDemo(k), Status::Ok();
-    return DeleteDemo(k);
-  }
-  if (c == "select") {
-    static const std::pair<const char*, Selection::Kind> kKinds[] = {
-        {"obstacle", Selection::Kind::kObstacle}, {"goal", Selection::Kind::kGoal},
-        {"lane", Selection::Kind::kLane},         {"start", Selection::Kind::kStart},
-        {"none", Selection::Kind::kNone}};
-    for (const auto& [name, kind] : kKinds) {
-      if (arg(2) != name) continue;
-      int idx = 0;
-      if (kind != Selection::Kind::kStart && kind != Selection::Kind::kNone) {
-        if (!ParseNumber(arg(3))) return usage("select obstacle|goal|lane N (from 1) | select start|none");
+// One table (tasks/command_table.h): every command's arguments are checked before its handler runs,
+// `commands` lists them and tests/tasks/parking_lot_commands_test.cpp checks them against
+// docs/workbench-parking.md. A member function, so the handlers reach the session's state.
+CommandTable ParkingTask::BuildCommandTable() {
+  CommandTable t;
+  t.set_unknown_hint(" (docs/workbench-parking.md)");
+  auto add = [&t](std::string name, std::vector<ArgSpec> args, std::string help, std::function<Status(const CommandArgs&)> handler) {
+    t.Add(CommandSpec{"parking " + std::move(name), std::move(args), std::move(help), std::move(handler)});
+  };
+  add("tool", {ArgSpec::Choice("NAME", {"select", "car", "island", "lane", "start", "goal"})}, "pick a tool",
+      [this](const CommandArgs& a) { return SetTool(*ParseTool(a.Word("NAME"))), Status::Ok(); });
+  add("style", {ArgSpec::Word("STYLE")}, "load the style's shipped demonstrations (nice, sloppy, reverse)",
+      [this](const CommandArgs& a) { return ChooseStyle(a.Word("STYLE")); });
+  add("preset", {ArgSpec::Word("ID")}, "open a preset (as `open preset ID`)",
+      [this](const CommandArgs& a) { return OpenPreset(a.Word("ID")); });
+  add("open", {ArgSpec::Choice("WHAT", {"lot", "demos"}), ArgSpec::PathIn()}, "open a lot or demonstrations file",
+      [this](const CommandArgs& a) {
+        return a.Word("WHAT") == "lot" ? Open(a.Path("FILE")) : OpenDemonstrations(a.Path("FILE"));
+      });
+  add("save", {ArgSpec::Choice("WHAT", {"lot", "demos"}), ArgSpec::PathOut()}, "save the lot or the demonstrations",
+      [this](const CommandArgs& a) {
+        return a.Word("WHAT") == "lot" ? Save(a.Path("FILE")) : SaveDemonstrations(a.Path("FILE"));
+      });
+  add("drive", {ArgSpec::Choice("STEP", {"begin", "end", "keep", "discard", "cancel"})},
+      "drive (end = Enter; keep / discard answer a collision)", [this](const CommandArgs& a) -> Status {
+        const std::string& step = a.Word("STEP");
+        if (step == "begin") return BeginDrive();
+        if (step == "end") return EndDrive();
+        if (step == "keep") return KeepDrive();
+        if (step == "discard") return DiscardDrive(), Status::Ok();
+        return CancelDrive(), Status::Ok();
+      });
+  add("gear", {ArgSpec::Choice("GEAR", {"reverse", "forward"})}, "the gear while driving (R toggles it)",
+      [this](const CommandArgs& a) -> Status {
+        if (!drive_) return a.Fail("not driving (parking drive begin)");
+        drive_->controls.reverse = a.Word("GEAR") == "reverse";
+        return Status::Ok();
+      });
+  add("replay", {ArgSpec::Word("SECONDS|play|pause")}, "the selected demonstration's replay",
+      [this](const CommandArgs& a) -> Status {
+        if (selected_demo_ < 0) return a.Fail("no demonstration is selected");
+        const std::string& w = a.Word("SECONDS|play|pause");
+        if (w == "play" || w == "pause") return SetPlaying(w == "play"), Status::Ok();
+        Result<ArgValue> seconds = a.Parse(ArgSpec::Number("SECONDS", 0), w);
+        if (!seconds) return seconds.error();
+        playing_ = false;
+        SetReplayTime(seconds->number);
+        return Status::Ok();
+      });
+  add("demo", {ArgSpec::Choice("ACTION", {"select", "delete"}), ArgSpec::Word("N")}, "a demonstration (N from 1)",
+      [this](const CommandArgs& a) -> Status {
+        const int n = static_cast<int>(doc_.demos.size());
+        // range-checked before the cast (1e300 is an error, not undefined behaviour)
+        Result<ArgValue> i = ParseArg(ArgSpec::Int("N", 1, std::max(1, n)), a.Word("N"));
+        if (!i || n == 0) return a.Fail("no demonstration " + a.Word("N") + " (1.." + std::to_string(n) + ")");
+        if (a.Word("ACTION") == "select") return SelectDemo(i->integer - 1), Status::Ok();
+        return DeleteDemo(i->integer - 1);
+      });
+  add("select", {ArgSpec::Choice("KIND", {"obstacle", "goal", "lane", "start", "none"}), ArgSpec::Word("N").Optional()},
+      "select an obstacle, goal or lane (N from 1), the start, or nothing", [this](const CommandArgs& a) -> Status {
+        static const std::pair<const char*, Selection::Kind> kKinds[] = {
+            {"obstacle", Selection::Kind::kObstacle}, {"goal", Selection::Kind::kGoal},
+            {"lane", Selection::Kind::kLane},         {"start", Selection::Kind::kStart},
+            {"none", Selection::Kind::kNone}};
+        Selection::Kind kind = Selection::Kind::kNone;
+        for (const auto& [name, k] : kKinds)
+          if (a.Word("KIND") == name) kind = k;
+        if (kind == Selection::Kind::kStart || kind == Selection::Kind::kNone) {
+          if (a.Has("N")) return a.Fail("select start|none takes no number");
+          selection_ = {kind, kind == Selection::Kind::kNone ? -1 : 0};
+          return Status::Ok();
+        }
+        if (!a.Has("N")) return a.Fail("usage: parking select " + a.Word("KIND") + " N (from 1)");
         const int n = static_cast<int>(kind == Selection::Kind::kObstacle ? doc_.lot.obstacles.size()
                                        : kind == Selection::Kind::kGoal   ? doc_.lot.goals.size()
                                                                           : doc_.lot.lanes.size());
-        Result<ArgValue> i = ParseArg(ArgSpec::Int("N", 1, std::max(1, n)), arg(3));
-        if (!i || n == 0) return Status(Error{"no " + arg(2) + " " + arg(3) + " (1.." + std::to_string(n) + ")"});
-        idx = i->integer - 1;
-      }
-      selection_ = {kind, kind == Selection::Kind::kNone ? -1 : idx};
-      return Status::Ok();
-    }
-    return usage("select obstacle|goal|lane N | select start|none");
+        Result<ArgValue> i = ParseArg(ArgSpec::Int("N", 1, std::max(1, n)), a.Word("N"));
+        if (!i || n == 0) return a.Fail("no " + a.Word("KIND") + " " + a.Word("N") + " (1.." + std::to_string(n) + ")");
+        selection_ = {kind, i->integer - 1};
+        return Status::Ok();
+      });
+  add("rotate", {ArgSpec::Number("DEG")}, "rotate the selection by DEG",
+      [this](const CommandArgs& a) { return RotateSelection(a.Number("DEG")); });
+  add("heading", {ArgSpec::Number("DEG")}, "set the selection's heading to DEG",
+      [this](const CommandArgs& a) { return SetSelectionHeading(a.Number("DEG")); });
+  add("duplicate", {}, "duplicate the selection", [this](const CommandArgs&) { return DuplicateSelection(); });
+  add("delete", {}, "delete the selection", [this](const CommandArgs&) { return DeleteSelection(); });
+  add("two-way", {ArgSpec::OnOff()}, "the lane tool's (and the selected lane's) direction",
+      [this](const CommandArgs& a) { return SetLaneTwoWay(a.On("on|off")), Status::Ok(); });
+  add("close", {}, "close the island being drawn", [this](const CommandArgs&) { return CloseIsland(); });
+  add("plan-learned", {}, "plan the current lot with the last learned cost (background)",
+      [this](const CommandArgs&) { return PlanLearned(); });
+  add("wait-plan", {ArgSpec::Positive("SECONDS").Optional("60")}, "wait for that plan (fails when it failed)",
+      [this](const CommandArgs& a) { return WaitPlan(a.Number("SECONDS")); });
+  add("expect",
+      {ArgSpec::Choice("WHAT", {"demos", "obstacles", "goals", "lanes", "valid", "driving", "dirty", "tool", "collided",
+                                "learned-reverse"}),
+       ArgSpec::Word("VALUE"), ArgSpec::Number("SHARE").Optional()},
+      "check a count, a state, the last demonstration's collision or the learned plan's reverse share",
+      [this](const CommandArgs& a) { return Expect(a); });
+  return t;
+}
+
+Status ParkingTask::Expect(const CommandArgs& a) const {
+  const std::string& what = a.Word("WHAT");
+  const std::string& want = a.Word("VALUE");
+  if (what == "learned-reverse") {
+    // "above X" / "below X": the learned plan's reverse share in this lot
+    if (!learned_plan_ || !learned_plan_->result) return a.Fail("no learned plan in this lot (parking plan-learned)");
+    if ((want != "above" && want != "below") || !a.Has("SHARE"))
+      return a.Fail("usage: parking expect learned-reverse above|below SHARE");
+    const double share = ReverseShare(learned_plan_->result->mu);
+    if (want == "above" ? share > a.Number("SHARE") : share < a.Number("SHARE")) return Status::Ok();
+    return a.Fail("expected the learned plan's reverse share " + want + " " + a.Get("SHARE").word + ", found " + Fixed(share, 3));
   }
-  if (c == "rotate" || c == "heading") {
-    Result<double> d = ParseNumber(arg(2));
-    if (!d) return usage(c + " DEGREES");
-    return c == "rotate" ? RotateSelection(*d) : SetSelectionHeading(*d);
-  }
-  if (c == "duplicate") return DuplicateSelection();
-  if (c == "delete") return DeleteSelection();
-  if (c == "two-way") {
-    if (arg(2) != "on" && arg(2) != "off") return usage("two-way on|off");
-    SetLaneTwoWay(arg(2) == "on");
-    return Status::Ok();
-  }
-  if (c == "close") return CloseIsland();
-  if (c == "plan-learned") return PlanLearned();
-  if (c == "wait-plan") {
-    Result<double> t = w.size() > 2 ? ParseNumber(arg(2)) : Result<double>(60.0);
-    if (!t || *t <= 0) return usage("wait-plan SECONDS");
-    return WaitPlan(*t);
-  }
-  if (c == "expect") {
-    const std::string what = arg(2), want = arg(3);
-    if (what.empty() || want.empty())
-      return usage("expect demos|obstacles|goals|lanes|valid|driving|dirty|tool|collided|learned-reverse VALUE");
-    std::string actual;
-    if (what == "demos") actual = std::to_string(doc_.demos.size());
-    else if (what == "obstacles") actual = std::to_string(doc_.lot.obstacles.size());
-    else if (what == "goals") actual = std::to_string(doc_.lot.goals.size());
-    else if (what == "lanes") actual = std::to_string(doc_.lot.lanes.size());
-    else if (what == "valid") actual = Validity() ? "true" : "false";
-    else if (what == "driving") actual = driving() ? "true" : "false";
-    else if (what == "dirty") actual = Dirty() ? "true" : "false";
-    else if (what == "tool") actual = ToolName(tool_);
-    else if (what == "collided") actual = doc_.demos.empty() ? "none" : doc_.demos.back().Collided() ? "true" : "false";
-    else if (what == "learned-reverse") {
-      // "above X" / "below X": the learned plan's reverse share in this lot
-      if (!learned_plan_ || !learned_plan_->result) return Status(Error{"no learned plan in this lot (parking plan-learned)"});
-      Result<double> x = ParseNumber(arg(4));
-      if ((want != "above" && want != "below") || !x) return usage("expect learned-reverse above|below SHARE");
-      const double share = ReverseShare(learned_plan_->result->mu);
-      if (want == "above" ? share > *x : share < *x) return Status::Ok();
-      return Status(Error{"expected the learned plan's reverse share " + want + " " + arg(4) + ", found " + Fixed(share, 3)});
-    } else return Status(Error{"unknown parking expectation \"" + what + "\""});
-    if (actual != want) return Status(Error{"expected " + what + " " + want + ", found " + actual});
-    return Status::Ok();
-  }
-  return Status(Error{"unknown parking command \"" + c + "\" (docs/workbench-parking.md)"});
+  if (a.Has("SHARE")) return a.Fail("unexpected \"" + a.Get("SHARE").word + "\"");
+  auto flag = [](bool b) { return std::string(b ? "true" : "false"); };
+  std::string actual;
+  if (what == "demos") actual = std::to_string(doc_.demos.size());
+  else if (what == "obstacles") actual = std::to_string(doc_.lot.obstacles.size());
+  else if (what == "goals") actual = std::to_string(doc_.lot.goals.size());
+  else if (what == "lanes") actual = std::to_string(doc_.lot.lanes.size());
+  else if (what == "valid") actual = flag(Validity().ok());
+  else if (what == "driving") actual = flag(driving());
+  else if (what == "dirty") actual = flag(Dirty());
+  else if (what == "tool") actual = ToolName(tool_);
+  else actual = doc_.demos.empty() ? "none" : flag(doc_.demos.back().Collided());  // collided
+  if (actual != want) return Error{"expected " + what + " " + want + ", found " + actual};
+  return Status::Ok();
+}
+
+std::optional<Status> ParkingTask::Command(const std::vector<std::string>& w, const CommandPaths& paths) {
+  if (w.empty() || w[0] != "parking") return std::nullopt;
+  return Commands()->Dispatch(w, paths);
+}
+
+const CommandTable* ParkingTask::Commands() const {
+  if (!commands_) commands_ = std::make_unique<CommandTable>(const_cast<ParkingTask*>(this)->BuildCommandTable());
+  return commands_.get();
 }
 
 engine::Json ParkingTask::Report() const {

@@ -13,6 +13,7 @@
 
 #include "gui/script.h"
 #include "tasks/gridworld/session.h"
+#include "tasks/parking_lot/session.h"
 
 namespace apprentice::gui {
 namespace {
@@ -26,15 +27,17 @@ std::string ReadFile(const std::string& path) {
   return s.str();
 }
 
-// The first cells of the table under "## Script format" in docs/workbench.md.
-std::vector<std::string> DocumentedRows() {
-  const std::string doc = ReadFile(std::string(APPRENTICE_SOURCE_DIR) + "/docs/workbench.md");
+// The first cells of the command table under `heading` in `doc_file` (docs/workbench.md's
+// "## Script format" unless told).
+std::vector<std::string> DocumentedRows(const std::string& doc_file = "docs/workbench.md",
+                                        const std::string& heading = "## Script format") {
+  const std::string doc = ReadFile(std::string(APPRENTICE_SOURCE_DIR) + "/" + doc_file);
   std::istringstream in(doc);
   std::string line;
   bool section = false, table = false;
   std::vector<std::string> cells;
   while (std::getline(in, line)) {
-    if (line.rfind("## ", 0) == 0) section = line == "## Script format";
+    if (line.rfind("## ", 0) == 0) section = line == heading;
     if (!section) continue;
     if (line.rfind("| command |", 0) == 0) {
       table = true;
@@ -59,11 +62,11 @@ std::vector<std::string> DocumentedRows() {
 // "`overlay arrows|demos on|off`" gives {overlay arrows on}, {overlay demos on}, …, and
 // "`drag POS0 [SPACE] …`" gives {drag}. Literals are lower-case words; the first placeholder
 // (upper case), bracket or quote ends them.
-std::vector<Words> DocumentedCommands() {
+std::vector<Words> DocumentedCommands(const std::vector<std::string>& rows = DocumentedRows()) {
   std::vector<Words> out;
   const std::regex span("`([^`]*)`");
   const std::regex literal("[a-z][a-z0-9-]*");
-  for (const std::string& cell : DocumentedRows()) {
+  for (const std::string& cell : rows) {
     for (auto it = std::sregex_iterator(cell.begin(), cell.end(), span); it != std::sregex_iterator(); ++it) {
       std::istringstream words((*it)[1].str());
       std::vector<Words> prefixes{{}};
@@ -134,6 +137,43 @@ TEST(ScriptCommands, EveryTableCommandIsDocumentedAndEveryDocumentedOneExists) {
       if (!covered.count(&spec)) not_documented += "\n  " + spec.Usage();
   EXPECT_TRUE(not_in_table.empty()) << "documented in docs/workbench.md but not a script command:" << not_in_table;
   EXPECT_TRUE(not_documented.empty()) << "script commands missing from docs/workbench.md's command list:" << not_documented;
+}
+
+// the parking lot's `parking …` commands against docs/workbench-parking.md's table
+TEST(ScriptCommands, EveryParkingCommandIsDocumentedAndEveryDocumentedOneExists) {
+  tasks::parking::ParkingTask parking;
+  const tasks::CommandTable& table = *parking.Commands();
+  const std::vector<Words> documented =
+      DocumentedCommands(DocumentedRows("docs/workbench-parking.md", "## Script commands"));
+  ASSERT_GT(documented.size(), 20u) << "docs/workbench-parking.md's \"Script commands\" table was not found";
+  std::set<const tasks::CommandSpec*> covered;
+  std::string not_in_table, not_documented;
+  for (const Words& d : documented) {
+    if (const tasks::CommandSpec* spec = Resolve(table, d)) covered.insert(spec);
+    else not_in_table += "\n  " + Join(d);
+  }
+  for (const tasks::CommandSpec& spec : table.Specs())
+    if (!covered.count(&spec)) not_documented += "\n  " + spec.Usage();
+  EXPECT_TRUE(not_in_table.empty()) << "documented but not a parking command:" << not_in_table;
+  EXPECT_TRUE(not_documented.empty()) << "parking commands missing from docs/workbench-parking.md:" << not_documented;
+}
+
+TEST(ScriptCommands, ParkingArgumentsAreCheckedBeforeAnyHandlerRuns) {
+  tasks::parking::ParkingTask parking;
+  const tasks::CommandTable& table = *parking.Commands();
+  auto error = [&](const Words& w) {
+    Result<tasks::CommandArgs> args = table.Parse(w);
+    return args ? std::string("(ok)") : args.error().message;
+  };
+  EXPECT_EQ(error({"parking", "tool", "x"}), "parking tool: expected one of select, car, island, lane, start, goal, got \"x\"");
+  EXPECT_EQ(error({"parking", "rotate", "1e999"}), "parking rotate: DEG must be a number, got \"1e999\"");
+  EXPECT_EQ(error({"parking", "wait-plan", "-1"}), "parking wait-plan: SECONDS must be a number > 0, got \"-1\"");
+  EXPECT_EQ(error({"parking", "tool"}).rfind("parking tool: ", 0), 0u) << error({"parking", "tool"});
+  EXPECT_EQ(error({"parking", "two-way", "on"}), "(ok)");
+  // the handler's own checks: no demonstration 1e300, not undefined behaviour
+  EXPECT_EQ(table.Dispatch({"parking", "demo", "select", "1e300"}).error().message,
+            "parking demo: no demonstration 1e300 (1..0)");
+  EXPECT_FALSE(table.Dispatch({"parking", "gear", "reverse"}));
 }
 
 std::string ParseError(const Words& w) {
