@@ -134,6 +134,8 @@ class TerrainTask final : public Task {
   std::vector<learners::LearnerInfo> Learners() const override;
   Result<learners::BuiltRun> BuildRun(const learners::LearnerInfo& info, const learners::ParamValues& params) override;
   std::optional<Status> Command(const std::vector<std::string>& words, const CommandPaths& paths) override;
+  /// `terrain …` (session_commands.cpp; docs/workbench-terrain.md lists them).
+  const CommandTable* Commands() const override;
   engine::Json Report() const override;
 
   // ---- what the views and tests use ----
@@ -250,7 +252,13 @@ class TerrainTask final : public Task {
   tasks::terrain::Brush MakeBrush(tasks::terrain::Point c);
   void Dab(tasks::terrain::Point c);
   tasks::terrain::Primitive MakePrimitive(tasks::terrain::Point a, tasks::terrain::Point b) const;
-  Status CommandImpl(const std::vector<std::string>& w, const CommandPaths& paths);
+  CommandTable BuildCommandTable();
+  /// `terrain brush|primitive NAME VALUE …`: each value checked by its spec, written to its target.
+  Status SetPairs(const CommandArgs& a, const std::vector<std::string>& words,
+                  const std::vector<std::pair<ArgSpec, double*>>& settings,
+                  const std::function<std::optional<Status>(const std::string&)>& direction);
+  Status Expect(const CommandArgs& a) const;
+  mutable std::unique_ptr<CommandTable> commands_;  // built on first use (its handlers capture this)
   Eigen::VectorXd LearnedWeights(std::string* name) const;
   const std::vector<tasks::terrain::NominalStep>& DemoSteps();
 

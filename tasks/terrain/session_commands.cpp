@@ -16,163 +16,172 @@ using namespace detail;
 
 // ---- scripts and report ----
 
-std::optional<Status> TerrainTask::Command(const std::vector<std::string>& w, const CommandPaths& paths) {
-  if (w.empty() || w[0] != "terrain") return std::nullopt;
-  return CommandImpl(w, paths);
-}
-
-Status TerrainTask::CommandImpl(const std::vector<std::string>& w, const CommandPaths& paths) {
-  auto number = [&](size_t i, double* out) -> Status {
-    if (i >= w.size()) return Error{"terrain " + w[1] + ": a number is missing"};
-    Result<double> v = ParseNumber(w[i]);
-    if (!v) return v.error();
-    *out = *v;
-    return Status::Ok();
+// One table (tasks/command_table.h): arguments are checked before a handler runs, `commands` lists
+// them, and tests/gui/script_commands_test.cpp holds them against docs/workbench-terrain.md. A
+// member function, so the handlers reach the session's state.
+CommandTable TerrainTask::BuildCommandTable() {
+  CommandTable t;
+  t.set_unknown_hint(" (docs/workbench-terrain.md)");
+  auto add = [&t](std::string name, std::vector<ArgSpec> args, std::string help, std::function<Status(const CommandArgs&)> handler) {
+    t.Add(CommandSpec{"terrain " + std::move(name), std::move(args), std::move(help), std::move(handler)});
   };
-  const std::string usage =
-      "terrain tool NAME | brush radius R strength S blend B | primitive height H count N direction x|y radius R | "
-      "contours on|off | waypoint X Y | clear-path | label-begin | label X Y | label-cell I J | skip | unlabel | "
-      "label-finish | label-cancel | replay K|off | cross learned|flat [PAIR] | cross-ends X0 Y0 X1 Y1 | "
-      "wait-cross | compare | import FILE.png | export FILE.png | expect WHAT VALUE";
-  if (w.size() < 2) return Error{"usage: " + usage};
-  const std::string& c = w[1];
-  if (c == "tool") {
-    if (w.size() < 3) return Error{"terrain tool raise|lower|flatten|smooth|noise|step|stairs|ramp|rocks|gap|path|label|cross"};
-    auto t = ParseTerrainTool(w[2]);
-    if (!t) return Error{"unknown terrain tool \"" + w[2] + "\""};
-    SetTool(*t);
-    if (*t == TerrainTool::kLabel && !labeling_) return Error{last_message_.text};
-    return Status::Ok();
-  }
-  if (c == "brush" || c == "primitive") {
-    for (size_t i = 2; i + 1 < w.size(); i += 2) {
-      double v = 0;
-      if (c == "primitive" && w[i] == "direction") {
-        if (w[i + 1] != "x" && w[i + 1] != "y") return Error{"direction x|y"};
-        primitive_.direction = w[i + 1] == "y";
-        continue;
-      }
-      if (Status s = number(i + 1, &v); !s) return s;
-      if (c == "brush" && w[i] == "radius" && v >= 0.02 && v <= 1.0) brush_.radius = v;
-      else if (c == "brush" && w[i] == "strength" && v >= 0.0005 && v <= 0.2) brush_.strength = v;
-      else if (c == "brush" && w[i] == "blend" && v > 0 && v <= 1) brush_.blend = v;
-      else if (c == "primitive" && w[i] == "height" && v > 0 && v <= 1) primitive_.height = v;
-      else if (c == "primitive" && w[i] == "count" && v >= 1 && v <= 400) primitive_.count = static_cast<int>(v);
-      else if (c == "primitive" && w[i] == "radius" && v >= 0.02 && v <= 1) primitive_.radius = v;
-      else
-        return Error{"terrain " + c + ": bad \"" + w[i] + " " + w[i + 1] +
-                     "\" (brush radius 0.02–1 m, strength 0.0005–0.2 m, blend 0–1; primitive height 0–1 m, count "
-                     "1–400, radius 0.02–1 m, direction x|y)"};
-    }
-    return Status::Ok();
-  }
-  if (c == "contours") {
-    contours_ = w.size() < 3 || w[2] == "on";
-    return Status::Ok();
-  }
-  if (c == "waypoint") {
-    double x, y;
-    if (Status s = number(2, &x); !s) return s;
-    if (Status s = number(3, &y); !s) return s;
-    return AddWaypoint({x, y});
-  }
-  if (c == "clear-path") return ClearPath(), Status::Ok();
-  if (c == "label-begin") return BeginLabelling();
-  if (c == "label" || c == "label-cell") {
-    double x, y;
-    if (Status s = number(2, &x); !s) return s;
-    if (Status s = number(3, &y); !s) return s;
-    if (c == "label") return LabelAt({x, y});
-    // cells are range-checked before the cast (1e300 is an error, not undefined behaviour)
-    if (!(std::abs(x) < 1e6 && std::abs(y) < 1e6)) return Error{"label-cell: no cell (" + w[2] + ", " + w[3] + ")"};
-    return LabelCell({static_cast<int>(x), static_cast<int>(y)});
-  }
-  if (c == "label-nominal") {  // labels the current step's nominal cell (scripts and demos)
-    if (!labeling_ || labeling_->Finished()) return Error{"not labelling, or every step is done"};
+  add("tool",
+      {ArgSpec::Choice("NAME", {"raise", "lower", "flatten", "smooth", "noise", "step", "stairs", "ramp", "rocks", "gap",
+                                "path", "label", "cross"})},
+      "pick a tool (label starts labelling)", [this](const CommandArgs& a) -> Status {
+        auto tool = ParseTerrainTool(a.Word("NAME"));
+        if (!tool) return a.Fail("unknown terrain tool \"" + a.Word("NAME") + "\"");
+        SetTool(*tool);
+        if (*tool == TerrainTool::kLabel && !labeling_) return Error{last_message_.text};
+        return Status::Ok();
+      });
+  // NAME VALUE pairs in any order, each checked against its range
+  add("brush", {ArgSpec::Rest("radius R|strength S|blend B")}, "brush settings (metres; any subset, any order)",
+      [this](const CommandArgs& a) -> Status {
+        const std::vector<std::pair<ArgSpec, double*>> settings = {
+            {ArgSpec::Number("radius", 0.02, 1.0), &brush_.radius},
+            {ArgSpec::Number("strength", 0.0005, 0.2), &brush_.strength},
+            {ArgSpec::Number("blend", 0, 1), &brush_.blend}};
+        return SetPairs(a, a.Rest("radius R|strength S|blend B"), settings, {});
+      });
+  add("primitive", {ArgSpec::Rest("height H|count N|direction x|y|radius R")}, "primitive settings (any subset)",
+      [this](const CommandArgs& a) -> Status {
+        double count = primitive_.count;
+        const std::vector<std::pair<ArgSpec, double*>> settings = {
+            {ArgSpec::Number("height", 0, 1), &primitive_.height},
+            {ArgSpec::Int("count", 1, 400), &count},
+            {ArgSpec::Number("radius", 0.02, 1), &primitive_.radius}};
+        const Status s = SetPairs(a, a.Rest("height H|count N|direction x|y|radius R"), settings,
+                                  [this](const std::string& value) -> std::optional<Status> {
+                                    if (value != "x" && value != "y") return Error{"terrain primitive: direction x|y"};
+                                    primitive_.direction = value == "y";
+                                    return Status::Ok();
+                                  });
+        primitive_.count = static_cast<int>(count);
+        return s;
+      });
+  add("contours", {ArgSpec::OnOff().Optional("on")}, "contour lines",
+      [this](const CommandArgs& a) { return contours_ = a.On("on|off"), Status::Ok(); });
+  add("waypoint", {ArgSpec::Number("X"), ArgSpec::Number("Y")}, "add a body-path waypoint (metres)",
+      [this](const CommandArgs& a) { return AddWaypoint({a.Number("X"), a.Number("Y")}); });
+  add("clear-path", {}, "clear the path and its labels", [this](const CommandArgs&) { return ClearPath(), Status::Ok(); });
+  add("label-begin", {}, "start labelling the path", [this](const CommandArgs&) { return BeginLabelling(); });
+  add("label", {ArgSpec::Number("X"), ArgSpec::Number("Y")}, "label the current step (metres)",
+      [this](const CommandArgs& a) { return LabelAt({a.Number("X"), a.Number("Y")}); });
+  add("label-cell", {ArgSpec::Int("I", -1000000, 1000000), ArgSpec::Int("J", -1000000, 1000000)},
+      "label the current step (cell)", [this](const CommandArgs& a) { return LabelCell({a.Int("I"), a.Int("J")}); });
+  add("label-nominal", {}, "label the current step with its nominal cell", [this](const CommandArgs& a) -> Status {
+    if (!labeling_ || labeling_->Finished()) return a.Fail("not labelling, or every step is done");
     return LabelCell(labeling_->Current().nominal);
-  }
-  if (c == "skip") {
-    int n = 1;
-    if (w.size() > 2) n = std::atoi(w[2].c_str());
-    for (int k = 0; k < n; ++k)
-      if (!SkipStep()) return Error{"terrain skip: not labelling, or every step is done"};
+  });
+  add("skip", {ArgSpec::Int("N", 1, 100000).Optional("1")}, "skip N steps", [this](const CommandArgs& a) -> Status {
+    for (int k = 0; k < a.Int("N"); ++k)
+      if (!SkipStep()) return a.Fail("not labelling, or every step is done");
     return Status::Ok();
-  }
-  if (c == "unlabel") return UnlabelStep() ? Status::Ok() : Status(Error{"terrain unlabel: at the first step"});
-  if (c == "label-finish") return FinishLabelling();
-  if (c == "label-cancel") return CancelLabelling(), Status::Ok();
-  if (c == "replay") {
-    if (w.size() < 3) return Error{"terrain replay K|off"};
-    if (w[2] == "off") return SetReplay(-1), Status::Ok();
-    double k;
-    if (Status s = number(2, &k); !s) return s;
-    if (k < 0 || k >= static_cast<double>(demo_.labels.size()))
-      return Error{"no label " + w[2] + " (the demonstration has " + std::to_string(demo_.labels.size()) + ")"};
-    SetReplay(static_cast<int>(k));
+  });
+  add("unlabel", {}, "undo one label",
+      [this](const CommandArgs& a) { return UnlabelStep() ? Status::Ok() : Status(a.Fail("at the first step")); });
+  add("label-finish", {}, "store the labels", [this](const CommandArgs&) { return FinishLabelling(); });
+  add("label-cancel", {}, "drop the labels", [this](const CommandArgs&) { return CancelLabelling(), Status::Ok(); });
+  add("replay", {ArgSpec::Word("K|off")}, "show stored label K", [this](const CommandArgs& a) -> Status {
+    if (a.Word("K|off") == "off") return SetReplay(-1), Status::Ok();
+    const int n = static_cast<int>(demo_.labels.size());
+    Result<ArgValue> k = ParseArg(ArgSpec::Int("K", 0, std::max(0, n - 1)), a.Word("K|off"));
+    if (!k || n == 0) return Error{"no label " + a.Word("K|off") + " (the demonstration has " + std::to_string(n) + ")"};
+    SetReplay(k->integer);
     return Status::Ok();
-  }
-  if (c == "cross") {
-    if (w.size() < 3 || (w[2] != "learned" && w[2] != "flat")) return Error{"terrain cross learned|flat [PAIR 0..4]"};
-    double pair = 2;
-    if (w.size() > 3)
-      if (Status s = number(3, &pair); !s) return s;
-    // a script's crossing is there when the command returns (docs/workbench-terrain.md)
-    if (!(pair >= 0 && pair < 1e6)) return Error{"start/goal pair " + w[3] + " does not exist"};
-    if (Status s = Cross(w[2] == "learned", static_cast<int>(pair)); !s) return s;
-    return WaitCrossings(120);
-  }
-  if (c == "cross-ends") {
-    double v[4];
-    for (int k = 0; k < 4; ++k)
-      if (Status s = number(2 + static_cast<size_t>(k), &v[k]); !s) return s;
-    if (!map_.Contains({v[0], v[1]}) || !map_.Contains({v[2], v[3]})) return Error{"the crossing's start and goal must lie on the map"};
-    cross_start_ = tr::Point{v[0], v[1]}, cross_goal_ = tr::Point{v[2], v[3]};
-    return Status::Ok();
-  }
-  if (c == "cross-ends-clear") return ClearCrossEnds(), Status::Ok();
-  if (c == "wait-cross") {
+  });
+  add("cross", {ArgSpec::Choice("WEIGHTS", {"learned", "flat"}), ArgSpec::Int("PAIR", 0, 1000000).Optional("2")},
+      "cross the open map (evaluation pair 0..4, default 2, or the clicked ends)", [this](const CommandArgs& a) -> Status {
+        // a script's crossing is there when the command returns (docs/workbench-terrain.md)
+        if (Status s = Cross(a.Word("WEIGHTS") == "learned", a.Int("PAIR")); !s) return s;
+        return WaitCrossings(120);
+      });
+  add("cross-ends", {ArgSpec::Number("X0"), ArgSpec::Number("Y0"), ArgSpec::Number("X1"), ArgSpec::Number("Y1")},
+      "set the crossing's start and goal (metres)", [this](const CommandArgs& a) -> Status {
+        const tr::Point start{a.Number("X0"), a.Number("Y0")}, goal{a.Number("X1"), a.Number("Y1")};
+        if (!map_.Contains({start.x, start.y}) || !map_.Contains({goal.x, goal.y}))
+          return Error{"the crossing's start and goal must lie on the map"};
+        cross_start_ = start, cross_goal_ = goal;
+        return Status::Ok();
+      });
+  add("cross-ends-clear", {}, "clear the crossing's start and goal",
+      [this](const CommandArgs&) { return ClearCrossEnds(), Status::Ok(); });
+  add("wait-cross", {}, "end the stepping animation (the robot at its last step)", [this](const CommandArgs&) -> Status {
     if (!crossing_) return Error{"no crossing (terrain cross learned|flat)"};
     FinishCrossingAnimation();
     return Status::Ok();
-  }
-  if (c == "compare") {
+  });
+  add("compare", {}, "every evaluation pair, learned and flat", [this](const CommandArgs&) -> Status {
     if (Status s = CompareCrossings(); !s) return s;
     return WaitCrossings(300);
+  });
+  add("import", {ArgSpec::PathIn("FILE.png")}, "import a 16-bit PNG height map",
+      [this](const CommandArgs& a) { return Open(a.Path("FILE.png")); });
+  add("export", {ArgSpec::PathOut("FILE.png")}, "export a 16-bit PNG height map", [this](const CommandArgs& a) -> Status {
+    if (!EndsWith(a.Path("FILE.png"), ".png")) return Error{"terrain export writes a .png"};
+    return Save(a.Path("FILE.png"));
+  });
+  add("expect",
+      {ArgSpec::Choice("WHAT", {"labels", "points", "tool", "undo", "dirty", "labelling", "crossed", "message"}),
+       ArgSpec::Rest("VALUE")},
+      "check a count, a state or the last message; fails the script otherwise",
+      [this](const CommandArgs& a) { return Expect(a); });
+  return t;
+}
+
+Status TerrainTask::SetPairs(const CommandArgs& a, const std::vector<std::string>& words,
+                             const std::vector<std::pair<ArgSpec, double*>>& settings,
+                             const std::function<std::optional<Status>(const std::string&)>& direction) {
+  if (words.size() % 2 != 0) return a.Fail("settings come as NAME VALUE pairs");
+  for (size_t i = 0; i + 1 < words.size(); i += 2) {
+    if (words[i] == "direction" && direction) {
+      if (Status s = *direction(words[i + 1]); !s) return s;
+      continue;
+    }
+    bool known = false;
+    for (const auto& [spec, target] : settings) {
+      if (spec.name != words[i]) continue;
+      Result<ArgValue> v = a.Parse(spec, words[i + 1]);
+      if (!v) return v.error();
+      *target = v->number;
+      known = true;
+    }
+    if (!known) return a.Fail("no setting \"" + words[i] + "\"");
   }
-  if (c == "import") {
-    if (w.size() < 3) return Error{"terrain import FILE.png"};
-    return Open(paths.input(w[2]));
-  }
-  if (c == "export") {
-    if (w.size() < 3) return Error{"terrain export FILE.png"};
-    const std::string file = paths.output(w[2]);
-    if (!EndsWith(file, ".png")) return Error{"terrain export writes a .png"};
-    return Save(file);
-  }
-  if (c == "expect") {
-    if (w.size() < 4) return Error{"terrain expect labels|points|tool|undo|dirty|labelling|crossed|message VALUE"};
-    std::string actual;
-    const std::string& what = w[2];
-    if (what == "labels") actual = std::to_string(labeling_ ? labeling_->NumLabels() : demo_.labels.size());
-    else if (what == "points") actual = std::to_string(demo_.body_path.size());
-    else if (what == "tool") actual = TerrainToolName(tool_);
-    else if (what == "undo") actual = std::to_string(undo_.size());
-    else if (what == "dirty") actual = Dirty() ? "true" : "false";
-    else if (what == "labelling") actual = labeling_ ? "true" : "false";
-    else if (what == "crossed") actual = crossing_ && crossing_->execution.success ? "true" : "false";
-    else if (what == "message") {
-      // a word of the last message (e.g. "off" after a waypoint off the map)
-      std::string rest;
-      for (size_t i = 3; i < w.size(); ++i) rest += (i > 3 ? " " : "") + w[i];
-      if (last_message_.text.find(rest) == std::string::npos)
-        return Error{"expected the last message to contain \"" + rest + "\", it is \"" + last_message_.text + "\""};
-      return Status::Ok();
-    } else
-      return Error{"unknown terrain expectation \"" + what + "\""};
-    if (actual != w[3]) return Error{"expected terrain " + what + " " + w[3] + ", found " + actual};
+  return Status::Ok();
+}
+
+Status TerrainTask::Expect(const CommandArgs& a) const {
+  const std::string& what = a.Word("WHAT");
+  std::string want;
+  for (const std::string& w : a.Rest("VALUE")) want += (want.empty() ? "" : " ") + w;
+  if (what == "message") {  // words of the last message (e.g. "off" after a waypoint off the map)
+    if (last_message_.text.find(want) == std::string::npos)
+      return Error{"expected the last message to contain \"" + want + "\", it is \"" + last_message_.text + "\""};
     return Status::Ok();
   }
-  return Error{"unknown terrain command \"" + c + "\" (" + usage + ")"};
+  auto flag = [](bool b) { return std::string(b ? "true" : "false"); };
+  std::string actual;
+  if (what == "labels") actual = std::to_string(labeling_ ? labeling_->NumLabels() : demo_.labels.size());
+  else if (what == "points") actual = std::to_string(demo_.body_path.size());
+  else if (what == "tool") actual = TerrainToolName(tool_);
+  else if (what == "undo") actual = std::to_string(undo_.size());
+  else if (what == "dirty") actual = flag(Dirty());
+  else if (what == "labelling") actual = flag(labeling_.has_value());
+  else actual = flag(crossing_ && crossing_->execution.success);  // crossed
+  if (actual != want) return Error{"expected terrain " + what + " " + want + ", found " + actual};
+  return Status::Ok();
+}
+
+std::optional<Status> TerrainTask::Command(const std::vector<std::string>& w, const CommandPaths& paths) {
+  if (w.empty() || w[0] != "terrain") return std::nullopt;
+  return Commands()->Dispatch(w, paths);
+}
+
+const CommandTable* TerrainTask::Commands() const {
+  if (!commands_) commands_ = std::make_unique<CommandTable>(const_cast<TerrainTask*>(this)->BuildCommandTable());
+  return commands_.get();
 }
 
 engine::Json TerrainTask::Report() const {

@@ -14,6 +14,7 @@
 #include "gui/script.h"
 #include "tasks/gridworld/session.h"
 #include "tasks/parking_lot/session.h"
+#include "tasks/terrain/session.h"
 
 namespace apprentice::gui {
 namespace {
@@ -139,13 +140,10 @@ TEST(ScriptCommands, EveryTableCommandIsDocumentedAndEveryDocumentedOneExists) {
   EXPECT_TRUE(not_documented.empty()) << "script commands missing from docs/workbench.md's command list:" << not_documented;
 }
 
-// the parking lot's `parking …` commands against docs/workbench-parking.md's table
-TEST(ScriptCommands, EveryParkingCommandIsDocumentedAndEveryDocumentedOneExists) {
-  tasks::parking::ParkingTask parking;
-  const tasks::CommandTable& table = *parking.Commands();
-  const std::vector<Words> documented =
-      DocumentedCommands(DocumentedRows("docs/workbench-parking.md", "## Script commands"));
-  ASSERT_GT(documented.size(), 20u) << "docs/workbench-parking.md's \"Script commands\" table was not found";
+// A task's own commands against its page's command table: both ways, as for the general ones.
+void ExpectTableMatchesDocs(const tasks::CommandTable& table, const std::string& doc_file, const std::string& heading) {
+  const std::vector<Words> documented = DocumentedCommands(DocumentedRows(doc_file, heading));
+  ASSERT_GT(documented.size(), 15u) << doc_file << "'s \"" << heading << "\" table was not found";
   std::set<const tasks::CommandSpec*> covered;
   std::string not_in_table, not_documented;
   for (const Words& d : documented) {
@@ -154,8 +152,38 @@ TEST(ScriptCommands, EveryParkingCommandIsDocumentedAndEveryDocumentedOneExists)
   }
   for (const tasks::CommandSpec& spec : table.Specs())
     if (!covered.count(&spec)) not_documented += "\n  " + spec.Usage();
-  EXPECT_TRUE(not_in_table.empty()) << "documented but not a parking command:" << not_in_table;
-  EXPECT_TRUE(not_documented.empty()) << "parking commands missing from docs/workbench-parking.md:" << not_documented;
+  EXPECT_TRUE(not_in_table.empty()) << "documented in " << doc_file << " but not a command:" << not_in_table;
+  EXPECT_TRUE(not_documented.empty()) << "commands missing from " << doc_file << ":" << not_documented;
+}
+
+TEST(ScriptCommands, EveryParkingCommandIsDocumentedAndEveryDocumentedOneExists) {
+  tasks::parking::ParkingTask parking;
+  ExpectTableMatchesDocs(*parking.Commands(), "docs/workbench-parking.md", "## Script commands");
+}
+
+TEST(ScriptCommands, EveryTerrainCommandIsDocumentedAndEveryDocumentedOneExists) {
+  tasks::terrain::TerrainTask terrain;
+  ExpectTableMatchesDocs(*terrain.Commands(), "docs/workbench-terrain.md", "## Script commands");
+}
+
+TEST(ScriptCommands, TerrainArgumentsAreCheckedBeforeAnyHandlerRuns) {
+  tasks::terrain::TerrainTask terrain;
+  const tasks::CommandTable& table = *terrain.Commands();
+  auto error = [&](const Words& w) {
+    Result<tasks::CommandArgs> args = table.Parse(w);
+    return args ? std::string("(ok)") : args.error().message;
+  };
+  EXPECT_EQ(error({"terrain", "label-cell", "1e300", "2"}),
+            "terrain label-cell: I must be an integer in [-1000000, 1000000], got \"1e300\"");
+  EXPECT_EQ(error({"terrain", "skip", "2000000000"}), "terrain skip: N must be an integer in [1, 100000], got \"2000000000\"");
+  EXPECT_EQ(error({"terrain", "cross", "sideways"}), "terrain cross: expected one of learned, flat, got \"sideways\"");
+  // settings in any order, each against its range
+  EXPECT_TRUE(table.Dispatch({"terrain", "brush", "strength", "0.05", "radius", "0.3"}));
+  EXPECT_EQ(table.Dispatch({"terrain", "brush", "radius", "7"}).error().message,
+            "terrain brush: radius must be a number in [0.02, 1], got \"7\"");
+  EXPECT_EQ(table.Dispatch({"terrain", "primitive", "count", "1e300"}).error().message,
+            "terrain primitive: count must be an integer in [1, 400], got \"1e300\"");
+  EXPECT_EQ(table.Dispatch({"terrain", "brush", "width", "1"}).error().message, "terrain brush: no setting \"width\"");
 }
 
 TEST(ScriptCommands, ParkingArgumentsAreCheckedBeforeAnyHandlerRuns) {
