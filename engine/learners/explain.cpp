@@ -108,11 +108,15 @@ std::string ExplainMmp(const IterationRecord& r, const std::vector<std::string>&
 // Ziebart et al. 2008, Algorithm 1 (backward and forward pass); Ziebart et al. 2010 (soft value iteration)
 std::string ExplainMaxEnt(const IterationRecord& r, const std::vector<std::string>& names, bool causal) {
   const std::string w = FormatVector(names, r.weights), mu = FormatVector(names, r.mu);
+  // the 2008 variant's gradient is in expected path counts; the record's μ (what the plots show) is
+  // its policy's discounted, (1−γ)-scaled features, like μ_E (maxent.cpp)
   std::string s = !causal ? "Visitation pass under θ = (" + w + "): the backward pass (partition function) and the "
-                            "forward pass (state visitation) give the expected features E[φ] = (" + mu + "). "
+                            "forward pass (state visitation) give the expected feature counts E[f] along paths; the "
+                            "gradient is μ_D − E[f] in those counts, ‖gradient‖ = " + Num(r.objective) +
+                            ". Its policy's discounted features (scaled like μ_E, as plotted) are (" + mu + ")."
                           : "Soft value iteration under θ = (" + w + ") gave a soft policy; its discounted visitation "
-                            "gives the expected features E[φ] = (" + mu + "). ";
-  s += "Gradient = μ_E − E[φ], ‖gradient‖ = " + Num(r.objective) + ".";
+                            "gives the expected features E[φ] = (" + mu + "). Gradient = μ_E − E[φ], ‖gradient‖ = " +
+                            Num(r.objective) + ".";
   if (r.converged) return s + " It is below the tolerance: stop.";
   return s + " Took a step of length " + Num(r.Extra("step")) + " along it.";
 }

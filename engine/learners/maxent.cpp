@@ -348,7 +348,19 @@ Result<std::shared_ptr<const IterationRecord>> MaxEntLearner::Step(std::stop_tok
   auto rec = std::make_shared<IterationRecord>();
   rec->iteration = static_cast<int>(history_.size());
   rec->weights = theta_;
-  rec->mu = pass->expected;
+  // the record's μ in the convention every learner's records, plots and CSVs share (the run's μ_E):
+  // discounted, (1−γ)-scaled, from the demonstrations' starts. The causal variant's pass already
+  // is; the 2008 variant's (and a finite visitation horizon's) counts are undiscounted, so its
+  // policy is evaluated once more (docs/learners.md, "Units of μ").
+  if (options_.variant == MaxEntVariant::kMaxCausalEnt && options_.visitation_horizon == 0) {
+    rec->mu = pass->expected;
+  } else {
+    engine::VisitationOptions vo;
+    vo.start = start_;
+    Result<Eigen::VectorXd> mu = engine::FeatureExpectations(mdp_, pass->policy.steps[0], vo);
+    if (!mu) return mu.error();
+    rec->mu = *mu * (1.0 - mdp_.gamma);
+  }
   rec->objective_name = "grad_norm";
   rec->objective = grad.norm();
   rec->planner = pass->stats;
@@ -370,7 +382,7 @@ Result<std::shared_ptr<const IterationRecord>> MaxEntLearner::Step(std::stop_tok
   }
   converged_ = rec->objective <= options_.gradient_tolerance;
   last_theta_ = theta_;
-  last_mu_ = pass->expected;
+  last_mu_ = rec->mu;
   last_policy_ = std::make_shared<const engine::Policy>(pass->policy.steps[0]);
   if (options_.variant == MaxEntVariant::kMaxCausalEnt) warm_ = pass->values;
   if (!converged_) theta_ += step;

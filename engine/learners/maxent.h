@@ -73,7 +73,8 @@ struct MaxEntPass {
 
 /// A MaxEnt / max causal entropy learner over a tabular MDP with state features (and, for the
 /// causal variant, state-action features). Iteration i evaluates θ_i (record: weights θ_i, mu
-/// μ_θi, objective "grad_norm" ‖μ_D − μ_θi‖₂, extras {"log_likelihood", "step"}), then takes one
+/// (1−γ)-scaled discounted μ of its policy, the run's units; objective "grad_norm" ‖μ_D − μ_θi‖₂ in
+/// the variant's own units; extras {"log_likelihood", "step"}), then takes one
 /// optimiser step. Thread contract: Learner's; the MDP must outlive the learner.
 class MaxEntLearner final : public Learner {
  public:

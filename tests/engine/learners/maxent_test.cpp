@@ -113,6 +113,37 @@ INSTANTIATE_TEST_SUITE_P(Cases, MaxEntBruteForce,
                          ::testing::Values(BruteCase{0.0, false}, BruteCase{0.0, true},
                                            BruteCase{0.2, false}, BruteCase{0.2, true}));
 
+// Every learner's records share the run's units of μ (issue: MaxEnt 2008 recorded undiscounted
+// counts beside a discounted, (1−γ)-scaled μ_E). The 2008 variant's record μ is the discounted,
+// scaled feature expectation of its policy from the demonstrations' starts: checked against a Monte
+// Carlo estimate (independent of the visitation code) and against μ_E's scale.
+TEST(MaxEnt, RecordsMuInTheUnitsOfTheRunsMuE) {
+  engine::TabularMdp mdp = SmallGrid(0.2, 3);
+  for (int visitation_horizon : {0, 4}) {
+    MaxEntOptions o;
+    o.variant = visitation_horizon ? MaxEntVariant::kMaxCausalEnt : MaxEntVariant::kMaxEnt;
+    o.visitation_horizon = visitation_horizon;
+    o.horizon = 5;
+    auto learner = MaxEntLearner::Create(mdp, SomeDemos(), o).value();
+    const auto record = learner->Step({}).value();
+    const LearnedResult learned = learner->Learned();
+    ASSERT_EQ(learned.policies.size(), 1u);
+    engine::TabularMdp from_demo_starts = mdp;
+    from_demo_starts.initial = learner->Start();
+    const Eigen::VectorXd mc =
+        engine::MonteCarloFeatureExpectations(from_demo_starts, *learned.policies[0], 20000, 2500, 7) * (1.0 - mdp.gamma);
+    EXPECT_LT((record->mu - mc).cwiseAbs().maxCoeff(), 0.02) << record->mu.transpose() << " vs MC " << mc.transpose();
+    engine::EmpiricalOptions eo;
+    eo.gamma = mdp.gamma;
+    eo.scale = true;
+    const Eigen::VectorXd mu_e = engine::EmpiricalFeatureExpectations(mdp, SomeDemos(), eo).value().mu;
+    // features in [0, 1]: scaled μ lies in [0, 1]^k like μ_E (undiscounted counts reach ~4)
+    EXPECT_LE(record->mu.maxCoeff(), 1.0);
+    EXPECT_LE(mu_e.maxCoeff(), 1.0);
+    EXPECT_TRUE(learned.mu_mix.isApprox(record->mu));
+  }
+}
+
 // Ziebart et al. 2008 §4 (label bias): from A, a0 leads to X and one path on to the goal B; a1 leads
 // to C, from which two actions reach B. X's other action leads to a dead end Y, so only three paths
 // reach B in three states, all with equal reward. MaxEnt: 1/3 each; the action-local softmax of
