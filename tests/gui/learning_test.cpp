@@ -224,7 +224,8 @@ TEST(Learning, TeachRunsOneIterationAtATimeAndExplainsIt) {
     const std::string key = std::string(id) == "max-margin" ? "QP"
                           : std::string(id) == "projection" ? "μ̄"
                           : std::string(id) == "mwal" ? "multiplicative"
-                          : std::string(id) == "mmp" ? "loss-augmented" : "μ_E − E[φ]";
+                          : std::string(id) == "mmp" ? "loss-augmented"
+                          : std::string(id) == "maxent" ? "μ_D − E[f]" : "μ_E − E[φ]";
     EXPECT_NE(text.find(key), std::string::npos) << text;
     // the scene's banner: "Iteration 1 · id: …" and the objective's change on a second line
     const std::string caption = L.TeachCaption();
