@@ -106,13 +106,15 @@ Result<std::shared_ptr<const IterationRecord>> AbbeelNgLearner::Step(std::stop_t
     mu_bar = m->mu_mix;
     lambda = m->lambda;
   } else {
-    // §3.1: μ̄(i−1) = μ̄(i−2) + c (μ(i−1) − μ̄(i−2)), c = d·(μ_E − μ̄)/(d·d) clamped to [0, 1]
+    // §3.1: μ̄(i−1) = μ̄(i−2) + c (μ(i−1) − μ̄(i−2)), c = d·(μ_E − μ̄)/(d·d) (clamped to [0, 1]
+    // unless clamp_step is off: then λ may leave the simplex, Σλ = 1 still)
     mu_bar = mu_bar_;
     lambda = lambda_;
     if (i >= 2) {
       const Eigen::VectorXd d = mus_.back() - mu_bar_;
       const double dd = d.squaredNorm();
-      c = dd > 0.0 ? std::clamp(d.dot(mu_expert_ - mu_bar_) / dd, 0.0, 1.0) : 0.0;
+      c = dd > 0.0 ? d.dot(mu_expert_ - mu_bar_) / dd : 0.0;
+      if (options_.clamp_step) c = std::clamp(c, 0.0, 1.0);
       mu_bar = mu_bar_ + c * d;
       lambda = (1.0 - c) * lambda_;
       lambda.conservativeResize(i);

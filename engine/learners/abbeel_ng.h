@@ -23,6 +23,10 @@ struct AbbeelNgOptions {
   double epsilon = 1e-3;   ///< stop when t(i) ≤ ε (scaled μ units); > 0
   int max_iterations = 30; ///< RL calls after π(0); > 0
   uint64_t seed = 0;       ///< seed of the random initial policy π(0)
+  /// Projection: clamp the step c of μ̄ ← μ̄ + c (μ(i) − μ̄) to [0, 1], which keeps μ̄ a convex
+  /// combination (λ ≥ 0). The paper's §3.1 does not clamp (μ̄ is the orthogonal projection of μ_E
+  /// onto the line, and t(i) can only be smaller); its reproduction turns it off.
+  bool clamp_step = true;
 };
 
 /// The two Abbeel & Ng learners. Iteration 0 draws the seeded random π(0) and evaluates μ(0);

@@ -54,6 +54,7 @@ LearnerFactory AbbeelNg(AbbeelNgMethod method) {
     o.epsilon = v.at("epsilon");
     o.max_iterations = Iters(v);
     o.seed = static_cast<uint64_t>(v.at("seed"));
+    if (auto clamp = v.find("clamp"); clamp != v.end()) o.clamp_step = clamp->second != 0.0;
     return Upcast(AbbeelNgLearner::Create(*problem.planner, problem.mu_expert, o));
   };
 }
@@ -129,7 +130,10 @@ LearnerInfo ProjectionInfo() {
   i.params = {Iterations("Budget of RL calls (planner solves) after the random π(0)."),
               Double("epsilon", "stop at margin ε", 1e-3, 1e-15, 1000.0, true,
                      "Stop once t(i) = ‖μ_E − μ̄(i−1)‖ is at most ε (μ scaled by 1−γ)."),
-              Seed()};
+              Seed(),
+              Bool("clamp", "clamp the step c to [0, 1]", true,
+                   "Keeps μ̄ a mixture of the policies found (λ ≥ 0). The paper's §3.1 projects without a "
+                   "clamp; its reproduction turns this off.")};
   i.make = AbbeelNg(AbbeelNgMethod::kProjection);
   i.explain = Explain(ExplainProjection);
   i.caption = Caption(CaptionProjection);

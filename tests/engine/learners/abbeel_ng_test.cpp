@@ -107,6 +107,55 @@ TEST_P(AbbeelNgInvariants, HoldOnTheReducedGridworld) {
   EXPECT_LT(t_final, 0.2 * history[1]->objective);
 }
 
+// A planner that answers every solve with the next of a fixed list of μ (π(0) is the first).
+class ScriptedPlanner final : public Planner {
+ public:
+  explicit ScriptedPlanner(std::vector<Eigen::VectorXd> mus) : mus_(std::move(mus)) {}
+  const std::vector<std::string>& FeatureNames() const override { return names_; }
+  double Gamma() const override { return 0.9; }
+  bool Scaled() const override { return true; }
+  Result<BestResponse> Solve(const Eigen::VectorXd&, std::stop_token) override { return Next(); }
+  Result<BestResponse> SolveLossAugmented(const Eigen::VectorXd&, const Eigen::VectorXd&, std::stop_token) override {
+    return Error{"not used"};
+  }
+  Result<Eigen::VectorXd> Evaluate(const engine::Policy&) override { return Next().mu; }
+  engine::Policy RandomBehaviour(uint64_t) const override { return engine::Policy::Uniform(1, 1); }
+
+ private:
+  BestResponse Next() {
+    BestResponse b;
+    b.mu = mus_[std::min(next_++, mus_.size() - 1)];
+    b.policy = std::make_shared<const engine::Policy>(engine::Policy::Uniform(1, 1));
+    return b;
+  }
+  std::vector<Eigen::VectorXd> mus_;
+  std::vector<std::string> names_{"a", "b"};
+  size_t next_ = 0;
+};
+
+// §3.1 by hand: μ_E = (1, 0), μ(0) = (0, 0), μ(1) = (0.5, 0): c = d·(μ_E − μ̄)/(d·d) = 0.5/0.25 = 2.
+// Clamped, μ̄ stops at μ(1) and t(2) = 0.5; the paper's unclamped projection reaches μ_E (t = 0),
+// with λ = (−1, 2), still summing to 1.
+TEST(AbbeelNg, ProjectionClampIsAnOptionTheUnclampedStepMatchesThePaper) {
+  const Eigen::Vector2d mu_e(1.0, 0.0);
+  for (bool clamp : {true, false}) {
+    SCOPED_TRACE(clamp);
+    ScriptedPlanner planner({Eigen::Vector2d(0, 0), Eigen::Vector2d(0.5, 0), Eigen::Vector2d(0.5, 0.1)});
+    AbbeelNgOptions o;
+    o.method = AbbeelNgMethod::kProjection;
+    o.max_iterations = 2;
+    o.clamp_step = clamp;
+    auto learner = AbbeelNgLearner::Create(planner, mu_e, o).value();
+    std::shared_ptr<const IterationRecord> r;
+    while (!learner->Done()) r = learner->Step({}).value();
+    ASSERT_EQ(r->iteration, 2);
+    EXPECT_NEAR(r->Extra("c"), clamp ? 1.0 : 2.0, 1e-12);
+    EXPECT_NEAR(r->objective, clamp ? 0.5 : 0.0, 1e-12);
+    EXPECT_NEAR(r->lambda.sum(), 1.0, 1e-12);
+    if (!clamp) EXPECT_NEAR(r->lambda[0], -1.0, 1e-12);
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(Methods, AbbeelNgInvariants,
                          ::testing::Values(AbbeelNgMethod::kMaxMargin, AbbeelNgMethod::kProjection));
 
