@@ -115,6 +115,15 @@ std::string ProgressLine(const std::string& algo, const ln::IterationRecord& r) 
   return os.str();
 }
 
+// (1−γ) μ(π*) of the optimal policy under `weights`: value iteration to a Bellman residual of 1e-10,
+// its greedy policy, exact policy evaluation (what `reproduce abbeel-ng` calls the exact μ_E)
+Eigen::VectorXd ExactExpertFeatures(const engine::TabularMdp& mdp, const Eigen::VectorXd& weights) {
+  engine::ValueIterationOptions vo;
+  vo.tolerance = 1e-10;
+  const engine::ValueIterationResult expert = engine::SolveValueIteration(mdp, engine::LinearReward(mdp, weights), vo);
+  return Unwrap(engine::FeatureExpectations(mdp, expert.greedy)) * (1.0 - mdp.gamma);
+}
+
 int Learn(const Args& a, std::ostream& out, std::ostream& err) {
   const tasks::TaskInfo& task = TaskArg(a);
   if (!ServedByScenarioCommands(task)) return LearnTask(task, a, out, err);
@@ -123,30 +132,51 @@ int Learn(const Args& a, std::ostream& out, std::ostream& err) {
                            " learns from --scenario S --demos D with --iterations, --epsilon, ...)",
                        2};
   RequireOption(a, "scenario", "S");
-  RequireOption(a, "demos", "D");
   RequireOption(a, "out", "R");
+  const std::string expert = a.Get("expert");
+  if (expert != "demos" && expert != "exact")
+    throw CommandError{"--expert must be demos or exact (got \"" + expert + "\")", 2};
+  if (expert == "demos") RequireOption(a, "demos", "D");
   const auto t0 = std::chrono::steady_clock::now();
   Session s;
   const std::string scenario_path = a.Get("scenario");
-  const std::string demos_path = a.Get("demos");
+  const std::string demos_path = a.Has("demos") ? a.Get("demos") : "";
   s.world = Unwrap(gw::LoadScenario(scenario_path));
   s.mdp = Unwrap(gw::BuildMdp(s.world));
-  std::string warning;
-  s.demos = Unwrap(gw::LoadDemonstrations(demos_path, s.world, &warning));
-  if (!warning.empty())
-    throw CommandError{warning + "; the demonstrations come from another scenario (regenerate them "
-                                 "with apprentice demonstrate)"};
-  if (s.demos.trajectories.empty()) throw CommandError{demos_path + ": holds no demonstrations"};
   if (s.mdp.num_features() == 0) throw CommandError{scenario_path + ": the scenario has no features"};
-  engine::EmpiricalOptions eo;
-  eo.gamma = s.mdp.gamma;
-  eo.scale = true;
-  s.estimate = Unwrap(engine::EmpiricalFeatureExpectations(s.mdp, s.demos.trajectories, eo));
-  if (s.estimate.truncated)
-    err << "warning: " << s.estimate.truncated << " of " << s.estimate.count
-        << " demonstrations are shorter than " << s.estimate.tail_horizon
-        << " steps and do not end at a terminal state; mu_E is biased low by up to "
-        << s.estimate.max_missing_tail * (1.0 - s.mdp.gamma) << " per feature (scaled)\n";
+  if (!demos_path.empty()) {
+    std::string warning;
+    s.demos = Unwrap(gw::LoadDemonstrations(demos_path, s.world, &warning));
+    if (!warning.empty())
+      throw CommandError{warning + "; the demonstrations come from another scenario (regenerate them "
+                                   "with apprentice demonstrate)"};
+    if (s.demos.trajectories.empty()) throw CommandError{demos_path + ": holds no demonstrations"};
+  }
+  Json demonstrations_json;
+  if (expert == "exact") {
+    // μ_E of the expert itself, as `reproduce` uses: no sampling error (Abbeel & Ng's Fig. 3)
+    if (s.world.true_weights.size() == 0)
+      throw CommandError{scenario_path + ": --expert exact needs the scenario's true weights, and it has none"};
+    const std::string algo = a.Get("algo");
+    if (s.demos.trajectories.empty() && (algo == "mmp" || algo == "maxent" || algo == "maxcausalent"))
+      throw CommandError{"--algo " + algo + " learns from state sequences: give --demos D as well as --expert exact"};
+    s.estimate.mu = ExactExpertFeatures(s.mdp, s.world.true_weights);
+    s.estimate.scaled = true;
+    demonstrations_json = {{"expert", "exact"}, {"solver", "value iteration, Bellman residual 1e-10, greedy"}};
+    if (!demos_path.empty()) demonstrations_json["file"] = demos_path;
+  } else {
+    engine::EmpiricalOptions eo;
+    eo.gamma = s.mdp.gamma;
+    eo.scale = true;
+    s.estimate = Unwrap(engine::EmpiricalFeatureExpectations(s.mdp, s.demos.trajectories, eo));
+    if (s.estimate.truncated)
+      err << "warning: " << s.estimate.truncated << " of " << s.estimate.count
+          << " demonstrations are shorter than " << s.estimate.tail_horizon
+          << " steps and do not end at a terminal state; mu_E is biased low by up to "
+          << s.estimate.max_missing_tail * (1.0 - s.mdp.gamma) << " per feature (scaled)\n";
+    demonstrations_json = EstimateJson(s.estimate);
+    demonstrations_json["file"] = demos_path;
+  }
   const std::string algo = a.Get("algo");
   MakeLearner(algo, a, s);
 
@@ -163,8 +193,7 @@ int Learn(const Args& a, std::ostream& out, std::ostream& err) {
   run.gamma = s.mdp.gamma;
   run.scaled = true;
   run.mu_expert = s.estimate.mu;
-  run.demonstrations = EstimateJson(s.estimate);
-  run.demonstrations["file"] = demos_path;
+  run.demonstrations = demonstrations_json;
   run.history = s.learner->History();
   run.learned = s.learner->Learned();
   run.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -481,7 +510,7 @@ int ReproduceAbbeelNg(const Args& a, std::ostream& out, std::ostream& err) {
 void AddLearnCommands(std::map<std::string, Command>& commands) {
   commands.emplace(
       "learn",
-      Command{CommandSpec("apprentice learn --scenario S --demos D --algo A [--iterations K] "
+      Command{CommandSpec("apprentice learn --scenario S (--demos D | --expert exact) --algo A [--iterations K] "
                           "[--epsilon E] [--seed N] [--require-terminal] --out R [--csv FILE]\n"
                           "       apprentice learn --task ID [--preset P | --world FILE] [--demos D] --algo A "
                           "[name=value ...] [--out R] [--csv FILE]",
@@ -495,7 +524,11 @@ void AddLearnCommands(std::map<std::string, Command>& commands) {
                           "stdout, and writes it to R too when given.",
                           {{"task", "ID", "the task (" + tasks::TaskIds() + ")", tasks::DefaultTask().id},
                            {"scenario", "S", "scenario file (required without --task)"},
-                           {"demos", "D", "demonstrations file (recorded in S; required without --task)"},
+                           {"demos", "D", "demonstrations file (recorded in S; required without --task "
+                                          "unless --expert exact)"},
+                           {"expert", "demos|exact", "mu_E from the demonstrations, or the scenario expert's "
+                                                     "exact feature expectations (needs true weights; as "
+                                                     "reproduce uses)", "demos"},
                            {"preset", "P", "--task: the task's preset to learn on"},
                            {"world", "FILE", "--task: the task's world file to learn on"},
                            {"algo", "A", std::string(kAlgorithms) + "; with --task: one the task offers", "", true},

@@ -71,6 +71,29 @@ int CountLines(const std::string& text, const std::string& needle) {
   return n;
 }
 
+// --expert exact: μ_E is the expert's own (no sampling error), close to the mean of many sampled
+// demonstrations' μ̂_E and closer than 10 demonstrations' (independent: the sampled estimate)
+TEST_F(LearnCli, ExactExpertFeaturesNeedNoDemonstrations) {
+  MakeWorld();
+  ASSERT_EQ(Exec("demonstrate --scenario s.json --count 400 --seed 5 --out many.json").code, 0);
+  const ExecResult exact = Exec("learn --scenario s.json --expert exact --algo projection --iterations 3 --out e.json");
+  ASSERT_EQ(exact.code, 0) << exact.err;
+  const ExecResult sampled = Exec("learn --scenario s.json --demos many.json --algo projection --iterations 1 --out m.json");
+  ASSERT_EQ(sampled.code, 0) << sampled.err;
+  const auto e = nlohmann::json::parse(Slurp(dir_ / "e.json"));
+  const auto m = nlohmann::json::parse(Slurp(dir_ / "m.json"));
+  EXPECT_EQ(e["demonstrations"]["expert"], "exact");
+  ASSERT_EQ(e["mu_expert"].size(), m["mu_expert"].size());
+  double worst = 0.0;
+  for (size_t i = 0; i < e["mu_expert"].size(); ++i)
+    worst = std::max(worst, std::abs(double(e["mu_expert"][i]) - double(m["mu_expert"][i])));
+  EXPECT_LT(worst, 0.01);  // 400 demonstrations: sampling error well below this
+  // learners that need state sequences say so; a bad value names the option
+  EXPECT_NE(Exec("learn --scenario s.json --expert exact --algo maxent --out x.json").err.find("--demos"), std::string::npos);
+  EXPECT_NE(Exec("learn --scenario s.json --expert maybe --algo projection --out x.json").err.find("--expert must be"),
+            std::string::npos);
+}
+
 TEST_F(LearnCli, ProjectionRunWritesAResultThatEvaluates) {
   MakeWorld();
   const ExecResult learn =
