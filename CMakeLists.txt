@@ -37,6 +37,7 @@ add_library(apprentice_engine STATIC
   engine/policy.cpp
   engine/rng.cpp
   engine/solvers.cpp
+  engine/policy_iteration.cpp
   engine/trajectory.cpp
   engine/visitation.cpp
 )

@@ -115,12 +115,12 @@ std::string ProgressLine(const std::string& algo, const ln::IterationRecord& r) 
   return os.str();
 }
 
-// (1−γ) μ(π*) of the optimal policy under `weights`: value iteration to a Bellman residual of 1e-10,
-// its greedy policy, exact policy evaluation (what `reproduce abbeel-ng` calls the exact μ_E)
+// (1−γ) μ(π*) of the optimal policy under `weights`: policy iteration to a certified fixed point,
+// ties within 1e-10 of the value scale to the lowest action (engine/solvers.h), so a re-run
+// reproduces μ_E to round-off
 Eigen::VectorXd ExactExpertFeatures(const engine::TabularMdp& mdp, const Eigen::VectorXd& weights) {
-  engine::ValueIterationOptions vo;
-  vo.tolerance = 1e-10;
-  const engine::ValueIterationResult expert = engine::SolveValueIteration(mdp, engine::LinearReward(mdp, weights), vo);
+  const engine::PolicyIterationResult expert =
+      Unwrap(engine::SolvePolicyIteration(mdp, engine::LinearReward(mdp, weights)));
   return Unwrap(engine::FeatureExpectations(mdp, expert.greedy)) * (1.0 - mdp.gamma);
 }
 
@@ -154,7 +154,7 @@ int Learn(const Args& a, std::ostream& out, std::ostream& err) {
   }
   Json demonstrations_json;
   if (expert == "exact") {
-    // μ_E of the expert itself, as `reproduce` uses: no sampling error (Abbeel & Ng's Fig. 3)
+    // μ_E of the expert itself: no sampling error (what Abbeel & Ng's Fig. 3 measures against)
     if (s.world.true_weights.size() == 0)
       throw CommandError{scenario_path + ": --expert exact needs the scenario's true weights, and it has none"};
     const std::string algo = a.Get("algo");
@@ -162,7 +162,7 @@ int Learn(const Args& a, std::ostream& out, std::ostream& err) {
       throw CommandError{"--algo " + algo + " learns from state sequences: give --demos D as well as --expert exact"};
     s.estimate.mu = ExactExpertFeatures(s.mdp, s.world.true_weights);
     s.estimate.scaled = true;
-    demonstrations_json = {{"expert", "exact"}, {"solver", "value iteration, Bellman residual 1e-10, greedy"}};
+    demonstrations_json = {{"expert", "exact"}, {"solver", "policy iteration, ties within 1e-10 of the value scale"}};
     if (!demos_path.empty()) demonstrations_json["file"] = demos_path;
   } else {
     engine::EmpiricalOptions eo;
@@ -527,8 +527,8 @@ void AddLearnCommands(std::map<std::string, Command>& commands) {
                            {"demos", "D", "demonstrations file (recorded in S; required without --task "
                                           "unless --expert exact)"},
                            {"expert", "demos|exact", "mu_E from the demonstrations, or the scenario expert's "
-                                                     "exact feature expectations (needs true weights; as "
-                                                     "reproduce uses)", "demos"},
+                                                     "exact feature expectations (needs true weights; policy "
+                                                     "iteration to a certified optimum)", "demos"},
                            {"preset", "P", "--task: the task's preset to learn on"},
                            {"world", "FILE", "--task: the task's world file to learn on"},
                            {"algo", "A", std::string(kAlgorithms) + "; with --task: one the task offers", "", true},

@@ -82,6 +82,29 @@ FiniteHorizonResult SolveFiniteHorizon(const TabularMdp& mdp, const Reward& rewa
 Result<Eigen::VectorXd> EvaluatePolicy(const TabularMdp& mdp, const Reward& reward,
                                        const Policy& policy);
 
+struct PolicyIterationOptions {
+  /// Ties: actions whose Q lies within relative_band × max(1, ‖V‖∞) of the best are equal (the
+  /// lowest id wins); 1e-10 of the value scale, far above round-off, far below any real preference.
+  double relative_band = 1e-10;
+  int max_improvements = 10'000;
+  std::stop_token stop;
+};
+
+struct PolicyIterationResult {
+  Eigen::VectorXd values;  ///< V^π of the returned policy, exact (sparse LU)
+  PolicyTable q;           ///< Q(s, a) under those values
+  Policy greedy;           ///< deterministic; ties broken canonically (lowest id within the band)
+  int improvements = 0;    ///< policy improvement steps after value iteration's warm start
+  double band = 0.0;       ///< the absolute tie band used
+  double residual = 0.0;   ///< Bellman residual of `values` (certifies optimality)
+};
+
+/// An exact expert: Howard's policy iteration from value iteration's greedy policy to a policy no
+/// action improves on by more than the band (policy_iteration.cpp), so its demonstrations and μ
+/// repeat to round-off across runs and solver settings. Fails on γ ≥ 1 or a stop request.
+Result<PolicyIterationResult> SolvePolicyIteration(const TabularMdp& mdp, const Reward& reward,
+                                                   const PolicyIterationOptions& options = {});
+
 /// Bellman residual max_s |(T V)(s) − V(s)| of the optimality operator (a test of any V).
 double BellmanResidual(const TabularMdp& mdp, const Reward& reward, const Eigen::VectorXd& values);
 

@@ -107,6 +107,41 @@ TEST(ValueIteration, ExactTiesPickTheLowestAction) {
   EXPECT_EQ(vi.greedy.Action(0), 0);
 }
 
+// Policy iteration reaches V* (value iteration at 1e-12 is the reference) and certifies it: no
+// action beats the returned one by more than the band, the Bellman residual is round-off.
+TEST(PolicyIteration, ReachesTheOptimumAndCertifiesIt) {
+  for (uint64_t seed : {1, 2, 3}) {
+    const TabularMdp mdp = RandomMdp(60, 4, 3, 3, 0.95, seed);
+    const Reward r{mdp.state_features * RandomVector(3, seed + 10), {}};
+    ValueIterationOptions vo;
+    vo.tolerance = 1e-12;
+    const ValueIterationResult vi = SolveValueIteration(mdp, r, vo);
+    const PolicyIterationResult pi = SolvePolicyIteration(mdp, r).value();
+    EXPECT_LT((pi.values - vi.values).cwiseAbs().maxCoeff(), 1e-9);
+    EXPECT_LT(pi.residual, 1e-10);
+    for (StateId s = 0; s < mdp.num_states(); ++s)
+      EXPECT_LE(pi.q.row(s).maxCoeff() - pi.q(s, pi.greedy.Action(s)), pi.band);
+  }
+}
+
+// State 0 chooses between state 1 (reward 1) and state 2 (reward 1 + δ), both absorbing; γ = 0.9,
+// so Q(0, 1) − Q(0, 0) = γδ/(1−γ) = 9δ by hand. A real preference of 9e-6 is kept where value
+// iteration at a 1e-6 residual (ties within twice its error bound, ≈ 1.8e-5) calls it a tie; a
+// difference of 9e-13 (round-off territory) is a tie, broken to the lowest action.
+TEST(PolicyIteration, BreaksTiesOnlyWithinItsBand) {
+  const TabularMdp mdp = FromDense({{{0, 1, 0}, {0, 0, 1}}, {{0, 1, 0}, {0, 1, 0}}, {{0, 0, 1}, {0, 0, 1}}}, 0.9);
+  for (double delta : {1e-6, 1e-13}) {
+    SCOPED_TRACE(delta);
+    const Reward r{Eigen::Vector3d(0.0, 1.0, 1.0 + delta), {}};
+    const PolicyIterationResult pi = SolvePolicyIteration(mdp, r).value();
+    EXPECT_EQ(pi.greedy.Action(0), delta > 1e-9 ? 1 : 0);
+    EXPECT_NEAR(pi.q(0, 1) - pi.q(0, 0), 9.0 * delta, 1e-12);
+  }
+  ValueIterationOptions loose;
+  loose.tolerance = 1e-6;
+  EXPECT_EQ(SolveValueIteration(mdp, Reward{Eigen::Vector3d(0.0, 1.0, 1.0 + 1e-6), {}}, loose).greedy.Action(0), 0);
+}
+
 TEST(ValueIteration, CancelledBeforeTheFirstSweep) {
   const TabularMdp mdp = RandomMdp(10, 2, 2, 2, 0.9, 5);
   std::stop_source source;
