@@ -62,6 +62,21 @@ add_library(apprentice_learners STATIC
 )
 target_link_libraries(apprentice_learners PUBLIC apprentice_engine)
 
+# engine/imitation/: datasets and the policies imitation learners train (docs/imitation.md).
+# nanoflann and libtorch are private: their headers stay in knn_policy.cpp and mlp_policy.cpp.
+find_package(nanoflann REQUIRED)
+find_package(Torch REQUIRED)
+add_library(apprentice_imitation STATIC
+  engine/imitation/dataset.cpp
+  engine/imitation/policy.cpp
+  engine/imitation/tabular_policy.cpp
+  engine/imitation/linear_policy.cpp
+  engine/imitation/knn_policy.cpp
+  engine/imitation/mlp_policy.cpp
+  engine/imitation/ensemble_policy.cpp
+)
+target_link_libraries(apprentice_imitation PUBLIC apprentice_engine PRIVATE nanoflann::nanoflann ${TORCH_LIBRARIES})
+
 # tasks/: the Task interface, one folder per task (each with its own CMakeLists.txt), the registry
 add_subdirectory(tasks)
 

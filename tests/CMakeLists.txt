@@ -13,6 +13,14 @@ add_executable(engine_tests
 target_link_libraries(engine_tests PRIVATE apprentice_engine GTest::gtest_main)
 gtest_discover_tests(engine_tests DISCOVERY_TIMEOUT 60)
 
+# imitation data sets and policies (libtorch and nanoflann stay inside apprentice_imitation)
+add_executable(imitation_tests
+  engine/imitation_dataset_test.cpp
+  engine/imitation_policy_test.cpp
+)
+target_link_libraries(imitation_tests PRIVATE apprentice_imitation GTest::gtest_main)
+gtest_discover_tests(imitation_tests DISCOVERY_TIMEOUT 60)
+
 add_executable(task_tests
   tasks/gridworld_test.cpp
   tasks/gridworld_files_test.cpp
