@@ -57,7 +57,7 @@ const Policy& FittedPolicy(const std::string& kind, int members, bool discrete) 
     PolicySpec spec;
     spec.kind = kind;
     spec.members = members;
-    slot = std::move(*MakePolicy(spec, data.actions, kRays));
+    slot = MakePolicy(spec, data.actions, kRays).value();
     if (!slot->Fit(data, {}).ok()) std::abort();
   }
   return *slot;
@@ -92,7 +92,7 @@ void BM_FitEnsemble(benchmark::State& state) {
   spec.members = 5;
   state.SetLabel(kind + " ×5" + (discrete ? " discrete" : " continuous"));
   for (auto _ : state) {
-    auto policy = std::move(*MakePolicy(spec, data.actions, kRays));
+    std::unique_ptr<Policy> policy = MakePolicy(spec, data.actions, kRays).value();
     benchmark::DoNotOptimize(policy->Fit(data, {}).ok());
   }
 }
