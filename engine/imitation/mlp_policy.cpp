@@ -11,6 +11,7 @@
 // bit-identically. <torch/torch.h> is included in this file only (../shared/TOOLCHAIN.md).
 #include <torch/torch.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <mutex>
@@ -25,8 +26,17 @@ namespace {
 using engine::Json;
 using engine::JsonCursor;
 
-constexpr int kDefaultEpochs = 100;
 constexpr int kBatch = 64;
+// Default length of training: about 1,000 Adam steps whatever the data set's size (at least 5 and
+// at most 200 epochs), so retraining in a DAgger loop costs about the same each iteration. For an
+// ensemble of 5 on 2,000 samples of 16 rays that is ≈ 3 s on this machine (bench/imitation_bench).
+constexpr int kDefaultSteps = 1000;
+constexpr int kMinDefaultEpochs = 5, kMaxDefaultEpochs = 200;
+
+int DefaultEpochs(int64_t samples) {
+  const int64_t batches = (samples + kBatch - 1) / kBatch;
+  return static_cast<int>(std::clamp<int64_t>((kDefaultSteps + batches - 1) / batches, kMinDefaultEpochs, kMaxDefaultEpochs));
+}
 
 // torch::manual_seed sets the global generator that module initialisation draws from, so
 // seeding and constructing happen under one lock: two Fits on two threads stay reproducible.
@@ -152,8 +162,8 @@ class MlpPolicy final : public Policy {
     }
     torch::optim::Adam adam(net->parameters(), torch::optim::AdamOptions(learning_rate_).weight_decay(l2_));
 
-    const int epochs = options.epochs > 0 ? options.epochs : (epochs_ > 0 ? epochs_ : kDefaultEpochs);
     const int64_t n = x.size(0);
+    const int epochs = options.epochs > 0 ? options.epochs : (epochs_ > 0 ? epochs_ : DefaultEpochs(n));
     std::vector<int64_t> order(static_cast<size_t>(n));
     for (int64_t i = 0; i < n; ++i) order[static_cast<size_t>(i)] = i;
     engine::Rng shuffle(options.seed ^ 0xa5a5a5a5a5a5a5a5ull);

@@ -199,6 +199,43 @@ TEST(ImitationPolicy, LinearRidgeMatchesLeastSquares) {
   EXPECT_LT(MeanSquared(*p, data), 1e-12 * ConstantMeanSquared(data));
 }
 
+// Softmax regression is convex: at its minimum the gradient of
+//   f(W) = (1/n) Σ −log softmax(W [z_i; 1])_{a_i} + (l2/2) ‖W without bias‖²
+// vanishes. The gradient is recomputed here from the saved weights and standardisation.
+TEST(ImitationPolicy, LinearSoftmaxReachesTheRegularisedOptimum) {
+  Dataset data = Empty(DiscreteSpace(3), 2);
+  engine::Rng rng(21);
+  for (int i = 0; i < 300; ++i) {  // overlapping classes: the optimum is finite and unique
+    const int a = static_cast<int>(rng.UniformInt(3));
+    AddDiscrete(&data, Eigen::Vector2d(a + 2 * rng.Uniform(), 5 * rng.Uniform() - a), a);
+  }
+  PolicySpec spec;
+  spec.l2 = 1e-2;
+  const auto p = Trained("linear-softmax", data, spec);
+  const engine::Json json = p->Save();
+  Eigen::MatrixXd w(3, 3);
+  Eigen::Vector2d mean, scale;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) w(r, c) = json["weights"][r][c].get<double>();
+  for (int c = 0; c < 2; ++c) {
+    mean[c] = json["standardize"]["mean"][c].get<double>();
+    scale[c] = json["standardize"]["scale"][c].get<double>();
+  }
+  Eigen::MatrixXd gradient = Eigen::MatrixXd::Zero(3, 3);
+  for (const Sample& s : data.samples) {
+    Eigen::Vector3d x;
+    x << (s.observation - mean).cwiseQuotient(scale), 1.0;
+    Eigen::Vector3d logits = w * x;
+    Eigen::Vector3d prob = (logits.array() - logits.maxCoeff()).exp();
+    prob /= prob.sum();
+    prob[s.action.index] -= 1;
+    gradient += prob * x.transpose() / data.size();
+  }
+  gradient.leftCols(2) += spec.l2 * w.leftCols(2);
+  EXPECT_LT(gradient.cwiseAbs().maxCoeff(), 1e-6) << gradient;
+  EXPECT_GT(w.leftCols(2).norm(), 0.1);  // not the zero start
+}
+
 TEST(ImitationPolicy, EveryKindFitsARegressionTargetBetterThanAConstant) {
   const Dataset train = CurvedTarget(600, 7), test = CurvedTarget(200, 8);
   const double constant = ConstantMeanSquared(test);
