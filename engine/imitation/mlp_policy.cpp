@@ -8,7 +8,7 @@
 // representable as doubles) are copied into Eigen matrices and Output evaluates the same network
 // in double precision. A query is then a few microseconds, allocation-light, safe to call from any
 // thread (the Policy contract), and a reloaded policy (weights saved as doubles) answers
-// bit-identically. <torch/torch.h> is included in this file only (../shared/TOOLCHAIN.md).
+// bit-identically. <torch/torch.h> is included in this file only (it costs ≈ 25 s to compile).
 #include <torch/torch.h>
 
 #include <algorithm>
