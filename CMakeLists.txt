@@ -62,6 +62,22 @@ add_library(apprentice_learners STATIC
 )
 target_link_libraries(apprentice_learners PUBLIC apprentice_engine)
 
+# engine/imitation/: behavioural cloning and the DAgger family (dagger_family.h), their roll-out
+# core, gates, Q_risk critic, scripted person and the compounding-error toy; they register in
+# DefaultRegistry (registry.cpp), so they belong to apprentice_learners, over the policies of
+# apprentice_imitation
+target_sources(apprentice_learners PRIVATE
+  engine/imitation/gating.cpp
+  engine/imitation/q_risk.cpp
+  engine/imitation/rollout.cpp
+  engine/imitation/dagger_family.cpp
+  engine/imitation/gated_learners.cpp
+  engine/imitation/imitation_registry.cpp
+  engine/imitation/scripted_person.cpp
+  engine/imitation/toy_chain.cpp
+)
+target_link_libraries(apprentice_learners PUBLIC apprentice_imitation)
+
 # tasks/: the Task interface, one folder per task (each with its own CMakeLists.txt), the registry
 add_subdirectory(tasks)
 
@@ -70,6 +86,7 @@ add_subdirectory(tasks)
 add_library(apprentice_cli STATIC
   cli/commands.cpp
   cli/learn_commands.cpp
+  cli/imitate_command.cpp
   cli/task_commands.cpp
   cli/png_plot.cpp
 )

@@ -10,6 +10,7 @@
 #include <set>
 #include <sstream>
 
+#include "cli/imitate_command.h"
 #include "cli/learn_commands.h"
 #include "cli/task_commands.h"
 #include "engine/assert.h"
@@ -381,6 +382,7 @@ const std::map<std::string, Command>& Commands() {
   static const std::map<std::string, Command> commands = [] {
     std::map<std::string, Command> all = FoundationCommands();
     AddLearnCommands(all);
+    AddImitateCommand(all);
     for (const tasks::TaskInfo& task : tasks::Tasks()) {
       if (!task.commands) continue;
       for (TaskCommand& c : task.commands()) {

@@ -84,6 +84,10 @@ void NoGenericCommand(const std::string& command, const tasks::TaskInfo& task) {
                      2};
 }
 
+ln::ParamValues ParseLearnerParams(const std::vector<std::string>& words, const ln::LearnerInfo& info) {
+  return ParseParams(words, info);
+}
+
 int LearnTask(const tasks::TaskInfo& info, const Args& args, std::ostream& out, std::ostream& err) {
   if (!info.make)
     throw CommandError{"the task " + info.id + " cannot be made outside the workbench yet; learn with its own "

@@ -8,6 +8,7 @@
 
 #include <ostream>
 #include <string>
+#include <vector>
 
 #include "tasks/batch/command.h"
 #include "tasks/registry.h"
@@ -27,6 +28,10 @@ void RequireOption(const tasks::batch::Args& args, const std::string& name, cons
 /// Throws the usage error (exit 2) that `command` has no generic meaning for `task` yet, naming the
 /// batch commands the task offers instead.
 [[noreturn]] void NoGenericCommand(const std::string& command, const tasks::TaskInfo& task);
+
+/// The positional name=value words as `info`'s parameters (numbers, on/off, choices by name); a
+/// malformed word or an unknown name is a usage error (exit 2) listing the parameters.
+learners::ParamValues ParseLearnerParams(const std::vector<std::string>& words, const learners::LearnerInfo& info);
 
 /// `apprentice learn --task ID [--preset P | --world FILE] [--demos FILE] --algo A [name=value ...]
 /// [--out FILE] [--csv FILE]` for a task with a factory: opens the preset (default: its first) or

@@ -9,7 +9,7 @@
 # what every task builds on: the Task interface's helpers (AssetPath), the command table
 # (command_table.h: ParseNumber, typed arguments, help) and the batch commands' plumbing
 # (batch/: option parsing, CommandError; each task's `apprentice NAME` commands use it)
-add_library(apprentice_task_api STATIC task.cpp command_table.cpp batch/args.cpp)
+add_library(apprentice_task_api STATIC task.cpp command_table.cpp batch/args.cpp imitation_run.cpp)
 target_compile_definitions(apprentice_task_api PRIVATE APPRENTICE_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
 target_link_libraries(apprentice_task_api PUBLIC apprentice_learners)
 

@@ -13,6 +13,15 @@ add_executable(engine_tests
 target_link_libraries(engine_tests PRIVATE apprentice_engine GTest::gtest_main)
 gtest_discover_tests(engine_tests DISCOVERY_TIMEOUT 60)
 
+# behavioural cloning and the DAgger family: gates, Q_risk, the toy reproductions, live frames
+add_executable(imitation_learner_tests
+  engine/imitation/gating_test.cpp
+  engine/imitation/q_risk_test.cpp
+  engine/imitation/dagger_family_test.cpp
+)
+target_link_libraries(imitation_learner_tests PRIVATE apprentice_learners GTest::gtest_main)
+gtest_discover_tests(imitation_learner_tests DISCOVERY_TIMEOUT 60)
+
 add_executable(task_tests
   tasks/gridworld_test.cpp
   tasks/gridworld_files_test.cpp

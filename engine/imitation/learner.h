@@ -41,6 +41,11 @@ class Person {
   virtual void HelpRequested(bool asking, Reason reason) { (void)asking; (void)reason; }
   /// Whether the person answers requests by taking over (scripted persons: per their script).
   virtual bool Answers() const { return true; }
+  /// An episode starts (`env` just reset). A scripted person restarts its script.
+  virtual void NewEpisode(const Environment& env) { (void)env; }
+  /// After each step: what was applied and by whom (`env` already stepped). A scripted person
+  /// watches the robot with it (engine/imitation/scripted_person.h); a keyboard person ignores it.
+  virtual void Saw(const Environment& env, const Action& applied, Actor actor) { (void)env, (void)applied, (void)actor; }
 };
 
 /// What an imitation learner is built from. The host (a task's BuildRun, the CLI) fills it.

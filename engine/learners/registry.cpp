@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <sstream>
 
+#include "engine/imitation/imitation_registry.h"
 #include "engine/learners/abbeel_ng.h"
 #include "engine/learners/explain.h"
 #include "engine/learners/maxent.h"
@@ -209,6 +210,8 @@ LearnerRegistry BuildDefault() {
   r.Register(MmpInfo());
   r.Register(MaxEntInfo(false));
   r.Register(MaxEntInfo(true));
+  // behavioural cloning and the DAgger family: offered only where a task has an Environment
+  imitation::RegisterImitationLearners(r);
   (void)r.SetPreferred("projection");
   return r;
 }

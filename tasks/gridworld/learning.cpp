@@ -26,6 +26,7 @@ ln::Capabilities GridworldCapabilities() {
   c.has_mdp = true;
   c.loss_augmented = true;
   c.features_more_is_better = true;
+  c.has_environment = true;  // GridworldTask::MakeEnvironment / MakeExpert (tasks/gridworld/environment.h)
   return c;
 }
 

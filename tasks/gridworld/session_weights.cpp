@@ -8,6 +8,7 @@
 #include "engine/learners/registry.h"
 #include "tasks/gridworld/learning.h"
 #include "tasks/gridworld/session.h"
+#include "tasks/imitation_run.h"
 
 namespace apprentice::tasks::gridworld {
 
@@ -155,6 +156,8 @@ std::vector<learners::LearnerInfo> GridworldTask::Learners() const {
 }
 
 Result<learners::BuiltRun> GridworldTask::BuildRun(const learners::LearnerInfo& info, const learners::ParamValues& params) {
+  // behavioural cloning and the DAgger family drive the world's Environment (tasks/imitation_run.h)
+  if (info.requirements.environment) return BuildImitationRun(*this, info, params, document_version_);
   Result<std::unique_ptr<learners::LearnerRun>> run = BuildGridworldRun(doc_, mdp_, info.id, params, document_version_);
   if (!run) return run.error();
   Result<std::unique_ptr<learners::Learner>> learner = learners::BuildRegistryLearner(**run);

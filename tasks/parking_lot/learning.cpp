@@ -298,6 +298,7 @@ learners::Capabilities ParkingCapabilities() {
   c.has_mdp = false;
   c.loss_augmented = true;
   c.features_more_is_better = false;
+  c.has_environment = true;  // ParkingTask::MakeEnvironment / MakeExpert (environment.h)
   return c;
 }
 

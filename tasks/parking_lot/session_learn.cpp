@@ -2,6 +2,7 @@
 // ParkingLotPlanner, and the learned cost planned in the open lot on a background thread (session.h).
 
 #include "tasks/parking_lot/session.h"
+#include "tasks/imitation_run.h"
 
 #include "tasks/parking_lot/session_internal.h"
 
@@ -34,6 +35,8 @@ std::shared_ptr<const pk::LotPlanner> ParkingTask::LotPlannerNow() {
 
 Result<learners::BuiltRun> ParkingTask::BuildRun(const learners::LearnerInfo& info, const learners::ParamValues& params) {
   if (driving()) return Error{"finish the drive first (Enter keeps it, Escape cancels it)"};
+  // behavioural cloning and the DAgger family drive the lot's Environment (tasks/imitation_run.h)
+  if (info.requirements.environment) return BuildImitationRun(*this, info, params, DocumentVersion());
   if (const Status& v = Validity(); !v) return Error{"the lot is not valid: " + v.error().message};
   if (doc_.demos.empty()) return Error{"no demonstrations to learn from: drive one (Demos tab) or load a style"};
   if (Status s = learners::CheckParams(info, params); !s) return s.error();

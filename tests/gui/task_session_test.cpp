@@ -155,7 +155,10 @@ TEST(Task, LearningUsesTheSessionsCatalogAndGoesStaleWithItsDocument) {
   // leaving the task resets the run and restores the registry's catalog
   ws.SetTask(nullptr);
   EXPECT_FALSE(L.HasRun());
-  EXPECT_EQ(L.catalog().size(), ln::Learners().size());
+  // (every engine learner but the imitation ones, which need a task's environment)
+  size_t without_environment = 0;
+  for (const ln::LearnerInfo& info : ln::Learners()) without_environment += info.requirements.environment ? 0 : 1;
+  EXPECT_EQ(L.catalog().size(), without_environment);
 }
 
 TEST(Task, WithoutAnMdpTheMetricsAreTheLearnersOwnDistanceToMuE) {

@@ -67,7 +67,8 @@ TEST(Registry, DeclaresEveryLearnerWithDocumentedParameters) {
     EXPECT_TRUE(ids.insert(info.id).second) << "duplicate id";
     EXPECT_FALSE(info.label.empty());
     EXPECT_FALSE(info.description.empty());
-    EXPECT_NE(info.Param("iterations"), nullptr);
+    // behavioural cloning is one fit: every other learner has an iteration budget
+    if (info.id != "bc") EXPECT_NE(info.Param("iterations"), nullptr);
     for (const ParamSpec& p : info.params) {
       SCOPED_TRACE(p.name);
       EXPECT_FALSE(p.tooltip.empty());
@@ -82,13 +83,20 @@ TEST(Registry, DeclaresEveryLearnerWithDocumentedParameters) {
       }
     }
   }
-  EXPECT_EQ(ids, (std::set<std::string>{"max-margin", "projection", "mwal", "mmp", "maxent", "maxcausalent"}));
+  EXPECT_EQ(ids, (std::set<std::string>{"max-margin", "projection", "mwal", "mmp", "maxent", "maxcausalent", "bc",
+                                        "dagger", "hg-dagger", "ensemble-dagger", "safe-dagger", "thrifty-dagger"}));
   EXPECT_EQ(FindLearner("nope"), nullptr);
 }
 
+// the inverse-RL learners on the tiny MDP; the imitation learners need an environment and are
+// built and stepped in tests/engine/imitation/registry_entries_test.cpp
 TEST(Registry, EveryLearnerBuildsFromItsDefaultsAndStepsOnce) {
   for (const LearnerInfo& info : Learners()) {
     SCOPED_TRACE(info.id);
+    if (info.requirements.environment) {
+      EXPECT_FALSE(MakeLearner(info.id, DefaultParams(info), MakeTiny()->Problem()).ok());  // no environment: refused
+      continue;
+    }
     auto tiny = MakeTiny();  // a fresh planner per learner (it keeps warm-start state)
     Result<std::unique_ptr<Learner>> learner = MakeLearner(info.id, DefaultParams(info), tiny->Problem());
     ASSERT_TRUE(learner.ok()) << learner.error().message;
@@ -180,7 +188,8 @@ std::vector<std::string> IdsOf(const std::vector<LearnerInfo>& v) {
 
 TEST(Registry, DefaultRegistryHasOneEntryPerLearnerInMenuOrder) {
   EXPECT_EQ(IdsOf(DefaultRegistry().All()),
-            (std::vector<std::string>{"max-margin", "projection", "mwal", "mmp", "maxent", "maxcausalent"}));
+            (std::vector<std::string>{"max-margin", "projection", "mwal", "mmp", "maxent", "maxcausalent", "bc", "dagger",
+                                      "hg-dagger", "ensemble-dagger", "safe-dagger", "thrifty-dagger"}));
   EXPECT_EQ(&Learners(), &DefaultRegistry().All());  // the free functions are the default registry
   EXPECT_EQ(LearnerIds(), DefaultRegistry().Ids());
   EXPECT_EQ(DefaultRegistry().Preferred(), "projection");
@@ -202,9 +211,18 @@ TEST(Registry, OfferedKeepsTheLearnersWhoseRequirementsATaskMeets) {
   Capabilities costs;  // the parking lot: loss-augmented, no MDP (no MaxEnt), costs only (no MWAL)
   costs.loss_augmented = true;
   EXPECT_EQ(IdsOf(r.Offered(costs)), (std::vector<std::string>{"max-margin", "projection", "mmp"}));
+  Capabilities environment;  // an environment and nothing more: the imitation learners (and Abbeel & Ng)
+  environment.has_environment = true;
+  EXPECT_EQ(IdsOf(r.Offered(environment)),
+            (std::vector<std::string>{"max-margin", "projection", "bc", "dagger", "hg-dagger", "ensemble-dagger",
+                                      "safe-dagger", "thrifty-dagger"}));
   Capabilities all;
   all.has_mdp = all.loss_augmented = all.features_more_is_better = true;
+  EXPECT_EQ(IdsOf(r.Offered(all)).size(), r.All().size() - 6);  // all but the six that need an environment
+  all.has_environment = true;
   EXPECT_EQ(IdsOf(r.Offered(all)), IdsOf(r.All()));
+  EXPECT_TRUE(FindLearner("thrifty-dagger")->requirements.environment);
+  EXPECT_TRUE(FindLearner("thrifty-dagger")->requirements.no_planner);
   EXPECT_TRUE(FindLearner("mwal")->requirements.features_more_is_better);
   EXPECT_TRUE(FindLearner("mmp")->requirements.loss_augmented);
   EXPECT_FALSE(FindLearner("mmp")->requirements.tabular_mdp);
@@ -239,7 +257,7 @@ TEST(Registry, ATaskAdjustsItsCopyAndMakeDispatchesThroughTheEntry) {
   EXPECT_EQ(built, 1);
   EXPECT_EQ(r.All().back().id, "custom");
   r.Register(custom);  // the same id again replaces it
-  EXPECT_EQ(r.All().size(), 7u);
+  EXPECT_EQ(r.All().size(), DefaultRegistry().All().size() + 1);
   EXPECT_FALSE(MakeLearner("custom", {}, tiny->Problem()).ok());  // not in the default registry
   custom.make = nullptr;
   EXPECT_FALSE(MakeLearner(custom, {}, tiny->Problem()).ok());
