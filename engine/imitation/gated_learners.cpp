@@ -316,9 +316,11 @@ class ThriftyDagger final : public InteractiveLearner {
     for (size_t k = 0; k < e.steps.size(); ++k) {
       const StepRecord& st = e.steps[k];
       const Eigen::VectorXd& next = k + 1 < e.steps.size() ? e.steps[k + 1].observation : e.final_observation;
-      // r = 1 only on reaching the goal; a time limit is not terminal
+      // r = 1 only on reaching the goal; the goal and a fatal end are terminal, a time limit is not
+      const bool time_limit = static_cast<int>(k) + 1 >= problem().environment->MaxSteps();
+      const bool terminal = st.outcome.done && (st.outcome.success || !time_limit);
       q_data_.push_back({st.observation, ActionVector(st.applied, space), next, st.outcome.success ? 1.0 : 0.0,
-                         st.outcome.success});
+                         terminal});
     }
   }
 

@@ -154,7 +154,10 @@ Result<double> QRisk::Train(const std::vector<QTransition>& data,
   engine::Rng rng(options_.seed * 104729 + resets_ * 31 + static_cast<uint64_t>(n));
   Adam a1{ZerosLike(q1_), ZerosLike(q1_)}, a2{ZerosLike(q2_), ZerosLike(q2_)};
   const int batch = std::min(options_.batch, n);
-  const int n_pos = positives.empty() || others.empty()
+  // the authors over-sample the rare successful transitions (pos_fraction); where successes are
+  // not rare, a fixed share would under-sample them and bias Q low, so draw uniformly then
+  const double natural = static_cast<double>(positives.size()) / n;
+  const int n_pos = positives.empty() || others.empty() || natural >= options_.positive_fraction
                         ? 0
                         : std::max(1, static_cast<int>(std::lround(options_.positive_fraction * batch)));
   MatrixXd x(input_size_, batch), x_next(input_size_, batch);

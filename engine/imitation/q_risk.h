@@ -3,9 +3,12 @@
 // (Hoque et al. 2021, CoRL, eq. 2; the authors' code thrifty/algos/thriftydagger.py): twin
 // networks trained by TD on the goal indicator,
 //     target = r + γ(1 − d) · min(Q1′, Q2′)(o′, a_R(o′)),
-// r = 1 only on the step that reaches the goal, d = that success (a time limit is not terminal,
-// shared ALGORITHMS.md §8), Q′ Polyak-averaged copies (ρ = 0.995, updated every second step as in
-// the authors' code), minibatches that over-sample successful transitions (pos_fraction 0.1).
+// r = 1 only on the step that reaches the goal, d = 1 when the episode truly ended there (the goal,
+// or a fatal event before the time limit); a time limit is not terminal (shared ALGORITHMS.md §8;
+// the authors' code stores d = 1 at the horizon too, a difference docs/imitation.md notes), Q′
+// Polyak-averaged copies (ρ = 0.995, updated every second step as in
+// the authors' code), minibatches that over-sample successful transitions (pos_fraction 0.1)
+// when they are rarer than that.
 // Risk = 1 − min(Q1, Q2)(o, a).
 //
 // Why a small Eigen MLP and not the policy library: Q is a regressor over (o, a) with a TD target
@@ -31,7 +34,7 @@ struct QTransition {
   Eigen::VectorXd action;  ///< ActionVector of what was applied
   Eigen::VectorXd next_observation;
   double reward = 0.0;     ///< 1 on the step that reached the goal
-  bool done = false;       ///< that step ended the episode at the goal
+  bool done = false;       ///< that step ended the episode (goal or fatal; not a time limit)
 };
 
 struct QRiskOptions {
@@ -41,7 +44,9 @@ struct QRiskOptions {
   int batch = 50;             ///< the authors' batch_size // 2
   double learning_rate = 1e-3;
   double polyak = 0.995;
-  double positive_fraction = 0.1;  ///< share of each batch drawn from r = 1 transitions (when any)
+  /// share of each batch drawn from r = 1 transitions when they are rarer than that in the data
+  /// (otherwise batches are uniform)
+  double positive_fraction = 0.1;
   uint64_t seed = 1;
 };
 

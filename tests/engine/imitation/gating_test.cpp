@@ -61,25 +61,32 @@ TEST(ThriftyThresholds, QuantileRuleAndMedianMatchTheAuthorsIndexing) {
 }
 
 // ALGORITHMS.md check 8: δ_h from 1e4 i.i.d. values flags 0.010 ± 0.0009 of 1e5 new draws. The
-// ± 0.0009 is 3 standard errors of the fresh draws' binomial count (√(0.01·0.99/1e5) = 3.1e-4);
-// the threshold's own estimate from 1e4 values adds a spread of about 1e-3 in flagged rate, so a
-// single seed can miss it: the first test is one fixed seed, the second averages 20 seeds, whose
-// mean must lie within 3 of its standard errors (both sources) of α.
-double FlaggedFraction(uint64_t seed, double alpha) {
+// ± 0.0009 is 3 standard errors of the fresh draws' binomial count (√(0.01·0.99/1e5) = 3.1e-4)
+// around the rate the threshold really has, P(X > δ_h) = e^{−δ_h} for Exp(1) values; that rate
+// itself differs from α by the threshold's estimation from 1e4 values (SE √(0.01·0.99/1e4) =
+// 1e-3), which the ± 0.0009 does not cover (seed 1 flags 0.01109). So: the fresh draws within
+// 0.0009 of e^{−δ_h}; e^{−δ_h} within 3 of its SEs of α; and 20 seeds' mean within 3 SEs of α.
+struct Flagged {
+  double fraction;  // of 1e5 fresh draws above δ_h
+  double rate;      // e^{−δ_h}, the exact exceedance probability of the estimated threshold
+};
+Flagged FlaggedFraction(uint64_t seed, double alpha) {
   engine::Rng rng(seed);
   std::vector<double> held_out(10000);
   for (double& x : held_out) x = -std::log(1.0 - rng.Uniform());  // exponential novelty values
   const double delta_h = ThriftyQuantile(held_out, 1.0 - alpha);
   int flagged = 0;
   for (int i = 0; i < 100000; ++i) flagged += -std::log(1.0 - rng.Uniform()) > delta_h ? 1 : 0;
-  return flagged / 1e5;
+  return {flagged / 1e5, std::exp(-delta_h)};
 }
 
 TEST(ThriftyThresholds, NoveltyThresholdFlagsTheTargetRateOfFreshDraws) {
-  EXPECT_NEAR(FlaggedFraction(1, 0.01), 0.010, 0.0009);
+  const Flagged one = FlaggedFraction(1, 0.01);
+  EXPECT_NEAR(one.fraction, one.rate, 0.0009);
+  EXPECT_NEAR(one.rate, 0.010, 3 * std::sqrt(0.01 * 0.99 / 1e4));
   double sum = 0.0;
   const int seeds = 20;
-  for (int s = 0; s < seeds; ++s) sum += FlaggedFraction(100 + s, 0.01);
+  for (int s = 0; s < seeds; ++s) sum += FlaggedFraction(100 + s, 0.01).fraction;
   const double se = std::sqrt(0.01 * 0.99 / 1e4 + 0.01 * 0.99 / 1e5) / std::sqrt(seeds);
   EXPECT_NEAR(sum / seeds, 0.010, 3 * se);
 }

@@ -1,7 +1,8 @@
 // Q_risk (engine/imitation/q_risk.h) against the exact discounted success probability of a small
 // chain: positions 0..3 and a goal 4; each step moves right with probability 0.8 and falls into an
-// absorbing, reward-free pit with probability 0.2. With r = 1 on the step that reaches the goal,
-// Q(s) = Σ_k γ^k P(reach at step k+1) = 0.8^{4−s} γ^{3−s}, Q(pit) = 0.
+// pit with probability 0.2, which ends the episode without reward (a fatal end is terminal; only
+// time limits are not). With r = 1 on the step that reaches the goal,
+// Q(s) = Σ_k γ^k P(reach at step k+1) = 0.8^{4−s} γ^{3−s}.
 
 #include "engine/imitation/q_risk.h"
 
@@ -30,10 +31,10 @@ TEST(QRisk, MatchesTheExactSuccessProbabilityOnASmallChain) {
   for (int episode = 0; episode < 400; ++episode) {
     int s = static_cast<int>(rng.UniformInt(4));
     for (int t = 0; t < 10; ++t) {
-      int next = s == kPit ? kPit : (rng.Uniform() < 0.8 ? s + 1 : kPit);
+      const int next = rng.Uniform() < 0.8 ? s + 1 : kPit;
       const bool success = next == kGoal;
-      data.push_back({OneHot(s), a, OneHot(next), success ? 1.0 : 0.0, success});
-      if (success) break;
+      data.push_back({OneHot(s), a, OneHot(next), success ? 1.0 : 0.0, success || next == kPit});
+      if (success || next == kPit) break;
       s = next;
     }
   }
@@ -45,10 +46,10 @@ TEST(QRisk, MatchesTheExactSuccessProbabilityOnASmallChain) {
   Result<double> loss = q.Train(data, [&](const Eigen::VectorXd&) { return a; });
   ASSERT_TRUE(loss.ok()) << loss.error().message;
   double mae = 0.0;
-  for (int s : {0, 1, 2, 3, kPit}) {
-    const double exact = s == kPit ? 0.0 : std::pow(0.8, 4 - s) * std::pow(gamma, 3 - s);
+  for (int s : {0, 1, 2, 3}) {
+    const double exact = std::pow(0.8, 4 - s) * std::pow(gamma, 3 - s);
     const double learned = q.Value(OneHot(s), a);
-    mae += std::abs(learned - exact) / 5.0;
+    mae += std::abs(learned - exact) / 4.0;
     EXPECT_NEAR(learned, exact, 0.1) << "state " << s;
   }
   EXPECT_LT(mae, 0.05);
