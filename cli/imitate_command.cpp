@@ -48,7 +48,7 @@ Json RecordJson(const ln::IterationRecord& r) {
   return Json{{"iteration", r.iteration}, {r.objective_name, Number(r.objective)}, {"seconds", r.seconds}, {"extras", extras}};
 }
 
-const ln::LearnerInfo& FindImitationLearner(const std::vector<ln::LearnerInfo>& offered, const std::string& algo,
+ln::LearnerInfo FindImitationLearner(const std::vector<ln::LearnerInfo>& offered, const std::string& algo,
                                             const std::string& task) {
   std::string ids;
   for (const ln::LearnerInfo& l : offered) {
@@ -79,7 +79,7 @@ int Imitate(const Args& a, std::ostream& out, std::ostream& err) {
   }
 
   const std::string algo = a.Get("algo");
-  const ln::LearnerInfo& learner_info = FindImitationLearner(task->Learners(), algo, info.id);
+  const ln::LearnerInfo learner_info = FindImitationLearner(task->Learners(), algo, info.id);
   ln::ParamValues params = ParseLearnerParams(a.Positional(), learner_info);
   if (a.Has("iterations")) {
     if (!learner_info.Param("iterations")) throw CommandError{algo + " has one iteration; drop --iterations", 2};

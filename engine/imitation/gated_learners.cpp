@@ -3,6 +3,7 @@
 // switch. The rules themselves are gating.h's; the citations are there and in
 // dagger_family.h.
 
+#include <algorithm>
 #include <cmath>
 
 #include "engine/imitation/dagger_family_internal.h"
@@ -12,6 +13,8 @@
 namespace apprentice::imitation::detail {
 
 namespace {
+
+constexpr double kMinDeltaR = 1e-6;
 
 // ---- bc: Pomerleau 1989; no roll-outs of its own ----
 class Bc final : public InteractiveLearner {
@@ -194,7 +197,9 @@ class ThriftyDagger final : public InteractiveLearner {
         sum += ActionDistanceSquared(robot()->Act(s.observation), s.action, space);
         ++count;
       }
-      t_.delta_r = count ? sum / count : 0.0;
+      // floored: a policy that fits its training labels exactly (k = 1 nearest neighbour) has
+      // δ_r = 0, and the strict test ‖a_R − a_H‖² < δ_r would then never hand control back
+      t_.delta_r = std::max(count ? sum / count : 0.0, kMinDeltaR);
       std::vector<double> novelty;
       for (const Sample& s : held_out().empty() ? data.samples : held_out()) novelty.push_back(Novelty(s.observation));
       t_.delta_h = ThriftyQuantile(novelty, 1.0 - options().target_rate);

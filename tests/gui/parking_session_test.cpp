@@ -260,7 +260,9 @@ TEST(ParkingSession, LearnersAreTheNonTabularOnesAndMmp) {
   ParkingTask s;
   std::vector<std::string> ids;
   for (const auto& info : s.Learners()) ids.push_back(info.id);
-  EXPECT_EQ(ids, (std::vector<std::string>{"projection", "max-margin", "mmp"}));
+  // then behavioural cloning and the DAgger family, which drive the lot's Environment
+  EXPECT_EQ(ids, (std::vector<std::string>{"projection", "max-margin", "mmp", "bc", "dagger", "hg-dagger",
+                                           "ensemble-dagger", "safe-dagger", "thrifty-dagger"}));
 }
 
 TEST(ParkingSession, FindRecordBehaviourMatchesMuThenWeights) {

@@ -155,10 +155,7 @@ TEST(Task, LearningUsesTheSessionsCatalogAndGoesStaleWithItsDocument) {
   // leaving the task resets the run and restores the registry's catalog
   ws.SetTask(nullptr);
   EXPECT_FALSE(L.HasRun());
-  // (every engine learner but the imitation ones, which need a task's environment)
-  size_t without_environment = 0;
-  for (const ln::LearnerInfo& info : ln::Learners()) without_environment += info.requirements.environment ? 0 : 1;
-  EXPECT_EQ(L.catalog().size(), without_environment);
+  EXPECT_EQ(L.catalog().size(), ln::Learners().size());
 }
 
 TEST(Task, WithoutAnMdpTheMetricsAreTheLearnersOwnDistanceToMuE) {

@@ -249,6 +249,11 @@ ln::ParamValues TwoIterations(const ln::LearnerInfo& learner) {
   ln::ParamValues values;
   for (const ln::ParamSpec& p : learner.params) values[p.name] = p.default_value;
   if (learner.Param("iterations")) values["iterations"] = 2;
+  // the imitation learners: one roll-out and one validation episode per iteration, a short Q_risk
+  // fit (their own tests check what they learn; here: that every task's run steps)
+  for (const char* small : {"episodes", "eval_episodes"})
+    if (learner.Param(small)) values[small] = 1;
+  if (learner.Param("q_steps")) values["q_steps"] = 100;
   return values;
 }
 

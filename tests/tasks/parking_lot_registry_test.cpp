@@ -19,7 +19,9 @@ TEST(ParkingRegistry, OffersProjectionMaxMarginAndMmpWithTheStyleExperimentsDefa
   const std::vector<learners::LearnerInfo> offered = ParkingOfferedLearners();
   std::vector<std::string> ids;
   for (const auto& info : offered) ids.push_back(info.id);
-  EXPECT_EQ(ids, (std::vector<std::string>{"projection", "max-margin", "mmp"}));
+  // then behavioural cloning and the DAgger family, which drive the lot's Environment
+  EXPECT_EQ(ids, (std::vector<std::string>{"projection", "max-margin", "mmp", "bc", "dagger", "hg-dagger",
+                                           "ensemble-dagger", "safe-dagger", "thrifty-dagger"}));
   const learners::LearnerInfo& mmp = offered[2];
   const StyleExperimentOptions style;
   ASSERT_NE(mmp.Param("loss"), nullptr);
