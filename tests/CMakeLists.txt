@@ -41,7 +41,7 @@ target_compile_definitions(task_tests PRIVATE APPRENTICE_ASSETS_DIR="${PROJECT_S
 gtest_discover_tests(task_tests DISCOVERY_TIMEOUT 60)
 
 # the CLI, end to end through the real executable
-add_executable(cli_tests cli/cli_test.cpp cli/learn_cli_test.cpp cli/parking_cli_test.cpp cli/task_cli_test.cpp)
+add_executable(cli_tests cli/cli_test.cpp cli/learn_cli_test.cpp cli/parking_cli_test.cpp cli/task_cli_test.cpp cli/imitate_cli_test.cpp)
 target_link_libraries(cli_tests PRIVATE apprentice_cli GTest::gtest_main)
 target_compile_definitions(cli_tests PRIVATE
   APPRENTICE_EXE="$<TARGET_FILE:apprentice>"

@@ -1,0 +1,84 @@
+// End-to-end tests of `apprentice imitate` through the real executable, on the gridworld.
+
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <sys/wait.h>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct ExecResult {
+  int code = -1;
+  std::string out, err;
+};
+
+std::string Slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+class ImitateCli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("apprentice_imitate_cli_" + std::string(
+                                            ::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  ExecResult Exec(const std::string& args) {
+    const fs::path out = dir_ / "stdout.txt", err = dir_ / "stderr.txt";
+    const std::string cmd = "cd '" + dir_.string() + "' && '" + APPRENTICE_EXE + "' " + args + " > '" + out.string() +
+                            "' 2> '" + err.string() + "'";
+    const int status = std::system(cmd.c_str());
+    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, Slurp(out), Slurp(err)};
+  }
+  fs::path dir_;
+};
+
+TEST_F(ImitateCli, DaggerOnTheGridworldWritesTheRunTheDataSetAndThePolicy) {
+  const ExecResult r = Exec("imitate --task gridworld --algo dagger --iterations 3 episodes=2 --seed 4 --out run.json "
+                            "--dataset-out d.json --policy-out p.json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("dagger iteration 3: success"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("dagger done: success rate"), std::string::npos) << r.err;
+  const nlohmann::json doc = nlohmann::json::parse(r.out);
+  EXPECT_EQ(doc["format"], "apprentice.imitation_result");
+  EXPECT_EQ(doc["task"], "gridworld");
+  EXPECT_EQ(doc["history"].size(), 3u);
+  EXPECT_EQ(doc["history"][0]["extras"]["beta"], 1.0);
+  EXPECT_EQ(doc["history"][1]["extras"]["beta"], 0.0);
+  // no demonstrations given: the expert drove 2 episodes first, then every visited state was
+  // labelled; |D| grows by the roll-outs' steps each iteration
+  const double d1 = doc["history"][0]["extras"]["dataset_size"], d3 = doc["history"][2]["extras"]["dataset_size"];
+  EXPECT_GT(d3, d1);
+  EXPECT_EQ(doc["summary"]["dataset_size"], d3);
+  EXPECT_EQ(nlohmann::json::parse(Slurp(dir_ / "run.json")), doc);
+  const nlohmann::json data = nlohmann::json::parse(Slurp(dir_ / "d.json"));
+  EXPECT_EQ(data.dump().find("\"robot\"") != std::string::npos, true) << "learner-visited samples are in D";
+  EXPECT_TRUE(fs::exists(dir_ / "p.json"));
+}
+
+TEST_F(ImitateCli, HgDaggerGetsAScriptedPersonAndBadInputIsAUsageError) {
+  const ExecResult hg = Exec("imitate --task gridworld --algo hg-dagger --iterations 1 episodes=2");
+  ASSERT_EQ(hg.code, 0) << hg.err;
+  EXPECT_NE(hg.err.find("scripted person"), std::string::npos) << hg.err;
+  EXPECT_EQ(Exec("imitate --task gridworld --algo nope").code, 2);
+  const ExecResult bad = Exec("imitate --task gridworld --algo dagger tau=1");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("dagger has no parameter \"tau\""), std::string::npos) << bad.err;
+  const ExecResult terrain = Exec("imitate --task terrain --algo bc");
+  EXPECT_EQ(terrain.code, 2);
+  EXPECT_NE(terrain.err.find("offers no imitation learner"), std::string::npos) << terrain.err;
+}
+
+}  // namespace
