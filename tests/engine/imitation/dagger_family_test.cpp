@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 #include "engine/imitation/dagger_family.h"
 #include "engine/imitation/scripted_person.h"
@@ -96,6 +97,8 @@ TEST(ChainToy, LearnedPoliciesReproduceBcAndDaggerCosts) {
       ChainMonteCarlo([&](const Eigen::VectorXd& obs) { return bc_policy->Act(obs); }, 100, 0.01, 20000, 7);
   const ChainEstimate dagger_cost =
       ChainMonteCarlo([&](const Eigen::VectorXd& obs) { return dagger_policy->Act(obs); }, 100, 0.01, 20000, 7);
+  std::printf("T 100, 20000 roll-outs: BC %.3f ± %.3f, DAgger %.4f ± %.4f\n", bc_cost.mean, bc_cost.standard_error,
+              dagger_cost.mean, dagger_cost.standard_error);
   EXPECT_NEAR(bc_cost.mean, 37.24, 0.03 * 37.24) << "± " << bc_cost.standard_error;
   EXPECT_NEAR(dagger_cost.mean, 0.990, 0.05 * 0.990) << "± " << dagger_cost.standard_error;
 }
@@ -148,6 +151,55 @@ TEST(HgDagger, OnlyInterventionSegmentsJoinTheDataSet) {
   EXPECT_EQ(person_samples, 30);
   EXPECT_EQ(hg->History()[0]->Extra("person"), 3);
   EXPECT_EQ(person.takeovers(), 3);
+}
+
+}  // namespace
+}  // namespace apprentice::imitation
+
+namespace apprentice::imitation {
+namespace {
+
+// ALGORITHMS.md §8: the ratio of BC's to DAgger's expected cost grows about linearly in T
+// (O(T²ε) against O(Tε)). The learners' policies, 5,000 roll-outs per horizon, against the exact
+// formulas (within 4 standard errors); the measured table goes to docs/imitation.md.
+TEST(ChainToy, RatioOfBcToDaggerGrowsAboutLinearlyInTheHorizon) {
+  double previous_ratio = 0.0;
+  for (int horizon : {25, 50, 100, 200}) {
+    SCOPED_TRACE("T = " + std::to_string(horizon));
+    ImitationOptions o;
+    o.iterations = 3;
+    o.episodes = 20;
+    o.eval_episodes = 0;
+    const auto problem = [&] {
+      ImitationProblem p;
+      p.environment = std::make_unique<ChainEnvironment>(horizon, 0.01);
+      p.expert = std::make_unique<ChainExpert>();
+      p.demonstrations = ChainDemonstrations(horizon, 5);
+      p.policy.kind = "tabular";
+      p.policy.members = 1;
+      return p;
+    };
+    auto bc = MakeImitationLearner(Variant::kBc, o, problem());
+    auto dagger = MakeImitationLearner(Variant::kDagger, o, problem());
+    ASSERT_TRUE(bc.ok() && dagger.ok());
+    while (!(*bc)->Done()) ASSERT_TRUE((*bc)->Step({}).ok());
+    while (!(*dagger)->Done()) ASSERT_TRUE((*dagger)->Step({}).ok());
+    const auto bp = (*bc)->LearnedPolicy(), dp = (*dagger)->LearnedPolicy();
+    const ChainEstimate b = ChainMonteCarlo([&](const Eigen::VectorXd& x) { return bp->Act(x); }, horizon, 0.01, 5000, 11);
+    const ChainEstimate d = ChainMonteCarlo([&](const Eigen::VectorXd& x) { return dp->Act(x); }, horizon, 0.01, 5000, 11);
+    EXPECT_NEAR(b.mean, ChainBcCost(horizon, 0.01), 4 * b.standard_error);
+    EXPECT_NEAR(d.mean, ChainDaggerCost(horizon, 0.01), 4 * d.standard_error);
+    const double exact_ratio = ChainBcCost(horizon, 0.01) / ChainDaggerCost(horizon, 0.01);
+    std::printf("T %d: BC %.3f ± %.3f (exact %.3f), DAgger %.4f ± %.4f (exact %.4f), ratio %.2f (exact %.2f)\n", horizon,
+                b.mean, b.standard_error, ChainBcCost(horizon, 0.01), d.mean, d.standard_error,
+                ChainDaggerCost(horizon, 0.01), b.mean / d.mean, exact_ratio);
+    EXPECT_GT(exact_ratio, previous_ratio);
+    // about linear: ratio / T stays within a factor 2 over T = 25 … 200 (exact: 0.49 … 0.29; BC's
+    // cost saturates below εT²/2 as εT grows, so the growth is a little sublinear)
+    EXPECT_GT(exact_ratio / horizon, 0.25);
+    EXPECT_LT(exact_ratio / horizon, 0.55);
+    previous_ratio = exact_ratio;
+  }
 }
 
 }  // namespace
