@@ -13,6 +13,8 @@
 
 #include "gui/script.h"
 #include "tasks/gridworld/session.h"
+#include "tasks/parking_lot/session.h"
+#include "tasks/terrain/session.h"
 
 namespace apprentice::gui {
 namespace {
@@ -26,15 +28,17 @@ std::string ReadFile(const std::string& path) {
   return s.str();
 }
 
-// The first cells of the table under "## Script format" in docs/workbench.md.
-std::vector<std::string> DocumentedRows() {
-  const std::string doc = ReadFile(std::string(APPRENTICE_SOURCE_DIR) + "/docs/workbench.md");
+// The first cells of the command table under `heading` in `doc_file` (docs/workbench.md's
+// "## Script format" unless told).
+std::vector<std::string> DocumentedRows(const std::string& doc_file = "docs/workbench.md",
+                                        const std::string& heading = "## Script format") {
+  const std::string doc = ReadFile(std::string(APPRENTICE_SOURCE_DIR) + "/" + doc_file);
   std::istringstream in(doc);
   std::string line;
   bool section = false, table = false;
   std::vector<std::string> cells;
   while (std::getline(in, line)) {
-    if (line.rfind("## ", 0) == 0) section = line == "## Script format";
+    if (line.rfind("## ", 0) == 0) section = line == heading;
     if (!section) continue;
     if (line.rfind("| command |", 0) == 0) {
       table = true;
@@ -59,11 +63,11 @@ std::vector<std::string> DocumentedRows() {
 // "`overlay arrows|demos on|off`" gives {overlay arrows on}, {overlay demos on}, …, and
 // "`drag POS0 [SPACE] …`" gives {drag}. Literals are lower-case words; the first placeholder
 // (upper case), bracket or quote ends them.
-std::vector<Words> DocumentedCommands() {
+std::vector<Words> DocumentedCommands(const std::vector<std::string>& rows = DocumentedRows()) {
   std::vector<Words> out;
   const std::regex span("`([^`]*)`");
   const std::regex literal("[a-z][a-z0-9-]*");
-  for (const std::string& cell : DocumentedRows()) {
+  for (const std::string& cell : rows) {
     for (auto it = std::sregex_iterator(cell.begin(), cell.end(), span); it != std::sregex_iterator(); ++it) {
       std::istringstream words((*it)[1].str());
       std::vector<Words> prefixes{{}};
@@ -134,6 +138,70 @@ TEST(ScriptCommands, EveryTableCommandIsDocumentedAndEveryDocumentedOneExists) {
       if (!covered.count(&spec)) not_documented += "\n  " + spec.Usage();
   EXPECT_TRUE(not_in_table.empty()) << "documented in docs/workbench.md but not a script command:" << not_in_table;
   EXPECT_TRUE(not_documented.empty()) << "script commands missing from docs/workbench.md's command list:" << not_documented;
+}
+
+// A task's own commands against its page's command table: both ways, as for the general ones.
+void ExpectTableMatchesDocs(const tasks::CommandTable& table, const std::string& doc_file, const std::string& heading) {
+  const std::vector<Words> documented = DocumentedCommands(DocumentedRows(doc_file, heading));
+  ASSERT_GT(documented.size(), 15u) << doc_file << "'s \"" << heading << "\" table was not found";
+  std::set<const tasks::CommandSpec*> covered;
+  std::string not_in_table, not_documented;
+  for (const Words& d : documented) {
+    if (const tasks::CommandSpec* spec = Resolve(table, d)) covered.insert(spec);
+    else not_in_table += "\n  " + Join(d);
+  }
+  for (const tasks::CommandSpec& spec : table.Specs())
+    if (!covered.count(&spec)) not_documented += "\n  " + spec.Usage();
+  EXPECT_TRUE(not_in_table.empty()) << "documented in " << doc_file << " but not a command:" << not_in_table;
+  EXPECT_TRUE(not_documented.empty()) << "commands missing from " << doc_file << ":" << not_documented;
+}
+
+TEST(ScriptCommands, EveryParkingCommandIsDocumentedAndEveryDocumentedOneExists) {
+  tasks::parking::ParkingTask parking;
+  ExpectTableMatchesDocs(*parking.Commands(), "docs/workbench-parking.md", "## Script commands");
+}
+
+TEST(ScriptCommands, EveryTerrainCommandIsDocumentedAndEveryDocumentedOneExists) {
+  tasks::terrain::TerrainTask terrain;
+  ExpectTableMatchesDocs(*terrain.Commands(), "docs/workbench-terrain.md", "## Script commands");
+}
+
+TEST(ScriptCommands, TerrainArgumentsAreCheckedBeforeAnyHandlerRuns) {
+  tasks::terrain::TerrainTask terrain;
+  const tasks::CommandTable& table = *terrain.Commands();
+  auto error = [&](const Words& w) {
+    Result<tasks::CommandArgs> args = table.Parse(w);
+    return args ? std::string("(ok)") : args.error().message;
+  };
+  EXPECT_EQ(error({"terrain", "label-cell", "1e300", "2"}),
+            "terrain label-cell: I must be an integer in [-1000000, 1000000], got \"1e300\"");
+  EXPECT_EQ(error({"terrain", "skip", "2000000000"}), "terrain skip: N must be an integer in [1, 100000], got \"2000000000\"");
+  EXPECT_EQ(error({"terrain", "cross", "sideways"}), "terrain cross: expected one of learned, flat, got \"sideways\"");
+  // settings in any order, each against its range
+  EXPECT_TRUE(table.Dispatch({"terrain", "brush", "strength", "0.05", "radius", "0.3"}));
+  EXPECT_EQ(table.Dispatch({"terrain", "brush", "radius", "7"}).error().message,
+            "terrain brush: radius must be a number in [0.02, 1], got \"7\"");
+  EXPECT_EQ(table.Dispatch({"terrain", "primitive", "count", "1e300"}).error().message,
+            "terrain primitive: count must be an integer in [1, 400], got \"1e300\"");
+  EXPECT_EQ(table.Dispatch({"terrain", "brush", "width", "1"}).error().message, "terrain brush: no setting \"width\"");
+}
+
+TEST(ScriptCommands, ParkingArgumentsAreCheckedBeforeAnyHandlerRuns) {
+  tasks::parking::ParkingTask parking;
+  const tasks::CommandTable& table = *parking.Commands();
+  auto error = [&](const Words& w) {
+    Result<tasks::CommandArgs> args = table.Parse(w);
+    return args ? std::string("(ok)") : args.error().message;
+  };
+  EXPECT_EQ(error({"parking", "tool", "x"}), "parking tool: expected one of select, car, island, lane, start, goal, got \"x\"");
+  EXPECT_EQ(error({"parking", "rotate", "1e999"}), "parking rotate: DEG must be a number, got \"1e999\"");
+  EXPECT_EQ(error({"parking", "wait-plan", "-1"}), "parking wait-plan: SECONDS must be a number > 0, got \"-1\"");
+  EXPECT_EQ(error({"parking", "tool"}).rfind("parking tool: ", 0), 0u) << error({"parking", "tool"});
+  EXPECT_EQ(error({"parking", "two-way", "on"}), "(ok)");
+  // the handler's own checks: no demonstration 1e300, not undefined behaviour
+  EXPECT_EQ(table.Dispatch({"parking", "demo", "select", "1e300"}).error().message,
+            "parking demo: no demonstration 1e300 (1..0)");
+  EXPECT_FALSE(table.Dispatch({"parking", "gear", "reverse"}));
 }
 
 std::string ParseError(const Words& w) {
