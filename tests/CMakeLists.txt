@@ -21,6 +21,15 @@ add_executable(imitation_tests
 target_link_libraries(imitation_tests PRIVATE apprentice_imitation GTest::gtest_main)
 gtest_discover_tests(imitation_tests DISCOVERY_TIMEOUT 60)
 
+# behavioural cloning and the DAgger family: gates, Q_risk, the toy reproductions, live frames
+add_executable(imitation_learner_tests
+  engine/imitation/gating_test.cpp
+  engine/imitation/q_risk_test.cpp
+  engine/imitation/dagger_family_test.cpp
+)
+target_link_libraries(imitation_learner_tests PRIVATE apprentice_learners GTest::gtest_main)
+gtest_discover_tests(imitation_learner_tests DISCOVERY_TIMEOUT 60)
+
 add_executable(task_tests
   tasks/gridworld_test.cpp
   tasks/gridworld_files_test.cpp
@@ -32,7 +41,7 @@ target_compile_definitions(task_tests PRIVATE APPRENTICE_ASSETS_DIR="${PROJECT_S
 gtest_discover_tests(task_tests DISCOVERY_TIMEOUT 60)
 
 # the CLI, end to end through the real executable
-add_executable(cli_tests cli/cli_test.cpp cli/learn_cli_test.cpp cli/parking_cli_test.cpp cli/task_cli_test.cpp)
+add_executable(cli_tests cli/cli_test.cpp cli/learn_cli_test.cpp cli/parking_cli_test.cpp cli/task_cli_test.cpp cli/imitate_cli_test.cpp)
 target_link_libraries(cli_tests PRIVATE apprentice_cli GTest::gtest_main)
 target_compile_definitions(cli_tests PRIVATE
   APPRENTICE_EXE="$<TARGET_FILE:apprentice>"
