@@ -291,7 +291,11 @@ class LearnerView final : public View {
 
   void ShowCompare(ViewContext& ctx, Learning& L) {
     Workspace& ws = ctx.ws;
-    const auto& all = L.catalog();
+    // Compare sets reward learners side by side (their μ, weights and paths); the imitation
+    // learners, which learn a policy in an environment, have no such result to compare
+    std::vector<ln::LearnerInfo> all;
+    for (const ln::LearnerInfo& info : L.catalog())
+      if (!info.requirements.environment) all.push_back(info);
     if (compare_pick_.size() != all.size()) {
       compare_pick_.assign(all.size(), false);
       for (size_t i = 0; i < std::min<size_t>(2, all.size()); ++i) compare_pick_[i] = true;  // max-margin and projection
@@ -327,8 +331,9 @@ class LearnerView final : public View {
               "by one of its policies; the scene's legend says which). View ▸ Overlays has the same switch.");
     }
     if (ImGui::BeginTable("compare", 2, ImGuiTableFlags_RowBg | ImGuiTableFlags_BordersInnerH)) {
-      float id_width = 0;  // the engine's longest learner id
-      for (const ln::LearnerInfo& info : ln::Learners()) id_width = std::max(id_width, ImGui::CalcTextSize(info.id.c_str()).x);
+      float id_width = 0;  // the longest id of a learner Compare can run
+      for (const ln::LearnerInfo& info : ln::Learners())
+        if (!info.requirements.environment) id_width = std::max(id_width, ImGui::CalcTextSize(info.id.c_str()).x);
       ImGui::TableSetupColumn("learner", ImGuiTableColumnFlags_WidthFixed, id_width);
       ImGui::TableSetupColumn("result and metrics", ImGuiTableColumnFlags_WidthStretch);
       ImGui::TableHeadersRow();
