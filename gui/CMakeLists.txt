@@ -22,6 +22,7 @@ add_custom_command(
 add_library(apprentice_gui STATIC
   app.cpp
   autosave.cpp
+  imitation.cpp
   learning.cpp
   workspace.cpp
   image_io.cpp
@@ -41,6 +42,8 @@ add_library(apprentice_gui STATIC
   views/feature_space_plot.cpp
   views/convergence_plot.cpp
   views/scene_view.cpp
+  views/imitation_scene.cpp
+  views/imitation_gauges.cpp
   ${font_source}
 )
 target_include_directories(apprentice_gui PUBLIC ${PROJECT_SOURCE_DIR} PRIVATE /usr/include/imgui/backends)

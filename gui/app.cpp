@@ -21,6 +21,7 @@
 #include "gui/platform/gl.h"
 #include "gui/platform/keys.h"
 #include "gui/task_views.h"
+#include "gui/views/imitation_views.h"
 #include "tasks/registry.h"
 
 namespace apprentice::gui {
@@ -258,7 +259,24 @@ void App::BuildUi() {
                     ImGuiWindowFlags_NoScrollbar | ImGuiWindowFlags_NoScrollWithMouse | ImGuiWindowFlags_NoMove |
                         ImGuiWindowFlags_NoBackground);  // the scene paints its own background
   ImGui::PopStyleVar();
-  scene_.Show(ctx);
+  // an imitation run: its gauges under the scene, as wide as it (the side panel is too narrow)
+  const auto live = ws_.learning().stale() ? nullptr : LiveOf(ws_.learning().run());
+  if (static_cast<bool>(live) != gauges_shown_) ws_.RequestFit(), gauges_shown_ = static_cast<bool>(live);  // the scene resized
+  if (live) {
+    const float gauges_h = std::round(std::max(ImGui::GetFontSize() * 12.0f, ImGui::GetContentRegionAvail().y * 0.37f));
+    ImGui::BeginChild("scene-world", ImVec2(0, ImGui::GetContentRegionAvail().y - gauges_h), false,
+                      ImGuiWindowFlags_NoScrollbar | ImGuiWindowFlags_NoScrollWithMouse | ImGuiWindowFlags_NoMove |
+                          ImGuiWindowFlags_NoBackground);
+    scene_.Show(ctx);
+    ImGui::EndChild();
+    ImGui::PushStyleVar(ImGuiStyleVar_WindowPadding, ImVec2(8, 6));
+    ImGui::BeginChild("gauges", ImVec2(0, 0), false, ImGuiWindowFlags_AlwaysUseWindowPadding | ImGuiWindowFlags_NoScrollbar);
+    ImitationGauges("gauges", *live, ImGui::GetContentRegionAvail().x, ImGui::GetContentRegionAvail().y);
+    ImGui::EndChild();
+    ImGui::PopStyleVar();
+  } else {
+    scene_.Show(ctx);
+  }
   ImGui::EndChild();
   ImGui::SameLine();
   ImGui::BeginChild("panel", ImVec2(panel_w, avail.y - status_h), true);
@@ -459,6 +477,11 @@ void App::ShowHelp() {
         {"Ctrl+=  /  Ctrl+-", "larger  /  smaller text"},
     };
     std::vector<std::pair<std::string, std::string>> rows = ws_.active().KeyHelp();
+    if (ws_.ImitationActive()) {  // the keyboard is the person's: Space and the task's driving keys
+      rows = {{"Space", "take over  /  hand back to the robot"}};
+      if (const imitation::HumanControl* human = ws_.person().human())
+        for (const auto& row : human->KeyHelp()) rows.push_back(row);
+    }
     if (std::none_of(rows.begin(), rows.end(), [](const auto& row) { return row.first == kLearnKeys[0]; }))
       rows.emplace_back(kLearnKeys[0], kLearnKeys[1]);
     for (const auto& row : kRows) rows.emplace_back(row[0], row[1]);

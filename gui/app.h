@@ -106,6 +106,7 @@ class App {
   bool gl_ready_ = false;
   std::unique_ptr<DrawListRenderer> renderer_;
   SceneView scene_;
+  bool gauges_shown_ = false;  // an imitation run's gauges were under the scene last frame
   std::vector<std::unique_ptr<View>> panels_;
   FrameStats stats_;
   double start_seconds_ = 0.0;

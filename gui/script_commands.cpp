@@ -286,7 +286,7 @@ CommandTable ScriptCommandTable(ScriptRunner* r) {
       [r](const CommandArgs& a) { return r->Screenshot(a.Word("NAME"), r->line_); });
   add("expect",
       {ArgSpec::Choice("WHAT", {"task", "demos", "undo", "dirty", "tool", "fill", "recording", "error", "learner", "learner-state",
-                                "iterations"}),
+                                "iterations", "actor"}),
        ArgSpec::Word("VALUE")},
       "fail unless WHAT has VALUE", [r, ws](const CommandArgs& a) -> Status {
         const std::string& what = a.Word("WHAT");
@@ -302,6 +302,11 @@ CommandTable ScriptCommandTable(ScriptRunner* r) {
         else if (what == "error") actual = r->app_.last_error().empty() ? "none" : "some";
         else if (what == "learner-state") actual = w.learning().stale() ? "stale" : learners::RunnerStateName(w.learning().state());
         else if (what == "iterations") actual = std::to_string(w.learning().records().size());
+        else if (what == "actor") {  // who drives an imitation run now (its newest live frame)
+          const auto live = LiveOf(w.learning().run());
+          if (!live) return Error{"expect actor: no imitation run (learner NAME of an imitation learner, learn N)"};
+          actual = ActorLabel(live->actor);
+        }
         else actual = w.learning().info().id;  // learner
         if (actual != a.Word("VALUE")) return Error{"expected " + what + " " + a.Word("VALUE") + ", found " + actual};
         return Status::Ok();

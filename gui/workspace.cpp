@@ -69,7 +69,7 @@ void Workspace::Activate(Task* task) {
   learning_.Reset();
   task_ = task;
   task_version_ = task_->DocumentVersion();
-  learning_.SetCatalog(task_->Learners());
+  RefreshCatalog(true);
   learning_.SetPaths(task_);
   refresh_learning_ = true;
   RequestFit();
@@ -87,21 +87,56 @@ std::vector<Preset> Workspace::TaskPresets() const {
   return out;
 }
 
+// the task's learners, then the imitation learners it is offered that it does not list itself
+void Workspace::RefreshCatalog(bool force) {
+  std::vector<learners::LearnerInfo> catalog = task_->Learners();
+  if (imitation_.catalog) {
+    for (learners::LearnerInfo& info : imitation_.catalog(*task_))
+      if (std::none_of(catalog.begin(), catalog.end(), [&](const auto& c) { return c.id == info.id; }))
+        catalog.push_back(std::move(info));
+  }
+  // the same learners: keep the run (an open marks it stale, as before)
+  const auto& now = learning_.catalog();
+  const bool same = now.size() == catalog.size() &&
+                    std::equal(now.begin(), now.end(), catalog.begin(), [](const auto& a, const auto& b) { return a.id == b.id; });
+  if (force || !same) learning_.SetCatalog(std::move(catalog));
+}
+
+void Workspace::SetImitationBackend(ImitationBackend backend) {
+  imitation_ = std::move(backend);
+  RefreshCatalog(true);
+}
+
+bool Workspace::ImitationActive() const {
+  const LearnerRun* run = learning_.run();
+  if (!run || !run->imitation || learning_.stale()) return false;
+  const learners::RunnerState s = learning_.state();
+  return s == learners::RunnerState::kRunning || s == learners::RunnerState::kPaused;
+}
+
 RunBuilder Workspace::Builder() {
   Task* session = task_;
-  return [session](const learners::LearnerInfo& info, const learners::ParamValues& params) {
+  return [this, session](const learners::LearnerInfo& info, const learners::ParamValues& params) -> Result<BuiltRun> {
+    if (info.requirements.environment && imitation_.build) {
+      // a new run starts with the robot driving and the task's keys
+      person_.Clear();
+      person_.SetHuman(session->Human());
+      return imitation_.build(*session, info, params, ImitationHost{&person_, steps_per_second_});
+    }
     return session->BuildRun(info, params);
   };
 }
 
 Status Workspace::OpenPreset(const std::string& id) {
   if (Status s = active().OpenPreset(id); !s) return s;
+  RefreshCatalog(false);  // an environment may come or go with the document
   RequestFit();
   return Status::Ok();
 }
 
 Status Workspace::OpenScenario(const std::string& path) {
   if (Status s = active().Open(path); !s) return s;
+  RefreshCatalog(false);
   RememberRecent(path);
   RequestFit();
   return Status::Ok();
@@ -164,6 +199,7 @@ void Workspace::SetSceneFollowsLearner(bool on) {
 
 Status Workspace::LearnRun() {
   if (Status s = learning_.Run(Builder()); !s) return s;
+  if (learning_.run() && learning_.run()->imitation) SetLearnTab(LearnTab::kPlots);  // the gauges
   if (task_->LearningStarted(true, learning_.scene_follows())) {
     overlays_.learned_path = true;  // the planned behaviour of each iteration, over the world
     return Status::Ok();
@@ -175,6 +211,7 @@ Status Workspace::LearnRun() {
 
 Status Workspace::LearnStep() {
   if (Status s = learning_.Step(Builder()); !s) return s;
+  if (learning_.run() && learning_.run()->imitation) SetLearnTab(LearnTab::kPlots);
   if (task_->LearningStarted(false, learning_.scene_follows())) {
     overlays_.learned_path = true;
     return Status::Ok();

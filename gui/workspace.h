@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "engine/draw_list.h"
+#include "gui/imitation.h"
 #include "gui/learning.h"
 #include "gui/render/camera.h"
 #include "tasks/task.h"
@@ -123,6 +124,19 @@ class Workspace {
   /// The scene shows what was learned at the timeline's iteration (on) or the task's own state
   /// (off: e.g. the gridworld's what-if weights). Setting those by hand turns it off while a run exists.
   void SetSceneFollowsLearner(bool on);
+  // ---- imitation learning (gui/imitation.h) ----
+  /// The person at the keyboard that imitation runs are lent (Space takes over, the task's keys drive).
+  KeyboardPerson& person() { return person_; }
+  const KeyboardPerson& person() const { return person_; }
+  /// Where the imitation learners and their runs come from (tests: a fake learner); the catalog
+  /// is rebuilt, which resets the run.
+  void SetImitationBackend(ImitationBackend backend);
+  /// The environment steps per second of the next imitation run (the Learn tab's speed slider).
+  double steps_per_second() const { return steps_per_second_; }
+  void SetStepsPerSecond(double rate) { steps_per_second_ = rate; }
+  /// The current run is an imitation learner's and it has not ended: the scene's keys go to the
+  /// person, not to the task.
+  bool ImitationActive() const;
   /// The run's iteration records as CSV (learners::SaveIterationRecordsCsv).
   Status ExportIterations(const std::string& path) const;
   /// The run as a learning-result file (learners::SaveLearningRun).
@@ -154,6 +168,7 @@ class Workspace {
   void DocumentChanged(Task* task);
   void SceneTakenOver();
   void RememberRecent(const std::string& path);
+  void RefreshCatalog(bool force);  // force: a new task (its entries differ even where the ids agree)
   RunBuilder Builder();
 
   std::map<std::string, std::unique_ptr<Task>> tasks_;  // every task visited, by id
@@ -162,6 +177,9 @@ class Workspace {
   bool refresh_learning_ = true;  // ShowLearning's `refresh` on the next Update
   std::deque<std::string> recent_;
 
+  KeyboardPerson person_;  // before learning_: outlives every run it is lent to
+  ImitationBackend imitation_ = DefaultImitationBackend();
+  double steps_per_second_ = 10.0;
   Learning learning_;
 
   Overlays overlays_;

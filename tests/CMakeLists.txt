@@ -51,6 +51,9 @@ gtest_discover_tests(learner_tests DISCOVERY_TIMEOUT 60)
 # the learner thread and the background worker (also built and run under ThreadSanitizer by ./build.sh test)
 add_executable(runner_tests engine/learners/learner_runner_test.cpp engine/worker_test.cpp)  # + the background worker
 target_link_libraries(runner_tests PRIVATE apprentice_learners apprentice_gridworld GTest::gtest_main)
+# the workbench's keyboard person, written by the UI thread and read by the learner thread (no
+# ImGui in it: it is built here so that the ThreadSanitizer run covers it)
+target_sources(runner_tests PRIVATE gui/keyboard_person_test.cpp ${PROJECT_SOURCE_DIR}/gui/imitation.cpp)
 gtest_discover_tests(runner_tests DISCOVERY_TIMEOUT 60)
 
 # the workbench: unit tests, headless screenshot tests (EGL) and a real window under Xvfb

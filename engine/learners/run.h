@@ -21,6 +21,10 @@
 #include "engine/result.h"
 #include "engine/trajectory.h"
 
+namespace apprentice::imitation {
+class ImitationLearner;
+}
+
 namespace apprentice::learners {
 
 using RecordPtr = std::shared_ptr<const IterationRecord>;
@@ -59,6 +63,11 @@ struct LearnerRun {
   /// (null for a run another task built). Outlives `planner` and `runner`.
   std::any task_data;
   std::unique_ptr<Planner> planner;
+  /// An imitation learner's live view (engine/imitation/learner.h: Live and LatestDataset may be
+  /// called from any thread), set by StartRun; null for every other learner. It shares the
+  /// learner with `runner`, so the last live frame stays readable after Stop (which drops the
+  /// runner's hold); declared before `runner`, it lets the learner go only after the thread joined.
+  std::shared_ptr<const imitation::ImitationLearner> imitation;
   /// The newest snapshot the UI has taken (never null once started).
   std::shared_ptr<const LearnerSnapshot> snapshot;
   std::unique_ptr<LearnerRunner> runner;  // last: joined first
@@ -85,7 +94,8 @@ Result<std::unique_ptr<Learner>> BuildRegistryLearner(const LearnerRun& run);
 Result<std::unique_ptr<Learner>> BuildRegistryLearner(const LearnerRun& run, const LearnerInfo& info);
 
 /// Starts `run` with `learner` on a new runner (paused: nothing runs until Resume/StepOnce). The
-/// learner thread runs at a lower priority than the UI (nice 10).
+/// learner thread runs at a lower priority than the UI (nice 10). An imitation learner is shared
+/// with `run.imitation` (the workbench reads its live frames).
 void StartRun(LearnerRun& run, std::unique_ptr<Learner> learner, bool paused);
 
 }  // namespace apprentice::learners

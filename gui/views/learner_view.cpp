@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "gui/views/imitation_views.h"
 #include "gui/views/learning_plots.h"
 #include "gui/views/plots.h"
 #include "gui/views/view.h"
@@ -74,6 +75,7 @@ class LearnerView final : public View {
     ShowChooser(L);
     ShowControls(ctx, L);
     ShowTimeline(ws, L);
+    if (L.info().requirements.environment || (L.run() && L.run()->imitation)) ShowImitationControls(ws);
     if (L.teach()) ShowTeach(L);
     ImGui::Spacing();
     if (ImGui::BeginTabBar("learn-tabs")) {
@@ -90,7 +92,11 @@ class LearnerView final : public View {
         ImGui::EndTabItem();
       }
       if (tab("Plots", LearnTab::kPlots)) {
-        if (const LearnerRun* run = L.run()) {
+        if (const auto live = LiveOf(L.run()); live && !L.stale()) {
+          WrappedText("The imitation learner's gauges are under the scene: novelty and risk against their thresholds, "
+                      "who was in control, interventions by cause, the intervention rate against α, the data set and "
+                      "the loss.");
+        } else if (const LearnerRun* run = L.run(); run && !run->imitation) {
           // feature space above convergence, both following the timeline
           // heights that leave each plot a readable canvas in the narrow panel (it scrolls): the
           // feature space's option rows and legend take about seven lines above its canvas
@@ -209,6 +215,23 @@ class LearnerView final : public View {
     }
   }
 
+  // the person at the keyboard and the rate the robot drives at
+  void ShowImitationControls(Workspace& ws) {
+    KeyboardPerson& person = ws.person();
+    const bool active = ws.ImitationActive();
+    ImGui::BeginDisabled(!active);
+    const bool in_control = person.InControl();
+    if (ImGui::Button(in_control ? "Hand back (Space)" : "Take over (Space)")) person.SetControl(!in_control);
+    ImGui::EndDisabled();
+    Tooltip("Space over the scene does the same: you drive with the task's keys until you hand back.");
+    ImGui::SameLine();
+    float rate = static_cast<float>(ws.steps_per_second());
+    ImGui::SetNextItemWidth(ImGui::GetContentRegionAvail().x);
+    if (ImGui::SliderFloat("##speed", &rate, 1.0f, 60.0f, "%.0f steps/s", ImGuiSliderFlags_Logarithmic))
+      ws.SetStepsPerSecond(rate);
+    Tooltip("How fast the robot drives while you watch (environment steps per second); applies from the next Run.");
+  }
+
   void ShowTeach(Learning& L) {
     const std::string text = L.Explanation();
     const float h = ImGui::GetTextLineHeightWithSpacing() * 7.5f;
@@ -272,6 +295,11 @@ class LearnerView final : public View {
 
   void ShowWeights(Workspace& ws, Learning& L) {
     const LearnerRun* run = L.run();
+    if (run && run->imitation) {
+      ImGui::TextWrapped("An imitation learner learns a policy from the actions shown, not reward weights: its "
+                         "gauges are in the Plots tab.");
+      return;
+    }
     if (!run) {
       ImGui::TextWrapped("Run a learner: its weights at the timeline's iteration appear here beside the true weights.");
       return;

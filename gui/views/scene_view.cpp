@@ -12,6 +12,7 @@
 #include "gui/learning.h"
 #include "gui/platform/keys.h"
 #include "gui/task_views.h"
+#include "gui/views/imitation_views.h"
 #include "gui/views/learning_plots.h"
 #include "gui/views/view.h"
 
@@ -170,7 +171,16 @@ void SceneView::ShowTask(ViewContext& ctx, Task& task) {
   const bool hovered = canvas.hovered;
   const Vec2 mouse_world = canvas.mouse_world;
   Camera2D& camera = ws.camera();
-  const KeyInput keys = TaskKeys(ctx.settings.show_help);
+  KeyInput keys = TaskKeys(ctx.settings.show_help);
+  if (ws.ImitationActive()) {
+    // an imitation run has the keyboard: Space (not repeated while held) takes over or hands
+    // back, the task's keys drive the learner's environment instead of the task's own tools
+    std::erase(keys.pressed, keys::kSpace);
+    if (!keys.ctrl && !ImGui::GetIO().WantTextInput && ImGui::IsKeyPressed(keys::kSpace, false))
+      keys.pressed.push_back(keys::kSpace);
+    ws.person().Feed(keys);
+    keys = KeyInput{};
+  }
   task.Hover(hovered ? std::optional<Vec2>(mouse_world) : std::nullopt);
   if (hovered && ImGui::IsMouseClicked(ImGuiMouseButton_Left)) {
     left_down_ = true;
@@ -202,14 +212,27 @@ void SceneView::ShowTask(ViewContext& ctx, Task& task) {
     }
   }
   if (!scene_list_.Empty() || layers_.empty()) ctx.renderer.Draw(scene_list_, camera, dl);
+  // an imitation run: its data set and its environment now, over the task's world
+  const std::shared_ptr<const imitation::LiveFrame> live =
+      L.run() && !L.stale() ? LiveOf(L.run()) : nullptr;
+  const std::shared_ptr<const imitation::Dataset> data = live ? L.run()->imitation->LatestDataset() : nullptr;
+  ImitationSceneInput imitation_in{live.get(), data.get(), &ws.person(), 0.0f};
+  if (live) DrawImitationWorld(imitation_in, camera, ctx.renderer, dl, &imitation_list_);
   const std::string caption = task.Caption();
   const ImVec2 cs = ImGui::CalcTextSize(caption.c_str());
   dl->AddRectFilled(ImVec2(pos.x + 6, pos.y + 4), ImVec2(pos.x + 14 + cs.x, pos.y + 8 + cs.y),
                     ImGui::GetColorU32(ImGuiCol_WindowBg, 0.85f), 4.0f);
   dl->AddText(ImVec2(pos.x + 10, pos.y + 6), ImGui::GetColorU32(ImGuiCol_Text), caption.c_str());
-  DrawTaskLegend(task.Legend(learned), pos, hi);
+  std::vector<LegendEntry> legend = task.Legend(learned);
+  if (live)
+    for (LegendEntry& e : ImitationLegend()) legend.push_back(std::move(e));
+  DrawTaskLegend(legend, pos, hi);
   if (TaskSceneOverlay overlay = FindTaskSceneOverlay(task.Id())) overlay(ctx, task, canvas.pos, canvas.hi);
   DrawTeachBanner(ctx, pos, hi, pos.y + 8 + cs.y + 6);
+  if (live) {
+    imitation_in.caption_bottom = pos.y + 8 + cs.y;
+    DrawImitationOverlay(imitation_in, pos, hi);
+  }
   dl->PopClipRect();
 }
 

@@ -58,6 +58,7 @@ class SceneView {
   Canvas BeginCanvas(ViewContext& ctx, Vec2 lo, Vec2 hi, float bottom_margin, bool left_pans);
   void ShowTask(ViewContext& ctx, Task& task);
   engine::DrawList scene_list_;  // the task's drawing this frame (kept: its buffers are reused)
+  engine::DrawList imitation_list_;  // an imitation run's data set this frame
   std::vector<const engine::DrawList*> layers_;  // or its layers (Task::DrawLayers)
   bool left_down_ = false;
   bool fitted_ = false;

@@ -37,3 +37,12 @@ target_sources(gui_unit_tests PRIVATE parking_session_test.cpp terrain_session_t
 target_sources(gui_headless_tests PRIVATE parking_headless_test.cpp terrain_headless_test.cpp)
 # every registered task's scene, generically (no golden: not one colour, unlike the others)
 target_sources(gui_headless_tests PRIVATE tasks_headless_test.cpp)
+
+# imitation learning in the workbench: a scripted imitation learner on the parking lot's environment,
+# the real App off-screen (EGL) at 1024 × 768: the gauges' golden and a scripted takeover by Space
+add_executable(gui_imitation_tests imitation_test.cpp golden.cpp)
+target_link_libraries(gui_imitation_tests PRIVATE apprentice_workbench GTest::gtest_main)
+target_compile_definitions(gui_imitation_tests PRIVATE
+  APPRENTICE_GOLDEN_DIR="${PROJECT_SOURCE_DIR}/tests/golden"
+  APPRENTICE_TEST_OUT="${CMAKE_CURRENT_BINARY_DIR}/out")
+gtest_discover_tests(gui_imitation_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
