@@ -3,6 +3,7 @@
 #include <utility>
 
 #include "engine/draw_list.h"
+#include "tasks/imitation_run.h"
 #include "tasks/task.h"
 
 namespace apprentice::gui {
@@ -87,8 +88,11 @@ ImitationBackend DefaultImitationBackend() {
   };
   b.build = [](tasks::Task& task, const learners::LearnerInfo& info, const learners::ParamValues& params,
                const ImitationHost& host) -> Result<learners::BuiltRun> {
-    (void)host;
-    return task.BuildRun(info, params);  // until tasks/ builds imitation runs with the workbench's person
+    // the task-agnostic imitation run (tasks/imitation_run.h) with the workbench's person and rate
+    tasks::ImitationRunOptions options;
+    options.person = host.person;
+    options.steps_per_second = host.steps_per_second;
+    return tasks::BuildImitationRun(task, info, params, task.DocumentVersion(), std::move(options));
   };
   return b;
 }

@@ -90,7 +90,8 @@ struct ImitationBackend {
 };
 
 /// The default backend: the default registry's learners that require an environment, for a task
-/// whose MakeEnvironment gives one; runs built by the generic imitation run of tasks/.
+/// whose MakeEnvironment gives one; runs built by tasks::BuildImitationRun (tasks/imitation_run.h)
+/// with the host's person and rate.
 ImitationBackend DefaultImitationBackend();
 
 /// `run`'s newest live frame, or null for a run of another kind of learner.

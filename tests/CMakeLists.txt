@@ -71,6 +71,7 @@ target_link_libraries(runner_tests PRIVATE apprentice_learners apprentice_gridwo
 # the workbench's keyboard person, written by the UI thread and read by the learner thread (no
 # ImGui in it: it is built here so that the ThreadSanitizer run covers it)
 target_sources(runner_tests PRIVATE gui/keyboard_person_test.cpp ${PROJECT_SOURCE_DIR}/gui/imitation.cpp)
+target_link_libraries(runner_tests PRIVATE apprentice_task_api)
 gtest_discover_tests(runner_tests DISCOVERY_TIMEOUT 60)
 
 # the workbench: unit tests, headless screenshot tests (EGL) and a real window under Xvfb

@@ -32,7 +32,7 @@ struct Bench {
   std::unique_ptr<App> app;
   std::string out;
 
-  explicit Bench(const std::string& name) {
+  explicit Bench(const std::string& name, bool fake = true) {
     auto p = MakeEglPlatform(HeadlessConfig{1024, 768, -1, 1.0f});
     EXPECT_TRUE(p.ok()) << p.error().message << " (no EGL context is a failure, not a skip)";
     if (!p.ok()) return;
@@ -40,8 +40,12 @@ struct Bench {
     app = std::make_unique<App>(*platform);
     EXPECT_TRUE(app->Init().ok());
     EXPECT_TRUE(app->SwitchTask("parking-lot").ok());
-    app->workspace().SetImitationBackend(testing::FakeImitationBackend(CarPosition));
-    app->workspace().SetStepsPerSecond(0);  // as fast as it goes: the script waits for each iteration
+    if (fake) {
+      app->workspace().SetImitationBackend(testing::FakeImitationBackend(CarPosition));
+      app->workspace().SetStepsPerSecond(0);  // as fast as it goes: the script waits for each iteration
+    } else {
+      app->workspace().SetStepsPerSecond(200);  // the real learners run a person's steps at this rate
+    }
     out = (fs::path(APPRENTICE_TEST_OUT) / name).string();
     fs::remove_all(out);
   }
@@ -130,6 +134,30 @@ TEST(Imitation, SpaceHandsTheCarToThePersonAndBack) {
   for (const im::GaugeSample& g : live->gauges) person_steps += g.actor == im::Actor::kPerson;
   EXPECT_EQ(person_steps, testing::FakeImitationLearner::kStepsPerIteration) << "one iteration in the person's hands";
   EXPECT_EQ(live->interventions_person, 1);
+}
+
+// the real HG-DAgger (engine/imitation) through the workbench's default backend (tasks/imitation_run.h):
+// Space while it runs gives the car to the workbench's person, whose held ↑ drives it, and only
+// the person's segments join the data set
+TEST(Imitation, SpaceTakesOverFromTheRealHgDaggerInTheParkingLot) {
+  Bench b("imitation-hg-dagger", false);
+  ASSERT_TRUE(b.app);
+  Workspace& ws = b.ws();
+  ASSERT_NE(ws.learning().Find("hg-dagger"), nullptr) << ws.learning().CatalogIds();
+  ASSERT_TRUE(b.Run("learner hg-dagger iterations=2 episodes=1 eval_episodes=0 policy=knn members=2\n"
+                    "learn run\n"
+                    "key space\n"
+                    "keydown up\n"
+                    "learn 1\n"
+                    "expect actor person\n"
+                    "screenshot imitation-hg-dagger\n"
+                    "learn cancel\n")
+                  .ok());
+  EXPECT_TRUE(ws.person().InControl());
+  const auto data = ws.learning().run()->imitation->LatestDataset();
+  int by_person = 0;
+  for (const im::Sample& s : data->samples) by_person += s.actor == im::Actor::kPerson;
+  EXPECT_GT(by_person, 0) << "the person's segment joined the data set";
 }
 
 }  // namespace

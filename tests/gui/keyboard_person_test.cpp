@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <chrono>
 #include <thread>
 
 #include "gui/imitation.h"
@@ -39,8 +40,7 @@ TEST(KeyboardPerson, SpaceTogglesControlAndTheTasksKeysBecomeActions) {
   person.Feed(Pressing(KeyboardPerson::kTakeoverKey));
   EXPECT_TRUE(person.WantsControl(*env));
   EXPECT_FALSE(person.Act(*env).has_value()) << "no key held: no action of the person's";
-  engine::KeyInput up;
-  up.up = true;
+  const engine::KeyInput up = Pressing(engine::keys::kUp);  // the gridworld moves a cell per press
   person.Feed(up);
   const std::optional<imitation::Action> a = person.Act(*env);
   ASSERT_TRUE(a.has_value());
@@ -93,16 +93,24 @@ TEST(KeyboardPerson, TheUiThreadAndTheLearnerThreadShareItRaceFree) {
   for (int f = 0; f < kFrames; ++f) {
     engine::KeyInput k;
     k.left = f % 3 == 0;
+    if (f % 3 == 0) k.pressed.push_back(engine::keys::kLeft);
     if (f % 100 == 0) k.pressed.push_back(KeyboardPerson::kTakeoverKey);
     person.Feed(k);
     (void)person.InControl();
     (void)person.AskedForHelp();
     if (f == kFrames / 2) person.SetHuman(&keys);  // a new run's task while the old thread reads
   }
+  EXPECT_FALSE(person.InControl()) << "40 toggles: handed back";
+  // then the person keeps control and presses until the learner thread has acted on a press
+  person.SetControl(true);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  while (actions.load() == 0 && std::chrono::steady_clock::now() < deadline) {
+    person.Feed(Pressing(engine::keys::kLeft));
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
   done.store(true);
   learner.join();
-  EXPECT_FALSE(person.InControl()) << "40 toggles: handed back";
-  EXPECT_GT(actions.load(), 0) << "the learner saw the person's held keys";
+  EXPECT_GT(actions.load(), 0) << "the learner saw the person's presses";
 }
 
 }  // namespace
