@@ -56,7 +56,7 @@ void TimePlot(ImDrawList* dl, const Palette& pal, const char* title, const char*
   for (double v : lines) hi = std::max(hi, v);
   hi = hi > 0.0 ? hi * 1.15 : 1.0;
   const plot::Range yr{0.0, hi};
-  const std::vector<double> yt = plot::NiceTicks(yr, 3);
+  std::vector<double> yt = plot::NiceTicks(yr, 3);
   std::vector<std::string> yl;
   const double ystep = yt.size() > 1 ? yt[1] - yt[0] : hi;
   for (double t : yt) yl.push_back(plot::FormatTick(t, ystep));
@@ -75,10 +75,11 @@ void TimePlot(ImDrawList* dl, const Palette& pal, const char* title, const char*
   }
   auto x_of = [&](double k) { return ax.X(static_cast<int>(std::lround(k))); };
   auto y_of = [&](double v) { return p1.y - static_cast<float>((v - yr.lo) / yr.Span()) * (p1.y - p0.y); };
+  if (values.empty()) yt.clear(), yl.clear();  // no scale for a gauge the learner lacks
   Axes(dl, pal, p0, p1, xt, xl, yt, yl, x_of, y_of);
   dl->AddText(ImVec2(origin.x, p1.y + 5.0f), pal.caption, "steps");  // the x axis: steps before now
   if (values.empty()) {
-    const char* none = "none: this learner has no such gauge";
+    const char* none = "not for this learner";
     const ImVec2 ts = ImGui::CalcTextSize(none);
     dl->AddText(ImVec2((p0.x + p1.x - ts.x) * 0.5f, (p0.y + p1.y - ts.y) * 0.5f), pal.caption, none);
     return;

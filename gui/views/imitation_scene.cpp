@@ -44,7 +44,10 @@ float TextBox(ImDrawList* dl, float x, float y, const std::vector<std::string>& 
 void DrawImitationWorld(const ImitationSceneInput& in, const Camera2D& camera, DrawListRenderer& renderer,
                         ImDrawList* dl, engine::DrawList* scratch) {
   scratch->Clear();
-  if (in.dataset) {
+  // a learner that records no positions leaves every one at the origin: then there is no picture
+  const bool placed = in.dataset && std::any_of(in.dataset->samples.begin(), in.dataset->samples.end(),
+                                                [](const im::Sample& s) { return !s.position.isZero(); });
+  if (placed) {
     // dots of a fixed size on the screen, the expert's under the robot's (drawn in that order)
     const float r = 3.5f / std::max(1e-6f, camera.pixels_per_unit);
     for (im::Actor who : {im::Actor::kExpert, im::Actor::kPerson, im::Actor::kRobot})
