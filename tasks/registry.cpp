@@ -1,6 +1,8 @@
 #include "tasks/registry.h"
 
 #include "tasks/gridworld/session.h"
+#include "tasks/highway/commands.h"
+#include "tasks/highway/session.h"
 #include "tasks/parking_lot/commands.h"
 #include "tasks/parking_lot/session.h"
 #include "tasks/terrain/commands.h"
@@ -13,6 +15,7 @@ const std::vector<TaskInfo>& Tasks() {
       {"gridworld", "Gridworld (Abbeel & Ng navigation)", &gridworld::MakeGridworldTask},
       {"parking-lot", "Parking lot (driving styles)", &parking::MakeParkingTask, &parking::BatchCommands},
       {"terrain", "Terrain and quadruped (hierarchical)", &terrain::MakeTerrainTask, &terrain::BatchCommands},
+      {"highway", "Highway (Abbeel & Ng driving styles)", &highway::MakeHighwayTask, &highway::BatchCommands},
   };
   return kTasks;
 }

@@ -93,3 +93,9 @@ target_include_directories(conformance_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(conformance_tests PRIVATE APPRENTICE_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
 # hybrid A* under AddressSanitizer plans ~20× slower: the parking learners take minutes there
 gtest_discover_tests(conformance_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+
+# the highway: simulator, features, discretised MDP, styles, files, learning (Abbeel & Ng 2004 §5.2)
+add_executable(highway_tests tasks/highway_test.cpp tasks/highway_learning_test.cpp)
+target_link_libraries(highway_tests PRIVATE apprentice_highway GTest::gtest_main)
+target_compile_definitions(highway_tests PRIVATE APPRENTICE_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
+gtest_discover_tests(highway_tests DISCOVERY_TIMEOUT 60)

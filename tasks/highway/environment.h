@@ -1,0 +1,69 @@
+#pragma once
+// The highway's imitation capabilities (engine/imitation/environment.h):
+//   * HighwayEnvironment: the continuous simulator (sim.h) on a road's traffic; 5 discrete actions
+//     (steer to lane 0..4, named by the lanes); observation: the 15 features φ(s), then the ego's
+//     lateral index p/16 and, per traffic lane, the car of the window as (d + 8)/13 ∈ [0, 1) or 1
+//     when there is none; Reset(seed) starts the traffic of that seed; an episode is the road's
+//     demonstration length (1,200 steps); a step that hits a new car reports `collision` (never
+//     done: collisions are counted, not fatal); an action index out of range is refused (nothing
+//     changes). StateDigest: the simulator's (Simulator::Digest) and the done flag.
+//   * HighwayExpert: the optimal policy of a style's weights (StyleWeights) on the discretised MDP
+//     (TabularPlanner, policy iteration; ties to the lowest action), asked in the simulator's
+//     discretised state.
+//   * HighwayHumanControl: ← and → pressed this frame move the target lane one lane left or right
+//     (off-road lanes included); no arrow pressed: nullopt (the car keeps its target lane).
+// Thread contract: the interfaces' (one thread each; Clone for more).
+
+#include <memory>
+
+#include "engine/imitation/environment.h"
+#include "engine/mdp.h"
+#include "engine/policy.h"
+#include "tasks/highway/road.h"
+
+namespace apprentice::tasks::highway {
+
+class HighwayEnvironment final : public imitation::Environment {
+ public:
+  HighwayEnvironment(const TrafficSettings& traffic, int max_steps);
+  const imitation::ActionSpace& Actions() const override;
+  const std::vector<std::string>& ObservationNames() const override;
+  void Reset(uint64_t seed) override;
+  Eigen::VectorXd Observe() const override;
+  imitation::StepOutcome Step(const imitation::Action& action) override;
+  std::unique_ptr<imitation::Environment> Clone() const override { return std::make_unique<HighwayEnvironment>(*this); }
+  int MaxSteps() const override { return max_steps_; }
+  uint64_t StateDigest() const override;
+  void Draw(engine::DrawList* out) const override;
+  const Simulator& sim() const { return sim_; }
+
+ private:
+  TrafficSettings traffic_;
+  int max_steps_;
+  Simulator sim_;
+  bool done_ = false;
+};
+
+class HighwayExpert final : public imitation::Expert {
+ public:
+  /// Solves `mdp` under `weights` (15 entries); fails when the planner does.
+  static Result<std::unique_ptr<HighwayExpert>> Make(const engine::TabularMdp& mdp, const Eigen::VectorXd& weights);
+  /// Fails unless `env` is a HighwayEnvironment.
+  Result<imitation::Action> Act(const imitation::Environment& env) override;
+  const engine::Policy& policy() const { return *policy_; }
+
+ private:
+  explicit HighwayExpert(std::shared_ptr<const engine::Policy> p) : policy_(std::move(p)) {}
+  std::shared_ptr<const engine::Policy> policy_;
+};
+
+class HighwayHumanControl final : public imitation::HumanControl {
+ public:
+  std::optional<imitation::Action> FromKeys(const engine::KeyInput& keys, const imitation::Environment& env) const override;
+  std::vector<std::pair<std::string, std::string>> KeyHelp() const override;
+};
+
+/// The target lane after the arrows pressed in `keys` (← −1, → +1, clamped to 0..4), or nullopt.
+std::optional<int> TargetFromKeys(const engine::KeyInput& keys, int target);
+
+}  // namespace apprentice::tasks::highway

@@ -1,0 +1,97 @@
+// Learning on the highway: learned drivers reproduce their style when simulated in the continuous
+// simulator (and the random initial policy π(0) of the same runs does not), the planner's
+// Evaluate agrees with a Monte Carlo estimate in the MDP, and the expert of a style's weights
+// drives that style.
+
+#include <gtest/gtest.h>
+
+#include "engine/trajectory.h"
+#include "tasks/highway/drivers.h"
+#include "tasks/highway/environment.h"
+#include "tasks/highway/learning.h"
+#include "tasks/highway/mdp.h"
+#include "tasks/highway/planner.h"
+#include "tasks/highway/session.h"
+#include "tasks/task.h"
+
+namespace apprentice::tasks::highway {
+namespace {
+
+namespace ln = learners;
+
+const Road& TrainingRoad() {
+  static const Road road = *LoadRoad(AssetPath("highway/training.json"));
+  return road;
+}
+
+std::shared_ptr<const engine::TabularMdp> SharedMdp() {
+  static const std::shared_ptr<const engine::TabularMdp> mdp =
+      std::make_shared<const engine::TabularMdp>(*BuildHighwayMdp(TrainingRoad().traffic));
+  return mdp;
+}
+
+struct Learned {
+  SimulatedDriver driver;   // π̃ (closest to μ̂_E), simulated in the demonstration's traffic
+  SimulatedDriver initial;  // the run's random π(0), the same way
+};
+
+Learned LearnStyle(const std::string& style, int iterations) {
+  const Demonstration demo = *RecordStyle(style, TrainingRoad());
+  const ln::LearnerInfo& info = *ln::FindLearner("projection");
+  ln::ParamValues params = ln::DefaultParams(info);
+  params["iterations"] = iterations;
+  Result<ln::BuiltRun> built = BuildHighwayRun(TrainingRoad(), {demo}, SharedMdp(), info, params, 1);
+  EXPECT_TRUE(built) << built.error().message;
+  EXPECT_TRUE(ln::RunToCompletion(*built->learner, {}));
+  const ln::LearnedResult learned = built->learner->Learned();
+  EXPECT_GE(learned.closest_single, 0);
+  const int steps = static_cast<int>(demo.actions.size());
+  return {SimulatePolicy(*learned.policies[static_cast<size_t>(learned.closest_single)], demo.traffic, demo.seed, steps),
+          SimulatePolicy(*learned.policies.front(), demo.traffic, demo.seed, steps)};
+}
+
+// nice collides far less than nasty, and the middle-lane driver keeps to the middle lane
+bool StylesReproduced(const SimulatedDriver& nice, const SimulatedDriver& nasty, const SimulatedDriver& middle) {
+  return 5 * nice.collisions < nasty.collisions && 10 * nice.mu[kCollisionFeature] < nasty.mu[kCollisionFeature] &&
+         middle.lane_share[2] > 0.95;
+}
+
+TEST(HighwayLearning, LearnedDriversReproduceTheirStyleAndTheInitialPolicyDoesNot) {
+  const Learned nice = LearnStyle("nice", 10), nasty = LearnStyle("nasty", 10), middle = LearnStyle("middle-lane", 10);
+  EXPECT_TRUE(StylesReproduced(nice.driver, nasty.driver, middle.driver))
+      << "collisions nice " << nice.driver.collisions << ", nasty " << nasty.driver.collisions << "; middle lane share "
+      << middle.driver.lane_share[2];
+  EXPECT_FALSE(StylesReproduced(nice.initial, nasty.initial, middle.initial))
+      << "the random initial policies already pass: the check has no teeth";
+}
+
+TEST(HighwayLearning, PlannerEvaluateAgreesWithMonteCarloRolloutsInTheMdp) {
+  HighwayPlanner planner(*SharedMdp());
+  const engine::Policy random = planner.RandomBehaviour(3);
+  Result<Eigen::VectorXd> exact = planner.Evaluate(random);
+  ASSERT_TRUE(exact) << exact.error().message;
+  EXPECT_NEAR(exact->head(kNumLanes).sum(), 1.0, 1e-9);  // one lane indicator per state, scaled
+  const Eigen::VectorXd mc = engine::MonteCarloFeatureExpectations(*SharedMdp(), random, 400, 900, 5) * (1.0 - kGamma);
+  EXPECT_LT((*exact - mc).cwiseAbs().maxCoeff(), 0.03) << exact->transpose() << "\n" << mc.transpose();
+}
+
+TEST(HighwayLearning, TheExpertOfAStylesWeightsDrivesThatStyle) {
+  auto nice = HighwayExpert::Make(*SharedMdp(), StyleWeights("nice"));
+  auto nasty = HighwayExpert::Make(*SharedMdp(), StyleWeights("nasty"));
+  ASSERT_TRUE(nice && nasty);
+  int hits[2] = {0, 0};
+  for (int k = 0; k < 2; ++k) {
+    HighwayEnvironment env(TrainingRoad().traffic, 1200);
+    env.Reset(9);
+    HighwayExpert& expert = k == 0 ? **nice : **nasty;
+    for (int t = 0; t < env.MaxSteps(); ++t) {
+      Result<imitation::Action> a = expert.Act(env);
+      ASSERT_TRUE(a);
+      hits[k] += env.Step(*a).collision;
+    }
+  }
+  EXPECT_LT(5 * hits[0], hits[1]) << "nice " << hits[0] << ", nasty " << hits[1];
+}
+
+}  // namespace
+}  // namespace apprentice::tasks::highway
