@@ -18,8 +18,9 @@
 
 namespace apprentice::tasks::highway {
 
-/// The tabular MDP and loss-augmented planning (TabularPlanner::MmpLoss); not
-/// features_more_is_better (w_collision ≥ 0 is no meaningful "good"), so MWAL is not offered.
+/// Loss-augmented planning (TabularPlanner::MmpLoss), so projection, max-margin and MMP; not
+/// has_mdp (MaxEnt's soft value iteration is too slow on this MDP: learning.cpp) and not
+/// features_more_is_better (w_collision ≥ 0 is no meaningful "good"), so no MaxEnt and no MWAL.
 learners::Capabilities HighwayCapabilities();
 std::vector<learners::LearnerInfo> HighwayLearners();
 
