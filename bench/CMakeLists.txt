@@ -13,3 +13,7 @@ target_compile_definitions(parking_lot_bench PRIVATE APPRENTICE_ASSETS_DIR="${PR
 add_executable(terrain_bench terrain_bench.cpp)
 target_link_libraries(terrain_bench PRIVATE apprentice_terrain benchmark::benchmark)
 target_compile_definitions(terrain_bench PRIVATE APPRENTICE_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
+
+add_executable(highway_bench highway_bench.cpp)
+target_link_libraries(highway_bench PRIVATE apprentice_highway benchmark::benchmark)
+target_compile_definitions(highway_bench PRIVATE APPRENTICE_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")

@@ -30,8 +30,8 @@ constexpr uint32_t kInk = PackRgba(20, 20, 25);
 constexpr uint32_t kPanel = PackRgba(250, 250, 250);
 
 constexpr float kRoadWidth = static_cast<float>(kNumLanes * kLaneWidth);
-constexpr float kAhead = 50.0f, kBehind = -30.0f;
-constexpr float kPanelX = 22.0f, kPanelRight = 52.0f;
+constexpr float kAhead = 42.0f, kBehind = -24.0f;
+constexpr float kPanelX = 21.0f, kPanelRight = 54.0f;
 
 engine::Polygon Box(float x0, float y0, float x1, float y1, uint32_t fill, uint32_t outline = 0, float width = 0.0f) {
   return engine::Polygon{{{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}}, fill, outline, width};
@@ -47,7 +47,7 @@ engine::Polygon CarShape(float x, float y, float h, uint32_t fill) {
 
 }  // namespace
 
-std::array<engine::Vec2, 2> HighwayTask::Bounds() const { return {Vec2{-2.0f, kBehind}, Vec2{kPanelRight, kAhead}}; }
+std::array<engine::Vec2, 2> HighwayTask::Bounds() const { return {Vec2{-1.0f, kBehind}, Vec2{kPanelRight, kAhead}}; }
 
 void HighwayTask::DrawRoad(engine::DrawList* out) const {
   const Simulator fallback(doc_.road.traffic, doc_.road.training_seed);
@@ -75,16 +75,14 @@ void HighwayTask::DrawRoad(engine::DrawList* out) const {
     engine::Polyline trail;
     trail.color = (ego_color & 0x00ffffffu) | 0xb0000000u;
     trail.width = 4.0f;
-    for (const Vec2& p : trail_) trail.points.push_back({p.x, static_cast<float>(p.y - ego)});
-    out->polylines.push_back(std::move(trail));
+    for (const Vec2& p : trail_)
+      if (p.y - ego > kBehind) trail.points.push_back({p.x, static_cast<float>(p.y - ego)});
+    if (trail.points.size() >= 2) out->polylines.push_back(std::move(trail));
   }
   out->polygons.push_back(CarShape(static_cast<float>(sim.ego_y()), 0.0f, static_cast<float>(sim.heading()), ego_color));
   // the target lane, a tick on the road's lower edge
   const float tx = static_cast<float>((sim.target() + 0.5) * kLaneWidth);
   out->polygons.push_back(engine::Polygon{{{tx - 1.2f, kBehind + 0.3f}, {tx + 1.2f, kBehind + 0.3f}, {tx, kBehind + 2.3f}}, ego_color, kInk, 1.0f});
-  for (int l = 0; l < kNumLanes; ++l)
-    out->texts.push_back({{static_cast<float>((l + 0.5) * kLaneWidth), kAhead - 1.5f},
-                          l == 0 ? "off" : l == 4 ? "off" : LaneNames()[static_cast<size_t>(l)], kMarking, 0.9f});
 }
 
 void HighwayTask::DrawPanel(engine::DrawList* out) const {
@@ -94,23 +92,23 @@ void HighwayTask::DrawPanel(engine::DrawList* out) const {
   const bool have_demo = !doc_.demos.empty();
   const uint32_t drive_color = mode_ == Mode::kLearned ? kLearnedCar : kDemoCar;
   out->polygons.push_back(Box(kPanelX - 1.0f, kBehind, kPanelRight, kAhead, kPanel, PackRgba(200, 200, 205), 1.0f));
-  out->texts.push_back({{kPanelX, kAhead - 1.5f}, "feature expectations (1\u2212\u03b3)\u03a3\u03b3\u1d57\u03c6", kInk, 1.0f, false});
-  const float x0 = kPanelX + 8.0f, len = kPanelRight - x0 - 1.5f;
-  const float top = kAhead - 6.0f, row = 4.9f;
-  for (int k = 0; k < kNumFeatures; ++k) {
-    const float y = top - row * k;
-    out->texts.push_back({{kPanelX, y + 1.2f}, FeatureNames()[static_cast<size_t>(k)], kInk, 0.95f, false});
-    out->polygons.push_back(Box(x0, y - 1.4f, x0 + len, y + 1.4f, PackRgba(235, 235, 238)));
-    if (drive_mu_.size() == kNumFeatures && drive_mu_[k] > 0)
-      out->polygons.push_back(Box(x0, y - 1.0f, x0 + len * static_cast<float>(std::min(1.0, drive_mu_[k])), y + 1.0f, drive_color));
-    if (have_demo && demo[k] > 0)
-      out->polygons.push_back(
-          Box(x0, y - 1.4f, x0 + len * static_cast<float>(std::min(1.0, demo[k])), y + 1.4f, 0, kDemoCar, 2.0f));
-  }
   char buf[96];
   const int steps = sim_ ? sim_->steps() : 0;
-  std::snprintf(buf, sizeof buf, "t = %.1f s   collisions: %d", steps * kDt, sim_ ? sim_->collisions() : 0);
-  out->texts.push_back({{kPanelX, kBehind + 2.5f}, buf, kInk, 1.0f, false});
+  std::snprintf(buf, sizeof buf, "t = %.1f s \u00b7 %d collision(s)", steps * kDt, sim_ ? sim_->collisions() : 0);
+  out->texts.push_back({{kPanelX, kAhead - 0.8f}, buf, kInk, 1.0f, false});
+  out->texts.push_back({{kPanelX, kAhead - 4.2f}, "\u03bc = (1\u2212\u03b3) \u03a3 \u03b3^t \u03c6(s_t)", kInk, 1.0f, false});
+  const float x0 = kPanelX + 12.0f, len = kPanelRight - x0 - 1.0f;
+  const float top = kAhead - 9.5f, row = 3.85f;
+  for (int k = 0; k < kNumFeatures; ++k) {
+    const float y = top - row * k;
+    out->texts.push_back({{kPanelX, y + 1.0f}, FeatureNames()[static_cast<size_t>(k)], kInk, 0.95f, false});
+    out->polygons.push_back(Box(x0, y - 1.2f, x0 + len, y + 1.2f, PackRgba(232, 232, 236)));
+    if (drive_mu_.size() == kNumFeatures && drive_mu_[k] > 0)
+      out->polygons.push_back(Box(x0, y - 0.8f, x0 + len * static_cast<float>(std::min(1.0, drive_mu_[k])), y + 0.8f, drive_color));
+    if (have_demo && demo[k] > 0)
+      out->polygons.push_back(
+          Box(x0, y - 1.2f, x0 + len * static_cast<float>(std::min(1.0, demo[k])), y + 1.2f, 0, kDemoCar, 2.0f));
+  }
 }
 
 void HighwayTask::Draw(engine::DrawList* out) {
@@ -125,7 +123,7 @@ std::string HighwayTask::Caption() const {
   switch (mode_) {
     case Mode::kDriving: s += " \u00b7 recording a keyboard demonstration"; break;
     case Mode::kReplay: s += " \u00b7 replaying demonstration " + std::to_string(replay_index_ + 1); break;
-    case Mode::kLearned: s += " \u00b7 learned driver (" + learned_label_ + ") in " + (learned_unseen_ ? "unseen traffic" : "the demonstration's traffic"); break;
+    case Mode::kLearned: s += " \u00b7 learned (" + learned_label_ + "), " + (learned_unseen_ ? "unseen traffic" : "same traffic"); break;
     case Mode::kIdle: break;
   }
   return s;
@@ -133,10 +131,10 @@ std::string HighwayTask::Caption() const {
 
 std::vector<LegendEntry> HighwayTask::Legend(bool learned) const {
   (void)learned;
-  return {{kDemoCar, "demonstration (car, trail, \u03bc\u0302_E outline)", true},
+  return {{kDemoCar, "demonstration, \u03bc\u0302_E", true},
           {kLearnedCar, "learned driver", true},
           {kTraffic, "traffic", true},
-          {kHit, "a car hit", true}};
+          {kHit, "hit", true}};
 }
 
 std::string HighwayTask::StatusText() const {

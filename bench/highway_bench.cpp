@@ -1,0 +1,61 @@
+// Highway benchmarks (issue 14's targets): the simulator headless (≥ 100× real time: two minutes
+// of simulated driving, 1,200 steps, in under 1.2 s; the counter `x_real_time`), and one learner
+// iteration (projection's Step: the warm-started policy-iteration solve on the 29,376-state MDP and
+// its exact μ) plus the evaluation of its policy by simulation (1,200 steps): under 200 ms.
+//   build/bench/highway_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+
+#include <benchmark/benchmark.h>
+
+#include "tasks/highway/drivers.h"
+#include "tasks/highway/learning.h"
+#include "tasks/highway/mdp.h"
+
+namespace {
+
+using namespace apprentice::tasks::highway;
+namespace ln = apprentice::learners;
+
+const Road& TrainingRoad() {
+  static const Road road = LoadRoad(APPRENTICE_ASSETS_DIR "/highway/training.json").value();
+  return road;
+}
+
+// two minutes of the nice scripted driver (the heaviest: it looks at every car each step)
+void BM_HighwaySimulateTwoMinutes(benchmark::State& state) {
+  uint64_t seed = 1;
+  for (auto _ : state) {
+    Simulator sim(TrainingRoad().traffic, seed++);
+    for (int t = 0; t < kDefaultSteps; ++t) sim.Step(*StyleAction("nice", sim));
+    benchmark::DoNotOptimize(sim.Digest());
+  }
+  state.counters["x_real_time"] = benchmark::Counter(120.0 * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_HighwaySimulateTwoMinutes)->Unit(benchmark::kMillisecond);
+
+// one projection iteration on the nice demonstration, then its policy simulated for 1,200 steps
+void BM_HighwayLearnerIteration(benchmark::State& state) {
+  static const auto mdp = std::make_shared<const apprentice::engine::TabularMdp>(BuildHighwayMdp(TrainingRoad().traffic).value());
+  const Demonstration demo = RecordStyle("nice", TrainingRoad()).value();
+  const ln::LearnerInfo& info = *ln::FindLearner("projection");
+  ln::ParamValues params = ln::DefaultParams(info);
+  params["iterations"] = 100000;
+  params["epsilon"] = 1e-15;
+  ln::BuiltRun built = BuildHighwayRun(TrainingRoad(), {demo}, mdp, info, params, 1).value();
+  (void)built.learner->Step({});  // π(0) and the first solve: cold
+  (void)built.learner->Step({});
+  for (auto _ : state) {
+    auto record = built.learner->Step({});
+    if (!record) {
+      state.SkipWithError(record.error().message.c_str());
+      break;
+    }
+    const ln::LearnedResult learned = built.learner->Learned();
+    const SimulatedDriver driver = SimulatePolicy(*learned.policies.back(), demo.traffic, demo.seed, kDefaultSteps);
+    benchmark::DoNotOptimize(driver.mu.sum());
+  }
+}
+BENCHMARK(BM_HighwayLearnerIteration)->Unit(benchmark::kMillisecond)->Iterations(10);
+
+}  // namespace
+
+BENCHMARK_MAIN();
