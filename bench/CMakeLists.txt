@@ -16,3 +16,6 @@ target_compile_definitions(terrain_bench PRIVATE APPRENTICE_ASSETS_DIR="${PROJEC
 
 add_executable(imitation_bench imitation_bench.cpp)
 target_link_libraries(imitation_bench PRIVATE apprentice_imitation benchmark::benchmark)
+add_executable(highway_bench highway_bench.cpp)
+target_link_libraries(highway_bench PRIVATE apprentice_highway benchmark::benchmark)
+target_compile_definitions(highway_bench PRIVATE APPRENTICE_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
