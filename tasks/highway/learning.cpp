@@ -18,6 +18,7 @@ ln::Capabilities HighwayCapabilities() {
   c.has_mdp = false;
   c.loss_augmented = true;
   c.features_more_is_better = false;
+  c.has_environment = true;  // HighwayTask::MakeEnvironment / MakeExpert (environment.h)
   return c;
 }
 

@@ -7,6 +7,7 @@
 #include <filesystem>
 
 #include "tasks/highway/drivers.h"
+#include "tasks/imitation_run.h"
 #include "tasks/highway/mdp.h"
 
 namespace apprentice::tasks::highway {
@@ -209,6 +210,8 @@ std::shared_ptr<const engine::TabularMdp> HighwayTask::Mdp() const {
 }
 
 Result<learners::BuiltRun> HighwayTask::BuildRun(const learners::LearnerInfo& info, const learners::ParamValues& params) {
+  // behavioural cloning and the DAgger family drive the road's Environment (tasks/imitation_run.h)
+  if (info.requirements.environment) return BuildImitationRun(*this, info, params, versions_.version());
   return BuildHighwayRun(doc_.road, doc_.demos, Mdp(), info, params, versions_.version());
 }
 
