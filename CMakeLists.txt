@@ -32,6 +32,7 @@ find_package(nlohmann_json 3.10 REQUIRED)
 # engine/: mathematics only (Eigen, nlohmann-json); never GL, ImGui, Box2D or OMPL
 add_library(apprentice_engine STATIC
   engine/assert.cpp
+  engine/file_io.cpp
   engine/json_io.cpp
   engine/mdp.cpp
   engine/policy.cpp

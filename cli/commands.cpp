@@ -150,7 +150,7 @@ int Generate(const Args& a, std::ostream& out, std::ostream& err) {
               {"states", world.NumCells()},
               {"features", world.NumFeatures()},
               {"has_true_weights", world.true_weights.size() > 0}}
-             .dump()
+             .dump(-1, ' ', false, Json::error_handler_t::replace)  // as engine::DumpJson
       << "\n";
   return 0;
 }
@@ -184,7 +184,7 @@ int Demonstrate(const Args& a, std::ostream& out, std::ostream& err) {
               {"states", total},
               {"shortest", shortest},
               {"longest", longest}}
-             .dump()
+             .dump(-1, ' ', false, Json::error_handler_t::replace)  // as engine::DumpJson
       << "\n";
   return 0;
 }
@@ -244,7 +244,7 @@ int Solve(const Args& a, std::ostream& out, std::ostream& err) {
     Check(engine::SaveJson(a.Get("out"), SolutionJson(l.world, l.mdp, vi, w, mu)));
     summary["written"] = a.Get("out");
   }
-  out << summary.dump() << "\n";
+  out << engine::DumpJson(summary) << "\n";
   return 0;
 }
 
@@ -273,7 +273,7 @@ int Features(const Args& a, std::ostream& out, std::ostream& err) {
     err << "warning: " << est.truncated << " of " << est.count << " demonstrations are shorter than "
         << est.tail_horizon << " steps and do not end at a terminal state; mu is biased low by up to "
         << est.max_missing_tail * (options.scale ? 1.0 - options.gamma : 1.0) << " per feature\n";
-  out << EstimateJson(l.mdp, est).dump() << "\n";
+  out << engine::DumpJson(EstimateJson(l.mdp, est)) << "\n";
   return 0;
 }
 
@@ -315,7 +315,7 @@ int Demo(const Args& a, std::ostream& out, std::ostream& err) {
               {"seconds", Seconds(t0)}};
   Check(engine::SaveJson(report_path, report));
   err << "report written to " << report_path << " (scenario, demonstrations and solution beside it)\n";
-  out << Json{{"report", report_path}}.dump() << "\n";
+  out << engine::DumpJson(Json{{"report", report_path}}) << "\n";
   return 0;
 }
 

@@ -183,7 +183,7 @@ int Learn(const Args& a, std::ostream& out, std::ostream& err) {
     summary["mix_distance"] = (run.learned.mu_mix - run.mu_expert).norm();
     summary["closest_single"] = run.learned.closest_single;
   }
-  out << summary.dump() << "\n";
+  out << engine::DumpJson(summary) << "\n";
   return 0;
 }
 
@@ -240,7 +240,7 @@ int Evaluate(const Args& a, std::ostream& out, std::ostream& err) {
   } else {
     err << "the scenario has no true weights: only feature-expectation distances are reported\n";
   }
-  out << report.dump() << "\n";
+  out << engine::DumpJson(report) << "\n";
   return 0;
 }
 
@@ -317,10 +317,10 @@ int ReproduceAbbeelNg(const Args& a, std::ostream& out, std::ostream& err) {
   const auto t0 = std::chrono::steady_clock::now();
 
   // Fig. 3: distance to μ_E against iterations, exact μ_E, both methods
-  std::ofstream fig3(dir / "fig3_distance.csv");
+  std::ostringstream fig3;  // written atomically with the others at the end
   fig3 << "method,run,iteration,t,mix_distance,planner_seconds\n";
   std::map<std::string, std::vector<std::vector<double>>> t_by_method, mix_by_method;
-  std::ofstream fig4(dir / "fig4_value_ratio.csv");
+  std::ostringstream fig4;  // written atomically with the others at the end
   fig4 << "run,trajectories,method,value_ratio\n";
   std::map<std::pair<int, std::string>, std::vector<double>> ratios;
   const int max_runs = std::max(runs, counts.empty() ? 0 : fig4_runs);
@@ -396,7 +396,7 @@ int ReproduceAbbeelNg(const Args& a, std::ostream& out, std::ostream& err) {
     for (double x : v) s += x;
     return v.empty() ? 0.0 : s / static_cast<double>(v.size());
   };
-  std::ofstream fig3_mean(dir / "fig3_mean.csv");
+  std::ostringstream fig3_mean;  // written atomically with the others at the end
   fig3_mean << "iteration,max_margin_t,max_margin_mix,projection_t,projection_mix\n";
   Json fig3_json = Json::array();
   for (int i = 0; i <= iterations && runs > 0; ++i) {
@@ -412,7 +412,7 @@ int ReproduceAbbeelNg(const Args& a, std::ostream& out, std::ostream& err) {
     fig3_json.push_back(Json{{"iteration", i}, {"max_margin_t", mean(c[0])}, {"max_margin_mix", mean(c[1])},
                              {"projection_t", mean(c[2])}, {"projection_mix", mean(c[3])}});
   }
-  std::ofstream fig4_mean(dir / "fig4_mean.csv");
+  std::ostringstream fig4_mean;  // written atomically with the others at the end
   fig4_mean << "trajectories,irl_projection,mimic,macro_majority,macro_stochastic\n";
   Json fig4_json = Json::array();
   for (int m : counts) {
@@ -471,8 +471,12 @@ int ReproduceAbbeelNg(const Args& a, std::ostream& out, std::ostream& err) {
                {"runs", runs},              {"fig4_runs", fig4_runs}, {"iterations", iterations},
                {"seed", seed},              {"scaled", true}, {"seconds", seconds},
                {"fig3", fig3_json},         {"fig4", fig4_json}};
+  // every CSV atomically (engine::WriteFileAtomic): a failed write keeps the old file, names the reason
+  for (const auto& [name, text] : {std::pair{"fig3_distance.csv", &fig3}, {"fig4_value_ratio.csv", &fig4},
+                                   {"fig3_mean.csv", &fig3_mean}, {"fig4_mean.csv", &fig4_mean}})
+    Check(engine::WriteFileAtomic((dir / name).string(), text->str()));
   Check(engine::SaveJson((dir / "summary.json").string(), summary));
-  out << summary.dump() << "\n";
+  out << engine::DumpJson(summary) << "\n";
   return 0;
 }
 

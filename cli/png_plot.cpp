@@ -8,6 +8,9 @@
 #define STB_IMAGE_WRITE_STATIC
 #define STB_IMAGE_WRITE_IMPLEMENTATION
 #include <stb/stb_image_write.h>
+#include <string>
+
+#include "engine/file_io.h"
 #include <stb/stb_easy_font.h>
 
 namespace apprentice::cli {
@@ -156,9 +159,14 @@ Status WritePlotPng(const std::string& path, const PlotSpec& spec) {
     c.Text(bx + 48, legend_y, s.label, ink);
     legend_y += 22;
   }
-  if (!stbi_write_png(path.c_str(), c.w, c.h, 3, c.rgb.data(), c.w * 3))
-    return Error{path + ": cannot write the PNG file"};
-  return Status::Ok();
+  // encoded in memory, then written atomically (engine::WriteFileAtomic)
+  std::string png;
+  const auto append = [](void* context, void* data, int size) {
+    static_cast<std::string*>(context)->append(static_cast<const char*>(data), static_cast<size_t>(size));
+  };
+  if (!stbi_write_png_to_func(append, &png, c.w, c.h, 3, c.rgb.data(), c.w * 3))
+    return Error{engine::SanitizeUtf8(path) + ": PNG encoding failed"};
+  return engine::WriteFileAtomic(path, png);
 }
 
 }  // namespace apprentice::cli

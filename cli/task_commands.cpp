@@ -134,7 +134,7 @@ int LearnTask(const tasks::TaskInfo& info, const Args& args, std::ostream& out, 
   }
   const ln::LearnerRun& run = *built->run;
   ln::Learner& learner = *built->learner;
-  err << info.id << ": " << task->DocumentName() << ", " << algo << " with " << ln::ParamsJson(*learner_info, params).dump()
+  err << info.id << ": " << task->DocumentName() << ", " << algo << " with " << engine::DumpJson(ln::ParamsJson(*learner_info, params))
       << ", " << run.feature_names.size() << " features\n";
   Check(ln::RunToCompletion(learner, {}, [&](const ln::IterationRecord& r) { err << ProgressLine(algo, r); }));
 

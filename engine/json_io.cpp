@@ -1,8 +1,5 @@
 #include "engine/json_io.h"
 
-#include <fcntl.h>
-#include <sys/stat.h>
-#include <unistd.h>
 
 #include <cerrno>
 #include <cmath>
@@ -45,17 +42,19 @@ std::string DescribeJson(const Json& value) {
   switch (value.type()) {
     case Json::value_t::object:
     case Json::value_t::array: {
-      const std::string text = value.dump();
+      // more than 20 elements never dump into 40 characters: skip dumping a huge value
+      if (value.size() > 20) return value.is_object() ? "an object" : "an array of " + std::to_string(value.size());
+      const std::string text = SanitizeUtf8(DumpJson(value));
       if (text.size() <= 40) return text == "{}" ? "an empty object" : text;
       return value.is_object() ? "an object" : "an array of " + std::to_string(value.size());
     }
     case Json::value_t::null: return "null";
     case Json::value_t::string: {
-      std::string s = value.get<std::string>();
-      if (s.size() > 40) s = s.substr(0, 37) + "...";
+      std::string s = SanitizeUtf8(value.get<std::string>());
+      if (s.size() > 40) s = SanitizeUtf8(s.substr(0, 37)) + "...";
       return "\"" + s + "\"";
     }
-    default: return value.dump();
+    default: return DumpJson(value);
   }
 }
 
@@ -83,6 +82,14 @@ JsonCursor JsonCursor::At(size_t i) const {
 size_t JsonCursor::ArraySize() const {
   if (!value_->is_array()) Fail("an array");
   return value_->size();
+}
+
+size_t JsonCursor::ArraySizeAtMost(size_t limit, std::string_view what) const {
+  const size_t n = ArraySize();
+  if (n > limit)
+    throw JsonFormatError{pointer_, std::to_string(n) + " " + std::string(what) + ", more than the limit of " +
+                                        std::to_string(limit) + " (docs/file-formats.md, Limits)"};
+  return n;
 }
 
 double JsonCursor::Number() const {
@@ -175,8 +182,10 @@ size_t TooDeepAt(const std::string& text) {
 
 }  // namespace
 
-Status LoadJsonText(const std::string& text, const std::string& name,
+Status LoadJsonText(const std::string& text, const std::string& raw_name,
                     const std::function<void(const JsonCursor&)>& load) {
+  // messages quote the name and nlohmann's text (which quotes the bytes read): both sanitised
+  const std::string name = SanitizeUtf8(raw_name);
   if (const size_t at = TooDeepAt(text); at != std::string::npos)
     return Error{name + ": " + LineColumn(text, at) + ": nested deeper than " + std::to_string(kMaxJsonDepth) +
                  " levels; no Apprentice file nests like this"};
@@ -191,7 +200,7 @@ Status LoadJsonText(const std::string& text, const std::string& name,
     if (text.find_first_not_of(" \t\r\n") == std::string::npos)
       return Error{name + ": the file is empty; expected a JSON document"};
     return Error{name + ": " + LineColumn(text, e.byte == 0 ? 0 : e.byte - 1) +
-                 ": not valid JSON (" + detail + ")"};
+                 ": not valid JSON (" + SanitizeUtf8(detail) + ")"};
   } catch (const Json::out_of_range& e) {
     // a number beyond double's range (1e999): nlohmann reports it as out_of_range.406, not as a
     // parse error, and without a position
@@ -199,17 +208,17 @@ Status LoadJsonText(const std::string& text, const std::string& name,
     const size_t bracket = what.find("] ");
     return Error{name + ": not valid JSON (" + (bracket == std::string::npos ? what : what.substr(bracket + 2)) + ")"};
   } catch (const Json::exception& e) {
-    return Error{name + ": not valid JSON (" + std::string(e.what()) + ")"};
+    return Error{name + ": not valid JSON (" + SanitizeUtf8(e.what()) + ")"};
   } catch (const std::bad_alloc&) {
     return Error{name + ": out of memory while parsing"};
   }
   try {
     load(JsonCursor(root, ""));
   } catch (const JsonFormatError& e) {
-    return Error{name + ": at " + (e.pointer.empty() ? std::string("/") : e.pointer) + ": " +
-                 e.message};
+    return Error{name + ": at " + SanitizeUtf8(e.pointer.empty() ? std::string("/") : e.pointer) + ": " +
+                 SanitizeUtf8(e.message)};
   } catch (const Json::exception& e) {
-    return Error{name + ": " + e.what()};
+    return Error{name + ": " + SanitizeUtf8(e.what())};
   } catch (const std::bad_alloc&) {
     return Error{name + ": out of memory while loading"};
   }
@@ -217,52 +226,9 @@ Status LoadJsonText(const std::string& text, const std::string& name,
 }
 
 Status LoadJsonDocument(const std::string& path, const std::function<void(const JsonCursor&)>& load) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return Error{path + ": cannot open (" + std::strerror(errno) + ")"};
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
-  if (in.bad()) return Error{path + ": read error"};
-  return LoadJsonText(buffer.str(), path, load);
-}
-
-Status WriteFileAtomic(const std::string& path, const std::string& contents) {
-  const size_t slash = path.find_last_of('/');
-  const std::string dir = slash == std::string::npos ? "." : path.substr(0, slash);
-  const std::string base = slash == std::string::npos ? path : path.substr(slash + 1);
-  std::string tmpl = dir + "/." + base + ".XXXXXX";
-  const int fd = mkstemp(tmpl.data());
-  if (fd < 0) return Error{path + ": cannot create a temporary file in " + dir + " (" +
-                           std::strerror(errno) + ")"};
-  auto fail = [&](const char* what) {
-    const std::string reason = std::strerror(errno);
-    ::close(fd);
-    ::unlink(tmpl.c_str());
-    return Error{path + ": " + what + " (" + reason + ")"};
-  };
-  const char* data = contents.data();
-  size_t left = contents.size();
-  while (left > 0) {
-    const ssize_t n = ::write(fd, data, left);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      return fail("write failed");
-    }
-    data += n;
-    left -= static_cast<size_t>(n);
-  }
-  if (::fsync(fd) != 0) return fail("fsync failed");
-  // mkstemp creates 0600; saved documents are ordinary files
-  ::fchmod(fd, 0644);
-  if (::close(fd) != 0) {
-    ::unlink(tmpl.c_str());
-    return Error{path + ": close failed"};
-  }
-  if (::rename(tmpl.c_str(), path.c_str()) != 0) {
-    const std::string reason = std::strerror(errno);
-    ::unlink(tmpl.c_str());
-    return Error{path + ": cannot replace the file (" + reason + ")"};
-  }
-  return Status::Ok();
+  Result<std::string> text = ReadFileBounded(path);
+  if (!text) return text.error();
+  return LoadJsonText(*text, path, load);
 }
 
 namespace {
@@ -276,20 +242,20 @@ bool IsFlat(const Json& value, int depth) {
 
 void Format(const Json& value, int indent, std::string& out) {
   const std::string pad(static_cast<size_t>(indent) * 2, ' ');
-  bool small_object = value.is_object() && value.dump().size() <= 72;
+  bool small_object = value.is_object() && DumpJson(value).size() <= 72;
   for (auto it = value.begin(); small_object && it != value.end(); ++it)
     small_object = it.value().is_primitive();
   if (value.is_object() && !value.empty() && !small_object) {
     out += "{\n";
     size_t i = 0;
     for (auto it = value.begin(); it != value.end(); ++it, ++i) {
-      out += pad + "  " + Json(it.key()).dump() + ": ";
+      out += pad + "  " + DumpJson(Json(it.key())) + ": ";
       Format(it.value(), indent + 1, out);
       out += i + 1 < value.size() ? ",\n" : "\n";
     }
     out += pad + "}";
   } else if (value.is_array() && !value.empty() &&
-             !(IsFlat(value, 1) || (IsFlat(value, 2) && value.dump().size() <= 96))) {
+             !(IsFlat(value, 1) || (IsFlat(value, 2) && DumpJson(value).size() <= 96))) {
     out += "[\n";
     for (size_t i = 0; i < value.size(); ++i) {
       out += pad + "  ";
@@ -298,10 +264,14 @@ void Format(const Json& value, int indent, std::string& out) {
     }
     out += pad + "]";
   } else {
-    out += value.dump();
+    out += DumpJson(value);
   }
 }
 }  // namespace
+
+std::string DumpJson(const Json& value, int indent) {
+  return value.dump(indent, ' ', false, Json::error_handler_t::replace);
+}
 
 std::string FormatJson(const Json& document) {
   std::string out;

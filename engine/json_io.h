@@ -10,6 +10,7 @@
 #include <string>
 #include <string_view>
 
+#include "engine/file_io.h"
 #include "engine/result.h"
 
 namespace apprentice::engine {
@@ -40,6 +41,9 @@ class JsonCursor {
   JsonCursor At(size_t i) const;
   /// Length of an array (throws if not an array).
   size_t ArraySize() const;
+  /// Length of an array of at most `limit` elements (docs/file-formats.md, Limits): more throws
+  /// "N WHAT, more than the limit of LIMIT", before any element is read.
+  size_t ArraySizeAtMost(size_t limit, std::string_view what) const;
 
   double Number() const;                            ///< finite number
   double Number(double lo, double hi) const;        ///< finite number in [lo, hi]
@@ -60,17 +64,18 @@ std::string DescribeJson(const Json& value);
 /// Checks the {"format": ..., "version": ...} header every Apprentice file starts with.
 void CheckHeader(const JsonCursor& root, std::string_view format, int64_t max_version);
 
-/// Reads and parses `path`, then runs `load` on the root. Parse errors report line and column;
+/// Compact JSON text that never throws: a string holding bytes that are not UTF-8 (a file path,
+/// a word from a script) is written with U+FFFD in their place. Every JSON the program prints or
+/// saves goes through this (or FormatJson, which uses it). `indent` as in nlohmann's dump.
+std::string DumpJson(const Json& value, int indent = -1);
+
+/// Reads (ReadFileBounded: at most kMaxFileBytes) and parses `path`, then runs `load` on the root. Parse errors report line and column;
 /// JsonFormatError reports the pointer. Nothing escapes as an exception.
 Status LoadJsonDocument(const std::string& path, const std::function<void(const JsonCursor&)>& load);
 
 /// Parses text already in memory (`name` is used in messages).
 Status LoadJsonText(const std::string& text, const std::string& name,
                     const std::function<void(const JsonCursor&)>& load);
-
-/// Writes `contents` to `path` atomically: a temporary file beside it, flushed, then renamed
-/// over `path`. On failure the old file is untouched and the temporary file removed.
-Status WriteFileAtomic(const std::string& path, const std::string& contents);
 
 /// Two-space indented JSON in which arrays of numbers, and arrays of short arrays of numbers (a
 /// row of terrain, a path of [x, y] cells), stay on one line, so files read like their content.

@@ -26,6 +26,7 @@ add_library(apprentice_gui STATIC
   workspace.cpp
   image_io.cpp
   script.cpp
+  script_parse.cpp
   script_commands.cpp
   script_report.cpp
   task_views.cpp

@@ -7,30 +7,35 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <string>
+
+#include "engine/file_io.h"
 
 namespace apprentice::gui {
 
+namespace {
+void AppendBytes(void* context, void* data, int size) {
+  static_cast<std::string*>(context)->append(static_cast<const char*>(data), static_cast<size_t>(size));
+}
+}  // namespace
+
 Status WritePng(const std::string& path, const Image& image) {
   if (image.width <= 0 || image.height <= 0 || image.rgba.size() != static_cast<size_t>(image.width) * image.height * 4)
-    return Error{"cannot write " + path + ": empty image"};
-  const std::string tmp = path + ".tmp";
-  if (!stbi_write_png(tmp.c_str(), image.width, image.height, 4, image.rgba.data(), image.width * 4)) {
-    std::remove(tmp.c_str());
-    return Error{"cannot write " + path + " (is the folder writable?)"};
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::remove(tmp.c_str());
-    return Error{"cannot write " + path + ": " + ec.message()};
-  }
-  return Status::Ok();
+    return Error{engine::SanitizeUtf8(path) + ": cannot write: empty image"};
+  // encoded in memory, then written atomically: a full disk leaves the old file, never a truncated one
+  std::string png;
+  if (!stbi_write_png_to_func(AppendBytes, &png, image.width, image.height, 4, image.rgba.data(), image.width * 4))
+    return Error{engine::SanitizeUtf8(path) + ": PNG encoding failed"};
+  return engine::WriteFileAtomic(path, png);
 }
 
 Result<Image> ReadPng(const std::string& path) {
+  Result<std::string> bytes = engine::ReadFileBounded(path);
+  if (!bytes) return bytes.error();
   int w = 0, h = 0, channels = 0;
-  unsigned char* data = stbi_load(path.c_str(), &w, &h, &channels, 4);
-  if (!data) return Error{"cannot read PNG " + path + ": " + (stbi_failure_reason() ? stbi_failure_reason() : "?")};
+  unsigned char* data = stbi_load_from_memory(reinterpret_cast<const stbi_uc*>(bytes->data()),
+                                              static_cast<int>(bytes->size()), &w, &h, &channels, 4);  // <= kMaxFileBytes
+  if (!data) return Error{"cannot read PNG " + engine::SanitizeUtf8(path) + ": " + (stbi_failure_reason() ? stbi_failure_reason() : "?")};
   Image image;
   image.width = w;
   image.height = h;

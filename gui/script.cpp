@@ -1,5 +1,5 @@
-// The script runner (docs/workbench.md, "Script format"): splitting a script into words, running
-// its lines through the active task's commands and then the general command table
+// The script runner (docs/workbench.md, "Script format"): running a script's lines (split into
+// words by gui/script_parse.cpp) through the active task's commands and then the general command table
 // (gui/script_commands.cpp), the frames that every input event runs, screenshots and paths.
 
 #include "gui/script.h"
@@ -36,40 +36,6 @@ void Percentiles(std::vector<double> ms, double* median, double* p99, double* ma
   *median = rank(0.5);
   *p99 = rank(0.99);
   *max = ms.back();
-}
-
-Result<std::vector<ScriptLine>> ParseScript(const std::string& text, const std::string& name) {
-  std::vector<ScriptLine> lines;
-  std::istringstream in(text);
-  std::string raw;
-  int number = 0;
-  while (std::getline(in, raw)) {
-    ++number;
-    ScriptLine line{number, {}};
-    std::string word;
-    bool quoted = false, has_word = false;
-    for (size_t i = 0; i < raw.size(); ++i) {
-      const char c = raw[i];
-      if (quoted) {
-        if (c == '"') quoted = false;
-        else if (c == '\\' && i + 1 < raw.size()) word.push_back(raw[++i]);
-        else word.push_back(c);
-      } else if (c == '"') {
-        quoted = has_word = true;
-      } else if (c == '#') {
-        break;
-      } else if (c == ' ' || c == '\t' || c == '\r') {
-        if (has_word) line.words.push_back(word), word.clear(), has_word = false;
-      } else {
-        word.push_back(c);
-        has_word = true;
-      }
-    }
-    if (quoted) return Error{name + ":" + std::to_string(number) + ": unclosed quote"};
-    if (has_word) line.words.push_back(word);
-    if (!line.words.empty()) lines.push_back(std::move(line));
-  }
-  return lines;
 }
 
 ScriptRunner::ScriptRunner(App& app, ScriptOptions options)
@@ -141,9 +107,10 @@ Status ScriptRunner::Run(const std::vector<ScriptLine>& lines) {
     Status s = Execute(line);
     ++lines_run_;
     if (!s) {
-      error_ = s.error().message;
+      // a message may quote a script word or a path holding bytes that are not UTF-8
+      error_ = engine::SanitizeUtf8(s.error().message);
       error_line_ = line.number;
-      result = Error{options_.script_path + ":" + std::to_string(line.number) + ": " + error_};
+      result = Error{engine::SanitizeUtf8(options_.script_path) + ":" + std::to_string(line.number) + ": " + error_};
       break;
     }
   }

@@ -13,19 +13,11 @@
 
 #include "engine/json_io.h"
 #include "engine/result.h"
+#include "gui/script_parse.h"
 #include "gui/app.h"
 #include "tasks/command_table.h"
 
 namespace apprentice::gui {
-
-/// One line of a script, split into words ("quoted words" keep their spaces).
-struct ScriptLine {
-  int number = 0;
-  std::vector<std::string> words;
-};
-
-/// Splits a script into lines of words, dropping blanks and # comments. Fails on an unclosed quote.
-Result<std::vector<ScriptLine>> ParseScript(const std::string& text, const std::string& name);
 
 /// Where a script reads and writes.
 struct ScriptOptions {

@@ -84,7 +84,9 @@ std::deque<std::string> LoadRecent() {
   std::deque<std::string> recent;
   const std::string path = RecentFilesPath();
   if (path.empty()) return recent;
-  std::ifstream in(path);
+  Result<std::string> text = engine::ReadFileBounded(path, 64 << 10);  // 8 paths: a few KiB at most
+  if (!text) return recent;
+  std::istringstream in(*text);
   std::string line;
   while (std::getline(in, line) && recent.size() < 8)
     if (!line.empty()) recent.push_back(line);
@@ -139,13 +141,13 @@ int RunWorkbench(const std::vector<std::string>& args) {
 
   std::vector<ScriptLine> lines;
   if (!o.script.empty()) {
-    std::ifstream in(o.script);
-    if (!in) {
-      std::cerr << "apprentice: cannot read the script " << o.script << "\n";
+    // bounded: a script is a few hundred lines; /dev/zero or a directory is a message, not a hang
+    Result<std::string> text = engine::ReadFileBounded(o.script, kMaxScriptBytes);
+    if (!text) {
+      std::cerr << "apprentice: cannot read the script: " << text.error().message << "\n";
       return 1;
     }
-    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    Result<std::vector<ScriptLine>> parsed = ParseScript(text, o.script);
+    Result<std::vector<ScriptLine>> parsed = ParseScript(*text, o.script);
     if (!parsed) {
       std::cerr << "apprentice: " << parsed.error().message << "\n";
       return 1;

@@ -9,12 +9,14 @@
 #include <stdexcept>
 
 #include "engine/assert.h"
+#include "engine/file_io.h"
 
 namespace apprentice::tasks {
 
 namespace {
 
-std::string Quote(const std::string& w) { return "\"" + w + "\""; }
+// a word quoted in a message: bytes that are not UTF-8 become U+FFFD
+std::string Quote(const std::string& w) { return "\"" + engine::SanitizeUtf8(w) + "\""; }
 
 std::string FormatNumber(double v) {
   char buf[32];

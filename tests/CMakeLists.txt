@@ -8,6 +8,7 @@ add_executable(engine_tests
   engine/visitation_test.cpp
   engine/trajectory_test.cpp
   engine/json_io_test.cpp
+  engine/file_io_test.cpp
   engine/rng_test.cpp
 )
 target_link_libraries(engine_tests PRIVATE apprentice_engine GTest::gtest_main)
@@ -24,7 +25,8 @@ target_compile_definitions(task_tests PRIVATE APPRENTICE_ASSETS_DIR="${PROJECT_S
 gtest_discover_tests(task_tests DISCOVERY_TIMEOUT 60)
 
 # the CLI, end to end through the real executable
-add_executable(cli_tests cli/cli_test.cpp cli/learn_cli_test.cpp cli/parking_cli_test.cpp cli/task_cli_test.cpp)
+add_executable(cli_tests cli/cli_test.cpp cli/learn_cli_test.cpp cli/parking_cli_test.cpp cli/task_cli_test.cpp
+  cli/robustness_cli_test.cpp)  # issue 19: bounded reads, full disks, bad UTF-8, a bare file argument
 target_link_libraries(cli_tests PRIVATE apprentice_cli GTest::gtest_main)
 target_compile_definitions(cli_tests PRIVATE
   APPRENTICE_EXE="$<TARGET_FILE:apprentice>"
@@ -87,9 +89,11 @@ add_dependencies(terrain_tests apprentice)
 gtest_discover_tests(terrain_tests DISCOVERY_TIMEOUT 60)
 
 # the conformance suite: the same checks over every registered task with a factory (no GL)
-add_executable(conformance_tests tasks/conformance_test.cpp tasks/conformance_checks.cpp)
+add_executable(conformance_tests tasks/conformance_test.cpp tasks/conformance_checks.cpp
+  tasks/limits_test.cpp)  # issue 19: the file limits of every task (docs/file-formats.md, Limits)
 target_link_libraries(conformance_tests PRIVATE apprentice_tasks GTest::gtest_main)
 target_include_directories(conformance_tests PRIVATE ${PROJECT_SOURCE_DIR})
-target_compile_definitions(conformance_tests PRIVATE APPRENTICE_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
+target_compile_definitions(conformance_tests PRIVATE APPRENTICE_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets"
+  APPRENTICE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # hybrid A* under AddressSanitizer plans ~20× slower: the parking learners take minutes there
 gtest_discover_tests(conformance_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)

@@ -27,7 +27,9 @@ std::string ShortLabel(const std::string& name) {
 
 std::string FormatValue(double v) {
   char buf[32];
-  if (std::abs(v) >= 100 || v == std::round(v))
+  if (!std::isfinite(v) || std::abs(v) >= 1e6)
+    std::snprintf(buf, sizeof buf, "%.3g", v);  // 1e+308, not 309 digits
+  else if (std::abs(v) >= 100 || v == std::round(v))
     std::snprintf(buf, sizeof buf, "%.0f", v);
   else if (std::abs(v) >= 1)
     std::snprintf(buf, sizeof buf, "%.1f", v);
@@ -38,9 +40,17 @@ std::string FormatValue(double v) {
 
 }  // namespace
 
-void WeightBars(const char* id, const std::vector<std::string>& labels, const Eigen::VectorXd& values,
-                const Eigen::VectorXd& reference, float height, const char* values_name,
+// Weights as drawn: finite and within ±kMaxDrawn. A scenario may hold any finite weight (±1e308):
+// the axis range (hi − lo) would overflow to infinity and every bar coordinate become NaN or
+// infinite (issue 19, crash 4). Labels still print the true value (FormatValue).
+constexpr double kMaxDrawn = 1e150;
+static double Drawable(double v) { return std::isfinite(v) ? std::clamp(v, -kMaxDrawn, kMaxDrawn) : 0.0; }
+
+void WeightBars(const char* id, const std::vector<std::string>& labels, const Eigen::VectorXd& raw_values,
+                const Eigen::VectorXd& raw_reference, float height, const char* values_name,
                 const char* reference_name) {
+  const Eigen::VectorXd values = raw_values.unaryExpr([](double v) { return Drawable(v); });
+  const Eigen::VectorXd reference = raw_reference.unaryExpr([](double v) { return Drawable(v); });
   const int n = static_cast<int>(values.size());
   const bool has_ref = reference.size() == n && n > 0;
   const ImVec2 origin = ImGui::GetCursorScreenPos();
@@ -55,6 +65,7 @@ void WeightBars(const char* id, const std::vector<std::string>& labels, const Ei
   const ImU32 text = ImGui::GetColorU32(ImGuiCol_Text);
   const ImU32 faint = ImGui::GetColorU32(ImGuiCol_TextDisabled);
   const float font = ImGui::GetFontSize();
+  if (static_cast<int>(labels.size()) < n) return;
 
   double lo = std::min(0.0, values.minCoeff()), hi = std::max(0.0, values.maxCoeff());
   if (has_ref) lo = std::min(lo, reference.minCoeff()), hi = std::max(hi, reference.maxCoeff());
@@ -71,7 +82,9 @@ void WeightBars(const char* id, const std::vector<std::string>& labels, const Ei
 
   dl->AddRectFilled(p0, p1, ImGui::GetColorU32(ImGuiCol_FrameBg));
   // y axis: ticks, labels and grid lines
-  for (double v = lo; v <= hi + step * 0.5; v += step) {
+  for (int tick = 0; tick <= 64; ++tick) {  // NiceStep gives about 4; bounded whatever the values
+    const double v = lo + tick * step;
+    if (!(v <= hi + step * 0.5)) break;
     const float y = y_of(v);
     dl->AddLine(ImVec2(p0.x, y), ImVec2(p1.x, y), faint & 0x60ffffff, 1.0f);
     const std::string s = FormatValue(std::abs(v) < step * 1e-6 ? 0.0 : v);
@@ -106,7 +119,7 @@ void WeightBars(const char* id, const std::vector<std::string>& labels, const Ei
       dl->AddRect(a, b, text, 0.0f, 0, 2.0f);  // the text colour: visible in both themes
     }
     if (group >= 56) {
-      const std::string s = FormatValue(v);
+      const std::string s = FormatValue(raw_values[i]);
       const ImVec2 ts = ImGui::CalcTextSize(s.c_str());
       const float ly = v >= 0 ? y - ts.y - 1 : y + 1;
       dl->AddText(ImVec2(x_value + bar * 0.5f - ts.x * 0.5f, std::clamp(ly, p0.y, p1.y - ts.y)), text, s.c_str());

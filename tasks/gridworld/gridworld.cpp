@@ -18,6 +18,9 @@ constexpr const char* kScenarioFormat = "apprentice.scenario";
 constexpr const char* kDemoFormat = "apprentice.demonstrations";
 constexpr int kVersion = 1;
 constexpr int kMaxSide = 4096;
+// what a demonstrations file may hold (docs/file-formats.md, Limits)
+constexpr size_t kMaxDemonstrations = 10000;
+constexpr size_t kMaxDemonstrationSteps = 100000;
 
 std::string Hex(uint64_t x) {
   char buf[17];
@@ -196,7 +199,7 @@ uint64_t Digest(const GridWorld& world) {
   j.erase("name");
   j.erase("description");
   j["world"].erase("true_weights");
-  const std::string text = j["world"].dump();
+  const std::string text = engine::DumpJson(j["world"]);
   engine::Fnv1a hash;
   hash.AddBytes(text);
   return hash.Value();
@@ -377,11 +380,12 @@ Result<DemonstrationSet> LoadDemonstrations(const std::string& path, const GridW
     if (auto s = root.Find("source")) demos.source = s->String();
     if (auto d = root.Find("scenario_digest")) digest = d->String();
     const JsonCursor list = root["demonstrations"];
-    const size_t m = list.ArraySize();
+    // bounded before any step is read (docs/file-formats.md, Limits)
+    const size_t m = list.ArraySizeAtMost(kMaxDemonstrations, "demonstrations");
     for (size_t i = 0; i < m; ++i) {
       const JsonCursor item = list.At(i);
       const JsonCursor cells = item["cells"];
-      const size_t n = cells.ArraySize();
+      const size_t n = cells.ArraySizeAtMost(kMaxDemonstrationSteps, "steps");
       if (n == 0) cells.Fail("at least one cell (the demonstration is empty)");
       engine::Trajectory tr;
       for (size_t t = 0; t < n; ++t) {

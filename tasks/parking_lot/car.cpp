@@ -315,7 +315,7 @@ Result<std::vector<Demonstration>> LoadDemonstrations(const std::string& path, c
     engine::CheckHeader(root, kDemoFormat, kDemoVersion);
     if (root["task"].String() != "parking_lot") root["task"].Fail("a parking-lot file (task \"parking_lot\")");
     const JsonCursor list = root["demonstrations"];
-    if (list.ArraySize() == 0) list.Fail("at least one demonstration");
+    if (list.ArraySizeAtMost(kMaxDemonstrations, "demonstrations") == 0) list.Fail("at least one demonstration");
     for (size_t i = 0; i < list.ArraySize(); ++i) {
       const JsonCursor d = list.At(i);
       Demonstration demo;
@@ -324,7 +324,7 @@ Result<std::vector<Demonstration>> LoadDemonstrations(const std::string& path, c
       demo.rate = d["rate"].Number(0.1, 1000.0);
       demo.reached_goal = d["reached_goal"].Bool();
       const JsonCursor samples = d["samples"];
-      if (samples.ArraySize() < 2) samples.Fail("at least two samples");
+      if (samples.ArraySizeAtMost(kMaxDemoSamples, "samples") < 2) samples.Fail("at least two samples");
       for (size_t j = 0; j < samples.ArraySize(); ++j) {
         const JsonCursor row = samples.At(j);
         if (!row.raw().is_array() || row.raw().size() != 10)

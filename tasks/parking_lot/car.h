@@ -140,6 +140,10 @@ uint64_t HashDemonstration(const Demonstration& demo);
 // ---- files ----
 
 inline constexpr const char* kDemoFormat = "apprentice.parking_demonstrations";
+/// What a demonstrations file may hold (docs/file-formats.md, Limits): the shipped ones have 2
+/// demonstrations of at most 302 samples.
+inline constexpr size_t kMaxDemonstrations = 1000;
+inline constexpr size_t kMaxDemoSamples = 100000;
 inline constexpr int kDemoVersion = 1;
 
 engine::Json DemonstrationsToJson(const std::string& lot_name, const std::vector<Demonstration>& demos);

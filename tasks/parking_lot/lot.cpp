@@ -177,6 +177,26 @@ std::vector<double> Lot::PrincipalDirections() const {
 std::array<Vec2, 2> Lot::Bounds() const { return BoundsOf(boundary); }
 
 Status Lot::Validate() const {
+  // the limits first: everything below grows with them (IsSimplePolygon is quadratic in vertices)
+  auto over = [](const std::string& what, size_t n, size_t limit) {
+    return Error{what + ": " + std::to_string(n) + " is more than the limit of " + std::to_string(limit) +
+                 " (docs/file-formats.md, Limits)"};
+  };
+  if (boundary.size() > LotLimits::kMaxBoundaryVertices)
+    return over("boundary vertices", boundary.size(), LotLimits::kMaxBoundaryVertices);
+  if (obstacles.size() > LotLimits::kMaxObstacles) return over("obstacles", obstacles.size(), LotLimits::kMaxObstacles);
+  if (lanes.size() > LotLimits::kMaxLanes) return over("lanes", lanes.size(), LotLimits::kMaxLanes);
+  if (goals.size() > LotLimits::kMaxGoals) return over("goal spots", goals.size(), LotLimits::kMaxGoals);
+  for (size_t i = 0; i < obstacles.size(); ++i)
+    if (obstacles[i].polygon.size() > LotLimits::kMaxPolygonVertices)
+      return over("obstacle " + std::to_string(i) + " vertices", obstacles[i].polygon.size(),
+                  LotLimits::kMaxPolygonVertices);
+  if (boundary.size() >= 3) {
+    const auto [lo, hi] = Bounds();
+    if (!(hi.x() - lo.x() <= LotLimits::kMaxExtent && hi.y() - lo.y() <= LotLimits::kMaxExtent))
+      return Error{"boundary: the lot spans " + Where(hi - lo) + " m, more than the limit of " +
+                   std::to_string(static_cast<int>(LotLimits::kMaxExtent)) + " m a side (docs/file-formats.md, Limits)"};
+  }
   if (boundary.size() < 3)
     return Error{"the lot is empty: its boundary needs at least 3 vertices (it has " +
                  std::to_string(boundary.size()) + ")"};
@@ -210,7 +230,7 @@ Status Lot::Validate() const {
   }
   if (goals.empty()) return Error{"the lot has no goal spot (add at least one)"};
 
-  CollisionChecker checker(*this, 0.5);
+  CollisionChecker checker(*this, 0.0);  // exact checks only: no clearance field to build
   auto check_pose = [&](const Pose& p, const std::string& what) -> Status {
     if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.theta))
       return Error{what + ": the pose is not finite"};
@@ -233,7 +253,11 @@ Status Lot::Validate() const {
 // ---- distance field ----
 
 DistanceField::DistanceField(const Lot& lot, double resolution) : resolution_(resolution) {
+  // no field for resolution 0 (At reads 0 everywhere, so IsFree takes the exact path), nor for a
+  // lot Validate refuses (its extent bounds the cells)
+  if (!(resolution > 0) || lot.boundary.size() < 3) return;
   const auto [lo, hi] = lot.Bounds();
+  if (!(hi.x() - lo.x() <= LotLimits::kMaxExtent && hi.y() - lo.y() <= LotLimits::kMaxExtent)) return;
   origin_ = lo;
   columns_ = static_cast<int>(std::ceil((hi.x() - lo.x()) / resolution)) + 1;
   rows_ = static_cast<int>(std::ceil((hi.y() - lo.y()) / resolution)) + 1;
@@ -248,6 +272,10 @@ double DistanceField::Exact(const Lot& lot, const Vec2& p) {
   double d = DistanceToOutline(p, lot.boundary);
   for (const Obstacle& o : lot.obstacles) {
     const std::vector<Vec2> outline = o.Outline();
+    // an obstacle whose bounding box is farther than d cannot lower it (many small boxes stay cheap)
+    const auto [olo, ohi] = BoundsOf(outline);
+    const double dx = std::max({olo.x() - p.x(), 0.0, p.x() - ohi.x()}), dy = std::max({olo.y() - p.y(), 0.0, p.y() - ohi.y()});
+    if (dx * dx + dy * dy > d * d) continue;
     if (PointInPolygon(p, outline)) return 0.0;
     d = std::min(d, DistanceToOutline(p, outline));
   }
@@ -396,6 +424,13 @@ Lot LotFromJson(const JsonCursor& root) {
   if (auto n = root.Find("name")) lot.name = n->String();
   if (auto d = root.Find("description")) lot.description = d->String();
   const JsonCursor w = root["lot"];
+  // counts checked before the elements are read (Validate repeats them for edited lots)
+  auto at_most = [](const JsonCursor& array, size_t limit, const char* what) {
+    if (array.ArraySize() > limit)
+      throw JsonFormatError{array.pointer(), std::to_string(array.ArraySize()) + " " + what + ", more than the limit of " +
+                                                 std::to_string(limit) + " (docs/file-formats.md, Limits)"};
+  };
+  at_most(w["boundary"], LotLimits::kMaxBoundaryVertices, "boundary vertices");
   lot.boundary = PolygonFrom(w["boundary"], 0);
   if (auto car = w.Find("car")) {
     lot.car.length = (*car)["length"].Number(0.5, 30.0);
@@ -404,6 +439,7 @@ Lot LotFromJson(const JsonCursor& root) {
   }
   lot.start = PoseFromJson(w["start"]);
   const JsonCursor goals = w["goals"];
+  at_most(goals, LotLimits::kMaxGoals, "goal spots");
   for (size_t i = 0; i < goals.ArraySize(); ++i) {
     const JsonCursor g = goals.At(i);
     GoalSpot spot;
@@ -412,6 +448,7 @@ Lot LotFromJson(const JsonCursor& root) {
     lot.goals.push_back(spot);
   }
   if (auto lanes = w.Find("lanes")) {
+    at_most(*lanes, LotLimits::kMaxLanes, "lanes");
     for (size_t i = 0; i < lanes->ArraySize(); ++i) {
       const JsonCursor l = lanes->At(i);
       Lane lane;
@@ -423,6 +460,7 @@ Lot LotFromJson(const JsonCursor& root) {
     }
   }
   if (auto obstacles = w.Find("obstacles")) {
+    at_most(*obstacles, LotLimits::kMaxObstacles, "obstacles");
     for (size_t i = 0; i < obstacles->ArraySize(); ++i) {
       const JsonCursor o = obstacles->At(i);
       Obstacle ob;
@@ -438,6 +476,7 @@ Lot LotFromJson(const JsonCursor& root) {
         ob.box.width = (*box)["width"].Number(1e-3, 1e4);
       } else {
         ob.shape = Obstacle::Shape::kPolygon;
+        at_most(*poly, LotLimits::kMaxPolygonVertices, "polygon vertices");
         ob.polygon = PolygonFrom(*poly, 3);
         if (!IsSimplePolygon(ob.polygon)) poly->Fail("a simple polygon (no crossing edges, some area)");
       }

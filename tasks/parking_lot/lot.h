@@ -77,6 +77,18 @@ struct CarShape {
   OrientedBox FootprintAt(const Pose& p) const { return {p.Position(), p.theta, length, width}; }
 };
 
+/// What a lot may hold (docs/file-formats.md, Limits). The clearance field costs cells × outline
+/// vertices, so the extent and the counts are checked before anything is built from them; the
+/// shipped lots use a tenth of each.
+struct LotLimits {
+  static constexpr double kMaxExtent = 500.0;          ///< metres, the boundary's width and height
+  static constexpr size_t kMaxBoundaryVertices = 256;
+  static constexpr size_t kMaxObstacles = 500;
+  static constexpr size_t kMaxPolygonVertices = 64;   ///< per polygon obstacle
+  static constexpr size_t kMaxLanes = 100;
+  static constexpr size_t kMaxGoals = 32;
+};
+
 /// The editable lot. Thread contract: a value.
 struct Lot {
   std::string name = "untitled";

@@ -50,7 +50,8 @@ void ReadDemo(const JsonCursor& root, const HeightMap& map, Demonstration* d) {
   if (auto t = root.Find("terrain")) d->terrain = t->String();
   d->search_radius = static_cast<int>(root["search_radius"].Int(1, 32));
   const JsonCursor path = root["body_path"];
-  if (path.ArraySize() < 2) path.Fail("at least 2 waypoints [x, y] in metres");
+  // counts bounded before anything is read: labelling and the features grow with them
+  if (path.ArraySizeAtMost(kMaxWaypoints, "waypoints") < 2) path.Fail("at least 2 waypoints [x, y] in metres");
   for (size_t k = 0; k < path.ArraySize(); ++k) {
     const JsonCursor p = path.At(k);
     if (p.ArraySize() != 2) p.Fail("a waypoint [x, y] in metres");
@@ -59,6 +60,7 @@ void ReadDemo(const JsonCursor& root, const HeightMap& map, Demonstration* d) {
     d->body_path.push_back(pt);
   }
   const JsonCursor labels = root["labels"];
+  labels.ArraySizeAtMost(kMaxLabels, "labels");
   for (size_t k = 0; k < labels.ArraySize(); ++k) {
     const JsonCursor l = labels.At(k);
     FootstepLabel fl;

@@ -23,6 +23,11 @@ struct FootstepLabel {
   CellIndex chosen;    ///< the teacher's foothold, within ± search_radius of nominal
 };
 
+/// What a demonstration file may hold (docs/file-formats.md, Limits); the shipped one has 18
+/// waypoints and 20 labels.
+constexpr size_t kMaxWaypoints = 10000;
+constexpr size_t kMaxLabels = 10000;
+
 /// A body path and its footstep labels on one terrain. Thread contract: a value.
 struct Demonstration {
   std::string terrain;            ///< the terrain's name (informational)

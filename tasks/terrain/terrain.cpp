@@ -354,11 +354,22 @@ Status SaveTerrain(const std::string& path, const HeightMap& map) {
 namespace {
 constexpr const char* kPngKey = "apprentice.terrain";
 
-struct FileCloser {
-  void operator()(FILE* f) const {
-    if (f) std::fclose(f);
-  }
+void AppendPngBytes(png_structp png, png_bytep data, png_size_t n) {
+  static_cast<std::string*>(png_get_io_ptr(png))->append(reinterpret_cast<const char*>(data), n);
+}
+void FlushNothing(png_structp) {}
+
+// a PNG read from memory (the file is read whole and bounded first: engine::ReadFileBounded)
+struct PngSource {
+  const std::string* bytes;
+  size_t at;
 };
+void ReadPngBytes(png_structp png, png_bytep data, png_size_t n) {
+  auto* src = static_cast<PngSource*>(png_get_io_ptr(png));
+  if (n > src->bytes->size() - src->at) png_error(png, "the file ends inside the image (truncated)");
+  std::memcpy(data, src->bytes->data() + src->at, n);
+  src->at += n;
+}
 
 void PngError(png_structp png, png_const_charp msg) {
   auto* out = static_cast<std::string*>(png_get_error_ptr(png));
@@ -380,10 +391,9 @@ Status ExportPng(const std::string& path, const HeightMap& map) {
       pixels[k] = static_cast<png_byte>(v >> 8);
       pixels[k + 1] = static_cast<png_byte>(v & 0xff);
     }
-  const std::string tmp = path + ".tmp";
-  std::unique_ptr<FILE, FileCloser> f(std::fopen(tmp.c_str(), "wb"));
-  if (!f) return Error{path + ": cannot write (" + std::strerror(errno) + ")"};
-  std::string error;
+  // encoded in memory, then written atomically (engine::WriteFileAtomic: unique temporary file,
+  // fsync, rename; the old file kept on failure)
+  std::string encoded, error;
   png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, &error, PngError, PngWarning);
   png_infop info = png ? png_create_info_struct(png) : nullptr;
   if (!info) {
@@ -397,11 +407,9 @@ Status ExportPng(const std::string& path, const HeightMap& map) {
   for (int j = 0; j < map.height; ++j) rows[static_cast<size_t>(j)] = pixels.data() + static_cast<size_t>(j) * map.width * 2;
   if (setjmp(png_jmpbuf(png))) {
     png_destroy_write_struct(&png, &info);
-    f.reset();
-    std::remove(tmp.c_str());
-    return Error{path + ": PNG write failed: " + error};
+    return Error{engine::SanitizeUtf8(path) + ": PNG encoding failed: " + error};
   }
-  png_init_io(png, f.get());
+  png_set_write_fn(png, &encoded, AppendPngBytes, FlushNothing);
   png_set_IHDR(png, info, static_cast<png_uint_32>(map.width), static_cast<png_uint_32>(map.height), 16,
                PNG_COLOR_TYPE_GRAY, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
   png_text text{};
@@ -413,21 +421,15 @@ Status ExportPng(const std::string& path, const HeightMap& map) {
   png_write_image(png, rows.data());
   png_write_end(png, info);
   png_destroy_write_struct(&png, &info);
-  if (std::fflush(f.get()) != 0) return Error{path + ": write failed"};
-  f.reset();
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    return Error{path + ": cannot rename the temporary file (" + std::strerror(errno) + ")"};
-  }
-  return Status::Ok();
+  return engine::WriteFileAtomic(path, encoded);
 }
 
 Result<HeightMap> ImportPng(const std::string& path) {
-  std::unique_ptr<FILE, FileCloser> f(std::fopen(path.c_str(), "rb"));
-  if (!f) return Error{path + ": cannot open (" + std::strerror(errno) + ")"};
-  png_byte sig[8];
-  if (std::fread(sig, 1, 8, f.get()) != 8 || png_sig_cmp(sig, 0, 8) != 0)
-    return Error{path + ": not a PNG file"};
+  Result<std::string> bytes = engine::ReadFileBounded(path);
+  if (!bytes) return bytes.error();
+  if (bytes->size() < 8 || png_sig_cmp(reinterpret_cast<png_const_bytep>(bytes->data()), 0, 8) != 0)
+    return Error{engine::SanitizeUtf8(path) + ": not a PNG file"};
+  PngSource source{&*bytes, 8};
   std::string error;
   png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, &error, PngError, PngWarning);
   png_infop info = png ? png_create_info_struct(png) : nullptr;
@@ -444,8 +446,12 @@ Result<HeightMap> ImportPng(const std::string& path) {
     png_destroy_read_struct(&png, &info, nullptr);
     return Error{path + ": corrupt PNG: " + error};
   }
-  png_init_io(png, f.get());
+  png_set_read_fn(png, &source, ReadPngBytes);
   png_set_sig_bytes(png, 8);
+  // libpng's own limits, below its defaults: no side past 4096 and no ancillary chunk past 64 KiB
+  // (a 215-byte file made it allocate and scan megabytes for one chunk; fuzz_terrain_png)
+  png_set_user_limits(png, 4096, 4096);
+  png_set_chunk_malloc_max(png, 64 << 10);
   png_read_info(png, info);
   const png_uint_32 w = png_get_image_width(png, info), h = png_get_image_height(png, info);
   const int depth = png_get_bit_depth(png, info), type = png_get_color_type(png, info);

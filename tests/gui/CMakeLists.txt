@@ -37,3 +37,4 @@ target_sources(gui_unit_tests PRIVATE parking_session_test.cpp terrain_session_t
 target_sources(gui_headless_tests PRIVATE parking_headless_test.cpp terrain_headless_test.cpp)
 # every registered task's scene, generically (no golden: not one colour, unlike the others)
 target_sources(gui_headless_tests PRIVATE tasks_headless_test.cpp)
+target_sources(gui_headless_tests PRIVATE robustness_headless_test.cpp)  # issue 19 in the workbench

@@ -204,7 +204,9 @@ class WeightsPanel final : public View {
       double m = 1.0;
       if (grid->HasTrueWeights()) m = std::max(m, grid->world().true_weights.cwiseAbs().maxCoeff());
       if (w.size()) m = std::max(m, w.cwiseAbs().maxCoeff());
-      range_ = static_cast<float>(m <= 1 ? 1.0 : std::ceil(m * 1.2));
+      // a float slider range: ±1e308 weights would make it infinite (issue 19); larger weights
+      // are shown clamped to it until a slider moves
+      range_ = static_cast<float>(m <= 1 ? 1.0 : std::ceil(std::min(m, 1e6) * 1.2));
       range_version_ = ws.document_version();
     }
     Heading("What-if weights");
@@ -222,7 +224,7 @@ class WeightsPanel final : public View {
     if (ImGui::BeginChild("sliders", ImVec2(0, sliders_h), false)) {
       for (int i = 0; i < static_cast<int>(names.size()) && i < w.size(); ++i) {
         ImGui::PushID(i);
-        float v = static_cast<float>(w[i]);
+        float v = static_cast<float>(std::isfinite(w[i]) ? std::clamp(w[i], -double{range_}, double{range_}) : 0.0);
         ImGui::SetNextItemWidth(ImGui::GetContentRegionAvail().x * 0.55f);
         if (ImGui::SliderFloat(names[i].c_str(), &v, -range_, range_, "%.2f")) grid->SetWeightAt(i, v);
         Tooltip("Drag to change this feature's weight; Ctrl+click to type a value.");
