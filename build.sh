@@ -5,6 +5,9 @@
 #                     non-GUI tests again under AddressSanitizer + UndefinedBehaviorSanitizer
 #                     and the learner-thread tests under ThreadSanitizer
 #   ./build.sh bench  install packages, build, run the benchmarks (see README "Speed")
+#   ./build.sh fuzz [SECONDS]  build the libFuzzer harnesses (fuzz/, clang-14, ASan + UBSan) into
+#                     build-fuzz/ and run each for SECONDS (default 60) from its corpus
+#                     (docs/robustness.md); `test` runs each for 5 s (FUZZ_CI_SECONDS)
 # Each step is skipped when it has nothing to do, so a second run is fast.
 set -euo pipefail
 cd "$(dirname "$0")"
@@ -15,6 +18,7 @@ PACKAGES=(
   libimgui-dev libstb-dev libglfw3-dev libegl-dev libopengl-dev libgl-dev libgl1-mesa-dri libegl-mesa0
   libbox2d-dev libompl-dev libpng-dev
   xvfb xauth fonts-dejavu-core
+  clang-14 libfuzzer-14-dev libclang-rt-14-dev
 )
 
 say() { printf '[build.sh] %s\n' "$*" >&2; }
@@ -54,6 +58,37 @@ main_build() { build_dir build -DCMAKE_BUILD_TYPE=Release; }
 # file:line), and it halves their compile time against -O2 -g (Eigen's templates dominate it).
 SANITIZER_FLAGS=(-DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG")
 
+# the fuzz harnesses (fuzz/CMakeLists.txt, its own project) with clang-14, then each run for $1
+# seconds over a copy of its seed corpus fuzz/corpus/NAME (new inputs stay in build-fuzz/corpus,
+# the seeds in git stay as they are); a crash stops with the input in build-fuzz/crash-NAME-*
+run_fuzzers() {
+  local seconds=$1
+  if [ ! -f build-fuzz/CMakeCache.txt ]; then
+    say "configuring build-fuzz (clang-14, libFuzzer, ASan + UBSan)"
+    CXX=clang++-14 cmake -S fuzz -B build-fuzz -G Ninja >/dev/null
+  fi
+  say "building the fuzz harnesses"
+  cmake --build build-fuzz --target fuzzers -- -j"$(nproc)"
+  local failed=0
+  for dir in fuzz/corpus/*/; do
+    local name
+    name=$(basename "$dir")
+    mkdir -p "build-fuzz/corpus/$name"
+    say "fuzzing $name for ${seconds}s"
+    if ! ASAN_OPTIONS=detect_leaks=1:allocator_may_return_null=1 UBSAN_OPTIONS=print_stacktrace=1 \
+      "build-fuzz/fuzz_$name" -max_total_time="$seconds" -rss_limit_mb=2048 -max_len=1048576 -timeout=30 \
+      -print_final_stats=1 -artifact_prefix="build-fuzz/crash-$name-" "build-fuzz/corpus/$name" "$dir" \
+      >"build-fuzz/$name.log" 2>&1; then
+      say "fuzz_$name FAILED: build-fuzz/$name.log"
+      tail -n 30 "build-fuzz/$name.log" >&2
+      failed=1
+    else
+      grep -E '^stat::number_of_executed_units' "build-fuzz/$name.log" | sed "s/^/[build.sh]   $name /" >&2 || true
+    fi
+  done
+  return $failed
+}
+
 cmd=${1:-}
 case "$cmd" in
   run)
@@ -89,6 +124,12 @@ case "$cmd" in
     say "building and running the learner-thread tests under ThreadSanitizer"
     cmake --build build-tsan --target runner_tests -- -j"$(nproc)"
     TSAN_OPTIONS=halt_on_error=1 build-tsan/tests/runner_tests
+    say "running every fuzz harness over its corpus for ${FUZZ_CI_SECONDS:-5}s"
+    run_fuzzers "${FUZZ_CI_SECONDS:-5}"
+    ;;
+  fuzz)
+    install_packages
+    run_fuzzers "${2:-60}"
     ;;
   bench)
     install_packages
