@@ -74,7 +74,13 @@ void WeightBars(const char* id, const std::vector<std::string>& labels, const Ei
   lo = std::floor(lo / step - 1e-9) * step;
   hi = std::ceil(hi / step + 1e-9) * step;
 
-  const float left = ImGui::CalcTextSize("-0.00").x + 10.0f;
+  // the margin fits the widest tick label ("-1e+150" for huge weights, "-0.00" usually)
+  float widest_tick = ImGui::CalcTextSize("-0.00").x;
+  for (int tick = 0; tick <= 64 && lo + tick * step <= hi + step * 0.5; ++tick) {
+    const double v = lo + tick * step;
+    widest_tick = std::max(widest_tick, ImGui::CalcTextSize(FormatValue(std::abs(v) < step * 1e-6 ? 0.0 : v).c_str()).x);
+  }
+  const float left = widest_tick + 10.0f;
   const float top = font * 1.5f, bottom = font * 1.5f;
   const ImVec2 p0(origin.x + left, origin.y + top);
   const ImVec2 p1(origin.x + width - 4.0f, origin.y + height - bottom);

@@ -32,7 +32,7 @@ class Robustness : public ::testing::Test {
     std::string inner = std::string(limit_kib > 0 ? "trap '' XFSZ; ulimit -f " + std::to_string(limit_kib * 2) + "; " : "") +
                         "exec " + env + " '" + APPRENTICE_EXE + "' " + args;
     // stderr through a pipe (not a file, so not under the size limit); the status into rc.txt
-    const std::string cmd = "{ sh -c \"" + inner + "\" </dev/null; echo $? >" + Path("rc.txt") + "; } 2>&1 >" +
+    const std::string cmd = std::string("{ sh -c \"") + inner + "\" </dev/null; echo $? >" + Path("rc.txt") + "; } 2>&1 >" +
                             Path("stdout.txt") + " | cat >" + Path("stderr.txt");
     Outcome r;
     (void)std::system(cmd.c_str());

@@ -92,7 +92,8 @@ TEST(Limits, ParkingDemonstrationCounts) {
   Result<pk::Lot> lot = pk::LoadLot(kAssets + "/parking_lot/training.json");
   ASSERT_TRUE(lot.ok());
   engine::Json doc = engine::Json::parse(Slurp(kAssets + "/parking_lot/demos-sloppy.json"));
-  const engine::Json one = doc["demonstrations"][0];
+  engine::Json one = doc["demonstrations"][0];
+  one["samples"] = engine::Json::array({one["samples"][0], one["samples"][1]});  // a small file
   doc["demonstrations"] = engine::Json::array();
   for (size_t k = 0; k <= pk::kMaxDemonstrations; ++k) doc["demonstrations"].push_back(one);
   const std::string path = (fs::temp_directory_path() / "apprentice-limits-demos.json").string();
