@@ -331,7 +331,7 @@ Status SaveDataset(const Dataset& data, const std::string& path) {
     for (Actor a : kActors) header["actors"].push_back(ActorName(a));
     header["reasons"] = Json::array();
     for (Reason r : kReasons) header["reasons"].push_back(ReasonName(r));
-    return engine::WriteFileAtomic(path, header.dump() + "\n" + BinaryBody(data));
+    return engine::WriteFileAtomic(path, engine::DumpJson(header) + "\n" + BinaryBody(data));
   }
   Json root = HeaderJson(data);
   Json samples = Json::array();
