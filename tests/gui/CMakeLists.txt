@@ -46,3 +46,4 @@ target_compile_definitions(gui_imitation_tests PRIVATE
   APPRENTICE_GOLDEN_DIR="${PROJECT_SOURCE_DIR}/tests/golden"
   APPRENTICE_TEST_OUT="${CMAKE_CURRENT_BINARY_DIR}/out")
 gtest_discover_tests(gui_imitation_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+target_sources(gui_headless_tests PRIVATE robustness_headless_test.cpp)  # issue 19 in the workbench
