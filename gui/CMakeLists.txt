@@ -21,6 +21,7 @@ add_custom_command(
 
 add_library(apprentice_gui STATIC
   app.cpp
+  app_recovery.cpp
   autosave.cpp
   learning.cpp
   workspace.cpp

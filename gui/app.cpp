@@ -1,7 +1,7 @@
 // The workbench's App (app.h): the frame, the menu bar, popups, the status bar and the global
 // shortcuts. About 600 lines, kept in one file because the menus, popups and shortcuts all act on
 // the same App state (pending popups, deferred actions); the next split is the menu bar into its
-// own file.
+// own file. Autosave's start-up scan and its recovery question are in app_recovery.cpp.
 
 #include "gui/app.h"
 
@@ -137,18 +137,6 @@ void App::ConfirmDiscard(const std::string& what, std::function<void()> action) 
   pending_popup_ = "Unsaved changes";
 }
 
-void App::EnableAutosave(const std::string& dir, double interval_seconds) {
-  autosaver_ = std::make_unique<Autosaver>(dir, interval_seconds);
-  if (auto found = ReadRecovery(dir)) {
-    if (found->ok()) {
-      recovery_ = std::move(found->value());
-      pending_popup_ = "Recover unsaved work";
-    } else {
-      ReportError("an autosave in " + dir + " could not be read (it is left there): " + found->error().message);
-    }
-  }
-}
-
 bool App::Frame(const ScriptedInput* input) {
   const double t0 = NowSeconds();
   ApplySettings();
@@ -212,7 +200,7 @@ bool App::Frame(const ScriptedInput* input) {
     });
   }
   for (auto& action : std::exchange(deferred_, {})) action();
-  if (autosaver_ && !recovery_) {  // the active task's document, when it keeps an autosave
+  if (autosaver_ && recoveries_.empty()) {  // every visited task's work, once the recovery questions are answered
     if (Status s = autosaver_->Tick(ws_, NowSeconds()); !s) ws_.Say(s.error().message, true);
   }
   const double t1 = NowSeconds();
@@ -522,30 +510,7 @@ void App::ShowPopups() {
     ImGui::EndPopup();
   }
   centered();
-  if (ImGui::BeginPopupModal("Recover unsaved work", nullptr, ImGuiWindowFlags_NoSavedSettings)) {
-    popup_open_ = true;
-    if (recovery_) {
-      ImGui::TextWrapped("The workbench did not exit cleanly. Recover unsaved work from %s?", recovery_->When().c_str());
-      ImGui::TextDisabled("%s%s", recovery_->session->Summary().c_str(),
-                          recovery_->path.empty() ? "" : (" · " + recovery_->path).c_str());
-    }
-    if (ImGui::Button("Recover (Enter)") || ImGui::IsKeyPressed(keys::kEnter)) {
-      if (recovery_) {
-        const std::string path = recovery_->path;
-        AdoptTask(std::move(recovery_->session));
-        ws_.Say("recovered unsaved work" + (path.empty() ? std::string() : " of " + path) + ": save it to keep it");
-      }
-      recovery_.reset();
-      ImGui::CloseCurrentPopup();
-    }
-    ImGui::SameLine();
-    if (ImGui::Button("Discard it")) {
-      if (autosaver_) autosaver_->Clean();
-      recovery_.reset();
-      ImGui::CloseCurrentPopup();
-    }
-    ImGui::EndPopup();
-  }
+  ShowRecoveryPopup();  // app_recovery.cpp
   for (const char* name : {"Open scenario", "Save scenario as", "Open demonstrations", "Save demonstrations as",
                            "Export screenshot", "Export iteration records", "Save learning result"}) {
     centered();

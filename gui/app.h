@@ -4,6 +4,7 @@
 // headless script exercises exactly what a person sees. UI (main) thread only.
 
 #include <array>
+#include <deque>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -72,8 +73,10 @@ class App {
   void ConfirmDiscard(const std::string& what, std::function<void()> action);
   /// True while a modal popup (error, confirm, file path) is open.
   bool ModalOpen() const { return !pending_popup_.empty() || popup_open_; }
-  /// Turns autosave on (interactive runs): every `interval_seconds` while dirty, into `dir`; an
-  /// autosave left there by a crash is offered for recovery on the next frame.
+  /// Turns autosave on (interactive runs): every visited task's unsaved work, every
+  /// `interval_seconds` at most, into `dir` (gui/autosave.h); the autosaves left there by a crash
+  /// are offered for recovery, one task after the other, from the next frame; damaged ones are
+  /// moved aside and reported.
   void EnableAutosave(const std::string& dir, double interval_seconds);
   /// What a clean exit does: removes the autosave (when autosave is on).
   void CleanAutosave() {
@@ -93,6 +96,7 @@ class App {
   void ShowStatusBar();
   void ShowHelp();
   void ShowPopups();
+  void ShowRecoveryPopup();
   void HandleShortcuts();
   void HandleLearnKeys();
   void ApplySettings();
@@ -123,7 +127,9 @@ class App {
   bool quit_requested_ = false;
   bool quit_confirmed_ = false;
   std::unique_ptr<Autosaver> autosaver_;
-  std::optional<Recovery> recovery_;  // offered in the "Recover unsaved work" popup
+  std::deque<Recovery> recoveries_;      // offered one after the other in the "Recover unsaved work" popup
+  std::vector<std::string> recovered_;   // the tasks recovered so far (the status bar names them)
+  std::string recovery_problems_;        // damaged autosaves moved aside at the start
 };
 
 }  // namespace apprentice::gui

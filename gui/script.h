@@ -69,6 +69,7 @@ class ScriptRunner {
   tasks::CommandPaths paths_;     // InputPath, OutputPath
   int line_ = 0;                  // the line being run (screenshots record it)
   bool list_commands_ = false;    // `commands`: the report lists the table
+  int tried_failures_ = 0;        // commands of `try` that failed
   struct Shot {
     std::string name, file;
     int line = 0;

@@ -74,6 +74,22 @@ CommandTable ScriptCommandTable(ScriptRunner* r) {
       [ws](const CommandArgs& a) { return ws().SaveLearningResult(a.Path("FILE")); });
 
   // ---- editing ----
+  add("edit", {ArgSpec::Word("KIND"), ArgSpec::Int("SEED", 0, 1000000000).Optional("0")},
+      "one edit of KIND as the active task's tool makes it (Task::EditKinds), at a place SEED picks",
+      then_frame([ws](const CommandArgs& a) {
+        return ws().active().ApplyEdit(a.Word("KIND"), static_cast<uint64_t>(a.Int("SEED")));
+      }));
+  // a command that may fail without stopping the script (soak tests, malformed files): its error
+  // becomes the last one, and the report counts it
+  add("try", {ArgSpec::Rest("COMMAND")}, "run COMMAND; a failure is counted in the report instead of stopping the script",
+      [r](const CommandArgs& a) -> Status {
+        if (a.Rest("COMMAND").empty() || a.Rest("COMMAND").front() == "try") return Error{"try: expected a command"};
+        if (Status s = r->Execute(ScriptLine{r->line_, a.Rest("COMMAND")}); !s) {
+          ++r->tried_failures_;
+          r->app_.ReportError(s.error().message);
+        }
+        return Status::Ok();
+      });
   // ---- what the scene shows, appearance ----
   add("overlay path", {ArgSpec::OnOff()}, "show or hide the learned path at the timeline's iteration (off by default)",
       then_frame([ws](const CommandArgs& a) { return ws().overlays().learned_path = a.On("on|off"), Status::Ok(); }));

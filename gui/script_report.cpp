@@ -121,6 +121,7 @@ Json ScriptRunner::Report() const {
   r["overlays"]["path"] = ws.overlays().learned_path;
   r["message"] = ws.message().text;
   r["last_error"] = app.last_error();
+  r["tried_failures"] = tried_failures_;
   Json timing;
   timing["startup_ms"] = app.stats().startup_ms;
   std::vector<double> ms = app.stats().frame_ms;

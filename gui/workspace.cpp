@@ -65,6 +65,19 @@ void Workspace::SetTask(std::unique_ptr<Task> session) {
   message_ = {};
 }
 
+void Workspace::KeepTask(std::unique_ptr<Task> session) {
+  if (!session) return;
+  if (session->Id() == TaskId()) return SetTask(std::move(session));
+  Hook(session.get());
+  tasks_[session->Id()] = std::move(session);
+}
+
+std::vector<const Task*> Workspace::VisitedTasks() const {
+  std::vector<const Task*> out;
+  for (const auto& [id, task] : tasks_) out.push_back(task.get());
+  return out;
+}
+
 void Workspace::Activate(Task* task) {
   learning_.Reset();
   task_ = task;

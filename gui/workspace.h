@@ -73,6 +73,11 @@ class Workspace {
   Status SwitchTask(const std::string& id);
   /// Makes `session` the instance of its id and active (tests; null: back to the first registered task).
   void SetTask(std::unique_ptr<Task> session);
+  /// Makes `session` the instance of its id without switching to it (a recovered autosave of a task
+  /// not shown); when its id is the active task's, it becomes active as with SetTask.
+  void KeepTask(std::unique_ptr<Task> session);
+  /// Every task visited so far, the active one included (the autosaver keeps each one's work).
+  std::vector<const Task*> VisitedTasks() const;
   std::string DocumentName() const { return active().DocumentName(); }
   bool CanUndo() const { return active().CanUndo(); }
   bool CanRedo() const { return active().CanRedo(); }

@@ -235,6 +235,12 @@ class Task {
   }
   /// One line on the document for the recovery question: "toy-navigation · 2 demonstration(s)".
   virtual std::string Summary() const { return DocumentName(); }
+  /// Unsaved work a recovery copy would keep: Dirty(), or work in progress that is not in the
+  /// document yet (the parking lot's drive, the terrain's labels being placed).
+  virtual bool HasUnsavedWork() const { return Dirty(); }
+  /// Changes whenever what WriteRecoveryCopy writes changes (the document, and the work in
+  /// progress HasUnsavedWork counts): the autosaver writes again only when it did.
+  virtual uint64_t RecoveryVersion() const { return DocumentVersion(); }
 
   // ---- imitation learning (engine/imitation/environment.h); each one optional ----
   /// A new environment on the current document (null: the task offers none).

@@ -18,6 +18,7 @@ add_library(apprentice_parking_lot STATIC
   session_drive.cpp
   session_draw.cpp
   session_learn.cpp
+  session_recovery.cpp
   session_commands.cpp
   commands.cpp
 )

@@ -190,6 +190,15 @@ class ParkingTask final : public Task {
   const imitation::HumanControl* Human() const override;
   std::optional<Status> Command(const std::vector<std::string>& words, const CommandPaths& paths) override;
   engine::Json Report() const override;
+  /// Autosave (session_recovery.cpp): the lot as it is (valid or not) and the demonstrations, the
+  /// drive in progress among them as an unfinished one.
+  bool Autosaves() const override { return true; }
+  Status WriteRecoveryCopy(const std::string& world_path, const std::string& demos_path) const override;
+  Status OpenRecovered(const std::string& world_path, const std::string& demos_path,
+                       const std::string& original_path) override;
+  std::string Summary() const override;
+  bool HasUnsavedWork() const override;
+  uint64_t RecoveryVersion() const override;
 
   // ---- what the tabs read and do ----
   const pk::Lot& lot() const { return doc_.lot; }
@@ -246,6 +255,9 @@ class ParkingTask final : public Task {
   void ToggleReverse();
   /// φ of the path driven so far.
   Eigen::VectorXd DriveFeatures() const;
+  /// The drive so far as the demonstration Enter would keep: its goal the nearest spot, a contact
+  /// between samples flagged on the last one (empty when not driving).
+  pk::Demonstration DriveSoFar() const;
 
   // replay
   double replay_time() const { return replay_t_; }

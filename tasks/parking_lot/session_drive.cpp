@@ -139,10 +139,23 @@ void ParkingTask::CancelDrive() { drive_.reset(); }
 
 void ParkingTask::FinishDrive(bool keep) {
   if (!keep || !drive_) return DiscardDrive();
-  pk::Demonstration demo = std::move(drive_->demo);
-  const bool flagged = demo.Collided() || drive_->sim->ever_collided();
-  if (flagged && !demo.Collided()) demo.samples.back().collision = true;  // the contact fell between samples' flags
+  pk::Demonstration demo = DriveSoFar();
+  const bool flagged = demo.Collided();
   drive_.reset();
+  Doc before = doc_;
+  doc_.demos.push_back(std::move(demo));
+  doc_.demos_label = std::to_string(doc_.demos.size()) + " demonstration(s)";
+  Commit(std::move(before), "drive a demonstration", false, true);
+  selected_demo_ = static_cast<int>(doc_.demos.size()) - 1;
+  replay_t_ = 0.0;
+  Say(flagged ? "drive kept with its collision flagged" : "drive kept");
+}
+
+pk::Demonstration ParkingTask::DriveSoFar() const {
+  if (!drive_ || drive_->demo.samples.empty()) return {};
+  pk::Demonstration demo = drive_->demo;
+  // the contact fell between samples' flags
+  if (drive_->sim->ever_collided() && !demo.Collided()) demo.samples.back().collision = true;
   // its goal: the nearest spot to where the car stopped; reached when parked within 1 m and 20°
   const pk::Pose end = demo.samples.back().pose;
   double best = 1e300;
@@ -154,13 +167,7 @@ void ParkingTask::FinishDrive(bool keep) {
     const double dth = std::abs(pk::WrapAngle(end.theta - doc_.lot.goals[demo.goal].pose.theta));
     demo.reached_goal = best < 1.0 && (dth < 20 * kDeg || std::abs(dth - kPi) < 20 * kDeg);
   }
-  Doc before = doc_;
-  doc_.demos.push_back(std::move(demo));
-  doc_.demos_label = std::to_string(doc_.demos.size()) + " demonstration(s)";
-  Commit(std::move(before), "drive a demonstration", false, true);
-  selected_demo_ = static_cast<int>(doc_.demos.size()) - 1;
-  replay_t_ = 0.0;
-  Say(flagged ? "drive kept with its collision flagged" : "drive kept");
+  return demo;
 }
 
 // ---- replay ----

@@ -15,6 +15,7 @@ add_library(apprentice_terrain STATIC
   session_edit.cpp
   session_draw.cpp
   session_learn.cpp
+  session_recovery.cpp
   session_commands.cpp
   commands.cpp
 )

@@ -135,6 +135,15 @@ class TerrainTask final : public Task {
   Result<learners::BuiltRun> BuildRun(const learners::LearnerInfo& info, const learners::ParamValues& params) override;
   std::optional<Status> Command(const std::vector<std::string>& words, const CommandPaths& paths) override;
   engine::Json Report() const override;
+  /// Autosave (session_recovery.cpp): the height map and the demonstration, with the labels
+  /// placed so far while labelling (what Finish would store).
+  bool Autosaves() const override { return true; }
+  Status WriteRecoveryCopy(const std::string& world_path, const std::string& demos_path) const override;
+  Status OpenRecovered(const std::string& world_path, const std::string& demos_path,
+                       const std::string& original_path) override;
+  std::string Summary() const override;
+  bool HasUnsavedWork() const override;
+  uint64_t RecoveryVersion() const override;
 
   // ---- what the views and tests use ----
   const tasks::terrain::HeightMap& map() const { return map_; }
@@ -279,6 +288,7 @@ class TerrainTask final : public Task {
   std::optional<tasks::terrain::Point> rect_a_, rect_b_;
 
   std::optional<tasks::terrain::LabelSession> labeling_;
+  uint64_t label_serial_ = 0;  // counts labels placed, skipped or taken back (RecoveryVersion)
   int replay_ = -1;
 
   std::shared_ptr<LearnedBox> learned_ = std::make_shared<LearnedBox>();

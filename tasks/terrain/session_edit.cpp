@@ -205,11 +205,22 @@ Status TerrainTask::LabelCell(tr::CellIndex c) {
     return Error{"cell (" + std::to_string(c.i) + ", " + std::to_string(c.j) + ") is outside the search area (± " +
                  std::to_string(r) + " cells around (" + std::to_string(step.nominal.i) + ", " +
                  std::to_string(step.nominal.j) + ")): no label"};
-  return labeling_->Label(c);
+  if (Status s = labeling_->Label(c); !s) return s;
+  ++label_serial_;
+  return Status::Ok();
 }
 
-bool TerrainTask::SkipStep() { return labeling_ && labeling_->Skip(); }
-bool TerrainTask::UnlabelStep() { return labeling_ && labeling_->Undo(); }
+bool TerrainTask::SkipStep() {
+  if (!labeling_ || !labeling_->Skip()) return false;
+  ++label_serial_;
+  return true;
+}
+
+bool TerrainTask::UnlabelStep() {
+  if (!labeling_ || !labeling_->Undo()) return false;
+  ++label_serial_;
+  return true;
+}
 
 Status TerrainTask::FinishLabelling() {
   if (!labeling_) return Error{"not labelling"};

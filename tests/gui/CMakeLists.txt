@@ -1,7 +1,7 @@
 # Workbench tests. Unit tests need no GL; the headless and window tests run the real executable
 # (EGL off-screen, and GLFW under xvfb-run) and compare screenshots with tests/golden/*.png.
 add_executable(gui_unit_tests editor_test.cpp gui_unit_test.cpp views_smoke_test.cpp learning_test.cpp
-  task_session_test.cpp)
+  task_session_test.cpp autosave_test.cpp)
 target_link_libraries(gui_unit_tests PRIVATE apprentice_workbench PkgConfig::IMGUI GTest::gtest_main)
 # the general script commands' table against docs/workbench.md (no App, no GL)
 target_sources(gui_unit_tests PRIVATE script_commands_test.cpp)
@@ -37,3 +37,15 @@ target_sources(gui_unit_tests PRIVATE parking_session_test.cpp terrain_session_t
 target_sources(gui_headless_tests PRIVATE parking_headless_test.cpp terrain_headless_test.cpp)
 # every registered task's scene, generically (no golden: not one colour, unlike the others)
 target_sources(gui_headless_tests PRIVATE tasks_headless_test.cpp)
+# crash recovery with the real executable: SIGKILL after edits in every task, damaged autosaves
+target_sources(gui_headless_tests PRIVATE recovery_headless_test.cpp)
+# the soak per task: seeded random events through the real executable (1,000 per task here;
+# APPRENTICE_SOAK_EVENTS=10000 for the full soak, see soak_test.cpp)
+add_executable(gui_soak_tests soak_test.cpp run_script.cpp)
+target_link_libraries(gui_soak_tests PRIVATE apprentice_workbench GTest::gtest_main)
+target_compile_definitions(gui_soak_tests PRIVATE
+  APPRENTICE_EXE="$<TARGET_FILE:apprentice>"
+  APPRENTICE_TEST_SCRIPTS="${CMAKE_CURRENT_SOURCE_DIR}/scripts"
+  APPRENTICE_TEST_OUT="${CMAKE_CURRENT_BINARY_DIR}/out")
+add_dependencies(gui_soak_tests apprentice)
+gtest_discover_tests(gui_soak_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS soak)

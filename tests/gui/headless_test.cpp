@@ -229,7 +229,7 @@ TEST(Scripts, AutosaveThenRecoverAfterACrash) {
   const RunResult crashed = RunScript("autosave-1.txt", "autosave-1");
   ASSERT_EQ(crashed.rc, 0) << crashed.stderr_text;
   const std::string dir = crashed.out + "/recovery";
-  ASSERT_TRUE(fs::exists(dir + "/info.json")) << "no autosave left behind";
+  ASSERT_TRUE(fs::exists(dir + "/gridworld/latest/info.json")) << "no autosave left behind";
   const RunResult next = RunScript("autosave-2.txt", "autosave-2");
   ASSERT_EQ(next.rc, 0) << next.stderr_text;
   // the recovered world has the rocks painted before the "crash" and the expert's demonstration

@@ -1,7 +1,7 @@
 // The workbench's learning session (gui/learning.h) without GL: the UI shows a new iteration on
 // the very next frame after the learner publishes it, the timeline follows or stays, the run is
 // refused without demonstrations and goes stale when the document changes, Teach steps one
-// iteration at a time with an explanation; and autosave + crash recovery (gui/autosave.h).
+// iteration at a time with an explanation (autosave and recovery: autosave_test.cpp).
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -12,7 +12,6 @@
 
 #include "engine/learners/results_io.h"
 #include "tasks/gridworld/learning.h"
-#include "gui/autosave.h"
 #include "gui/learning.h"
 #include "gui/workspace.h"
 #include "tests/gui/gridworld_of.h"
@@ -360,82 +359,6 @@ TEST(Learning, SavesTheResultAndExportsTheIterations) {
     EXPECT_FALSE(fs::exists(csv));
   }
   fs::remove_all(dir);
-}
-
-class Autosave : public ::testing::Test {
- protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("apprentice_autosave_" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
-    old_ = std::getenv("XDG_STATE_HOME") ? std::getenv("XDG_STATE_HOME") : "";
-    setenv("XDG_STATE_HOME", dir_.c_str(), 1);
-  }
-  void TearDown() override {
-    if (old_.empty()) unsetenv("XDG_STATE_HOME");
-    else setenv("XDG_STATE_HOME", old_.c_str(), 1);
-    fs::remove_all(dir_);
-  }
-  fs::path dir_;
-  std::string old_;
-};
-
-const gw::GridworldTask& Recovered(const Recovery& r) { return dynamic_cast<const gw::GridworldTask&>(*r.session); }
-
-TEST_F(Autosave, SavesWhileDirtyAndRecoversAfterACrash) {
-  const std::string dir = DefaultRecoveryDir();
-  EXPECT_EQ(dir, (dir_ / "apprentice" / "recovery").string());
-  std::string world_name;
-  {
-    Workspace ws;
-    Autosaver saver(dir, 5.0);
-    ASSERT_TRUE(saver.Tick(ws, 0.0).ok());
-    EXPECT_FALSE(ReadRecovery(dir).has_value()) << "a clean document is not autosaved";
-    ASSERT_TRUE(Grid(ws).AddExpertDemo().ok());
-    Grid(ws).Edit("paint", [](gw::Document& d) { gw::PaintCell(&d.world, {1, 1}, 2); });
-    ASSERT_TRUE(saver.Tick(ws, 10.0).ok());
-    ASSERT_TRUE(ReadRecovery(dir).has_value());
-    // a later change is written only once the interval has passed
-    ASSERT_TRUE(Grid(ws).AddExpertDemo().ok());
-    ASSERT_TRUE(saver.Tick(ws, 12.0).ok());
-    EXPECT_EQ(Recovered(ReadRecovery(dir)->value()).doc().demos.trajectories.size(), 1u);
-    ASSERT_TRUE(saver.Tick(ws, 16.0).ok());
-    EXPECT_EQ(Recovered(ReadRecovery(dir)->value()).doc().demos.trajectories.size(), 2u);
-    world_name = Grid(ws).world().name;
-    // the "crash": the workspace goes away without Clean()
-  }
-  auto found = ReadRecovery(dir);
-  ASSERT_TRUE(found.has_value());
-  ASSERT_TRUE(found->ok()) << found->error().message;
-  Recovery& r = found->value();
-  EXPECT_EQ(Recovered(r).world().name, world_name);
-  EXPECT_EQ(Recovered(r).world().TerrainAt({1, 1}), 2);
-  EXPECT_EQ(Recovered(r).doc().demos.trajectories.size(), 2u);
-  EXPECT_TRUE(r.session->Dirty()) << "recovered work is unsaved";
-  EXPECT_GT(r.saved_at, 1600000000);
-  EXPECT_EQ(r.When().size(), 16u);  // "YYYY-MM-DD HH:MM"
-  Workspace next;
-  next.SetTask(std::move(r.session));
-  EXPECT_TRUE(next.Dirty());
-  EXPECT_EQ(Grid(next).doc().demos.trajectories.size(), 2u);
-  EXPECT_EQ(Grid(next).world().TerrainAt({1, 1}), 2);
-  // saving (no longer dirty) removes the autosave; so does a clean exit
-  Autosaver saver(dir, 5.0);
-  ASSERT_TRUE(saver.Tick(next, 100.0).ok());
-  ASSERT_TRUE(ReadRecovery(dir).has_value());
-  ASSERT_TRUE(next.SaveScenario((dir_ / "saved.json").string()).ok());
-  ASSERT_TRUE(saver.Tick(next, 200.0).ok());
-  EXPECT_FALSE(ReadRecovery(dir).has_value());
-}
-
-TEST_F(Autosave, AnUnreadableAutosaveIsReportedAndLeftInPlace) {
-  const std::string dir = DefaultRecoveryDir();
-  fs::create_directories(dir);
-  std::ofstream(fs::path(dir) / "info.json") << "{ not json";
-  auto found = ReadRecovery(dir);
-  ASSERT_TRUE(found.has_value());
-  ASSERT_FALSE(found->ok());
-  EXPECT_NE(found->error().message.find("info.json"), std::string::npos) << found->error().message;
-  EXPECT_TRUE(fs::exists(fs::path(dir) / "info.json"));
 }
 
 }  // namespace

@@ -17,7 +17,7 @@ std::string Slurp(const std::string& path) {
 }
 
 RunResult RunScript(const std::string& script, const std::string& name, const std::string& prefix,
-                    const std::string& mode) {
+                    const std::string& mode, const std::string& size) {
   RunResult r;
   r.out = (fs::path(APPRENTICE_TEST_OUT) / name).string();
   fs::remove_all(r.out);
@@ -26,7 +26,7 @@ RunResult RunScript(const std::string& script, const std::string& name, const st
   const std::string file = script.starts_with('/') ? script : std::string(APPRENTICE_TEST_SCRIPTS) + "/" + script;
   const std::string cmd = "cd '" + r.out + "' && " + prefix + "'" + std::string(APPRENTICE_EXE) + "' " + mode +
                           " --script '" + file + "' --out '" + r.out +
-                          "' --size 1280x800 2>'" + err + "'";
+                          "' --size " + size + " 2>'" + err + "'";
   const int status = std::system(cmd.c_str());
   r.rc = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   r.stderr_text = Slurp(err);

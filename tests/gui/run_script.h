@@ -20,8 +20,8 @@ std::string Slurp(const std::string& path);
 
 /// Runs SCRIPT (under tests/gui/scripts, or an absolute path) into a fresh APPRENTICE_TEST_OUT/NAME, inside that folder (so paths typed into the
 /// UI's file dialogs land there too), with `prefix` before the executable (e.g. "xvfb-run -a ")
-/// and `mode` ("--headless", or "" for a window).
+/// and `mode` ("--headless", or "" for a window), in a window of `size` pixels.
 RunResult RunScript(const std::string& script, const std::string& name, const std::string& prefix = "",
-                    const std::string& mode = "--headless");
+                    const std::string& mode = "--headless", const std::string& size = "1280x800");
 
 }  // namespace apprentice::gui::testing
