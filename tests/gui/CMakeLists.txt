@@ -39,7 +39,7 @@ target_sources(gui_headless_tests PRIVATE parking_headless_test.cpp terrain_head
 target_sources(gui_headless_tests PRIVATE tasks_headless_test.cpp)
 # crash recovery with the real executable: SIGKILL after edits in every task, damaged autosaves
 target_sources(gui_headless_tests PRIVATE recovery_headless_test.cpp)
-# the soak per task: seeded random events through the real executable (1,000 per task here;
+# the soak per task: seeded random events through the real executable (500 per task here;
 # APPRENTICE_SOAK_EVENTS=10000 for the full soak, see soak_test.cpp)
 add_executable(gui_soak_tests soak_test.cpp run_script.cpp)
 target_link_libraries(gui_soak_tests PRIVATE apprentice_workbench GTest::gtest_main)
