@@ -25,6 +25,9 @@ int main(int argc, char** argv) {
   const bool has_gui_query = args.size() == 1 && args[0] == "--has-gui";
 #ifdef APPRENTICE_WITH_GUI
   if (has_gui_query) return 0;
+  if (!args.empty() && args[0] == "image-diff") return apprentice::gui::RunImageDiff(args);
+  if (args.size() == 1 && (args[0] == "--help" || args[0] == "-h" || args[0] == "help"))
+    std::cout << apprentice::gui::WorkbenchUsage() << "\n";  // then the batch subcommands
   // the workbench takes no arguments, options ("--headless ...") or a document to open
   // (`apprentice scenario.json`, docs/workbench.md); any other first word is a subcommand
   const bool batch = apprentice::cli::IsBatchInvocation(args);

@@ -30,6 +30,7 @@ add_library(apprentice_gui STATIC
   learning.cpp
   workspace.cpp
   image_io.cpp
+  json_expect.cpp
   script.cpp
   script_parse.cpp
   script_commands.cpp

@@ -363,6 +363,11 @@ void App::BuildUi() {
 }
 
 void App::ShowMenuBar() {
+  // Escape closes an open menu (ImGui's keyboard navigation, which would, is off); a modal
+  // dialog handles its own Escape
+  const ImGuiPopupFlags any = ImGuiPopupFlags_AnyPopupId | ImGuiPopupFlags_AnyPopupLevel;
+  if (ImGui::IsPopupOpen("", any) && !ImGui::GetTopMostPopupModal() && ImGui::IsKeyPressed(keys::kEscape))
+    ImGui::ClosePopupsExceptModals();
   if (!ImGui::BeginMainMenuBar()) return;
   if (ImGui::BeginMenu("File")) {
     if (ImGui::BeginMenu("New from preset")) {

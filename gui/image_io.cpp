@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "engine/file_io.h"
 
@@ -73,6 +74,47 @@ ImageDiff CompareImages(const Image& actual, const Image& expected, int threshol
   }
   d.fraction = pixels ? static_cast<double>(d.differing) / pixels : 0.0;
   return d;
+}
+
+int DensestPatch(const Image& diff, int patch, int* best_x, int* best_y) {
+  // a summed-area table of differing pixels (magenta: full red, no green; the rest is grey)
+  const int w = diff.width, h = diff.height;
+  std::vector<int> sum(static_cast<size_t>(w + 1) * (h + 1), 0);
+  auto at = [&](int x, int y) -> int& { return sum[static_cast<size_t>(y) * (w + 1) + x]; };
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const uint8_t* p = &diff.rgba[(static_cast<size_t>(y) * w + x) * 4];
+      at(x + 1, y + 1) = (p[0] == 255 && p[1] == 0) + at(x, y + 1) + at(x + 1, y) - at(x, y);
+    }
+  int best = 0;
+  *best_x = *best_y = 0;
+  const int k = std::min({patch, w, h});
+  for (int y = 0; y + k <= h; y += 4)
+    for (int x = 0; x + k <= w; x += 4) {
+      const int n = at(x + k, y + k) - at(x, y + k) - at(x + k, y) + at(x, y);
+      if (n > best) best = n, *best_x = x, *best_y = y;
+    }
+  return best;
+}
+
+ImageVerdict JudgeImages(const Image& actual, const Image& expected, const ImageTolerance& t) {
+  ImageVerdict v;
+  v.diff = CompareImages(actual, expected, t.channel_threshold);
+  if (!v.diff.same_size) {
+    v.message = "sizes differ: " + std::to_string(actual.width) + "x" + std::to_string(actual.height) + " against " +
+                std::to_string(expected.width) + "x" + std::to_string(expected.height);
+    return v;
+  }
+  v.patch_pixels = DensestPatch(v.diff.diff, t.patch, &v.patch_x, &v.patch_y);
+  v.same = v.diff.fraction <= t.max_fraction && v.patch_pixels <= t.max_patch_pixels;
+  char text[400];
+  std::snprintf(text, sizeof text,
+                "%lld pixels (%.3f %%) differ by more than %d (max %d), allowed %.3f %%; %d of them in the %d-px square at "
+                "(%d, %d), allowed %d",
+                static_cast<long long>(v.diff.differing), v.diff.fraction * 100, t.channel_threshold, v.diff.max_difference,
+                t.max_fraction * 100, v.patch_pixels, t.patch, v.patch_x, v.patch_y, t.max_patch_pixels);
+  v.message = text;
+  return v;
 }
 
 }  // namespace apprentice::gui

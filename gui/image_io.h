@@ -25,4 +25,30 @@ struct ImageDiff {
 /// Compares RGB channels: a pixel differs when any channel differs by more than `threshold`.
 ImageDiff CompareImages(const Image& actual, const Image& expected, int threshold);
 
+/// When two screenshots count as the same (goldens, `expect screenshot`, `apprentice image-diff`):
+/// a pixel differs when a colour channel differs by more than `channel_threshold` (of 255); the
+/// images differ when more than `max_fraction` of the pixels differ, or when more than
+/// `max_patch_pixels` of them fall in one `patch` x `patch` square. A missing menu title or button
+/// is a few hundred pixels of a megapixel (0.05 %), far under the share, but dense in one place,
+/// where antialiasing noise is sparse.
+struct ImageTolerance {
+  int channel_threshold = 24;
+  double max_fraction = 0.002;
+  int patch = 48;
+  int max_patch_pixels = 150;  // of 48 x 48 = 2304
+};
+
+/// The most differing pixels in any `patch` x `patch` square of a diff image (CompareImages'
+/// magenta pixels), with the square's top-left corner.
+int DensestPatch(const Image& diff, int patch, int* x, int* y);
+
+/// The verdict on `actual` against `expected` under `tolerance`.
+struct ImageVerdict {
+  bool same = false;
+  std::string message;  ///< what differs and where (also when `same`, for a log)
+  ImageDiff diff;
+  int patch_pixels = 0, patch_x = 0, patch_y = 0;
+};
+ImageVerdict JudgeImages(const Image& actual, const Image& expected, const ImageTolerance& tolerance = {});
+
 }  // namespace apprentice::gui

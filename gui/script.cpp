@@ -78,7 +78,17 @@ Status ScriptRunner::MoveTo(const std::string& space, double x, double y, float*
   Vec2 world{static_cast<float>(x), static_cast<float>(y)};
   if (space == "cell") world = {world.x + 0.5f, world.y + 0.5f};
   else if (space != "world") return Fail("expected screen, world or cell, got \"" + space + "\"");
-  const Vec2 s = const_cast<App&>(app_).workspace().camera().WorldToScreen(world);
+  Workspace& ws = const_cast<App&>(app_).workspace();
+  if (space == "cell") {  // a cell outside the world is a mistake in the script, not a click on nothing
+    const auto [lo, hi] = ws.active().Bounds();
+    if (!(world.x > lo.x && world.x < hi.x && world.y > lo.y && world.y < hi.y)) {
+      std::ostringstream m;
+      m << "cell " << x << " " << y << " is outside the world (" << ws.TaskId() << ": " << lo.x << " to " << hi.x << " by " << lo.y
+        << " to " << hi.y << ")";
+      return Fail(m.str());
+    }
+  }
+  const Vec2 s = ws.camera().WorldToScreen(world);
   *sx = s.x, *sy = s.y;
   return Status::Ok();
 }
@@ -94,7 +104,7 @@ Status ScriptRunner::Screenshot(const std::string& name, int line) {
   if (image.rgba.empty()) return Fail("could not read the frame back");
   const std::string file = OutputPath(name + ".png");
   if (Status s = WritePng(file, image); !s) return s;
-  shots_.push_back({name, file, line, app_.stats().frames});
+  shots_.push_back({name, file, line, app_.stats().frames, StateAtScreenshot()});
   return Status::Ok();
 }
 
@@ -124,15 +134,35 @@ Status ScriptRunner::Execute(const ScriptLine& line) {
   const std::vector<std::string>& w = line.words;
   line_ = line.number;
   // `task` comes first; then the active task's own commands (docs/workbench.md, per task); then
-  // the general ones
-  if (w[0] != "task")
-    if (Task* task = app_.workspace().task()) {
-      const CommandPaths paths{paths_.input, paths_.output};
-      if (std::optional<Status> s = task->Command(w, paths)) {
-        if (!*s) return *s;
-        return Frames(1);
-      }
-    }
+  // the general ones. A command belongs to the task whose table names it: one that only another
+  // visited task knows (the gridworld's `terrain rocks` while the terrain task is active) fails
+  // naming its task, rather than being taken for an unknown `terrain …` of the active one.
+  Task* task = w[0] == "task" ? nullptr : app_.workspace().task();
+  const CommandPaths paths{paths_.input, paths_.output};
+  auto run_own = [&]() -> std::optional<Status> {
+    std::optional<Status> s = task->Command(w, paths);
+    if (s && *s) return Frames(1);
+    return s;
+  };
+  if (task) {
+    const tasks::CommandTable* own = task->Commands();
+    if (!own || own->Find(w))  // a task without a table decides itself
+      if (std::optional<Status> s = run_own()) return *s;
+  }
+  if (commands_.Find(w) || !task) return commands_.Dispatch(w, paths_);
+  for (const Task* other : app_.workspace().VisitedTasks()) {
+    const tasks::CommandSpec* spec = other == task || !other->Commands() ? nullptr : other->Commands()->Find(w);
+    if (!spec) continue;
+    std::string words = w[0];
+    for (size_t i = 1; i < std::min<size_t>(w.size(), 3); ++i) words += " " + w[i];
+    const std::string note = "\"" + words + "\" is the " + other->Id() + " task's command (" + spec->Usage() +
+                             "), and the active task is " + task->Id() + " (task " + other->Id() + " first)";
+    // the active task's own family ("terrain …"): its message first, then whose this one is
+    if (task->Commands()->HasFamily(w[0]))
+      if (std::optional<Status> s = run_own(); s && !*s) return Fail(note + "; as the " + task->Id() + " task's: " + s->error().message);
+    return Fail(note);
+  }
+  if (std::optional<Status> s = task->Commands() ? run_own() : std::nullopt) return *s;  // its own "unknown terrain …"
   return commands_.Dispatch(w, paths_);
 }
 

@@ -66,7 +66,10 @@ class ScriptRunner {
     std::string name, file;
     int line = 0;
     int64_t frame = 0;
+    engine::Json state;  // what the report would have said then (StateAtScreenshot)
   };
+  // the active task's section and the learner's state, for the report's screenshot entries
+  engine::Json StateAtScreenshot() const;
   std::vector<Shot> shots_;
   struct Bench {
     int frames = 0;

@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include "gui/image_io.h"
+#include "gui/json_expect.h"
 #include "gui/platform/keys.h"
 #include "gui/script.h"
 #include "tasks/registry.h"
@@ -365,6 +367,36 @@ CommandTable ScriptCommandTable(ScriptRunner* r) {
         else actual = w.learning().info().id;  // learner
         if (actual != a.Word("VALUE")) return Error{"expected " + what + " " + a.Word("VALUE") + ", found " + actual};
         return Status::Ok();
+      });
+  add("expect json", {ArgSpec::Word("PATH"), ArgSpec::Choice("OP", {"==", "!=", "<", "<=", ">", ">=", "contains"}), ArgSpec::Rest("VALUE")},
+      "fail unless the report's value at PATH (dotted: learner.run.iteration_count, demonstrations.0.length, "
+      "demonstrations.count()) compares so with VALUE (JSON, or a bare word as a string)",
+      [r](const CommandArgs& a) -> Status {
+        std::string value;
+        for (const std::string& w : a.Rest("VALUE")) value += (value.empty() ? "" : " ") + w;
+        if (value.empty()) return a.Fail("missing VALUE");
+        Result<engine::Json> actual = JsonAtPath(r->Report(), a.Word("PATH"));
+        if (!actual) return actual.error();
+        if (Status s = CompareJson(*actual, a.Word("OP"), value); !s) return Error{"expect json " + a.Word("PATH") + ": " + s.error().message};
+        return Status::Ok();
+      });
+  add("expect screenshot", {ArgSpec::Word("NAME"), ArgSpec::PathIn("GOLDEN.png"), ArgSpec::Number("PERCENT", 0, 100).Optional("0.2")},
+      "capture NAME.png as screenshot does, and fail unless it matches GOLDEN.png: at most PERCENT % of the pixels "
+      "(default 0.2) and 150 in any 48-px square differ (NAME.diff.png shows where)",
+      [r](const CommandArgs& a) -> Status {
+        Result<Image> golden = ReadPng(a.Path("GOLDEN.png"));
+        if (!golden) return golden.error();
+        if (Status s = r->Screenshot(a.Word("NAME"), r->line_); !s) return s;
+        Result<Image> actual = ReadPng(r->shots_.back().file);
+        if (!actual) return actual.error();
+        ImageTolerance tolerance;
+        tolerance.max_fraction = a.Number("PERCENT") / 100.0;
+        const ImageVerdict v = JudgeImages(*actual, *golden, tolerance);
+        if (v.same) return Status::Ok();
+        const std::string diff = r->OutputPath(a.Word("NAME") + ".diff.png");
+        if (v.diff.same_size) (void)WritePng(diff, v.diff.diff);
+        return Error{a.Word("NAME") + " differs from " + a.Path("GOLDEN.png") + ": " + v.message +
+                     (v.diff.same_size ? " (" + diff + ")" : "")};
       });
   add("bench", {ArgSpec::Int("FRAMES", 1, 100000), ArgSpec::Choice("VARIANT", {"replan", "learn"}).Optional()},
       "time FRAMES frames (replan: a weight changes every frame; learn: the chosen learner runs meanwhile)",

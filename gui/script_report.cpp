@@ -2,6 +2,8 @@
 // demonstrations, the learner and its runs, timings, screenshots and — after `commands` — the
 // general command table.
 
+#include <imgui.h>
+
 #include <cstdio>
 
 #include "engine/json_io.h"
@@ -98,6 +100,19 @@ Json LearnerReport(const Workspace& ws) {
 
 }  // namespace
 
+Json ScriptRunner::StateAtScreenshot() const {
+  Workspace& ws = const_cast<App&>(app_).workspace();
+  Json section = ws.active().Report();
+  if (section.contains("plan") && section["plan"].is_object()) section["plan"].erase("millis");
+  const Learning& L = ws.learning();
+  Json learner{{"learner", L.info().id}, {"state", L.stale() ? "stale" : learners::RunnerStateName(L.state())},
+               {"iterations", L.records().size()}};
+  if (L.run()) learner["selected_iteration"] = L.selected();
+  return Json{{"task", ws.TaskId()}, {"dirty", ws.Dirty()}, {"can_undo", ws.CanUndo()}, {"can_redo", ws.CanRedo()},
+              {"present", app_.settings().present}, {"font_scale", app_.settings().font_scale},
+              {ws.TaskId(), section}, {"learner", learner}};
+}
+
 Json ScriptRunner::Report() const {
   App& app = const_cast<App&>(app_);
   Workspace& ws = app.workspace();
@@ -112,20 +127,36 @@ Json ScriptRunner::Report() const {
   r["size"] = Json::array({fb.x, fb.y});
   r["frames"] = app.stats().frames;
   Json shots = Json::array();
-  for (const Shot& s : shots_) shots.push_back({{"name", s.name}, {"file", s.file}, {"line", s.line}, {"frame", s.frame}});
+  for (const Shot& s : shots_)
+    shots.push_back({{"name", s.name}, {"file", s.file}, {"line", s.line}, {"frame", s.frame}, {"state", s.state}});
   r["screenshots"] = shots;
   r["task"] = ws.TaskId();
-  // the first registered task's fields at the top level, as report.json had them before there were
-  // other tasks, whichever is active; another active task's under its id
+  // one section per visited task under its id, kept when another task is active; the first
+  // registered task's fields also at the top level while it is active, as report.json had them
+  // before there were other tasks
   const std::string first = tasks::Tasks().front().id;
-  if (ws.TaskId() != first) r[ws.TaskId()] = ws.task()->Report();
-  if (const Task* top = ws.FindTask(first)) {
-    const Json fields = top->Report();
-    for (const auto& item : fields.items()) r[item.key()] = item.value();
+  Json plan_ms = Json::object();
+  for (const Task* task : ws.VisitedTasks()) {
+    Json section = task->Report();
+    // wall-clock times go to "timing", so two runs of a script give the same sections
+    if (section.contains("plan") && section["plan"].is_object() && section["plan"].contains("millis")) {
+      plan_ms[task->Id()] = section["plan"]["millis"];
+      section["plan"].erase("millis");
+    }
+    if (task == ws.task() && task->Id() == first)
+      for (const auto& item : section.items()) r[item.key()] = item.value();
+    r[task->Id()] = std::move(section);
   }
+  // the document fields of the active task, whichever it is
+  r["dirty"] = ws.Dirty();
+  r["can_undo"] = ws.CanUndo();
+  r["can_redo"] = ws.CanRedo();
+  if (ws.TaskId() != first) r.erase("undo_depth"), r.erase("redo_depth");  // only the gridworld counts them
   r["overlays"]["path"] = ws.overlays().learned_path;
   r["message"] = ws.message().text;
   r["last_error"] = app.last_error();
+  // a menu or dialog open after the last frame (ImGui's popup stack outlives the frame)
+  r["popup_open"] = ImGui::GetCurrentContext() && ImGui::IsPopupOpen("", ImGuiPopupFlags_AnyPopupId | ImGuiPopupFlags_AnyPopupLevel);
   r["tried_failures"] = tried_failures_;
   Json timing;
   timing["startup_ms"] = app.stats().startup_ms;
@@ -136,6 +167,7 @@ Json ScriptRunner::Report() const {
   timing["frame_ms_median"] = median;
   timing["frame_ms_p99"] = p99;
   timing["frame_ms_max"] = max;
+  timing["plan_ms"] = plan_ms;  // the newest plan's solve time, per task that plans (gridworld)
   Json benches = Json::array();
   for (const Bench& b : benches_)
   {

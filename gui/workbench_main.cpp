@@ -13,6 +13,7 @@
 
 #include "engine/json_io.h"
 #include "gui/app.h"
+#include "gui/image_io.h"
 #include "gui/platform/platform.h"
 #include "gui/script.h"
 
@@ -21,16 +22,22 @@ namespace apprentice::gui {
 namespace {
 
 constexpr const char* kUsage =
-    "usage: apprentice                      open the workbench window (toy navigation world)\n"
-    "       apprentice SCENARIO.json        open the workbench on a scenario\n"
-    "       apprentice --headless --script FILE --out DIR [--size 1280x800] [--egl-device N] [--scale S]\n"
-    "                                       run a script off-screen (EGL), writing PNGs and DIR/report.json\n"
-    "       apprentice --script FILE --out DIR   the same script in a real window\n"
-    "       apprentice --help               batch subcommands (solve, features, ...)\n"
-    "The script format is in docs/workbench.md.\n";
+    "the workbench:\n"
+    "  apprentice                      open the workbench window (toy navigation world; F1 lists the keys)\n"
+    "  apprentice SCENARIO.json        open the workbench on a scenario\n"
+    "  apprentice --deterministic      the window without wall-clock times (plan times), as scripts run\n"
+    "  apprentice --headless --script FILE --out DIR [--size 1280x800] [--egl-device N] [--scale S]\n"
+    "                                  run a script off-screen (EGL), writing its PNGs and DIR/report.json;\n"
+    "                                  exit status 1 and FILE:LINE: message when a line fails\n"
+    "  apprentice --script FILE --out DIR   the same script in a real window\n"
+    "  apprentice image-diff A.png B.png [--tolerance PERCENT] [--diff OUT.png]\n"
+    "                                  compare two screenshots as the golden tests do (exit 0 same, 1 differ)\n"
+    "  apprentice --help               this text and the batch subcommands (solve, features, ...)\n"
+    "The script format is in docs/workbench.md; try: apprentice --headless --script assets/scripts/default.txt --out out/demo\n";
 
 struct Options {
   bool headless = false;
+  bool deterministic = false;  // no wall-clock text (scripts always run so)
   std::string script;
   std::string out;
   std::string open;
@@ -122,6 +129,7 @@ int RunWorkbench(const std::vector<std::string>& args) {
     };
     std::string v;
     if (a == "--headless") o.headless = true;
+    else if (a == "--deterministic") o.deterministic = true;
     else if (a == "--script") { if (!value(&o.script)) return Usage("--script needs a file"); }
     else if (a == "--out") { if (!value(&o.out)) return Usage("--out needs a folder"); }
     else if (a == "--size") {
@@ -189,6 +197,7 @@ int RunWorkbench(const std::vector<std::string>& args) {
     std::cerr << "apprentice: " << s.error().message << "\n";
     return 3;
   }
+  if (o.deterministic) app.settings().show_timings = false;
   if (!o.open.empty() && o.script.empty()) app.workspace().SetRecent(LoadRecent());
   if (!o.open.empty()) {
     if (Status s = app.workspace().OpenScenario(o.open); !s) {
@@ -223,6 +232,67 @@ int RunWorkbench(const std::vector<std::string>& args) {
   std::cerr << "apprentice: ran " << o.script << " (" << app.stats().frames << " frames, " << (*platform)->Describe()
             << "); screenshots and report.json in " << o.out << "\n";
   return 0;
+}
+
+const char* WorkbenchUsage() { return kUsage; }
+
+int RunImageDiff(const std::vector<std::string>& args) {
+  const char* usage = "usage: apprentice image-diff ACTUAL.png EXPECTED.png [--tolerance PERCENT] [--diff OUT.png]\n";
+  std::vector<std::string> files;
+  ImageTolerance tolerance;
+  std::string diff_path;
+  for (size_t i = 1; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    if (a == "--help" || a == "-h") {
+      std::cout << usage
+                << "A pixel differs when a colour channel differs by more than 24 (of 255); the images differ when more\n"
+                   "than PERCENT % of the pixels differ (default 0.2) or more than 150 of them lie in one 48x48 square.\n"
+                   "Exit status: 0 the same, 1 they differ (or differ in size), 2 bad usage or an unreadable file.\n";
+      return 0;
+    }
+    if (a == "--tolerance" || a == "--diff") {
+      if (i + 1 >= args.size()) {
+        std::cerr << "apprentice image-diff: " << a << " needs a value\n" << usage;
+        return 2;
+      }
+      const std::string v = args[++i];
+      if (a == "--diff") {
+        diff_path = v;
+        continue;
+      }
+      char* end = nullptr;
+      const double percent = std::strtod(v.c_str(), &end);
+      if (end == v.c_str() || *end != '\0' || !(percent >= 0 && percent <= 100)) {
+        std::cerr << "apprentice image-diff: --tolerance is a percentage from 0 to 100, got \"" << v << "\"\n";
+        return 2;
+      }
+      tolerance.max_fraction = percent / 100.0;
+    } else if (a.rfind("--", 0) == 0) {
+      std::cerr << "apprentice image-diff: unknown option \"" << a << "\"\n" << usage;
+      return 2;
+    } else {
+      files.push_back(a);
+    }
+  }
+  if (files.size() != 2) {
+    std::cerr << "apprentice image-diff: expected two PNG files, got " << files.size() << "\n" << usage;
+    return 2;
+  }
+  Result<Image> actual = ReadPng(files[0]);
+  Result<Image> expected = actual ? ReadPng(files[1]) : Result<Image>(Error{""});
+  if (!actual || !expected) {
+    std::cerr << "apprentice image-diff: " << (!actual ? actual.error().message : expected.error().message) << "\n";
+    return 2;
+  }
+  const ImageVerdict v = JudgeImages(*actual, *expected, tolerance);
+  if (!diff_path.empty() && v.diff.same_size) {
+    if (Status s = WritePng(diff_path, v.diff.diff); !s) {
+      std::cerr << "apprentice image-diff: " << s.error().message << "\n";
+      return 2;
+    }
+  }
+  std::cout << (v.same ? "same: " : "differ: ") << files[0] << " against " << files[1] << ": " << v.message << "\n";
+  return v.same ? 0 : 1;
 }
 
 }  // namespace apprentice::gui

@@ -261,6 +261,7 @@ class GridworldTask final : public Task {
   bool has_run_ = false;                   // a run exists (ShowLearning)
   learners::RecordPtr applied_record_;     // the learned record whose weights the scene shows
   Eigen::VectorXd applied_weights_;        // what was applied from it
+  Eigen::VectorXd what_if_before_run_;     // the what-if weights when the run began (back at its Reset)
 
   Overlays overlays_;
   Overlays built_overlays_;

@@ -69,6 +69,13 @@ void GridworldTask::UserSetWeights() {
 void GridworldTask::ShowLearning(const learners::LearnerRun* run, const learners::RecordPtr& record, bool scene_follows,
                                  bool refresh) {
   scene_follows_ = scene_follows;
+  if (run && !has_run_) what_if_before_run_ = weights_;
+  if (!run && has_run_ && applied_record_ && applied_weights_ == weights_ && what_if_before_run_.size() == weights_.size()) {
+    // the run was forgotten (Reset): the scene goes back to the what-if weights it had before,
+    // rather than showing the old learned reward as if it were the person's
+    applied_record_.reset();
+    ShowWeights(what_if_before_run_);
+  }
   has_run_ = run != nullptr;
   if (refresh) applied_record_.reset();
   const learners::RecordPtr& r = record;

@@ -48,7 +48,8 @@ target_compile_definitions(gui_imitation_tests PRIVATE
   APPRENTICE_GOLDEN_DIR="${PROJECT_SOURCE_DIR}/tests/golden"
   APPRENTICE_TEST_OUT="${CMAKE_CURRENT_BINARY_DIR}/out")
 gtest_discover_tests(gui_imitation_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
-target_sources(gui_headless_tests PRIVATE robustness_headless_test.cpp)  # issue 19 in the workbench
+target_sources(gui_headless_tests PRIVATE robustness_headless_test.cpp)
+target_sources(gui_headless_tests PRIVATE test_engineer_headless_test.cpp)  # issue 20: assertions, report, traps, image-diff  # issue 19 in the workbench
 # crash recovery with the real executable: SIGKILL after edits in every task, damaged autosaves
 target_sources(gui_headless_tests PRIVATE recovery_headless_test.cpp)
 # the soak per task: seeded random events through the real executable (500 per task here;

@@ -12,18 +12,20 @@
 
 #include <string>
 
+#include "gui/image_io.h"
 #include "gui/platform/platform.h"
 
 namespace apprentice::gui::testing {
 
-inline constexpr int kChannelThreshold = 24;
-inline constexpr double kMaxDifferingFraction = 0.002;
-inline constexpr int kPatch = 48;
-inline constexpr int kMaxPatchPixels = 150;  // of 48 x 48 = 2304
+// the rule is gui::JudgeImages with the default gui::ImageTolerance (gui/image_io.h)
+inline constexpr int kChannelThreshold = ImageTolerance{}.channel_threshold;
+inline constexpr double kMaxDifferingFraction = ImageTolerance{}.max_fraction;
+inline constexpr int kPatch = ImageTolerance{}.patch;
+inline constexpr int kMaxPatchPixels = ImageTolerance{}.max_patch_pixels;
 
 /// The most differing pixels in any kPatch x kPatch square of a diff image (CompareImages' magenta
 /// pixels), with the square's top-left corner.
-int DensestPatch(const Image& diff, int* x, int* y);
+inline int DensestPatch(const Image& diff, int* x, int* y) { return gui::DensestPatch(diff, kPatch, x, y); }
 
 /// Compares the PNG at `actual_path` with `<golden_dir>/<name>.png` (GoogleTest failures).
 void ExpectMatchesGolden(const std::string& actual_path, const std::string& golden_dir, const std::string& name);
