@@ -14,6 +14,7 @@
 
 #include "gui/views/imitation_views.h"
 #include "gui/views/plot_canvas.h"
+#include "engine/plural.h"
 
 namespace apprentice::gui {
 
@@ -193,7 +194,7 @@ void Counters(const im::LiveFrame& f, float width) {
   ImGui::Dummy(ImVec2(width, font * 3.3f));
 
   // the data set and the policy's loss
-  std::snprintf(line, sizeof line, "%d steps · data set %d · loss %.3g", steps, f.dataset_size, f.loss);
+  std::snprintf(line, sizeof line, "%s · data set %d · loss %.3g", engine::Count(steps, "step").c_str(), f.dataset_size, f.loss);
   ImGui::TextUnformatted(line);
 }
 

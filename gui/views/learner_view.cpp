@@ -13,6 +13,7 @@
 #include <map>
 #include <string>
 
+#include "engine/plural.h"
 #include "gui/views/imitation_views.h"
 #include "gui/views/learning_plots.h"
 #include "gui/views/plots.h"
@@ -179,7 +180,7 @@ class LearnerView final : public View {
       if (Status s = ws.LearnRun(); !s) ctx.Fail(s.error().message);
     }
     Tooltip(L.teach() ? "Teach mode: run one iteration and explain it."
-                      : "Learn from the demonstrations on the learner's own thread (the UI never waits).");
+                      : "Learn from the demonstrations; you can keep working while it runs (L).");
     SameLineIfFits("Pause");
     ImGui::BeginDisabled(!running);
     if (ImGui::Button("Pause")) L.Pause();
@@ -224,9 +225,9 @@ class LearnerView final : public View {
 
     const int budget = L.run() ? L.run()->budget : static_cast<int>(L.params().count("iterations") ? L.params().at("iterations") : 0);
     char progress[64];
-    std::snprintf(progress, sizeof progress, "%d of %d iterations", L.IterationsDone(), budget);
+    std::snprintf(progress, sizeof progress, "%d of %s", L.IterationsDone(), engine::Count(budget, "iteration").c_str());
     ImGui::ProgressBar(L.Progress(), ImVec2(-1, 0), progress);
-    Tooltip("Iterations done against the learner's budget (Abbeel & Ng count π(0) as iteration 0).");
+    Tooltip("Iterations done out of the number this run may take (Abbeel & Ng count the first policy, π(0), as iteration 0).");
     const std::string status = L.StatusLine();
     if (L.stale() || state == ln::RunnerState::kFailed) ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(0.8f, 0.05f, 0.05f, 1.0f));
     WrappedText(status);
@@ -329,8 +330,8 @@ class LearnerView final : public View {
     if (!param_error_.empty()) ImGui::TextColored(ImVec4(0.8f, 0.05f, 0.05f, 1.0f), "%s", param_error_.c_str());
     if (ImGui::Button("Defaults")) (void)L.SelectLearner(info.id), param_error_.clear();
     Tooltip("Every parameter back to the learner's declared default.");
-    if (info.requirements.tabular_mdp) ImGui::TextDisabled("Needs the task's tabular MDP.");
-    if (info.requirements.loss_augmented) ImGui::TextDisabled("Needs the task's loss-augmented planner.");
+    if (info.requirements.tabular_mdp) ImGui::TextDisabled("Needs a world of cells, each a state (the gridworld is one).");
+    if (info.requirements.loss_augmented) ImGui::TextDisabled("Needs a planner that can add a margin to the reward (not every task has one).");
   }
 
   void ShowWeights(Workspace& ws, Learning& L) {
@@ -422,9 +423,9 @@ class LearnerView final : public View {
           ImGui::TextDisabled("waiting for its turn");
           continue;
         }
-        WrappedText(std::to_string(snap->history.size()) + " iterations · " + ln::RunnerStateName(snap->state));
+        WrappedText(engine::Count(static_cast<long long>(snap->history.size()), "iteration") + " · " + ln::RunnerStateName(snap->state));
         if (run->path_done && !run->path.states.empty())
-          WrappedText("path: " + std::to_string(run->path.states.size()) + " cells, " +
+          WrappedText("path: " + engine::Count(static_cast<long long>(run->path.states.size()), "cell") + ", " +
                       (run->path.reaches_goal ? "reaches the goal" : "does not reach the goal") + " (" + run->path.policy + ")");
         Result<ln::LearnedMetrics> m = L.Metrics(*run);
         char buf[192];

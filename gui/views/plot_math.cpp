@@ -50,7 +50,17 @@ double NiceStep(double span, int target_ticks) {
 
 std::vector<double> NiceTicks(Range r, int target_ticks) {
   std::vector<double> ticks;
-  const double step = NiceStep(r.Span(), target_ticks);
+  // an axis needs two ticks to be read: a short plot's target of 2 can land one multiple of a
+  // coarse step inside (0.5 on [0.1, 0.9]), so the target doubles until two fit
+  for (int target = std::max(1, target_ticks), tries = 0; tries < 4; target *= 2, ++tries) {
+    ticks = NiceTicksOfStep(r, NiceStep(r.Span(), target));
+    if (ticks.size() >= 2 || !(r.Span() > 0.0)) break;
+  }
+  return ticks;
+}
+
+std::vector<double> NiceTicksOfStep(Range r, double step) {
+  std::vector<double> ticks;
   const double first = std::ceil(r.lo / step - 1e-9);
   for (double k = first;; k += 1.0) {
     const double v = k * step;
@@ -83,6 +93,14 @@ std::vector<double> LogTicks(double lo, double hi, int max_ticks) {
         const double v = m * std::pow(10.0, k);
         if (inside(v)) ticks.push_back(v);
       }
+    // under a decade two of 1, 2, 5 may not fit ([0.25, 0.45]): every digit·10^k, else the ends
+    if (ticks.size() < 2) {
+      ticks.clear();
+      for (int k = k0 - 1; k <= k1; ++k)
+        for (int m = 1; m <= 9; ++m)
+          if (inside(m * std::pow(10.0, k))) ticks.push_back(m * std::pow(10.0, k));
+    }
+    if (ticks.size() < 2 && hi > lo) ticks = {lo, hi};
     return ticks;
   }
   const int every = std::max(1, (decades + std::max(1, max_ticks) - 1) / std::max(1, max_ticks));

@@ -34,14 +34,18 @@ void EqualAspect(Range& x, Range& y, double width_px, double height_px);
 double NiceStep(double span, int target_ticks);
 
 /// The multiples of NiceStep(r.Span(), target_ticks) inside `r` (ends included within 1e-9 steps).
+/// At least two where the range has any span (the target doubles until two fit).
 std::vector<double> NiceTicks(Range r, int target_ticks);
+/// The multiples of `step` inside `r`.
+std::vector<double> NiceTicksOfStep(Range r, double step);
 
 /// A tick label: as many decimals as `step` needs (none for step ≥ 1), never "-0".
 std::string FormatTick(double value, double step);
 
 /// Ticks of a log-10 axis over [lo, hi] (lo > 0): the powers of ten inside; where fewer than
 /// three decades are shown, also 2·10^k and 5·10^k; where more than `max_ticks` powers would
-/// be shown, every n-th power. Values in ascending order.
+/// be shown, every n-th power; at least two where hi > lo (under a decade: every digit·10^k, or
+/// lo and hi themselves). Values in ascending order.
 std::vector<double> LogTicks(double lo, double hi, int max_ticks = 8);
 
 /// A log-axis label: "1e-3", "0.01", "0.5", "2", "100", "1e+04" (short and exact for 1/2/5·10^k).

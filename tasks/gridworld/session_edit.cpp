@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "engine/plural.h"
 #include "engine/input.h"
 #include "engine/solvers.h"
 #include "tasks/gridworld/session.h"
@@ -183,7 +184,7 @@ bool GridworldTask::FinishDemo() {
   });
   selected_demo_ = static_cast<int>(doc_.demos.trajectories.size()) - 1;
   timeline_ = 0;
-  Say("added demonstration " + std::to_string(selected_demo_ + 1) + " (" + std::to_string(t.states.size()) + " cells)");
+  Say("added demonstration " + std::to_string(selected_demo_ + 1) + " (" + engine::Count(static_cast<long long>(t.states.size()), "cell") + ")");
   return true;
 }
 
@@ -205,7 +206,7 @@ Status GridworldTask::AddExpertDemo() {
   });
   selected_demo_ = static_cast<int>(doc_.demos.trajectories.size()) - 1;
   timeline_ = 0;
-  Say("added an expert demonstration (" + std::to_string(t.states.size()) + " cells, greedy under the true weights)");
+  Say("added an expert demonstration (" + engine::Count(static_cast<long long>(t.states.size()), "cell") + ", greedy under the true weights)");
   return Status::Ok();
 }
 

@@ -11,6 +11,7 @@
 
 #include "tasks/routes/learning.h"
 #include "tasks/routes/session.h"
+#include "engine/plural.h"
 
 namespace apprentice::tasks::routes {
 
@@ -143,8 +144,9 @@ void RoutesTask::Draw(engine::DrawList* out) {
 
 std::string RoutesTask::Caption() const {
   char buf[256];
-  std::snprintf(buf, sizeof buf, "%s · %zu intersections, %zu roads · %zu trips · cost colours: %s", doc_.graph.name.c_str(),
-                doc_.graph.nodes.size(), doc_.graph.roads.size(), doc_.trips.size(), weights_label_.c_str());
+  std::snprintf(buf, sizeof buf, "%s · %zu intersections, %zu roads · %s · cost colours: %s", doc_.graph.name.c_str(),
+                doc_.graph.nodes.size(), doc_.graph.roads.size(), engine::Count(static_cast<long long>(doc_.trips.size()), "trip").c_str(),
+                weights_label_.c_str());
   return buf;
 }
 

@@ -4,6 +4,7 @@
 #include "tasks/terrain/session.h"
 
 #include "tasks/terrain/session_internal.h"
+#include "engine/plural.h"
 
 namespace apprentice::tasks::terrain {
 
@@ -74,7 +75,7 @@ Result<learners::BuiltRun> TerrainTask::BuildRun(const ln::LearnerInfo& info, co
 Eigen::VectorXd TerrainTask::LearnedWeights(std::string* name) const {
   const LearnedBox::Value v = learned_->Get();
   if (name)
-    *name = "learned (" + v.learner + ", " + std::to_string(v.iterations) + " iterations on " + v.terrain + ")";
+    *name = "learned (" + v.learner + ", " + engine::Count(v.iterations, "iteration") + " on " + v.terrain + ")";
   return v.weights;
 }
 
@@ -197,7 +198,7 @@ std::string TerrainTask::CrossingResult() const {
   if (!e.planned) return "no body path found" + (e.failure.empty() ? "" : ": " + e.failure);
   s = e.success ? "crossed" : "failed";
   s += ": " + std::string(e.fell ? "fell" : "no fall") + ", " + std::to_string(e.bad_footholds) + " bad foothold" +
-       (e.bad_footholds == 1 ? "" : "s") + " (2 allowed), " + std::to_string(e.steps.size()) + " steps";
+       (e.bad_footholds == 1 ? "" : "s") + " (2 allowed), " + engine::Count(static_cast<long long>(e.steps.size()), "step");
   if (e.fell && !e.failure.empty()) s += " — " + e.failure;  // where it fell
   return s;
 }

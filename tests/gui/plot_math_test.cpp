@@ -149,6 +149,21 @@ TEST(Ticks, NiceTicksInsideTheRange) {
   EXPECT_EQ(FormatTick(0.002, 0.001), "0.002");
 }
 
+// issue 20: a short convergence plot (about 90 px) asked for 2 ticks and showed one
+TEST(Ticks, AtLeastTwoTicksOnAShortAxis) {
+  // target 2 on [0.1, 0.9]: step 0.5 leaves only 0.5 inside; the step halves until two fit
+  const auto t = NiceTicks({0.1, 0.9}, 2);
+  ASSERT_GE(t.size(), 2u);
+  EXPECT_GE(t.front(), 0.1 - 1e-12);
+  EXPECT_LE(t.back(), 0.9 + 1e-12);
+  EXPECT_EQ(NiceTicks({0, 1}, 2), (std::vector<double>{0, 0.5, 1}));  // already two: unchanged
+  // a log axis under a decade: 1, 2, 5 give one tick (0.5 is outside, 0.2 too), digits give two
+  ExpectValues(LogTicks(0.25, 0.45), {0.3, 0.4});
+  // narrower than one digit step: the ends
+  ExpectValues(LogTicks(0.31, 0.38), {0.31, 0.38});
+  EXPECT_EQ(LogTicks(0.5, 0.5).size(), 1u);  // no span: the one value
+}
+
 TEST(Ticks, LogTicks) {
   // five decades: the powers of ten
   ExpectValues(LogTicks(3e-5, 0.7), {1e-4, 1e-3, 1e-2, 1e-1});

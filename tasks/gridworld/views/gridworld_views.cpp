@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "engine/plural.h"
 #include "gui/task_views.h"
 #include "gui/views/plots.h"
 #include "gui/views/view.h"
@@ -94,7 +95,7 @@ class EditPanel final : public View {
     if (ImGui::Button("Redo (Ctrl+Y)")) ws.Redo();
     ImGui::EndDisabled();
     Tooltip(grid->history().CanRedo() ? ("Redo: " + grid->history().RedoLabel()).c_str() : "Nothing to redo");
-    ImGui::TextDisabled("%zu edit(s) to undo", grid->history().UndoDepth());
+    ImGui::TextDisabled("%s to undo", engine::Count(static_cast<long long>(grid->history().UndoDepth()), "edit").c_str());
 
     Heading("Size");
     if (width_ <= 0 || last_version_ != ws.document_version()) {
@@ -115,7 +116,7 @@ class EditPanel final : public View {
 
     Heading("World");
     ImGui::TextWrapped("%s", world.description.empty() ? world.name.c_str() : world.description.c_str());
-    ImGui::Text("%d features · %d actions · slip %.2f · γ %.2f", world.NumFeatures(), world.num_actions, world.slip, world.gamma);
+    ImGui::Text("%s · %s · slip %.2f · γ %.2f", engine::Count(world.NumFeatures(), "feature").c_str(), engine::Count(world.num_actions, "action").c_str(), world.slip, world.gamma);
   }
 
  private:
@@ -134,7 +135,7 @@ class DemosPanel final : public View {
     if (grid->recorder().Empty()) {
       ImGui::TextWrapped("With the Demonstrate tool (D), click cells or drive with the arrow keys.");
     } else {
-      ImGui::Text("Path: %zu cells", grid->recorder().Cells().size());
+      ImGui::Text("Path: %s", engine::Count(static_cast<long long>(grid->recorder().Cells().size()), "cell").c_str());
       if (ImGui::Button("Finish (Enter)")) grid->FinishDemo();
       Tooltip("Add the path to the demonstrations.");
       ImGui::SameLine();
@@ -160,7 +161,8 @@ class DemosPanel final : public View {
     if (ImGui::BeginChild("demo-list", ImVec2(0, list_h), true)) {
       for (int i = 0; i < static_cast<int>(demos.size()); ++i) {
         char label[96];
-        std::snprintf(label, sizeof label, "#%d   %zu cells, %zu moves", i + 1, demos[i].states.size(), demos[i].actions.size());
+        std::snprintf(label, sizeof label, "#%d   %s, %s", i + 1, engine::Count(static_cast<long long>(demos[i].states.size()), "cell").c_str(),
+                      engine::Count(static_cast<long long>(demos[i].actions.size()), "move").c_str());
         // a swatch in the colour the scene draws this demonstration in
         const ImVec2 p = ImGui::GetCursorScreenPos();
         const float h = ImGui::GetTextLineHeight();
@@ -239,7 +241,7 @@ class WeightsPanel final : public View {
     } else {
       char millis[32] = "";
       if (ctx.settings.show_timings) std::snprintf(millis, sizeof millis, ", %.1f ms", plan->millis);
-      ImGui::Text("%s: %d sweeps%s%s", plan->converged ? "Converged" : "Stopped", plan->sweeps, millis,
+      ImGui::Text("%s: %s%s%s", plan->converged ? "Converged" : "Stopped", engine::Count(plan->sweeps, "sweep").c_str(), millis,
                   grid->PlanPending() ? "  (re-planning…)" : "");
       const gw::GridWorld& world = grid->world();
       const gw::Cell start = gw::DefaultStart(world);

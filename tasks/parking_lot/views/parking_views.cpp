@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <string>
 
+#include "engine/plural.h"
 #include "gui/task_views.h"
 #include "gui/views/view.h"
 #include "tasks/parking_lot/session.h"
@@ -139,8 +140,10 @@ class ParkingEditView final : public View {
     }
     if (lot.boundary.size() >= 3) {
       const auto b = lot.Bounds();
-      ImGui::Text("%.0f × %.0f m · %zu obstacles · %zu lanes · %zu goals", b[1].x() - b[0].x(), b[1].y() - b[0].y(),
-                  lot.obstacles.size(), lot.lanes.size(), lot.goals.size());
+      ImGui::Text("%.0f × %.0f m · %s · %s · %s", b[1].x() - b[0].x(), b[1].y() - b[0].y(),
+                  engine::Count(static_cast<long long>(lot.obstacles.size()), "obstacle").c_str(),
+                  engine::Count(static_cast<long long>(lot.lanes.size()), "lane").c_str(),
+                  engine::Count(static_cast<long long>(lot.goals.size()), "goal").c_str());
     }
     if (const Status& v = s->Validity(); !v) {
       ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(0.85f, 0.2f, 0.15f, 1.0f));
@@ -172,7 +175,7 @@ class ParkingEditView final : public View {
       ImGui::BeginDisabled(s->island_points().size() < 3);
       if (ImGui::Button("Close island (Enter)")) Report(ctx, s->CloseIsland());
       ImGui::EndDisabled();
-      ImGui::TextDisabled("%zu vertices so far", s->island_points().size());
+      ImGui::TextDisabled("%s so far", engine::Count(static_cast<long long>(s->island_points().size()), "vertex", "vertices").c_str());
     }
     ImGui::TextDisabled("snapping 0.5 m and 15° (hold Shift: off)");
 

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "engine/plural.h"
 #include "gui/task_views.h"
 #include "tasks/terrain/session.h"
 #include "gui/views/plots.h"
@@ -155,7 +156,7 @@ class DemonstrateView final : public TerrainView {
     double length = 0;
     for (size_t k = 1; k < d.body_path.size(); ++k)
       length += std::hypot(d.body_path[k].x - d.body_path[k - 1].x, d.body_path[k].y - d.body_path[k - 1].y);
-    ImGui::Text("%zu waypoints · %.2f m", d.body_path.size(), length);
+    ImGui::Text("%s · %.2f m", engine::Count(static_cast<long long>(d.body_path.size()), "waypoint").c_str(), length);
     if (ImGui::Button("Remove last", ImVec2(half, 0))) s.RemoveLastWaypoint();
     Tooltip("Backspace (with the Path tool)");
     ImGui::SameLine();
@@ -169,7 +170,7 @@ class DemonstrateView final : public TerrainView {
       }
       Tooltip("Walk the nominal footsteps along the path; click the best foothold in each yellow square.");
       ImGui::SameLine();
-      ImGui::Text("%zu labels stored", d.labels.size());
+      ImGui::Text("%s stored", engine::Count(static_cast<long long>(d.labels.size()), "label").c_str());
     } else {
       // the counter in the large font (App::LoadFonts' second) when there is one: a teacher projects it
       ImFontAtlas* atlas = ImGui::GetIO().Fonts;
@@ -347,7 +348,7 @@ class CrossView final : public TerrainView {
     const bool have = learned.weights.size() == tr::kNumWeights;
     Heading("Learned weights");
     if (have) {
-      ImGui::TextWrapped("%s, %d iterations on %s", learned.learner.c_str(), learned.iterations, learned.terrain.c_str());
+      ImGui::TextWrapped("%s, %s on %s", learned.learner.c_str(), engine::Count(learned.iterations, "iteration").c_str(), learned.terrain.c_str());
       Tooltip("The session keeps the last learned weights when the run ends or the terrain changes.");
     }
     else
