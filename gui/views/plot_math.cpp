@@ -93,14 +93,23 @@ std::vector<double> LogTicks(double lo, double hi, int max_ticks) {
         const double v = m * std::pow(10.0, k);
         if (inside(v)) ticks.push_back(v);
       }
-    // under a decade two of 1, 2, 5 may not fit ([0.25, 0.45]): every digit·10^k, else the ends
+    // under a decade two of 1, 2, 5 may not fit ([0.27, 0.9]): 1, 2, 3, 5 (every digit would
+    // pile up at the top of a short log axis), else the ends
     if (ticks.size() < 2) {
       ticks.clear();
       for (int k = k0 - 1; k <= k1; ++k)
-        for (int m = 1; m <= 9; ++m)
+        for (double m : {1.0, 2.0, 3.0, 5.0})
           if (inside(m * std::pow(10.0, k))) ticks.push_back(m * std::pow(10.0, k));
     }
-    if (ticks.size() < 2 && hi > lo) ticks = {lo, hi};
+    if (ticks.size() < 2 && hi > lo) {
+      // the ends, rounded inwards to two significant digits so their labels stay short
+      const auto two_digits = [](double v, bool up) {
+        const double unit = std::pow(10.0, std::floor(std::log10(v)) - 1);
+        return (up ? std::ceil(v / unit - 1e-9) : std::floor(v / unit + 1e-9)) * unit;
+      };
+      const double a = two_digits(lo, true), b = two_digits(hi, false);
+      ticks = a < b ? std::vector<double>{a, b} : std::vector<double>{lo, hi};
+    }
     return ticks;
   }
   const int every = std::max(1, (decades + std::max(1, max_ticks) - 1) / std::max(1, max_ticks));

@@ -44,7 +44,7 @@ std::string FormatTick(double value, double step);
 
 /// Ticks of a log-10 axis over [lo, hi] (lo > 0): the powers of ten inside; where fewer than
 /// three decades are shown, also 2·10^k and 5·10^k; where more than `max_ticks` powers would
-/// be shown, every n-th power; at least two where hi > lo (under a decade: every digit·10^k, or
+/// be shown, every n-th power; at least two where hi > lo (under a decade: 1, 2, 3, 5·10^k, or
 /// lo and hi themselves). Values in ascending order.
 std::vector<double> LogTicks(double lo, double hi, int max_ticks = 8);
 

@@ -157,8 +157,9 @@ TEST(Ticks, AtLeastTwoTicksOnAShortAxis) {
   EXPECT_GE(t.front(), 0.1 - 1e-12);
   EXPECT_LE(t.back(), 0.9 + 1e-12);
   EXPECT_EQ(NiceTicks({0, 1}, 2), (std::vector<double>{0, 0.5, 1}));  // already two: unchanged
-  // a log axis under a decade: 1, 2, 5 give one tick (0.5 is outside, 0.2 too), digits give two
-  ExpectValues(LogTicks(0.25, 0.45), {0.3, 0.4});
+  // a log axis under a decade: 1, 2, 5 give one tick (0.5), 1, 2, 3, 5 give two
+  ExpectValues(LogTicks(0.27, 0.9), {0.3, 0.5});
+  ExpectValues(LogTicks(0.25, 0.45), {0.25, 0.45});  // only 0.3 of them: the ends
   // narrower than one digit step: the ends
   ExpectValues(LogTicks(0.31, 0.38), {0.31, 0.38});
   EXPECT_EQ(LogTicks(0.5, 0.5).size(), 1u);  // no span: the one value

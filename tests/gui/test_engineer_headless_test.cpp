@@ -37,7 +37,7 @@ RunResult RunText(const std::string& name, const std::string& text) {
 }
 
 // `apprentice ARGS`: its exit status and stdout+stderr
-int Run(const std::string& args, std::string* output) {
+int RunApprentice(const std::string& args, std::string* output) {
   const std::string out = (fs::path(APPRENTICE_TEST_OUT) / "image-diff.txt").string();
   const int status = std::system(("'" + kExe + "' " + args + " >'" + out + "' 2>&1").c_str());
   *output = Slurp(out);
@@ -111,7 +111,7 @@ TEST(Scripts, TrapsFailNamingTheLine) {
 TEST(Cli, ImageDiffExitCodes) {
   const std::string golden = std::string(APPRENTICE_GOLDEN_DIR) + "/toy-terrain-weights.png";
   std::string out;
-  EXPECT_EQ(Run("image-diff '" + golden + "' '" + golden + "'", &out), 0) << out;
+  EXPECT_EQ(RunApprentice("image-diff '" + golden + "' '" + golden + "'", &out), 0) << out;
   EXPECT_EQ(out.rfind("same: ", 0), 0u) << out;
   // a 40 x 20 block blanked: 0.08 % of the image, under the share, but dense in one square
   auto image = apprentice::gui::ReadPng(golden);
@@ -126,20 +126,20 @@ TEST(Cli, ImageDiffExitCodes) {
   ASSERT_TRUE(apprentice::gui::WritePng(cut, *image).ok());
   const std::string diff = (fs::path(APPRENTICE_TEST_OUT) / "image-diff-diff.png").string();
   fs::remove(diff);
-  EXPECT_EQ(Run("image-diff '" + cut + "' '" + golden + "' --diff '" + diff + "'", &out), 1) << out;
+  EXPECT_EQ(RunApprentice("image-diff '" + cut + "' '" + golden + "' --diff '" + diff + "'", &out), 1) << out;
   EXPECT_EQ(out.rfind("differ: ", 0), 0u) << out;
   EXPECT_NE(out.find("800 of them in the 48-px square"), std::string::npos) << out;
   EXPECT_TRUE(fs::exists(diff));
   // the share alone is not the rule: 100 % tolerance still catches the dense block
-  EXPECT_EQ(Run("image-diff '" + cut + "' '" + golden + "' --tolerance 100", &out), 1) << out;
-  EXPECT_EQ(Run("image-diff '" + cut + "' /nonexistent.png", &out), 2) << out;
-  EXPECT_EQ(Run("image-diff '" + cut + "'", &out), 2) << out;
-  EXPECT_EQ(Run("image-diff a.png b.png --tolerance x", &out), 2) << out;
+  EXPECT_EQ(RunApprentice("image-diff '" + cut + "' '" + golden + "' --tolerance 100", &out), 1) << out;
+  EXPECT_EQ(RunApprentice("image-diff '" + cut + "' /nonexistent.png", &out), 2) << out;
+  EXPECT_EQ(RunApprentice("image-diff '" + cut + "'", &out), 2) << out;
+  EXPECT_EQ(RunApprentice("image-diff a.png b.png --tolerance x", &out), 2) << out;
 }
 
 TEST(Cli, HelpSaysHowToOpenTheWorkbenchAndRunHeadless) {
   std::string out;
-  EXPECT_EQ(Run("--help", &out), 0);
+  EXPECT_EQ(RunApprentice("--help", &out), 0);
   EXPECT_NE(out.find("open the workbench window"), std::string::npos) << out;
   EXPECT_NE(out.find("--headless --script FILE --out DIR"), std::string::npos) << out;
   EXPECT_NE(out.find("image-diff"), std::string::npos) << out;
