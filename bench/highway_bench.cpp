@@ -56,6 +56,33 @@ void BM_HighwayLearnerIteration(benchmark::State& state) {
 }
 BENCHMARK(BM_HighwayLearnerIteration)->Unit(benchmark::kMillisecond)->Iterations(10);
 
+// one MaxEnt / MaxCausalEnt gradient step on the nice demonstration (the highway's defaults:
+// HighwayLearners), then its soft policy simulated for 1,200 steps
+void BM_HighwayMaxEntIteration(benchmark::State& state, const char* id) {
+  static const auto mdp = std::make_shared<const apprentice::engine::TabularMdp>(BuildHighwayMdp(TrainingRoad().traffic).value());
+  const Demonstration demo = RecordStyle("nice", TrainingRoad()).value();
+  ln::LearnerInfo info;
+  for (const ln::LearnerInfo& l : HighwayLearners())
+    if (l.id == id) info = l;
+  ln::ParamValues params = ln::DefaultParams(info);
+  params["iterations"] = 100000;
+  params["epsilon"] = 1e-15;
+  ln::BuiltRun built = BuildHighwayRun(TrainingRoad(), {demo}, mdp, info, params, 1).value();
+  (void)built.learner->Step({});  // the first solve: cold
+  for (auto _ : state) {
+    auto record = built.learner->Step({});
+    if (!record) {
+      state.SkipWithError(record.error().message.c_str());
+      break;
+    }
+    const ln::LearnedResult learned = built.learner->Learned();
+    const SimulatedDriver driver = SimulatePolicy(*learned.policies.back(), demo.traffic, demo.seed, kDefaultSteps);
+    benchmark::DoNotOptimize(driver.mu.sum());
+  }
+}
+BENCHMARK_CAPTURE(BM_HighwayMaxEntIteration, maxcausalent, "maxcausalent")->Unit(benchmark::kMillisecond)->Iterations(5);
+BENCHMARK_CAPTURE(BM_HighwayMaxEntIteration, maxent, "maxent")->Unit(benchmark::kMillisecond)->Iterations(3);
+
 }  // namespace
 
 BENCHMARK_MAIN();

@@ -35,6 +35,40 @@ double LogExpectExp(const engine::Transitions& t, engine::StateId s, int a, cons
   return m + std::log(acc);
 }
 
+// the discounted occupancy d = Σ_t γ^t D_t of `policy` from `start`: (I − γP_πᵀ) d = start by
+// BiCGSTAB to a relative residual of 1e-13 (the TabularPlanner's occupancy solve), not the sparse
+// LU of engine::DiscountedStateVisitation, which fills in and takes minutes on large MDPs (the
+// highway's 29,376 states); SolveSparse falls back to LU when BiCGSTAB fails
+Result<Eigen::VectorXd> Occupancy(const engine::TabularMdp& mdp, const engine::Policy& policy,
+                                  const Eigen::VectorXd& start) {
+  return SolveSparse(PolicySystem(mdp, policy), start, Eigen::VectorXd(), 1e-13, /*transpose=*/true);
+}
+
+// log Σ_j p_j exp(z_j) for every action of s at once, from ez = exp(z − shift) computed once per
+// pass step (one exp per state instead of one per transition); falls back to the per-action
+// maximum (LogExpectExp) when the shifted sum is too small to be exact (|z| spread > ~575), so the
+// result is LogExpectExp's up to round-off
+void LogExpectExpAll(const engine::Transitions& t, engine::StateId s, int actions, const Eigen::VectorXd& z,
+                     const Eigen::VectorXd& ez, double shift, double* out) {
+  const auto succ = t.Successors(s);
+  const int n = static_cast<int>(succ.size());
+  const double* block = t.Block(s);
+  for (int a = 0; a < actions; ++a) {
+    const double* p = block + a * n;
+    double acc = 0.0;
+    for (int j = 0; j < n; ++j) acc += p[j] * ez[succ[j]];
+    out[a] = acc > 1e-250 ? shift + std::log(acc) : LogExpectExp(t, s, a, z);
+  }
+}
+
+// ez = exp(z − max z) (−∞ entries give 0) and the shift
+double ShiftedExp(const Eigen::VectorXd& z, Eigen::VectorXd& ez) {
+  double shift = z.maxCoeff();
+  if (!std::isfinite(shift)) shift = 0.0;
+  ez = (z.array() - shift).exp().matrix();
+  return shift;
+}
+
 struct SoftSolution {
   Eigen::VectorXd values;
   engine::Policy policy;
@@ -241,9 +275,7 @@ Result<MaxEntPass> MaxEntLearner::Pass(const Eigen::VectorXd& theta, const Eigen
       }
       out.expected = engine::FeatureExpectationsFromVisitation(mdp_, out.visitation, soft.policy);
     } else {
-      engine::VisitationOptions vo;
-      vo.start = start_;
-      Result<Eigen::VectorXd> d = engine::DiscountedStateVisitation(mdp_, soft.policy, vo);
+      Result<Eigen::VectorXd> d = Occupancy(mdp_, soft.policy, start_);
       if (!d) return d.error();
       out.visitation = *d;
       out.expected = engine::FeatureExpectationsFromVisitation(mdp_, *d, soft.policy) * (1.0 - mdp_.gamma);
@@ -258,17 +290,21 @@ Result<MaxEntPass> MaxEntLearner::Pass(const Eigen::VectorXd& theta, const Eigen
     out.policy.steps.resize(T);
     out.policy.steps[T - 1] = engine::Policy::Uniform(S, A);  // never used: no step after T−1
     engine::PolicyTable q(S, A);
+    Eigen::VectorXd ez;
+    std::vector<double> lee(A);
     for (int n = 2; n <= T; ++n) {
       if (stop.stop_requested()) return Error{"cancelled"};
       const Eigen::VectorXd& z = zs[n - 1];
       Eigen::VectorXd& next = zs[n];
+      const double shift = ShiftedExp(z, ez);
       for (engine::StateId s = 0; s < S; ++s) {
         if (mdp_.IsTerminal(s)) {
           next[s] = reward.state[s];
           q.row(s).setZero();
           continue;
         }
-        for (int a = 0; a < A; ++a) q(s, a) = reward.state[s] + LogExpectExp(mdp_.transitions, s, a, z);
+        LogExpectExpAll(mdp_.transitions, s, A, z, ez, shift, lee.data());
+        for (int a = 0; a < A; ++a) q(s, a) = reward.state[s] + lee[a];
         next[s] = engine::LogSumExp(q.row(s).data(), A);
       }
       out.policy.steps[T - n] = engine::Policy::Stochastic(engine::SoftmaxRows(q));
@@ -288,18 +324,25 @@ Result<MaxEntPass> MaxEntLearner::Pass(const Eigen::VectorXd& theta, const Eigen
       const int n = T - t;
       const Eigen::VectorXd& z = zs[n - 1];
       const engine::Policy& pi = out.policy.steps[t];
+      const double shift = ShiftedExp(z, ez);
       nd.setZero();
       for (engine::StateId s = 0; s < S; ++s) {
         if (d[s] == 0.0 || mdp_.IsTerminal(s)) continue;
         const auto succ = mdp_.transitions.Successors(s);
         const int m = static_cast<int>(succ.size());
+        LogExpectExpAll(mdp_.transitions, s, A, z, ez, shift, lee.data());
         for (int a = 0; a < A; ++a) {
           const double w = d[s] * pi.Probability(s, a);
           if (w == 0.0) continue;
-          const double base = LogExpectExp(mdp_.transitions, s, a, z);
+          const double base = lee[a];
           const double* p = mdp_.transitions.Block(s) + a * m;
-          for (int j = 0; j < m; ++j)
-            if (p[j] > 0.0) nd[succ[j]] += w * p[j] * std::exp(z[succ[j]] - base);
+          // exp(z − base) = ez·exp(shift − base) when ez is exact (the sum did not underflow)
+          const double scale = shift - base < 700.0 ? std::exp(shift - base) : 0.0;
+          for (int j = 0; j < m; ++j) {
+            if (!(p[j] > 0.0)) continue;
+            const double e = scale > 0.0 && ez[succ[j]] > 1e-250 ? ez[succ[j]] * scale : std::exp(z[succ[j]] - base);
+            nd[succ[j]] += w * p[j] * e;
+          }
         }
       }
       d.swap(nd);
@@ -355,11 +398,10 @@ Result<std::shared_ptr<const IterationRecord>> MaxEntLearner::Step(std::stop_tok
   if (options_.variant == MaxEntVariant::kMaxCausalEnt && options_.visitation_horizon == 0) {
     rec->mu = pass->expected;
   } else {
-    engine::VisitationOptions vo;
-    vo.start = start_;
-    Result<Eigen::VectorXd> mu = engine::FeatureExpectations(mdp_, pass->policy.steps[0], vo);
-    if (!mu) return mu.error();
-    rec->mu = *mu * (1.0 - mdp_.gamma);
+    const engine::Policy& pi = pass->policy.steps[0];
+    Result<Eigen::VectorXd> d = Occupancy(mdp_, pi, start_);
+    if (!d) return d.error();
+    rec->mu = engine::FeatureExpectationsFromVisitation(mdp_, *d, pi) * (1.0 - mdp_.gamma);
   }
   rec->objective_name = "grad_norm";
   rec->objective = grad.norm();

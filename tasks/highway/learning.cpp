@@ -12,17 +12,28 @@ namespace ln = learners;
 
 ln::Capabilities HighwayCapabilities() {
   ln::Capabilities c;
-  // MaxEnt / MaxCausalEnt's soft value iteration over the 29,376 states at γ = 0.99 took more
-  // than 300 s per iteration here (the conformance suite's limit), so they are not offered;
-  // the planner still hands its MDP out (Planner::Mdp)
-  c.has_mdp = false;
+  // the discretised MDP (mdp.h) and the demonstrations as its state sequences (TrajectoryOf):
+  // MaxEnt and MaxCausalEnt (docs/highway.md, "The RL step")
+  c.has_mdp = true;
   c.loss_augmented = true;
   c.features_more_is_better = false;
   c.has_environment = true;  // HighwayTask::MakeEnvironment / MakeExpert (environment.h)
   return c;
 }
 
-std::vector<ln::LearnerInfo> HighwayLearners() { return ln::DefaultRegistry().Offered(HighwayCapabilities()); }
+const ln::LearnerRegistry& HighwayRegistry() {
+  static const ln::LearnerRegistry registry = [] {
+    ln::LearnerRegistry r = ln::DefaultRegistry();
+    // MaxEnt (2008) keeps one soft policy per step of its paths (T·29,376·5 doubles): paths of
+    // the demonstrations' 1,200 steps would take 1.4 GB and ~T backward steps per iteration, so
+    // the highway's paths are 1/(1−γ) = 100 steps (10 s), the horizon its discounting looks at
+    (void)r.WithDefault("maxent", "horizon", kMaxEntHorizon);
+    return r;
+  }();
+  return registry;
+}
+
+std::vector<ln::LearnerInfo> HighwayLearners() { return HighwayRegistry().Offered(HighwayCapabilities()); }
 
 Result<ln::BuiltRun> BuildHighwayRun(const Road& road, const std::vector<Demonstration>& demos,
                                      std::shared_ptr<const engine::TabularMdp> mdp, const ln::LearnerInfo& info,
@@ -76,8 +87,8 @@ SimulatedDriver SimulatePolicy(const engine::Policy& policy, const TrafficSettin
 
 Result<TableRow> TableRowFor(const std::string& style, const Road& road, const std::vector<Demonstration>& demos,
                              std::shared_ptr<const engine::TabularMdp> mdp, const std::string& learner, int iterations) {
-  const ln::LearnerInfo* info = ln::FindLearner(learner);
-  if (!info) return Error{"unknown learner \"" + learner + "\" (" + ln::LearnerIds() + ")"};
+  const ln::LearnerInfo* info = HighwayRegistry().Find(learner);
+  if (!info) return Error{"unknown learner \"" + learner + "\" (" + HighwayRegistry().Ids() + ")"};
   ln::ParamValues params = ln::DefaultParams(*info);
   if (info->Param("iterations")) params["iterations"] = iterations;
   if (info->Param("epsilon")) params["epsilon"] = 1e-15;  // run the whole budget, as the paper's 30 iterations

@@ -18,10 +18,15 @@
 
 namespace apprentice::tasks::highway {
 
-/// Loss-augmented planning (TabularPlanner::MmpLoss), so projection, max-margin and MMP; not
-/// has_mdp (MaxEnt's soft value iteration is too slow on this MDP: learning.cpp) and not
-/// features_more_is_better (w_collision ≥ 0 is no meaningful "good"), so no MaxEnt and no MWAL.
+/// Loss-augmented planning (TabularPlanner::MmpLoss) and the tabular MDP, so projection,
+/// max-margin, MMP, MaxEnt and MaxCausalEnt; the imitation learners (has_environment); not
+/// features_more_is_better (w_collision ≥ 0 is no meaningful "good"), so no MWAL.
 learners::Capabilities HighwayCapabilities();
+/// The default path length T of MaxEnt (2008) on the highway: 1/(1−γ) steps (learning.cpp).
+inline constexpr int kMaxEntHorizon = 100;
+/// The engine's learners with the highway's defaults (MaxEnt's horizon kMaxEntHorizon).
+const learners::LearnerRegistry& HighwayRegistry();
+/// HighwayRegistry().Offered(HighwayCapabilities()), in menu order.
 std::vector<learners::LearnerInfo> HighwayLearners();
 
 /// What the run keeps of the highway (its task data).

@@ -5,6 +5,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+
 #include "engine/trajectory.h"
 #include "tasks/highway/drivers.h"
 #include "tasks/highway/environment.h"
@@ -63,6 +66,54 @@ TEST(HighwayLearning, LearnedDriversReproduceTheirStyleAndTheInitialPolicyDoesNo
       << middle.driver.lane_share[2];
   EXPECT_FALSE(StylesReproduced(nice.initial, nasty.initial, middle.initial))
       << "the random initial policies already pass: the check has no teeth";
+}
+
+// MaxEnt and MaxCausalEnt, offered through the task's registry (HighwayLearners), learn from the
+// nasty demonstration a positive weight on the collision and a policy whose collision feature
+// moves from the zero weights' (the first record) toward μ̂_E; the nice one a negative weight
+struct SoftLearned {
+  Eigen::VectorXd first_weights, weights, first_mu, mu, mu_expert;
+};
+SoftLearned LearnSoft(const std::string& id, const std::string& style, int iterations) {
+  const Demonstration demo = *RecordStyle(style, TrainingRoad());
+  const std::vector<ln::LearnerInfo> offered = HighwayLearners();
+  const auto info = std::find_if(offered.begin(), offered.end(), [&](const ln::LearnerInfo& l) { return l.id == id; });
+  EXPECT_NE(info, offered.end()) << id << " is not offered on the highway";
+  if (info == offered.end()) return {};
+  ln::ParamValues params = ln::DefaultParams(*info);
+  params["iterations"] = iterations;
+  params["rate"] = 0.2;
+  Result<ln::BuiltRun> built = BuildHighwayRun(TrainingRoad(), {demo}, SharedMdp(), *info, params, 1);
+  EXPECT_TRUE(built) << built.error().message;
+  if (!built) return {};
+  EXPECT_TRUE(ln::RunToCompletion(*built->learner, {}));
+  const auto& history = built->learner->History();
+  EXPECT_EQ(static_cast<int>(history.size()), iterations);
+  return {history.front()->weights, history.back()->weights, history.front()->mu, history.back()->mu,
+          built->run->mu_expert};
+}
+
+TEST(HighwayLearning, MaxEntAndMaxCausalEntLearnTheCollisionWeightOfAStyle) {
+  // MaxEnt (2008) costs ~1.5 s per iteration here (paths of 100 steps): two records, the second
+  // after one gradient step
+  for (const auto& [id, iterations] : {std::pair<std::string, int>{"maxcausalent", 4}, {"maxent", 2}}) {
+    const SoftLearned nasty = LearnSoft(id, "nasty", iterations);
+    ASSERT_EQ(nasty.weights.size(), kNumFeatures) << id;
+    EXPECT_EQ(nasty.first_weights.norm(), 0.0) << id << " starts from zero weights";
+    EXPECT_GT(nasty.weights[kCollisionFeature], 0.1) << id << ": " << nasty.weights.transpose();
+    // above every "car −k" behind it (a nasty driver does not linger behind cars)
+    EXPECT_GT(nasty.weights[kCollisionFeature], nasty.weights.segment(kFirstDistanceFeature, 7).maxCoeff())
+        << id << ": " << nasty.weights.transpose();
+    if (id != "maxcausalent") continue;
+    const double c = nasty.mu_expert[kCollisionFeature];
+    EXPECT_LT(std::abs(nasty.mu[kCollisionFeature] - c), std::abs(nasty.first_mu[kCollisionFeature] - c) - 0.02)
+        << id << ": μ_collision " << nasty.first_mu[kCollisionFeature] << " → " << nasty.mu[kCollisionFeature]
+        << ", μ̂_E " << c;
+  }
+  const SoftLearned nice = LearnSoft("maxcausalent", "nice", 3);
+  ASSERT_EQ(nice.weights.size(), kNumFeatures);
+  EXPECT_LT(nice.weights[kCollisionFeature], -0.1) << nice.weights.transpose();
+  EXPECT_GT(nice.weights[3], nice.weights[1]) << "nice prefers the right lane to the left: " << nice.weights.transpose();
 }
 
 TEST(HighwayLearning, PlannerEvaluateAgreesWithMonteCarloRolloutsInTheMdp) {
