@@ -43,16 +43,19 @@ void BM_HighwayLearnerIteration(benchmark::State& state) {
   ln::BuiltRun built = BuildHighwayRun(TrainingRoad(), {demo}, mdp, info, params, 1).value();
   (void)built.learner->Step({});  // π(0) and the first solve: cold
   (void)built.learner->Step({});
+  double evaluations = 0;
   for (auto _ : state) {
     auto record = built.learner->Step({});
     if (!record) {
       state.SkipWithError(record.error().message.c_str());
       break;
     }
+    evaluations += (*record)->planner.sweeps;
     const ln::LearnedResult learned = built.learner->Learned();
     const SimulatedDriver driver = SimulatePolicy(*learned.policies.back(), demo.traffic, demo.seed, kDefaultSteps);
     benchmark::DoNotOptimize(driver.mu.sum());
   }
+  state.counters["evaluations"] = benchmark::Counter(evaluations, benchmark::Counter::kAvgIterations);
 }
 BENCHMARK(BM_HighwayLearnerIteration)->Unit(benchmark::kMillisecond)->Iterations(10);
 
