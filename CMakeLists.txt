@@ -66,7 +66,10 @@ add_library(apprentice_learners STATIC
 target_link_libraries(apprentice_learners PUBLIC apprentice_engine)
 
 # engine/imitation/: datasets and the policies imitation learners train (docs/imitation.md).
-# nanoflann and libtorch are private: their headers stay in knn_policy.cpp and mlp_policy.cpp.
+# nanoflann is private: its headers stay in knn_policy.cpp. libtorch is not linked at all: the MLP's
+# training lives in the MODULE apprentice_torch (torch_module.cpp), dlopen'ed on first use by
+# torch_trainer.cpp, because linking libtorch costs every process ≈ 0.6 s of start-up
+# (engine/imitation/torch_trainer.h).
 find_package(nanoflann REQUIRED)
 find_package(Torch REQUIRED)
 add_library(apprentice_imitation STATIC
@@ -76,12 +79,25 @@ add_library(apprentice_imitation STATIC
   engine/imitation/linear_policy.cpp
   engine/imitation/knn_policy.cpp
   engine/imitation/mlp_policy.cpp
+  engine/imitation/torch_trainer.cpp
   engine/imitation/ensemble_policy.cpp
 )
-target_link_libraries(apprentice_imitation PUBLIC apprentice_engine PRIVATE nanoflann::nanoflann ${TORCH_LIBRARIES})
-# libtorch defines _GLIBCXX_USE_CXX11_ABI on the command line of every unit of this target, which
-# the precompiled header (cmake/precompiled_headers.cmake) was not built with: GCC would refuse it
-set_target_properties(apprentice_imitation PROPERTIES DISABLE_PRECOMPILE_HEADERS ON)
+target_link_libraries(apprentice_imitation PUBLIC apprentice_engine ${CMAKE_DL_LIBS} PRIVATE nanoflann::nanoflann)
+
+# The module sits beside the executable (and the build tree's path is compiled in, for the tests
+# and benchmarks in sub-folders); it links libtorch and nothing of Apprentice's.
+add_library(apprentice_torch MODULE engine/imitation/torch_module.cpp)
+target_include_directories(apprentice_torch PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(apprentice_torch PRIVATE ${TORCH_LIBRARIES})
+set_target_properties(apprentice_torch PROPERTIES
+  LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}
+  CXX_VISIBILITY_PRESET hidden
+  # libtorch defines _GLIBCXX_USE_CXX11_ABI on the command line, which the precompiled header
+  # (cmake/precompiled_headers.cmake) was not built with: GCC would refuse it
+  DISABLE_PRECOMPILE_HEADERS ON)
+target_compile_definitions(apprentice_imitation PRIVATE APPRENTICE_TORCH_MODULE_DIR="${CMAKE_BINARY_DIR}")
+# whoever links the policies can train an MLP, so building them builds the module too
+add_dependencies(apprentice_imitation apprentice_torch)
 
 # engine/imitation/: behavioural cloning and the DAgger family (dagger_family.h), their roll-out
 # core, gates, Q_risk critic, scripted person and the compounding-error toy; they register in

@@ -7,8 +7,8 @@
 #
 # A translation unit still has to include what it uses: the ThreadSanitizer build (build.sh test)
 # configures with APPRENTICE_PCH=OFF and the fuzz harnesses build without it, so a missing #include
-# in the engine, the learners or a loader fails there. The libtorch target (apprentice_imitation) defines
-# _GLIBCXX_USE_CXX11_ABI for its units and sets DISABLE_PRECOMPILE_HEADERS.
+# in the engine, the learners or a loader fails there. The libtorch module (apprentice_torch) defines
+# _GLIBCXX_USE_CXX11_ABI for its unit and sets DISABLE_PRECOMPILE_HEADERS.
 option(APPRENTICE_PCH "Precompile Eigen, nlohmann-json and GoogleTest (faster clean builds)" ON)
 
 set(APPRENTICE_PCH_HEADERS

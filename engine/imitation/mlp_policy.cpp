@@ -1,23 +1,22 @@
-// A small multilayer perceptron, trained with libtorch: standardised input → Linear(d, h) → ReLU →
-// Linear(h, h) → ReLU → Linear(h, out). Continuous actions: mean squared error on the action
-// vector; discrete actions: cross-entropy on the logits, Output = softmax probabilities. Adam
-// (Kingma & Ba 2015) with weight decay l2, minibatches of 64 in a seeded shuffle, torch's default
-// initialisation drawn after torch::manual_seed(seed).
+// A small multilayer perceptron: standardised input → Linear(d, h) → ReLU → Linear(h, h) → ReLU →
+// Linear(h, out). Continuous actions: mean squared error on the action vector; discrete actions:
+// cross-entropy on the logits, Output = softmax probabilities. Trained with libtorch (Adam with
+// weight decay l2, minibatches of 64 in a seeded shuffle, torch's default initialisation drawn
+// after torch::manual_seed(seed)) in the separately loaded module torch_module.cpp, so that only
+// a process that trains an MLP pays libtorch's start-up (torch_trainer.h).
 //
 // Queries do not go through torch: after training, the weights (trained in float32, so exactly
 // representable as doubles) are copied into Eigen matrices and Output evaluates the same network
 // in double precision. A query is then a few microseconds, allocation-light, safe to call from any
 // thread (the Policy contract), and a reloaded policy (weights saved as doubles) answers
-// bit-identically. <torch/torch.h> is included in this file only (it costs ≈ 25 s to compile).
-#include <torch/torch.h>
-
+// bit-identically.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <mutex>
 
 #include "engine/assert.h"
 #include "engine/imitation/policy_parts.h"
+#include "engine/imitation/torch_trainer.h"
 #include "engine/rng.h"
 
 namespace apprentice::imitation::detail {
@@ -38,35 +37,11 @@ int DefaultEpochs(int64_t samples) {
   return static_cast<int>(std::clamp<int64_t>((kDefaultSteps + batches - 1) / batches, kMinDefaultEpochs, kMaxDefaultEpochs));
 }
 
-// torch::manual_seed sets the global generator that module initialisation draws from, so
-// seeding and constructing happen under one lock: two Fits on two threads stay reproducible.
-std::mutex& TorchSeedMutex() {
-  static std::mutex m;
-  return m;
-}
-
-void UseOneTorchThread() {
-  static std::once_flag once;
-  // the learner thread is the parallelism; intra-op threads would only contend on 2 cores
-  std::call_once(once, [] { torch::set_num_threads(1); });
-}
-
-Eigen::MatrixXd ToEigen(const torch::Tensor& t) {
-  const torch::Tensor c = t.detach().to(torch::kFloat64).contiguous();
-  const int64_t rows = c.size(0), cols = c.dim() > 1 ? c.size(1) : 1;
-  Eigen::MatrixXd m(rows, cols);
-  const double* p = c.data_ptr<double>();
-  for (int64_t r = 0; r < rows; ++r)
-    for (int64_t k = 0; k < cols; ++k) m(r, k) = p[r * cols + k];
-  return m;
-}
-
-torch::Tensor ToTorch(const Eigen::MatrixXd& m) {
-  torch::Tensor t = torch::empty({m.rows(), m.cols()}, torch::kFloat32);
-  float* p = t.data_ptr<float>();
+std::vector<float> RowMajorFloats(const Eigen::MatrixXd& m) {
+  std::vector<float> out(static_cast<size_t>(m.size()));
   for (Eigen::Index r = 0; r < m.rows(); ++r)
-    for (Eigen::Index k = 0; k < m.cols(); ++k) p[r * m.cols() + k] = static_cast<float>(m(r, k));
-  return t;
+    for (Eigen::Index k = 0; k < m.cols(); ++k) out[static_cast<size_t>(r * m.cols() + k)] = static_cast<float>(m(r, k));
+  return out;
 }
 
 class MlpPolicy final : public Policy {
@@ -87,11 +62,7 @@ class MlpPolicy final : public Policy {
 
   Result<FitReport> Fit(const Dataset& data, const FitOptions& options) override {
     if (Status s = CheckFitData(Kind(), data, actions_, observation_size_); !s) return s.error();
-    try {
-      return Train(data, options);
-    } catch (const std::exception& e) {  // c10::Error derives from std::exception
-      return Error{"fitting the mlp policy failed in libtorch: " + std::string(e.what()).substr(0, 300)};
-    }
+    return Train(data, options);
   }
 
   Eigen::VectorXd Output(const Eigen::VectorXd& observation) const override {
@@ -138,66 +109,46 @@ class MlpPolicy final : public Policy {
 
   Result<FitReport> Train(const Dataset& data, const FitOptions& options) {
     const auto start = std::chrono::steady_clock::now();
-    UseOneTorchThread();
     const Split split = SplitSamples(data.size(), options.validation_fraction, options.seed);
     const Eigen::MatrixXd raw = ObservationRows(data, split.train);
     Standardizer standardizer = Standardizer::Fit(raw);
-    const torch::Tensor x = ToTorch(standardizer.ApplyRows(raw));
-    torch::Tensor y;
-    if (actions_.Discrete()) {
-      y = torch::empty({static_cast<int64_t>(split.train.size())}, torch::kInt64);
-      for (size_t i = 0; i < split.train.size(); ++i)
-        y[static_cast<int64_t>(i)] = data.samples[static_cast<size_t>(split.train[i])].action.index;
+
+    torch_module::MlpTrainRequest request;
+    request.rows = static_cast<int64_t>(split.train.size());
+    request.inputs = observation_size_;
+    request.outputs = OutputSize();
+    request.discrete = actions_.Discrete();
+    request.x = RowMajorFloats(standardizer.ApplyRows(raw));
+    if (request.discrete) {
+      for (const int row : split.train) request.labels.push_back(data.samples[static_cast<size_t>(row)].action.index);
     } else {
-      y = ToTorch(LabelRows(data, split.train));
+      request.targets = RowMajorFloats(LabelRows(data, split.train));
     }
-
-    torch::nn::Sequential net;
-    {
-      std::lock_guard<std::mutex> lock(TorchSeedMutex());
-      torch::manual_seed(options.seed);
-      net = torch::nn::Sequential(torch::nn::Linear(observation_size_, hidden_), torch::nn::ReLU(),
-                                  torch::nn::Linear(hidden_, hidden_), torch::nn::ReLU(),
-                                  torch::nn::Linear(hidden_, OutputSize()));
-    }
-    torch::optim::Adam adam(net->parameters(), torch::optim::AdamOptions(learning_rate_).weight_decay(l2_));
-
-    const int64_t n = x.size(0);
-    const int epochs = options.epochs > 0 ? options.epochs : (epochs_ > 0 ? epochs_ : DefaultEpochs(n));
-    std::vector<int64_t> order(static_cast<size_t>(n));
-    for (int64_t i = 0; i < n; ++i) order[static_cast<size_t>(i)] = i;
+    request.hidden = hidden_;
+    request.learning_rate = learning_rate_;
+    request.l2 = l2_;
+    const int epochs = options.epochs > 0 ? options.epochs : (epochs_ > 0 ? epochs_ : DefaultEpochs(request.rows));
+    request.epochs = epochs;
+    request.batch = kBatch;
+    request.seed = options.seed;
+    request.stop = options.stop;
+    request.progress = options.progress;
     engine::Rng shuffle(options.seed ^ 0xa5a5a5a5a5a5a5a5ull);
-    double epoch_loss = 0.0;
-    for (int epoch = 0; epoch < epochs; ++epoch) {
-      if (options.stop.stop_requested()) return Stopped(Kind());
-      for (int64_t i = n - 1; i > 0; --i)
+    request.shuffle = [&shuffle](std::vector<int64_t>& order) {
+      for (int64_t i = static_cast<int64_t>(order.size()) - 1; i > 0; --i)
         std::swap(order[static_cast<size_t>(i)], order[static_cast<size_t>(shuffle.UniformInt(i + 1))]);
-      const torch::Tensor permutation = torch::from_blob(order.data(), {n}, torch::kInt64);
-      double sum = 0.0;
-      for (int64_t begin = 0; begin < n; begin += kBatch) {
-        const torch::Tensor rows = permutation.slice(0, begin, std::min(n, begin + kBatch));
-        const torch::Tensor out = net->forward(x.index_select(0, rows));
-        const torch::Tensor target = y.index_select(0, rows);
-        const torch::Tensor loss = actions_.Discrete() ? torch::nn::functional::cross_entropy(out, target)
-                                                       : torch::mse_loss(out, target);
-        adam.zero_grad();
-        loss.backward();
-        adam.step();
-        sum += loss.item<double>() * static_cast<double>(rows.size(0));
-      }
-      epoch_loss = sum / static_cast<double>(n);
-      if (options.progress) options.progress(static_cast<double>(epoch + 1) / epochs, epoch_loss);
-    }
+    };
 
-    int layer = 0;
-    for (const auto& module : net->children()) {
-      if (auto* linear = module->as<torch::nn::LinearImpl>()) {
-        w_[layer] = ToEigen(linear->weight);
-        b_[layer] = ToEigen(linear->bias).col(0);
-        ++layer;
-      }
+    const torch_module::MlpTrainResult trained = torch_module::TrainMlp(request);
+    if (trained.stopped) return Stopped(Kind());
+    if (!trained.error.empty()) return Error{"fitting the mlp policy failed: " + trained.error};
+    APPRENTICE_ASSERT(trained.weights.size() == 3 && trained.biases.size() == 3);
+    for (size_t l = 0; l < 3; ++l) {
+      const Eigen::Index rows = trained.layer_outputs[l], cols = trained.layer_inputs[l];
+      w_[l] = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
+          trained.weights[l].data(), rows, cols);
+      b_[l] = Eigen::Map<const Eigen::VectorXd>(trained.biases[l].data(), rows);
     }
-    APPRENTICE_ASSERT(layer == 3);
     standardizer_ = std::move(standardizer);
     fitted_ = true;
     FitReport report;

@@ -36,9 +36,9 @@ class ImitateCli : public ::testing::Test {
     fs::create_directories(dir_);
   }
   void TearDown() override { fs::remove_all(dir_); }
-  ExecResult Exec(const std::string& args) {
+  ExecResult Exec(const std::string& args, const std::string& environment = "") {
     const fs::path out = dir_ / "stdout.txt", err = dir_ / "stderr.txt";
-    const std::string cmd = "cd '" + dir_.string() + "' && '" + APPRENTICE_EXE + "' " + args + " > '" + out.string() +
+    const std::string cmd = "cd '" + dir_.string() + "' && " + environment + "'" + APPRENTICE_EXE + "' " + args + " > '" + out.string() +
                             "' 2> '" + err.string() + "'";
     const int status = std::system(cmd.c_str());
     return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, Slurp(out), Slurp(err)};
@@ -107,6 +107,19 @@ TEST_F(ImitateCli, HgDaggerGetsAScriptedPersonAndBadInputIsAUsageError) {
   const ExecResult terrain = Exec("imitate --task terrain --algo bc");
   EXPECT_EQ(terrain.code, 2);
   EXPECT_NE(terrain.err.find("offers no imitation learner"), std::string::npos) << terrain.err;
+}
+
+// libtorch is loaded only when an MLP trains (engine/imitation/torch_trainer.h): a missing module is
+// an error that names the path, not a crash at start-up, and a run that trains no MLP never needs it.
+TEST_F(ImitateCli, WithoutTheTorchModuleAnMlpFitNamesThePathTriedAndOtherPoliciesStillTrain) {
+  const ExecResult mlp =
+      Exec("imitate --task gridworld --algo bc --policy mlp", "APPRENTICE_TORCH_MODULE=/nonexistent/libtorch-module.so ");
+  EXPECT_EQ(mlp.code, 1) << mlp.err;
+  EXPECT_NE(mlp.err.find("could not be loaded"), std::string::npos) << mlp.err;
+  EXPECT_NE(mlp.err.find("/nonexistent/libtorch-module.so: no such file"), std::string::npos) << mlp.err;
+  const ExecResult knn =
+      Exec("imitate --task gridworld --algo bc --policy knn", "APPRENTICE_TORCH_MODULE=/nonexistent/libtorch-module.so ");
+  EXPECT_EQ(knn.code, 0) << knn.err;
 }
 
 }  // namespace
