@@ -39,7 +39,25 @@ float TextBox(ImDrawList* dl, float x, float y, const std::vector<std::string>& 
   return y + bh;
 }
 
+// "Robot in control" over "iteration 2 · episode 3 · step 147"
+std::vector<std::string> BadgeLines(const im::LiveFrame& f) {
+  char line[160];
+  std::snprintf(line, sizeof line, "%s in control", ActorLabel(f.actor));
+  std::string badge = line;
+  badge[0] = static_cast<char>(std::toupper(static_cast<unsigned char>(badge[0])));
+  std::snprintf(line, sizeof line, "iteration %d · episode %d · step %d", f.iteration, f.episode, f.step);
+  return {badge, line};
+}
+
 }  // namespace
+
+ImVec2 ImitationBadgeSize(const im::LiveFrame& frame) {
+  const float font = ImGui::GetFontSize(), pad = font * 0.45f;
+  float w = 0;
+  const std::vector<std::string> lines = BadgeLines(frame);
+  for (const std::string& l : lines) w = std::max(w, plot_canvas::RichText(nullptr, ImVec2(0, 0), 0, l, font));
+  return ImVec2(w + 2 * pad, std::round(font * 1.2f) * static_cast<float>(lines.size()) + pad);  // as TextBox
+}
 
 namespace {
 
@@ -75,12 +93,7 @@ void DrawImitationOverlay(const ImitationSceneInput& in, ImVec2 lo, ImVec2 hi) {
   const bool person_drives = f.actor == im::Actor::kPerson;
 
   // who is in control: a badge in the actor's colour at the top right
-  char line[160];
-  std::snprintf(line, sizeof line, "%s in control", ActorLabel(f.actor));
-  std::string badge = line;
-  badge[0] = static_cast<char>(std::toupper(static_cast<unsigned char>(badge[0])));
-  std::snprintf(line, sizeof line, "iteration %d · episode %d · step %d", f.iteration, f.episode, f.step);
-  float y = TextBox(dl, hi.x - pad, lo.y + pad * 0.6f, {badge, line}, ActorColor(f.actor), IM_COL32(255, 255, 255, 255), true);
+  float y = TextBox(dl, hi.x - pad, in.badge_top, BadgeLines(f), ActorColor(f.actor), IM_COL32(255, 255, 255, 255), true);
 
   // the keys while the person drives (or has asked to)
   const bool wants = in.person && in.person->InControl();

@@ -26,7 +26,13 @@ struct ImitationSceneInput {
   const imitation::Dataset* dataset = nullptr;    ///< null: no dots
   const KeyboardPerson* person = nullptr;         ///< the key help and "you have control"
   float caption_bottom = 0.0f;                    ///< screen y under the scene's caption
+  /// Screen y of the badge's top: beside the caption when both fit on its row, else under it
+  /// (the scene view then fits the world below the badge: BadgeSize).
+  float badge_top = 0.0f;
 };
+
+/// Width and height of the who-is-in-control badge (two lines at the UI font).
+ImVec2 ImitationBadgeSize(const imitation::LiveFrame& frame);
 
 /// The data set's dots and the environment's drawing, in world coordinates (under the caption,
 /// legend and badges: call it where the task's drawing is rendered).

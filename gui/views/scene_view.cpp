@@ -233,10 +233,18 @@ void SceneView::ShowTask(ViewContext& ctx, Task& task) {
   // cover the world and reuse colours the actors have)
   const std::shared_ptr<const imitation::LiveFrame> live = L.run() && !L.stale() ? LiveOf(L.run()) : nullptr;
   const std::shared_ptr<const imitation::Dataset> data = live ? L.run()->imitation->LatestDataset() : nullptr;
-  ImitationSceneInput imitation_in{live.get(), data.get(), &ws.person(), 0.0f};
+  ImitationSceneInput imitation_in{live.get(), data.get(), &ws.person()};
   const bool imitating = live != nullptr;
-  static bool fitted_imitating = false;  // the one scene view's last fit: refit when the legend's rows change
-  if (imitating != fitted_imitating) ws.RequestFit(), fitted_imitating = imitating;
+  // the who-is-in-control badge sits at the caption's right; where the two do not fit on one row
+  // it goes under the caption and the world is fitted below it (never a badge over the caption)
+  const float badge_pad = ImGui::GetFontSize() * 0.5f;
+  const ImVec2 badge = imitating ? ImitationBadgeSize(*live) : ImVec2(0, 0);
+  const float caption_w = ImGui::CalcTextSize(caption.c_str(), nullptr, false, caption_wrap).x;
+  const bool badge_below = imitating && 14 + caption_w + badge_pad > ImGui::GetContentRegionAvail().x - badge_pad - badge.x;
+  const float badge_room = badge_below ? badge.y + badge_pad * 0.5f : 0.0f;
+  // the one scene view's last fit: refit when the legend's rows or the badge's row change
+  static int fitted_imitating = 0;
+  if (const int state = imitating ? (badge_below ? 2 : 1) : 0; state != fitted_imitating) ws.RequestFit(), fitted_imitating = state;
   const bool learned = !imitating && ws.overlays().learned_path && L.run() &&
                        L.run()->document_version == task.DocumentVersion() && L.SelectedRecord();
   std::vector<LegendEntry> legend = task.Legend(learned);
@@ -245,7 +253,7 @@ void SceneView::ShowTask(ViewContext& ctx, Task& task) {
   const float legend_h = LayOutLegend(legend, ImGui::GetContentRegionAvail().x).height;
   const float bottom = std::max(ImGui::GetFontSize() * options.bottom_margin_lines,
                                 legend_h > 0 ? legend_h + ImGui::GetFontSize() * 0.5f : 0.0f);
-  const Canvas canvas = BeginCanvas(ctx, lo, hi_world, std::round(bottom), options.left_drag_pans, note_h + banner_extra + std::max(0.0f, caption_extra));
+  const Canvas canvas = BeginCanvas(ctx, lo, hi_world, std::round(bottom), options.left_drag_pans, note_h + banner_extra + std::max(0.0f, caption_extra) + badge_room);
   const ImVec2 pos(canvas.pos.x, canvas.pos.y);
   const bool hovered = canvas.hovered;
   const Vec2 mouse_world = canvas.mouse_world;
@@ -314,6 +322,7 @@ void SceneView::ShowTask(ViewContext& ctx, Task& task) {
   if (!DrawTeachBanner(banner, pos, hi, caption_bottom + 6)) problems_.push_back("Teach's banner is cut off");
   if (live) {
     imitation_in.caption_bottom = caption_bottom;
+    imitation_in.badge_top = badge_below ? caption_bottom + badge_pad * 0.3f : pos.y + badge_pad * 0.6f;
     DrawImitationOverlay(imitation_in, pos, hi);
   }
   dl->PopClipRect();
