@@ -118,8 +118,12 @@ case "$cmd" in
     build_dir build-asan "${SANITIZER_FLAGS[@]}" -DAPPRENTICE_SANITIZE=ON \
       -DAPPRENTICE_GUI=OFF -DAPPRENTICE_BENCHMARKS=OFF
     say "running the non-GUI tests under AddressSanitizer + UndefinedBehaviorSanitizer"
+    # left out there: the two learning-outcome tests that took longest under ASan (118 s and 35 s
+    # on 2 cores). What they check (what a learner learns) the Release run above checks; the code
+    # they run, the conformance suite runs under ASan on every task with every learner.
     ASAN_OPTIONS=detect_leaks=1:abort_on_error=0 UBSAN_OPTIONS=print_stacktrace=1 \
-      ctest --test-dir build-asan --output-on-failure -j"$(nproc)"
+      ctest --test-dir build-asan --output-on-failure -j"$(nproc)" \
+      -E '^(HighwayLearning\.LearnedDriversReproduceTheirStyle|ParkingLearning\.ReverseStyleReversesWhereNiceDoesNot)'
     if [ ! -f build-tsan/CMakeCache.txt ]; then
       cmake -S . -B build-tsan -G Ninja $(launcher) "${SANITIZER_FLAGS[@]}" -DAPPRENTICE_TSAN=ON \
         -DAPPRENTICE_GUI=OFF -DAPPRENTICE_BENCHMARKS=OFF -DAPPRENTICE_PCH=OFF >/dev/null
