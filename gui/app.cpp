@@ -348,7 +348,11 @@ void App::BuildUi() {
       const bool open = ImGui::BeginTabItem(view->Title(), nullptr, flags);
       panel->DC.CursorMaxPos.x = std::min(panel->DC.CursorMaxPos.x, extent_x);
       if (open) {
+        // every line of text wraps at the panel's edge (a cut-off sentence cannot be read, and
+        // larger text or a narrower window would cut more)
+        ImGui::PushTextWrapPos(0.0f);
         view->Show(ctx);
+        ImGui::PopTextWrapPos();
         ImGui::EndTabItem();
       }
     }
