@@ -33,6 +33,12 @@ add_library(objects_terrain OBJECT ${ROOT}/tasks/terrain/terrain.cpp ${ROOT}/tas
             ${ROOT}/tasks/terrain/features.cpp ${ROOT}/tasks/terrain/planner.cpp ${ROOT}/tasks/terrain/quadruped.cpp)
 target_link_libraries(objects_terrain PUBLIC PNG::PNG)
 add_library(objects_results OBJECT ${ROOT}/engine/learners/results_io.cpp ${ROOT}/engine/policy.cpp)
+add_library(objects_imitation OBJECT ${ROOT}/engine/imitation/dataset.cpp ${ROOT}/engine/imitation/policy.cpp
+            ${ROOT}/engine/imitation/tabular_policy.cpp ${ROOT}/engine/imitation/linear_policy.cpp
+            ${ROOT}/engine/imitation/knn_policy.cpp ${ROOT}/engine/imitation/mlp_policy.cpp
+            ${ROOT}/engine/imitation/torch_trainer.cpp ${ROOT}/engine/imitation/ensemble_policy.cpp)
+find_package(nanoflann REQUIRED)
+target_link_libraries(objects_imitation PUBLIC nanoflann::nanoflann ${CMAKE_DL_LIBS})
 add_library(objects_script OBJECT ${ROOT}/gui/script_parse.cpp ${ROOT}/tasks/command_table.cpp)
 
 # fuzz_NAME from NAME.cpp with the object libraries it needs; its seed corpus is fuzz/corpus/NAME/
@@ -56,4 +62,6 @@ apprentice_fuzzer(terrain_demonstration objects_terrain)
 apprentice_fuzzer(terrain_png objects_terrain)
 apprentice_fuzzer(learning_result objects_results)
 apprentice_fuzzer(script objects_script)
+apprentice_fuzzer(imitation_dataset objects_imitation)
+apprentice_fuzzer(imitation_policy objects_imitation)
 add_custom_target(fuzzers DEPENDS ${APPRENTICE_FUZZ_TARGETS})

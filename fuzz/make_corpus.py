@@ -40,8 +40,49 @@ def png16(width, height, pixels, text=b"apprentice.terrain\x000 1 0.05"):
             chunk(b"tEXt", text) + chunk(b"IDAT", zlib.compress(raw)) + chunk(b"IEND", b""))
 
 
+def clear_corpus():
+    """Removes the generated seeds; inputs a fuzzer found (finding-*) stay, they are regression cases."""
+    for f in CORPUS.glob("*/*"):
+        if not f.name.startswith("finding-"):
+            f.unlink()
+
+
+def imitation(exe):
+    """Data sets and saved policies of every kind, written by `apprentice imitate` on the gridworld,
+    and hand-made hostile ones."""
+    tmp = ROOT / "build" / "fuzz-seed-imitation"
+    tmp.mkdir(parents=True, exist_ok=True)
+    runs = [("bc", k, []) for k in ("tabular", "linear-softmax", "knn", "mlp")]
+    runs.append(("ensemble-dagger", "tabular", ["--iterations", "1", "--members", "2"]))
+    for algo, kind, extra in runs:
+        ds, pol = tmp / f"dataset-{algo}-{kind}.json", tmp / f"policy-{algo}-{kind}.json"
+        r = subprocess.run([str(exe), "imitate", "--task", "gridworld", "--algo", algo, "--policy", kind,
+                            "--dataset-out", str(ds), "--policy-out", str(pol)] + extra, capture_output=True)
+        if r.returncode == 0:
+            put("imitation_policy", pol.name, pol.read_bytes())
+            if kind in ("tabular", "knn") or algo != "bc":
+                put("imitation_dataset", ds.name, ds.read_bytes())
+    for name in ("imitation_dataset", "imitation_policy"):
+        seeds = sorted((CORPUS / name).glob("*.json"))
+        if seeds:
+            common(name, seeds[0].read_bytes())
+    head = {"format": "apprentice-policy", "version": 1, "actions": {"discrete": 2, "names": ["a", "b"]},
+            "observation_size": 2, "trained": True}
+    put("imitation_policy", "knn-k-past-samples.json", json.dumps(dict(head, kind="knn", k=1000, samples=[
+        {"observation": [0, 0], "output": [1, 0]}])))
+    put("imitation_policy", "mlp-wrong-layer.json", json.dumps(dict(head, kind="mlp", hidden=3, learning_rate=0.1,
+        l2=0, epochs=1, standardize={"mean": [0, 0], "scale": [1, 1]}, layers=[{"weight": [[1, 2]], "bias": [0]}])))
+    nested = dict(head, kind="tabular")
+    for _ in range(40):
+        nested = dict(head, kind="ensemble", members=[nested])
+    put("imitation_policy", "ensemble-nested-40.json", json.dumps(nested))
+    put("imitation_dataset", "huge-observation.json", json.dumps({"format": "apprentice-dataset", "version": 1,
+        "actions": {"discrete": 2, "names": ["a", "b"]}, "observation_names": ["x"] * 70000, "samples": []}))
+
+
 def main():
-    shutil.rmtree(CORPUS, ignore_errors=True)
+    CORPUS.mkdir(parents=True, exist_ok=True)
+    clear_corpus()
     A = ROOT / "assets"
     toy = (A / "gridworld/toy-navigation.json").read_bytes()
 
@@ -120,6 +161,9 @@ def main():
                         "converged": True, "policy_mu": [], "policies": []}}
     put("learning_result", "minimal.json", json.dumps(result))
     common("learning_result", json.dumps(result).encode())
+
+    if exe.exists():
+        imitation(exe)
 
     for p in list((A / "scripts").glob("*.txt")) + list((ROOT / "tests/gui/scripts").glob("*.txt")):
         put("script", p.name, p.read_bytes())
