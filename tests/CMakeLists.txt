@@ -14,7 +14,8 @@ add_executable(engine_tests
 target_link_libraries(engine_tests PRIVATE apprentice_engine GTest::gtest_main)
 gtest_discover_tests(engine_tests DISCOVERY_TIMEOUT 60)
 
-# imitation data sets and policies (libtorch and nanoflann stay inside apprentice_imitation)
+# imitation data sets and policies (nanoflann stays inside apprentice_imitation; libtorch is loaded
+# from the module apprentice_torch when an MLP trains)
 add_executable(imitation_tests
   engine/imitation_dataset_test.cpp
   engine/imitation_policy_test.cpp
