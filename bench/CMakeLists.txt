@@ -27,3 +27,7 @@ target_compile_definitions(parking_dagger_bench PRIVATE APPRENTICE_ASSETS_DIR="$
 add_executable(helicopter_bench helicopter_bench.cpp)
 target_link_libraries(helicopter_bench PRIVATE apprentice_helicopter benchmark::benchmark)
 target_compile_definitions(helicopter_bench PRIVATE APPRENTICE_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
+
+add_executable(routes_bench routes_bench.cpp)
+target_link_libraries(routes_bench PRIVATE apprentice_routes benchmark::benchmark)
+target_compile_definitions(routes_bench PRIVATE APPRENTICE_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")

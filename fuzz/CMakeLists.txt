@@ -33,6 +33,9 @@ add_library(objects_terrain OBJECT ${ROOT}/tasks/terrain/terrain.cpp ${ROOT}/tas
             ${ROOT}/tasks/terrain/features.cpp ${ROOT}/tasks/terrain/planner.cpp ${ROOT}/tasks/terrain/quadruped.cpp)
 target_link_libraries(objects_terrain PUBLIC PNG::PNG)
 add_library(objects_results OBJECT ${ROOT}/engine/learners/results_io.cpp ${ROOT}/engine/policy.cpp)
+find_package(EXPAT REQUIRED)
+add_library(objects_routes_osm OBJECT ${ROOT}/tasks/routes/osm_import.cpp ${ROOT}/tasks/routes/graph.cpp)
+target_link_libraries(objects_routes_osm PUBLIC EXPAT::EXPAT)
 add_library(objects_script OBJECT ${ROOT}/gui/script_parse.cpp ${ROOT}/tasks/command_table.cpp)
 
 # fuzz_NAME from NAME.cpp with the object libraries it needs; its seed corpus is fuzz/corpus/NAME/
@@ -56,4 +59,5 @@ apprentice_fuzzer(terrain_demonstration objects_terrain)
 apprentice_fuzzer(terrain_png objects_terrain)
 apprentice_fuzzer(learning_result objects_results)
 apprentice_fuzzer(script objects_script)
+apprentice_fuzzer(routes_osm objects_routes_osm)
 add_custom_target(fuzzers DEPENDS ${APPRENTICE_FUZZ_TARGETS})

@@ -40,6 +40,24 @@ def png16(width, height, pixels, text=b"apprentice.terrain\x000 1 0.05"):
             chunk(b"tEXt", text) + chunk(b"IDAT", zlib.compress(raw)) + chunk(b"IEND", b""))
 
 
+def osm(A):
+    """OpenStreetMap XML for routes::ImportOsm: the shipped town, a one-way pair, a closed loop,
+    bad tags, a way leaving the file, broken XML and no version."""
+    copy("routes_osm", A / "routes/small-town.osm")
+    nodes = '<node id="1" lat="47" lon="8"/><node id="2" lat="47.001" lon="8"/><node id="3" lat="47.001" lon="8.001"/>'
+    put("routes_osm", "oneway.osm", '<osm version="0.6">' + nodes +
+        '<way id="9"><nd ref="1"/><nd ref="2"/><nd ref="3"/><tag k="highway" v="primary"/><tag k="oneway" v="-1"/>'
+        '<tag k="lanes" v="99"/><tag k="maxspeed" v="1e999 mph"/></way></osm>')
+    put("routes_osm", "loop.osm", '<osm version="0.6">' + nodes +
+        '<way id="9"><nd ref="1"/><nd ref="2"/><nd ref="3"/><nd ref="1"/><tag k="highway" v="tertiary"/>'
+        '<tag k="junction" v="roundabout"/></way></osm>')
+    put("routes_osm", "outside.osm", '<osm version="0.6">' + nodes +
+        '<way id="9"><nd ref="1"/><nd ref="7"/><nd ref="2"/><nd ref="2"/><nd ref="3"/><tag k="highway" v="residential"/></way></osm>')
+    put("routes_osm", "broken.osm", '<osm version="0.6"><node id="1" lat="47" lon="8">')
+    put("routes_osm", "no-version.osm", '<osm>' + nodes + '</osm>')
+    put("routes_osm", "issue19-nul.osm", b"\0" * 4096)
+
+
 def main():
     shutil.rmtree(CORPUS, ignore_errors=True)
     A = ROOT / "assets"
@@ -104,6 +122,8 @@ def main():
     put("terrain_png", "no-text.png", png16(4, 4, lambda i, j: i * 100, text=b"Comment\0none"))
     put("terrain_png", "truncated.png", png16(8, 8, lambda i, j: i * j * 500)[:60])
     put("terrain_png", "issue19-nul.png", b"\0" * 4096)
+
+    osm(A)
 
     exe = ROOT / "build" / "apprentice"
     if exe.exists():

@@ -102,12 +102,13 @@ Json MetricsJson(const RouteMetrics& m) {
 int LearnCommand(const Args& args, std::ostream& out, std::ostream& err) {
   const Loaded d = Load(args);
   const int iterations = static_cast<int>(IntArg(args, "iterations", 1, 10000));
-  double maxent_s = 0, mmp_s = 0;
+  double maxent_s = 0, mmp_s = 0, causal_s = 0;
   const Eigen::VectorXd maxent = Learn(d, "routes-maxent", iterations, &maxent_s);
+  const Eigen::VectorXd causal = Learn(d, "routes-maxcausalent", iterations, &causal_s);
   const Eigen::VectorXd mmp = Learn(d, "routes-mmp", iterations, &mmp_s);
   const std::vector<std::pair<std::string, Eigen::VectorXd>> models = {
       {"time-based (fastest, scale fitted)", FittedTimeWeights(d)}, {"max margin (MMP)", mmp}, {"MaxEnt over routes", maxent},
-      {"the drivers' hidden weights (oracle)", HiddenWeights()}};
+      {"MaxCausalEnt (engine soft Bellman solver)", causal}, {"the drivers' hidden weights (oracle)", HiddenWeights()}};
   err << "| model | matching | 90 % match | exact | log-likelihood per trip | cos ∠(θ, θ*) |\n|---|---|---|---|---|---|\n";
   Json rows = Json::array();
   for (const auto& [name, theta] : models) {
@@ -119,11 +120,12 @@ int LearnCommand(const Args& args, std::ostream& out, std::ostream& err) {
     rows.push_back(Json{{"model", name}, {"metrics", MetricsJson(m)}, {"cosine_to_hidden", Cosine(theta, HiddenWeights())},
                         {"weights", WeightsJson(theta)}});
   }
-  err << "MaxEnt " << maxent_s << " s, MMP " << mmp_s << " s (" << iterations << " iterations each, " << d.train.size()
+  err << "|θ_MaxEnt − θ_MaxCausalEnt|∞ = " << (maxent - causal).cwiseAbs().maxCoeff() << "\n";
+  err << "MaxEnt " << maxent_s << " s, MaxCausalEnt " << causal_s << " s, MMP " << mmp_s << " s (" << iterations << " iterations each, " << d.train.size()
       << " training trips, " << d.test.size() << " held out)\n";
   out << engine::FormatJson(Json{{"format", "apprentice.report"}, {"version", 1}, {"task", "routes"}, {"horizon", d.horizon},
                                  {"train_trips", d.train.size()}, {"test_trips", d.test.size()}, {"iterations", iterations},
-                                 {"seconds", Json{{"maxent", maxent_s}, {"mmp", mmp_s}}}, {"models", rows}})
+                                 {"seconds", Json{{"maxent", maxent_s}, {"maxcausalent", causal_s}, {"mmp", mmp_s}}}, {"models", rows}})
       << "\n";
   return 0;
 }
@@ -196,6 +198,24 @@ int GradientCommand(const Args& args, std::ostream& out, std::ostream& err) {
   return 0;
 }
 
+int ImportCommand(const Args& args, std::ostream& out, std::ostream& err) {
+  const RoadGraph g = Unwrap(ImportOsm(args.Get("osm")));
+  const std::string path = args.Get("out");
+  Check(SaveGraph(path, g));
+  const PathModel m(g);
+  int counts[kNumRoadTypes] = {};
+  for (const Road& r : g.roads) ++counts[static_cast<int>(r.type)];
+  Json types = Json::object();
+  for (int k = 0; k < kNumRoadTypes; ++k) types[RoadTypeName(static_cast<RoadType>(k))] = counts[k];
+  err << args.Get("osm") << ": " << g.nodes.size() << " intersections, " << g.roads.size() << " roads, "
+      << m.edges().NumTransitions() << " transitions -> " << path << "\n";
+  out << engine::FormatJson(Json{{"format", "apprentice.report"}, {"version", 1}, {"intersections", g.nodes.size()},
+                                 {"roads", g.roads.size()}, {"transitions", m.edges().NumTransitions()}, {"road_types", types},
+                                 {"written", Json::array({path})}})
+      << "\n";
+  return 0;
+}
+
 std::vector<OptionSpec> CityOptionsSpec() {
   return {{"columns", "N", "intersections east-west", "8"},     {"rows", "N", "intersections north-south", "8"},
           {"seed", "S", "the city's seed", "1"},                {"trips", "N", "simulated trips", "400"},
@@ -236,6 +256,13 @@ std::vector<batch::TaskCommand> BatchCommands() {
                                           "by Bayes' rule over partition functions from 0 … 90 % of its roads.",
                                           DataSpec()),
                               PredictCommand}});
+  commands.push_back({"routes-import", "an OpenStreetMap XML extract as a road graph",
+                      Command{CommandSpec("apprentice routes-import --osm FILE.osm [--out FILE.json]",
+                                          "Reads the drivable highway=* ways of an OSM XML file (libosmium) into a road "
+                                          "graph and saves it as JSON (docs/routes.md, \"OpenStreetMap\").",
+                                          {{"osm", "FILE", "OpenStreetMap XML", "assets/routes/small-town.osm"},
+                                           {"out", "FILE", "road graph to write", "small-town.json"}}),
+                              ImportCommand}});
   commands.push_back({"routes-gradient", "time one MaxEnt gradient on a generated city",
                       Command{CommandSpec("apprentice routes-gradient [--columns N] [--rows N] [--trips N] …",
                                           "Generates a city and simulated trips and times one exact MaxEnt gradient.",

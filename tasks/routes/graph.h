@@ -100,4 +100,13 @@ Status SaveGraph(const std::string& path, const RoadGraph& g);
 Result<std::vector<Trip>> LoadTrips(const std::string& path, const RoadGraph& g);
 Status SaveTrips(const std::string& path, const std::vector<Trip>& trips, const std::string& graph_name);
 
+// ---- OpenStreetMap (osm_import.cpp, libosmium) ----
+/// The drivable highway=* ways of an OSM XML file as a road graph (docs/routes.md,
+/// "OpenStreetMap"): types, speeds (maxspeed or the type's default), lanes and one-way streets
+/// from the tags, intersections where ways meet. Refused with the file (and line:column for
+/// malformed XML) when unreadable, not OSM XML, without drivable roads or past the limits.
+Result<RoadGraph> ImportOsm(const std::string& path);
+/// Whether `path` names an OSM XML file (".osm"): Open and the commands import it.
+bool IsOsmPath(const std::string& path);
+
 }  // namespace apprentice::tasks::routes

@@ -82,7 +82,8 @@ std::vector<Trip> SimulateTrips(const PathModel& m, const Eigen::VectorXd& hidde
   return trips;
 }
 
-RouteObjective::RouteObjective(const PathModel& m, const std::vector<Trip>& trips, int horizon) : m_(m), horizon_(horizon) {
+RouteObjective::RouteObjective(const PathModel& m, const std::vector<Trip>& trips, int horizon, RouteModel model)
+    : m_(m), horizon_(horizon), model_(model) {
   std::map<int, std::map<int, double>> by_destination;
   empirical_ = Eigen::VectorXd::Zero(kNumFeatures);
   for (const Trip& t : trips) {
@@ -105,6 +106,12 @@ double RouteObjective::Evaluate(const Eigen::VectorXd& theta, Eigen::VectorXd* g
   double log_z = 0.0;
   Eigen::VectorXd e = Eigen::VectorXd::Zero(kNumFeatures);
   for (const Group& grp : groups_) {
+    if (model_ == RouteModel::kMaxCausalEnt) {
+      const CausalPass pass = CausalRoutePass(m_, theta, grp.destination, horizon_, grp.origins);
+      for (size_t k = 0; k < grp.origins.size(); ++k) log_z += grp.origins[k].second * pass.log_z[k];
+      e += pass.expected;
+      continue;
+    }
     const Backward back = BackwardPass(m_, rewards, grp.destination, horizon_);
     for (const auto& [o, count] : grp.origins) log_z += count * back.LogZ(o, horizon_);
     if (grad || expected) e += ForwardPass(m_, rewards, back, grp.origins).expected_features;
@@ -151,13 +158,15 @@ double Seconds(std::chrono::steady_clock::time_point t0) {
 
 // MaxEnt IRL over routes: L-BFGS ascent (memory 8, Armijo backtracking) on the mean
 // log-likelihood, which is concave in θ on a deterministic MDP (Ziebart et al. 2008 §4.1).
+// The same ascent serves MaxCausalEnt (RouteModel::kMaxCausalEnt: the engine's soft Bellman
+// solver, causal.cpp), whose log-likelihood is also concave in θ.
 class MaxEntLearner final : public ln::Learner {
  public:
   MaxEntLearner(std::shared_ptr<const PathModel> m, std::vector<Trip> trips, int horizon, Eigen::VectorXd theta0,
-                int budget, double tolerance)
-      : m_(std::move(m)), trips_(std::move(trips)), objective_(*m_, trips_, horizon), theta_(std::move(theta0)),
-        budget_(budget), tolerance_(tolerance) {}
-  std::string Name() const override { return "routes-maxent"; }
+                int budget, double tolerance, RouteModel model)
+      : m_(std::move(m)), trips_(std::move(trips)), objective_(*m_, trips_, horizon, model), theta_(std::move(theta0)),
+        budget_(budget), tolerance_(tolerance), model_(model) {}
+  std::string Name() const override { return model_ == RouteModel::kMaxCausalEnt ? "routes-maxcausalent" : "routes-maxent"; }
   bool Done() const override { return converged_ || static_cast<int>(history_.size()) >= budget_; }
   const std::vector<ln::RecordPtr>& History() const override { return history_; }
   ln::LearnedResult Learned() const override { return ln::SinglePolicyResult(theta_, converged_, nullptr, expected_); }
@@ -223,6 +232,7 @@ class MaxEntLearner final : public ln::Learner {
   bool started_ = false, converged_ = false;
   int budget_;
   double tolerance_;
+  RouteModel model_;
   std::deque<Eigen::VectorXd> s_, y_;
   std::vector<ln::RecordPtr> history_;
 };
@@ -323,6 +333,11 @@ std::vector<ln::LearnerInfo> RouteLearners() {
   maxent.params = {IntParam("iterations", "iterations", 40, 1, 10000, "L-BFGS iterations at most"),
                    DoubleParam("tolerance", "stop at ‖∇‖ ≤", 1e-5, 1e-12, 1.0, "gradient norm at which to stop")};
   maxent.step = ln::FeatureSpaceStep::kNone;
+  ln::LearnerInfo causal = maxent;
+  causal.id = "routes-maxcausalent";
+  causal.label = "MaxCausalEnt IRL over routes (Ziebart et al. 2010)";
+  causal.description = "the causal soft Bellman recursion by the engine's finite-horizon solver; on roads (deterministic) "
+                       "the same model as MaxEnt over routes";
   ln::LearnerInfo mmp;
   mmp.id = "routes-mmp";
   mmp.label = "Maximum Margin Planning over routes (Ratliff et al. 2006)";
@@ -331,7 +346,7 @@ std::vector<ln::LearnerInfo> RouteLearners() {
                 DoubleParam("rate", "step size r (α_t = r/√t)", 0.03, 1e-4, 100.0, "subgradient step size"),
                 DoubleParam("lambda", "regulariser λ", 0.05, 0.0, 100.0, "weight of (λ/2)‖θ‖²"),
                 DoubleParam("loss", "loss per km off the route", 1.0, 0.0, 100.0, "the margin MMP asks for")};
-  return {maxent, mmp};
+  return {maxent, causal, mmp};
 }
 
 Result<std::unique_ptr<ln::Learner>> MakeRouteLearner(const std::string& id, const ln::ParamValues& params,
@@ -349,15 +364,15 @@ Result<std::unique_ptr<ln::Learner>> MakeRouteLearner(const std::string& id, con
         return Error{id + ": " + name + " must be " + std::to_string(p->min) + " … " + std::to_string(p->max)};
     }
     const int iterations = static_cast<int>(Param(params, info, "iterations"));
-    if (id == "routes-maxent")
-      return std::unique_ptr<ln::Learner>(std::make_unique<MaxEntLearner>(std::move(m), std::move(trips), horizon,
-                                                                          std::move(theta0), iterations,
-                                                                          Param(params, info, "tolerance")));
+    if (id == "routes-maxent" || id == "routes-maxcausalent")
+      return std::unique_ptr<ln::Learner>(std::make_unique<MaxEntLearner>(
+          std::move(m), std::move(trips), horizon, std::move(theta0), iterations, Param(params, info, "tolerance"),
+          id == "routes-maxent" ? RouteModel::kMaxEntPaths : RouteModel::kMaxCausalEnt));
     return std::unique_ptr<ln::Learner>(std::make_unique<MmpLearner>(
         std::move(m), std::move(trips), horizon, std::move(theta0), iterations, Param(params, info, "rate"),
         Param(params, info, "lambda"), Param(params, info, "loss")));
   }
-  return Error{"no route learner \"" + id + "\" (routes-maxent, routes-mmp)"};
+  return Error{"no route learner \"" + id + "\" (routes-maxent, routes-maxcausalent, routes-mmp)"};
 }
 
 }  // namespace apprentice::tasks::routes

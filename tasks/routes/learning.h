@@ -35,11 +35,25 @@ struct SimulationOptions {
 /// P(ζ | θ_driver) (path_model.h). Deterministic in the seed.
 std::vector<Trip> SimulateTrips(const PathModel& m, const Eigen::VectorXd& hidden, const SimulationOptions& o);
 
+/// MaxCausalEnt toward one destination (causal.cpp; Ziebart, Bagnell & Dey 2010) by the engine's
+/// finite-horizon soft solver on the road graph as a tabular MDP: log Z(o → g) of each origin
+/// (in order) and the expected features summed over the origins (their counts as weights).
+struct CausalPass {
+  std::vector<double> log_z;
+  Eigen::VectorXd expected;
+};
+CausalPass CausalRoutePass(const PathModel& m, const Eigen::VectorXd& theta, int destination, int horizon,
+                           const std::vector<std::pair<int, double>>& origins);
+
+/// How RouteObjective computes log Z and E[f]: path_model.cpp's passes (MaxEnt over paths,
+/// Ziebart et al. 2008) or the engine's causal soft Bellman solver (causal.cpp).
+enum class RouteModel { kMaxEntPaths, kMaxCausalEnt };
+
 /// The MaxEnt log-likelihood of trips, grouped by destination (one backward and one forward pass
 /// per destination, all its trips' origins at once).
 class RouteObjective {
  public:
-  RouteObjective(const PathModel& m, const std::vector<Trip>& trips, int horizon);
+  RouteObjective(const PathModel& m, const std::vector<Trip>& trips, int horizon, RouteModel model = RouteModel::kMaxEntPaths);
   /// The mean log-likelihood per trip; `grad` (may be null): its gradient, mean f̃ − mean E[f];
   /// `expected` (may be null): mean E[f]. Trips longer than the horizon are left out (count()).
   double Evaluate(const Eigen::VectorXd& theta, Eigen::VectorXd* grad, Eigen::VectorXd* expected = nullptr) const;
@@ -54,6 +68,7 @@ class RouteObjective {
   };
   const PathModel& m_;
   int horizon_;
+  RouteModel model_;
   std::vector<Group> groups_;
   Eigen::VectorXd empirical_;
   int count_ = 0;
@@ -69,7 +84,8 @@ struct RouteMetrics {
 };
 RouteMetrics EvaluateRoutes(const PathModel& m, const Eigen::VectorXd& theta, const std::vector<Trip>& trips, int horizon);
 
-/// The learners the task offers ("routes-maxent", "routes-mmp"); built by MakeRouteLearner.
+/// The learners the task offers ("routes-maxent", "routes-maxcausalent", "routes-mmp"); built by
+/// MakeRouteLearner.
 std::vector<learners::LearnerInfo> RouteLearners();
 /// A learner of `id` on `trips`; `theta0` the starting weights (time-based when empty). The model
 /// and trips must outlive it.

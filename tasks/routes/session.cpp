@@ -4,7 +4,9 @@
 
 #include "tasks/routes/session.h"
 
+#include <cmath>
 #include <cstdlib>
+#include <limits>
 
 #include "tasks/routes/learning.h"
 
@@ -22,7 +24,8 @@ void RoutesTask::Say(std::string text, bool error) {
 }
 
 std::vector<TaskPreset> RoutesTask::Presets() const {
-  return {{"city", "Seeded city with 400 simulated taxi trips"}, {"city-empty", "Seeded city, no trips"}};
+  return {{"city", "Seeded city with 400 simulated taxi trips"}, {"city-empty", "Seeded city, no trips"},
+          {"blank", "Blank map: draw intersections and roads (E)"}};
 }
 
 void RoutesTask::ClearScene() {
@@ -42,11 +45,15 @@ void RoutesTask::ReplaceDocument(Doc doc) {
 }
 
 Status RoutesTask::OpenPreset(const std::string& id) {
-  if (id != "city" && id != "city-empty") return Error{"no routes preset \"" + id + "\" (city, city-empty)"};
-  Result<RoadGraph> g = LoadGraph(AssetPath("routes/city.json"));
-  if (!g) return g.error();
+  if (id != "city" && id != "city-empty" && id != "blank") return Error{"no routes preset \"" + id + "\" (city, city-empty, blank)"};
   Doc doc;
-  doc.graph = std::move(*g);
+  if (id == "blank") {
+    doc.graph.name = "drawn-city";
+  } else {
+    Result<RoadGraph> g = LoadGraph(AssetPath("routes/city.json"));
+    if (!g) return g.error();
+    doc.graph = std::move(*g);
+  }
   if (id == "city") {
     Result<std::vector<Trip>> trips = LoadTrips(AssetPath("routes/trips.json"), doc.graph);
     if (!trips) return trips.error();
@@ -56,18 +63,23 @@ Status RoutesTask::OpenPreset(const std::string& id) {
   path_.clear(), trips_path_.clear();
   SetWeights(TimeWeights(), "time-based");
   learned_ = false;
-  Say("opened the preset " + id);
+  if (id == "blank") SetDrawing(true);
+  else if (drawing_) SetDrawing(false);
+  Say("opened the preset " + id + (id == "blank" ? ": click to place intersections, drag to join them" : ""));
   return Status::Ok();
 }
 
 Status RoutesTask::Open(const std::string& path) {
-  Result<RoadGraph> g = LoadGraph(path);
+  // an OpenStreetMap extract is imported: it has no document path (saving asks for a .json)
+  const bool osm = IsOsmPath(path);
+  Result<RoadGraph> g = osm ? ImportOsm(path) : LoadGraph(path);
   if (!g) return g.error();
   Doc doc;
   doc.graph = std::move(*g);
+  const std::string summary = std::to_string(doc.graph.nodes.size()) + " intersections, " + std::to_string(doc.graph.roads.size()) + " roads";
   ReplaceDocument(std::move(doc));
-  path_ = path, trips_path_.clear();
-  Say("opened " + path);
+  path_ = osm ? std::string() : path, trips_path_.clear();
+  Say((osm ? "imported " : "opened ") + path + " (" + summary + ")");
   return Status::Ok();
 }
 
@@ -128,7 +140,9 @@ std::shared_ptr<const PathModel> RoutesTask::Model() const {
   return model_;
 }
 
-std::vector<std::string> RoutesTask::EditKinds() const { return {"add-simulated-trip", "delete-trip", "toggle-construction"}; }
+std::vector<std::string> RoutesTask::EditKinds() const {
+  return {"add-simulated-trip", "delete-trip", "toggle-construction", "add-intersection", "add-road", "set-road-type"};
+}
 
 Status RoutesTask::ApplyEdit(const std::string& kind, uint64_t seed) {
   if (kind == "add-simulated-trip") {
@@ -163,7 +177,38 @@ Status RoutesTask::ApplyEdit(const std::string& kind, uint64_t seed) {
            true, false);
     return Status::Ok();
   }
-  return Error{"routes: no edit \"" + kind + "\" (add-simulated-trip, delete-trip, toggle-construction)"};
+  // the drawing tools (session_edit.cpp)
+  const size_t n = doc_.graph.nodes.size();
+  if (kind == "add-intersection")
+    return AddIntersection(static_cast<double>(seed % 2000) - 200.0, static_cast<double>((seed / 2000) % 2000) - 200.0);
+  if (kind == "add-road") {
+    // from the seed's intersection to the nearest one it has no road to
+    if (n < 2) return Error{"two intersections are needed for a road"};
+    const int a = static_cast<int>(seed % n);
+    int best = -1;
+    double d = std::numeric_limits<double>::infinity();
+    for (size_t b = 0; b < n; ++b) {
+      if (static_cast<int>(b) == a) continue;
+      bool joined = false;
+      for (const Road& r : doc_.graph.roads) joined |= r.from == a && r.to == static_cast<int>(b);
+      const double e = std::hypot(doc_.graph.nodes[b].x - doc_.graph.nodes[static_cast<size_t>(a)].x,
+                                  doc_.graph.nodes[b].y - doc_.graph.nodes[static_cast<size_t>(a)].y);
+      if (!joined && e < d) d = e, best = static_cast<int>(b);
+    }
+    if (best < 0) return Error{"intersection " + std::to_string(a) + " has a road to every other one"};
+    return AddRoad(a, best, seed % 3 == 0);
+  }
+  if (kind == "set-road-type") {
+    if (doc_.graph.roads.empty()) return Error{"no road to set"};
+    const int r = static_cast<int>(seed % doc_.graph.roads.size());
+    return SetRoad(r, static_cast<RoadType>((static_cast<int>(doc_.graph.roads[static_cast<size_t>(r)].type) + 1) % kNumRoadTypes),
+                   std::nullopt, std::nullopt);
+  }
+  return Error{"routes: no edit \"" + kind + "\" (" + [&] {
+    std::string all;
+    for (const std::string& k : EditKinds()) all += (all.empty() ? "" : ", ") + k;
+    return all;
+  }() + ")"};
 }
 
 std::vector<learners::LearnerInfo> RoutesTask::Learners() const { return RouteLearners(); }
@@ -220,6 +265,57 @@ std::optional<Status> RoutesTask::Command(const std::vector<std::string>& words,
     Result<int> n = node(1);
     if (!n) return Status{n.error()};
     return c == "routes-waypoint" ? AddWaypoint(*n) : PredictFrom(*n);
+  }
+  // drawing the map (session_edit.cpp): points in metres; a road is the one nearest the point
+  auto number = [&](size_t i, double* out) {
+    char* e = nullptr;
+    *out = i < words.size() ? std::strtod(words[i].c_str(), &e) : NAN;
+    return i < words.size() && *e == '\0' && std::isfinite(*out) && std::abs(*out) <= 1e8;
+  };
+  auto road_at = [&](size_t i) -> Result<int> {
+    double x = 0, y = 0;
+    if (!number(i, &x) || !number(i + 1, &y)) return Error{c + ": expected X Y (metres)"};
+    const int r = NearestRoad({static_cast<float>(x), static_cast<float>(y)}, 50.0);
+    if (r < 0) return Error{c + ": no road within 50 m of (" + words[i] + ", " + words[i + 1] + ")"};
+    return r;
+  };
+  if (c == "routes-draw") {
+    if (words.size() != 2 || (words[1] != "on" && words[1] != "off")) return Status{Error{"routes-draw on|off"}};
+    return SetDrawing(words[1] == "on"), Status::Ok();
+  }
+  if (c == "routes-node") {
+    double x = 0, y = 0;
+    if (words.size() != 3 || !number(1, &x) || !number(2, &y)) return Status{Error{"routes-node X Y (metres)"}};
+    return AddIntersection(x, y);
+  }
+  if (c == "routes-road") {
+    if (words.size() != 5 && !(words.size() == 6 && words[5] == "one-way")) return Status{Error{"routes-road X1 Y1 X2 Y2 [one-way]"}};
+    Result<int> a = node(1), b = node(3);
+    if (!a) return Status{a.error()};
+    if (!b) return Status{b.error()};
+    return AddRoad(*a, *b, words.size() == 6);
+  }
+  if (c == "routes-set") {
+    Result<int> r = road_at(1);
+    if (!r) return Status{r.error()};
+    double v = 0;
+    if (words.size() != 5) return Status{Error{"routes-set X Y type highway|arterial|street|ramp | speed KMH | lanes N"}};
+    if (words[3] == "type") {
+      RoadType t;
+      if (!RoadTypeFromName(words[4], &t)) return Status{Error{"routes-set: type highway, arterial, street or ramp"}};
+      return SetRoad(*r, t, std::nullopt, std::nullopt);
+    }
+    if (words[3] == "speed" && number(4, &v)) return SetRoad(*r, std::nullopt, v, std::nullopt);
+    if (words[3] == "lanes" && number(4, &v) && v == std::floor(v)) return SetRoad(*r, std::nullopt, std::nullopt, static_cast<int>(v));
+    return Status{Error{"routes-set X Y type T | speed KMH | lanes N"}};
+  }
+  if (c == "routes-one-way" || c == "routes-delete-road") {
+    Result<int> r = road_at(1);
+    if (!r) return Status{r.error()};
+    if (c == "routes-one-way") return ToggleOneWay(*r);
+    std::vector<int> both = {*r};
+    if (const int twin = TwinOf(*r); twin >= 0) both.push_back(twin);
+    return DeleteRoads(both, "delete road " + std::to_string(*r));
   }
   if (c == "routes-finish") {
     if (words.size() > 1 && words[1] == "discard") return FinishTrip(false);

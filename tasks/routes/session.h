@@ -61,8 +61,12 @@ class RoutesTask final : public Task {
   std::vector<LegendEntry> Legend(bool learned) const override;
   std::string StatusText() const override;
   void PointerDown(engine::Vec2 p, const KeyInput& keys) override;
-  void PointerDrag(engine::Vec2, const KeyInput&) override {}
-  void PointerUp(engine::Vec2, const KeyInput&) override {}
+  void PointerDrag(engine::Vec2 p, const KeyInput&) override {
+    if (drawing_) EditPointerDrag(p);
+  }
+  void PointerUp(engine::Vec2 p, const KeyInput&) override {
+    if (drawing_) EditPointerUp(p);
+  }
   void Hover(std::optional<engine::Vec2> p) override { hover_ = p; }
   void Keys(const KeyInput& keys, double dt) override;
   void Tick(double) override {}
@@ -96,6 +100,26 @@ class RoutesTask final : public Task {
   /// The intersection nearest to `p` in metres (the scene's world units are 10 m: session_draw.cpp).
   int NearestNode(engine::Vec2 p) const;
   std::shared_ptr<const PathModel> Model() const;  // cached per graph
+
+  // ---- drawing the map (session_edit.cpp); each edit one undo step ----
+  /// E: the pointer edits the map (true) or demonstrates trips.
+  void SetDrawing(bool on);
+  bool drawing() const { return drawing_; }
+  Status AddIntersection(double x, double y);  ///< metres
+  /// A road from → to with the drawing settings (type, speed, lanes: the last road set's), and
+  /// its twin to → from unless one-way (or there already).
+  Status AddRoad(int from, int to, bool one_way);
+  /// Sets a road and its twin (the road back, when two-way); unset values stay.
+  Status SetRoad(int road, std::optional<RoadType> type, std::optional<double> kmh, std::optional<int> lanes);
+  /// Removes the twin of a two-way road, or adds one to a one-way road.
+  Status ToggleOneWay(int road);
+  /// Deletes roads; the trips keep their roads' new numbers, a trip on a deleted road goes too.
+  Status DeleteRoads(std::vector<int> roads, const std::string& label);
+  /// The road (its centre line) within `reach` metres of `metres`, nearest; −1: none.
+  int NearestRoad(engine::Vec2 metres, double reach) const;
+  /// The road back (to → from) of `road`, −1: none.
+  int TwinOf(int road) const;
+  int selected_road() const { return selected_road_; }
   static constexpr int kHorizon = 40;
 
  private:
@@ -106,6 +130,12 @@ class RoutesTask final : public Task {
   void ClearScene();
   void UpdatePosterior();
   std::vector<int> FastestRoute(int from_node, int to_node) const;
+  int NodeWithin(engine::Vec2 metres, double reach) const;
+  void EditPointerDown(engine::Vec2 world);
+  void EditPointerDrag(engine::Vec2 world);
+  void EditPointerUp(engine::Vec2 world);
+  void EditKeys(const KeyInput& keys);
+  void DrawEditing(engine::DrawList* out) const;
 
   Doc doc_;
   UndoStack<Doc> undo_;
@@ -133,6 +163,15 @@ class RoutesTask final : public Task {
   std::vector<int> continuation_;  // the trip being demonstrated: its predicted rest
   std::vector<int> candidates_;
   std::vector<double> prior_, posterior_;
+  // drawing the map
+  bool drawing_ = false;
+  int drag_from_ = -1, drag_road_ = -1;  // the intersection a press took, or the road it hit
+  std::optional<engine::Vec2> drag_to_;  // metres
+  int selected_road_ = -1;
+  RoadType draw_type_ = RoadType::kStreet;
+  double draw_kmh_ = 40.0;
+  int draw_lanes_ = 1;
+  bool draw_one_way_ = false;
 };
 
 }  // namespace apprentice::tasks::routes

@@ -139,6 +139,7 @@ void RoutesTask::Draw(engine::DrawList* out) {
     const Intersection& n = g.nodes[static_cast<size_t>(demo_start_)];
     out->discs.push_back({W(n.x, n.y), R(20.0), kTripColor, 0xff000000, 2.0f});
   }
+  if (drawing_) DrawEditing(out);
 }
 
 std::string RoutesTask::Caption() const {
@@ -164,8 +165,9 @@ std::vector<LegendEntry> RoutesTask::Legend(bool learned) const {
 }
 
 std::string RoutesTask::StatusText() const {
-  std::string s = demo_start_ < 0 ? "click: start a trip · shift-click: predict routes from there"
-                                  : "click: next waypoint · Enter: keep the trip · Escape: discard";
+  std::string s = drawing_ ? "drawing: click places an intersection · drag joins two · click a road to set it · E: demonstrate"
+                 : demo_start_ < 0 ? "click: start a trip · shift-click: predict routes from there · E: draw the map"
+                                   : "click: next waypoint · Enter: keep the trip · Escape: discard";
   if (hover_) {
     const int n = NearestNode({static_cast<float>(hover_->x * kUnit), static_cast<float>(hover_->y * kUnit)});
     if (n >= 0) s += " · intersection " + std::to_string(n);
@@ -176,7 +178,9 @@ std::string RoutesTask::StatusText() const {
 
 std::vector<std::pair<std::string, std::string>> RoutesTask::KeyHelp() const {
   return {{"click", "origin, then waypoints of a trip"}, {"shift-click", "predicted routes from an intersection"},
-          {"Enter", "keep the demonstrated trip"}, {"Escape", "discard it"}};
+          {"Enter", "keep the demonstrated trip"}, {"Escape", "discard it"}, {"E", "draw the map / demonstrate trips"},
+          {"drawing: click · drag", "place an intersection · join two by a road"},
+          {"drawing: T ↑↓ ←→ O Del", "the selected road's type, speed, lanes, one-way; delete it"}};
 }
 
 int RoutesTask::NearestNode(Vec2 p) const {
@@ -190,6 +194,7 @@ int RoutesTask::NearestNode(Vec2 p) const {
 }
 
 void RoutesTask::PointerDown(Vec2 p, const KeyInput& keys) {
+  if (drawing_) return EditPointerDown(p);
   const int n = NearestNode({static_cast<float>(p.x * kUnit), static_cast<float>(p.y * kUnit)});
   if (n < 0) return;
   const Status s = keys.shift ? PredictFrom(n) : AddWaypoint(n);
@@ -198,6 +203,8 @@ void RoutesTask::PointerDown(Vec2 p, const KeyInput& keys) {
 
 void RoutesTask::Keys(const KeyInput& keys, double dt) {
   (void)dt;
+  if (keys.Pressed('E')) return SetDrawing(!drawing_);
+  if (drawing_) return EditKeys(keys);
   if (demo_start_ < 0) return;
   if (keys.Pressed(engine::keys::kEnter)) {
     if (Status s = FinishTrip(true); !s) Say(s.error().message, true);

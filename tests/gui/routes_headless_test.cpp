@@ -32,4 +32,17 @@ TEST(RoutesGoldens, PredictedRoutesAndDestinationPosterior) {
   EXPECT_GT(h["demonstrating"].size(), 2u);
 }
 
+TEST(RoutesGoldens, DrawnCityWithADemonstratedTrip) {
+  const RunResult r = RunScript("golden-routes-drawn.txt", "golden-routes-drawn", "", "--headless", "1024x768");
+  ASSERT_EQ(r.rc, 0) << r.stderr_text;
+  ASSERT_EQ(r.report["screenshots"].size(), 1u);
+  const json& shot = r.report["screenshots"][0];
+  apprentice::gui::testing::ExpectMatchesGolden(shot["file"], APPRENTICE_GOLDEN_DIR, shot["name"]);
+  const json& h = r.report["routes"];
+  ASSERT_TRUE(h.is_object()) << r.report.dump(2);
+  EXPECT_EQ(h["intersections"], 9);
+  EXPECT_EQ(h["roads"], 22);  // ten two-way streets and two one-way ones
+  EXPECT_EQ(h["trips"], 1);
+}
+
 }  // namespace

@@ -174,6 +174,43 @@ TEST(RoutesMaxEnt, PartitionAndExpectedCountsMatchEnumeration) {
   }
 }
 
+// MaxCausalEnt by the engine's tabular soft Bellman solver (causal.cpp) shares no code with the
+// path passes; on this deterministic MDP both models are the same, so log Z and E[f] agree with
+// the enumeration (tiny city) and with the path passes (the 8 × 8 city, horizon 40, the
+// trips' objective) to round-off
+TEST(RoutesMaxCausalEnt, EqualsMaxEntOverPathsOnTheRoadGraph) {
+  {
+    const PathModel m(Tiny());
+    const Eigen::VectorXd theta = RandomTheta(4);
+    const int dest = 7, horizon = 6;
+    std::vector<std::pair<int, double>> origins;
+    for (int o = 0; o < m.NumRoads(); ++o)
+      if (o != dest && BruteForce(m, theta, o, dest, horizon).z > 0) origins.push_back({o, 1.0});
+    ASSERT_GT(origins.size(), 5u);
+    const CausalPass pass = CausalRoutePass(m, theta, dest, horizon, origins);
+    Eigen::VectorXd sum = Eigen::VectorXd::Zero(kNumFeatures);
+    for (size_t k = 0; k < origins.size(); ++k) {
+      const Brute ref = BruteForce(m, theta, origins[k].first, dest, horizon);
+      EXPECT_NEAR(pass.log_z[k], std::log(ref.z), 1e-9);
+      sum += ref.features;
+    }
+    for (int f = 0; f < kNumFeatures; ++f) EXPECT_NEAR(pass.expected[f], sum[f], 1e-9 * std::max(1.0, std::abs(sum[f])));
+  }
+  Result<RoadGraph> g = LoadGraph(AssetPath("routes/city.json"));
+  ASSERT_TRUE(g) << g.error().message;
+  const PathModel city(*g);
+  SimulationOptions o;
+  o.trips = 30, o.destinations = 4;
+  const std::vector<Trip> trips = SimulateTrips(city, HiddenWeights(), o);
+  const RouteObjective paths(city, trips, 40), causal(city, trips, 40, RouteModel::kMaxCausalEnt);
+  for (const Eigen::VectorXd& theta : {HiddenWeights(), TimeWeights()}) {
+    Eigen::VectorXd gp, gc;
+    const double lp = paths.Evaluate(theta, &gp), lc = causal.Evaluate(theta, &gc);
+    EXPECT_NEAR(lp, lc, 1e-9 * std::abs(lp));
+    for (int f = 0; f < kNumFeatures; ++f) EXPECT_NEAR(gp[f], gc[f], 1e-9 * std::max(1.0, std::abs(gp[f])));
+  }
+}
+
 TEST(RoutesMaxEnt, GradientMatchesFiniteDifferences) {
   const PathModel m(Tiny());
   SimulationOptions o;
