@@ -268,6 +268,11 @@ void RoutesTask::DrawEditing(engine::DrawList* out) const {
     const Intersection& a = g.nodes[static_cast<size_t>(drag_from_)];
     out->segments.push_back({W(a.x, a.y), W(drag_to_->x, drag_to_->y), kPreviewColor, 4.0f});
   }
+  if (g.nodes.empty()) {
+    // a blank map says what to do where the first click goes
+    out->texts.push_back({W(0, 0), "click to place an intersection, drag between two to build a road", 0xff404040, 1.2f, true});
+    return;
+  }
   // intersections larger while drawing: they are what a click takes
   for (const Intersection& n : g.nodes) out->discs.push_back({W(n.x, n.y), static_cast<float>(12.0 / kUnit), 0xffffffff, 0xff404040, 1.5f});
 }
