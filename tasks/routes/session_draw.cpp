@@ -166,7 +166,7 @@ std::vector<LegendEntry> RoutesTask::Legend(bool learned) const {
 
 std::string RoutesTask::StatusText() const {
   std::string s = drawing_ ? "drawing: click places an intersection · drag joins two · click a road to set it · E: demonstrate"
-                 : demo_start_ < 0 ? "click: start a trip · shift-click: predict routes from there · E: draw the map"
+                 : demo_start_ < 0 ? "click: start a trip · shift-click: predict routes from there"
                                    : "click: next waypoint · Enter: keep the trip · Escape: discard";
   if (hover_) {
     const int n = NearestNode({static_cast<float>(hover_->x * kUnit), static_cast<float>(hover_->y * kUnit)});
