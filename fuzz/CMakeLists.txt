@@ -39,6 +39,9 @@ add_library(objects_imitation OBJECT ${ROOT}/engine/imitation/dataset.cpp ${ROOT
             ${ROOT}/engine/imitation/torch_trainer.cpp ${ROOT}/engine/imitation/ensemble_policy.cpp)
 find_package(nanoflann REQUIRED)
 target_link_libraries(objects_imitation PUBLIC nanoflann::nanoflann ${CMAKE_DL_LIBS})
+find_package(EXPAT REQUIRED)
+add_library(objects_routes_osm OBJECT ${ROOT}/tasks/routes/osm_import.cpp ${ROOT}/tasks/routes/graph.cpp)
+target_link_libraries(objects_routes_osm PUBLIC EXPAT::EXPAT)
 add_library(objects_script OBJECT ${ROOT}/gui/script_parse.cpp ${ROOT}/tasks/command_table.cpp)
 
 # fuzz_NAME from NAME.cpp with the object libraries it needs; its seed corpus is fuzz/corpus/NAME/
@@ -64,4 +67,5 @@ apprentice_fuzzer(learning_result objects_results)
 apprentice_fuzzer(script objects_script)
 apprentice_fuzzer(imitation_dataset objects_imitation)
 apprentice_fuzzer(imitation_policy objects_imitation)
+apprentice_fuzzer(routes_osm objects_routes_osm)
 add_custom_target(fuzzers DEPENDS ${APPRENTICE_FUZZ_TARGETS})
