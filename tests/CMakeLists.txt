@@ -124,7 +124,7 @@ target_compile_definitions(conformance_tests PRIVATE APPRENTICE_ASSETS_DIR="${PR
 gtest_discover_tests(conformance_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
 
 # the helicopter: Box2D vehicle, flight files, dynamics, DTW, reward and LQR, keyboard flying
-add_executable(helicopter_tests tasks/helicopter_test.cpp)
+add_executable(helicopter_tests tasks/helicopter_test.cpp tasks/helicopter_control_test.cpp)
 target_link_libraries(helicopter_tests PRIVATE apprentice_helicopter GTest::gtest_main)
 target_compile_definitions(helicopter_tests PRIVATE APPRENTICE_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
 gtest_discover_tests(helicopter_tests DISCOVERY_TIMEOUT 60)

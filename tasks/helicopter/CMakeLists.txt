@@ -9,6 +9,7 @@ add_library(apprentice_helicopter STATIC
   model.cpp
   align.cpp
   control.cpp
+  ilqr.cpp
   learning.cpp
   environment.cpp
   session.cpp
