@@ -1,11 +1,12 @@
 // Helicopter benchmarks (issue 16's speed targets, docs/helicopter.md): the Riccati pass of the
 // time-varying LQR on the learned model over the flip's target (404 steps, ≈ 4 s at 100 Hz;
 // target: a solve over 3 s under 100 ms), one controller step in the Box2D simulator (100 Hz in
-// the loop), and the DTW barycentre of the five flip flights.
+// the loop), an iLQR solve over 3 s (300 steps; the issue's 100 ms), and the DTW barycentre of the five flip flights.
 //   build/bench/helicopter_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 
 #include <benchmark/benchmark.h>
 
+#include "tasks/helicopter/ilqr.h"
 #include "tasks/helicopter/learning.h"
 
 namespace {
@@ -35,6 +36,26 @@ void BM_HelicopterLqrSolveFlip(benchmark::State& state) {
   state.counters["steps"] = a.target.Size();
 }
 BENCHMARK(BM_HelicopterLqrSolveFlip)->Unit(benchmark::kMillisecond);
+
+// iLQR over 3 s at 100 Hz (300 steps) of the flip's target, from its first state, started from
+// the target's mean controls (a cold start), to convergence (at most 30 iterations).
+void BM_HelicopterIlqrSolve300Steps(benchmark::State& state) {
+  const Apprenticeship& a = Flip();
+  const LearnedStepModel model(a.model);
+  const TrackingCost cost = WindowCost(a.target, a.reward, 0, 300);
+  const std::vector<Controls> init(a.target.controls.begin(), a.target.controls.begin() + 300);
+  IlqrOptions options;
+  const Vehicle vehicle;
+  options.limits = &vehicle;
+  int iterations = 0;
+  for (auto _ : state) {
+    const IlqrSolution s = SolveIlqr(model, cost, a.target.states.front(), init, options);
+    iterations = s.iterations;
+    benchmark::DoNotOptimize(s.cost);
+  }
+  state.counters["iterations"] = iterations;
+}
+BENCHMARK(BM_HelicopterIlqrSolve300Steps)->Unit(benchmark::kMillisecond);
 
 void BM_HelicopterControllerStepInSim(benchmark::State& state) {
   const Apprenticeship& a = Flip();
