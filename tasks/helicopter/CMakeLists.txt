@@ -10,6 +10,7 @@ add_library(apprentice_helicopter STATIC
   align.cpp
   control.cpp
   ilqr.cpp
+  feature_matching.cpp
   learning.cpp
   environment.cpp
   session.cpp

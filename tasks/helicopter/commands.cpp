@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "engine/json_io.h"
+#include "tasks/helicopter/ilqr.h"
 #include "tasks/helicopter/learning.h"
 #include "tasks/helicopter/pilot.h"
 
@@ -92,6 +93,62 @@ int LearnCommand(const Args& args, std::ostream& out, std::ostream& err) {
   return 0;
 }
 
+std::string Cell(const TrackingError& e) {
+  char c[80];
+  std::snprintf(c, sizeof c, "%.3f m, %.3f rad, %s", e.position, e.pitch, e.completed ? "ok" : (e.crashed ? "crashed" : "not completed"));
+  return c;
+}
+
+// The measured table of docs/helicopter.md: the receding-horizon iLQR with each reward, on the
+// learned and the true model, beside the TV-LQR and the best demonstration, all on the test gusts.
+int CompareCommand(const Args& args, std::ostream& out, std::ostream& err) {
+  const std::string dir = args.Get("assets");
+  std::vector<std::string> manoeuvres;
+  if (args.Get("manoeuvre") == "all") manoeuvres = ManoeuvreNames();
+  else if (KnownManoeuvre(args.Get("manoeuvre"))) manoeuvres = {args.Get("manoeuvre")};
+  else throw CommandError{"--manoeuvre: one of flip, loop, tumble, nose-in-funnel, tail-in-funnel or all"};
+  RecedingOptions options;
+  options.horizon_steps = static_cast<int>(Unwrap(args.GetInt("horizon", 1, 1000)));
+  options.replan_every = static_cast<int>(Unwrap(args.GetInt("replan", 1, 1000)));
+  err << "| manoeuvre | reward | iLQR, learned model | iLQR, true model | TV-LQR, learned model | best demo, aligned | best demo, time-indexed |\n"
+         "|---|---|---|---|---|---|---|\n";
+  Json results = Json::array();
+  for (const std::string& m : manoeuvres) {
+    const std::vector<Flight> flights = Unwrap(LoadFlights(FlightsFile(dir, m)));
+    Airfield field;
+    field.manoeuvre = m;
+    const Apprenticeship a = Unwrap(LearnManoeuvre(flights, field));
+    const LearnedStepModel learned(a.model), truth(TrueDynamics(Vehicle{}));
+    char best[120];
+    std::snprintf(best, sizeof best, "%.3f m, %.3f rad | %.3f m, %.3f rad", a.best_aligned.position, a.best_aligned.pitch,
+                  a.best_timed.position, a.best_timed.pitch);
+    Json rows = Json::array();
+    const std::pair<const char*, const Reward*> rewards[] = {
+        {"inverse variance", &a.reward_variance}, {"uniform", &a.reward_uniform}, {"feature matching", &a.matching.reward}};
+    for (const auto& [name, reward] : rewards) {
+      const TrackingError il = Tracking(FlyReceding(learned, a.target, *reward, field.gust, field.test_seed, options).flight, a.target);
+      const TrackingError it = Tracking(FlyReceding(truth, a.target, *reward, field.gust, field.test_seed, options).flight, a.target);
+      Result<TrackingController> lqr = TrackingController::Solve(a.model, a.target, *reward, Vehicle{});
+      const TrackingError lq = Tracking(FlyTarget(a.target, lqr ? &*lqr : nullptr, field.gust, field.test_seed), a.target);
+      err << "| " << ManoeuvreLabel(m) << " | " << name << " | " << Cell(il) << " | " << Cell(it) << " | " << Cell(lq) << " | "
+          << best << " |\n";
+      rows.push_back(Json{{"reward", name}, {"ilqr_learned_model", Errors(il)}, {"ilqr_true_model", Errors(it)}, {"tvlqr_learned_model", Errors(lq)}});
+    }
+    Json w = Json::array(), phi0 = Json::array(), phi = Json::array();
+    for (int j = 0; j < kNumRewardFeatures; ++j)
+      w.push_back(a.matching.weights[j]), phi0.push_back(a.matching.features_initial[j]), phi.push_back(a.matching.features[j]);
+    results.push_back(Json{{"manoeuvre", m},
+                           {"rows", rows},
+                           {"feature_matching", Json{{"weights", w}, {"features_uniform", phi0}, {"features_learned", phi},
+                                                     {"margin_uniform", a.matching.margin_initial}, {"margin_learned", a.matching.margin},
+                                                     {"chosen_iteration", a.matching.chosen}}},
+                           {"best_demonstration", Json{{"aligned_position_rms_m", a.best_aligned.position}, {"aligned_pitch_rms_rad", a.best_aligned.pitch},
+                                                       {"timed_position_rms_m", a.best_timed.position}, {"timed_pitch_rms_rad", a.best_timed.pitch}}}});
+  }
+  out << engine::FormatJson(Json{{"format", "apprentice.report"}, {"version", 1}, {"task", "helicopter"}, {"results", results}}) << "\n";
+  return 0;
+}
+
 }  // namespace
 
 std::vector<batch::TaskCommand> BatchCommands() {
@@ -115,6 +172,18 @@ std::vector<batch::TaskCommand> BatchCommands() {
                           {{"assets", "DIR", "folder of the helicopter's flights", "assets/helicopter"},
                            {"manoeuvre", "ID", "flip, loop, tumble, nose-in-funnel, tail-in-funnel or all", "all"}}),
               LearnCommand}});
+  commands.push_back(batch::TaskCommand{
+      "helicopter-compare", "fly the receding-horizon iLQR with each reward and compare it with the demonstrations",
+      Command{CommandSpec("apprentice helicopter-compare [--assets DIR] [--manoeuvre ID|all] [--horizon N] [--replan N]",
+                          "Per manoeuvre and reward (inverse variance, uniform, feature matching): the tracking error "
+                          "and success of the receding-horizon iLQR on the learned and on the true model, of the TV-LQR, "
+                          "and of the best demonstration, in the true simulator on the test gusts. A markdown table on "
+                          "stderr (docs/helicopter.md), JSON on stdout.",
+                          {{"assets", "DIR", "folder of the helicopter's flights", "assets/helicopter"},
+                           {"manoeuvre", "ID", "flip, loop, tumble, nose-in-funnel, tail-in-funnel or all", "all"},
+                           {"horizon", "N", "iLQR horizon in 10 ms steps", "100"},
+                           {"replan", "N", "re-plan every N steps", "5"}}),
+              CompareCommand}});
   return commands;
 }
 

@@ -2,6 +2,8 @@
 
 namespace apprentice::tasks::helicopter {
 
+std::vector<uint64_t> TrainingSeeds() { return {2000, 2001}; }
+
 Result<Apprenticeship> LearnManoeuvre(const std::vector<Flight>& flights, const Airfield& airfield, const Vehicle& vehicle) {
   std::vector<Flight> demos;
   for (const Flight& f : flights)
@@ -21,7 +23,18 @@ Result<Apprenticeship> LearnManoeuvre(const std::vector<Flight>& flights, const 
   Result<IntendedTrajectory> target = LearnIntendedTrajectory(demos);
   if (!target) return target.error();
   a.target = std::move(*target);
-  a.reward = RewardFromVariance(a.target);
+  a.reward_variance = RewardFromVariance(a.target);
+  a.reward_uniform = RewardFromWeights(FeatureMatching{}.initial, TeacherDeviation(demos, a.target), a.target.Size());
+  // the feature-matching loop's policy: the TV-LQR on the learned model, flown in the simulator
+  // in training gusts
+  a.matching = MatchFeatures(demos, a.target, [&](const Reward& r) {
+    std::vector<Flight> out;
+    Result<TrackingController> c = TrackingController::Solve(a.model, a.target, r, vehicle);
+    for (uint64_t seed : TrainingSeeds())
+      out.push_back(c ? FlyTarget(a.target, &*c, airfield.gust, seed, vehicle) : FlyTarget(a.target, nullptr, airfield.gust, seed, vehicle));
+    return out;
+  });
+  a.reward = a.reward_variance;
   Result<TrackingController> c = TrackingController::Solve(a.model, a.target, a.reward, vehicle);
   if (!c) return c.error();
   a.controller = std::make_shared<const TrackingController>(std::move(*c));

@@ -10,6 +10,7 @@
 
 #include "engine/result.h"
 #include "tasks/helicopter/control.h"
+#include "tasks/helicopter/feature_matching.h"
 
 namespace apprentice::tasks::helicopter {
 
@@ -18,7 +19,10 @@ struct Apprenticeship {
   DynamicsModel model;             ///< fitted on every flight given
   DynamicsError held_out;          ///< a model fitted without the last flight, on the last flight
   IntendedTrajectory target;
-  Reward reward;
+  Reward reward;                   ///< the default reward (see RewardChoice)
+  Reward reward_variance;          ///< inverse-variance weights (control.h)
+  Reward reward_uniform;           ///< uniform feature weights (feature_matching.h)
+  FeatureMatching matching;        ///< the weights learned by MWAL (feature_matching.h)
   std::shared_ptr<const TrackingController> controller, controller_true_model;
   Flight flight, flight_true_model, open_loop;  ///< in the true simulator, the airfield's test gusts
   TrackingError error, error_true_model, error_open_loop;
@@ -26,6 +30,9 @@ struct Apprenticeship {
   AlignedError best_aligned;       ///< its DTW-aligned error against the target
   TrackingError best_timed;        ///< its time-indexed error (as the controller's is measured)
 };
+
+/// The gust seeds of the flights feature matching flies in training (never the test seed).
+std::vector<uint64_t> TrainingSeeds();
 
 /// Runs the loop on `flights` (those of `airfield.manoeuvre` are the demonstrations; every flight
 /// trains the dynamics). Fails with a message a teacher can act on (too few flights).

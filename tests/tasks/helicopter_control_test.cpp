@@ -140,5 +140,33 @@ TEST(HelicopterIlqr, RecedingHorizonIlqrOnTheLearnedModelFliesTheFlipInTheTrueSi
   EXPECT_TRUE(Tracking(FlyTarget(a.target, nullptr, 0.6, 1000), a.target).crashed);
 }
 
+TEST(HelicopterReward, FeatureMatchingMovesTheWeightsAndImprovesTheWorstFeatureOnUnseenGusts) {
+  const Apprenticeship& a = Flip();
+  const FeatureMatching& m = a.matching;
+  std::printf("flip, MWAL: margin uniform %.3f -> learned %.3f (iterate %d)\n  w  ", m.margin_initial, m.margin, m.chosen);
+  for (int j = 0; j < kNumRewardFeatures; ++j) std::printf(" %s %.3f", RewardFeatureNames()[static_cast<size_t>(j)].c_str(), m.weights[j]);
+  std::printf("\n  φ uniform");
+  for (int j = 0; j < kNumRewardFeatures; ++j) std::printf(" %.3f", m.features_initial[j]);
+  std::printf("\n  φ learned");
+  for (int j = 0; j < kNumRewardFeatures; ++j) std::printf(" %.3f", m.features[j]);
+  std::printf("\n");
+  EXPECT_GT((m.weights - m.initial).cwiseAbs().maxCoeff(), 0.02) << "the learned weights are not the initial ones";
+  EXPECT_NEAR(m.weights.sum(), 1.0, 1e-12);
+  EXPECT_GT(m.margin, m.margin_initial) << "the worst feature relative to the teacher improved in training";
+  // on the test gusts (seed 1000, not trained on), the receding iLQR with each reward: MWAL's
+  // objective, the worst feature relative to the teacher, is at least as good with the learned
+  // weights (position and pitch RMS are printed; docs/helicopter.md reports them)
+  const LearnedStepModel model(a.model);
+  const Flight fu = FlyReceding(model, a.target, a.reward_uniform, 0.6, 1000).flight;
+  const Flight fl = FlyReceding(model, a.target, m.reward, 0.6, 1000).flight;
+  const TrackingError uniform = Tracking(fu, a.target), learned = Tracking(fl, a.target);
+  const double margin_u = (RewardFeatures::Ones() - FeaturesOf(fu, a.target, m.teacher)).minCoeff();
+  const double margin_l = (RewardFeatures::Ones() - FeaturesOf(fl, a.target, m.teacher)).minCoeff();
+  std::printf("flip, receding iLQR on the test gusts: uniform %.3f m %.3f rad margin %.3f, feature matching %.3f m %.3f rad margin %.3f\n",
+              uniform.position, uniform.pitch, margin_u, learned.position, learned.pitch, margin_l);
+  EXPECT_TRUE(learned.completed);
+  EXPECT_GE(margin_l, margin_u);
+}
+
 }  // namespace
 }  // namespace apprentice::tasks::helicopter
