@@ -7,19 +7,19 @@
 // sub-problem by a Riccati-like backward pass, roll the new controls out on the nonlinear model.
 // Tassa, Erez & Todorov, "Synthesis and stabilization of complex behaviors through online
 // trajectory optimization", IROS 2012: the regularisation and the line search used here:
-//   - backward pass (their eq. 5 and 10): with V' the next step's value,
+//   - backward pass: with V' the next step's value,
 //       Q_x = l_x + Aᵀ V'_x,  Q_u = l_u + Bᵀ V'_x,  Q_xx = l_xx + Aᵀ V'_xx A,
 //       Q̃_uu = l_uu + Bᵀ (V'_xx + μ I) B,  Q̃_ux = Bᵀ (V'_xx + μ I) A,
 //       k = −Q̃_uu⁻¹ Q_u,  K = −Q̃_uu⁻¹ Q̃_ux,
 //       V_x = Q_x + Kᵀ Q_uu k + Kᵀ Q_u + Q_uxᵀ k,  V_xx = Q_xx + Kᵀ Q_uu K + Kᵀ Q_ux + Q_uxᵀ K
-//     (their eq. 11); a Q̃_uu that is not positive definite raises μ and restarts the pass;
-//   - μ's schedule (their Sec. II-F): on a raise Δ ← max(Δ₀, Δ Δ₀), μ ← max(μ_min, μ Δ); on a
+//    ; a Q̃_uu that is not positive definite raises μ and restarts the pass;
+//   - μ's schedule: on a raise Δ ← max(Δ₀, Δ Δ₀), μ ← max(μ_min, μ Δ); on a
 //     success Δ ← min(1/Δ₀, Δ/Δ₀), μ ← μ Δ, or 0 below μ_min; Δ₀ = 2, μ_min = 1e-6; μ starts at 0,
 //     so on a linear model with a quadratic cost the first iteration is the exact LQR solution;
 //   - forward pass with a backtracking line search over α ∈ {1, ½, ¼, …, 2⁻¹⁰}:
 //       û_t = u_t + α k_t + K_t (x̂_t − x_t),  x̂_{t+1} = f(x̂_t, û_t),
 //     accepted when the actual reduction is at least 1e-4 times the expected one,
-//     ΔJ(α) = −(α Σ kᵀQ_u + α²/2 Σ kᵀQ_uu k) (their eq. 13).
+//     ΔJ(α) = −(α Σ kᵀQ_u + α²/2 Σ kᵀQ_uu k).
 // Control limits are applied by clamping û in the forward pass (not Tassa's box-QP); with no limit
 // active this is plain iLQR.
 //
