@@ -22,6 +22,7 @@
 #include "engine/trajectory.h"
 #include "engine/visitation.h"
 #include "tasks/gridworld/gridworld.h"
+#include "tasks/gridworld/learning.h"
 #include "tasks/registry.h"
 
 namespace apprentice::cli {
@@ -71,6 +72,9 @@ void MakeLearner(const std::string& algo, const Args& a, Session& s) {
   if (!(epsilon > 0.0)) throw CommandError{"--epsilon must be > 0 (got " + a.Get("epsilon") + ")"};
   const ln::LearnerInfo* info = ln::FindLearner(algo);
   if (!info) throw CommandError{"unknown --algo \"" + algo + "\" (" + kAlgorithms + ")", 2};
+  if (info->requirements.features_more_is_better && !gw::FeaturesMoreIsBetter(s.world))
+    throw CommandError{"--algo " + algo + " assumes features where more is better (rewards w >= 0); this "
+                       "scenario's true weights or terrain features include costs (tasks/gridworld/learning.h)"};
   ln::ParamValues values{{"iterations", iterations}};
   if (info->Param("epsilon")) values["epsilon"] = epsilon;
   if (info->Param("seed")) {

@@ -16,6 +16,23 @@ Eigen::VectorXd OffPathLoss(int num_states, const std::vector<engine::Trajectory
   return loss;
 }
 
+Eigen::VectorXd DisagreementLoss(int num_states, int num_actions, const std::vector<engine::Trajectory>& demos,
+                                 double value) {
+  const int64_t A = num_actions;
+  Eigen::VectorXd loss = Eigen::VectorXd::Zero(num_states * A);
+  std::vector<char> observed(num_states, 0);
+  for (const auto& d : demos)
+    for (size_t t = 0; t < d.states.size() && t < d.actions.size(); ++t)
+      if (d.states[t] >= 0 && d.states[t] < num_states) observed[d.states[t]] = 1;
+  for (int s = 0; s < num_states; ++s)
+    if (observed[s]) loss.segment(s * A, A).setConstant(value);
+  for (const auto& d : demos)
+    for (size_t t = 0; t < d.states.size() && t < d.actions.size(); ++t)
+      if (d.states[t] >= 0 && d.states[t] < num_states && d.actions[t] >= 0 && d.actions[t] < num_actions)
+        loss[d.states[t] * A + d.actions[t]] = 0.0;
+  return loss;
+}
+
 Result<std::unique_ptr<MmpLearner>> MmpLearner::Create(std::vector<MmpWorld> worlds, MmpOptions options) {
   if (worlds.empty()) return Error{"MMP needs at least one training world"};
   const int k = worlds[0].planner ? worlds[0].planner->NumFeatures() : 0;

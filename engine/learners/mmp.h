@@ -27,13 +27,21 @@ namespace apprentice::learners {
 struct MmpWorld {
   Planner* planner = nullptr;
   Eigen::VectorXd mu_expert;   ///< μ_i of its demonstrations (planner's scaling)
-  Eigen::VectorXd state_loss;  ///< l_i(s) ≥ 0; 0 on the demonstrated states
+  Eigen::VectorXd state_loss;  ///< l_i ≥ 0 per state (S) or per state-action (S·A); 0 on the demonstration
   double beta = 1.0;           ///< β_i > 0
 };
 
 /// l(s) = `value` off the states any demonstration visits, 0 on them (Ratliff et al.'s loss).
 Eigen::VectorXd OffPathLoss(int num_states, const std::vector<engine::Trajectory>& demos,
                             double value = 1.0);
+
+/// The lecture's structured margin m(π*, π) = the number of states in which π* was observed and in
+/// which π and π* disagree, as a state-action loss (S·A entries, index s·A + a): l(s, a) = `value`
+/// when some demonstration is in s and no demonstration takes a there, else 0. The loss-augmented
+/// plan charges it per visit (l·d(π), linear in the occupancy as Ratliff et al.'s eq. 3 needs), so
+/// the demonstrations' own loss is 0 and every other action in an observed state costs the margin.
+Eigen::VectorXd DisagreementLoss(int num_states, int num_actions, const std::vector<engine::Trajectory>& demos,
+                                 double value = 1.0);
 
 struct MmpOptions {
   double regularization = 0.01;  ///< λ ≥ 0 (the paper's slack weight C = 1/λ)

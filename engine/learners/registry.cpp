@@ -68,11 +68,22 @@ Result<std::unique_ptr<Learner>> MakeMwal(const LearnerInfo&, const ParamValues&
 }
 
 // Ratliff et al. 2006: one training world whose loss l (eq. 3) and feasible rewards (§3.1 step 3)
-// the task's planner supplies; `loss` per unit of it where the task declares that parameter, else 1
+// the task's planner supplies; `loss` per unit of it where the task declares that parameter, else 1.
+// margin = off-path (tabular tasks): Ratliff et al.'s "1 off the demonstrated states" instead of the
+// planner's loss (the tabular planner's: the lecture's count of observed states where actions disagree)
 Result<std::unique_ptr<Learner>> MakeMmp(const LearnerInfo&, const ParamValues& v, const LearningProblem& problem) {
   const auto loss_weight = v.find("loss");
-  Result<LossAugmentation> loss =
-      problem.planner->MmpLoss(problem.demonstrations, loss_weight != v.end() ? loss_weight->second : 1.0);
+  const double weight = loss_weight != v.end() ? loss_weight->second : 1.0;
+  const auto margin = v.find("margin");
+  const bool off_path = margin != v.end() && margin->second == 1.0;
+  Result<LossAugmentation> loss = Error{""};
+  if (off_path) {
+    if (!problem.mdp || !problem.demonstrations || problem.demonstrations->empty())
+      return Error{"Maximum margin planning: the off-path margin needs a tabular task and its demonstrations"};
+    loss = LossAugmentation{OffPathLoss(problem.mdp->num_states(), *problem.demonstrations, weight), {}};
+  } else {
+    loss = problem.planner->MmpLoss(problem.demonstrations, weight);
+  }
   if (!loss) return Error{"Maximum margin planning: " + loss.error().message};
   MmpOptions o;
   o.rate = v.at("rate");
@@ -166,7 +177,11 @@ LearnerInfo MmpInfo() {
   i.params = {Iterations("Subgradient steps."),
               Double("rate", "step size r", 0.1, 1e-6, 100.0, true, "r in the step size α_t = r/√t."),
               Double("lambda", "regulariser λ", 0.01, 0.0, 100.0, false,
-                     "L2 regulariser (λ/2)‖w‖²; the slack weight is C = 1/λ.")};
+                     "L2 regulariser (λ/2)‖w‖²; the slack weight is C = 1/λ."),
+              Choice("margin", "structured margin", 0, {"disagree", "off-path"},
+                     "disagree (the lecture's): 1 for each visit to an observed state with an action the "
+                     "demonstration does not take there; off-path (Ratliff et al.): 1 for each visit to a "
+                     "state no demonstration visits.")};
   i.requirements.loss_augmented = true;
   i.make = MakeMmp;
   i.explain = Explain(ExplainMmp);

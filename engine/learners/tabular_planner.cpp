@@ -113,16 +113,17 @@ Result<LossAugmentation> TabularPlanner::MmpLoss(const std::vector<engine::Traje
     return Error{"Maximum Margin Planning needs the demonstrations' states for its loss"};
   if (!(loss_weight >= 0.0) || !std::isfinite(loss_weight)) return Error{"the loss weight must be finite and >= 0"};
   LossAugmentation out;
-  out.loss = OffPathLoss(mdp_.num_states(), *demonstrations, loss_weight);
+  out.loss = DisagreementLoss(mdp_.num_states(), mdp_.num_actions(), *demonstrations, loss_weight);
   return out;
 }
 
 Result<BestResponse> TabularPlanner::SolveLossAugmented(const Eigen::VectorXd& w,
                                                         const Eigen::VectorXd& state_loss,
                                                         std::stop_token stop) {
-  if (state_loss.size() != mdp_.num_states())
-    return Error{"the loss has " + std::to_string(state_loss.size()) + " entries, the MDP " +
-                 std::to_string(mdp_.num_states()) + " states"};
+  const int64_t S = mdp_.num_states();
+  if (state_loss.size() != S && state_loss.size() != S * mdp_.num_actions())
+    return Error{"the loss has " + std::to_string(state_loss.size()) + " entries, the MDP " + std::to_string(S) +
+                 " states (a per-state loss) or " + std::to_string(S * mdp_.num_actions()) + " state-actions"};
   return SolveWith(w, &state_loss, std::move(stop));
 }
 
@@ -138,7 +139,12 @@ Result<BestResponse> TabularPlanner::SolveWith(const Eigen::VectorXd& w,
   // with a loss the scale of w matters (it trades off against l), so never normalise then
   const double factor = (options_.normalize && !state_loss && norm > 0.0) ? 1.0 / norm : 1.0;
   engine::Reward reward = engine::LinearReward(mdp_, w * factor);
-  if (state_loss) reward.state += *state_loss;
+  const bool per_action = state_loss && state_loss->size() != mdp_.num_states();
+  if (state_loss && !per_action) reward.state += *state_loss;
+  if (per_action) {
+    if (reward.state_action.size() == 0) reward.state_action = Eigen::VectorXd::Zero(state_loss->size());
+    reward.state_action += *state_loss;
+  }
   Eigen::VectorXd& warm = state_loss ? warm_loss_ : warm_;
 
   std::vector<engine::ActionId>& warm_policy = state_loss ? warm_policy_loss_ : warm_policy_;
@@ -175,7 +181,15 @@ Result<BestResponse> TabularPlanner::SolveWith(const Eigen::VectorXd& w,
   const double s = options_.scale ? 1.0 - mdp_.gamma : 1.0;
   out.mu = engine::FeatureExpectationsFromVisitation(mdp_, *d, greedy) * s;
   out.value = mdp_.initial.dot(values) * s / factor;
-  if (state_loss) out.loss = state_loss->dot(*d) * s;
+  if (state_loss && !per_action) out.loss = state_loss->dot(*d) * s;
+  if (per_action) {
+    const int A = mdp_.num_actions();
+    double loss = 0.0;
+    for (engine::StateId st = 0; st < mdp_.num_states(); ++st)
+      if (!mdp_.IsTerminal(st))  // a terminal state's reward is r(s) alone
+        for (int a = 0; a < A; ++a) loss += (*d)[st] * greedy.Probability(st, a) * (*state_loss)[int64_t{st} * A + a];
+    out.loss = loss * s;
+  }
   out.policy = std::make_shared<const engine::Policy>(std::move(greedy));
   out.stats.converged = true;
   out.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -48,9 +48,11 @@ class TabularPlanner final : public Planner {
   Result<BestResponse> SolveLossAugmented(const Eigen::VectorXd& w,
                                           const Eigen::VectorXd& state_loss,
                                           std::stop_token stop) override;
-  /// Ratliff et al.'s per-state loss: `loss_weight` on every state no demonstration visits, 0 on
-  /// the visited ones (OffPathLoss); every reward is feasible (no projection). Fails without
-  /// demonstrations or on a negative or non-finite weight.
+  /// The lecture's structured margin (DisagreementLoss: `loss_weight` for each action in an
+  /// observed state that no demonstration takes there); every reward is feasible (no projection).
+  /// Ratliff et al.'s "off the demonstrated states" loss is OffPathLoss (MMP's margin=off-path).
+  /// SolveLossAugmented takes either: S entries (per state) or S·A (per state-action). Fails
+  /// without demonstrations or on a negative or non-finite weight.
   Result<LossAugmentation> MmpLoss(const std::vector<engine::Trajectory>* demonstrations,
                                    double loss_weight) const override;
   Result<Eigen::VectorXd> Evaluate(const engine::Policy& policy) override;

@@ -21,11 +21,17 @@ std::string Num(double v) {
 
 }  // namespace
 
-ln::Capabilities GridworldCapabilities() {
+bool FeaturesMoreIsBetter(const GridWorld& world) {
+  if (world.true_weights.size() == world.NumFeatures() && world.NumFeatures() > 0)
+    return world.true_weights.minCoeff() >= 0.0;
+  return !world.terrain_features;
+}
+
+ln::Capabilities GridworldCapabilities(const GridWorld& world) {
   ln::Capabilities c;
   c.has_mdp = true;
   c.loss_augmented = true;
-  c.features_more_is_better = true;
+  c.features_more_is_better = FeaturesMoreIsBetter(world);
   c.has_environment = true;  // GridworldTask::MakeEnvironment / MakeExpert (tasks/gridworld/environment.h)
   return c;
 }
@@ -45,6 +51,9 @@ Result<std::unique_ptr<LearnerRun>> BuildGridworldRun(const Document& doc,
     if (demos[k].states.empty())
       return Error{"demonstration " + std::to_string(k + 1) + " is empty: delete it (Demos tab) before learning"};
   if (mdp->num_features() == 0) return Error{"the world has no features to learn weights for"};
+  if (info->requirements.features_more_is_better && !FeaturesMoreIsBetter(doc.world))
+    return Error{info->label + " assumes features where more is better (rewards w >= 0); this world's "
+                 "terrain features include costs, so it is not offered here"};
   engine::EmpiricalOptions eo;
   eo.gamma = mdp->gamma;
   eo.scale = true;

@@ -14,9 +14,15 @@
 
 namespace apprentice::tasks::gridworld {
 
-/// What the gridworld offers: its TabularMdp, loss-augmented planning (TabularPlanner::MmpLoss)
-/// and indicator features where w ≥ 0 is meaningful, so every engine learner.
-learners::Capabilities GridworldCapabilities();
+/// Whether rewards w ≥ 0 over `world`'s features mean something, as MWAL assumes (Syed & Schapire
+/// 2007: the expert is matched from above on every feature): its true weights, where the world
+/// has them, are all ≥ 0 (the Abbeel & Ng worlds); without true weights, only macro-cell
+/// indicators (no terrain features: a terrain such as rocks is a cost, more of it is worse).
+bool FeaturesMoreIsBetter(const GridWorld& world);
+
+/// What the gridworld offers: its TabularMdp, loss-augmented planning (TabularPlanner::MmpLoss),
+/// and features where more is better only where FeaturesMoreIsBetter(world) holds (else no MWAL).
+learners::Capabilities GridworldCapabilities(const GridWorld& world);
 
 /// Builds a run of learner `id` with `params` from a gridworld document: μ_E from its
 /// demonstrations (discounted, scaled by 1−γ), a TabularPlanner over `mdp`. Fails with a message

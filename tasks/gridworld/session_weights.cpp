@@ -152,7 +152,7 @@ std::optional<learners::LearnedPath> GridworldTask::PolicyPathOf(const learners:
 }
 
 std::vector<learners::LearnerInfo> GridworldTask::Learners() const {
-  return learners::DefaultRegistry().Offered(GridworldCapabilities());
+  return learners::DefaultRegistry().Offered(GridworldCapabilities(doc_.world));
 }
 
 Result<learners::BuiltRun> GridworldTask::BuildRun(const learners::LearnerInfo& info, const learners::ParamValues& params) {

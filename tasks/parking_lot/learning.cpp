@@ -318,6 +318,8 @@ learners::LearnerRegistry ParkingLearners() {
     loss.max = 10.0;
     loss.tooltip = "Loss per normalised metre driven farther than 1.5 m from the demonstration of that goal.";
     m.params.push_back(loss);
+    // the path-level loss above is this task's only margin (the tabular margins need cells)
+    std::erase_if(m.params, [](const learners::ParamSpec& p) { return p.name == "margin"; });
   });
   return r;
 }

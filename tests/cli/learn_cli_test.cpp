@@ -230,6 +230,58 @@ TEST_F(LearnCli, RequireTerminalSetsMaxEntsGoalConditionedForm) {
   EXPECT_NE(wrong.err.find("--require-terminal applies to --algo maxent only"), std::string::npos) << wrong.err;
 }
 
+// The column `column` of a CSV with a header row, as numbers
+std::vector<double> CsvColumn(const std::string& csv, const std::string& column) {
+  std::istringstream is(csv);
+  std::string line;
+  std::getline(is, line);
+  std::vector<std::string> header;
+  std::stringstream hs(line);
+  for (std::string f; std::getline(hs, f, ',');) header.push_back(f);
+  const size_t at = std::find(header.begin(), header.end(), column) - header.begin();
+  std::vector<double> out;
+  while (std::getline(is, line)) {
+    std::stringstream ls(line);
+    std::string f;
+    for (size_t i = 0; i <= at && std::getline(ls, f, ','); ++i) {}
+    out.push_back(std::stod(f));
+  }
+  return out;
+}
+
+// MaxEnt (2008) in the run's units (issue #17: its CSV's mu_distance rose 115 → 822 while it
+// converged, undiscounted path counts against a discounted, (1−γ)-scaled μ_E): on a 16² Abbeel & Ng
+// world the distance is in scaled units (‖·‖₂ of two points of [0, 1]^16 whose components sum to
+// at most 1 is at most √2), falls as the gradient falls, and the summary's mix_distance is the last
+// record's distance
+TEST_F(LearnCli, MaxEntCsvDistanceFallsInTheUnitsOfMuE) {
+  MakeWorld();
+  const ExecResult learn = Exec("learn --scenario s.json --demos d.json --algo maxent --iterations 15 --rate 0.5 "
+                                "--out r.json --csv r.csv");
+  ASSERT_EQ(learn.code, 0) << learn.err;
+  const std::string csv = Slurp(dir_ / "r.csv");
+  const std::vector<double> distance = CsvColumn(csv, "mu_distance"), grad = CsvColumn(csv, "objective");
+  ASSERT_EQ(distance.size(), 15u);
+  for (double d : distance) EXPECT_LE(d, std::sqrt(2.0)) << csv;
+  EXPECT_LT(grad.back(), 0.5 * grad.front());
+  EXPECT_LT(distance.back(), 0.5 * distance.front()) << csv;
+  const auto summary = nlohmann::json::parse(learn.out);
+  EXPECT_NEAR(double(summary["mix_distance"]), distance.back(), 1e-6);
+}
+
+// MWAL assumes features where more is better: the toy world's terrains include costs (rocks),
+// so `learn --algo mwal` refuses there and says why, and runs on an Abbeel & Ng world (w* >= 0)
+TEST_F(LearnCli, MwalOnlyWhereMoreIsBetter) {
+  ASSERT_EQ(Exec("generate gridworld --preset toy-navigation --out toy.json").code, 0);
+  ASSERT_EQ(Exec("demonstrate --scenario toy.json --count 3 --seed 2 --out d.json").code, 0);
+  const ExecResult toy = Exec("learn --scenario toy.json --demos d.json --algo mwal --iterations 3 --out a.json");
+  EXPECT_NE(toy.code, 0);
+  EXPECT_NE(toy.err.find("more is better"), std::string::npos) << toy.err;
+  MakeWorld();
+  const ExecResult an = Exec("learn --scenario s.json --demos d.json --algo mwal --iterations 3 --out b.json");
+  EXPECT_EQ(an.code, 0) << an.err;
+}
+
 TEST_F(LearnCli, EveryAlgorithmLearnsAndEvaluates) {
   MakeWorld();
   for (const std::string algo : {"max-margin", "projection", "mwal", "mmp", "maxent", "maxcausalent"}) {
@@ -260,6 +312,9 @@ TEST_F(LearnCli, ReducedAbbeelNgReproduction) {
                             "--trajectories 1,100 --fig4-runs 2 --out rep");
   ASSERT_EQ(r.code, 0) << r.err;
   const auto summary = nlohmann::json::parse(Slurp(dir_ / "rep" / "summary.json"));
+  // the paper's projection (no clamp of c), an exact expert, standard errors over the 2 worlds
+  EXPECT_EQ(summary["projection_clamp"], false);
+  EXPECT_NE(std::string(summary["expert"]).find("policy iteration"), std::string::npos);
   const auto& fig3 = summary["fig3"];
   ASSERT_EQ(fig3.size(), 13u);
   for (size_t i = 2; i < fig3.size(); ++i)
@@ -269,10 +324,17 @@ TEST_F(LearnCli, ReducedAbbeelNgReproduction) {
   EXPECT_LT(double(fig3[12]["projection_mix"]), 0.05 * double(fig3[0]["projection_mix"]));
   const auto& fig4 = summary["fig4"];
   ASSERT_EQ(fig4.size(), 2u);
-  for (const char* baseline : {"mimic", "macro_majority", "macro_stochastic"})
-    EXPECT_GT(double(fig4[0]["irl_projection"]), double(fig4[0][baseline]) + 0.2) << baseline;
-  EXPECT_GT(double(fig4[1]["irl_projection"]), 0.9);
-  EXPECT_LE(double(fig4[1]["irl_projection"]), 1.0 + 1e-9);
+  for (const char* irl : {"irl_projection", "irl_nonzero"})
+    for (const char* baseline : {"mimic", "macro_majority", "macro_stochastic"})
+      EXPECT_GT(double(fig4[0][irl]), double(fig4[0][baseline]) + 0.2) << irl << " vs " << baseline;
+  for (const char* irl : {"irl_projection", "irl_nonzero"}) {
+    EXPECT_GT(double(fig4[1][irl]), 0.9) << irl;
+    EXPECT_LE(double(fig4[1][irl]), 1.0 + 1e-9) << irl;
+    // a standard error of two worlds' ratios: |a − b|/2 > 0, below the spread of a ratio in [0, 1]
+    EXPECT_GT(double(fig4[0][std::string(irl) + "_se"]), 0.0) << irl;
+    EXPECT_LT(double(fig4[0][std::string(irl) + "_se"]), 0.5) << irl;
+  }
+  EXPECT_GT(double(fig3[3]["projection_t_se"]), 0.0);
   EXPECT_TRUE(fs::exists(dir_ / "rep" / "fig3_distance.csv"));
   EXPECT_TRUE(fs::exists(dir_ / "rep" / "fig4_value_ratio.csv"));
   for (const char* png : {"fig3.png", "fig4.png"}) {

@@ -316,6 +316,13 @@ TEST(Learning, TeachRunsOneIterationAtATimeAndExplainsIt) {
   Learning& L = ws.learning();
   for (const char* id : {"max-margin", "projection", "mwal", "mmp", "maxent", "maxcausalent"}) {
     SCOPED_TRACE(id);
+    if (std::string(id) == "mwal") {
+      // MWAL assumes more-is-better features: the toy world's terrains include costs, so it is
+      // not offered there (and refused by name); the Abbeel & Ng world (w* >= 0) offers it
+      EXPECT_FALSE(L.SelectLearner(id).ok());
+      ASSERT_TRUE(ws.OpenPreset("abbeel-ng-32").ok());
+      ASSERT_TRUE(Grid(ws).AddExpertDemo().ok());
+    }
     ASSERT_TRUE(L.SelectLearner(id).ok());
     L.Reset();
     L.SetTeach(true);
@@ -339,6 +346,10 @@ TEST(Learning, TeachRunsOneIterationAtATimeAndExplainsIt) {
     EXPECT_EQ(caption.rfind("Iteration 1 · " + std::string(id) + ": ", 0), 0u) << caption;
     EXPECT_NE(caption.find('\n'), std::string::npos) << caption;
     EXPECT_NE(caption.find(" → "), std::string::npos) << caption;
+    if (std::string(id) == "mwal") {
+      ASSERT_TRUE(ws.OpenPreset("toy-navigation").ok());
+      ASSERT_TRUE(Grid(ws).AddExpertDemo().ok());
+    }
   }
 }
 

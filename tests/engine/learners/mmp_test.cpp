@@ -54,6 +54,46 @@ Map MakeMap(uint64_t seed) {
   return m;
 }
 
+// The lecture's structured margin, by hand: two demonstrations on a 3-state, 3-action MDP. State 0
+// is seen with actions 0 and 2, state 1 with action 1, state 2 never (or only as a last state, with
+// no action): l(s, a) = 1 exactly for (0, 1), (1, 0), (1, 2).
+TEST(Mmp, DisagreementLossCountsObservedStatesWhereTheActionsDiffer) {
+  engine::Trajectory a, b;
+  a.states = {0, 1, 2};
+  a.actions = {0, 1};
+  b.states = {0, 0};
+  b.actions = {2};
+  const Eigen::VectorXd l = DisagreementLoss(3, 3, {a, b}, 2.0);
+  Eigen::VectorXd expected(9);
+  expected << 0, 2, 0,  2, 0, 2,  0, 0, 0;
+  EXPECT_EQ(l, expected);
+}
+
+// The loss-augmented plan with a state-action loss: the reported loss is l·d(π) scaled by (1−γ),
+// checked against the occupancy of the returned policy computed independently
+TEST(Mmp, StateActionLossAugmentedPlanReportsItsLossUnderItsOccupancy) {
+  const Map m = MakeMap(3);
+  TabularPlanner planner(m.mdp);
+  const Eigen::VectorXd l = DisagreementLoss(36, m.mdp.num_actions(), {m.demo}, 0.5);
+  ASSERT_GT(l.sum(), 0.0);
+  const Eigen::VectorXd w = Eigen::VectorXd::Zero(13);  // under w = 0 only the loss matters
+  Result<BestResponse> br = planner.SolveLossAugmented(w, l, {});
+  ASSERT_TRUE(br.ok()) << br.error().message;
+  engine::VisitationOptions vo;
+  const Eigen::VectorXd d = engine::DiscountedStateVisitation(m.mdp, *br->policy, vo).value();
+  double expected = 0.0;
+  for (int s = 0; s < 36; ++s)
+    if (!m.mdp.IsTerminal(s))
+      for (int a = 0; a < m.mdp.num_actions(); ++a)
+        expected += d[s] * br->policy->Probability(s, a) * l[s * m.mdp.num_actions() + a];
+  EXPECT_NEAR(br->loss, expected * (1.0 - m.mdp.gamma), 1e-9);
+  EXPECT_GT(br->loss, 0.0);  // with nothing else to gain, the plan collects the margin
+  // the expert's own actions carry no loss: the demonstration's loss is 0
+  for (size_t t = 0; t < m.demo.actions.size(); ++t)
+    EXPECT_EQ(l[m.demo.states[t] * m.mdp.num_actions() + m.demo.actions[t]], 0.0);
+  EXPECT_FALSE(planner.SolveLossAugmented(w, Eigen::VectorXd::Zero(37), {}).ok());  // neither S nor S·A
+}
+
 TEST(Mmp, LearnedCostsMakeTheDemonstratedPathsOptimalOnceTheMarginIsMet) {
   std::vector<Map> maps;
   for (uint64_t seed : {1, 2}) maps.push_back(MakeMap(seed));

@@ -265,11 +265,14 @@ TEST(Registry, ATaskAdjustsItsCopyAndMakeDispatchesThroughTheEntry) {
   EXPECT_FALSE(MakeLearner(custom, {}, tiny->Problem()).ok());
 }
 
-// MMP through the registry: the tabular planner supplies Ratliff et al.'s per-cell loss (one unit
-// off the demonstrated cells), and the run is the one built by hand with OffPathLoss
+// MMP through the registry: margin=off-path is Ratliff et al.'s per-cell loss (one unit off the
+// demonstrated cells), and the run is the one built by hand with OffPathLoss; the default margin is
+// the lecture's (DisagreementLoss, the tabular planner's MmpLoss)
 TEST(Registry, MmpThroughTheRegistryEqualsMmpWithTheHandMadeCellLoss) {
   auto a = MakeTiny(), b = MakeTiny();
-  auto via = MakeLearner("mmp", {{"iterations", 4}}, a->Problem());
+  ASSERT_NE(FindLearner("mmp")->Param("margin"), nullptr);
+  EXPECT_EQ(FindLearner("mmp")->Param("margin")->default_value, 0.0);  // disagree
+  auto via = MakeLearner("mmp", {{"iterations", 4}, {"margin", 1}}, a->Problem());
   ASSERT_TRUE(via.ok()) << via.error().message;
   MmpOptions o;
   o.rate = 0.1;
@@ -288,10 +291,24 @@ TEST(Registry, MmpThroughTheRegistryEqualsMmpWithTheHandMadeCellLoss) {
     EXPECT_EQ((*ra)->extras, (*rb)->extras);
   }
   EXPECT_EQ((*via)->Learned().weights, (*direct)->Learned().weights);
-  // the tabular planner's loss is OffPathLoss, scaled by the loss weight
+  // the tabular planner's loss is the lecture's DisagreementLoss, scaled by the loss weight, and the
+  // default run is MMP with it
   Result<LossAugmentation> loss = a->planner->MmpLoss(&a->demos, 2.0);
   ASSERT_TRUE(loss.ok());
-  EXPECT_EQ(loss->loss, OffPathLoss(a->mdp.num_states(), a->demos, 2.0));
+  EXPECT_EQ(loss->loss, DisagreementLoss(a->mdp.num_states(), a->mdp.num_actions(), a->demos, 2.0));
+  auto c = MakeTiny(), d = MakeTiny();
+  auto by_default = MakeLearner("mmp", {{"iterations", 2}}, c->Problem());
+  ASSERT_TRUE(by_default.ok()) << by_default.error().message;
+  auto seed_loss = MmpLearner::Create(
+      {{d->planner.get(), d->mu_e, DisagreementLoss(d->mdp.num_states(), d->mdp.num_actions(), d->demos), 1.0}}, o);
+  ASSERT_TRUE(seed_loss.ok());
+  for (int t = 0; t < 2; ++t) {
+    auto ra = (*by_default)->Step({});
+    auto rb = (*seed_loss)->Step({});
+    ASSERT_TRUE(ra.ok() && rb.ok());
+    EXPECT_EQ((*ra)->objective, (*rb)->objective);
+    EXPECT_EQ((*ra)->weights, (*rb)->weights);
+  }
   EXPECT_FALSE(static_cast<bool>(loss->projection));
   EXPECT_FALSE(a->planner->MmpLoss(nullptr, 1.0).ok());
 }
