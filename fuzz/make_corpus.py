@@ -40,8 +40,67 @@ def png16(width, height, pixels, text=b"apprentice.terrain\x000 1 0.05"):
             chunk(b"tEXt", text) + chunk(b"IDAT", zlib.compress(raw)) + chunk(b"IEND", b""))
 
 
+def clear_corpus():
+    """Removes the generated seeds; inputs a fuzzer found (finding-*) stay, they are regression cases."""
+    for f in CORPUS.glob("*/*"):
+        if not f.name.startswith("finding-"):
+            f.unlink()
+
+
+def imitation(exe):
+    """Data sets and saved policies of every kind, written by `apprentice imitate` on the gridworld,
+    and hand-made hostile ones."""
+    tmp = ROOT / "build" / "fuzz-seed-imitation"
+    tmp.mkdir(parents=True, exist_ok=True)
+    runs = [("bc", k, []) for k in ("tabular", "linear-softmax", "knn", "mlp")]
+    runs.append(("ensemble-dagger", "tabular", ["--iterations", "1", "--members", "2"]))
+    for algo, kind, extra in runs:
+        ds, pol = tmp / f"dataset-{algo}-{kind}.json", tmp / f"policy-{algo}-{kind}.json"
+        r = subprocess.run([str(exe), "imitate", "--task", "gridworld", "--algo", algo, "--policy", kind,
+                            "--dataset-out", str(ds), "--policy-out", str(pol)] + extra, capture_output=True)
+        if r.returncode == 0:
+            put("imitation_policy", pol.name, pol.read_bytes())
+            if kind in ("tabular", "knn") or algo != "bc":
+                put("imitation_dataset", ds.name, ds.read_bytes())
+    for name in ("imitation_dataset", "imitation_policy"):
+        seeds = sorted((CORPUS / name).glob("*.json"))
+        if seeds:
+            common(name, seeds[0].read_bytes())
+    head = {"format": "apprentice-policy", "version": 1, "actions": {"discrete": 2, "names": ["a", "b"]},
+            "observation_size": 2, "trained": True}
+    put("imitation_policy", "knn-k-past-samples.json", json.dumps(dict(head, kind="knn", k=1000, samples=[
+        {"observation": [0, 0], "output": [1, 0]}])))
+    put("imitation_policy", "mlp-wrong-layer.json", json.dumps(dict(head, kind="mlp", hidden=3, learning_rate=0.1,
+        l2=0, epochs=1, standardize={"mean": [0, 0], "scale": [1, 1]}, layers=[{"weight": [[1, 2]], "bias": [0]}])))
+    nested = dict(head, kind="tabular")
+    for _ in range(40):
+        nested = dict(head, kind="ensemble", members=[nested])
+    put("imitation_policy", "ensemble-nested-40.json", json.dumps(nested))
+    put("imitation_dataset", "huge-observation.json", json.dumps({"format": "apprentice-dataset", "version": 1,
+        "actions": {"discrete": 2, "names": ["a", "b"]}, "observation_names": ["x"] * 70000, "samples": []}))
+
+
+def osm(A):
+    """OpenStreetMap XML for routes::ImportOsm: the shipped town, a one-way pair, a closed loop,
+    bad tags, a way leaving the file, broken XML and no version."""
+    copy("routes_osm", A / "routes/small-town.osm")
+    nodes = '<node id="1" lat="47" lon="8"/><node id="2" lat="47.001" lon="8"/><node id="3" lat="47.001" lon="8.001"/>'
+    put("routes_osm", "oneway.osm", '<osm version="0.6">' + nodes +
+        '<way id="9"><nd ref="1"/><nd ref="2"/><nd ref="3"/><tag k="highway" v="primary"/><tag k="oneway" v="-1"/>'
+        '<tag k="lanes" v="99"/><tag k="maxspeed" v="1e999 mph"/></way></osm>')
+    put("routes_osm", "loop.osm", '<osm version="0.6">' + nodes +
+        '<way id="9"><nd ref="1"/><nd ref="2"/><nd ref="3"/><nd ref="1"/><tag k="highway" v="tertiary"/>'
+        '<tag k="junction" v="roundabout"/></way></osm>')
+    put("routes_osm", "outside.osm", '<osm version="0.6">' + nodes +
+        '<way id="9"><nd ref="1"/><nd ref="7"/><nd ref="2"/><nd ref="2"/><nd ref="3"/><tag k="highway" v="residential"/></way></osm>')
+    put("routes_osm", "broken.osm", '<osm version="0.6"><node id="1" lat="47" lon="8">')
+    put("routes_osm", "no-version.osm", '<osm>' + nodes + '</osm>')
+    put("routes_osm", "issue19-nul.osm", b"\0" * 4096)
+
+
 def main():
-    shutil.rmtree(CORPUS, ignore_errors=True)
+    CORPUS.mkdir(parents=True, exist_ok=True)
+    clear_corpus()
     A = ROOT / "assets"
     toy = (A / "gridworld/toy-navigation.json").read_bytes()
 
@@ -105,6 +164,8 @@ def main():
     put("terrain_png", "truncated.png", png16(8, 8, lambda i, j: i * j * 500)[:60])
     put("terrain_png", "issue19-nul.png", b"\0" * 4096)
 
+    osm(A)
+
     exe = ROOT / "build" / "apprentice"
     if exe.exists():
         out = ROOT / "build" / "fuzz-seed-result.json"
@@ -120,6 +181,9 @@ def main():
                         "converged": True, "policy_mu": [], "policies": []}}
     put("learning_result", "minimal.json", json.dumps(result))
     common("learning_result", json.dumps(result).encode())
+
+    if exe.exists():
+        imitation(exe)
 
     for p in list((A / "scripts").glob("*.txt")) + list((ROOT / "tests/gui/scripts").glob("*.txt")):
         put("script", p.name, p.read_bytes())

@@ -14,7 +14,8 @@ add_executable(engine_tests
 target_link_libraries(engine_tests PRIVATE apprentice_engine GTest::gtest_main)
 gtest_discover_tests(engine_tests DISCOVERY_TIMEOUT 60)
 
-# imitation data sets and policies (libtorch and nanoflann stay inside apprentice_imitation)
+# imitation data sets and policies (nanoflann stays inside apprentice_imitation; libtorch is loaded
+# from the module apprentice_torch when an MLP trains)
 add_executable(imitation_tests
   engine/imitation_dataset_test.cpp
   engine/imitation_policy_test.cpp
@@ -124,7 +125,7 @@ target_compile_definitions(conformance_tests PRIVATE APPRENTICE_ASSETS_DIR="${PR
 gtest_discover_tests(conformance_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
 
 # the helicopter: Box2D vehicle, flight files, dynamics, DTW, reward and LQR, keyboard flying
-add_executable(helicopter_tests tasks/helicopter_test.cpp)
+add_executable(helicopter_tests tasks/helicopter_test.cpp tasks/helicopter_control_test.cpp)
 target_link_libraries(helicopter_tests PRIVATE apprentice_helicopter GTest::gtest_main)
 target_compile_definitions(helicopter_tests PRIVATE APPRENTICE_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
 gtest_discover_tests(helicopter_tests DISCOVERY_TIMEOUT 60)
@@ -137,7 +138,8 @@ gtest_discover_tests(highway_tests DISCOVERY_TIMEOUT 60)
 
 # the road network: graph, files, MaxEnt over routes against path enumeration, destination
 # prediction, simulated drivers and learning (Ziebart et al. 2008)
-add_executable(routes_tests tasks/routes_test.cpp tasks/routes_learning_test.cpp)
+add_executable(routes_tests tasks/routes_test.cpp tasks/routes_learning_test.cpp tasks/routes_osm_test.cpp
+  tasks/routes_edit_test.cpp)
 target_link_libraries(routes_tests PRIVATE apprentice_routes GTest::gtest_main)
 target_compile_definitions(routes_tests PRIVATE APPRENTICE_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
 gtest_discover_tests(routes_tests DISCOVERY_TIMEOUT 60)

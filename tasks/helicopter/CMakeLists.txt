@@ -9,6 +9,8 @@ add_library(apprentice_helicopter STATIC
   model.cpp
   align.cpp
   control.cpp
+  ilqr.cpp
+  feature_matching.cpp
   learning.cpp
   environment.cpp
   session.cpp
