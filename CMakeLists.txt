@@ -101,6 +101,7 @@ target_sources(apprentice_learners PRIVATE
   engine/imitation/fleet_learner.cpp
   engine/imitation/fleet_person.cpp
   engine/imitation/fleet_metrics.cpp
+  engine/imitation/fleet_worker.cpp
 )
 target_link_libraries(apprentice_learners PUBLIC apprentice_imitation)
 

@@ -7,11 +7,14 @@
 
 #include "cli/fleet_command.h"
 
+#include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <sstream>
 #include <system_error>
+#include <thread>
 
 #include "cli/png_plot.h"
 #include "cli/task_commands.h"
@@ -145,6 +148,7 @@ int Fleet(const Args& a, std::ostream& out, std::ostream& err) {
   options.demonstration_episodes = static_cast<int>(IntArg(a, "demos", 1, 1000));
   options.q_steps = static_cast<int>(IntArg(a, "q-steps", 0, 100000));
   options.q_learning = options.q_steps > 0;
+  options.q_refit_steps = static_cast<int>(IntArg(a, "q-refit-steps", -1, 100000));
   options.target_rate = DoubleArg(a, "target-rate");
   if (!(options.target_rate > 0 && options.target_rate < 1)) throw CommandError{"--target-rate must be in (0, 1)", 2};
   im::SimulatedPersonOptions person_options;
@@ -152,6 +156,13 @@ int Fleet(const Args& a, std::ostream& out, std::ostream& err) {
   person_options.noise = DoubleArg(a, "noise");
   if (!(person_options.reaction_seconds >= 0 && person_options.reaction_seconds <= 60)) throw CommandError{"--reaction must be in [0, 60] seconds", 2};
   if (!(person_options.noise >= 0 && person_options.noise <= 1)) throw CommandError{"--noise must be in [0, 1]", 2};
+  // the attention split of the human-gated person: a look of glance-seconds every glance-every
+  person_options.glance_every_seconds = DoubleArg(a, "glance-every");
+  person_options.glance_seconds = DoubleArg(a, "glance-seconds");
+  if (!(person_options.glance_every_seconds > 0 && person_options.glance_every_seconds <= 600))
+    throw CommandError{"--glance-every must be in (0, 600] seconds", 2};
+  if (!(person_options.glance_seconds >= 0 && person_options.glance_seconds <= 60))
+    throw CommandError{"--glance-seconds must be in [0, 60] seconds", 2};
 
   std::unique_ptr<im::Environment> prototype = task->MakeEnvironment();
   if (!prototype) throw CommandError{"the task " + info.id + " gives no environment on this world (is it valid, with a goal?)"};
@@ -165,30 +176,75 @@ int Fleet(const Args& a, std::ostream& out, std::ostream& err) {
   std::filesystem::create_directories(dir, ec);
   if (ec) throw CommandError{"cannot create the folder " + dir + ": " + ec.message()};
 
-  std::map<im::FleetCondition, std::vector<im::FleetMetrics>> by_condition;
-  std::vector<im::FleetMetrics> all;
+  // Every session is independent (its own runner, person, expert and copy of the world), so they
+  // run on `--threads` threads; each job writes only its own slot and the results are collected
+  // in (person, condition) order, so the files are the same whatever the thread count.
+  struct Job {
+    im::FleetOptions options;
+    im::SimulatedPersonOptions person;
+    std::unique_ptr<im::Environment> world;
+    std::unique_ptr<im::Expert> person_expert, runner_expert;  // made here: the task is not thread safe
+    int user = 0;
+    im::FleetMetrics metrics;
+    std::string error;
+  };
+  std::vector<Job> jobs;
   for (int u = 0; u < users; ++u) {
     for (im::FleetCondition c : conditions) {
-      im::FleetOptions o = options;
-      o.condition = c;
-      o.seed = seed + static_cast<uint64_t>(u);
-      im::SimulatedPersonOptions po = person_options;
-      po.seed = seed * 1000 + static_cast<uint64_t>(u);
-      im::SimulatedPerson person(task->MakeExpert(), po);
-      Result<std::unique_ptr<im::FleetRunner>> runner = im::FleetRunner::Make(*prototype, task->MakeExpert(), &person, o);
-      if (!runner) throw CommandError{runner.error().message};
-      Check((*runner)->Run());
-      im::FleetMetrics m = (*runner)->Metrics();
-      m.task = info.id;
-      err << "fleet " << im::ConditionName(c) << (users > 1 ? ", person " + std::to_string(u + 1) : std::string()) << ": "
-          << m.interventions << " interventions (" << m.human_seconds << " s), idle " << m.idle_seconds << " s, "
-          << m.successes << " tasks (" << m.throughput << " per robot-minute), autonomous success "
-          << m.autonomous_success_rate << ", pairs " << m.side_pairs << ", |D| " << m.dataset_size << "\n";
-      const std::string name = std::string("session-") + im::ConditionName(c) + (users > 1 ? "-" + std::to_string(u + 1) : "") + ".json";
-      Check(im::SaveFleetSession(m, (std::filesystem::path(dir) / name).string()));
-      by_condition[c].push_back(m);
-      all.push_back(std::move(m));
+      Job j;
+      j.options = options;
+      j.options.condition = c;
+      j.options.seed = seed + static_cast<uint64_t>(u);
+      j.person = person_options;
+      j.person.seed = seed * 1000 + static_cast<uint64_t>(u);
+      j.world = prototype->Clone();
+      j.person_expert = task->MakeExpert();
+      j.runner_expert = task->MakeExpert();
+      j.user = u;
+      jobs.push_back(std::move(j));
     }
+  }
+  const int threads = static_cast<int>(std::min<int64_t>(
+      a.Has("threads") ? IntArg(a, "threads", 1, 256) : std::max(1u, std::thread::hardware_concurrency()),
+      static_cast<int64_t>(jobs.size())));
+  std::atomic<size_t> next{0};
+  const auto work = [&jobs, &next] {
+    for (size_t k; (k = next.fetch_add(1)) < jobs.size();) {
+      Job& j = jobs[k];
+      im::SimulatedPerson person(std::move(j.person_expert), j.person);
+      Result<std::unique_ptr<im::FleetRunner>> runner = im::FleetRunner::Make(*j.world, std::move(j.runner_expert), &person, j.options);
+      if (!runner) {
+        j.error = runner.error().message;
+        continue;
+      }
+      if (Status st = (*runner)->Run(); !st) {
+        j.error = st.error().message;
+        continue;
+      }
+      j.metrics = (*runner)->Metrics();
+    }
+  };
+  {
+    std::vector<std::jthread> pool;
+    for (int t = 1; t < threads; ++t) pool.emplace_back(work);
+    work();
+  }  // joined
+  std::map<im::FleetCondition, std::vector<im::FleetMetrics>> by_condition;
+  std::vector<im::FleetMetrics> all;
+  for (Job& j : jobs) {
+    if (!j.error.empty()) throw CommandError{j.error};
+    im::FleetMetrics m = std::move(j.metrics);
+    const im::FleetCondition c = j.options.condition;
+    const int u = j.user;
+    m.task = info.id;
+    err << "fleet " << im::ConditionName(c) << (users > 1 ? ", person " + std::to_string(u + 1) : std::string()) << ": "
+        << m.interventions << " interventions (" << m.human_seconds << " s), idle " << m.idle_seconds << " s, "
+        << m.successes << " tasks (" << m.throughput << " per robot-minute), autonomous success "
+        << m.autonomous_success_rate << ", pairs " << m.side_pairs << ", |D| " << m.dataset_size << "\n";
+    const std::string name = std::string("session-") + im::ConditionName(c) + (users > 1 ? "-" + std::to_string(u + 1) : "") + ".json";
+    Check(im::SaveFleetSession(m, (std::filesystem::path(dir) / name).string()));
+    by_condition[c].push_back(m);
+    all.push_back(std::move(m));
   }
   Check(im::SaveFleetCsv(all, (std::filesystem::path(dir) / "sessions.csv").string()));
 
@@ -255,8 +311,12 @@ void AddFleetCommand(std::map<std::string, Command>& commands) {
                            {"members", "N", "bootstrapped ensemble members", "5"},
                            {"target-rate", "A", "ThriftyDAgger's target rate α of the gate's thresholds", "0.01"},
                            {"q-steps", "N", "gradient steps per fit of ThriftyDAgger's Q_G (0: no risk gate)", "300"},
+                           {"q-refit-steps", "N", "gradient steps of every later Q_G fit, warm-started (-1: from scratch with --q-steps)", "50"},
                            {"reaction", "SECONDS", "the simulated person's reaction time", "1"},
                            {"noise", "P", "the share of the person's actions that are random", "0.05"},
+                           {"glance-every", "SECONDS", "human-gated: the simulated person looks up from the game this often", "4"},
+                           {"glance-seconds", "SECONDS", "human-gated: each look at the fleet costs this much of the game", "1"},
+                           {"threads", "N", "sessions run at once (default: the machine's cores; results do not depend on it)"},
                            {"out", "DIR", "output folder", "", true}}),
               Fleet});
 }

@@ -52,6 +52,7 @@ add_library(apprentice_gui STATIC
   views/imitation_gauges.cpp
   views/success_effort_plot.cpp
   views/fleet_view.cpp
+  views/fleet_comparison_view.cpp
   ${font_source}
 )
 target_include_directories(apprentice_gui PUBLIC ${PROJECT_SOURCE_DIR} PRIVATE /usr/include/imgui/backends)

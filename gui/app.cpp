@@ -277,8 +277,11 @@ void App::BuildUi() {
                    ImGuiWindowFlags_NoBackground);  // glClear paints the same colour: one full-screen fill less
   ImGui::PopStyleVar();
   ViewContext ctx{ws_, *renderer_, settings_, &ReportErrorThunk, this, &ConfirmThunk};
-  if (ws_.fleet().active()) {  // Fleet mode replaces the scene and the side panel (docs/fleet.md)
-    ShowFleetMode(ctx, ws_.fleet(), &fleet_world_);
+  if (ws_.fleet().active() || ws_.fleet().showing_comparison()) {  // Fleet mode replaces the scene and the side panel (docs/fleet.md)
+    if (ws_.fleet().showing_comparison())
+      ShowFleetComparison(ctx, ws_.fleet());
+    else
+      ShowFleetMode(ctx, ws_.fleet(), &fleet_world_);
     ImGui::End();
     HandleShortcuts();
     ShowHelp();

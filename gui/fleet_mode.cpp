@@ -3,6 +3,7 @@
 #include "gui/fleet_mode.h"
 
 #include <algorithm>
+#include <chrono>
 
 #include "tasks/imitation_run.h"
 #include "tasks/task.h"
@@ -12,6 +13,7 @@ namespace apprentice::gui {
 namespace im = imitation;
 
 void KeyboardFleetPerson::Feed(const engine::KeyInput& keys) {
+  std::lock_guard lock(mutex_);
   keys_.up |= keys.up, keys_.down |= keys.down, keys_.left |= keys.left, keys_.right |= keys.right;
   keys_.shift = keys.shift, keys_.ctrl = keys.ctrl;
   for (int k : keys.pressed) {
@@ -26,11 +28,13 @@ void KeyboardFleetPerson::Feed(const engine::KeyInput& keys) {
 }
 
 im::MemoryGame::Flip KeyboardFleetPerson::Turn(int card) {
+  std::lock_guard lock(mutex_);
   if (driving_) return im::MemoryGame::Flip::kRefused;  // one thing at a time
   return game_.Turn(card);
 }
 
 int KeyboardFleetPerson::Control(const im::FleetView& view) {
+  std::lock_guard lock(mutex_);
   // a robot the gate (or its episode's end) took back: the person is free again
   if (driving_ && view.controlled < 0 && wanted_ >= 0) wanted_ = -1;
   driving_ = false;
@@ -46,6 +50,7 @@ int KeyboardFleetPerson::Control(const im::FleetView& view) {
 }
 
 std::optional<im::Action> KeyboardFleetPerson::Act(int, const im::Environment& env) {
+  std::lock_guard lock(mutex_);
   std::optional<im::Action> a = human_ ? human_->FromKeys(keys_, env) : std::nullopt;
   keys_ = engine::KeyInput{};
   return a;
@@ -72,33 +77,62 @@ Status FleetMode::Start(tasks::Task& task, im::FleetCondition condition, int rob
     person_.reset();
     return r.error();
   }
-  runner_ = std::move(*r);
+  worker_ = std::make_unique<im::FleetWorker>(std::move(*r));
   task_ = &task;
   live_ = run_live;
-  owed_ = 0.0;
   error_.clear();
+  error_reported_ = false;
+  kept_ = false;
+  worker_->Live(run_live);
   return Status::Ok();
 }
 
 void FleetMode::Stop() {
-  runner_.reset();
+  Keep();  // a session stopped early still joins the comparison
+  worker_.reset();
   person_.reset();
   task_ = nullptr;
 }
 
-Status FleetMode::Ticks(int ticks) {
-  if (!runner_) return Error{"no fleet session (fleet start CONDITION N)"};
-  for (int i = 0; i < ticks && !runner_->Done(); ++i)
-    if (Status s = runner_->Tick(); !s) return error_ = s.error().message, s;
+void FleetMode::Keep() {
+  if (!worker_ || kept_) return;
+  const std::shared_ptr<const im::FleetSnapshot> snap = worker_->Latest();
+  if (snap->view.tick == 0 || !snap->error.empty()) return;
+  im::FleetMetrics m = snap->metrics;
+  if (task_) m.task = task_->Id();
+  compared_[snap->view.condition == im::FleetCondition::kRobotGated ? 0 : 1] = std::move(m);
+  kept_ = true;
+}
+
+const im::FleetMetrics* FleetMode::compared(im::FleetCondition c) const {
+  const std::optional<im::FleetMetrics>& m = compared_[c == im::FleetCondition::kRobotGated ? 0 : 1];
+  return m ? &*m : nullptr;
+}
+
+Status FleetMode::LoadCompared(const std::string& path) {
+  Result<im::FleetMetrics> m = im::LoadFleetSession(path);
+  if (!m) return m.error();
+  Result<im::FleetCondition> c = im::ParseCondition(m->condition);
+  if (!c) return Error{path + ": " + c.error().message};
+  compared_[*c == im::FleetCondition::kRobotGated ? 0 : 1] = std::move(*m);
   return Status::Ok();
 }
 
-Status FleetMode::Advance(double seconds) {
-  if (!runner_ || !live_ || runner_->Done()) return Status::Ok();
-  owed_ = std::min(owed_ + seconds * runner_->options().steps_per_second, 5.0);
-  const int n = static_cast<int>(owed_);
-  owed_ -= n;
-  return Ticks(n);
+std::string FleetMode::NewError() {
+  if (worker_ && worker_->Latest()->done) Keep();
+  if (!worker_ || error_reported_) return "";
+  std::string e = worker_->Latest()->error;
+  if (!e.empty()) error_reported_ = true, error_ = e;
+  return e;
+}
+
+Status FleetMode::Ticks(int ticks) {
+  if (!worker_) return Error{"no fleet session (fleet start CONDITION N)"};
+  worker_->RunTicks(ticks);
+  // scripts only: the UI never waits (a minute is far more than any scripted session's ticks)
+  if (!worker_->WaitIdle(std::chrono::minutes(1))) return Error{"fleet: the worker did not finish its ticks in a minute"};
+  if (const std::string& e = worker_->Latest()->error; !e.empty()) return error_reported_ = true, error_ = e, Error{e};
+  return Status::Ok();
 }
 
 }  // namespace apprentice::gui

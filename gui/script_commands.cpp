@@ -246,12 +246,14 @@ CommandTable ScriptCommandTable(ScriptRunner* r) {
         return Status::Ok();
       }));
   // ---- Fleet mode (docs/fleet.md): started paused, stepped by exact ticks ----
-  add("fleet start", {ArgSpec::Choice("CONDITION", {"robot-gated", "human-gated"}), ArgSpec::Int("N", 1, imitation::kMaxFleetRobots)},
-      "Fleet mode on the active task: N robots, one condition, stepped only by `fleet ticks`",
+  add("fleet start", {ArgSpec::Choice("CONDITION", {"robot-gated", "human-gated"}), ArgSpec::Int("N", 1, imitation::kMaxFleetRobots),
+                      ArgSpec::Choice("MODE", {"scripted", "live"}).Optional("scripted")},
+      "Fleet mode on the active task: N robots, one condition, stepped only by `fleet ticks` (live: at its rate by the "
+      "wall clock, for frame timings; screenshots then do not repeat)",
       then_frame([ws](const CommandArgs& a) -> Status {
         Result<imitation::FleetCondition> c = imitation::ParseCondition(a.Word("CONDITION"));
         if (!c) return c.error();
-        return ws().fleet().Start(ws().active(), *c, a.Int("N"), 1, false);
+        return ws().fleet().Start(ws().active(), *c, a.Int("N"), 1, a.Word("MODE") == "live");
       }));
   add("fleet ticks", {ArgSpec::Int("T", 1, 1000000)}, "step the fleet T ticks",
       then_frame([ws](const CommandArgs& a) { return ws().fleet().Ticks(a.Int("T")); }));
@@ -262,6 +264,17 @@ CommandTable ScriptCommandTable(ScriptRunner* r) {
         return Status::Ok();
       }));
   add("fleet stop", {}, "leave Fleet mode", then_frame([ws](const CommandArgs&) { return ws().fleet().Stop(), Status::Ok(); }));
+  add("fleet compare", {ArgSpec::PathIn("ROBOT_GATED"), ArgSpec::PathIn("HUMAN_GATED")},
+      "the comparison page of two session files (apprentice fleet writes them), one of each condition",
+      then_frame([ws](const CommandArgs& a) -> Status {
+        for (const char* name : {"ROBOT_GATED", "HUMAN_GATED"})
+          if (Status s = ws().fleet().LoadCompared(a.Path(name)); !s) return s;
+        ws().fleet().ShowComparison(true);
+        return Status::Ok();
+      }));
+  add("fleet comparison", {ArgSpec::Choice("STATE", {"on", "off"})},
+      "show or hide the comparison page (the last session of each condition)",
+      then_frame([ws](const CommandArgs& a) { return ws().fleet().ShowComparison(a.Word("STATE") == "on"), Status::Ok(); }));
   add("learn", {ArgSpec::Int("N", 1, 100000)}, "run exactly N more iterations, waiting for each",
       then_frame([ws](const CommandArgs& a) { return ws().LearnIterations(a.Int("N"), 600.0); }));
   add("learn run", {}, "the Learn tab's Run (in Teach mode: one iteration)", then_frame([ws](const CommandArgs&) { return ws().LearnRun(); }));

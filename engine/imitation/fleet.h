@@ -120,7 +120,10 @@ struct FleetOptions {
   int demonstration_episodes = 3; ///< the expert's, before the session: D_0
   double target_rate = 0.01;      ///< ThriftyDAgger's α
   bool q_learning = true;         ///< train Q_G (else risk never gates)
-  int q_steps = 300;              ///< gradient steps per Q_G fit
+  int q_steps = 300;              ///< gradient steps of Q_G's first fit (from scratch)
+  /// Gradient steps of every later Q_G fit, continuing from the last weights (warm start); < 0:
+  /// refit from scratch with q_steps every time (the previous schedule, 6× the cost).
+  int q_refit_steps = 50;
   int evaluation_episodes = 5;    ///< autonomous roll-outs on fixed seeds after every fit
   int timeline_every = 0;         ///< ticks between timeline points (0: every simulated 10 s)
 };

@@ -65,8 +65,14 @@ Status FleetLearner::Fit(int tick) {
     thresholds_.delta_h = ThriftyQuantile(novelty, 1.0 - options_.target_rate);
   }
   // Q_G serves only the robot-gated condition's gate (a human-gated fleet never reads it)
-  if (UsesQ() && !q_data_.empty()) {
-    q_.Reset();
+  const bool keep_q = options_.q_refit_steps == 0 && q_.Trained();  // Q_G kept as first fitted
+  if (UsesQ() && !q_data_.empty() && !keep_q) {
+    // Q_G's schedule: from scratch (q_steps) at the first fit, then warm-started refits of
+    // q_refit_steps on the grown data set and the new policy's a_R(o′); a fleet refits after most
+    // episodes, so a from-scratch Q_G each time was most of a session's cost
+    const bool warm = options_.q_refit_steps >= 0 && q_.Trained();
+    if (!warm) q_.Reset();
+    q_.SetSteps(warm ? options_.q_refit_steps : options_.q_steps);
     const EnsemblePolicy* pi = policy_.get();
     const ActionSpace& space = data_.actions;
     Result<double> loss = q_.Train(q_data_, [pi, &space](const Eigen::VectorXd& o) { return ActionVector(pi->Act(o), space); });

@@ -64,6 +64,8 @@ class QRisk {
   double Value(const Eigen::VectorXd& observation, const Eigen::VectorXd& action) const;
   bool Trained() const { return trained_; }
   void Reset();
+  /// The gradient steps of the next Train calls (a warm-started refit may take fewer).
+  void SetSteps(int steps) { options_.steps = steps; }
 
   /// A two-hidden-layer perceptron with a sigmoid output (public for the tests).
   struct Net {

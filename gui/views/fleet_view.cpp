@@ -50,8 +50,10 @@ std::string Clock(double seconds) {
   return b;
 }
 
-void DrawTile(ViewContext& ctx, FleetMode& fleet, int i, const im::RobotView& robot, const im::FleetView& view,
-              ImVec2 lo, ImVec2 hi, engine::DrawList* world) {
+void DrawTile(ViewContext& ctx, FleetMode& fleet, const im::FleetSnapshot& snap, int i, ImVec2 lo, ImVec2 hi,
+              engine::DrawList* world) {
+  const im::FleetView& view = snap.view;
+  const im::RobotView& robot = view.robots[static_cast<size_t>(i)];
   ImDrawList* dl = ImGui::GetWindowDrawList();
   const plot_canvas::Palette pal = plot_canvas::CurrentPalette();
   const float font = ImGui::GetFontSize();
@@ -62,9 +64,7 @@ void DrawTile(ViewContext& ctx, FleetMode& fleet, int i, const im::RobotView& ro
   camera.Fit(bounds[0], bounds[1], 8.0f);
   dl->PushClipRect(lo, hi, true);
   ctx.renderer.Draw(*world, camera, dl);
-  engine::DrawList robot_list;
-  fleet.runner()->environment(i).Draw(&robot_list);
-  ctx.renderer.Draw(robot_list, camera, dl);
+  ctx.renderer.Draw(snap.robots[static_cast<size_t>(i)], camera, dl);  // drawn by the worker
   dl->PopClipRect();
   // the frame: who drives; a request flashes (its phase from the tick: screenshots repeat)
   ImU32 frame = plot_canvas::WithAlpha(pal.text, 70);
@@ -88,11 +88,12 @@ void DrawTile(ViewContext& ctx, FleetMode& fleet, int i, const im::RobotView& ro
   if (ImGui::IsItemClicked()) fleet.person()->Pick(i);
 }
 
-void ShowSidePanel(FleetMode& fleet, const im::FleetView& view) {
-  const im::FleetMetrics m = fleet.runner()->Metrics();
+void ShowSidePanel(FleetMode& fleet, const im::FleetSnapshot& snap) {
+  const im::FleetView& view = snap.view;
+  const im::FleetMetrics& m = snap.metrics;
   const double now = view.tick / view.steps_per_second;
   Heading((std::string("Fleet · ") + im::ConditionName(view.condition)).c_str());
-  ImGui::Text("%s of %s simulated", Clock(now).c_str(), Clock(fleet.runner()->total_ticks() / view.steps_per_second).c_str());
+  ImGui::Text("%s of %s simulated", Clock(now).c_str(), Clock(snap.total_ticks / view.steps_per_second).c_str());
   ImGui::TextWrapped(view.condition == im::FleetCondition::kRobotGated
                          ? "Robots ask when their state is novel or risky. 1-%d or a click takes one that asks; "
                            "its keys drive it; Space hands back."
@@ -108,7 +109,8 @@ void ShowSidePanel(FleetMode& fleet, const im::FleetView& view) {
   }
   // the concentration game: click two cards; refused while you drive a robot
   Heading("Concentration (side task)");
-  const im::MemoryGame& g = fleet.person()->game();
+  const im::MemoryGame g = fleet.person()->Game();
+  const bool driving = fleet.person()->driving();
   const int cols = 4;
   const float w = std::min(ImGui::GetContentRegionAvail().x / cols - ImGui::GetStyle().ItemSpacing.x, ImGui::GetFontSize() * 2.6f);
   static const char* kFaces[] = {"A", "B", "C", "D", "E", "F", "G", "H", "I", "J", "K", "L", "M", "N", "O", "P"};
@@ -117,7 +119,7 @@ void ShowSidePanel(FleetMode& fleet, const im::FleetView& view) {
     ImGui::PushID(c);
     const bool up = g.face_up(c), out = g.out(c);
     const char* face = out ? " " : up ? kFaces[g.value(c) % 16] : "?";
-    ImGui::BeginDisabled(out || fleet.person()->driving());
+    ImGui::BeginDisabled(out || driving);
     if (ImGui::Button(face, ImVec2(w, w * 0.62f))) fleet.person()->Turn(c);
     ImGui::EndDisabled();
     ImGui::PopID();
@@ -139,8 +141,9 @@ void ShowSidePanel(FleetMode& fleet, const im::FleetView& view) {
 void ShowFleetMode(ViewContext& ctx, FleetMode& fleet, engine::DrawList* world) {
   if (!fleet.active()) return;
   if (!ImGui::GetIO().WantTextInput) fleet.person()->Feed(FleetKeys());
-  if (Status s = fleet.Advance(ImGui::GetIO().DeltaTime); !s) ctx.Fail(s.error().message);
-  const im::FleetView view = fleet.runner()->View();
+  const std::shared_ptr<const im::FleetSnapshot> snap = fleet.snapshot();  // the worker's newest
+  if (const std::string e = fleet.NewError(); !e.empty()) ctx.Fail(e);
+  const im::FleetView& view = snap->view;
   world->Clear();
   fleet.task()->Draw(world);
 
@@ -156,12 +159,12 @@ void ShowFleetMode(ViewContext& ctx, FleetMode& fleet, engine::DrawList* world) 
                     ImGuiWindowFlags_NoScrollbar | ImGuiWindowFlags_NoScrollWithMouse | ImGuiWindowFlags_NoBackground);
   for (int i = 0; i < n; ++i) {
     const ImVec2 lo(origin.x + (i % cols) * (tw + gap), origin.y + (i / cols) * (th + gap));
-    DrawTile(ctx, fleet, i, view.robots[static_cast<size_t>(i)], view, lo, ImVec2(lo.x + tw, lo.y + th), world);
+    DrawTile(ctx, fleet, *snap, i, lo, ImVec2(lo.x + tw, lo.y + th), world);
   }
   ImGui::EndChild();
   ImGui::SameLine();
   ImGui::BeginChild("fleet-panel", ImVec2(0, avail.y), true);
-  ShowSidePanel(fleet, view);
+  ShowSidePanel(fleet, *snap);
   ImGui::EndChild();
 }
 
@@ -172,6 +175,9 @@ void FleetModeMenuItems(ViewContext ctx) {
       if (Status st = ctx.ws.fleet().Start(ctx.ws.active(), c, 3, 1, true); !st) ctx.Fail(st.error().message);
   }
   if (ImGui::MenuItem("Leave fleet mode", nullptr, false, ctx.ws.fleet().active())) ctx.ws.fleet().Stop();
+  const bool comparing = ctx.ws.fleet().showing_comparison();
+  if (ImGui::MenuItem("Fleet comparison (the last session of each condition)", nullptr, comparing))
+    ctx.ws.fleet().ShowComparison(!comparing);
 }
 
 }  // namespace apprentice::gui

@@ -74,6 +74,23 @@ TEST_F(FleetCli, BothConditionsWriteSessionsCsvAndComparison) {
   EXPECT_NE(csv.find("\ngridworld,human-gated,2,"), std::string::npos);
 }
 
+// Sessions run on several threads (--threads); every file is the same as with one thread.
+TEST_F(FleetCli, ResultsDoNotDependOnTheThreadCount) {
+  const std::string study = "fleet " + kYard + " --condition both --users 2 --robots 2 --minutes 0.3 --q-steps 40 --seed 4";
+  const ExecResult one = Exec(study + " --threads 1 --out one");
+  ASSERT_EQ(one.code, 0) << one.err;
+  const ExecResult three = Exec(study + " --threads 3 --out three");
+  ASSERT_EQ(three.code, 0) << three.err;
+  for (const char* f : {"sessions.csv", "session-robot-gated-1.json", "session-human-gated-1.json", "session-robot-gated-2.json",
+                        "session-human-gated-2.json"}) {
+    const std::string a = Slurp(dir_ / "one" / f), b = Slurp(dir_ / "three" / f);
+    EXPECT_FALSE(a.empty()) << f;
+    EXPECT_EQ(a, b) << f;
+  }
+  // the two people differ (their seeds): the comparison is not of copies
+  EXPECT_NE(Slurp(dir_ / "one" / "session-robot-gated-1.json"), Slurp(dir_ / "one" / "session-robot-gated-2.json"));
+}
+
 TEST_F(FleetCli, BadArgumentsAreUsageErrors) {
   const auto expect_usage = [&](const std::string& args, const std::string& words) {
     const ExecResult r = Exec("fleet " + args);

@@ -12,6 +12,7 @@
 
 #include "engine/imitation/fleet.h"
 #include "engine/imitation/fleet_person.h"
+#include "engine/imitation/fleet_worker.h"
 #include "engine/imitation/memory_game.h"
 #include "engine/imitation/toy_chain.h"
 
@@ -157,6 +158,41 @@ TEST(FleetRunner, LockstepIsDeterministicForASeed) {
   EXPECT_EQ(a.first, b.first);
   EXPECT_EQ(a.second, b.second);
   EXPECT_NE(a.first, c.first);
+}
+
+// The workbench's path: the same runner ticked on a FleetWorker thread, by exact ticks in two
+// requests, ends in the same state and the same metrics as the synchronous loop for the seed.
+TEST(FleetWorker, GivesTheSynchronousSessionForASeed) {
+  const auto make = [](SimulatedPerson* person) {
+    FleetOptions o = ChainFleet(3, 300);
+    o.seed = 5;
+    return MakeRunner(o, person, nullptr, 0.05);
+  };
+  SimulatedPersonOptions po;
+  po.seed = 5;
+  SimulatedPerson sync_person(std::make_unique<ChainExpert>(), po);
+  auto sync = make(&sync_person);
+  ASSERT_TRUE(sync);
+  ASSERT_TRUE(sync->Run().ok());
+
+  SimulatedPerson worker_person(std::make_unique<ChainExpert>(), po);
+  auto runner = make(&worker_person);
+  ASSERT_TRUE(runner);
+  FleetWorker worker(std::move(runner));
+  EXPECT_EQ(worker.Latest()->view.tick, 0);
+  worker.RunTicks(120);
+  ASSERT_TRUE(worker.WaitIdle(std::chrono::seconds(60)));
+  EXPECT_EQ(worker.Latest()->view.tick, 120);
+  EXPECT_FALSE(worker.Latest()->done);
+  EXPECT_EQ(worker.Latest()->robots.size(), 3u);
+  worker.RunTicks(1000);  // more than are left: the worker stops at the session's end
+  ASSERT_TRUE(worker.WaitIdle(std::chrono::seconds(60)));
+  const std::shared_ptr<const FleetSnapshot> end = worker.Latest();
+  EXPECT_TRUE(end->done);
+  EXPECT_TRUE(end->error.empty());
+  EXPECT_EQ(end->view.tick, 300);
+  EXPECT_EQ(end->digest, sync->Digest());
+  EXPECT_EQ(FleetMetricsJson(end->metrics).dump(), FleetMetricsJson(sync->Metrics()).dump());
 }
 
 TEST(FleetRunner, RejectsBadOptions) {
