@@ -109,7 +109,7 @@ void ShowFleetComparison(ViewContext& ctx, FleetMode& fleet) {
     }
   }
   const ImVec2 avail = ImGui::GetContentRegionAvail();
-  const float table_h = font * 9.5f;
+  const float table_h = ImGui::GetFrameHeightWithSpacing() * 8.0f + font * 2.0f;  // 7 rows, the note
   const float plots_h = std::max(font * 12.0f, avail.y - table_h);
   const ImVec2 origin = ImGui::GetCursorScreenPos();
   const float gap = font, w = (avail.x - 2 * gap) / 3.0f;
@@ -130,10 +130,12 @@ void ShowFleetComparison(ViewContext& ctx, FleetMode& fleet) {
   if (!robot || !human) return;
   // the headline numbers, as study.json's summary (a single session each)
   if (ImGui::BeginTable("fleet-compare", 4, ImGuiTableFlags_RowBg | ImGuiTableFlags_BordersInnerH)) {
-    ImGui::TableSetupColumn("metric");
-    ImGui::TableSetupColumn("robot-gated");
-    ImGui::TableSetupColumn("human-gated");
-    ImGui::TableSetupColumn("change");
+    // the metric's name whole; the numbers share the rest
+    ImGui::TableSetupColumn("metric", ImGuiTableColumnFlags_WidthFixed,
+                            ImGui::CalcTextSize("the person's time at the robots (s)").x + font);
+    ImGui::TableSetupColumn("robot-gated", ImGuiTableColumnFlags_WidthStretch);
+    ImGui::TableSetupColumn("human-gated", ImGuiTableColumnFlags_WidthStretch);
+    ImGui::TableSetupColumn("change", ImGuiTableColumnFlags_WidthStretch);
     ImGui::TableHeadersRow();
     const std::string rows[] = {
         Row("interventions", "%.0f", robot->interventions, human->interventions),
