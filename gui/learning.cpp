@@ -68,10 +68,16 @@ Learning::Learning()
 
 Learning::~Learning() = default;  // the runs' runners join their threads
 
-void Learning::SetCatalog(std::vector<ln::LearnerInfo> catalog) {
+void Learning::SetCatalog(std::vector<ln::LearnerInfo> catalog, bool keep_run) {
   if (catalog.empty()) catalog = ln::DefaultRegistry().Offered(TabularCapabilities());
   const std::string current = info_->id;
-  Reset();
+  if (keep_run && run_) {
+    playing_ = false;
+    if (run_->runner) run_->runner->Stop();
+    ClearCompare();
+  } else {
+    Reset();
+  }
   catalog_ = std::move(catalog);
   info_ = Find(current);
   if (!info_) {

@@ -65,9 +65,10 @@ class Learning {
 
   // ---- the learner and its parameters ----
   /// The learners offered: those the task's Capabilities meet (every tabular learner until the
-  /// workspace sets the active task's, already filtered). Resets the run and selects the first when the current
-  /// learner is not among them.
-  void SetCatalog(std::vector<learners::LearnerInfo> catalog);
+  /// workspace sets the active task's, already filtered). Selects the first when the current
+  /// learner is not among them. Resets the run, unless `keep_run` (the same task opened another
+  /// document, which offers other learners: the run stays, stale, its records readable).
+  void SetCatalog(std::vector<learners::LearnerInfo> catalog, bool keep_run = false);
   const std::vector<learners::LearnerInfo>& catalog() const { return catalog_; }
   /// The catalog's entry for `id`, or null.
   const learners::LearnerInfo* Find(const std::string& id) const;

@@ -112,7 +112,8 @@ void Workspace::RefreshCatalog(bool force) {
   const auto& now = learning_.catalog();
   const bool same = now.size() == catalog.size() &&
                     std::equal(now.begin(), now.end(), catalog.begin(), [](const auto& a, const auto& b) { return a.id == b.id; });
-  if (force || !same) learning_.SetCatalog(std::move(catalog));
+  // (another document of the same task offering other learners keeps the run, stale)
+  if (force || !same) learning_.SetCatalog(std::move(catalog), !force);
 }
 
 void Workspace::SetImitationBackend(ImitationBackend backend) {

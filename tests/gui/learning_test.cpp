@@ -359,8 +359,10 @@ TEST(Learning, TeachWordsAndProgressComeFromTheCatalogEntry) {
   Workspace ws;
   const int k = static_cast<int>(Grid(ws).feature_names().size());
   Learning& L = ws.learning();
-  // the gridworld offers every engine learner and starts on the registry's preferred one
-  EXPECT_EQ(L.catalog().size(), ln::DefaultRegistry().All().size());
+  // the gridworld offers every engine learner whose assumptions the toy world meets (not MWAL:
+  // more-is-better does not hold for its cost features) and starts on the registry's preferred one
+  EXPECT_EQ(L.catalog().size() + 1, ln::DefaultRegistry().All().size());
+  EXPECT_EQ(L.Find("mwal"), nullptr);
   EXPECT_EQ(L.info().id, ln::DefaultRegistry().Preferred());
   ln::LearnerInfo mine;
   mine.id = "stub";

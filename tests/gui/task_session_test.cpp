@@ -65,7 +65,7 @@ class FakeSession final : public Task {
   std::vector<ln::LearnerInfo> Learners() const override {
     std::vector<ln::LearnerInfo> out;
     for (const ln::LearnerInfo& info : ln::Learners())
-      if (info.id == "max-margin" || info.id == "mwal") out.push_back(info);
+      if (info.id == "max-margin" || info.id == "maxent") out.push_back(info);
     return out;
   }
   Result<BuiltRun> BuildRun(const ln::LearnerInfo& info, const ln::ParamValues& params) override {
@@ -142,20 +142,21 @@ TEST(Task, LearningUsesTheSessionsCatalogAndGoesStaleWithItsDocument) {
   EXPECT_NE(before, L.info().id);
   const Status refused = L.SelectLearner("projection");
   ASSERT_FALSE(refused.ok());
-  EXPECT_NE(refused.error().message.find("max-margin, mwal"), std::string::npos) << refused.error().message;
-  ASSERT_TRUE(L.SelectLearner("mwal").ok());
+  EXPECT_NE(refused.error().message.find("max-margin, maxent"), std::string::npos) << refused.error().message;
+  ASSERT_TRUE(L.SelectLearner("maxent").ok());
   ASSERT_TRUE(ws.LearnIterations(2, 60.0).ok());
-  EXPECT_EQ(fake.built_with, "mwal");
+  EXPECT_EQ(fake.built_with, "maxent");
   EXPECT_EQ(L.records().size(), 2u);
   EXPECT_TRUE(ws.overlays().learned_path) << "a task's run shows its planned behaviour";
   EXPECT_FALSE(L.stale());
   ++fake.version;  // the session's document changed
   ws.Update();
   EXPECT_TRUE(L.stale());
-  // leaving the task resets the run and restores the registry's catalog
+  // leaving the task resets the run and restores the gridworld's catalog (the toy world: every
+  // learner but MWAL, whose more-is-better assumption its cost features break)
   ws.SetTask(nullptr);
   EXPECT_FALSE(L.HasRun());
-  EXPECT_EQ(L.catalog().size(), ln::Learners().size());
+  EXPECT_EQ(L.catalog().size() + 1, ln::Learners().size());
 }
 
 TEST(Task, WithoutAnMdpTheMetricsAreTheLearnersOwnDistanceToMuE) {
