@@ -16,7 +16,7 @@ PACKAGES=(
   build-essential cmake ninja-build pkg-config ccache
   libeigen3-dev nlohmann-json3-dev libgtest-dev libbenchmark-dev
   libimgui-dev libstb-dev libglfw3-dev libegl-dev libopengl-dev libgl-dev libgl1-mesa-dri libegl-mesa0
-  libbox2d-dev libompl-dev libpng-dev libtorch-dev libnanoflann-dev libosmium2-dev
+  libbox2d-dev libompl-dev libpng-dev libtorch-dev libnanoflann-dev libosmium2-dev libexpat1-dev
   xvfb xauth fonts-dejavu-core
   clang-14 libfuzzer-14-dev libclang-rt-14-dev
 )
