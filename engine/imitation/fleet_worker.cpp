@@ -60,14 +60,15 @@ void FleetWorker::Loop(std::stop_token stop) {
   Clock::time_point next_due = Clock::now();
   bool was_live = false;
   while (!stop.stop_requested()) {
-    bool tick = false;
+    bool tick = false, owed = false;
     {
       std::unique_lock lock(mutex_);
       const auto ready = [&] { return !failed_ && !latest_->done && (owed_ > 0 || live_); };
       changed_.wait(lock, stop, ready);
       if (stop.stop_requested()) return;
       if (owed_ > 0) {
-        --owed_;
+        // counted off only once its snapshot is published: WaitIdle must not return mid-tick
+        owed = true;
         tick = true;
       } else {
         // live: at the fleet's rate by the wall clock, catching up at most 5 ticks
@@ -90,6 +91,7 @@ void FleetWorker::Loop(std::stop_token stop) {
     {
       std::lock_guard lock(mutex_);
       latest_ = std::move(snap);
+      if (owed && owed_ > 0) --owed_;
       if (!s) failed_ = true, owed_ = 0;
       if (latest_->done) owed_ = 0;
     }
