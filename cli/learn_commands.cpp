@@ -276,7 +276,6 @@ int Evaluate(const Args& a, std::ostream& out, std::ostream& err) {
   return 0;
 }
 
-
 }  // namespace
 
 void AddLearnCommands(std::map<std::string, Command>& commands) {

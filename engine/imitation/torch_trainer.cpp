@@ -2,8 +2,8 @@
 #include "engine/imitation/torch_trainer.h"
 
 #include <dlfcn.h>
-#include <unistd.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <mutex>
 
