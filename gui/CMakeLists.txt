@@ -41,6 +41,7 @@ add_library(apprentice_gui STATIC
   platform/glfw_platform.cpp
   platform/keys.cpp
   render/draw_list_renderer.cpp
+  render/layer_cache.cpp
   views/plots.cpp
   views/plot_math.cpp
   views/learner_view.cpp

@@ -7,6 +7,7 @@
 #include <cstdio>
 
 #include "engine/json_io.h"
+#include "gui/render/layer_cache.h"
 #include "gui/script.h"
 #include "tasks/registry.h"
 
@@ -158,6 +159,8 @@ Json ScriptRunner::Report() const {
   // a menu or dialog open after the last frame (ImGui's popup stack outlives the frame)
   r["popup_open"] = ImGui::GetCurrentContext() && ImGui::IsPopupOpen("", ImGuiPopupFlags_AnyPopupId | ImGuiPopupFlags_AnyPopupLevel);
   r["tried_failures"] = tried_failures_;
+  // the texture cache (gui/render/layer_cache.h): how often a static layer was drawn into a texture
+  r["renderer"] = {{"layer_renders", LayerRenders()}, {"cached_textures", CachedLayerTextures()}};
   Json timing;
   timing["startup_ms"] = app.stats().startup_ms;
   std::vector<double> ms = app.stats().frame_ms;

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "gui/platform/gl.h"
+#include "gui/render/layer_cache.h"
 
 namespace apprentice::gui {
 
@@ -14,6 +15,7 @@ ImVec2 ToIm(Vec2 v) { return ImVec2(v.x, v.y); }
 }  // namespace
 
 DrawListRenderer::~DrawListRenderer() {
+  if (gl_textures_) ReleaseLayerTextures(this);
   for (Slot& s : slots_)
     if (s.texture) glDeleteTextures(1, &s.texture);
 }

@@ -14,6 +14,7 @@
 
 #include "gui/fleet_mode.h"
 #include "gui/imitation.h"
+#include "gui/render/layer_cache.h"
 #include "gui/views/fleet_views.h"
 #include "gui/views/plot_canvas.h"
 #include "tasks/task.h"
@@ -51,7 +52,7 @@ std::string Clock(double seconds) {
 }
 
 void DrawTile(ViewContext& ctx, FleetMode& fleet, const im::FleetSnapshot& snap, int i, ImVec2 lo, ImVec2 hi,
-              engine::DrawList* world) {
+              const std::vector<engine::CachedLayer>& cached, engine::DrawList* world) {
   const im::FleetView& view = snap.view;
   const im::RobotView& robot = view.robots[static_cast<size_t>(i)];
   ImDrawList* dl = ImGui::GetWindowDrawList();
@@ -63,6 +64,7 @@ void DrawTile(ViewContext& ctx, FleetMode& fleet, const im::FleetSnapshot& snap,
   const std::array<engine::Vec2, 2> bounds = fleet.task()->Bounds();
   camera.Fit(bounds[0], bounds[1], 8.0f);
   dl->PushClipRect(lo, hi, true);
+  for (const engine::CachedLayer& layer : cached) DrawCachedLayer(ctx.renderer, layer, camera, dl);
   ctx.renderer.Draw(*world, camera, dl);
   ctx.renderer.Draw(snap.robots[static_cast<size_t>(i)], camera, dl);  // drawn by the worker
   dl->PopClipRect();
@@ -145,7 +147,10 @@ void ShowFleetMode(ViewContext& ctx, FleetMode& fleet, engine::DrawList* world) 
   if (const std::string e = fleet.NewError(); !e.empty()) ctx.Fail(e);
   const im::FleetView& view = snap->view;
   world->Clear();
-  fleet.task()->Draw(world);
+  // the task's static layers (a parking lot) come from textures: three tiles, one texture each
+  std::vector<engine::CachedLayer> cached;
+  if (auto* scene = dynamic_cast<engine::CachedScene*>(fleet.task())) scene->DrawWithCache(&cached, world);
+  else fleet.task()->Draw(world);
 
   const ImVec2 avail = ImGui::GetContentRegionAvail();
   const float panel_w = std::clamp(avail.x * 0.32f, 300.0f, 460.0f);
@@ -159,7 +164,7 @@ void ShowFleetMode(ViewContext& ctx, FleetMode& fleet, engine::DrawList* world) 
                     ImGuiWindowFlags_NoScrollbar | ImGuiWindowFlags_NoScrollWithMouse | ImGuiWindowFlags_NoBackground);
   for (int i = 0; i < n; ++i) {
     const ImVec2 lo(origin.x + (i % cols) * (tw + gap), origin.y + (i / cols) * (th + gap));
-    DrawTile(ctx, fleet, *snap, i, lo, ImVec2(lo.x + tw, lo.y + th), world);
+    DrawTile(ctx, fleet, *snap, i, lo, ImVec2(lo.x + tw, lo.y + th), cached, world);
   }
   ImGui::EndChild();
   ImGui::SameLine();

@@ -11,6 +11,7 @@
 
 #include "gui/learning.h"
 #include "gui/platform/keys.h"
+#include "gui/render/layer_cache.h"
 #include "gui/task_views.h"
 #include "gui/views/imitation_views.h"
 #include "gui/views/learning_plots.h"
@@ -286,10 +287,15 @@ void SceneView::ShowTask(ViewContext& ctx, Task& task) {
   dl->PushClipRect(pos, hi, true);
   scene_list_.Clear();
   layers_.clear();
-  if (task.DrawLayers(camera.pixels_per_unit, &layers_))
+  if (task.DrawLayers(camera.pixels_per_unit, &layers_)) {
     for (const engine::DrawList* layer : layers_) ctx.renderer.Draw(*layer, camera, dl);
-  else
+  } else if (auto* cached = dynamic_cast<engine::CachedScene*>(&task)) {  // its static layers from textures
+    std::vector<engine::CachedLayer> static_layers;
+    cached->DrawWithCache(&static_layers, &scene_list_);
+    for (const engine::CachedLayer& layer : static_layers) DrawCachedLayer(ctx.renderer, layer, camera, dl);
+  } else {
     task.Draw(&scene_list_);
+  }
   if (learned) task.DrawLearned(*L.run(), L.SelectedRecord(), &scene_list_);
   if (!scene_list_.Empty() || layers_.empty()) ctx.renderer.Draw(scene_list_, camera, dl);
   if (live) DrawImitationWorld(imitation_in, camera, ctx.renderer, dl, &imitation_list_);

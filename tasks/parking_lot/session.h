@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/cached_layer.h"
 #include "engine/worker.h"
 #include "tasks/document.h"
 #include "tasks/task.h"
@@ -104,7 +105,7 @@ class PublishingPlanner final : public learners::Planner {
 pk::PlannerOptions ParkingLearnOptions();
 
 /// The parking-lot session. See the file comment.
-class ParkingTask final : public Task {
+class ParkingTask final : public Task, public engine::CachedScene {
  public:
   enum class Tool { kSelect, kCar, kIsland, kLane, kStart, kGoal };
   /// What is selected in the lot.
@@ -168,7 +169,9 @@ class ParkingTask final : public Task {
   std::vector<std::string> EditKinds() const override;
   Status ApplyEdit(const std::string& kind, uint64_t seed) override;
   std::array<engine::Vec2, 2> Bounds() const override;
-  void Draw(engine::DrawList* out) override;
+  void Draw(engine::DrawList* out) override { DrawScene(nullptr, out); }
+  /// The lot's shapes go to `cached` (one layer, rebuilt on a document change); the rest as Draw.
+  void DrawWithCache(std::vector<engine::CachedLayer>* cached, engine::DrawList* out) override { DrawScene(cached, out); }
   void DrawLearned(const learners::LearnerRun& run, const learners::RecordPtr& record, engine::DrawList* out) override;
   std::string Caption() const override;
   std::vector<LegendEntry> Legend(bool learned) const override;
@@ -303,6 +306,8 @@ class ParkingTask final : public Task {
   double SnapAngle(double a, const KeyInput& keys) const;
   /// Moves the selection so its reference point is at `p`.
   void MoveSelectionTo(const pk::Vec2& p);
+  // Draw, with the lot as a cached layer in `cached` when it is given
+  void DrawScene(std::vector<engine::CachedLayer>* cached, engine::DrawList* out);
   pk::Vec2 SelectionAnchor() const;
   void SampleDrive(bool touched);
   void FinishDrive(bool keep);
@@ -348,6 +353,11 @@ class ParkingTask final : public Task {
   mutable std::vector<Eigen::VectorXd> demo_features_;
   mutable uint64_t demo_features_id_ = 0;  // the demos_id they were computed for
   uint64_t lot_planner_id_ = 0;  // the lot_id it was built for
+  // the lot's shapes as a cached layer (DrawWithCache), for this document version, and its labels,
+  // which stay in the list over the cars and paths
+  std::shared_ptr<const engine::DrawList> lot_layer_;
+  uint64_t lot_layer_version_ = 0;
+  std::vector<engine::Text> lot_texts_;
   std::shared_ptr<const pk::LotPlanner> lot_planner_;
 
   std::shared_ptr<ParkingRunData> last_run_;

@@ -47,9 +47,24 @@ constexpr uint32_t kPlanCar = engine::PackRgba(0, 130, 120);
 
 }  // namespace
 
-void ParkingTask::Draw(engine::DrawList* out) {
+void ParkingTask::DrawScene(std::vector<engine::CachedLayer>* cached, engine::DrawList* out) {
   const pk::Lot& lot = doc_.lot;
-  if (lot.boundary.size() >= 3) pk::DrawLot(lot, out);
+  if (lot.boundary.size() >= 3 && !cached) {
+    pk::DrawLot(lot, out);
+  } else if (lot.boundary.size() >= 3) {
+    // the lot changes only with the document: its shapes go to the host's texture cache
+    // (engine/cached_layer.h); its labels stay in the list, over the cars and paths
+    if (!lot_layer_ || lot_layer_version_ != DocumentVersion()) {
+      auto layer = std::make_shared<engine::DrawList>();
+      pk::DrawLot(lot, layer.get());
+      lot_texts_ = std::move(layer->texts);
+      layer->texts.clear();
+      lot_layer_ = std::move(layer);
+      lot_layer_version_ = DocumentVersion();
+    }
+    cached->push_back({lot_layer_version_, lot_layer_});
+    out->texts.insert(out->texts.end(), lot_texts_.begin(), lot_texts_.end());
+  }
   // the demonstrations: the selected one in the path colours (forward blue, reverse red, cusps
   // yellow), the others as faint lines so the lot stays readable
   for (int i = 0; i < static_cast<int>(doc_.demos.size()); ++i) {

@@ -58,3 +58,16 @@ TEST(ParkingGoldens, BadInputFailsWithAClearMessage) {
 }
 
 }  // namespace
+
+namespace {
+
+// The texture cache counts each drawing of a cached layer into its texture; the script's
+// `expect json renderer.layer_renders` lines say when the lot must have been drawn again (a
+// document change, a zoom) and when not (frames, the pointer moving).
+TEST(TextureCache, TheLotIsRedrawnOnlyWhenItChanges) {
+  const RunResult r = RunScript("texture-cache-parking.txt", "texture-cache-parking", "", "--headless", "800x600");
+  ASSERT_EQ(r.rc, 0) << r.stderr_text << r.report.dump(2).substr(0, 2000);
+  EXPECT_EQ(r.report["renderer"]["layer_renders"], 4);
+}
+
+}  // namespace

@@ -99,6 +99,47 @@ TEST(ParkingSession, EditsAndUndoRedoRestoreTheExactLot) {
   EXPECT_TRUE(s.Dirty());
 }
 
+// DrawWithCache (engine/cached_layer.h): the lot's shapes in one cached layer, the same list while
+// nothing changes, a new one after each edit (a drag too, mid-gesture) and after undo; together with
+// the rest they are exactly what Draw draws.
+TEST(ParkingSession, TheCachedLotLayerIsANewListOnlyAfterAChange) {
+  ParkingTask s;
+  const auto draw_cached = [&](engine::DrawList* out) {
+    std::vector<engine::CachedLayer> cached;
+    s.DrawWithCache(&cached, out);
+    EXPECT_EQ(cached.size(), 1u);
+    return cached.empty() ? engine::CachedLayer{} : cached[0];
+  };
+  engine::DrawList direct, rest;
+  s.Draw(&direct);
+  const engine::CachedLayer first = draw_cached(&rest);
+  ASSERT_TRUE(first.list);
+  EXPECT_EQ(first.list->polygons.size() + rest.polygons.size(), direct.polygons.size());
+  EXPECT_EQ(first.list->segments.size() + rest.segments.size(), direct.segments.size());
+  EXPECT_EQ(first.list->polylines.size() + rest.polylines.size(), direct.polylines.size());
+  EXPECT_TRUE(first.list->texts.empty());  // the goals' names stay over the cars
+  EXPECT_EQ(rest.texts.size(), direct.texts.size());
+  engine::DrawList ignored;
+  s.Hover(engine::Vec2{10, 10});
+  s.Tick(0.1);
+  EXPECT_EQ(draw_cached(&ignored).list, first.list);  // no change: the same list, the texture stays
+
+  s.SetTool(ParkingTask::Tool::kCar);
+  s.PointerDown({20, 21}, {});
+  const engine::CachedLayer added = draw_cached(&ignored);
+  EXPECT_NE(added.list, first.list);
+  EXPECT_NE(added.version, first.version);
+  EXPECT_EQ(added.list->polygons.size(), first.list->polygons.size() + 1);  // the new car's body
+  s.PointerDrag({23, 22}, {});  // the drag moves it before the gesture is committed
+  const engine::CachedLayer dragged = draw_cached(&ignored);
+  EXPECT_NE(dragged.list, added.list);
+  s.PointerUp({23, 22}, {});
+  ASSERT_TRUE(s.Undo());
+  const engine::CachedLayer undone = draw_cached(&ignored);
+  EXPECT_NE(undone.list, dragged.list);
+  EXPECT_EQ(undone.list->polygons.size(), first.list->polygons.size());
+}
+
 TEST(ParkingSession, DeletingAGoalTakesItsDemonstrationsAndRenumbersTheRest) {
   ParkingTask s;
   ASSERT_TRUE(s.ChooseStyle("nice").ok());
