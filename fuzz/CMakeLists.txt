@@ -42,6 +42,7 @@ target_link_libraries(objects_imitation PUBLIC nanoflann::nanoflann ${CMAKE_DL_L
 find_package(EXPAT REQUIRED)
 add_library(objects_routes_osm OBJECT ${ROOT}/tasks/routes/osm_import.cpp ${ROOT}/tasks/routes/graph.cpp)
 target_link_libraries(objects_routes_osm PUBLIC EXPAT::EXPAT)
+add_library(objects_recovery OBJECT ${ROOT}/gui/recovery_info.cpp)
 add_library(objects_script OBJECT ${ROOT}/gui/script_parse.cpp ${ROOT}/tasks/command_table.cpp)
 
 # fuzz_NAME from NAME.cpp with the object libraries it needs; its seed corpus is fuzz/corpus/NAME/
@@ -68,4 +69,5 @@ apprentice_fuzzer(script objects_script)
 apprentice_fuzzer(imitation_dataset objects_imitation)
 apprentice_fuzzer(imitation_policy objects_imitation)
 apprentice_fuzzer(routes_osm objects_routes_osm)
+apprentice_fuzzer(autosave_info objects_recovery)
 add_custom_target(fuzzers DEPENDS ${APPRENTICE_FUZZ_TARGETS})

@@ -98,6 +98,19 @@ def osm(A):
     put("routes_osm", "issue19-nul.osm", b"\0" * 4096)
 
 
+def autosave_info():
+    """Markers of autosave generations (gui/recovery_info.h): as written, from before they named the
+    task, of another task, and the issue 19 cases (1e999 made a start abort on every launch)."""
+    info = {"format": "apprentice.recovery", "version": 1, "saved_at": 1766300000, "path": "/tmp/a.json",
+            "task": "gridworld"}
+    put("autosave_info", "info.json", json.dumps(info))
+    put("autosave_info", "before-task.json", json.dumps({k: v for k, v in info.items() if k != "task"}))
+    put("autosave_info", "other-task.json", json.dumps(dict(info, task="parking_lot")))
+    put("autosave_info", "negative-time.json", json.dumps(dict(info, saved_at=-1)))
+    put("autosave_info", "saved-at-1e999.json", json.dumps(info).replace("1766300000", "1e999"))
+    common("autosave_info", json.dumps(info).encode())
+
+
 def main():
     CORPUS.mkdir(parents=True, exist_ok=True)
     clear_corpus()
@@ -165,6 +178,7 @@ def main():
     put("terrain_png", "issue19-nul.png", b"\0" * 4096)
 
     osm(A)
+    autosave_info()
 
     exe = ROOT / "build" / "apprentice"
     if exe.exists():

@@ -25,6 +25,7 @@ add_library(apprentice_gui STATIC
   layout_check.cpp
   app_recovery.cpp
   autosave.cpp
+  recovery_info.cpp
   imitation.cpp
   fleet_mode.cpp
   learning.cpp

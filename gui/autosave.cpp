@@ -8,6 +8,7 @@
 #include <fstream>
 
 #include "engine/json_io.h"
+#include "gui/recovery_info.h"
 #include "gui/workspace.h"
 #include "tasks/registry.h"
 
@@ -17,7 +18,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr const char* kInfoFormat = "apprentice.recovery";
 constexpr const char* kLatest = "latest";
 constexpr const char* kPrev = "prev";
 constexpr const char* kDamaged = "damaged";
@@ -42,18 +42,17 @@ Result<Recovery> OpenGeneration(const fs::path& gen, const std::string& folder_t
     return Error{"the start before stopped while opening it (it is not opened again)"};
   { std::ofstream(gen / kOpening) << "opening\n"; }
   Recovery r;
-  r.task_id = tasks::Tasks().front().id;  // autosaves from before info.json named the task
   Status st = Status::Ok();
   try {
-    st = engine::LoadJsonDocument((gen / "info.json").string(), [&](const engine::JsonCursor& root) {
-      engine::CheckHeader(root, kInfoFormat, 1);
-      r.saved_at = root["saved_at"].Int(0, INT64_MAX);
-      r.path = root["path"].String();
-      if (auto task = root.Find("task")) r.task_id = task->String();
-    });
-    if (st && !folder_task.empty() && r.task_id != folder_task)
-      st = Error{(gen / "info.json").string() + ": the copy is of the task \"" + r.task_id + "\", in the folder of \"" +
-                 folder_task + "\""};
+    // a copy from before info.json named its task is the first task's
+    Result<RecoveryInfo> marker = ReadRecoveryInfo((gen / "info.json").string(), tasks::Tasks().front().id, folder_task);
+    if (marker) {
+      r.task_id = marker->task_id;
+      r.path = marker->path;
+      r.saved_at = marker->saved_at;
+    } else {
+      st = marker.error();
+    }
     const tasks::TaskInfo* info = st ? tasks::FindTask(r.task_id) : nullptr;
     if (st && (!info || !info->make)) st = Error{"the autosave is of an unknown task \"" + r.task_id + "\""};
     if (st) {
@@ -140,8 +139,7 @@ Status WriteRecovery(const std::string& dir, const tasks::Task& task, int64_t un
   if (ec) return Error{"autosave: cannot create " + latest.string() + " (" + ec.message() + ")"};
   if (Status s = task.WriteRecoveryCopy((latest / "scenario.json").string(), (latest / "scenario.demos.json").string()); !s)
     return Error{"autosave: " + s.error().message};
-  const engine::Json info{{"format", kInfoFormat}, {"version", 1}, {"saved_at", unix_seconds}, {"path", task.Path()},
-                          {"task", task.Id()}};
+  const engine::Json info = RecoveryInfoJson({task.Id(), task.Path(), unix_seconds});
   if (Status s = engine::SaveJson((latest / "info.json").string(), info); !s) return Error{"autosave: " + s.error().message};
   return Status::Ok();
 }
