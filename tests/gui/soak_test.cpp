@@ -1,11 +1,13 @@
-// A soak test per task with the real executable (headless EGL): a seeded script of random events —
-// clicks and drags anywhere in the window, keys and held keys, menu clicks, the wheel, typed text,
-// the task's edits and commands, and files opened from a corpus of the shipped assets and of
-// malformed files — must not crash the workbench, and afterwards its document still saves, and the
-// saved files load (or, when the save is refused because the lot was left invalid, its autosave
-// keeps the work and opens).
+// A soak test for every registered task with the real executable (headless EGL): a seeded script of
+// random events — clicks and drags anywhere in the window, keys and held keys, menu clicks, the
+// wheel, typed text, the task's edits (Task::EditKinds) and commands (its CommandTable, with random
+// arguments, or a list of its commands where it has no table yet), and files opened from a corpus
+// of the shipped assets and of malformed files — must not crash the workbench, and afterwards its
+// document still saves, and the saved files load (or, when the save is refused because the lot was
+// left invalid, its autosave keeps the work and opens). A task added to the registry is soaked
+// with no new line here.
 //
-// CI runs 500 events per task (about 3.5 frames an event; 1,000 took 73 s of CPU on the terrain,
+// CI runs 300 events per task (about 3.5 frames an event; 1,000 took 73 s of CPU on the terrain,
 // most of it llvmpipe); APPRENTICE_SOAK_EVENTS=10000 runs the full soak, and
 // APPRENTICE_SOAK_SEED=N another seed. A failing run leaves its script (soak-TASK-SEED.txt, under
 // the test's output folder) to replay with `apprentice --headless --script FILE --out DIR`.
@@ -13,12 +15,15 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <algorithm>
+#include <cctype>
 #include <cstdint>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <iterator>
+#include <memory>
 #include <random>
 #include <sstream>
 #include <string>
@@ -26,12 +31,17 @@
 
 #include "gui/autosave.h"
 #include "run_script.h"
+#include "tasks/command_table.h"
 #include "tasks/registry.h"
 
 namespace apprentice::gui {
 namespace {
 
 namespace fs = std::filesystem;
+using tasks::ArgKind;
+using tasks::ArgSpec;
+using tasks::CommandSpec;
+using tasks::CommandTable;
 
 constexpr int kWidth = 800, kHeight = 600;  // the window the soak clicks in (smaller is faster to render)
 
@@ -64,10 +74,10 @@ std::vector<std::string> MakeCorpus(const fs::path& dir) {
   fs::create_directories(dir);
   std::vector<std::string> files;
   const fs::path assets = fs::path(tasks::AssetPath("gridworld/toy-navigation.json")).parent_path().parent_path();
-  for (const char* task : {"gridworld", "parking_lot", "terrain"})
-    for (const auto& e : fs::directory_iterator(assets / task)) {
-      if (e.path().extension() != ".json") continue;
-      const fs::path copy = dir / (std::string(task) + "-" + e.path().filename().string());
+  for (const auto& folder : fs::directory_iterator(assets))
+    for (const auto& e : fs::directory_iterator(folder.path())) {
+      if (e.path().extension() != ".json" && e.path().extension() != ".osm") continue;
+      const fs::path copy = dir / (folder.path().filename().string() + "-" + e.path().filename().string());
       fs::copy_file(e.path(), copy, fs::copy_options::overwrite_existing);
       files.push_back(copy.string());
       const std::string text = Slurp(e.path());
@@ -112,25 +122,67 @@ std::vector<std::string> MakeCorpus(const fs::path& dir) {
 
 struct TaskMoves {
   std::vector<std::string> edits;     // Task::EditKinds
-  std::vector<std::string> commands;  // the task's own script commands
+  std::vector<std::string> presets;   // Task::Presets
+  const CommandTable* table = nullptr;
+  std::vector<std::string> commands;  // the task's own script commands, where it has no table
 };
 
+// The tasks whose commands are not declared in a CommandTable yet: their commands as lines.
+std::vector<std::string> UntabledCommands(const std::string& id) {
+  if (id == "highway")
+    return {"highway-style nice", "highway-style nasty", "highway-style middle-lane", "highway-drive start",
+            "highway-drive keep", "highway-drive discard", "highway-steer left", "highway-steer right",
+            "highway-replay 1", "highway-replay 7", "highway-learned same", "highway-learned unseen", "highway-advance 5",
+            "highway-stop"};
+  if (id == "routes")
+    return {"routes-draw on", "routes-draw off", "routes-node 100 100", "routes-road 0 0 300 300",
+            "routes-set 100 100 type highway", "routes-set 100 100 lanes 3", "routes-one-way 100 100",
+            "routes-delete-road 200 0", "routes-waypoint 200 200", "routes-predict 50 50", "routes-finish",
+            "routes-finish discard", "routes-weights hidden", "routes-weights time"};
+  if (id == "helicopter")
+    return {"manoeuvre flip", "manoeuvre loop", "manoeuvre tumble", "manoeuvre nose-in-funnel", "replay-step 50",
+            "manoeuvre tail-in-funnel", "teacher-flight 3"};
+  return {};
+}
+
 TaskMoves MovesOf(const std::string& id) {
-  if (id == "parking-lot")
-    return {{"add-parked-car", "move-start", "add-goal", "choose-style", "delete-demonstration"},
-            {"parking drive begin", "parking drive end", "parking drive keep", "parking drive discard", "parking style nice",
-             "parking style sloppy", "parking tool car", "parking tool island", "parking tool lane", "parking tool select",
-             "parking select obstacle 1", "parking delete", "parking duplicate", "parking rotate 30", "parking close",
-             "parking replay play", "parking plan-learned"}};
-  if (id == "terrain")
-    return {{"brush", "primitive", "waypoint", "footstep-label"},
-            {"terrain label-begin", "terrain label-nominal", "terrain skip", "terrain unlabel", "terrain label-finish",
-             "terrain tool path", "terrain tool raise", "terrain tool rocks", "terrain tool label", "terrain tool cross",
-             "terrain cross flat", "terrain replay 1", "terrain replay off"}};
-  return {{"paint-cell", "move-goal", "add-expert-demonstration", "delete-demonstration"},
-          {"tool demo", "tool brush", "tool rect", "tool fill", "tool start", "tool goal", "tool pan", "demo expert",
-           "demo finish", "demo cancel", "demo select 1", "demo delete 1", "replay play", "overlay reward",
-           "overlay value", "weights zeros", "weights true"}};
+  const std::unique_ptr<tasks::Task> task = tasks::FindTask(id)->make();
+  TaskMoves m;
+  m.edits = task->EditKinds();
+  for (const tasks::TaskPreset& p : task->Presets()) m.presets.push_back(p.id);
+  m.table = task->Commands();
+  m.commands = UntabledCommands(id);
+  return m;
+}
+
+// One line of a command of `table`, its arguments drawn at random (small numbers: a command that
+// grows with a number is the fuzzers' and the limits' business, not the soak's).
+template <class Rng>
+std::string RandomCommand(const CommandTable& table, Rng& rng, const std::vector<std::string>& corpus) {
+  const auto& specs = table.Specs();
+  const CommandSpec& spec = specs[rng() % specs.size()];
+  std::string line = spec.name;
+  for (const ArgSpec& a : spec.args) {
+    if (a.optional && rng() % 2) break;  // an optional one left out leaves the rest out too
+    if (!a.keyword.empty()) line += " " + a.keyword;
+    std::string word;
+    switch (a.kind) {
+      case ArgKind::kInt:
+      case ArgKind::kNumber: {
+        const double lo = std::max(a.min, -5.0), hi = std::min(a.max, lo + 20.0);
+        word = std::to_string(static_cast<int>(lo + static_cast<double>(rng() % 1000) / 1000.0 * (hi - lo)));
+        break;
+      }
+      case ArgKind::kOnOff: word = rng() % 2 ? "on" : "off"; break;
+      case ArgKind::kChoice: word = a.choices.empty() ? "x" : a.choices[rng() % a.choices.size()]; break;
+      case ArgKind::kPathIn: word = "\"" + corpus[rng() % corpus.size()] + "\""; break;
+      case ArgKind::kPathOut: word = "soak-out.json"; break;
+      case ArgKind::kRest: word = "soak 1 2"; break;
+      case ArgKind::kWord: word = rng() % 2 ? "1" : "x"; break;
+    }
+    line += " " + word;
+  }
+  return line;
 }
 
 // A seeded script of `events` random events on task `id`.
@@ -167,10 +219,13 @@ std::string SoakScript(const std::string& id, int events, uint64_t seed, const s
       s << "click screen " << x << " 9\nclick screen " << x + range(0, 240) << " " << range(20, 360) << "\n";
     } else if (kind < 78) {
       s << "wheel " << range(-3, 3) << "\n";
-    } else if (kind < 83) {
+    } else if (kind < 83 && !moves.edits.empty()) {
       s << "try edit " << moves.edits[pick(moves.edits.size())] << " " << range(0, 1000000) << "\n";
     } else if (kind < 88) {
-      s << "try " << moves.commands[pick(moves.commands.size())] << "\n";
+      if (moves.table && !moves.table->Specs().empty() && (moves.commands.empty() || range(0, 1)))
+        s << "try " << RandomCommand(*moves.table, rng, corpus) << "\n";
+      else if (!moves.commands.empty())
+        s << "try " << moves.commands[pick(moves.commands.size())] << "\n";
     } else if (kind < 93) {
       s << "try open " << (range(0, 3) == 0 ? "demos" : "scenario") << " \"" << corpus[pick(corpus.size())] << "\"\n";
     } else if (kind < 95) {
@@ -179,7 +234,7 @@ std::string SoakScript(const std::string& id, int events, uint64_t seed, const s
     } else if (kind < 97) {
       s << (range(0, 1) ? "try undo" : "try redo") << "\n";
     } else if (kind < 98) {
-      s << "try open preset " << (id == "gridworld" ? "toy-navigation" : "training") << "\n";
+      if (!moves.presets.empty()) s << "try open preset " << moves.presets[pick(moves.presets.size())] << "\n";
     } else {
       s << "frames " << range(1, 30) << "\n";
     }
@@ -192,8 +247,8 @@ std::string SoakScript(const std::string& id, int events, uint64_t seed, const s
   return s.str();
 }
 
-void Soak(const std::string& id) {
-  const int events = EnvInt("APPRENTICE_SOAK_EVENTS", 500);
+void SoakTask(const std::string& id) {
+  const int events = EnvInt("APPRENTICE_SOAK_EVENTS", 300);
   const int seed = EnvInt("APPRENTICE_SOAK_SEED", 1);
   const std::string name = "soak-" + id + "-" + std::to_string(events) + "-" + std::to_string(seed);
   const fs::path out = fs::path(APPRENTICE_TEST_OUT) / name;
@@ -231,9 +286,22 @@ void Soak(const std::string& id) {
   }
 }
 
-TEST(Soak, Gridworld) { Soak("gridworld"); }
-TEST(Soak, ParkingLot) { Soak("parking-lot"); }
-TEST(Soak, Terrain) { Soak("terrain"); }
+class Soak : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(Soak, RandomEventsNeverCrashAndTheDocumentStillSavesAndLoads) { SoakTask(GetParam()); }
+
+std::vector<std::string> TaskIds() {
+  std::vector<std::string> ids;
+  for (const tasks::TaskInfo& info : tasks::Tasks()) ids.push_back(info.id);
+  return ids;
+}
+
+INSTANTIATE_TEST_SUITE_P(EveryTask, Soak, ::testing::ValuesIn(TaskIds()), [](const auto& info) {
+  std::string name = info.param;
+  for (char& c : name)
+    if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+  return name;
+});
 
 }  // namespace
 }  // namespace apprentice::gui
