@@ -128,9 +128,11 @@ case "$cmd" in
       cmake -S . -B build-tsan -G Ninja $(launcher) "${SANITIZER_FLAGS[@]}" -DAPPRENTICE_TSAN=ON \
         -DAPPRENTICE_GUI=OFF -DAPPRENTICE_BENCHMARKS=OFF -DAPPRENTICE_PCH=OFF >/dev/null
     fi
-    say "building and running the learner-thread tests under ThreadSanitizer"
-    cmake --build build-tsan --target runner_tests -- -j"$(nproc)"
+    say "building and running the learner-thread and fleet-worker tests under ThreadSanitizer"
+    cmake --build build-tsan --target runner_tests imitation_learner_tests -- -j"$(nproc)"
     TSAN_OPTIONS=halt_on_error=1 build-tsan/tests/runner_tests
+    # the fleet's worker thread (its snapshots, WaitIdle); the rest of that binary is single-threaded
+    TSAN_OPTIONS=halt_on_error=1 build-tsan/tests/imitation_learner_tests --gtest_filter='FleetWorker.*'
     say "running every fuzz harness over its corpus for ${FUZZ_CI_SECONDS:-5}s"
     run_fuzzers "${FUZZ_CI_SECONDS:-5}"
     say "every test passed"

@@ -52,7 +52,7 @@ target_sources(gui_headless_tests PRIVATE robustness_headless_test.cpp)
 target_sources(gui_headless_tests PRIVATE test_engineer_headless_test.cpp)  # issue 20: assertions, report, traps, image-diff  # issue 19 in the workbench
 # crash recovery with the real executable: SIGKILL after edits in every task, damaged autosaves
 target_sources(gui_headless_tests PRIVATE recovery_headless_test.cpp)
-# the soak per task: seeded random events through the real executable (500 per task here;
+# the soak of every task: seeded random events through the real executable (300 per task here;
 # APPRENTICE_SOAK_EVENTS=10000 for the full soak, see soak_test.cpp)
 add_executable(gui_soak_tests soak_test.cpp run_script.cpp)
 target_link_libraries(gui_soak_tests PRIVATE apprentice_workbench GTest::gtest_main)
