@@ -353,10 +353,11 @@ class ParkingTask final : public Task, public engine::CachedScene {
   mutable std::vector<Eigen::VectorXd> demo_features_;
   mutable uint64_t demo_features_id_ = 0;  // the demos_id they were computed for
   uint64_t lot_planner_id_ = 0;  // the lot_id it was built for
-  // the lot's shapes as a cached layer (DrawWithCache), for this document version, and its labels,
-  // which stay in the list over the cars and paths
+  // the lot's shapes as a cached layer (DrawWithCache), for this document version, and what stays
+  // in the list over the cars and paths: the goal spots' and the start's outlines, the labels
   std::shared_ptr<const engine::DrawList> lot_layer_;
   uint64_t lot_layer_version_ = 0;
+  std::vector<engine::Polyline> lot_marks_;
   std::vector<engine::Text> lot_texts_;
   std::shared_ptr<const pk::LotPlanner> lot_planner_;
 

@@ -59,10 +59,16 @@ void ParkingTask::DrawScene(std::vector<engine::CachedLayer>* cached, engine::Dr
       pk::DrawLot(lot, layer.get());
       lot_texts_ = std::move(layer->texts);
       layer->texts.clear();
+      // the goal spots' and the start's outlines (DrawLot's last polylines) stay over a car parked
+      // there, as in a direct drawing: they show that it fits the spot
+      const size_t marks = std::min(layer->polylines.size(), lot.goals.size() + 1);
+      lot_marks_.assign(layer->polylines.end() - static_cast<std::ptrdiff_t>(marks), layer->polylines.end());
+      layer->polylines.resize(layer->polylines.size() - marks);
       lot_layer_ = std::move(layer);
       lot_layer_version_ = DocumentVersion();
     }
     cached->push_back({lot_layer_version_, lot_layer_});
+    out->polylines.insert(out->polylines.end(), lot_marks_.begin(), lot_marks_.end());
     out->texts.insert(out->texts.end(), lot_texts_.begin(), lot_texts_.end());
   }
   // the demonstrations: the selected one in the path colours (forward blue, reverse red, cusps
