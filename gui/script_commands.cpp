@@ -313,6 +313,9 @@ CommandTable ScriptCommandTable(ScriptRunner* r) {
       }));
   add("learn pace", {ArgSpec::Number("PER_SECOND", 0, 1000)}, "iterations per second for Run and auto-play (0: full speed)",
       then_frame([ws](const CommandArgs& a) { return ws().learning().SetPace(a.Number("PER_SECOND")), Status::Ok(); }));
+  add("learn rate", {ArgSpec::Number("STEPS_PER_SECOND", 0, 1000)},
+      "an imitation run's environment steps per second from the next Run (the Learn tab's slider; 0: full speed)",
+      then_frame([ws](const CommandArgs& a) { return ws().SetStepsPerSecond(a.Number("STEPS_PER_SECOND")), Status::Ok(); }));
   add("learn autoplay", {ArgSpec::OnOff()}, "Teach's auto-play: one iteration after another at the pace",
       then_frame([ws](const CommandArgs& a) { return ws().LearnAutoPlay(a.On("on|off")); }));
   add("teach", {ArgSpec::OnOff()}, "Teach mode", then_frame([ws](const CommandArgs& a) { return ws().learning().SetTeach(a.On("on|off")), Status::Ok(); }));

@@ -54,6 +54,7 @@ InteractiveLearner::InteractiveLearner(Variant variant, const ImitationOptions& 
   core_.Counters().dataset_size = data_.size();
   core_.Counters().target_rate = variant_ == Variant::kThriftyDagger ? options_.target_rate : 0.0;
   published_data_ = std::make_shared<const Dataset>(data_);
+  core_.AddVisits(data_);
   core_.PublishCounters("ready: " + std::to_string(data_.size()) + " demonstration samples");
 }
 

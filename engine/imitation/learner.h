@@ -75,6 +75,15 @@ struct GaugeSample {
   double risk_threshold = 0.0;     ///< 1 − β_h (NaN when none)
 };
 
+/// One state visited, where it was (PlacedEnvironment::Position) and who acted there.
+struct Visit {
+  Eigen::Vector2f position = Eigen::Vector2f::Zero();
+  Actor actor = Actor::kRobot;
+};
+/// Visits in chunks that never change once shared: frames share the sealed ones, so publishing
+/// a frame copies at most one open chunk, however many states were visited.
+using VisitChunks = std::vector<std::shared_ptr<const std::vector<Visit>>>;
+
 /// What the workbench draws while an imitation learner runs. Immutable once published.
 struct LiveFrame {
   int iteration = 0;
@@ -91,6 +100,10 @@ struct LiveFrame {
   double target_rate = 0.0;     ///< α (0: none)
   double loss = 0.0;            ///< the policy's last training loss
   std::string status;           ///< one line: "episode 3, step 120: robot (novelty 0.02 < 0.05)"
+  /// The distribution-shift picture, live: the placed states of the initial demonstrations and of
+  /// every step of the training roll-outs so far (whoever acted, recorded in D or not; not the
+  /// evaluation roll-outs), oldest first; at most RolloutCore::kVisitCapacity (oldest dropped).
+  VisitChunks visits;
 };
 
 /// Every imitation learner is also a learners::Learner (Name, Step, Done, History, Learned).

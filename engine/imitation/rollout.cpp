@@ -72,6 +72,9 @@ void RolloutCore::Publish(const std::string& status) {
   auto frame = std::make_shared<LiveFrame>(counters_);
   frame->scene = scene_;
   frame->status = status;
+  frame->visits.reserve(visit_chunks_.size() + 1);
+  frame->visits = visit_chunks_;
+  if (!open_visits_.empty()) frame->visits.push_back(std::make_shared<const std::vector<Visit>>(open_visits_));
   // the ring buffer, oldest first
   frame->gauges.reserve(gauges_.size());
   if (gauges_.size() < kGaugeCapacity) {
@@ -82,6 +85,24 @@ void RolloutCore::Publish(const std::string& status) {
   }
   std::lock_guard lock(live_mutex_);
   live_ = std::move(frame);
+}
+
+void RolloutCore::AddVisit(const Eigen::Vector2d& position, Actor actor) {
+  open_visits_.push_back({position.cast<float>(), actor});
+  if (open_visits_.size() < kVisitChunk) return;
+  visit_count_ += open_visits_.size();
+  visit_chunks_.push_back(std::make_shared<const std::vector<Visit>>(std::move(open_visits_)));
+  open_visits_.clear();
+  open_visits_.reserve(kVisitChunk);
+  while (visit_count_ > kVisitCapacity) {  // the oldest go
+    visit_count_ -= visit_chunks_.front()->size();
+    visit_chunks_.erase(visit_chunks_.begin());
+  }
+}
+
+void RolloutCore::AddVisits(const Dataset& data) {
+  for (const Sample& s : data.samples)
+    if (!s.position.isZero()) AddVisit(s.position, s.actor);  // (0, 0): no place (placed.h)
 }
 
 void RolloutCore::PublishCounters(const std::string& status) { Publish(status); }
@@ -202,6 +223,7 @@ Result<EpisodeResult> RolloutCore::RunEpisode(uint64_t seed, int episode, const 
     previous = d.actor;
 
     if (publish) {
+      if (position) AddVisit(*position, d.actor);
       (d.actor == Actor::kRobot ? counters_.autonomous_steps : counters_.supervised_steps)++;
       counters_.episode = episode;
       counters_.step = t;

@@ -94,6 +94,8 @@ struct EpisodeResult {
 class RolloutCore {
  public:
   static constexpr int kGaugeCapacity = 600;
+  /// Visits kept for the picture (LiveFrame::visits), in chunks of kVisitChunk.
+  static constexpr size_t kVisitCapacity = 200000, kVisitChunk = 512;
 
   /// `problem` must outlive the core; its environment is the one rolled out.
   explicit RolloutCore(ImitationProblem& problem);
@@ -110,11 +112,15 @@ class RolloutCore {
   /// Publishes the counters with the last scene (after a retrain: loss, dataset size).
   void PublishCounters(const std::string& status);
   std::shared_ptr<const LiveFrame> Live() const;
+  /// Adds `data`'s placed samples to the visits (the initial demonstrations); published with the
+  /// next frame.
+  void AddVisits(const Dataset& data);
   /// Expert actions asked for so far (labels and gate queries).
   int ExpertQueries() const { return expert_queries_; }
 
  private:
   void Publish(const std::string& status);
+  void AddVisit(const Eigen::Vector2d& position, Actor actor);
   bool Pace(std::stop_token stop, bool person);
 
   ImitationProblem& problem_;
@@ -122,6 +128,9 @@ class RolloutCore {
   std::vector<GaugeSample> gauges_;  // ring buffer, oldest first after Publish's rotation
   size_t gauge_next_ = 0;
   engine::DrawList scene_;
+  VisitChunks visit_chunks_;       // sealed, shared with the frames
+  std::vector<Visit> open_visits_;  // the chunk being filled (copied into each frame)
+  size_t visit_count_ = 0;          // in the sealed chunks
   int expert_queries_ = 0;
   mutable std::mutex live_mutex_;
   std::shared_ptr<const LiveFrame> live_;

@@ -1,6 +1,6 @@
-// The scene while an imitation learner runs (imitation_views.h): the data set's states as dots in
+// The scene while an imitation learner runs (imitation_views.h): the states visited as dots in
 // the colour of who acted there (the expert's demonstrations and labels against the states the
-// robot visited itself: the distribution shift DAgger corrects), the environment now (its own
+// robot visited itself: the distribution shift DAgger corrects; LiveFrame::visits, live), the environment now (its own
 // drawing, over the task's world), a badge with who is in control, the key help while the person
 // drives, and the robot's request for help: a red banner with the reason and a flashing red frame
 // (its phase from the learner's step count, so headless screenshots repeat).
@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <unordered_set>
 
 #include "gui/views/imitation_views.h"
 #include "gui/views/plot_canvas.h"
@@ -61,13 +62,12 @@ ImVec2 ImitationBadgeSize(const im::LiveFrame& frame) {
 
 namespace {
 
-// who drove where: the data set's placed samples (an environment that places nothing, or
-// demonstrations recorded without places, leave samples at the origin: those are no place)
+// who drove where: the frame's visits (the initial demonstrations and every training step, live;
+// an environment that places nothing leaves none)
 template <typename F>
-void ForEachPlace(const ImitationSceneInput& in, F&& f) {
-  if (in.dataset)
-    for (const im::Sample& s : in.dataset->samples)
-      if (!s.position.isZero()) f(Eigen::Vector2f(s.position.cast<float>()), s.actor);
+void ForEachVisit(const ImitationSceneInput& in, F&& f) {
+  for (const auto& chunk : in.frame->visits)
+    for (const im::Visit& v : *chunk) f(v.position, v.actor);
 }
 
 }  // namespace
@@ -76,11 +76,17 @@ void DrawImitationWorld(const ImitationSceneInput& in, const Camera2D& camera, D
                         ImDrawList* dl, engine::DrawList* scratch) {
   scratch->Clear();
   // the distribution-shift picture: dots of a fixed size on the screen, the supervisors' states
-  // under the robot's own (drawn in that order), each in its actor's colour
+  // under the robot's own (drawn in that order), each in its actor's colour; one dot per actor and
+  // dot-sized square of the world (a gridworld's visits all sit on cell centres: thousands of
+  // dots drawn over each other would cost the frame and show nothing more)
   const float r = 3.5f / std::max(1e-6f, camera.pixels_per_unit);
+  std::unordered_set<uint64_t> drawn;
   for (im::Actor who : {im::Actor::kExpert, im::Actor::kPerson, im::Actor::kRobot})
-    ForEachPlace(in, [&](const Eigen::Vector2f& p, im::Actor actor) {
-      if (actor == who) scratch->discs.push_back({{p.x(), p.y()}, r, WithAlphaU(ActorColor(who), 190), 0, 0.0f});
+    ForEachVisit(in, [&](const Eigen::Vector2f& p, im::Actor actor) {
+      if (actor != who) return;
+      const auto cell = [r](float v) { return static_cast<uint64_t>(static_cast<uint32_t>(static_cast<int32_t>(std::floor(v / r)))); };
+      const uint64_t key = ((cell(p.x()) << 32) | cell(p.y())) * 3 + static_cast<uint64_t>(who);
+      if (drawn.insert(key).second) scratch->discs.push_back({{p.x(), p.y()}, r, WithAlphaU(ActorColor(who), 190), 0, 0.0f});
     });
   renderer.Draw(*scratch, camera, dl);
   renderer.Draw(in.frame->scene, camera, dl);
@@ -146,7 +152,7 @@ constexpr im::Actor kActors[] = {im::Actor::kExpert, im::Actor::kRobot, im::Acto
 
 std::vector<tasks::LegendEntry> ImitationLegend(const ImitationSceneInput& in) {
   bool present[3] = {false, false, false};
-  ForEachPlace(in, [&](const Eigen::Vector2f&, im::Actor actor) { present[static_cast<int>(actor)] = true; });
+  ForEachVisit(in, [&](const Eigen::Vector2f&, im::Actor actor) { present[static_cast<int>(actor)] = true; });
   std::vector<tasks::LegendEntry> out;
   for (im::Actor a : kActors)
     if (present[static_cast<int>(a)]) out.push_back({ActorColor(a), DroveLabel(a), true});

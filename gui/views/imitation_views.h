@@ -1,6 +1,6 @@
 #pragma once
 // What the workbench draws of a running imitation learner (docs/workbench.md, "Imitation"): over
-// the scene, the data set's states coloured by who acted (the distribution-shift picture), the
+// the scene, the states visited (LiveFrame::visits) coloured by who acted (the distribution-shift picture), the
 // environment now, a badge saying who is in control, the key help while the person drives, and,
 // when the robot asks for help, a banner with the reason and a flashing frame; in the Learn tab,
 // the live gauges. ImGui only, UI thread; the frame and the data set are immutable snapshots.
@@ -23,7 +23,6 @@ namespace apprentice::gui {
 /// What the scene overlay needs.
 struct ImitationSceneInput {
   const imitation::LiveFrame* frame = nullptr;    ///< never null when drawn
-  const imitation::Dataset* dataset = nullptr;    ///< null: no dots
   const KeyboardPerson* person = nullptr;         ///< the key help and "you have control"
   float caption_bottom = 0.0f;                    ///< screen y under the scene's caption
   /// Screen y of the badge's top: beside the caption when both fit on its row, else under it

@@ -85,6 +85,9 @@ StepHighlight Highlight(ln::FeatureSpaceStep step) {
   return StepHighlight::kNewMu;
 }
 
+// an imitation learner is chosen, or its run is shown
+bool ImitationChosen(const Learning& L) { return L.info().requirements.environment || (L.run() && L.run()->imitation); }
+
 class LearnerView final : public View {
  public:
   const char* Title() const override { return "Learn"; }
@@ -96,7 +99,7 @@ class LearnerView final : public View {
     ShowChooser(L);
     ShowControls(ctx, L);
     ShowTimeline(ws, L);
-    if (L.info().requirements.environment || (L.run() && L.run()->imitation)) ShowImitationControls(ws);
+    if (ImitationChosen(L)) ShowImitationControls(ws);
     if (L.teach()) ShowTeach(L);
     ImGui::Spacing();
     // large text in a narrow panel: the inner tabs scroll (labels whole, with arrows) rather than
@@ -218,10 +221,14 @@ class LearnerView final : public View {
       L.SetPace(pace < 0.05f ? 0.0 : pace);
     Tooltip("How many iterations per second Run and Auto-play make, so the run can be watched; at the left end Run "
             "goes as fast as the learner can (Auto-play then makes 1 per second).");
-    bool follow = L.scene_follows();
-    if (ImGui::Checkbox("Scene shows learned weights", &follow)) ws.SetSceneFollowsLearner(follow);
-    Tooltip("On: the reward heatmap and the policy arrows show the learned weights of the timeline's iteration.\n"
-            "Off: they show the what-if weights of the Weights tab (moving a what-if slider turns this off).");
+    // an imitation learner learns a policy, not weights: the scene draws its run (no such choice),
+    // and the row is left to the success plot at 1024×768
+    if (!ImitationChosen(L)) {
+      bool follow = L.scene_follows();
+      if (ImGui::Checkbox("Scene shows learned weights", &follow)) ws.SetSceneFollowsLearner(follow);
+      Tooltip("On: the reward heatmap and the policy arrows show the learned weights of the timeline's iteration.\n"
+              "Off: they show the what-if weights of the Weights tab (moving a what-if slider turns this off).");
+    }
 
     const int budget = L.run() ? L.run()->budget : static_cast<int>(L.params().count("iterations") ? L.params().at("iterations") : 0);
     char progress[64];
@@ -251,7 +258,8 @@ class LearnerView final : public View {
     Tooltip("Follow the newest iteration again.");
     ImGui::EndDisabled();
     (void)ws;
-    if (rec) {
+    // the newest iteration of an imitation run: the status line above already says its success rate
+    if (rec && !(ImitationChosen(L) && rec == L.records().back())) {
       ImGui::Text("%s = %.4g%s", rec->objective_name.c_str(), rec->objective, rec->converged ? "   (converged)" : "");
     }
   }
@@ -471,7 +479,8 @@ class LearnerView final : public View {
     for (const auto& [id, records] : effort_runs_) series.push_back({id, &records, index++});
     // the room left in the panel (it scrolls below a readable minimum)
     const float font = ImGui::GetFontSize();
-    SuccessEffortPlot("success-effort", series, std::clamp(ImGui::GetContentRegionAvail().y - font * 0.5f, font * 11, font * 18));
+    // (a canvas of 8 lines still reads at 1024×768, where the panel has about that much room left)
+    SuccessEffortPlot("success-effort", series, std::clamp(ImGui::GetContentRegionAvail().y - font * 0.5f, font * 8, font * 18));
   }
 
   std::map<std::string, RecordList> effort_runs_;

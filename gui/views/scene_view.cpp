@@ -228,12 +228,11 @@ void SceneView::ShowTask(ViewContext& ctx, Task& task) {
   // the bottom margin leaves room for the legend's rows under the world (more than the task's
   // lines when a narrow scene wraps it)
   const Learning& L = ws.learning();
-  // an imitation run: its data set and its environment now, drawn over the task's world; it learns
+  // an imitation run: the states it visited and its environment now, drawn over the task's world; it learns
   // a policy, not the task's weights, so no learned path (nor its legend entries, which would
   // cover the world and reuse colours the actors have)
   const std::shared_ptr<const imitation::LiveFrame> live = L.run() && !L.stale() ? LiveOf(L.run()) : nullptr;
-  const std::shared_ptr<const imitation::Dataset> data = live ? L.run()->imitation->LatestDataset() : nullptr;
-  ImitationSceneInput imitation_in{live.get(), data.get(), &ws.person()};
+  ImitationSceneInput imitation_in{live.get(), &ws.person()};
   const bool imitating = live != nullptr;
   // the who-is-in-control badge sits at the caption's right; where the two do not fit on one row
   // it goes under the caption and the world is fitted below it (never a badge over the caption)

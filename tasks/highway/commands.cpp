@@ -69,8 +69,17 @@ int TableCommand(const Args& args, std::ostream& out, std::ostream& err) {
   auto mdp = std::make_shared<const engine::TabularMdp>(Unwrap(BuildHighwayMdp(road.traffic)));
   std::vector<TableRow> rows;
   Json styles = Json::array();
-  for (const std::string& style : StyleNames()) {
-    const std::string path = DemoFile(dir, style);
+  // the five styles' shipped demonstrations, or one file's (a keyboard drive: one row named by its driver)
+  std::vector<std::pair<std::string, std::string>> sources;  // (row, file)
+  if (args.Has("demos")) {
+    const std::string path = args.Get("demos");
+    const std::vector<Demonstration> demos = Unwrap(LoadDemonstrations(path));
+    if (demos.empty()) throw CommandError{path + ": no demonstrations"};
+    sources.emplace_back(demos.front().driver, path);
+  } else {
+    for (const std::string& style : StyleNames()) sources.emplace_back(style, DemoFile(dir, style));
+  }
+  for (const auto& [style, path] : sources) {
     const std::vector<Demonstration> demos = Unwrap(LoadDemonstrations(path));
     if (demos.empty()) throw CommandError{path + ": no demonstrations"};
     const TableRow r = Unwrap(TableRowFor(style, road, demos, mdp, learner, iterations));
@@ -125,15 +134,17 @@ std::vector<batch::TaskCommand> BatchCommands() {
               RecordCommand}});
   commands.push_back(batch::TaskCommand{
       "highway-table", "Abbeel & Ng 2004 Table 1: learn each style, report μ̂_E, μ(π̃) and w̃",
-      Command{CommandSpec("apprentice highway-table [--assets DIR] [--road NAME] [--learner ID] [--iterations N]",
-                          "Learns each style from DIR/demos-<style>.json on the road's discretised MDP, picks "
+      Command{CommandSpec("apprentice highway-table [--assets DIR] [--road NAME] [--learner ID] [--iterations N] [--demos FILE]",
+                          "Learns each style from DIR/demos-<style>.json (or FILE's demonstrations only: one row, "
+                          "named by the first one's driver, e.g. a keyboard drive) on the road's discretised MDP, picks "
                           "π̃ (the policy whose μ is closest to μ̂_E), simulates it in the demonstration's "
                           "traffic and in the road's test traffic, and reports Table 1 (markdown on stderr, "
                           "JSON on stdout). μ is discounted (γ = 0.99) and scaled by (1−γ).",
                           {{"assets", "DIR", "folder of the highway presets", "assets/highway"},
                            {"road", "NAME", "the road", "training"},
                            {"learner", "ID", "projection, max-margin, mmp, maxent, maxcausalent", "projection"},
-                           {"iterations", "N", "learner iterations", "30"}}),
+                           {"iterations", "N", "learner iterations", "30"},
+                           {"demos", "FILE", "learn from these demonstrations instead of the five styles'"}}),
               TableCommand}});
   return commands;
 }

@@ -1,6 +1,7 @@
 #include "tasks/highway/environment.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include "engine/learners/tabular_planner.h"
 #include "tasks/highway/mdp.h"
@@ -68,12 +69,23 @@ uint64_t HighwayEnvironment::StateDigest() const {
   return (sim_.Digest() * 31 + static_cast<uint64_t>(offroad_steps_)) * 31 + (done_ ? 1 : 0);
 }
 
-Eigen::Vector2d HighwayEnvironment::Position() const { return Eigen::Vector2d(sim_.ego_y(), -kCarLength); }
+Eigen::Vector2d HighwayEnvironment::Position() const {
+  // the road scrolls with the ego, so a state is placed by what the MDP sees of it (environment.h):
+  // across, the ego's lateral place; along, the closest car of its lane in the tracked window
+  double along = kClearLaneRow;
+  double nearest = 1e9;
+  for (const Car& c : sim_.cars()) {
+    const double d = sim_.Distance(c);
+    if (c.lane == sim_.lane() && d >= kWindowBehind && d < kWindowAhead && std::abs(d) < nearest)
+      nearest = std::abs(d), along = std::max(kPlacedBehind, d * kCarLength);
+  }
+  return Eigen::Vector2d(sim_.ego_y(), along);
+}
 
 void HighwayEnvironment::Draw(engine::DrawList* out) const {
   // the ego car at its lateral position, the road's frame (x lateral, y along the road; ego at 0)
   const float x = static_cast<float>(sim_.ego_y()), w = static_cast<float>(kCarWidth / 2), l = static_cast<float>(kCarLength / 2);
-  out->polygons.push_back(engine::Polygon{{{x - w, -l}, {x + w, -l}, {x + w, l}, {x - w, l}}, engine::PackRgba(55, 55, 65), engine::PackRgba(255, 255, 255), 1.5f});  // dark: not an actor's colour
+  out->polygons.push_back(engine::Polygon{{{x - w, -l}, {x + w, -l}, {x + w, l}, {x - w, l}}, engine::PackRgba(55, 55, 65, 150), engine::PackRgba(255, 255, 255), 1.5f});  // dark: not an actor's colour; see-through: the dots of collisions lie under it
 }
 
 Result<std::unique_ptr<HighwayExpert>> HighwayExpert::Make(const engine::TabularMdp& mdp, const Eigen::VectorXd& weights) {

@@ -9,9 +9,12 @@
 //     changes). StateDigest: the simulator's (Simulator::Digest), the done flag and the off-road
 //     count. Success (docs/imitation.md, "The highway's success"): the episode ran its full length
 //     without hitting a car and without a step in an off-road lane (0 or 4) — a clean drive; the
-//     last step reports it. Position: (the ego's lateral metres, −kCarLength): the road scrolls
-//     with the ego, so only the lateral place is a place; it is drawn one car length behind the
-//     ego car so the car does not cover it.
+//     last step reports it. Position (the distribution-shift picture): the
+//     road scrolls with the ego, so a state is placed where the MDP's state is: x the ego's lateral
+//     metres, y where the closest car of the ego's lane in the tracked window is (d·L m, ego at 0,
+//     ahead up; dots on the ego car are collisions; cars more than kPlacedBehind behind are drawn
+//     at that edge of the scene), or kClearLaneRow when no car of its lane is in the window (the
+//     off-road lanes always).
 //   * HighwayExpert: the optimal policy of a style's weights (StyleWeights) on the discretised MDP
 //     (TabularPlanner, policy iteration; ties to the lowest action), asked in the simulator's
 //     discretised state.
@@ -30,6 +33,9 @@ namespace apprentice::tasks::highway {
 
 class HighwayEnvironment final : public imitation::PlacedEnvironment {
  public:
+  /// Position's rows (m along the road, ego at 0): a clear lane (past the window's end at 15 m),
+  /// and the lowest place drawn (the scene shows 24 m behind the ego: session_draw.cpp).
+  static constexpr double kClearLaneRow = 25.0, kPlacedBehind = -22.0;
   HighwayEnvironment(const TrafficSettings& traffic, int max_steps);
   const imitation::ActionSpace& Actions() const override;
   const std::vector<std::string>& ObservationNames() const override;

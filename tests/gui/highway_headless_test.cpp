@@ -26,6 +26,10 @@ TEST(HighwayGoldens, DemonstrationAndTwoLearnedDriversMatchTheirGoldens) {
   EXPECT_EQ(h["mode"], "learned");
   EXPECT_GE(h["drive"]["steps"].get<int>(), 300);  // highway-advance 300, then a frame or two at 10 steps/s
   EXPECT_EQ(h["demonstrations"][0]["driver"], "nasty");
+  // the two learned drivers keep their styles over their 30 s: nice hits nothing, nasty several cars
+  const json& shots = r.report["screenshots"];
+  EXPECT_EQ(shots[1]["state"]["highway"]["drive"]["collisions"], 0) << shots[1]["state"].dump();
+  EXPECT_GE(shots[2]["state"]["highway"]["drive"]["collisions"].get<int>(), 3) << shots[2]["state"].dump();
 }
 
 }  // namespace

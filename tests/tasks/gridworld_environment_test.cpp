@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <set>
 
@@ -251,6 +252,87 @@ TEST(GridEnvironment, DaggerRecordsWhereTheExpertAndTheLearnerDrove) {
   int learner_only = 0;
   for (const auto& c : robot_cells) learner_only += expert_cells.count(c) ? 0 : 1;
   EXPECT_GT(learner_only, 0) << "the learner drove where the expert never was";
+}
+
+// A person who takes over for the first two steps of every episode and drives as the expert, and
+// counts the visits of the newest live frame after every step (the learner thread's own view).
+class FirstStepsPerson final : public im::Person {
+ public:
+  explicit FirstStepsPerson(std::unique_ptr<im::Expert> expert) : expert_(std::move(expert)) {}
+  bool WantsControl(const im::Environment&) override { return step_ < 2; }
+  std::optional<im::Action> Act(const im::Environment& env) override {
+    Result<im::Action> a = expert_->Act(env);
+    return a ? std::optional<im::Action>(*a) : std::nullopt;
+  }
+  void NewEpisode(const im::Environment&) override { step_ = 0; }
+  void Saw(const im::Environment&, const im::Action&, im::Actor) override {
+    ++step_;
+    if (learner) seen.push_back(VisitCount(*learner->Live()));
+  }
+  static size_t VisitCount(const im::LiveFrame& f) {
+    size_t n = 0;
+    for (const auto& chunk : f.visits) n += chunk->size();
+    return n;
+  }
+  const im::ImitationLearner* learner = nullptr;
+  std::vector<size_t> seen;
+
+ private:
+  std::unique_ptr<im::Expert> expert_;
+  int step_ = 0;
+};
+
+// The picture is live for a gated learner (LiveFrame::visits): HG-DAgger records only the
+// person's segments in D, yet the frame holds every state of its training roll-outs, the robot's
+// own included, one more after every step (D is published once per iteration).
+TEST(GridEnvironment, HgDaggersLiveVisitsHoldTheRobotsOwnStatesStepByStep) {
+  GridWorld w = DetourWorld();
+  w.starts = {{0, 0}, {0, 2}, {3, 2}};
+  im::ImitationProblem p;
+  p.environment = MakeEnv(w);
+  auto expert = GridExpert::Make(w), person_expert = GridExpert::Make(w);
+  ASSERT_TRUE(expert.ok() && person_expert.ok());
+  p.expert = std::move(*expert);
+  FirstStepsPerson person(std::move(*person_expert));
+  p.person = &person;
+  p.policy.kind = "knn";
+  p.policy.k = 1;
+  p.policy.members = 2;
+  p.seed = 3;
+  im::ImitationOptions o;
+  o.iterations = 2;
+  o.episodes = 2;
+  o.eval_episodes = 1;
+  auto hg = im::MakeImitationLearner(im::Variant::kHgDagger, o, std::move(p));
+  ASSERT_TRUE(hg.ok()) << hg.error().message;
+  person.learner = hg->get();
+  EXPECT_EQ(FirstStepsPerson::VisitCount(*(*hg)->Live()), 0u) << "no demonstrations: nothing visited yet";
+  while (!(*hg)->Done()) ASSERT_TRUE((*hg)->Step({}).ok());
+
+  const im::LiveFrame& f = *(*hg)->Live();
+  int robot = 0, person_visits = 0, expert_visits = 0;
+  for (const auto& chunk : f.visits)
+    for (const im::Visit& v : *chunk) {
+      const Eigen::Vector2f c = v.position - Eigen::Vector2f(0.5f, 0.5f);
+      ASSERT_EQ(c, Eigen::Vector2f(c.array().round().matrix())) << "a cell centre";
+      robot += v.actor == im::Actor::kRobot;
+      person_visits += v.actor == im::Actor::kPerson;
+      expert_visits += v.actor == im::Actor::kExpert;
+    }
+  EXPECT_EQ(robot, f.autonomous_steps) << "every state the robot drove itself";
+  EXPECT_GT(robot, 0);
+  EXPECT_GT(person_visits, 0);
+  int robot_in_d = 0;
+  for (const im::Sample& s : (*hg)->LatestDataset()->samples) robot_in_d += s.actor == im::Actor::kRobot;
+  EXPECT_EQ(robot_in_d, 0) << "HG-DAgger's D holds no robot state: only the picture shows them";
+  EXPECT_EQ(robot + person_visits + expert_visits, f.autonomous_steps + f.supervised_steps)
+      << "every training step (the expert's first demonstrations included), none of the evaluation's";
+  // live: the person (on the learner thread, after each step) saw the count grow by one a training
+  // step (evaluation steps add none), not once an iteration
+  ASSERT_GT(person.seen.size(), 4u);
+  EXPECT_TRUE(std::is_sorted(person.seen.begin(), person.seen.end()));
+  const std::set<size_t> distinct(person.seen.begin(), person.seen.end());
+  EXPECT_GE(static_cast<int>(distinct.size()), f.autonomous_steps + f.supervised_steps - 1);
 }
 
 }  // namespace

@@ -7,6 +7,8 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <optional>
+#include <set>
 
 #include "tasks/highway/drivers.h"
 #include "tasks/highway/environment.h"
@@ -212,6 +214,36 @@ TEST(HighwayEnvironment, HumanControlMovesTheTargetLaneOneLanePerArrow) {
   EXPECT_EQ(env.Observe().size(), static_cast<int>(env.ObservationNames().size()));
 }
 
+
+// The distribution-shift picture places a highway state where the MDP sees it (environment.h):
+// across at the ego's lateral place, along at the closest car of its lane in the window, or on the
+// clear-lane row; the places of a drive spread along the road, not along one row.
+TEST(HighwayEnvironment, PositionPlacesAStateAtTheClosestCarOfTheEgosLane) {
+  HighwayEnvironment env(TrafficSettings{}, 400);
+  env.Reset(3);
+  std::set<long> rows;
+  int with_car = 0, clear = 0;
+  for (int t = 0; t < env.MaxSteps(); ++t) {
+    const Simulator& sim = env.sim();
+    std::optional<double> closest;  // an independent reading: the smallest |d| of the lane in −8 ≤ d < 3
+    for (const Car& c : sim.cars()) {
+      const double d = (c.x - sim.ego_x()) / kCarLength;
+      if (c.lane == LaneOfLateral(sim.lateral()) && d >= -8 && d < 3 && (!closest || std::abs(d) < std::abs(*closest)))
+        closest = d;
+    }
+    const std::optional<double> expected =
+        closest ? std::optional<double>(std::max(-22.0, *closest * kCarLength)) : std::nullopt;  // the scene's edge
+    const Eigen::Vector2d p = env.Position();
+    ASSERT_DOUBLE_EQ(p.x(), sim.ego_y());
+    ASSERT_DOUBLE_EQ(p.y(), expected.value_or(HighwayEnvironment::kClearLaneRow)) << "step " << t;
+    (expected ? with_car : clear)++;
+    rows.insert(std::lround(p.y()));
+    env.Step({(t / 40) % 2 == 0 ? 2 : 3, {}});  // the middle lane and the right one in turn
+  }
+  EXPECT_GT(with_car, 20);
+  EXPECT_GT(clear, 20);
+  EXPECT_GT(rows.size(), 10u) << "the places spread along the road";
+}
 
 // The highway's success for imitation (environment.h, docs/imitation.md): an episode run to its
 // end without hitting a car and without a step off the road; only the last step reports it.
