@@ -1,7 +1,7 @@
 // Helicopter benchmarks (issue 16's speed targets, docs/helicopter.md): the Riccati pass of the
 // time-varying LQR on the learned model over the flip's target (404 steps, ≈ 4 s at 100 Hz;
-// target: a solve over 3 s under 100 ms), one controller step in the Box2D simulator (100 Hz in
-// the loop), an iLQR solve over 3 s (300 steps; the issue's 100 ms), and the DTW barycentre of the five flip flights.
+// target: a solve over 3 s under 100 ms), one step of the receding iLQR in the Box2D simulator
+// (100 Hz in the loop), an iLQR solve over 3 s (300 steps; the issue's 100 ms), and the DTW barycentre of the five flip flights.
 //   build/bench/helicopter_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 
 #include <benchmark/benchmark.h>
@@ -57,12 +57,15 @@ void BM_HelicopterIlqrSolve300Steps(benchmark::State& state) {
 }
 BENCHMARK(BM_HelicopterIlqrSolve300Steps)->Unit(benchmark::kMillisecond);
 
+// one step of the workbench's loop: the receding-horizon iLQR (a re-plan every 5th step, its
+// feedback law in between) and one Box2D step, averaged over the flip
 void BM_HelicopterControllerStepInSim(benchmark::State& state) {
   const Apprenticeship& a = Flip();
+  RecedingController controller = a.Controller();
   Simulator sim(Vehicle{}, a.target.states.front(), Gusts{0.6, 1.0}, 1);
   int t = 0;
   for (auto _ : state) {
-    sim.Step(a.controller->Act(t, sim.state()));
+    sim.Step(controller.Act(t, sim.state()));
     if (++t == a.target.Size() || sim.crashed()) sim = Simulator(Vehicle{}, a.target.states.front(), Gusts{0.6, 1.0}, 1), t = 0;
   }
 }

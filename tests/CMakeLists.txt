@@ -124,8 +124,9 @@ target_compile_definitions(conformance_tests PRIVATE APPRENTICE_ASSETS_DIR="${PR
 # hybrid A* under AddressSanitizer plans ~20× slower: the parking learners take minutes there
 gtest_discover_tests(conformance_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
 
-# the helicopter: Box2D vehicle, flight files, dynamics, DTW, reward and LQR, keyboard flying
-add_executable(helicopter_tests tasks/helicopter_test.cpp tasks/helicopter_control_test.cpp)
+# the helicopter: Box2D vehicle, flight files, dynamics, DTW, reward, LQR and iLQR, keyboard flying,
+# the session (its live controller, its learning worker)
+add_executable(helicopter_tests tasks/helicopter_test.cpp tasks/helicopter_control_test.cpp tasks/helicopter_session_test.cpp)
 target_link_libraries(helicopter_tests PRIVATE apprentice_helicopter GTest::gtest_main)
 target_compile_definitions(helicopter_tests PRIVATE APPRENTICE_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
 gtest_discover_tests(helicopter_tests DISCOVERY_TIMEOUT 60)

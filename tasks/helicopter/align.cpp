@@ -72,7 +72,8 @@ AlignedError AlignedRms(const std::vector<State>& a, const std::vector<State>& b
   return e;
 }
 
-Result<IntendedTrajectory> LearnIntendedTrajectory(const std::vector<Flight>& flights, int iterations) {
+Result<IntendedTrajectory> LearnIntendedTrajectory(const std::vector<Flight>& flights, int iterations,
+                                                   const std::function<bool(int done, int total)>& aligned) {
   if (flights.size() < 2) return Error{"at least two flights of the manoeuvre are needed to learn what was intended (" +
                                        std::to_string(flights.size()) + " given)"};
   const int K = static_cast<int>(flights.size());
@@ -97,6 +98,7 @@ Result<IntendedTrajectory> LearnIntendedTrajectory(const std::vector<Flight>& fl
         us[static_cast<size_t>(k)][static_cast<size_t>(i)] += f.controls[static_cast<size_t>(j)];
         if (count[static_cast<size_t>(i)]++ == 0) out.aligned_index[static_cast<size_t>(k)][static_cast<size_t>(i)] = j;
       }
+      if (aligned && !aligned(it * K + k + 1, std::max(1, iterations) * K)) return Error{"cancelled"};
       for (int i = 0; i < N; ++i) {
         xs[static_cast<size_t>(k)][static_cast<size_t>(i)] /= count[static_cast<size_t>(i)];
         us[static_cast<size_t>(k)][static_cast<size_t>(i)] /= count[static_cast<size_t>(i)];

@@ -44,7 +44,10 @@ struct IntendedTrajectory {
   int reference_flight = 0;          ///< the flight of median length the clock is taken from
   int Size() const { return static_cast<int>(states.size()); }
 };
-/// Fails with fewer than two flights.
-Result<IntendedTrajectory> LearnIntendedTrajectory(const std::vector<Flight>& flights, int iterations = 3);
+/// Fails with fewer than two flights. `aligned(done, total)`, when given, is called after each
+/// flight's alignment (total = iterations × flights); when it returns false the learning stops
+/// with the error "cancelled".
+Result<IntendedTrajectory> LearnIntendedTrajectory(const std::vector<Flight>& flights, int iterations = 3,
+                                                   const std::function<bool(int done, int total)>& aligned = {});
 
 }  // namespace apprentice::tasks::helicopter

@@ -61,13 +61,14 @@ int LearnCommand(const Args& args, std::ostream& out, std::ostream& err) {
     }
     char line[400];
     std::snprintf(line, sizeof line,
-                  "%-15s model held-out RMS (ax az α) %.3f %.3f %.3f vs constant %.2f %.2f %.2f | LQR %.3f m %.3f rad%s | "
-                  "true-model LQR %.3f m %.3f rad | open loop %.2f m %.2f rad%s | best demo (aligned) %.3f m %.3f rad | "
-                  "target vs clean %.3f m, single flights %.3f m | %.2f s\n",
+                  "%-15s model held-out RMS (ax az α) %.3f %.3f %.3f vs constant %.2f %.2f %.2f | iLQR %.3f m %.3f rad%s | "
+                  "true-model iLQR %.3f m %.3f rad | TV-LQR %.3f m %.3f rad | open loop %.2f m %.2f rad%s | "
+                  "best demo (aligned) %.3f m %.3f rad | target vs clean %.3f m, single flights %.3f m | %.2f s\n",
                   m.c_str(), a.held_out.rms[0], a.held_out.rms[1], a.held_out.rms[2], a.held_out.rms_constant[0],
                   a.held_out.rms_constant[1], a.held_out.rms_constant[2], a.error.position, a.error.pitch,
                   a.error.completed ? "" : " (not completed)", a.error_true_model.position, a.error_true_model.pitch,
-                  a.error_open_loop.position, a.error_open_loop.pitch, a.error_open_loop.crashed ? " crashed" : "",
+                  a.error_tvlqr.position, a.error_tvlqr.pitch, a.error_open_loop.position, a.error_open_loop.pitch,
+                  a.error_open_loop.crashed ? " crashed" : "",
                   a.best_aligned.position, a.best_aligned.pitch, target_vs_clean.position, single, seconds);
     err << line;
     const StateWeights q = a.reward.MeanQ();
@@ -79,8 +80,11 @@ int LearnCommand(const Args& args, std::ostream& out, std::ostream& err) {
         {"constant_model_rms", Json{{"ax", a.held_out.rms_constant[0]}, {"az", a.held_out.rms_constant[1]}, {"alpha", a.held_out.rms_constant[2]}}},
         {"reward_mean_q", Json::array({q[0], q[1], q[2], q[3], q[4], q[5]})},
         {"reward_r", Json::array({a.reward.r[0], a.reward.r[1]})},
-        {"lqr_learned_model", Errors(a.error)},
-        {"lqr_true_model", Errors(a.error_true_model)},
+        {"controller", "receding-horizon iLQR, " + std::to_string(a.receding.horizon_steps) + " steps, re-planned every " +
+                           std::to_string(a.receding.replan_every)},
+        {"ilqr_learned_model", Errors(a.error)},
+        {"ilqr_true_model", Errors(a.error_true_model)},
+        {"tvlqr_learned_model", Errors(a.error_tvlqr)},
         {"open_loop_mean_controls", Errors(a.error_open_loop)},
         {"best_demonstration", Json{{"flight", a.best_flight}, {"aligned_position_rms_m", a.best_aligned.position},
                                     {"aligned_pitch_rms_rad", a.best_aligned.pitch}, {"timed_position_rms_m", a.best_timed.position},
@@ -163,12 +167,12 @@ std::vector<batch::TaskCommand> BatchCommands() {
                           {{"assets", "DIR", "folder of the helicopter's flights", "assets/helicopter"}}),
               TeachCommand}});
   commands.push_back(batch::TaskCommand{
-      "helicopter-learn", "learn the dynamics, the target and the reward, fly the LQR controller",
+      "helicopter-learn", "learn the dynamics, the target and the reward, fly the receding-horizon iLQR",
       Command{CommandSpec("apprentice helicopter-learn [--assets DIR] [--manoeuvre ID|all]",
                           "Runs the apprenticeship loop on DIR/flights-<manoeuvre>.json: the dynamics model's "
-                          "held-out error, the DTW target against the clean reference, the controller's tracking "
-                          "error in the true simulator (learned and true model) beside the open-loop replay and "
-                          "the best demonstration. A line per manoeuvre on stderr, JSON on stdout.",
+                          "held-out error, the DTW target against the clean reference, the receding-horizon iLQR's "
+                          "tracking error in the true simulator (learned and true model) beside the TV-LQR, the "
+                          "open-loop replay and the best demonstration. A line per manoeuvre on stderr, JSON on stdout.",
                           {{"assets", "DIR", "folder of the helicopter's flights", "assets/helicopter"},
                            {"manoeuvre", "ID", "flip, loop, tumble, nose-in-funnel, tail-in-funnel or all", "all"}}),
               LearnCommand}});

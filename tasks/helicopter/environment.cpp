@@ -61,7 +61,7 @@ Result<imitation::Action> HelicopterExpert::Act(const imitation::Environment& en
   const auto* h = dynamic_cast<const HelicopterEnvironment*>(&env);
   if (!h) return Error{"the helicopter's expert flies only the helicopter's environment"};
   imitation::Action a;
-  a.value = controller_->Act(h->t(), h->sim().state());
+  a.value = controller_.Act(h->t(), h->sim().state());
   return a;
 }
 

@@ -5,7 +5,9 @@
 //     the deviation from the target x − x*_t (6), the phase t/N and the target's controls u*_t;
 //     Reset(seed) starts at x*_0 with the gusts of `seed`; an episode is the target's length; a
 //     crash ends it (`collision`); success: completed (control.h, TrackingError::completed).
-//   * HelicopterExpert: the time-varying LQR of the learned model (control.h).
+//   * HelicopterExpert: the receding-horizon iLQR of the learned model and reward (ilqr.h), the
+//     controller the workbench flies: it re-plans from the state it is asked about every 5 steps
+//     of the environment's clock (and afresh when the clock goes back, a new episode).
 //   * HelicopterHumanControl: the keyboard mapping of docs/helicopter.md ("Flying"):
 //     ↑/W collective +40 N over hover, ↓/S −40 N, ←/A cyclic +6 N·m (pitch up, counter-clockwise),
 //     →/D −6 N·m; Shift doubles both; no key: hover collective, no cyclic.
@@ -15,6 +17,7 @@
 
 #include "engine/imitation/environment.h"
 #include "tasks/helicopter/control.h"
+#include "tasks/helicopter/ilqr.h"
 
 namespace apprentice::tasks::helicopter {
 
@@ -45,12 +48,12 @@ class HelicopterEnvironment final : public imitation::Environment {
 
 class HelicopterExpert final : public imitation::Expert {
  public:
-  explicit HelicopterExpert(std::shared_ptr<const TrackingController> c) : controller_(std::move(c)) {}
+  explicit HelicopterExpert(RecedingController c) : controller_(std::move(c)) {}
   /// Fails unless `env` is a HelicopterEnvironment.
   Result<imitation::Action> Act(const imitation::Environment& env) override;
 
  private:
-  std::shared_ptr<const TrackingController> controller_;
+  RecedingController controller_;
 };
 
 /// The controls the keys ask for (see the file comment).

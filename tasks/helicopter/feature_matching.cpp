@@ -56,7 +56,8 @@ Reward RewardFromWeights(const RewardFeatures& w, const RewardFeatures& teacher,
 }
 
 FeatureMatching MatchFeatures(const std::vector<Flight>& demos, const IntendedTrajectory& target,
-                              const std::function<std::vector<Flight>(const Reward&)>& fly, int iterations) {
+                              const std::function<std::vector<Flight>(const Reward&)>& fly, int iterations,
+                              const std::function<bool(int round)>& round_done) {
   FeatureMatching m;
   m.teacher = TeacherDeviation(demos, target);
   const int T = std::max(1, iterations);
@@ -76,6 +77,7 @@ FeatureMatching MatchFeatures(const std::vector<Flight>& demos, const IntendedTr
     if (margin > best) best = margin, m.weights = w, m.features = phi, m.margin = margin, m.chosen = i, m.reward = reward;
     for (int j = 0; j < kNumRewardFeatures; ++j) W[j] *= std::pow(beta, G[j]);
     ++m.iterations;
+    if (round_done && !round_done(i + 1)) break;
   }
   return m;
 }

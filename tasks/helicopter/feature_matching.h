@@ -49,9 +49,11 @@ struct FeatureMatching {
 };
 
 /// MWAL for `iterations` rounds; `fly` flies the controller of a reward in training conditions
-/// and returns its flights (their features are averaged).
+/// and returns its flights (their features are averaged). `round_done(i)`, when given, is called
+/// after round i (from 1); when it returns false the rounds stop there (the result is partial).
 FeatureMatching MatchFeatures(const std::vector<Flight>& demos, const IntendedTrajectory& target,
-                              const std::function<std::vector<Flight>(const Reward&)>& fly, int iterations = 8);
+                              const std::function<std::vector<Flight>(const Reward&)>& fly, int iterations = 8,
+                              const std::function<bool(int round)>& round_done = {});
 
 /// The names of the features, in order: x z θ vx vz ω u₁ u₂.
 const std::vector<std::string>& RewardFeatureNames();

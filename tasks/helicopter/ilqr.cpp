@@ -169,37 +169,55 @@ TrackingCost WindowCost(const IntendedTrajectory& target, const Reward& reward, 
   return c;
 }
 
+RecedingController::RecedingController(std::shared_ptr<const StepModel> model, std::shared_ptr<const IntendedTrajectory> target,
+                                       Reward reward, const RecedingOptions& options, const Vehicle& vehicle)
+    : model_(std::move(model)), target_(std::move(target)), reward_(std::move(reward)), options_(options), vehicle_(vehicle) {}
+
+void RecedingController::Reset() { plan_ = IlqrSolution{}, plan_start_ = 0, plans_ = 0, iterations_ = 0; }
+
+Controls RecedingController::Act(int t, const State& x) {
+  const IntendedTrajectory& target = *target_;
+  const int N = target.Size();
+  if (N < 1) return vehicle_.Clamp(Controls(vehicle_.Hover(), 0.0));
+  if (plans_ > 0 && t < plan_start_) Reset();  // a new flight
+  const int steps = std::min(options_.horizon_steps, N - 1 - t);
+  if (steps >= 1 && (plans_ == 0 || t - plan_start_ >= options_.replan_every)) {
+    // warm start: the last plan's controls from t on, then the target's
+    std::vector<Controls> init;
+    init.reserve(static_cast<size_t>(steps));
+    for (int s = 0; s < steps; ++s) {
+      const int j = t - plan_start_ + s;
+      init.push_back(plans_ > 0 && j < static_cast<int>(plan_.controls.size()) ? plan_.controls[static_cast<size_t>(j)]
+                                                                               : target.controls[static_cast<size_t>(t + s)]);
+    }
+    IlqrOptions io;
+    io.max_iterations = options_.iterations_per_plan;
+    io.limits = &vehicle_;
+    plan_ = SolveIlqr(*model_, WindowCost(target, reward_, t, steps), x, std::move(init), io);
+    plan_start_ = t, iterations_ += plan_.iterations, ++plans_;
+  }
+  if (plans_ > 0 && !plan_.controls.empty()) return plan_.Act(t - plan_start_, x, &vehicle_);
+  return vehicle_.Clamp(target.controls[static_cast<size_t>(std::clamp(t, 0, N - 1))]);
+}
+
 RecedingFlight FlyReceding(const StepModel& model, const IntendedTrajectory& target, const Reward& reward, double gust,
                            uint64_t seed, const RecedingOptions& options, const Vehicle& vehicle) {
   RecedingFlight out;
   const int N = target.Size();
   if (N < 2) return out;
+  // non-owning: the controller lives only in this call
+  RecedingController controller(std::shared_ptr<const StepModel>(&model, [](const StepModel*) {}),
+                                std::shared_ptr<const IntendedTrajectory>(&target, [](const IntendedTrajectory*) {}), reward, options,
+                                vehicle);
   Simulator sim(vehicle, target.states.front(), Gusts{gust, 1.0}, seed);
   out.flight.pilot = "scripted", out.flight.seed = seed;
-  IlqrOptions io;
-  io.max_iterations = options.iterations_per_plan;
-  io.limits = &vehicle;
-  IlqrSolution plan;
-  int plan_start = 0, iterations = 0;
   for (int t = 0; t < N && !sim.crashed(); ++t) {
-    const int steps = std::min(options.horizon_steps, N - 1 - t);
-    if (steps >= 1 && (out.plans == 0 || t - plan_start >= options.replan_every)) {
-      // warm start: the last plan's controls from t on, then the target's
-      std::vector<Controls> init;
-      for (int s = 0; s < steps; ++s) {
-        const int j = t - plan_start + s;
-        init.push_back(out.plans > 0 && j < static_cast<int>(plan.controls.size()) ? plan.controls[static_cast<size_t>(j)]
-                                                                                    : target.controls[static_cast<size_t>(t + s)]);
-      }
-      plan = SolveIlqr(model, WindowCost(target, reward, t, steps), sim.state(), std::move(init), io);
-      plan_start = t, iterations += plan.iterations, ++out.plans;
-    }
-    const Controls u = out.plans > 0 && !plan.controls.empty() ? plan.Act(t - plan_start, sim.state(), &vehicle)
-                                                                : vehicle.Clamp(target.controls[static_cast<size_t>(t)]);
+    const Controls u = controller.Act(t, sim.state());
     out.flight.states.push_back(sim.state()), out.flight.controls.push_back(u);
     sim.Step(u);
   }
-  out.mean_iterations = out.plans > 0 ? static_cast<double>(iterations) / out.plans : 0.0;
+  out.plans = controller.Plans();
+  out.mean_iterations = out.plans > 0 ? static_cast<double>(controller.Iterations()) / out.plans : 0.0;
   return out;
 }
 

@@ -26,6 +26,7 @@
 // The cost: J = Σ_{t<T} (δx_tᵀ Q_t δx_t + δu_tᵀ R δu_t) + δx_Tᵀ Q_T δx_T with δx = x − x*, δu = u − u*.
 
 #include <Eigen/Core>
+#include <memory>
 #include <vector>
 
 #include "tasks/helicopter/control.h"
@@ -94,11 +95,41 @@ struct RecedingOptions {
   int replan_every = 5;
   int iterations_per_plan = 10;
 };
+
+/// The receding-horizon iLQR as a stateful policy, for a loop that steps the true simulator one
+/// step at a time (the workbench at 100 Hz, the imitation expert, FlyReceding). Act(t, x) re-plans
+/// from x when no plan was made yet, when `replan_every` steps have passed since the last one, or
+/// when t is before the last plan's start (a new flight: it starts over, with no warm start).
+/// Not thread safe (it keeps its plan); copies are independent.
+class RecedingController {
+ public:
+  RecedingController(std::shared_ptr<const StepModel> model, std::shared_ptr<const IntendedTrajectory> target, Reward reward,
+                     const RecedingOptions& options = {}, const Vehicle& vehicle = {});
+  /// The controls at step t of the target's clock from the measured state x, clamped to the limits.
+  Controls Act(int t, const State& x);
+  void Reset();
+  int Plans() const { return plans_; }
+  int Iterations() const { return iterations_; }  ///< accepted iLQR iterations, all plans together
+  const IntendedTrajectory& target() const { return *target_; }
+  const RecedingOptions& options() const { return options_; }
+
+ private:
+  std::shared_ptr<const StepModel> model_;
+  std::shared_ptr<const IntendedTrajectory> target_;
+  Reward reward_;
+  RecedingOptions options_;
+  Vehicle vehicle_;
+  IlqrSolution plan_;
+  int plan_start_ = 0, plans_ = 0, iterations_ = 0;
+};
+
 struct RecedingFlight {
   Flight flight;
   int plans = 0;
   double mean_iterations = 0.0;
 };
+/// A flight of the RecedingController in the true simulator from the target's first state with
+/// the gusts of `seed`, over the target's length (or to a crash).
 RecedingFlight FlyReceding(const StepModel& model, const IntendedTrajectory& target, const Reward& reward, double gust,
                            uint64_t seed, const RecedingOptions& options = {}, const Vehicle& vehicle = {});
 

@@ -4,6 +4,9 @@
 
 #include "tasks/helicopter/session.h"
 
+#include <chrono>
+#include <cmath>
+
 #include "tasks/helicopter/pilot.h"
 #include "tasks/imitation_run.h"
 
@@ -35,6 +38,7 @@ void HelicopterTask::ReplaceDocument(Doc doc) {
   versions_.Saved({doc_.world_id, doc_.flights_id});
   undo_.Clear();
   versions_.Changed();
+  RequestLearning();
   if (host().document_changed) host().document_changed();
 }
 
@@ -98,6 +102,7 @@ void HelicopterTask::Commit(Doc before, std::string label, bool world, bool flig
   Say(label);
   undo_.Push(std::move(before), std::move(label));
   versions_.Changed();
+  RequestLearning();
   if (host().document_changed) host().document_changed();
 }
 
@@ -106,6 +111,7 @@ bool HelicopterTask::Restore(bool undo) {
   auto restored = undo ? undo_.Undo(std::move(doc_)) : undo_.Redo(std::move(doc_));
   doc_ = std::move(restored->first);
   versions_.Changed();
+  RequestLearning();
   if (host().document_changed) host().document_changed();
   Say((undo ? "undid " : "redid ") + restored->second);
   return true;
@@ -154,12 +160,115 @@ Status HelicopterTask::SetManoeuvre(const std::string& id) {
   return Status::Ok();
 }
 
+// ---- learning on the worker ----
+
+void HelicopterTask::RequestLearning() const {
+  if (request_id_ != 0 && requested_version_ == versions_.version()) return;  // learning it, learnt it or cancelled it
+  requested_version_ = versions_.version();
+  cancelled_ = false;
+  auto progress = std::make_shared<Progress>();
+  progress_ = progress;
+  // the job owns copies of what it reads: the UI may edit the document meanwhile
+  request_id_ = worker_.Request([flights = doc_.flights, airfield = doc_.airfield, progress, version = requested_version_](
+                                    uint64_t, std::stop_token stop) -> std::shared_ptr<const LearnedDoc> {
+    LearnControl control;
+    control.stop = stop;
+    control.progress = [&progress](double fraction, const char* stage) {
+      std::lock_guard lock(progress->mutex);
+      progress->fraction = fraction, progress->stage = stage;
+    };
+    auto out = std::make_shared<LearnedDoc>();
+    out->version = version;
+    out->thread = std::this_thread::get_id();
+    out->result = LearnManoeuvre(flights, airfield, Vehicle{}, control);
+    if (stop.stop_requested()) return nullptr;  // superseded or cancelled: publish nothing
+    return out;
+  });
+}
+
+void HelicopterTask::PollLearning() const {
+  if (std::shared_ptr<const LearnedDoc> latest = worker_.Latest(); latest != learned_) learned_ = std::move(latest);
+}
+
+const Apprenticeship* HelicopterTask::Ready() const {
+  PollLearning();
+  return learned_ && learned_->version == versions_.version() && learned_->result ? &*learned_->result : nullptr;
+}
+
+bool HelicopterTask::Learning() const {
+  PollLearning();
+  return !cancelled_ && request_id_ != 0 && requested_version_ == versions_.version() &&
+         !(learned_ && learned_->version == versions_.version());
+}
+
+std::pair<double, std::string> HelicopterTask::LearningProgress() const {
+  if (!progress_) return {0.0, ""};
+  std::lock_guard lock(progress_->mutex);
+  return {progress_->fraction, progress_->stage};
+}
+
+void HelicopterTask::CancelLearning() {
+  if (!Learning()) return;
+  // an empty job supersedes the one in progress, whose stop_token is requested; it publishes nothing
+  worker_.Request([](uint64_t, std::stop_token) { return std::shared_ptr<const LearnedDoc>(); });
+  cancelled_ = true;
+  Say("learning cancelled: L learns again", false);
+}
+
+void HelicopterTask::StartLearning() {
+  if (Learning() || Ready()) return;
+  request_id_ = 0;  // the same version again
+  RequestLearning();
+  Say("learning the " + ManoeuvreLabel(doc_.airfield.manoeuvre) + "…");
+}
+
+std::thread::id HelicopterTask::LearningThread() const {
+  PollLearning();
+  return learned_ && learned_->version == versions_.version() ? learned_->thread : std::thread::id{};
+}
+
 const Result<Apprenticeship>& HelicopterTask::Learned() const {
-  if (!learned_ || learned_version_ != versions_.version()) {
-    learned_ = LearnManoeuvre(doc_.flights, doc_.airfield);
-    learned_version_ = versions_.version();
+  PollLearning();
+  if (!(learned_ && learned_->version == versions_.version())) {
+    if (cancelled_) request_id_ = 0;  // a caller that needs the result learns again
+    RequestLearning();
+    worker_.WaitFor(request_id_, std::chrono::seconds(600));
+    PollLearning();
   }
-  return *learned_;
+  if (learned_ && learned_->version == versions_.version()) return learned_->result;
+  not_learned_ = Error{"the helicopter's learning did not finish within 600 s"};
+  return not_learned_;
+}
+
+const Apprenticeship* HelicopterTask::Capability() const {
+  if (Hosted()) return Ready();
+  const Result<Apprenticeship>& a = Learned();
+  return a ? &*a : nullptr;
+}
+
+bool HelicopterTask::WaitForBackground(double seconds) {
+  RequestLearning();
+  if (cancelled_ || request_id_ == 0) return true;
+  const bool ok = worker_.WaitFor(request_id_, std::chrono::duration<double>(seconds));
+  PollLearning();
+  return ok;
+}
+
+void HelicopterTask::AdvanceLive() {
+  const Apprenticeship* a = Ready();
+  if (!a) return live_.reset();
+  const int goal = std::min(ReplayStep(), a->target.Size() - 1);
+  if (!live_ || live_->of != learned_ || goal < live_->t) {
+    live_.reset();
+    live_.emplace(LiveFlight{learned_, Simulator(Vehicle{}, a->target.states.front(), Gusts{doc_.airfield.gust, 1.0}, doc_.airfield.test_seed),
+                             a->Controller(), Flight{}, 0});
+    live_->flight.manoeuvre = a->manoeuvre, live_->flight.pilot = "scripted", live_->flight.seed = doc_.airfield.test_seed;
+  }
+  for (LiveFlight& f = *live_; f.t < goal && !f.sim.crashed(); ++f.t) {
+    const Controls u = f.controller.Act(f.t, f.sim.state());
+    f.flight.states.push_back(f.sim.state()), f.flight.controls.push_back(u);
+    f.sim.Step(u);
+  }
 }
 
 // ---- flying ----
@@ -168,7 +277,7 @@ Status HelicopterTask::BeginFlying() {
   if (mode_ == Mode::kFlying) return Status::Ok();
   State start = State::Zero();
   start[1] = 10.0;
-  if (const Result<Apprenticeship>& a = Learned(); a) start = a->target.states.front();
+  if (const Apprenticeship* a = Capability()) start = a->target.states.front();
   flying_.emplace(Vehicle{}, start, Gusts{doc_.airfield.gust, 1.0}, 7000 + doc_.flights.size());
   recording_ = Flight{};
   recording_.manoeuvre = doc_.airfield.manoeuvre, recording_.pilot = "keyboard", recording_.seed = 7000 + doc_.flights.size();
@@ -192,6 +301,11 @@ Status HelicopterTask::EndFlying(bool keep) {
 
 void HelicopterTask::Keys(const KeyInput& keys, double dt) {
   (void)dt;
+  if (mode_ != Mode::kFlying) {
+    if (keys.Pressed('V')) view_ = view_ == View::kAirfield ? View::kAligned : View::kAirfield;
+    if (keys.Pressed('L')) StartLearning();
+    if (keys.Pressed(engine::keys::kEscape) && Learning()) return CancelLearning();
+  }
   if (keys.Pressed('F') && mode_ != Mode::kFlying) (void)BeginFlying();
   if (mode_ != Mode::kFlying) return;
   if (keys.Pressed(engine::keys::kEnter) || keys.Pressed(engine::keys::kKeypadEnter)) {
@@ -203,6 +317,7 @@ void HelicopterTask::Keys(const KeyInput& keys, double dt) {
 }
 
 void HelicopterTask::Tick(double dt) {
+  RequestLearning();
   if (mode_ == Mode::kFlying && flying_) {
     accumulator_ += dt * kRateHz;
     for (; accumulator_ >= 1.0 && !flying_->crashed(); accumulator_ -= 1.0) {
@@ -212,16 +327,19 @@ void HelicopterTask::Tick(double dt) {
     if (flying_->crashed()) Say("crashed: Enter keeps the flight so far, Escape discards it", true);
     return;
   }
-  const Result<Apprenticeship>& a = Learned();
+  const Apprenticeship* a = Ready();
   if (!a) return;
   replay_t_ += dt * kRateHz;
   if (replay_t_ >= a->target.Size()) replay_t_ = 0;
+  AdvanceLive();  // the controller in the loop: its steps up to the replay's
 }
 
 std::vector<std::pair<std::string, std::string>> HelicopterTask::KeyHelp() const {
   std::vector<std::pair<std::string, std::string>> k = {{"F", "fly the helicopter (from the target's start)"}};
   for (auto& row : human_.KeyHelp()) k.push_back(row);
   k.push_back({"Enter / Escape", "keep / discard the flight"});
+  k.push_back({"V", "airfield / aligned demonstrations"});
+  k.push_back({"Escape / L", "cancel the learning / learn again"});
   return k;
 }
 
@@ -237,7 +355,11 @@ std::vector<learners::LearnerInfo> HelicopterTask::Learners() const {
 }
 
 Result<learners::BuiltRun> HelicopterTask::BuildRun(const learners::LearnerInfo& info, const learners::ParamValues& params) {
-  if (const Result<Apprenticeship>& a = Learned(); !a) return a.error();
+  if (!Capability()) {
+    if (Learning()) return Error{"the helicopter is still learning (" + LearningProgress().second + "): wait for it"};
+    if (cancelled_) return Error{"the helicopter's learning was cancelled: press L to learn again"};
+    if (const Result<Apprenticeship>& a = Learned(); !a) return a.error();
+  }
   // a linear policy (ridge regression on the deviation, the phase and u*): the LQR expert is
   // linear in the deviation, and it fits in milliseconds where the default MLP takes seconds
   ImitationRunOptions options;
@@ -248,18 +370,18 @@ Result<learners::BuiltRun> HelicopterTask::BuildRun(const learners::LearnerInfo&
 }
 
 std::unique_ptr<imitation::Environment> HelicopterTask::MakeEnvironment() const {
-  const Result<Apprenticeship>& a = Learned();
+  const Apprenticeship* a = Capability();
   if (!a) return nullptr;
   return std::make_unique<HelicopterEnvironment>(std::make_shared<const IntendedTrajectory>(a->target), doc_.airfield.gust);
 }
 
 std::unique_ptr<imitation::Expert> HelicopterTask::MakeExpert() const {
-  const Result<Apprenticeship>& a = Learned();
+  const Apprenticeship* a = Capability();
   if (!a) return nullptr;
-  return std::make_unique<HelicopterExpert>(a->controller);
+  return std::make_unique<HelicopterExpert>(a->Controller());
 }
 
-const imitation::HumanControl* HelicopterTask::Human() const { return Learned() ? &human_ : nullptr; }
+const imitation::HumanControl* HelicopterTask::Human() const { return Capability() ? &human_ : nullptr; }
 
 // ---- scripts and the report ----
 
@@ -271,7 +393,23 @@ std::optional<Status> HelicopterTask::Command(const std::vector<std::string>& wo
     Result<double> t = ParseNumber(words[1]);
     if (!t) return Status(t.error());
     if (*t < 0 || *t > 100000) return Status(Error{"replay-step: a step from 0 to 100000"});
+    // a script's step is on the learned clock: wait for the learning, so frames repeat exactly
+    if (const Result<Apprenticeship>& a = Learned(); !a) return Status(a.error());
     SetReplayStep(static_cast<int>(*t));
+    AdvanceLive();
+    return Status::Ok();
+  }
+  if (words[0] == "view" && words.size() == 2 && (words[1] == "airfield" || words[1] == "aligned")) {
+    view_ = words[1] == "aligned" ? View::kAligned : View::kAirfield;
+    return Status::Ok();
+  }
+  if (words[0] == "learn" && words.size() == 2 && (words[1] == "cancel" || words[1] == "start")) {
+    if (words[1] == "cancel") {
+      if (!Learning()) return Status(Error{"learn cancel: the helicopter is not learning"});
+      CancelLearning();
+    } else {
+      StartLearning();
+    }
     return Status::Ok();
   }
   if (words[0] == "teacher-flight" && words.size() == 2) {
@@ -288,6 +426,8 @@ std::optional<std::string> HelicopterTask::ExpectValue(const std::string& what) 
   if (what == "undo") return undo_.UndoLabel();
   if (what == "mode") return mode_ == Mode::kFlying ? "flying" : "replay";
   if (what == "manoeuvre") return doc_.airfield.manoeuvre;
+  if (what == "learning") return Learning() ? "learning" : cancelled_ ? "cancelled" : Ready() ? "ready" : "failed";
+  if (what == "view") return view_ == View::kAligned ? "aligned" : "airfield";
   return std::nullopt;
 }
 
@@ -300,7 +440,11 @@ engine::Json HelicopterTask::Report() const {
     return out;
   }
   out["model_rms_held_out"] = Json::array({a->held_out.rms[0], a->held_out.rms[1], a->held_out.rms[2]});
+  out["controller"] = "receding-horizon iLQR on the learned model";
   out["tracking_rms"] = Json{{"position_m", a->error.position}, {"pitch_rad", a->error.pitch}, {"completed", a->error.completed}};
+  out["tracking_rms_tvlqr"] = Json{{"position_m", a->error_tvlqr.position}, {"pitch_rad", a->error_tvlqr.pitch}, {"completed", a->error_tvlqr.completed}};
+  out["live_step"] = LiveStep();
+  out["view"] = view_ == View::kAligned ? "aligned" : "airfield";
   out["best_demonstration_aligned_rms"] = Json{{"position_m", a->best_aligned.position}, {"pitch_rad", a->best_aligned.pitch}};
   return out;
 }

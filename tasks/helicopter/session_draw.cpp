@@ -1,7 +1,8 @@
 // The helicopter's scene (session.h): the ground, the teacher's flights of the manoeuvre (thin)
 // with each one's helicopter at the sample DTW aligned to the replay's step (so the flights are
-// shown aligned in time), the learned target (thick), the controller's flight, the controller's
-// helicopter beside the best demonstration's, and a panel of the reward weights and errors.
+// shown aligned in time), the learned target (thick), the receding iLQR's live flight and
+// helicopter beside the best demonstration's, and a panel of the reward weights and errors; or
+// (View::kAligned) the demonstrations as time plots before and after alignment.
 
 #include <cmath>
 #include <cstdio>
@@ -61,21 +62,27 @@ std::array<engine::Vec2, 2> HelicopterTask::Bounds() const {
 }
 
 void HelicopterTask::Draw(engine::DrawList* out) {
+  RequestLearning();
+  AdvanceLive();
   const auto [lo, hi] = Bounds();
+  const Apprenticeship* a = Ready();
+  const float line = (hi.y - lo.y) / 24.0f;
+  if (a && view_ == View::kAligned && mode_ != Mode::kFlying) return DrawAligned(out, *a);
   if (lo.y < 0) {
     out->polygons.push_back({{{lo.x, lo.y}, {hi.x, lo.y}, {hi.x, 0}, {lo.x, 0}}, kGround});
     out->segments.push_back({{lo.x, 0}, {hi.x, 0}, engine::PackRgba(60, 90, 40), 2.0f});
   }
-  const Result<Apprenticeship>& a = Learned();
   const int t = ReplayStep();
   for (const Flight& f : doc_.flights)
     if (f.manoeuvre == doc_.airfield.manoeuvre) out->polylines.push_back({PathOf(f.states), kFlight, 1.0f});
-  const float line = (hi.y - lo.y) / 24.0f;
   Panel panel{lo.x + 0.3f * line, hi.y - 0.5f * line, line};
   panel.Line(out, "Helicopter: " + ManoeuvreLabel(doc_.airfield.manoeuvre));
   if (a) {
     out->polylines.push_back({PathOf(a->target.states), kTarget, 4.0f});
-    out->polylines.push_back({PathOf(a->flight.states), kController, 2.0f});
+    // the controller in the loop: the receding iLQR's flight so far, and where it is now
+    std::vector<State> flown = live_ ? live_->flight.states : std::vector<State>{};
+    if (live_) flown.push_back(live_->sim.state());
+    out->polylines.push_back({PathOf(flown), kController, 2.0f});
     // the flights aligned in time: each one's sample matched to the replay's step
     std::vector<const Flight*> demos;
     for (const Flight& f : doc_.flights)
@@ -92,7 +99,7 @@ void HelicopterTask::Draw(engine::DrawList* out) {
     const State& target = a->target.states[step];
     out->discs.push_back({{static_cast<float>(target[0]), static_cast<float>(target[1])}, 0.015f * (hi.y - lo.y), kTarget, 0xff000000, 1.0f});
     // the controller's helicopter, the best demonstration's over it half transparent
-    DrawHelicopter(a->flight.states[std::min(step, a->flight.states.size() - 1)], kController, out);
+    if (live_) DrawHelicopter(live_->sim.state(), kController, out);
     if (best) DrawHelicopter(*best, (kBest & 0x00ffffffu) | 0x90000000u, out);
     const StateWeights q = a->reward.MeanQ();
     panel.Line(out, Fmt("t = %.2f s of %.2f s", step * kDt, a->target.Size() * kDt));
@@ -101,17 +108,111 @@ void HelicopterTask::Draw(engine::DrawList* out) {
     panel.Line(out, Fmt("  vx %.1f, vz %.1f /(m/s)²;  ω %.1f /(rad/s)²", q[3], q[4], q[5]));
     panel.Line(out, Fmt("  collective %.3f /N²  cyclic %.2f /(N·m)²", a->reward.r[0], a->reward.r[1]));
     panel.Line(out, Fmt("Model error (held out): %.3f %.3f m/s², %.3f rad/s²", a->held_out.rms[0], a->held_out.rms[1], a->held_out.rms[2]));
-    panel.Line(out, Fmt("LQR flight: %.3f m, %.3f rad RMS", a->error.position, a->error.pitch), kController);
+    panel.Line(out, Fmt("iLQR flight (receding %.0f s): %.3f m, %.3f rad RMS", a->receding.horizon_steps * kDt, a->error.position, a->error.pitch),
+               kController);
     panel.Line(out, Fmt("Best demonstration: %.3f m, %.3f rad (aligned)", a->best_aligned.position, a->best_aligned.pitch), kBest);
-    panel.Line(out, Fmt("Open-loop mean controls: %.2f m, %.2f rad", a->error_open_loop.position, a->error_open_loop.pitch),
-         kText);
-  } else {
-    panel.Line(out, a.error().message, kFlying);
+    panel.Line(out, Fmt("TV-LQR %.3f m;  open-loop mean controls %.2f m", a->error_tvlqr.position, a->error_open_loop.position), kText);
+  } else if (Learning()) {
+    const auto [fraction, stage] = LearningProgress();
+    panel.Line(out, "Learning: " + stage + Fmt(" (%.0f %%)", 100.0 * fraction));
+    panel.Line(out, "Escape cancels; the window stays usable meanwhile");
+  } else if (cancelled_) {
+    panel.Line(out, "The learning was cancelled: L learns again", kFlying);
+  } else if (learned_ && learned_->version == versions_.version()) {
+    panel.Line(out, learned_->result.error().message, kFlying);
   }
   if (mode_ == Mode::kFlying && flying_) {
     out->polylines.push_back({PathOf(recording_.states), kFlying, 2.0f});
     DrawHelicopter(flying_->state(), kFlying, out);
     panel.Line(out, Fmt("Flying: collective %.0f N, cyclic %.1f N·m", keys_controls_[0], keys_controls_[1]), kFlying);
+  }
+}
+
+// The aligned demonstrations as time plots in the scene's box: x, z and θ against time, on each
+// flight's own clock (left) and DTW-aligned to the target's (right), where the flights collapse
+// onto the target; the target's ±2σ band on the right.
+void HelicopterTask::DrawAligned(engine::DrawList* out, const Apprenticeship& a) {
+  const auto [lo, hi] = Bounds();
+  const float W = hi.x - lo.x, H = hi.y - lo.y, line = H / 24.0f;
+  Panel panel{lo.x + 0.3f * line, hi.y - 0.5f * line, line};
+  std::vector<const Flight*> demos;
+  for (const Flight& f : doc_.flights)
+    if (f.manoeuvre == doc_.airfield.manoeuvre) demos.push_back(&f);
+  panel.Line(out, "Helicopter: " + ManoeuvreLabel(doc_.airfield.manoeuvre) + " · the teacher's " + std::to_string(demos.size()) +
+                      " flights, as flown and aligned by DTW");
+  int longest = a.target.Size();
+  for (const Flight* f : demos) longest = std::max(longest, f->Size());
+  const double seconds = longest * kDt;
+  const char* names[3] = {"x (m)", "z (m)", "θ (rad)"};
+  const float left = lo.x + 0.09f * W, gap = 0.04f * W, pw = (W - 0.09f * W - 0.03f * W - gap) / 2.0f;
+  const float top = hi.y - 2.6f * line, ph = (top - lo.y - 1.8f * line - 2.0f * 0.9f * line) / 3.0f;
+  for (int row = 0; row < 3; ++row) {
+    const int c = row;  // state component: x, z, θ
+    double vlo = 1e300, vhi = -1e300;
+    for (const Flight* f : demos)
+      for (const State& s : f->states) vlo = std::min(vlo, s[c]), vhi = std::max(vhi, s[c]);
+    if (!(vhi > vlo)) vlo -= 1, vhi += 1;
+    const double pad = 0.08 * (vhi - vlo);
+    vlo -= pad, vhi += pad;
+    const float y0 = top - (row + 1) * ph - row * 0.9f * line;
+    for (int col = 0; col < 2; ++col) {
+      const float x0 = left + col * (pw + gap);
+      auto P = [&](double t, double v) {
+        return engine::Vec2{x0 + static_cast<float>(t / seconds) * pw, y0 + static_cast<float>((v - vlo) / (vhi - vlo)) * ph};
+      };
+      // the frame, the zero line where it is inside, the value range and the time axis
+      const uint32_t axis = engine::PackRgba(90, 90, 90);
+      out->segments.push_back({{x0, y0}, {x0 + pw, y0}, axis, 1.0f});
+      out->segments.push_back({{x0, y0}, {x0, y0 + ph}, axis, 1.0f});
+      out->segments.push_back({{x0 + pw, y0}, {x0 + pw, y0 + ph}, axis, 1.0f});
+      out->segments.push_back({{x0, y0 + ph}, {x0 + pw, y0 + ph}, axis, 1.0f});
+      if (col == 1) {  // ±2σ of the aligned flights around the target
+        std::vector<engine::Vec2> band;
+        for (int t = 0; t < a.target.Size(); ++t)
+          band.push_back(P(t * kDt, a.target.states[static_cast<size_t>(t)][c] + 2.0 * std::sqrt(a.target.state_variance[static_cast<size_t>(t)][c])));
+        for (int t = a.target.Size() - 1; t >= 0; --t)
+          band.push_back(P(t * kDt, a.target.states[static_cast<size_t>(t)][c] - 2.0 * std::sqrt(a.target.state_variance[static_cast<size_t>(t)][c])));
+        // a strip of quads: the band need not be convex
+        for (int t = 0; t + 1 < a.target.Size(); ++t) {
+          const size_t i = static_cast<size_t>(t), n = band.size();
+          engine::Polygon quad;  // counter-clockwise: lower(t), lower(t+1), upper(t+1), upper(t)
+          quad.points = {band[n - 1 - i], band[n - 2 - i], band[i + 1], band[i]};
+          quad.fill = (kTarget & 0x00ffffffu) | 0x40000000u;
+          quad.antialiased = false;  // no seams between the strip's pieces
+          out->polygons.push_back(std::move(quad));
+        }
+      }
+      for (size_t k = 0; k < demos.size(); ++k) {
+        std::vector<engine::Vec2> pts;
+        if (col == 0) {
+          for (int t = 0; t < demos[k]->Size(); ++t) pts.push_back(P(t * kDt, demos[k]->states[static_cast<size_t>(t)][c]));
+        } else if (k < a.target.aligned_index.size()) {
+          for (int t = 0; t < a.target.Size(); ++t)
+            if (const int j = a.target.aligned_index[k][static_cast<size_t>(t)]; j >= 0)
+              pts.push_back(P(t * kDt, demos[k]->states[static_cast<size_t>(j)][c]));
+        }
+        out->polylines.push_back({pts, static_cast<int>(k) == a.best_flight ? kBest : kFlight, 1.5f});
+      }
+      if (col == 1) {
+        std::vector<engine::Vec2> pts;
+        for (int t = 0; t < a.target.Size(); ++t) pts.push_back(P(t * kDt, a.target.states[static_cast<size_t>(t)][c]));
+        out->polylines.push_back({pts, kTarget, 3.0f});
+      }
+      // labels: the quantity and its range left of the first column, the time under the last row
+      if (col == 0) {
+        out->texts.push_back({{lo.x + 0.2f * line, y0 + 0.5f * ph + 0.4f * line}, names[row], kText, 1.0f, false});
+        out->texts.push_back({{lo.x + 0.2f * line, y0 + ph - 0.1f * line}, Fmt("%.1f", vhi), kText, 1.0f, false});
+        out->texts.push_back({{lo.x + 0.2f * line, y0 + 0.9f * line}, Fmt("%.1f", vlo), kText, 1.0f, false});
+      }
+      if (row == 0)
+        out->texts.push_back({{x0, y0 + ph + 1.0f * line},
+                              col == 0 ? std::string("as flown (each flight's own clock)") : std::string("aligned by DTW (the target's clock)"),
+                              kText, 1.0f, false});
+      if (row == 2) {
+        out->texts.push_back({{x0, y0 - 0.25f * line}, "0 s", kText, 1.0f, false});
+        out->texts.push_back({{x0 + pw - 2.2f * line, y0 - 0.25f * line}, Fmt("%.1f s", seconds), kText, 1.0f, false});
+      }
+    }
   }
 }
 
@@ -123,12 +224,18 @@ std::string HelicopterTask::Caption() const {
 }
 
 std::vector<LegendEntry> HelicopterTask::Legend(bool) const {
-  return {{kFlight, "teacher's flights"}, {kTarget, "learned target"}, {kController, "LQR flight (learned model)"},
+  if (view_ == View::kAligned)
+    return {{kFlight, "teacher's flights"}, {kBest, "best demonstration"}, {kTarget, "learned target (±2σ band)"}};
+  return {{kFlight, "teacher's flights"}, {kTarget, "learned target"}, {kController, "iLQR flight (learned model, live)"},
           {kBest, "best demonstration", true}, {kFlying, "keyboard flight"}};
 }
 
 std::string HelicopterTask::StatusText() const {
   if (mode_ == Mode::kFlying) return "flying (Enter keeps, Escape discards)";
+  if (Learning()) {
+    const auto [fraction, stage] = LearningProgress();
+    return "learning: " + stage + Fmt(" (%.0f %%); Escape cancels", 100.0 * fraction);
+  }
   return message_.empty() ? "F: fly with the keyboard" : message_;
 }
 
