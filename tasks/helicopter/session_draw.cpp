@@ -138,8 +138,8 @@ void HelicopterTask::DrawAligned(engine::DrawList* out, const Apprenticeship& a)
   std::vector<const Flight*> demos;
   for (const Flight& f : doc_.flights)
     if (f.manoeuvre == doc_.airfield.manoeuvre) demos.push_back(&f);
-  panel.Line(out, "Helicopter: " + ManoeuvreLabel(doc_.airfield.manoeuvre) + " · the teacher's " + std::to_string(demos.size()) +
-                      " flights, as flown and aligned by DTW");
+  panel.Line(out, "Helicopter: " + ManoeuvreLabel(doc_.airfield.manoeuvre) + " · " + std::to_string(demos.size()) +
+                      " teacher flights, before and after alignment");
   int longest = a.target.Size();
   for (const Flight* f : demos) longest = std::max(longest, f->Size());
   const double seconds = longest * kDt;
@@ -206,7 +206,7 @@ void HelicopterTask::DrawAligned(engine::DrawList* out, const Apprenticeship& a)
       }
       if (row == 0)
         out->texts.push_back({{x0, y0 + ph + 1.0f * line},
-                              col == 0 ? std::string("as flown (each flight's own clock)") : std::string("aligned by DTW (the target's clock)"),
+                              col == 0 ? std::string("as flown (own clocks)") : std::string("DTW-aligned (target clock)"),
                               kText, 1.0f, false});
       if (row == 2) {
         out->texts.push_back({{x0, y0 - 0.25f * line}, "0 s", kText, 1.0f, false});
