@@ -121,6 +121,7 @@ std::vector<std::string> MakeCorpus(const fs::path& dir) {
 }
 
 struct TaskMoves {
+  std::shared_ptr<tasks::Task> task;  // owns `table`
   std::vector<std::string> edits;     // Task::EditKinds
   std::vector<std::string> presets;   // Task::Presets
   const CommandTable* table = nullptr;
@@ -146,11 +147,11 @@ std::vector<std::string> UntabledCommands(const std::string& id) {
 }
 
 TaskMoves MovesOf(const std::string& id) {
-  const std::unique_ptr<tasks::Task> task = tasks::FindTask(id)->make();
   TaskMoves m;
-  m.edits = task->EditKinds();
-  for (const tasks::TaskPreset& p : task->Presets()) m.presets.push_back(p.id);
-  m.table = task->Commands();
+  m.task = tasks::FindTask(id)->make();
+  m.edits = m.task->EditKinds();
+  for (const tasks::TaskPreset& p : m.task->Presets()) m.presets.push_back(p.id);
+  m.table = m.task->Commands();
   m.commands = UntabledCommands(id);
   return m;
 }
