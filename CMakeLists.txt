@@ -40,6 +40,7 @@ add_library(apprentice_engine STATIC
   engine/rng.cpp
   engine/solvers.cpp
   engine/policy_iteration.cpp
+  engine/modified_policy_iteration.cpp
   engine/trajectory.cpp
   engine/visitation.cpp
 )

@@ -84,6 +84,28 @@ void SoftValueIteration(benchmark::State& state, int threads) {
 void BM_SoftValueIteration(benchmark::State& s) { SoftValueIteration(s, 1); }
 void BM_SoftValueIteration2Threads(benchmark::State& s) { SoftValueIteration(s, 2); }
 
+// Policy iteration with value iteration's stopping rule (residual 1e-6), cold (π_0 greedy on
+// V = 0): exact evaluations by sparse LU (the pattern analysed once per solve), by BiCGSTAB, or
+// modified policy iteration's 30 sweeps per evaluation
+void PolicyIteration(benchmark::State& state, engine::PolicyEvaluation evaluation) {
+  const Problem& p = GetProblem(static_cast<int>(state.range(0)));
+  engine::ModifiedPolicyIterationOptions o;
+  o.tolerance = 1e-6;
+  o.evaluation = evaluation;
+  int improvements = 0;
+  for (auto _ : state) {
+    auto pi = engine::SolveModifiedPolicyIteration(p.mdp, p.reward, o);
+    if (!pi.converged) state.SkipWithError("not converged");
+    improvements = pi.improvements;
+    benchmark::DoNotOptimize(pi.values.data());
+  }
+  state.counters["states"] = p.mdp.num_states();
+  state.counters["evaluations"] = improvements;
+}
+void BM_PolicyIterationSparseLU(benchmark::State& s) { PolicyIteration(s, engine::PolicyEvaluation::kSparseLU); }
+void BM_PolicyIterationBiCGSTAB(benchmark::State& s) { PolicyIteration(s, engine::PolicyEvaluation::kIterative); }
+void BM_ModifiedPolicyIteration(benchmark::State& s) { PolicyIteration(s, engine::PolicyEvaluation::kSweeps); }
+
 // the forward pass of MaxEnt IRL: 2N steps of D_{t+1} = P_πᵀ D_t under a stochastic policy
 void BM_FiniteHorizonVisitation(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
@@ -123,6 +145,13 @@ BENCHMARK(BM_ValueIterationJacobi2Threads)->GRID_SIZES->Unit(benchmark::kMillise
 BENCHMARK(BM_ValueIterationGaussSeidel)->GRID_SIZES->Unit(benchmark::kMillisecond)->MinTime(0.5);
 BENCHMARK(BM_SoftValueIteration)->GRID_SIZES->Unit(benchmark::kMillisecond)->MinTime(0.5);
 BENCHMARK(BM_SoftValueIteration2Threads)->GRID_SIZES->Unit(benchmark::kMillisecond)->MinTime(0.5)->UseRealTime();
+BENCHMARK(BM_PolicyIterationSparseLU)->Arg(32)->Arg(64)->Arg(128)->Arg(256)->Unit(benchmark::kMillisecond)->MinTime(0.5);
+BENCHMARK(BM_PolicyIterationBiCGSTAB)->Arg(32)->Arg(64)->Arg(128)->Arg(256)->Unit(benchmark::kMillisecond)->MinTime(0.5);
+BENCHMARK(BM_ModifiedPolicyIteration)->Arg(32)->Arg(64)->Arg(128)->Arg(256)->Unit(benchmark::kMillisecond)->MinTime(0.5);
+// issue 19's documented maximum, 4096² (16.8 M states): run alone, it takes minutes
+//   build/bench/apprentice_bench --benchmark_filter='Iteration.*/4096'
+BENCHMARK(BM_ValueIterationJacobi2Threads)->Arg(4096)->Unit(benchmark::kMillisecond)->Iterations(1)->UseRealTime();
+BENCHMARK(BM_ModifiedPolicyIteration)->Arg(4096)->Unit(benchmark::kMillisecond)->Iterations(1)->UseRealTime();
 BENCHMARK(BM_FiniteHorizonVisitation)->GRID_SIZES->Unit(benchmark::kMillisecond)->MinTime(0.5);
 BENCHMARK(BM_DiscountedVisitationExact)->Arg(32)->Arg(64)->Arg(128)->Arg(256)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_BuildGridworldMdp)->Arg(128)->Arg(512)->Unit(benchmark::kMillisecond);

@@ -105,6 +105,51 @@ struct PolicyIterationResult {
 Result<PolicyIterationResult> SolvePolicyIteration(const TabularMdp& mdp, const Reward& reward,
                                                    const PolicyIterationOptions& options = {});
 
+/// How (modified) policy iteration evaluates each policy π_k.
+enum class PolicyEvaluation {
+  /// Exact: (I − γP_π)V = R_π by Eigen's SparseLU. The pattern (every successor of every state,
+  /// whatever the action) is the same for all policies, so it is analysed once per solve and each
+  /// policy costs one numeric factorisation. Suits grids; a state space with 3-D-like coupling
+  /// (the highway's traffic) fills in badly: use kIterative there.
+  kSparseLU,
+  /// BiCGSTAB (diagonal preconditioner) to a relative residual of `evaluation_tolerance`,
+  /// started from the previous values.
+  kIterative,
+  /// Modified policy iteration (Puterman & Shin 1978): `evaluation_sweeps` sweeps of
+  /// V ← R_π + γP_πV from the previous values.
+  kSweeps,
+};
+
+struct ModifiedPolicyIterationOptions {
+  /// The stopping rule of value iteration: stop at the first improvement step whose Bellman
+  /// residual ‖TV − V‖∞ of the evaluated values is below `tolerance` (strictly); the result is
+  /// TV, so ‖TV − V*‖∞ ≤ γ·residual/(1−γ) (`error_bound`), whatever the evaluation's accuracy.
+  double tolerance = 1e-6;
+  /// The tie rule of value iteration (ValueIterationOptions::tie_tolerance): negative means twice
+  /// the error bound plus 1e-12·(1 + ‖V‖∞).
+  double tie_tolerance = -1.0;
+  PolicyEvaluation evaluation = PolicyEvaluation::kSparseLU;
+  double evaluation_tolerance = 1e-14;  ///< kIterative: relative residual
+  int evaluation_sweeps = 30;           ///< kSweeps: sweeps per evaluation
+  int max_improvements = 10'000;
+  /// Warm start: π_0 (S actions). Empty: greedy on `initial_values` (zeros when empty too).
+  std::vector<ActionId> initial_policy;
+  Eigen::VectorXd initial_values;  ///< starting guess of the iterative evaluations
+  std::stop_token stop;            ///< polled between improvement steps
+};
+
+struct ModifiedPolicyIterationResult : ValueIterationResult {
+  int improvements = 0;  ///< policy evaluations done (`sweeps` counts the same)
+};
+
+/// Optimal values and a greedy policy by policy iteration (Howard 1960; Puterman 2005 §6.4–6.5),
+/// with value iteration's stopping rule, error bound and tie rule, so its result equals
+/// SolveValueIteration's to within both error bounds (modified_policy_iteration.cpp). An
+/// improvement switches π(s) only where another action gains more than 1e-12·(1 + ‖V‖∞), so
+/// exact ties never make it cycle. Fails (converged = false) on a NaN reward or the step budget.
+ModifiedPolicyIterationResult SolveModifiedPolicyIteration(const TabularMdp& mdp, const Reward& reward,
+                                                           const ModifiedPolicyIterationOptions& options = {});
+
 /// Bellman residual max_s |(T V)(s) − V(s)| of the optimality operator (a test of any V).
 double BellmanResidual(const TabularMdp& mdp, const Reward& reward, const Eigen::VectorXd& values);
 

@@ -5,6 +5,7 @@ include(GoogleTest)
 add_executable(engine_tests
   engine/mdp_test.cpp
   engine/solvers_test.cpp
+  engine/modified_policy_iteration_test.cpp
   engine/visitation_test.cpp
   engine/trajectory_test.cpp
   engine/json_io_test.cpp
