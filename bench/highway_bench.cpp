@@ -6,6 +6,11 @@
 
 #include <benchmark/benchmark.h>
 
+#include <Eigen/IterativeLinearSolvers>
+
+#include "engine/learners/linear_solve.h"
+#include "engine/learners/tabular_planner.h"
+#include "engine/solvers.h"
 #include "tasks/highway/drivers.h"
 #include "tasks/highway/learning.h"
 #include "tasks/highway/mdp.h"
@@ -58,6 +63,40 @@ void BM_HighwayLearnerIteration(benchmark::State& state) {
   state.counters["evaluations"] = benchmark::Counter(evaluations, benchmark::Counter::kAvgIterations);
 }
 BENCHMARK(BM_HighwayLearnerIteration)->Unit(benchmark::kMillisecond)->Iterations(10);
+
+// one exact evaluation of a driver's policy on the 29,376-state MDP, (I − γP_π)V = r_π to a
+// relative residual of 1e-13 from V = 0, by BiCGSTAB with the diagonal (Jacobi) preconditioner or
+// with an incomplete LU (IncompleteLUT, its factorisation included)
+template <typename Preconditioner>
+void BM_HighwayPolicyEvaluation(benchmark::State& state) {
+  static const auto mdp = BuildHighwayMdp(TrainingRoad().traffic).value();
+  Eigen::VectorXd w = Eigen::VectorXd::Zero(kNumFeatures);
+  w[kCollisionFeature] = -1.0;
+  w[3] = 0.3;  // the right lane
+  w[2] = 0.1;
+  ln::TabularPlanner planner(mdp);
+  const ln::BestResponse best = planner.Solve(w, {}).value();
+  const apprentice::engine::Reward r = apprentice::engine::LinearReward(mdp, w);
+  const Eigen::SparseMatrix<double, Eigen::RowMajor> m = ln::PolicySystem(mdp, *best.policy);
+  Eigen::VectorXd rhs(mdp.num_states());
+  for (int s = 0; s < mdp.num_states(); ++s) rhs[s] = r.At(s, best.policy->Action(s), kNumActions);
+  int iterations = 0;
+  for (auto _ : state) {
+    Eigen::BiCGSTAB<Eigen::SparseMatrix<double, Eigen::RowMajor>, Preconditioner> solver;
+    solver.setTolerance(1e-13);
+    if constexpr (std::is_same_v<Preconditioner, Eigen::IncompleteLUT<double>>) {
+      solver.preconditioner().setDroptol(1e-2);  // a cheap incomplete factor: fill ≤ 2× a row
+      solver.preconditioner().setFillfactor(2);
+    }
+    solver.compute(m);
+    Eigen::VectorXd v = solver.solve(rhs);
+    iterations = static_cast<int>(solver.iterations());
+    benchmark::DoNotOptimize(v.data());
+  }
+  state.counters["bicgstab_iterations"] = iterations;
+}
+BENCHMARK(BM_HighwayPolicyEvaluation<Eigen::DiagonalPreconditioner<double>>)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_HighwayPolicyEvaluation<Eigen::IncompleteLUT<double>>)->Unit(benchmark::kMillisecond);
 
 // one MaxEnt / MaxCausalEnt gradient step on the nice demonstration (the highway's defaults:
 // HighwayLearners), then its soft policy simulated for 1,200 steps

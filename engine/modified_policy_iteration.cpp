@@ -122,11 +122,17 @@ class Evaluator {
         return v.allFinite();
       }
       case PolicyEvaluation::kSweeps: {
-        Eigen::VectorXd next(S);
+        // Gauss–Seidel in place, states in decreasing order of their current value (value flows
+        // from high to low along the policy, so one pass carries it far), alternating the
+        // direction (symmetric Gauss–Seidel catches what runs against the order)
+        order_.resize(S);
+        for (StateId s = 0; s < S; ++s) order_[s] = s;
+        std::stable_sort(order_.begin(), order_.end(), [&](StateId a, StateId b) { return v[a] > v[b]; });
         for (int k = 0; k < o_.evaluation_sweeps; ++k) {
-          for (StateId s = 0; s < S; ++s) {
+          for (int i = 0; i < S; ++i) {
+            const StateId s = order_[k % 2 ? S - 1 - i : i];
             if (mdp_.IsTerminal(s)) {
-              next[s] = rhs[s];
+              v[s] = rhs[s];
               continue;
             }
             const auto succ = mdp_.transitions.Successors(s);
@@ -134,9 +140,8 @@ class Evaluator {
             const double* p = mdp_.transitions.Block(s) + pi[s] * n;
             double acc = 0.0;
             for (int j = 0; j < n; ++j) acc += p[j] * v[succ[j]];
-            next[s] = rhs[s] + mdp_.gamma * acc;
+            v[s] = rhs[s] + mdp_.gamma * acc;
           }
-          v.swap(next);
         }
         return true;
       }
@@ -151,6 +156,7 @@ class Evaluator {
   std::optional<PolicySystemPattern> pattern_;
   Eigen::SparseLU<Eigen::SparseMatrix<double>, Eigen::COLAMDOrdering<int>> lu_;
   bool analysed_ = false;
+  std::vector<StateId> order_;
 };
 
 }  // namespace

@@ -115,8 +115,9 @@ enum class PolicyEvaluation {
   /// BiCGSTAB (diagonal preconditioner) to a relative residual of `evaluation_tolerance`,
   /// started from the previous values.
   kIterative,
-  /// Modified policy iteration (Puterman & Shin 1978): `evaluation_sweeps` sweeps of
-  /// V ← R_π + γP_πV from the previous values.
+  /// Modified policy iteration (Puterman & Shin 1978): `evaluation_sweeps` Gauss–Seidel sweeps
+  /// of V ← R_π + γP_πV from the previous values, in decreasing order of value, alternating the
+  /// direction.
   kSweeps,
 };
 

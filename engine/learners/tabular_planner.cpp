@@ -152,7 +152,9 @@ Result<BestResponse> TabularPlanner::SolveWith(const Eigen::VectorXd& w,
   Eigen::VectorXd values;
   BestResponse out;
   if (options_.method == PlannerMethod::kPolicyIteration) {
-    Result<PolicyIterationResult> pi = PolicyIteration(mdp_, reward, warm_policy, warm, 1e-10, stop);
+    Result<PolicyIterationResult> pi =
+        options_.warm_start ? PolicyIteration(mdp_, reward, warm_policy, warm, 1e-10, stop)
+                            : PolicyIteration(mdp_, reward, {}, Eigen::VectorXd(), 1e-10, stop);
     if (!pi) return pi.error();
     out.stats.sweeps = pi->evaluations;
     out.stats.residual = pi->residual;
@@ -175,7 +177,8 @@ Result<BestResponse> TabularPlanner::SolveWith(const Eigen::VectorXd& w,
   if (options_.warm_start) warm = values;
 
   // occupancy: (I − γP_πᵀ) d = D
-  Result<Eigen::VectorXd> d = SolveSparse(PolicySystem(mdp_, greedy), mdp_.initial, warm_d_, 1e-13, true);
+  Result<Eigen::VectorXd> d =
+      SolveSparse(PolicySystem(mdp_, greedy), mdp_.initial, options_.warm_start ? warm_d_ : Eigen::VectorXd(), 1e-13, true);
   if (!d) return d.error();
   warm_d_ = *d;
   const double s = options_.scale ? 1.0 - mdp_.gamma : 1.0;

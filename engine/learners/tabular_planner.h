@@ -32,7 +32,9 @@ struct TabularPlannerOptions {
   /// Plan with w/‖w‖₂ (the greedy policy is invariant to positive scaling); keeps the tie
   /// tolerance meaningful when w is tiny (the projection method's w = μ_E − μ̄ → 0).
   bool normalize = true;
-  bool warm_start = true;  ///< start each solve from the previous solve's values
+  /// Start each solve from the previous solve's policy, values and occupancy (false: every solve
+  /// cold, from π = action 0 and V = 0; the results agree to round-off, tested).
+  bool warm_start = true;
 };
 
 /// Planner over a tabular MDP. Thread contract: not thread safe (warm-start state); the MDP is

@@ -34,7 +34,7 @@ struct Tiny {
 };
 
 // the lecture toy world and one demonstration along the path at the bottom (it avoids the rocks)
-std::unique_ptr<Tiny> MakeTiny() {
+std::unique_ptr<Tiny> MakeTiny(bool warm_start = true) {
   auto t = std::make_unique<Tiny>();
   const gw::GridWorld world = gw::ToyNavigationWorld();
   t->mdp = gw::BuildMdp(world).value();
@@ -56,7 +56,9 @@ std::unique_ptr<Tiny> MakeTiny() {
   eo.gamma = t->mdp.gamma;
   eo.scale = true;
   t->mu_e = engine::EmpiricalFeatureExpectations(t->mdp, t->demos, eo).value().mu;
-  t->planner = std::make_unique<TabularPlanner>(t->mdp);
+  TabularPlannerOptions po;
+  po.warm_start = warm_start;
+  t->planner = std::make_unique<TabularPlanner>(t->mdp, po);
   return t;
 }
 
@@ -88,6 +90,37 @@ TEST(Registry, DeclaresEveryLearnerWithDocumentedParameters) {
   EXPECT_EQ(ids, (std::set<std::string>{"max-margin", "projection", "mwal", "mmp", "maxent", "maxcausalent", "bc",
                                         "dagger", "hg-dagger", "ensemble-dagger", "safe-dagger", "thrifty-dagger"}));
   EXPECT_EQ(FindLearner("nope"), nullptr);
+}
+
+// Each iteration of projection, max-margin and MMP starts its planner from the previous
+// iteration's policy, values and occupancy; a planner that solves every time from scratch gives
+// the same run (weights, policies, μ) to round-off
+TEST(Registry, WarmStartedPlannersGiveTheColdRun) {
+  for (const char* id : {"projection", "max-margin", "mmp"}) {
+    SCOPED_TRACE(id);
+    const LearnerInfo& info = *FindLearner(id);
+    auto warm_world = MakeTiny(true), cold_world = MakeTiny(false);
+    auto warm = MakeLearner(info.id, DefaultParams(info), warm_world->Problem()).value();
+    auto cold = MakeLearner(info.id, DefaultParams(info), cold_world->Problem()).value();
+    size_t compared = 0;  // records whose weights are defined (max-margin's margin > 0)
+    for (int i = 0; i < 6; ++i) {
+      auto a = warm->Step({});
+      auto b = cold->Step({});
+      ASSERT_EQ(a.ok(), b.ok());
+      if (!a.ok()) break;  // both converged or both failed at the same step
+      // a zero margin leaves max-margin's w undetermined (any w of the degenerate QP): stop there
+      if (info.id == "max-margin" && (*a)->objective < 1e-9) break;
+      EXPECT_LT(((*a)->weights - (*b)->weights).cwiseAbs().maxCoeff(), 1e-9) << "iteration " << i;
+      ++compared;
+    }
+    EXPECT_GE(compared, 3u);
+    const LearnedResult lw = warm->Learned(), lc = cold->Learned();
+    ASSERT_EQ(lw.policies.size(), lc.policies.size());
+    for (size_t k = 0; k < std::min(compared, lw.policies.size()); ++k) {
+      EXPECT_EQ(lw.policies[k]->Actions(), lc.policies[k]->Actions());
+      if (k < lw.policy_mu.size()) EXPECT_LT((lw.policy_mu[k] - lc.policy_mu[k]).cwiseAbs().maxCoeff(), 1e-10);
+    }
+  }
 }
 
 // the inverse-RL learners on the tiny MDP; the imitation learners need an environment and are
