@@ -2,10 +2,13 @@
 // on a 170 × 170 seeded city (105,024 roads, 387,865 transitions) with 10,000 trips to 16
 // destinations, horizon 40 (target < 1 s); and what a click while demonstrating a trip costs on
 // the shipped city (the fastest leg, the destination posterior over its 16 drop-offs and the most
-// likely rest of the trip: target < 50 ms).
+// likely rest of the trip: target < 50 ms), on the shipped city and on the 170 × 170 city.
 //   build/bench/routes_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 
 #include <benchmark/benchmark.h>
+
+#include <cstdio>
+#include <filesystem>
 
 #include "tasks/routes/learning.h"
 #include "tasks/routes/session.h"
@@ -59,6 +62,64 @@ void BM_RoutesPredictionAfterClick(benchmark::State& state) {
   state.counters["candidates"] = static_cast<double>(task.candidates().size());
 }
 BENCHMARK(BM_RoutesPredictionAfterClick)->Unit(benchmark::kMillisecond);
+
+// The 170 × 170 city (105,024 roads) in the workbench with 1,000 simulated trips to its 16
+// destinations, opened from files as a user would; a trip started on the first trip's route.
+RoutesTask& BigTask(int* origin, int* next) {
+  static RoutesTask task;
+  static int o = -1, n = -1;
+  if (o < 0) {
+    const BigCity& city = Big();
+    const std::string dir = (std::filesystem::temp_directory_path() / "apprentice-routes-bench").string();
+    std::filesystem::create_directories(dir);
+    const std::vector<Trip> trips(city.trips.begin(), city.trips.begin() + 1000);
+    if (!SaveGraph(dir + "/city.json", city.model.graph()) || !SaveTrips(dir + "/trips.json", trips, city.model.graph().name) ||
+        !task.Open(dir + "/city.json") || !task.OpenDemonstrations(dir + "/trips.json"))
+      std::fprintf(stderr, "routes_bench: the big city could not be written or opened in %s\n", dir.c_str());
+    const Trip& t = trips.front();
+    const RoadGraph& g = task.graph();
+    o = g.roads[static_cast<size_t>(t.roads[1])].from, n = g.roads[static_cast<size_t>(t.roads[std::min<size_t>(4, t.roads.size() - 1)])].to;
+  }
+  *origin = o, *next = n;
+  return task;
+}
+
+// a click on the big city with the weights unchanged since the last click (the passes toward
+// the candidates reused: what a user demonstrating trip after trip waits for)
+void BM_RoutesPredictionAfterClickBigCity(benchmark::State& state) {
+  int origin = 0, next = 0;
+  RoutesTask& task = BigTask(&origin, &next);
+  for (auto _ : state) {
+    state.PauseTiming();
+    (void)task.FinishTrip(false);
+    (void)task.AddWaypoint(origin);
+    state.ResumeTiming();
+    if (!task.AddWaypoint(next)) state.SkipWithError("the click was refused");
+    benchmark::DoNotOptimize(task.posterior().data());
+  }
+  state.counters["roads"] = static_cast<double>(task.graph().roads.size());
+  state.counters["candidates"] = static_cast<double>(task.candidates().size());
+}
+BENCHMARK(BM_RoutesPredictionAfterClickBigCity)->Unit(benchmark::kMillisecond);
+
+// the first click after the weights changed (a learner's new iteration): the 16 backward passes
+// toward the candidates are made again
+void BM_RoutesFirstClickAfterNewWeightsBigCity(benchmark::State& state) {
+  int origin = 0, next = 0;
+  RoutesTask& task = BigTask(&origin, &next);
+  double scale = 1.0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    (void)task.FinishTrip(false);
+    scale = scale == 1.0 ? 1.01 : 1.0;
+    task.SetWeights(scale * TimeWeights(), "bench");
+    (void)task.AddWaypoint(origin);
+    state.ResumeTiming();
+    if (!task.AddWaypoint(next)) state.SkipWithError("the click was refused");
+    benchmark::DoNotOptimize(task.posterior().data());
+  }
+}
+BENCHMARK(BM_RoutesFirstClickAfterNewWeightsBigCity)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

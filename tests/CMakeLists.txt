@@ -139,7 +139,7 @@ gtest_discover_tests(highway_tests DISCOVERY_TIMEOUT 60)
 # the road network: graph, files, MaxEnt over routes against path enumeration, destination
 # prediction, simulated drivers and learning (Ziebart et al. 2008)
 add_executable(routes_tests tasks/routes_test.cpp tasks/routes_learning_test.cpp tasks/routes_osm_test.cpp
-  tasks/routes_edit_test.cpp)
+  tasks/routes_edit_test.cpp tasks/routes_action_test.cpp)
 target_link_libraries(routes_tests PRIVATE apprentice_routes GTest::gtest_main)
 target_compile_definitions(routes_tests PRIVATE APPRENTICE_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
 gtest_discover_tests(routes_tests DISCOVERY_TIMEOUT 60)

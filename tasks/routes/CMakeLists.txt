@@ -8,6 +8,7 @@ add_library(apprentice_routes STATIC
   path_model.cpp
   learning.cpp
   causal.cpp
+  action_model.cpp
   session.cpp
   session_draw.cpp
   session_edit.cpp

@@ -102,17 +102,20 @@ Json MetricsJson(const RouteMetrics& m) {
 int LearnCommand(const Args& args, std::ostream& out, std::ostream& err) {
   const Loaded d = Load(args);
   const int iterations = static_cast<int>(IntArg(args, "iterations", 1, 10000));
-  double maxent_s = 0, mmp_s = 0, causal_s = 0;
+  double maxent_s = 0, mmp_s = 0, causal_s = 0, action_s = 0;
   const Eigen::VectorXd maxent = Learn(d, "routes-maxent", iterations, &maxent_s);
+  const Eigen::VectorXd action = Learn(d, "routes-action", iterations, &action_s);
   const Eigen::VectorXd causal = Learn(d, "routes-maxcausalent", iterations, &causal_s);
   const Eigen::VectorXd mmp = Learn(d, "routes-mmp", iterations, &mmp_s);
   const std::vector<std::pair<std::string, Eigen::VectorXd>> models = {
-      {"time-based (fastest, scale fitted)", FittedTimeWeights(d)}, {"max margin (MMP)", mmp}, {"MaxEnt over routes", maxent},
+      {"time-based (fastest, scale fitted)", FittedTimeWeights(d)}, {"max margin (MMP)", mmp}, {"action-based (per decision, ∝ exp Q*)", action}, {"MaxEnt over routes", maxent},
       {"MaxCausalEnt (engine soft Bellman solver)", causal}, {"the drivers' hidden weights (oracle)", HiddenWeights()}};
   err << "| model | matching | 90 % match | exact | log-likelihood per trip | cos ∠(θ, θ*) |\n|---|---|---|---|---|---|\n";
   Json rows = Json::array();
   for (const auto& [name, theta] : models) {
-    const RouteMetrics m = EvaluateRoutes(*d.model, theta, d.test, d.horizon);
+    // the action-based model is scored as itself: its most likely route, its per-decision likelihood
+    const RouteMetrics m = name.rfind("action-based", 0) == 0 ? EvaluateActionRoutes(*d.model, theta, d.test, d.horizon)
+                                                         : EvaluateRoutes(*d.model, theta, d.test, d.horizon);
     char line[256];
     std::snprintf(line, sizeof line, "| %s | %.2f %% | %.2f %% | %.2f %% | %.3f | %.3f |\n", name.c_str(), 100 * m.matching,
                   100 * m.match90, 100 * m.exact, m.log_likelihood, Cosine(theta, HiddenWeights()));
@@ -121,11 +124,11 @@ int LearnCommand(const Args& args, std::ostream& out, std::ostream& err) {
                         {"weights", WeightsJson(theta)}});
   }
   err << "|θ_MaxEnt − θ_MaxCausalEnt|∞ = " << (maxent - causal).cwiseAbs().maxCoeff() << "\n";
-  err << "MaxEnt " << maxent_s << " s, MaxCausalEnt " << causal_s << " s, MMP " << mmp_s << " s (" << iterations << " iterations each, " << d.train.size()
+  err << "MaxEnt " << maxent_s << " s, MaxCausalEnt " << causal_s << " s, MMP " << mmp_s << " s, action-based " << action_s << " s (" << iterations << " iterations each, " << d.train.size()
       << " training trips, " << d.test.size() << " held out)\n";
   out << engine::FormatJson(Json{{"format", "apprentice.report"}, {"version", 1}, {"task", "routes"}, {"horizon", d.horizon},
                                  {"train_trips", d.train.size()}, {"test_trips", d.test.size()}, {"iterations", iterations},
-                                 {"seconds", Json{{"maxent", maxent_s}, {"maxcausalent", causal_s}, {"mmp", mmp_s}}}, {"models", rows}})
+                                 {"seconds", Json{{"maxent", maxent_s}, {"maxcausalent", causal_s}, {"mmp", mmp_s}, {"action", action_s}}}, {"models", rows}})
       << "\n";
   return 0;
 }

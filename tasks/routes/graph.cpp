@@ -1,5 +1,6 @@
 #include "tasks/routes/graph.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -35,22 +36,35 @@ Status RoadGraph::Validate() const {
     if (!(r.congestion >= 0.0 && r.congestion <= 0.9)) return Error{what + ": congestion must be 0 … 0.9"};
     if (!(r.rush_hour >= 0.0 && r.rush_hour <= 1.0)) return Error{what + ": rush-hour share must be 0 … 1"};
     if (r.accidents < 0 || r.accidents > 1000) return Error{what + ": accidents must be 0 … 1000"};
+    if (r.shape.size() > kMaxShapePoints) return Error{what + ": more than " + std::to_string(kMaxShapePoints) + " shape points"};
+    for (const Intersection& p : r.shape)
+      if (!std::isfinite(p.x) || !std::isfinite(p.y)) return Error{what + ": a shape point is not at a finite place"};
+  }
+  const int m = static_cast<int>(roads.size());
+  for (const auto& [a, b] : banned_turns) {
+    const std::string what = "banned turn " + std::to_string(a) + " → " + std::to_string(b);
+    if (a < 0 || a >= m || b < 0 || b >= m) return Error{what + ": no such road"};
+    if (roads[static_cast<size_t>(a)].to != roads[static_cast<size_t>(b)].from) return Error{what + ": the roads do not meet"};
   }
   return Status::Ok();
 }
 
 namespace {
 
-double Heading(const RoadGraph& g, int road) {
+// the road's heading where it starts (at_end false) or where it ends: along its shape's first or
+// last piece
+double Heading(const RoadGraph& g, int road, bool at_end) {
   const Road& r = g.roads[static_cast<size_t>(road)];
-  const Intersection &a = g.nodes[static_cast<size_t>(r.from)], &b = g.nodes[static_cast<size_t>(r.to)];
+  const Intersection &from = g.nodes[static_cast<size_t>(r.from)], &to = g.nodes[static_cast<size_t>(r.to)];
+  const Intersection a = r.shape.empty() || !at_end ? from : r.shape.back();
+  const Intersection b = r.shape.empty() || at_end ? to : r.shape.front();
   return std::atan2(b.y - a.y, b.x - a.x);
 }
 
 }  // namespace
 
 Turn TurnBetween(const RoadGraph& g, int a, int b) {
-  double d = Heading(g, b) - Heading(g, a);
+  double d = Heading(g, b, false) - Heading(g, a, true);
   while (d > std::numbers::pi) d -= 2 * std::numbers::pi;
   while (d < -std::numbers::pi) d += 2 * std::numbers::pi;
   const double deg = d * 180.0 / std::numbers::pi;
@@ -66,8 +80,11 @@ EdgeGraph BuildEdgeGraph(const RoadGraph& g) {
   EdgeGraph e;
   e.offsets.reserve(m + 1);
   e.offsets.push_back(0);
+  std::vector<std::pair<int, int>> banned = g.banned_turns;
+  std::sort(banned.begin(), banned.end());
   for (size_t a = 0; a < m; ++a) {
     for (int b : out_of[static_cast<size_t>(g.roads[a].to)]) {
+      if (std::binary_search(banned.begin(), banned.end(), std::pair<int, int>{static_cast<int>(a), b})) continue;
       e.target.push_back(b);
       e.turn.push_back(TurnBetween(g, static_cast<int>(a), b));
     }

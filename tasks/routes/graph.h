@@ -8,6 +8,7 @@
 
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "engine/result.h"
@@ -35,6 +36,9 @@ struct Road {
   bool construction = false;  ///< under construction (seeded)
   double congestion = 0.0;    ///< share of free-flow speed lost to congestion, 0 … 0.9 (seeded)
   double rush_hour = 0.0;     ///< share of trips on it made at rush hour, 0 … 1 (seeded)
+  /// The road's course between its intersections, in driving order (an OSM way's nodes between
+  /// them), metres; empty: a straight road. Drawn as such; the turns at its ends follow it.
+  std::vector<Intersection> shape;
 };
 
 /// Turn types of a transition road → road, by the heading change (|Δ| ≤ 30°: straight, > 150°:
@@ -46,12 +50,15 @@ struct RoadGraph {
   std::string name = "city";
   std::vector<Intersection> nodes;
   std::vector<Road> roads;
+  /// Turns not allowed (OSM turn restrictions): road a → road b, with roads[a].to == roads[b].from.
+  /// BuildEdgeGraph leaves them out.
+  std::vector<std::pair<int, int>> banned_turns;
 
   /// Every road between existing, distinct intersections with finite, positive length and speed.
   Status Validate() const;
 };
 
-/// The edge-to-edge graph (CSR): transition t = (road a → road b) with b.from == a.to.
+/// The edge-to-edge graph (CSR): transition t = (road a → road b) with b.from == a.to, unless banned.
 struct EdgeGraph {
   std::vector<int> offsets;  ///< roads+1: transitions of road a are [offsets[a], offsets[a+1])
   std::vector<int> target;   ///< the road b of each transition
@@ -93,6 +100,7 @@ inline constexpr const char* kTripsFormat = "apprentice.routes.trips";
 inline constexpr int kTripsVersion = 1;
 /// Limits (docs/file-formats.md, Limits; docs/routes.md).
 inline constexpr size_t kMaxNodes = 200000, kMaxRoads = 500000, kMaxTrips = 100000, kMaxTripRoads = 10000;
+inline constexpr size_t kMaxShapePoints = 10000, kMaxBannedTurns = 500000;
 
 Result<RoadGraph> LoadGraph(const std::string& path);
 Status SaveGraph(const std::string& path, const RoadGraph& g);
@@ -103,7 +111,8 @@ Status SaveTrips(const std::string& path, const std::vector<Trip>& trips, const 
 // ---- OpenStreetMap (osm_import.cpp, libosmium) ----
 /// The drivable highway=* ways of an OSM XML file as a road graph (docs/routes.md,
 /// "OpenStreetMap"): types, speeds (maxspeed or the type's default), lanes and one-way streets
-/// from the tags, intersections where ways meet. Refused with the file (and line:column for
+/// from the tags, intersections where ways meet, each road's course (its way's nodes between
+/// them), turn restrictions (relations type=restriction, via a node) as banned turns. Refused with the file (and line:column for
 /// malformed XML) when unreadable, not OSM XML, without drivable roads or past the limits.
 Result<RoadGraph> ImportOsm(const std::string& path);
 /// Whether `path` names an OSM XML file (".osm"): Open and the commands import it.

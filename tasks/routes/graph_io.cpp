@@ -16,7 +16,7 @@ Json GraphToJson(const RoadGraph& g) {
   Json nodes = Json::array();
   for (const Intersection& n : g.nodes) nodes.push_back(Json::array({n.x, n.y}));
   Json roads = Json::array();
-  for (const Road& r : g.roads)
+  for (const Road& r : g.roads) {
     roads.push_back(Json{{"from", r.from},
                          {"to", r.to},
                          {"type", RoadTypeName(r.type)},
@@ -27,7 +27,19 @@ Json GraphToJson(const RoadGraph& g) {
                          {"construction", r.construction},
                          {"congestion", r.congestion},
                          {"rush_hour", r.rush_hour}});
-  return Json{{"format", kGraphFormat}, {"version", kGraphVersion}, {"name", g.name}, {"intersections", nodes}, {"roads", roads}};
+    if (!r.shape.empty()) {
+      Json shape = Json::array();
+      for (const Intersection& p : r.shape) shape.push_back(Json::array({p.x, p.y}));
+      roads.back()["shape"] = std::move(shape);
+    }
+  }
+  Json out{{"format", kGraphFormat}, {"version", kGraphVersion}, {"name", g.name}, {"intersections", nodes}, {"roads", roads}};
+  if (!g.banned_turns.empty()) {
+    Json banned = Json::array();
+    for (const auto& [a, b] : g.banned_turns) banned.push_back(Json::array({a, b}));
+    out["banned_turns"] = std::move(banned);
+  }
+  return out;
 }
 
 RoadGraph GraphFromJson(const JsonCursor& root) {
@@ -59,7 +71,25 @@ RoadGraph GraphFromJson(const JsonCursor& root) {
     r.construction = j["construction"].Bool();
     r.congestion = j["congestion"].Number(0.0, 0.9);
     r.rush_hour = j["rush_hour"].Number(0.0, 1.0);
-    g.roads.push_back(r);
+    if (const std::optional<JsonCursor> shape = j.Find("shape")) {
+      const size_t k = shape->ArraySizeAtMost(kMaxShapePoints, "shape points");
+      for (size_t i = 0; i < k; ++i) {
+        const JsonCursor p = shape->At(i);
+        if (p.ArraySize() != 2) p.Fail("[x, y] in metres");
+        r.shape.push_back({p.At(0).Number(-1e8, 1e8), p.At(1).Number(-1e8, 1e8)});
+      }
+    }
+    g.roads.push_back(std::move(r));
+  }
+  if (const std::optional<JsonCursor> banned = root.Find("banned_turns")) {
+    const size_t k = banned->ArraySizeAtMost(kMaxBannedTurns, "banned turns");
+    for (size_t i = 0; i < k; ++i) {
+      const JsonCursor t = banned->At(i);
+      if (t.ArraySize() != 2) t.Fail("[road, road]: a turn from the first road onto the second");
+      const int a = static_cast<int>(t.At(0).Int(0, static_cast<int64_t>(m) - 1)), b = static_cast<int>(t.At(1).Int(0, static_cast<int64_t>(m) - 1));
+      if (g.roads[static_cast<size_t>(a)].to != g.roads[static_cast<size_t>(b)].from) t.Fail("two roads that meet (the first's end is the second's start)");
+      g.banned_turns.push_back({a, b});
+    }
   }
   if (Status s = g.Validate(); !s) throw JsonFormatError{root.pointer(), s.error().message};
   return g;

@@ -86,6 +86,7 @@ RouteObjective::RouteObjective(const PathModel& m, const std::vector<Trip>& trip
     : m_(m), horizon_(horizon), model_(model) {
   std::map<int, std::map<int, double>> by_destination;
   empirical_ = Eigen::VectorXd::Zero(kNumFeatures);
+  if (model == RouteModel::kActionBased) trips_ = trips;
   for (const Trip& t : trips) {
     if (t.roads.size() < 2 || static_cast<int>(t.roads.size()) - 1 > horizon) continue;
     by_destination[t.roads.back()][t.roads.front()] += 1.0;
@@ -101,6 +102,11 @@ double RouteObjective::Evaluate(const Eigen::VectorXd& theta, Eigen::VectorXd* g
     if (grad) *grad = Eigen::VectorXd::Zero(kNumFeatures);
     if (expected) *expected = Eigen::VectorXd::Zero(kNumFeatures);
     return 0.0;
+  }
+  if (model_ == RouteModel::kActionBased) {
+    const double ll = ActionLogLikelihood(m_, theta, trips_, horizon_, grad);
+    if (expected) *expected = empirical_ - (grad ? *grad : Eigen::VectorXd::Zero(kNumFeatures));
+    return ll;
   }
   const Eigen::VectorXd rewards = m_.Rewards(theta);
   double log_z = 0.0;
@@ -123,16 +129,13 @@ double RouteObjective::Evaluate(const Eigen::VectorXd& theta, Eigen::VectorXd* g
   return theta.dot(empirical_) - log_z / count_;
 }
 
-RouteMetrics EvaluateRoutes(const PathModel& m, const Eigen::VectorXd& theta, const std::vector<Trip>& trips, int horizon) {
+RouteMetrics ScoreRoutes(const PathModel& m, const std::vector<Trip>& trips, int horizon,
+                         const std::function<std::vector<int>(const Trip&)>& predict,
+                         const std::function<double(const Trip&)>& log_likelihood) {
   RouteMetrics out;
-  const Eigen::VectorXd rewards = m.Rewards(theta);
-  std::map<int, Backward> backs;
   for (const Trip& t : trips) {
     if (t.roads.size() < 2 || static_cast<int>(t.roads.size()) - 1 > horizon) continue;
-    const int g = t.roads.back();
-    auto it = backs.find(g);
-    if (it == backs.end()) it = backs.emplace(g, BackwardPass(m, rewards, g, horizon)).first;
-    const std::vector<int> predicted = BestRoute(m, rewards, t.roads.front(), g, horizon);
+    const std::vector<int> predicted = predict(t);
     const std::set<int> on(predicted.begin() + (predicted.empty() ? 0 : 1), predicted.end());
     double shared = 0.0;
     for (size_t k = 1; k < t.roads.size(); ++k)
@@ -141,13 +144,25 @@ RouteMetrics EvaluateRoutes(const PathModel& m, const Eigen::VectorXd& theta, co
     out.matching += share;
     out.match90 += share >= 0.9 ? 1.0 : 0.0;
     out.exact += predicted == t.roads ? 1.0 : 0.0;
-    out.log_likelihood += RouteLogLikelihood(m, theta, it->second, t.roads);
+    out.log_likelihood += log_likelihood(t);
     ++out.trips;
   }
   if (out.trips > 0) {
     out.matching /= out.trips, out.match90 /= out.trips, out.exact /= out.trips, out.log_likelihood /= out.trips;
   }
   return out;
+}
+
+RouteMetrics EvaluateRoutes(const PathModel& m, const Eigen::VectorXd& theta, const std::vector<Trip>& trips, int horizon) {
+  const Eigen::VectorXd rewards = m.Rewards(theta);
+  std::map<int, Backward> backs;
+  return ScoreRoutes(
+      m, trips, horizon, [&](const Trip& t) { return BestRoute(m, rewards, t.roads.front(), t.roads.back(), horizon); },
+      [&](const Trip& t) {
+        auto it = backs.find(t.roads.back());
+        if (it == backs.end()) it = backs.emplace(t.roads.back(), BackwardPass(m, rewards, t.roads.back(), horizon)).first;
+        return RouteLogLikelihood(m, theta, it->second, t.roads);
+      });
 }
 
 namespace {
@@ -166,7 +181,9 @@ class MaxEntLearner final : public ln::Learner {
                 int budget, double tolerance, RouteModel model)
       : m_(std::move(m)), trips_(std::move(trips)), objective_(*m_, trips_, horizon, model), theta_(std::move(theta0)),
         budget_(budget), tolerance_(tolerance), model_(model) {}
-  std::string Name() const override { return model_ == RouteModel::kMaxCausalEnt ? "routes-maxcausalent" : "routes-maxent"; }
+  std::string Name() const override {
+    return model_ == RouteModel::kMaxCausalEnt ? "routes-maxcausalent" : model_ == RouteModel::kActionBased ? "routes-action" : "routes-maxent";
+  }
   bool Done() const override { return converged_ || static_cast<int>(history_.size()) >= budget_; }
   const std::vector<ln::RecordPtr>& History() const override { return history_; }
   ln::LearnedResult Learned() const override { return ln::SinglePolicyResult(theta_, converged_, nullptr, expected_); }
@@ -354,7 +371,10 @@ Result<std::unique_ptr<ln::Learner>> MakeRouteLearner(const std::string& id, con
                                                       int horizon, Eigen::VectorXd theta0) {
   if (theta0.size() == 0) theta0 = TimeWeights();
   if (theta0.size() != kNumFeatures) return Error{"starting weights of the wrong size"};
-  const std::vector<ln::LearnerInfo> infos = RouteLearners();
+  std::vector<ln::LearnerInfo> infos = RouteLearners();
+  ln::LearnerInfo action = infos.front();  // the baseline: the same ascent on its own likelihood
+  action.id = "routes-action";
+  infos.push_back(action);
   for (const ln::LearnerInfo& info : infos) {
     if (info.id != id) continue;
     for (const auto& [name, value] : params) {
@@ -364,15 +384,15 @@ Result<std::unique_ptr<ln::Learner>> MakeRouteLearner(const std::string& id, con
         return Error{id + ": " + name + " must be " + std::to_string(p->min) + " … " + std::to_string(p->max)};
     }
     const int iterations = static_cast<int>(Param(params, info, "iterations"));
-    if (id == "routes-maxent" || id == "routes-maxcausalent")
+    if (id == "routes-maxent" || id == "routes-maxcausalent" || id == "routes-action")
       return std::unique_ptr<ln::Learner>(std::make_unique<MaxEntLearner>(
           std::move(m), std::move(trips), horizon, std::move(theta0), iterations, Param(params, info, "tolerance"),
-          id == "routes-maxent" ? RouteModel::kMaxEntPaths : RouteModel::kMaxCausalEnt));
+          id == "routes-maxent" ? RouteModel::kMaxEntPaths : id == "routes-action" ? RouteModel::kActionBased : RouteModel::kMaxCausalEnt));
     return std::unique_ptr<ln::Learner>(std::make_unique<MmpLearner>(
         std::move(m), std::move(trips), horizon, std::move(theta0), iterations, Param(params, info, "rate"),
         Param(params, info, "lambda"), Param(params, info, "loss")));
   }
-  return Error{"no route learner \"" + id + "\" (routes-maxent, routes-maxcausalent, routes-mmp)"};
+  return Error{"no route learner \"" + id + "\" (routes-maxent, routes-maxcausalent, routes-mmp, routes-action)"};
 }
 
 }  // namespace apprentice::tasks::routes

@@ -5,6 +5,7 @@
 // and the study's metrics on held-out trips. No GL, no ImGui.
 
 #include <Eigen/Core>
+#include <functional>
 #include <map>
 #include <memory>
 #include <string>
@@ -47,7 +48,8 @@ CausalPass CausalRoutePass(const PathModel& m, const Eigen::VectorXd& theta, int
 
 /// How RouteObjective computes log Z and E[f]: path_model.cpp's passes (MaxEnt over paths,
 /// Ziebart et al. 2008) or the engine's causal soft Bellman solver (causal.cpp).
-enum class RouteModel { kMaxEntPaths, kMaxCausalEnt };
+/// kActionBased: the paper's per-decision baseline (action_model.cpp), not a MaxEnt model.
+enum class RouteModel { kMaxEntPaths, kMaxCausalEnt, kActionBased };
 
 /// The MaxEnt log-likelihood of trips, grouped by destination (one backward and one forward pass
 /// per destination, all its trips' origins at once).
@@ -70,6 +72,7 @@ class RouteObjective {
   int horizon_;
   RouteModel model_;
   std::vector<Group> groups_;
+  std::vector<Trip> trips_;  // kActionBased: its likelihood is per decision, so per trip
   Eigen::VectorXd empirical_;
   int count_ = 0;
 };
@@ -84,8 +87,22 @@ struct RouteMetrics {
 };
 RouteMetrics EvaluateRoutes(const PathModel& m, const Eigen::VectorXd& theta, const std::vector<Trip>& trips, int horizon);
 
+/// The metrics of `predict`ed routes and `log_likelihood`s on the trips that fit the horizon.
+RouteMetrics ScoreRoutes(const PathModel& m, const std::vector<Trip>& trips, int horizon,
+                         const std::function<std::vector<int>(const Trip&)>& predict,
+                         const std::function<double(const Trip&)>& log_likelihood);
+
+/// The action-based baseline (action_model.cpp; Ziebart et al. 2008 Table 1 "action"):
+/// P(next road | road, destination, n to go) ∝ exp Q*_n — the mean log-likelihood per trip of
+/// its decisions, its gradient in `grad` (may be null), the trips counted in `counted` (may be null).
+double ActionLogLikelihood(const PathModel& m, const Eigen::VectorXd& theta, const std::vector<Trip>& trips, int horizon,
+                           Eigen::VectorXd* grad, int* counted = nullptr);
+/// The study's metrics for the action-based model: its most likely route, its log-likelihood.
+RouteMetrics EvaluateActionRoutes(const PathModel& m, const Eigen::VectorXd& theta, const std::vector<Trip>& trips, int horizon);
+
 /// The learners the task offers ("routes-maxent", "routes-maxcausalent", "routes-mmp"); built by
-/// MakeRouteLearner.
+/// MakeRouteLearner. MakeRouteLearner also builds "routes-action" (the action-based baseline by
+/// the same L-BFGS, for `apprentice routes-learn`; not offered in the Learn tab).
 std::vector<learners::LearnerInfo> RouteLearners();
 /// A learner of `id` on `trips`; `theta0` the starting weights (time-based when empty). The model
 /// and trips must outlive it.

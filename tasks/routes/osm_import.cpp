@@ -4,20 +4,26 @@
 // (km/h, "mph", else the type's default), lanes per direction from lanes / lanes:forward /
 // lanes:backward, one or two directions from oneway (motorways, their links and roundabouts are
 // one-way unless tagged otherwise). A way is cut into roads at its ends and at every node another
-// way (or the way itself, again) passes through; the road's length is the polyline's. Places are
-// projected onto metres around the extract's mean latitude (equirectangular, exact enough for a
-// city). Accidents, construction, congestion and rush-hour shares have no OSM data: they stay 0.
+// way (or the way itself, again) passes through; the way's nodes between them are the road's shape
+// and its length the polyline's. Turn restrictions (relations type=restriction from a way via a
+// node to a way: no_* bans that turn, only_* every other turn from the same road there) become
+// the graph's banned turns. Places are projected onto metres around the extract's mean latitude
+// (equirectangular, exact enough for a city). Accidents, construction, congestion and rush-hour
+// shares have no OSM data: they stay 0.
 
 #include <osmium/handler.hpp>
+#include <osmium/osm/relation.hpp>
 #include <osmium/io/reader.hpp>
 #include <osmium/io/xml_input.hpp>
 #include <osmium/visitor.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <numbers>
+#include <set>
 #include <unordered_map>
 
 #include "engine/file_io.h"
@@ -79,11 +85,36 @@ struct WayRecord {
   osmium::object_id_type id;
 };
 
+// A relation type=restriction (wiki.openstreetmap.org/wiki/Relation:restriction), as read
+struct RestrictionRecord {
+  osmium::object_id_type id;
+  std::string kind;  // no_left_turn, only_straight_on, …
+  std::vector<osmium::object_id_type> from, to, via_nodes;
+  size_t via_ways = 0;
+};
+
 class Collector : public osmium::handler::Handler {
  public:
   std::unordered_map<osmium::object_id_type, osmium::Location> places;
   std::vector<WayRecord> ways;
+  std::vector<RestrictionRecord> restrictions;
   size_t all_ways = 0;
+
+  void relation(const osmium::Relation& r) {
+    const osmium::TagList& tags = r.tags();
+    if (std::strcmp(tags.get_value_by_key("type", ""), "restriction") != 0) return;
+    // a restriction for cars: restriction=*, or restriction:motorcar=* when that is all there is
+    const char* kind = tags.get_value_by_key("restriction", tags.get_value_by_key("restriction:motorcar", ""));
+    RestrictionRecord rec{r.id(), kind, {}, {}, {}, 0};
+    for (const osmium::RelationMember& m : r.members()) {
+      const char* role = m.role();
+      if (std::strcmp(role, "from") == 0 && m.type() == osmium::item_type::way) rec.from.push_back(m.ref());
+      else if (std::strcmp(role, "to") == 0 && m.type() == osmium::item_type::way) rec.to.push_back(m.ref());
+      else if (std::strcmp(role, "via") == 0 && m.type() == osmium::item_type::node) rec.via_nodes.push_back(m.ref());
+      else if (std::strcmp(role, "via") == 0 && m.type() == osmium::item_type::way) ++rec.via_ways;
+    }
+    restrictions.push_back(std::move(rec));
+  }
 
   void node(const osmium::Node& n) {
     if (n.location().valid()) places[n.id()] = n.location();
@@ -116,6 +147,57 @@ class Collector : public osmium::handler::Handler {
     ways.push_back(std::move(r));
   }
 };
+
+// each road's way and the OSM nodes at its ends (for the turn restrictions)
+struct RoadOrigin {
+  osmium::object_id_type way, from, to;
+};
+
+// The turn restrictions as banned turns. A restriction naming a way or node that is not in the
+// extract (one cut off at its edge) or via a way (not read) is left out; one that contradicts
+// itself is refused, with the relation named.
+Status ApplyRestrictions(const Collector& c, const std::vector<RoadOrigin>& made, const std::string& path, RoadGraph* g) {
+  std::unordered_map<osmium::object_id_type, const WayRecord*> way_of;
+  for (const WayRecord& w : c.ways) way_of[w.id] = &w;
+  std::unordered_map<osmium::object_id_type, std::vector<int>> entering, leaving;  // roads by the OSM node at their end, start
+  for (size_t k = 0; k < made.size() && !c.restrictions.empty(); ++k)
+    entering[made[k].to].push_back(static_cast<int>(k)), leaving[made[k].from].push_back(static_cast<int>(k));
+  std::set<std::pair<int, int>> banned;
+  for (const RestrictionRecord& r : c.restrictions) {
+    const std::string where = path + ": relation " + std::to_string(r.id) + " (restriction=" + engine::SanitizeUtf8(r.kind) + ")";
+    const bool no = r.kind.starts_with("no_"), only = r.kind.starts_with("only_");
+    if (!no && !only) return Error{where + ": expected no_left_turn, no_right_turn, no_straight_on, no_u_turn, only_… or no_entry/no_exit"};
+    if (r.via_ways > 0) continue;  // via a way: not read (docs/routes.md)
+    if (r.from.empty() || r.to.empty() || r.via_nodes.size() != 1)
+      return Error{where + ": expected \"from\" ways, one \"via\" node and \"to\" ways (has " + std::to_string(r.from.size()) + ", " +
+                   std::to_string(r.via_nodes.size()) + ", " + std::to_string(r.to.size()) + ")"};
+    const osmium::object_id_type via = r.via_nodes[0];
+    if (!c.places.contains(via)) continue;  // cut off by the extract
+    std::vector<osmium::object_id_type> from, to;  // the ways in the extract
+    for (const auto& [ids, kept] : {std::pair{&r.from, &from}, std::pair{&r.to, &to}})
+      for (osmium::object_id_type id : *ids) {
+        const auto w = way_of.find(id);
+        if (w == way_of.end()) continue;
+        // the wiki's rule: the from and to ways start or end at the via node (so that the direction
+        // of each is plain)
+        if (w->second->nodes.front() != via && w->second->nodes.back() != via)
+          return Error{where + ": way " + std::to_string(id) + " neither starts nor ends at its via node " + std::to_string(via)};
+        kept->push_back(id);
+      }
+    if (from.empty() || to.empty()) continue;
+    auto contains = [](const std::vector<osmium::object_id_type>& v, osmium::object_id_type id) { return std::find(v.begin(), v.end(), id) != v.end(); };
+    for (int a : entering[via]) {
+      if (!contains(from, made[static_cast<size_t>(a)].way)) continue;
+      for (int b : leaving[via]) {
+        // no_*: the turns onto a "to" way's road; only_*: every turn onto another road
+        const bool target = contains(to, made[static_cast<size_t>(b)].way);
+        if (no ? target : !target) banned.insert({a, b});
+      }
+    }
+  }
+  g->banned_turns.assign(banned.begin(), banned.end());
+  return Status::Ok();
+}
 
 // The graph from the collected ways: intersections at way ends and shared nodes, roads between them.
 Result<RoadGraph> BuildGraph(const Collector& c, const std::string& path) {
@@ -150,11 +232,22 @@ Result<RoadGraph> BuildGraph(const Collector& c, const std::string& path) {
     if (added) g.nodes.push_back(metres(c.places.at(id)));
     return it->second;
   };
-  auto add_roads = [&](const WayRecord& w, int a, int b, double length) {
+  std::vector<RoadOrigin> made;  // parallel to g.roads
+  // the roads of way w between its nodes i < j (shape: the nodes strictly between)
+  auto add_roads = [&](const WayRecord& w, size_t i, size_t j, double length) {
     Road r;
     r.type = w.kind->type, r.speed = w.speed, r.length = std::max(length, 0.5);
-    if (w.forward) r.from = a, r.to = b, r.lanes = w.lanes_forward, g.roads.push_back(r);
-    if (w.backward) r.from = b, r.to = a, r.lanes = w.lanes_backward, g.roads.push_back(r);
+    const int a = intersection(w.nodes[i]), b = intersection(w.nodes[j]);
+    for (size_t k = i + 1; k < j; ++k) r.shape.push_back(metres(c.places.at(w.nodes[k])));
+    if (w.forward) {
+      r.from = a, r.to = b, r.lanes = w.lanes_forward, g.roads.push_back(r);
+      made.push_back({w.id, w.nodes[i], w.nodes[j]});
+    }
+    if (w.backward) {
+      std::reverse(r.shape.begin(), r.shape.end());
+      r.from = b, r.to = a, r.lanes = w.lanes_backward, g.roads.push_back(std::move(r));
+      made.push_back({w.id, w.nodes[j], w.nodes[i]});
+    }
   };
   for (const WayRecord& w : c.ways) {
     // runs of consecutive nodes that are in the file, each cut at its intersections
@@ -177,11 +270,10 @@ Result<RoadGraph> BuildGraph(const Collector& c, const std::string& path) {
             const Intersection a = metres(c.places.at(w.nodes[j - 1])), b = metres(c.places.at(w.nodes[j]));
             first += std::hypot(b.x - a.x, b.y - a.y);
           }
-          const int s = intersection(w.nodes[start]), m = intersection(w.nodes[mid]);
-          add_roads(w, s, m, first);
-          add_roads(w, m, s, length - first);
+          add_roads(w, start, mid, first);
+          add_roads(w, mid, k, length - first);
         } else {
-          add_roads(w, intersection(w.nodes[start]), intersection(w.nodes[k]), length);
+          add_roads(w, start, k, length);
         }
         if (g.nodes.size() > kMaxNodes || g.roads.size() > kMaxRoads)
           return Error{path + ": more than " + std::to_string(kMaxNodes) + " intersections or " + std::to_string(kMaxRoads) +
@@ -191,6 +283,7 @@ Result<RoadGraph> BuildGraph(const Collector& c, const std::string& path) {
     }
   }
   if (g.roads.empty()) return Error{path + ": no roads: the highway ways have fewer than two nodes in the file"};
+  if (Status s = ApplyRestrictions(c, made, path, &g); !s) return s.error();
   if (Status s = g.Validate(); !s) return Error{path + ": " + s.error().message};
   return g;
 }
@@ -208,7 +301,8 @@ Result<RoadGraph> ImportOsm(const std::string& path) {
   Collector c;
   try {
     osmium::io::File file(bytes->data(), bytes->size(), "osm");
-    osmium::io::Reader reader(file, osmium::osm_entity_bits::node | osmium::osm_entity_bits::way, osmium::io::read_meta::no);
+    osmium::io::Reader reader(file, osmium::osm_entity_bits::node | osmium::osm_entity_bits::way | osmium::osm_entity_bits::relation,
+                                osmium::io::read_meta::no);
     osmium::apply(reader, c);
     reader.close();
   } catch (const osmium::xml_error& e) {

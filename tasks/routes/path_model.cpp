@@ -41,6 +41,14 @@ PathModel::PathModel(RoadGraph graph) : graph_(std::move(graph)), edges_(BuildEd
     features_.row(t) = phi[static_cast<size_t>(edges_.target[static_cast<size_t>(t)])].transpose();
     features_(t, kStraight + static_cast<int>(edges_.turn[static_cast<size_t>(t)])) += 1.0;
   }
+  into_offsets_.assign(graph_.roads.size() + 1, 0);
+  for (int b : edges_.target) ++into_offsets_[static_cast<size_t>(b) + 1];
+  for (size_t b = 0; b < graph_.roads.size(); ++b) into_offsets_[b + 1] += into_offsets_[b];
+  into_.resize(edges_.target.size());
+  std::vector<int> fill(into_offsets_.begin(), into_offsets_.end() - 1);
+  for (int a = 0; a < edges_.NumRoads(); ++a)
+    for (int t = edges_.offsets[static_cast<size_t>(a)]; t < edges_.offsets[static_cast<size_t>(a) + 1]; ++t)
+      into_[static_cast<size_t>(fill[static_cast<size_t>(edges_.target[static_cast<size_t>(t)])]++)] = a;
 }
 
 int PathModel::TransitionOf(int a, int b) const {
@@ -59,29 +67,69 @@ Eigen::VectorXd PathModel::RouteFeatures(const std::vector<int>& roads) const {
   return f;
 }
 
+namespace {
+
+// The roads that reach g within n transitions, n = 0 … horizon, in the order they join (g first):
+// the layers of a breadth-first search on the reverse edge graph. Only these have finite values
+// in the backward recursions, so the passes below visit nothing else.
+void ReachLayers(const PathModel& m, int g, int horizon, Backward* b) {
+  const int roads = m.NumRoads();
+  b->destination = g, b->horizon = horizon;
+  b->first.assign(static_cast<size_t>(roads), horizon + 1);
+  b->position.assign(static_cast<size_t>(roads), -1);
+  b->order.assign(1, g);
+  b->count.assign(static_cast<size_t>(horizon) + 1, 1);
+  b->first[static_cast<size_t>(g)] = 0, b->position[static_cast<size_t>(g)] = 0;
+  size_t layer_begin = 0;
+  for (int n = 1; n <= horizon; ++n) {
+    const size_t layer_end = b->order.size();
+    for (size_t k = layer_begin; k < layer_end; ++k) {
+      const int road = b->order[k];
+      if (n > 1 && road == g) continue;  // g is absorbing: nothing passes through it
+      for (const int* a = m.PredecessorsBegin(road); a != m.PredecessorsEnd(road); ++a) {
+        if (b->first[static_cast<size_t>(*a)] <= horizon) continue;
+        b->first[static_cast<size_t>(*a)] = n;
+        b->position[static_cast<size_t>(*a)] = static_cast<int>(b->order.size());
+        b->order.push_back(*a);
+      }
+    }
+    layer_begin = layer_end;
+    b->count[static_cast<size_t>(n)] = static_cast<int>(b->order.size());
+  }
+  b->row_start.assign(static_cast<size_t>(horizon) + 1, 0);
+  for (int n = 1; n <= horizon; ++n)
+    b->row_start[static_cast<size_t>(n)] = b->row_start[static_cast<size_t>(n) - 1] + static_cast<size_t>(b->count[static_cast<size_t>(n) - 1]);
+}
+
+}  // namespace
+
 Backward BackwardPass(const PathModel& m, const Eigen::VectorXd& rewards, int g, int horizon) {
   const EdgeGraph& e = m.edges();
-  const int roads = m.NumRoads();
   Backward b;
-  b.destination = g, b.horizon = horizon;
-  b.log_z.assign(static_cast<size_t>(horizon) + 1, std::vector<double>(static_cast<size_t>(roads), kNegInf));
-  b.log_z[0][static_cast<size_t>(g)] = 0.0;
+  ReachLayers(m, g, horizon, &b);
+  b.values.assign(b.row_start.back() + static_cast<size_t>(b.count.back()), kNegInf);
+  // two dense rows (n − 1 and n); a road outside row n − 1's reach stays −∞ in them
+  std::vector<double> prev(static_cast<size_t>(m.NumRoads()), kNegInf), cur = prev;
+  prev[static_cast<size_t>(g)] = 0.0, cur[static_cast<size_t>(g)] = 0.0;
+  b.values[0] = 0.0;
   for (int n = 1; n <= horizon; ++n) {
-    const std::vector<double>& prev = b.log_z[static_cast<size_t>(n) - 1];
-    std::vector<double>& cur = b.log_z[static_cast<size_t>(n)];
-    for (int a = 0; a < roads; ++a) {
+    double* row = b.values.data() + b.row_start[static_cast<size_t>(n)];
+    for (int k = 0; k < b.count[static_cast<size_t>(n)]; ++k) {
+      const int a = b.order[static_cast<size_t>(k)];
       if (a == g) {
-        cur[static_cast<size_t>(a)] = 0.0;
+        row[k] = 0.0;
         continue;
       }
       const int t0 = e.offsets[static_cast<size_t>(a)], t1 = e.offsets[static_cast<size_t>(a) + 1];
       double hi = kNegInf;
       for (int t = t0; t < t1; ++t) hi = std::max(hi, rewards[t] + prev[static_cast<size_t>(e.target[static_cast<size_t>(t)])]);
-      if (hi == kNegInf) continue;
       double s = 0.0;
       for (int t = t0; t < t1; ++t) s += std::exp(rewards[t] + prev[static_cast<size_t>(e.target[static_cast<size_t>(t)])] - hi);
-      cur[static_cast<size_t>(a)] = hi + std::log(s);
+      row[k] = cur[static_cast<size_t>(a)] = hi + std::log(s);
     }
+    // cur now holds row n − 1: row n + 1 writes all of its finite entries (the reach only grows)
+    // and leaves −∞ outside it
+    std::swap(prev, cur);
   }
   return b;
 }
@@ -93,21 +141,21 @@ Forward ForwardPass(const PathModel& m, const Eigen::VectorXd& rewards, const Ba
   Forward f;
   f.transition_visits = Eigen::VectorXd::Zero(e.NumTransitions());
   f.road_visits = Eigen::VectorXd::Zero(roads);
-  Eigen::VectorXd d = Eigen::VectorXd::Zero(roads), next(roads);
+  Eigen::VectorXd d = Eigen::VectorXd::Zero(roads), next = Eigen::VectorXd::Zero(roads);
   for (const auto& [o, count] : origins)
     if (back.LogZ(o, N) > kNegInf) d[o] += count;  // an origin out of reach gets no mass
   f.road_visits += d;
   for (int k = 0; k < N; ++k) {
     const int n = N - k;  // steps to go
-    const std::vector<double>& to_go = back.log_z[static_cast<size_t>(n)];
-    const std::vector<double>& after = back.log_z[static_cast<size_t>(n) - 1];
-    next.setZero();
+    // the mass at step k lies on the roads reaching g within n transitions (next: within n − 1)
     bool any = false;
-    for (int a = 0; a < roads; ++a) {
-      if (a == g || d[a] == 0.0 || to_go[static_cast<size_t>(a)] == kNegInf) continue;
+    for (int j = 0; j < back.count[static_cast<size_t>(n)]; ++j) {
+      const int a = back.order[static_cast<size_t>(j)];
+      if (a == g || d[a] == 0.0) continue;
+      const double to_go = back.LogZ(a, n);
       for (int t = e.offsets[static_cast<size_t>(a)]; t < e.offsets[static_cast<size_t>(a) + 1]; ++t) {
         const int b = e.target[static_cast<size_t>(t)];
-        const double lp = rewards[t] + after[static_cast<size_t>(b)] - to_go[static_cast<size_t>(a)];
+        const double lp = rewards[t] + back.LogZ(b, n - 1) - to_go;
         if (lp == kNegInf) continue;
         const double x = d[a] * std::exp(lp);
         f.transition_visits[t] += x;
@@ -115,8 +163,10 @@ Forward ForwardPass(const PathModel& m, const Eigen::VectorXd& rewards, const Ba
         any = true;
       }
     }
+    // d's support (row n's reach) is cleared before it is filled again as `next`
+    for (int j = 0; j < back.count[static_cast<size_t>(n)]; ++j) d[back.order[static_cast<size_t>(j)]] = 0.0;
     d.swap(next);
-    f.road_visits += d;
+    for (int j = 0; j < back.count[static_cast<size_t>(n) - 1]; ++j) f.road_visits[back.order[static_cast<size_t>(j)]] += d[back.order[static_cast<size_t>(j)]];
     if (!any) break;
   }
   f.expected_features = Eigen::VectorXd::Zero(kNumFeatures);
@@ -143,36 +193,50 @@ std::vector<int> SampleRoute(const PathModel& m, const Eigen::VectorXd& rewards,
   return route;
 }
 
-std::vector<int> BestRoute(const PathModel& m, const Eigen::VectorXd& rewards, int origin, int g, int horizon,
-                           const Eigen::VectorXd& extra) {
+Backward MaxBackwardPass(const PathModel& m, const Eigen::VectorXd& rewards, int g, int horizon, std::vector<int>* choice,
+                         const Eigen::VectorXd& extra) {
   const EdgeGraph& e = m.edges();
-  const int roads = m.NumRoads();
-  if (origin == g) return {};
-  // V_n(a): the best reward-to-go within n transitions; choice_n(a): its transition
-  std::vector<std::vector<double>> v(static_cast<size_t>(horizon) + 1, std::vector<double>(static_cast<size_t>(roads), kNegInf));
-  std::vector<std::vector<int>> choice(static_cast<size_t>(horizon) + 1, std::vector<int>(static_cast<size_t>(roads), -1));
-  v[0][static_cast<size_t>(g)] = 0.0;
+  Backward v;
+  ReachLayers(m, g, horizon, &v);
+  v.values.assign(v.row_start.back() + static_cast<size_t>(v.count.back()), kNegInf);
+  if (choice) choice->assign(v.values.size(), -1);
+  std::vector<double> prev(static_cast<size_t>(m.NumRoads()), kNegInf), cur = prev;
+  prev[static_cast<size_t>(g)] = cur[static_cast<size_t>(g)] = 0.0;
+  v.values[0] = 0.0;
   for (int n = 1; n <= horizon; ++n) {
-    for (int a = 0; a < roads; ++a) {
+    const size_t row = v.row_start[static_cast<size_t>(n)];
+    for (int k = 0; k < v.count[static_cast<size_t>(n)]; ++k) {
+      const int a = v.order[static_cast<size_t>(k)];
       if (a == g) {
-        v[static_cast<size_t>(n)][static_cast<size_t>(a)] = 0.0;
+        v.values[row + static_cast<size_t>(k)] = 0.0;
         continue;
       }
       double best = kNegInf;
       int arg = -1;
       for (int t = e.offsets[static_cast<size_t>(a)]; t < e.offsets[static_cast<size_t>(a) + 1]; ++t) {
         const int b = e.target[static_cast<size_t>(t)];
-        const double q = rewards[t] + (extra.size() ? extra[b] : 0.0) + v[static_cast<size_t>(n) - 1][static_cast<size_t>(b)];
+        const double q = rewards[t] + (extra.size() ? extra[b] : 0.0) + prev[static_cast<size_t>(b)];
         if (q > best) best = q, arg = t;
       }
-      v[static_cast<size_t>(n)][static_cast<size_t>(a)] = best, choice[static_cast<size_t>(n)][static_cast<size_t>(a)] = arg;
+      v.values[row + static_cast<size_t>(k)] = cur[static_cast<size_t>(a)] = best;
+      if (choice) (*choice)[row + static_cast<size_t>(k)] = arg;
     }
+    std::swap(prev, cur);  // as in BackwardPass
   }
-  if (v[static_cast<size_t>(horizon)][static_cast<size_t>(origin)] == kNegInf) return {};
+  return v;
+}
+
+std::vector<int> BestRoute(const PathModel& m, const Eigen::VectorXd& rewards, int origin, int g, int horizon,
+                           const Eigen::VectorXd& extra) {
+  const EdgeGraph& e = m.edges();
+  if (origin == g) return {};
+  std::vector<int> choice;
+  const Backward v = MaxBackwardPass(m, rewards, g, horizon, &choice, extra);
+  if (v.LogZ(origin, horizon) == kNegInf) return {};
   std::vector<int> route{origin};
   int a = origin;
   for (int n = horizon; n > 0 && a != g; --n) {
-    a = e.target[static_cast<size_t>(choice[static_cast<size_t>(n)][static_cast<size_t>(a)])];
+    a = e.target[static_cast<size_t>(choice[v.row_start[static_cast<size_t>(n)] + static_cast<size_t>(v.position[static_cast<size_t>(a)])])];
     route.push_back(a);
   }
   return route;

@@ -17,6 +17,7 @@
 // ALGORITHMS.md §5 notes the paper's stationary Z is only once it has converged.
 
 #include <Eigen/Core>
+#include <limits>
 #include <random>
 #include <string>
 #include <vector>
@@ -53,20 +54,35 @@ class PathModel {
   Eigen::VectorXd RouteFeatures(const std::vector<int>& roads) const;
   /// θ·F_t for every transition.
   Eigen::VectorXd Rewards(const Eigen::VectorXd& theta) const { return features_ * theta; }
+  /// The roads with a transition into road b: into_[into_offsets_[b], into_offsets_[b+1]).
+  const int* PredecessorsBegin(int b) const { return into_.data() + into_offsets_[static_cast<size_t>(b)]; }
+  const int* PredecessorsEnd(int b) const { return into_.data() + into_offsets_[static_cast<size_t>(b) + 1]; }
 
  private:
   RoadGraph graph_;
   EdgeGraph edges_;
   Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> features_;
+  std::vector<int> into_offsets_, into_;  // the reverse edge graph (CSR), for the sparse passes
 };
 
-/// The backward pass toward one destination: logZ_n(a) for n = 0 … N (row n).
+/// The backward pass toward one destination: logZ_n(a) for n = 0 … N. Stored sparsely: only the
+/// roads that reach g within n transitions have a finite logZ_n, and on a large graph with a
+/// bounded horizon those are few (a road 40 hops away from g never enters the recursion).
 struct Backward {
   int destination = -1;
   int horizon = 0;
-  std::vector<std::vector<double>> log_z;  ///< [n][road]
-  /// log Z(a → g) over routes of at most n transitions.
-  double LogZ(int road, int n) const { return log_z[static_cast<size_t>(n)][static_cast<size_t>(road)]; }
+  std::vector<int> order;          ///< the roads in the order they reach g (g first)
+  std::vector<int> first;          ///< per road: the least n with a finite logZ_n (horizon + 1: none)
+  std::vector<int> position;       ///< per road: its place in `order`
+  std::vector<int> count;          ///< per n: the roads reaching g within n transitions, order[0, count[n])
+  std::vector<size_t> row_start;   ///< per n: where row n (count[n] values, in `order`) starts in `values`
+  std::vector<double> values;
+  /// log Z(a → g) over routes of at most n transitions (−∞: g not within n transitions).
+  double LogZ(int road, int n) const {
+    const size_t r = static_cast<size_t>(road);
+    if (first[r] > n) return -std::numeric_limits<double>::infinity();
+    return values[row_start[static_cast<size_t>(n)] + static_cast<size_t>(position[r])];
+  }
 };
 Backward BackwardPass(const PathModel& m, const Eigen::VectorXd& rewards, int destination, int horizon);
 
@@ -89,6 +105,12 @@ std::vector<int> SampleRoute(const PathModel& m, const Eigen::VectorXd& rewards,
 /// `extra` (per road, may be empty) is added to the reward of entering each road (MMP's loss).
 std::vector<int> BestRoute(const PathModel& m, const Eigen::VectorXd& rewards, int origin, int destination, int horizon,
                            const Eigen::VectorXd& extra = {});
+
+/// The max-sum form of BackwardPass: V_n(a), the best reward θ·f_ζ of a route a → g within n
+/// transitions (−∞: none), in the same sparse layout (read with LogZ); `choice` (may be null): the
+/// maximising transition of each stored entry (−1 for g); `extra` as in BestRoute.
+Backward MaxBackwardPass(const PathModel& m, const Eigen::VectorXd& rewards, int destination, int horizon,
+                         std::vector<int>* choice, const Eigen::VectorXd& extra = {});
 
 /// log P(ζ | θ) = θ·f_ζ − logZ_N(origin) for a trip toward back.destination.
 double RouteLogLikelihood(const PathModel& m, const Eigen::VectorXd& theta, const Backward& back,

@@ -163,6 +163,15 @@ class RoutesTask final : public Task {
   std::vector<int> continuation_;  // the trip being demonstrated: its predicted rest
   std::vector<int> candidates_;
   std::vector<double> prior_, posterior_;
+  // the backward passes toward the candidates: they depend on the weights, the graph and the
+  // candidates, not on the trip, so a click reuses them (the 50 ms target on 10⁵ roads)
+  std::vector<Backward> backs_;
+  std::shared_ptr<const PathModel> backs_model_;
+  Eigen::VectorXd backs_theta_;
+  std::vector<int> backs_candidates_;
+  // the roads leaving each intersection (CSR) for the fastest leg, per model
+  mutable std::shared_ptr<const PathModel> out_model_;
+  mutable std::vector<int> out_offsets_, out_roads_;
   // drawing the map
   bool drawing_ = false;
   int drag_from_ = -1, drag_road_ = -1;  // the intersection a press took, or the road it hit

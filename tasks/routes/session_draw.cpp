@@ -20,7 +20,8 @@ namespace {
 using engine::Vec2;
 
 constexpr uint32_t kTripColor = 0xffd07010;      // blue
-constexpr uint32_t kLastTripColor = 0x90d07010;
+constexpr uint32_t kLastTripColor = 0xff8a3a0a;   // dark blue, on a white casing
+constexpr uint32_t kCasingColor = 0xffffffff;
 constexpr uint32_t kPredictedColor = 0xffb02890; // purple
 constexpr uint32_t kDestinationColor = 0xd00090ff; // orange
 constexpr double kOffset = 9.0;  // metres: a road's direction drawn to its right
@@ -46,27 +47,56 @@ float Width(RoadType t) {
   }
 }
 
-// the two ends of road r, moved kOffset to its right
-std::pair<Vec2, Vec2> Ends(const RoadGraph& g, int road) {
+// road r's course (its ends and its shape between them), moved kOffset to its right: each point
+// along the normal of the pieces on either side of it
+std::vector<Vec2> Course(const RoadGraph& g, int road) {
   const Road& r = g.roads[static_cast<size_t>(road)];
-  const Intersection &a = g.nodes[static_cast<size_t>(r.from)], &b = g.nodes[static_cast<size_t>(r.to)];
-  const double dx = b.x - a.x, dy = b.y - a.y, n = std::max(1e-9, std::hypot(dx, dy));
-  const double ox = dy / n * kOffset, oy = -dx / n * kOffset;
-  return {W(a.x + ox, a.y + oy), W(b.x + ox, b.y + oy)};
+  std::vector<Intersection> p;
+  p.reserve(r.shape.size() + 2);
+  p.push_back(g.nodes[static_cast<size_t>(r.from)]);
+  p.insert(p.end(), r.shape.begin(), r.shape.end());
+  p.push_back(g.nodes[static_cast<size_t>(r.to)]);
+  auto normal = [&](size_t k) {  // of the piece p[k] → p[k+1], to its right
+    const double dx = p[k + 1].x - p[k].x, dy = p[k + 1].y - p[k].y, n = std::max(1e-9, std::hypot(dx, dy));
+    return std::pair{dy / n, -dx / n};
+  };
+  std::vector<Vec2> out;
+  out.reserve(p.size());
+  for (size_t k = 0; k < p.size(); ++k) {
+    auto [nx, ny] = normal(std::min(k, p.size() - 2));
+    if (k > 0 && k + 1 < p.size()) {
+      const auto [mx, my] = normal(k - 1);
+      const double l = std::max(1e-9, std::hypot(nx + mx, ny + my));
+      nx = (nx + mx) / l, ny = (ny + my) / l;
+    }
+    out.push_back(W(p[k].x + nx * kOffset, p[k].y + ny * kOffset));
+  }
+  return out;
 }
 
+// the point halfway along road r's course
 Vec2 Middle(const RoadGraph& g, int road) {
-  const auto [a, b] = Ends(g, road);
-  return {(a.x + b.x) / 2, (a.y + b.y) / 2};
+  const std::vector<Vec2> c = Course(g, road);
+  double total = 0.0;
+  for (size_t k = 1; k < c.size(); ++k) total += std::hypot(c[k].x - c[k - 1].x, c[k].y - c[k - 1].y);
+  double left = total / 2;
+  for (size_t k = 1; k < c.size(); ++k) {
+    const double piece = std::hypot(c[k].x - c[k - 1].x, c[k].y - c[k - 1].y);
+    if (piece >= left && piece > 0) {
+      const float u = static_cast<float>(left / piece);
+      return {c[k - 1].x + u * (c[k].x - c[k - 1].x), c[k - 1].y + u * (c[k].y - c[k - 1].y)};
+    }
+    left -= piece;
+  }
+  return c.back();
 }
 
 engine::Polyline RouteLine(const RoadGraph& g, const std::vector<int>& roads, uint32_t color, float width) {
   engine::Polyline p;
   p.color = color, p.width = width;
   for (size_t k = 0; k < roads.size(); ++k) {
-    const auto [a, b] = Ends(g, roads[k]);
-    if (k == 0) p.points.push_back(a);
-    p.points.push_back(b);
+    const std::vector<Vec2> c = Course(g, roads[k]);
+    p.points.insert(p.points.end(), c.begin() + (k == 0 ? 0 : 1), c.end());
   }
   return p;
 }
@@ -100,9 +130,9 @@ void RoutesTask::Draw(engine::DrawList* out) {
     cost_hi_ = sorted.empty() ? 1.0 : sorted[sorted.size() - 1 - sorted.size() / 20];
     if (!(cost_hi_ > cost_lo_)) cost_hi_ = cost_lo_ + 1.0;
     for (size_t r = 0; r < g.roads.size(); ++r) {
-      const auto [a, b] = Ends(g, static_cast<int>(r));
-      roads_layer_.segments.push_back(
-          {a, b, CostColor((cost[r] - cost_lo_) / (cost_hi_ - cost_lo_)), Width(g.roads[r].type)});
+      const std::vector<Vec2> c = Course(g, static_cast<int>(r));
+      const uint32_t color = CostColor((cost[r] - cost_lo_) / (cost_hi_ - cost_lo_));
+      for (size_t k = 1; k < c.size(); ++k) roads_layer_.segments.push_back({c[k - 1], c[k], color, Width(g.roads[r].type)});
       if (g.roads[r].construction)
         roads_layer_.discs.push_back({Middle(g, static_cast<int>(r)), R(12.0), 0xff303030, 0xff000000, 1.0f});
     }
@@ -112,8 +142,15 @@ void RoutesTask::Draw(engine::DrawList* out) {
     roads_layer_theta_ = theta_;
   }
   *out = roads_layer_;
-  if (!doc_.trips.empty() && demo_.empty() && predicted_.empty())
-    out->polylines.push_back(RouteLine(g, doc_.trips.back().roads, kLastTripColor, 3.0f));
+  if (!doc_.trips.empty() && demo_.empty() && predicted_.empty()) {
+    // the last trip on a white casing, so that it stands out on any cost colour; its ends marked
+    const std::vector<int>& last = doc_.trips.back().roads;
+    out->polylines.push_back(RouteLine(g, last, kCasingColor, 10.0f));
+    out->polylines.push_back(RouteLine(g, last, kLastTripColor, 5.0f));
+    const engine::Polyline line = RouteLine(g, last, 0, 0.0f);
+    out->discs.push_back({line.points.front(), R(14.0), kCasingColor, kLastTripColor, 3.0f});
+    out->discs.push_back({line.points.back(), R(14.0), kLastTripColor, kCasingColor, 2.0f});
+  }
   // the predicted routes from a shift-clicked intersection, wider where likelier
   for (size_t k = 0; k < predicted_.size(); ++k) {
     out->polylines.push_back(RouteLine(g, predicted_[k], kPredictedColor, 2.0f + 8.0f * static_cast<float>(predicted_p_[k])));
@@ -167,14 +204,16 @@ std::vector<LegendEntry> RoutesTask::Legend(bool learned) const {
 }
 
 std::string RoutesTask::StatusText() const {
-  std::string s = drawing_ ? "drawing: click places an intersection · drag joins two · click a road to set it · E: demonstrate"
-                 : demo_start_ < 0 ? "click: start a trip · shift-click: predict routes from there"
-                                   : "click: next waypoint · Enter: keep the trip · Escape: discard";
+  // short enough to leave room at 1024 px for the host's message beside it (the keys are in F1)
+  std::string s = drawing_ ? "drawing · click: intersection · drag: road · E: demonstrate"
+                 : demo_start_ < 0 ? "click: start a trip · shift-click: predict from there"
+                                   : "click: waypoint · Enter: keep · Esc: discard";
   if (hover_) {
     const int n = NearestNode({static_cast<float>(hover_->x * kUnit), static_cast<float>(hover_->y * kUnit)});
-    if (n >= 0) s += " · intersection " + std::to_string(n);
+    if (n >= 0) s += " · node " + std::to_string(n);
   }
-  if (!message_.empty()) s += " · " + message_;
+  // a host shows the task's messages itself, beside this text
+  if (!message_.empty() && !host().say) s += " · " + message_;
   return s;
 }
 
@@ -219,8 +258,15 @@ std::vector<int> RoutesTask::FastestRoute(int from, int to) const {
   // Dijkstra over intersections by free-flow time
   const RoadGraph& g = doc_.graph;
   if (from == to) return {};
-  std::vector<std::vector<int>> out(g.nodes.size());
-  for (size_t r = 0; r < g.roads.size(); ++r) out[static_cast<size_t>(g.roads[r].from)].push_back(static_cast<int>(r));
+  if (auto model = Model(); out_model_ != model) {
+    out_offsets_.assign(g.nodes.size() + 1, 0);
+    for (const Road& r : g.roads) ++out_offsets_[static_cast<size_t>(r.from) + 1];
+    for (size_t n = 0; n < g.nodes.size(); ++n) out_offsets_[n + 1] += out_offsets_[n];
+    out_roads_.resize(g.roads.size());
+    std::vector<int> fill(out_offsets_.begin(), out_offsets_.end() - 1);
+    for (size_t r = 0; r < g.roads.size(); ++r) out_roads_[static_cast<size_t>(fill[static_cast<size_t>(g.roads[r].from)]++)] = static_cast<int>(r);
+    out_model_ = std::move(model);
+  }
   std::vector<double> t(g.nodes.size(), std::numeric_limits<double>::infinity());
   std::vector<int> via(g.nodes.size(), -1);
   using Item = std::pair<double, int>;
@@ -231,7 +277,8 @@ std::vector<int> RoutesTask::FastestRoute(int from, int to) const {
     q.pop();
     if (d > t[static_cast<size_t>(a)]) continue;
     if (a == to) break;
-    for (int r : out[static_cast<size_t>(a)]) {
+    for (int k = out_offsets_[static_cast<size_t>(a)]; k < out_offsets_[static_cast<size_t>(a) + 1]; ++k) {
+      const int r = out_roads_[static_cast<size_t>(k)];
       const Road& road = g.roads[static_cast<size_t>(r)];
       const double e = d + road.length / road.speed;
       if (e < t[static_cast<size_t>(road.to)]) t[static_cast<size_t>(road.to)] = e, via[static_cast<size_t>(road.to)] = r, q.push({e, road.to});
@@ -303,7 +350,13 @@ void RoutesTask::UpdatePosterior() {
     return;
   }
   auto model = Model();
-  posterior_ = DestinationPosterior(*model, theta_, demo_, candidates_, prior_, kHorizon);
+  if (backs_model_ != model || backs_candidates_ != candidates_ || backs_theta_.size() != theta_.size() || backs_theta_ != theta_) {
+    const Eigen::VectorXd rewards = model->Rewards(theta_);
+    backs_.clear();
+    for (int g : candidates_) backs_.push_back(BackwardPass(*model, rewards, g, kHorizon));
+    backs_model_ = model, backs_theta_ = theta_, backs_candidates_ = candidates_;
+  }
+  posterior_ = DestinationPosterior(backs_, demo_, prior_);
   const size_t best = static_cast<size_t>(std::max_element(posterior_.begin(), posterior_.end()) - posterior_.begin());
   if (posterior_[best] > 0 && demo_.back() != candidates_[best]) {
     const int left = kHorizon - (static_cast<int>(demo_.size()) - 1);

@@ -151,6 +151,10 @@ Status RoutesTask::DeleteRoads(std::vector<int> roads, const std::string& label)
   for (size_t r = 0; r < m; ++r)
     if (index[r] >= 0) index[r] = static_cast<int>(kept.size()), kept.push_back(doc_.graph.roads[r]);
   doc_.graph.roads = std::move(kept);
+  std::vector<std::pair<int, int>> banned;  // turn restrictions keep their roads' new numbers
+  for (const auto& [a, b] : doc_.graph.banned_turns)
+    if (index[static_cast<size_t>(a)] >= 0 && index[static_cast<size_t>(b)] >= 0) banned.push_back({index[static_cast<size_t>(a)], index[static_cast<size_t>(b)]});
+  doc_.graph.banned_turns = std::move(banned);
   // trips keep their roads' new numbers; a trip that drives a deleted road goes with it
   std::vector<Trip> trips;
   for (Trip& t : doc_.trips) {
@@ -174,6 +178,7 @@ Status RoutesTask::ToggleOneWay(int road) {
   Doc before = doc_;
   Road r = doc_.graph.roads[static_cast<size_t>(road)];
   std::swap(r.from, r.to);
+  std::reverse(r.shape.begin(), r.shape.end());
   doc_.graph.roads.push_back(r);
   selected_road_ = road;
   Commit(std::move(before), "make road " + std::to_string(road) + " two-way", true, false);
