@@ -63,8 +63,8 @@ void BM_RoutesPredictionAfterClick(benchmark::State& state) {
 }
 BENCHMARK(BM_RoutesPredictionAfterClick)->Unit(benchmark::kMillisecond);
 
-// The 170 × 170 city (105,024 roads) in the workbench with 1,000 simulated trips to its 16
-// destinations, opened from files as a user would; a trip started on the first trip's route.
+// The 170 × 170 city (105,024 roads) in the workbench with 1,000 of the simulated trips (to its 16
+// destinations), opened from files as a user would; a trip started on the first trip's route.
 RoutesTask& BigTask(int* origin, int* next) {
   static RoutesTask task;
   static int o = -1, n = -1;
@@ -72,7 +72,8 @@ RoutesTask& BigTask(int* origin, int* next) {
     const BigCity& city = Big();
     const std::string dir = (std::filesystem::temp_directory_path() / "apprentice-routes-bench").string();
     std::filesystem::create_directories(dir);
-    const std::vector<Trip> trips(city.trips.begin(), city.trips.begin() + 1000);
+    std::vector<Trip> trips;  // every tenth: the simulated trips come grouped by destination
+    for (size_t k = 0; k < city.trips.size(); k += 10) trips.push_back(city.trips[k]);
     if (!SaveGraph(dir + "/city.json", city.model.graph()) || !SaveTrips(dir + "/trips.json", trips, city.model.graph().name) ||
         !task.Open(dir + "/city.json") || !task.OpenDemonstrations(dir + "/trips.json"))
       std::fprintf(stderr, "routes_bench: the big city could not be written or opened in %s\n", dir.c_str());
