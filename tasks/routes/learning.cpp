@@ -174,7 +174,9 @@ double Seconds(std::chrono::steady_clock::time_point t0) {
 // MaxEnt IRL over routes: L-BFGS ascent (memory 8, Armijo backtracking) on the mean
 // log-likelihood, which is concave in θ on a deterministic MDP (Ziebart et al. 2008 §4.1).
 // The same ascent serves MaxCausalEnt (RouteModel::kMaxCausalEnt: the engine's soft Bellman
-// solver, causal.cpp), whose log-likelihood is also concave in θ.
+// solver, causal.cpp), whose log-likelihood is also concave in θ, and the action-based baseline
+// (RouteModel::kActionBased, action_model.cpp), whose is not: from the time-based start the ascent
+// finds a local optimum.
 class MaxEntLearner final : public ln::Learner {
  public:
   MaxEntLearner(std::shared_ptr<const PathModel> m, std::vector<Trip> trips, int horizon, Eigen::VectorXd theta0,

@@ -13,7 +13,7 @@
 //   local     π_n(t | a) = exp(θ·F_t + logZ_{n−1}(b_t) − logZ_n(a))    (n steps to go)
 //   forward   D_0 = the trips' origins; D_{k+1}(b) = Σ_{a ≠ g} D_k(a) π_{N−k}(t | a)
 //   counts    E[f] = Σ_k Σ_t D_k(a_t) π_{N−k}(t | a_t) F_t
-// The stored logZ_n (N × roads values per destination) make the bounded-horizon counts exact, as
+// The stored logZ_n (of the roads within n transitions of g) make the bounded-horizon counts exact, as
 // ALGORITHMS.md §5 notes the paper's stationary Z is only once it has converged.
 
 #include <Eigen/Core>
