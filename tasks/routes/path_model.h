@@ -77,10 +77,11 @@ struct Backward {
   std::vector<int> count;          ///< per n: the roads reaching g within n transitions, order[0, count[n])
   std::vector<size_t> row_start;   ///< per n: where row n (count[n] values, in `order`) starts in `values`
   std::vector<double> values;
-  /// log Z(a → g) over routes of at most n transitions (−∞: g not within n transitions).
+  /// log Z(a → g) over routes of at most n transitions (−∞: g not within n transitions, and
+  /// everywhere for a Backward never made: an empty `first`).
   double LogZ(int road, int n) const {
     const size_t r = static_cast<size_t>(road);
-    if (first[r] > n) return -std::numeric_limits<double>::infinity();
+    if (r >= first.size() || first[r] > n) return -std::numeric_limits<double>::infinity();
     return values[row_start[static_cast<size_t>(n)] + static_cast<size_t>(position[r])];
   }
 };

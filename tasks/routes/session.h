@@ -164,7 +164,8 @@ class RoutesTask final : public Task {
   std::vector<int> candidates_;
   std::vector<double> prior_, posterior_;
   // the backward passes toward the candidates: they depend on the weights, the graph and the
-  // candidates, not on the trip, so a click reuses them (the 50 ms target on 10⁵ roads)
+  // candidates, not on the trip, so a click reuses them (the 50 ms target on 10⁵ roads); one is
+  // made only once a trip starts within the horizon's reach of its candidate (an empty one: not yet)
   std::vector<Backward> backs_;
   std::shared_ptr<const PathModel> backs_model_;
   Eigen::VectorXd backs_theta_;

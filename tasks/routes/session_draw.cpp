@@ -351,10 +351,27 @@ void RoutesTask::UpdatePosterior() {
   }
   auto model = Model();
   if (backs_model_ != model || backs_candidates_ != candidates_ || backs_theta_.size() != theta_.size() || backs_theta_ != theta_) {
-    const Eigen::VectorXd rewards = model->Rewards(theta_);
-    backs_.clear();
-    for (int g : candidates_) backs_.push_back(BackwardPass(*model, rewards, g, kHorizon));
+    backs_.assign(candidates_.size(), Backward{});
+    for (size_t c = 0; c < candidates_.size(); ++c) backs_[c].destination = candidates_[c], backs_[c].horizon = kHorizon;
     backs_model_ = model, backs_theta_ = theta_, backs_candidates_ = candidates_;
+  }
+  // a candidate the trip's origin cannot reach within the horizon has posterior 0 (Z(o → g) = 0):
+  // its pass is not needed. The roads within reach of the origin, breadth first:
+  const EdgeGraph& e = model->edges();
+  std::vector<char> reached(static_cast<size_t>(model->NumRoads()), 0);
+  std::vector<int> layer{demo_.front()}, next;
+  reached[static_cast<size_t>(demo_.front())] = 1;
+  for (int n = 0; n < kHorizon && !layer.empty(); ++n, layer.swap(next)) {
+    next.clear();
+    for (int a : layer)
+      for (int t = e.offsets[static_cast<size_t>(a)]; t < e.offsets[static_cast<size_t>(a) + 1]; ++t)
+        if (const int b = e.target[static_cast<size_t>(t)]; !reached[static_cast<size_t>(b)]) reached[static_cast<size_t>(b)] = 1, next.push_back(b);
+  }
+  Eigen::VectorXd rewards;
+  for (size_t c = 0; c < candidates_.size(); ++c) {
+    if (!backs_[c].first.empty() || !reached[static_cast<size_t>(candidates_[c])]) continue;
+    if (rewards.size() == 0) rewards = model->Rewards(theta_);
+    backs_[c] = BackwardPass(*model, rewards, candidates_[c], kHorizon);
   }
   posterior_ = DestinationPosterior(backs_, demo_, prior_);
   const size_t best = static_cast<size_t>(std::max_element(posterior_.begin(), posterior_.end()) - posterior_.begin());

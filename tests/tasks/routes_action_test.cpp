@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <limits>
 #include <map>
 
@@ -171,6 +172,42 @@ TEST(RoutesTask, PosteriorFollowsNewWeights) {
     change += std::abs(want[k] - time_based[k]);
   }
   EXPECT_GT(change, 1e-3);  // the weights matter, so stale passes would show
+}
+
+// On a city larger than the horizon's reach the workbench makes the passes only toward the
+// candidates the trip's origin can reach: the posterior is still the full one
+TEST(RoutesTask, PosteriorWithCandidatesOutOfReachEqualsTheFullOne) {
+  CityOptions c;
+  c.columns = c.rows = 50, c.seed = 8;
+  const PathModel m(GenerateCity(c));
+  SimulationOptions o;
+  o.trips = 80, o.destinations = 10, o.noise = 0.0, o.seed = 3;
+  const std::vector<Trip> trips = SimulateTrips(m, HiddenWeights(), o);
+  const std::string dir = std::filesystem::temp_directory_path().string();
+  const std::string graph = dir + "/apprentice-reach-city.json", trips_path = dir + "/apprentice-reach-trips.json";
+  ASSERT_TRUE(SaveGraph(graph, m.graph()));
+  ASSERT_TRUE(SaveTrips(trips_path, trips, m.graph().name));
+  RoutesTask t;
+  ASSERT_TRUE(t.Open(graph));
+  ASSERT_TRUE(t.OpenDemonstrations(trips_path));
+  const Trip& along = trips.front();
+  ASSERT_GE(along.roads.size(), 5u);
+  ASSERT_TRUE(t.AddWaypoint(m.graph().roads[static_cast<size_t>(along.roads[1])].from));
+  ASSERT_TRUE(t.AddWaypoint(m.graph().roads[static_cast<size_t>(along.roads[4])].to));
+  std::vector<double> prior;
+  std::map<int, double> count;
+  for (const Trip& trip : trips) count[trip.roads.back()] += 1.0;
+  for (const auto& [r, n] : count) prior.push_back(n / static_cast<double>(trips.size()));
+  const std::vector<double> want = DestinationPosterior(m, t.weights(), t.demonstrating(), t.candidates(), prior, RoutesTask::kHorizon);
+  ASSERT_EQ(t.posterior().size(), want.size());
+  int zero = 0;
+  for (size_t k = 0; k < want.size(); ++k) {
+    EXPECT_NEAR(t.posterior()[k], want[k], 1e-12);
+    zero += want[k] == 0.0;
+  }
+  EXPECT_GT(zero, 0);  // some candidates out of reach: the case of the skipped passes
+  EXPECT_LT(zero, static_cast<int>(want.size()));
+  std::filesystem::remove(graph), std::filesystem::remove(trips_path);
 }
 
 // At 1024 px the status bar holds this text, a 30 px gap and the host's message (the UI font is
