@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <limits>
 
 #include "tasks/routes/learning.h"
@@ -79,7 +80,8 @@ Status RoutesTask::Open(const std::string& path) {
   const std::string summary = std::to_string(doc.graph.nodes.size()) + " intersections, " + std::to_string(doc.graph.roads.size()) + " roads";
   ReplaceDocument(std::move(doc));
   path_ = osm ? std::string() : path, trips_path_.clear();
-  Say((osm ? "imported " : "opened ") + path + " (" + summary + ")");
+  // the file's name, not its path: the message shares the status bar at 1024 px
+  Say((osm ? "imported " : "opened ") + std::filesystem::path(path).filename().string() + " (" + summary + ")");
   return Status::Ok();
 }
 
