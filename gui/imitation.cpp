@@ -1,5 +1,7 @@
 #include "gui/imitation.h"
 
+#include "engine/palette.h"
+
 #include <utility>
 
 #include "engine/draw_list.h"
@@ -139,14 +141,14 @@ std::string HelpReasonExplanation(im::Reason reason) {
 
 uint32_t ActorColor(im::Actor actor) {
   switch (actor) {
-    case im::Actor::kRobot: return engine::PackRgba(0, 114, 178);     // Okabe–Ito blue
-    case im::Actor::kExpert: return engine::PackRgba(213, 94, 0);     // vermillion (the parking lot's lanes are yellow-orange)
-    case im::Actor::kPerson: return engine::PackRgba(190, 70, 150);   // reddish purple, darkened for white
+    case im::Actor::kRobot: return engine::palette::kRobot;            // the learned policy: the learner's blue
+    case im::Actor::kExpert: return engine::palette::kDemonstration;   // the expert demonstrates: amber
+    case im::Actor::kPerson: return engine::palette::kPerson;
   }
-  return engine::PackRgba(0, 114, 178);
+  return engine::palette::kRobot;
 }
 
-uint32_t HelpColor() { return engine::PackRgba(215, 25, 28); }  // red: only requests and thresholds
+uint32_t HelpColor() { return engine::palette::kDanger; }  // red: only requests and thresholds
 
 bool FlashOn(const im::LiveFrame& frame) { return (frame.step / 8) % 2 == 0; }
 

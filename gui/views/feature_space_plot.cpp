@@ -113,6 +113,12 @@ void FeatureSpacePlot(const char* id, const std::vector<std::string>& feature_na
         dl->AddLine(ImVec2(a.x, cy), ImVec2(b.x, cy), pal.trail, 2.0f);
         dl->AddRectFilled(ImVec2(b.x - 4.0f - font * 0.35f, cy - 3.5f), ImVec2(b.x - font * 0.35f + 3.0f, cy + 3.5f), pal.trail);
       });
+    if (draw_margin)
+      L.Item(font * 1.2f, "margin t", pal.text, [&](ImVec2 a, ImVec2 b) {
+        const float cy = (a.y + b.y) * 0.5f;
+        dl->AddLine(ImVec2(a.x, cy), ImVec2(b.x, cy), pal.margin, 3.0f);
+        dl->AddCircleFilled(ImVec2(b.x, cy), 4.0f, pal.margin);
+      });
     if (options.hull)
       L.Item(font, "hull", pal.text, [&](ImVec2 a, ImVec2 b) {
         dl->AddRectFilled(ImVec2(a.x, a.y + 3), ImVec2(b.x, b.y - 3), pal.hull_fill);
@@ -277,7 +283,7 @@ void FeatureSpacePlot(const char* id, const std::vector<std::string>& feature_na
       step_from = -1;  // μ̄ did not move visibly: nothing to point at
     }
   }
-  if (step_ring) dl->AddCircle(screen(history[last]->mu), 16.0f, pal.margin, 0, 3.5f);
+  if (step_ring) dl->AddCircle(screen(history[last]->mu), 16.0f, pal.mu, 0, 3.5f);  // the learner's, not the margin's
   Star(dl, star, font * 0.6f, pal.expert, pal.text);
 
   // labels: the margin's length in a free corner, μ_E, then the selected, the first and the
@@ -335,7 +341,7 @@ void FeatureSpacePlot(const char* id, const std::vector<std::string>& feature_na
     place(ImVec2((step_a.x + step_b.x) * 0.5f, (step_a.y + step_b.y) * 0.5f), 4.0f, "μ\xCC\x84 moved", pal.trail, true);
   } else if (step_ring) {
     const std::string it = std::to_string(history[last]->iteration);
-    place(screen(history[last]->mu), 17.0f, "new μ_" + (it.size() == 1 ? it : "{" + it + "}"), pal.margin, true);
+    place(screen(history[last]->mu), 17.0f, "new μ_" + (it.size() == 1 ? it : "{" + it + "}"), pal.mu, true);
   }
   std::vector<int> order;
   if (!shown.empty()) {

@@ -22,7 +22,8 @@ using namespace plot_canvas;
 
 namespace {
 
-constexpr ImU32 kRobotGated = IM_COL32(0x00, 0x72, 0xb2, 255), kHumanGated = IM_COL32(0xd5, 0x5e, 0x00, 255);
+// who decides when a person takes over: the robot (its blue) or the person (theirs), engine/palette.h
+constexpr ImU32 kRobotGated = engine::palette::kRobot, kHumanGated = engine::palette::kPerson;
 
 using Value = double (*)(const im::FleetTimelinePoint&);
 

@@ -8,6 +8,7 @@
 #include <imgui_internal.h>
 
 #include <algorithm>
+#include <cfloat>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -15,6 +16,7 @@
 
 #include "engine/plural.h"
 #include "gui/views/imitation_views.h"
+#include "gui/views/learner_label.h"
 #include "gui/views/learning_plots.h"
 #include "gui/views/plots.h"
 #include "gui/views/view.h"
@@ -154,8 +156,18 @@ class LearnerView final : public View {
 
  private:
   void ShowChooser(Learning& L) {
+    // a narrow panel (1024 × 768, large text) cuts "Maximum entropy IRL (Ziebart et al. 2008)" off
+    // mid-word: the closed combo shows the name without its citation when the whole does not fit
+    // (the citation in its tooltip), and the open list is as wide as its longest label
     ImGui::SetNextItemWidth(-1);
-    if (ImGui::BeginCombo("##learner", L.info().label.c_str())) {
+    const ImGuiStyle& style = ImGui::GetStyle();
+    const float room = ImGui::GetContentRegionAvail().x - ImGui::GetFrameHeight() - style.FramePadding.x * 2.0f;
+    const std::string preview = FittingLearnerLabel(L.info().label, room);
+    float widest = 0.0f;
+    for (const ln::LearnerInfo& info : L.catalog()) widest = std::max(widest, ImGui::CalcTextSize(info.label.c_str()).x);
+    ImGui::SetNextWindowSizeConstraints(
+        ImVec2(widest + style.WindowPadding.x * 2.0f + style.ScrollbarSize + style.ItemSpacing.x, 0.0f), ImVec2(FLT_MAX, FLT_MAX));
+    if (ImGui::BeginCombo("##learner", preview.c_str())) {
       for (const ln::LearnerInfo& info : L.catalog()) {
         // the catalog holds what the task offers (its Capabilities meet the learner's Requirements)
         if (ImGui::Selectable(info.label.c_str(), info.id == L.info().id)) (void)L.SelectLearner(info.id);
@@ -163,7 +175,14 @@ class LearnerView final : public View {
       }
       ImGui::EndCombo();
     }
-    Tooltip("The learner: each one declares its parameters (Parameters tab).");
+    if (ImGui::IsItemHovered()) {  // wrapped: a tooltip as wide as the window leaves the display at large text
+      ImGui::BeginTooltip();
+      ImGui::PushTextWrapPos(ImGui::GetFontSize() * 22.0f);
+      ImGui::TextUnformatted(L.info().label.c_str());
+      ImGui::TextUnformatted("The learner: each one declares its parameters (Parameters tab).");
+      ImGui::PopTextWrapPos();
+      ImGui::EndTooltip();
+    }
     ImGui::PushStyleColor(ImGuiCol_Text, ImGui::GetStyleColorVec4(ImGuiCol_TextDisabled));
     ImGui::TextWrapped("%s", L.info().description.c_str());
     ImGui::PopStyleColor();
@@ -485,6 +504,12 @@ class LearnerView final : public View {
 };
 
 }  // namespace
+
+std::string FittingLearnerLabel(const std::string& label, float room_px) {
+  if (ImGui::CalcTextSize(label.c_str()).x <= room_px) return label;
+  const size_t cite = label.find(" (");
+  return cite == std::string::npos ? label : label.substr(0, cite);
+}
 
 std::unique_ptr<View> MakeLearnerView() { return std::make_unique<LearnerView>(); }
 

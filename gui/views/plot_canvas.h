@@ -14,6 +14,7 @@
 
 #include <Eigen/Core>
 
+#include "engine/palette.h"
 #include "gui/views/learning_plots.h"
 #include "gui/views/plot_math.h"
 
@@ -22,10 +23,12 @@ namespace apprentice::gui::plot_canvas {
 
 // ---- colours that read on a projector in both themes (Okabe–Ito hues, lighter when dark) ----
 
+// The roles' colours come from engine/palette.h (one meaning per colour across the workbench);
+// here only the theme's own (text, grid, background).
 struct Palette {
   bool dark = false;
   ImU32 text, caption, plot_bg, grid, border;
-  ImU32 expert, mu, trail, hull_fill, hull_line, margin;
+  ImU32 expert, mu, trail, hull_fill, hull_line, margin, person, robot, danger;
   ImU32 series[6];
 };
 
@@ -35,33 +38,20 @@ inline Palette CurrentPalette() {
   p.dark = 0.299f * wb.x + 0.587f * wb.y + 0.114f * wb.z < 0.5f;
   p.text = ImGui::GetColorU32(ImGuiCol_Text);
   p.caption = p.dark ? IM_COL32(175, 175, 180, 255) : IM_COL32(80, 80, 85, 255);  // quieter, still readable
-  if (p.dark) {
-    p.plot_bg = IM_COL32(24, 24, 28, 255);
-    p.grid = IM_COL32(68, 68, 76, 255);
-    p.border = IM_COL32(120, 120, 130, 255);
-    p.expert = IM_COL32(245, 185, 30, 255);
-    p.mu = IM_COL32(90, 180, 240, 255);
-    p.trail = IM_COL32(245, 125, 50, 255);
-    p.hull_fill = IM_COL32(0, 200, 150, 44);
-    p.hull_line = IM_COL32(0, 200, 150, 255);
-    p.margin = IM_COL32(240, 110, 200, 255);
-    const ImU32 s[6] = {IM_COL32(90, 180, 240, 255), IM_COL32(245, 125, 50, 255), IM_COL32(0, 200, 150, 255),
-                        IM_COL32(240, 110, 200, 255), IM_COL32(245, 185, 30, 255), IM_COL32(200, 200, 200, 255)};
-    std::copy(s, s + 6, p.series);
-  } else {
-    p.plot_bg = IM_COL32(255, 255, 255, 255);
-    p.grid = IM_COL32(222, 222, 222, 255);
-    p.border = IM_COL32(140, 140, 140, 255);
-    p.expert = IM_COL32(235, 160, 0, 255);
-    p.mu = IM_COL32(0, 100, 180, 255);
-    p.trail = IM_COL32(210, 80, 0, 255);
-    p.hull_fill = IM_COL32(0, 158, 115, 40);
-    p.hull_line = IM_COL32(0, 140, 100, 255);
-    p.margin = IM_COL32(180, 30, 120, 255);
-    const ImU32 s[6] = {IM_COL32(0, 100, 180, 255), IM_COL32(210, 80, 0, 255), IM_COL32(0, 140, 100, 255),
-                        IM_COL32(180, 30, 120, 255), IM_COL32(170, 120, 0, 255), IM_COL32(90, 90, 90, 255)};
-    std::copy(s, s + 6, p.series);
-  }
+  p.plot_bg = p.dark ? IM_COL32(24, 24, 28, 255) : IM_COL32(255, 255, 255, 255);
+  p.grid = p.dark ? IM_COL32(68, 68, 76, 255) : IM_COL32(222, 222, 222, 255);
+  p.border = p.dark ? IM_COL32(120, 120, 130, 255) : IM_COL32(140, 140, 140, 255);
+  const engine::palette::PlotRoles r = engine::palette::PlotRolesFor(p.dark);
+  p.expert = r.demonstration;
+  p.mu = r.learner;
+  p.trail = r.trail;
+  p.hull_fill = r.mixture_fill;
+  p.hull_line = r.mixture;
+  p.margin = r.margin;
+  p.person = r.person;
+  p.robot = r.robot;
+  p.danger = r.danger;
+  std::copy(r.compare, r.compare + 6, p.series);
   return p;
 }
 

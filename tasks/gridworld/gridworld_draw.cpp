@@ -1,5 +1,7 @@
 #include "tasks/gridworld/gridworld_draw.h"
 
+#include "engine/palette.h"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -197,7 +199,7 @@ void DrawMarkers(const GridWorld& world, DrawList* out) {
     for (int i = 0; i < 10; ++i) {
       engine::Polygon tri;
       tri.points = {c, star.points[i], star.points[(i + 1) % 10]};
-      tri.fill = PackRgba(255, 215, 0);
+      tri.fill = engine::palette::kGoal;
       out->polygons.push_back(std::move(tri));
     }
     engine::Polyline outline{star.points, PackRgba(60, 40, 0), 2.0f, true};

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "engine/palette.h"
 #include "tasks/gridworld/session.h"
 
 namespace apprentice::tasks::gridworld {
@@ -13,10 +14,7 @@ using engine::PackRgba;
 
 namespace {
 
-constexpr uint32_t kDemoPalette[] = {PackRgba(0, 114, 178), PackRgba(230, 159, 0), PackRgba(0, 158, 115),
-                                     PackRgba(86, 180, 233), PackRgba(213, 94, 0), PackRgba(204, 121, 167)};
-constexpr uint32_t kSelectedDemo = PackRgba(200, 0, 160);
-constexpr uint32_t kRecording = PackRgba(20, 20, 20);
+namespace palette = engine::palette;
 constexpr uint32_t kWhite = PackRgba(255, 255, 255);
 
 void Append(const engine::DrawList& from, engine::DrawList* to) {
@@ -30,7 +28,12 @@ void Append(const engine::DrawList& from, engine::DrawList* to) {
 
 }  // namespace
 
-uint32_t DemoColor(int index, bool selected) { return selected ? kSelectedDemo : kDemoPalette[index % 6]; }
+// every demonstration in the one demonstration colour (engine/palette.h): the selected one is
+// thicker and outlined in ink, not another hue (hues belong to learners)
+uint32_t DemoColor(int index, bool selected) {
+  (void)index, (void)selected;
+  return palette::kDemonstration;
+}
 
 int GridworldTask::ArrowStride(float pixels_per_unit) {
   return std::max(1, static_cast<int>(std::ceil(26.0f / pixels_per_unit)));
@@ -58,7 +61,9 @@ bool GridworldTask::DrawLayers(float pixels_per_unit, std::vector<const engine::
 
 SceneOptions GridworldTask::Scene() const {
   SceneOptions o;
-  o.bottom_margin_lines = 4.6f;  // the colour scale's box under the world
+  // the colour scale's box under the world, and one more row for the marks' legend beside it (the
+  // demonstrations, the start, the goal: gridworld_scene.cpp) over the learned paths' rows
+  o.bottom_margin_lines = 5.85f;
   o.left_drag_pans = tool_ == Tool::kPan;
   return o;
 }
@@ -162,24 +167,24 @@ engine::DrawList GridworldTask::DynamicLayer() const {
         const bool selected = i == selected_demo_;
         if (selected != (pass == 1)) continue;  // the selected one on top
         const uint32_t color = DemoColor(i, selected);
-        DrawTrajectory(w, demos[i], kWhite, selected ? 9.0f : 7.0f, &out);
-        DrawTrajectory(w, demos[i], color, selected ? 5.0f : 3.5f, &out);
+        DrawTrajectory(w, demos[i], selected ? palette::kInk : kWhite, selected ? 9.0f : 6.5f, &out);
+        DrawTrajectory(w, demos[i], color, selected ? 5.5f : 3.5f, &out);
       }
     }
   }
   if (!recorder_.Empty()) {
     const engine::Trajectory t = recorder_.ToTrajectory(w);
     DrawTrajectory(w, t, kWhite, 9.0f, &out);
-    DrawTrajectory(w, t, kRecording, 5.0f, &out);
-    DrawAgent(w, recorder_.Cells().back(), kRecording, &out);
+    DrawTrajectory(w, t, palette::kRecording, 5.0f, &out);
+    DrawAgent(w, recorder_.Cells().back(), palette::kRecording, &out);
   }
   if (selected_demo_ >= 0 && (playing_ || timeline_ > 0)) {
     const auto& states = doc_.demos.trajectories[selected_demo_].states;
     const int i = std::clamp(static_cast<int>(timeline_), 0, static_cast<int>(states.size()) - 1);
-    if (!states.empty()) DrawAgent(w, w.CellOf(states[i]), kSelectedDemo, &out);
+    if (!states.empty()) DrawAgent(w, w.CellOf(states[i]), palette::kDemonstration, &out);
   }
   if (rect_anchor_ && rect_corner_) DrawCellRect(*rect_anchor_, *rect_corner_, PackRgba(255, 255, 255), 3.0f, &out);
-  if (hovered_) DrawCellRect(*hovered_, *hovered_, PackRgba(255, 255, 255, 220), 2.0f, &out);
+  if (hovered_) DrawCellRect(*hovered_, *hovered_, palette::kHover, 2.0f, &out);
   return out;
 }
 

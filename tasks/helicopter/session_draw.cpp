@@ -7,16 +7,17 @@
 #include <cstdio>
 
 #include "tasks/helicopter/session.h"
+#include "engine/palette.h"
 
 namespace apprentice::tasks::helicopter {
 namespace {
 
 constexpr uint32_t kGround = engine::PackRgba(120, 160, 90);
-constexpr uint32_t kFlight = engine::PackRgba(130, 150, 190);
-constexpr uint32_t kTarget = engine::PackRgba(230, 120, 20);
-constexpr uint32_t kController = engine::PackRgba(30, 150, 60);
-constexpr uint32_t kBest = engine::PackRgba(40, 80, 200);
-constexpr uint32_t kFlying = engine::PackRgba(210, 40, 40);
+constexpr uint32_t kFlight = engine::PackRgba(235, 160, 0, 150);  // palette::kDemonstration, faint: many
+constexpr uint32_t kTarget = engine::palette::kLearner;
+constexpr uint32_t kController = engine::palette::kLearnerReverse;  // the learned model flown: the learner's family
+constexpr uint32_t kBest = engine::palette::kDemonstrationReverse;  // one demonstration, the darker amber
+constexpr uint32_t kFlying = engine::palette::kPerson;
 constexpr uint32_t kText = engine::PackRgba(20, 20, 20);
 
 std::vector<engine::Vec2> PathOf(const std::vector<State>& states) {

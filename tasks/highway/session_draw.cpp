@@ -10,6 +10,7 @@
 #include "tasks/highway/drivers.h"
 #include "tasks/highway/mdp.h"
 #include "tasks/highway/session.h"
+#include "engine/palette.h"
 
 namespace apprentice::tasks::highway {
 
@@ -23,9 +24,9 @@ constexpr uint32_t kAsphalt = PackRgba(70, 72, 78);
 constexpr uint32_t kShoulder = PackRgba(150, 140, 110);
 constexpr uint32_t kMarking = PackRgba(245, 245, 245);
 constexpr uint32_t kTraffic = PackRgba(175, 180, 190);
-constexpr uint32_t kHit = PackRgba(220, 40, 40);
-constexpr uint32_t kDemoCar = PackRgba(30, 110, 230);     // a demonstration (keyboard or style)
-constexpr uint32_t kLearnedCar = PackRgba(240, 140, 20);  // the learned driver
+constexpr uint32_t kHit = engine::palette::kDanger;
+constexpr uint32_t kDemoCar = engine::palette::kDemonstration;     // a demonstration (keyboard or style)
+constexpr uint32_t kLearnedCar = engine::palette::kLearner;  // the learned driver
 constexpr uint32_t kInk = PackRgba(20, 20, 25);
 constexpr uint32_t kPanel = PackRgba(250, 250, 250);
 

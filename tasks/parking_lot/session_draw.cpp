@@ -3,6 +3,8 @@
 
 #include "tasks/parking_lot/session.h"
 
+#include "engine/palette.h"
+
 #include "tasks/parking_lot/session_internal.h"
 
 namespace apprentice::tasks::parking {
@@ -40,16 +42,38 @@ pk::DemoSample SampleAt(const pk::Demonstration& d, double t) {
   return s.back();
 }
 
-constexpr uint32_t kSelection = engine::PackRgba(255, 140, 0);
-constexpr uint32_t kFaintPath = engine::PackRgba(90, 90, 110, 150);
-constexpr uint32_t kLearnedCar = engine::PackRgba(130, 40, 170);
-constexpr uint32_t kPlanCar = engine::PackRgba(0, 130, 120);
+// one meaning per colour (engine/palette.h): demonstrations amber, what was learned blue
+namespace palette = engine::palette;
+constexpr uint32_t kSelection = palette::kSelection;
+constexpr uint32_t kFaintPath = palette::kDemonstrationFaint;
+constexpr uint32_t kLearnedCar = palette::kLearner;
+constexpr uint32_t kPlanCar = palette::kLearner;
+
+// the lot and the learned plans: lanes neutral (amber is the demonstrations'), cusps a white mark,
+// a plan in the learner's blue (reverse lighter)
+pk::LotDrawStyle SceneStyle() {
+  pk::LotDrawStyle s;
+  s.lane = engine::PackRgba(125, 135, 155);
+  s.cusp = engine::PackRgba(255, 255, 255);
+  s.car = palette::kInk;  // the start's outline: a mark, not the learner's blue
+  s.forward = palette::kLearner;
+  s.reverse = palette::kLearnerReverse;
+  return s;
+}
+
+// a demonstration's path (driven or kept) in the demonstration's colours (reverse darker)
+pk::LotDrawStyle DemoStyle() {
+  pk::LotDrawStyle s = SceneStyle();
+  s.forward = palette::kDemonstration;
+  s.reverse = palette::kDemonstrationReverse;
+  return s;
+}
 
 }  // namespace
 
 void ParkingTask::Draw(engine::DrawList* out) {
   const pk::Lot& lot = doc_.lot;
-  if (lot.boundary.size() >= 3) pk::DrawLot(lot, out);
+  if (lot.boundary.size() >= 3) pk::DrawLot(lot, out, SceneStyle());
   // the demonstrations: the selected one in the path colours (forward blue, reverse red, cusps
   // yellow), the others as faint lines so the lot stays readable
   for (int i = 0; i < static_cast<int>(doc_.demos.size()); ++i) {
@@ -62,16 +86,15 @@ void ParkingTask::Draw(engine::DrawList* out) {
   }
   if (!driving() && selected_demo_ >= 0 && selected_demo_ < static_cast<int>(doc_.demos.size())) {
     const pk::Demonstration& d = doc_.demos[selected_demo_];
-    pk::DrawPath(d.ToPath(), out);
+    pk::DrawPath(d.ToPath(), out, DemoStyle());
     const pk::DemoSample s = SampleAt(d, replay_t_);
-    pk::DrawCar(lot.car, s.pose, s.collision ? engine::PackRgba(220, 40, 40) : engine::PackRgba(30, 100, 220), out,
-                s.controls.steer);
+    pk::DrawCar(lot.car, s.pose, s.collision ? palette::kDanger : palette::kDemonstration, out, s.controls.steer, DemoStyle());
   }
   // the learned plan in this lot
   if (learned_plan_ && learned_plan_->document_version == doc_.lot_id && learned_plan_->result) {
     for (const pk::PlanResult& plan : learned_plan_->result->plans) {
-      pk::DrawPath(plan.path, out);
-      if (!plan.path.empty()) pk::DrawCar(lot.car, plan.path.back().pose, kPlanCar, out);
+      pk::DrawPath(plan.path, out, SceneStyle());
+      if (!plan.path.empty()) pk::DrawCar(lot.car, plan.path.back().pose, kPlanCar, out, 0.0, SceneStyle());
     }
   }
   // the selection and the tool previews
@@ -96,10 +119,10 @@ void ParkingTask::Draw(engine::DrawList* out) {
     out->segments.push_back({V(gesture_start_), V(gesture_now_), kSelection, 3.0f});
   // the car being driven, its trail, and a label over it (speed and gear)
   if (drive_) {
-    pk::DrawPath(drive_->demo.ToPath(), out);
+    pk::DrawPath(drive_->demo.ToPath(), out, DemoStyle());
     const pk::Pose pose = drive_->sim->pose();
-    pk::DrawCar(lot.car, pose, drive_->sim->touching() ? engine::PackRgba(220, 40, 40) : engine::PackRgba(30, 100, 220),
-                out, drive_->controls.steer);
+    pk::DrawCar(lot.car, pose, drive_->sim->touching() ? palette::kDanger : palette::kDemonstration, out,
+                drive_->controls.steer, DemoStyle());
     // the HUD over the car: gear, speed, time, then the driven path's features a teacher reads
     const Eigen::VectorXd phi = DriveFeatures();
     const double length = phi[pk::kLength] * (doc_.lot.Bounds()[1] - doc_.lot.Bounds()[0]).sum();  // × L_ref
@@ -131,21 +154,26 @@ void ParkingTask::DrawLearned(const learners::LearnerRun& run, const learners::R
   ParkingBehaviourPtr b = RecordBehaviour(run, *record);
   if (!b) return;
   for (const pk::PlanResult& plan : b->planned.plans) {
-    pk::DrawPath(plan.path, out);
-    if (!plan.path.empty()) pk::DrawCar(doc_.lot.car, plan.path.back().pose, kLearnedCar, out);
+    pk::DrawPath(plan.path, out, SceneStyle());
+    if (!plan.path.empty()) pk::DrawCar(doc_.lot.car, plan.path.back().pose, kLearnedCar, out, 0.0, SceneStyle());
   }
 }
 
 std::vector<LegendEntry> ParkingTask::Legend(bool learned) const {
-  const pk::LotDrawStyle style;
-  std::vector<LegendEntry> out = {{style.lane, "lane, one way"}, {style.goal, "goal spot"}};
+  const pk::LotDrawStyle style = SceneStyle();
+  std::vector<LegendEntry> out = {{style.lane, "lane, one way"}, {style.goal, "goal spot"}, {style.car, "start"}};
   const bool selected = !driving() && selected_demo_ >= 0 && selected_demo_ < static_cast<int>(doc_.demos.size());
   const bool plan_here = learned_plan_ && learned_plan_->document_version == doc_.lot_id && learned_plan_->result;
-  if (selected || driving() || learned || plan_here) {
-    out.push_back({style.forward, "forward"});
-    out.push_back({style.reverse, "reverse"});
-    out.push_back({style.cusp, "cusp", true});
+  if (selected || driving()) {
+    out.push_back({palette::kDemonstration, "demonstration, forward"});
+    out.push_back({palette::kDemonstrationReverse, "reverse"});
   }
+  if (learned || plan_here) {
+    out.push_back({style.forward, "learned plan, forward"});
+    out.push_back({style.reverse, "reverse"});
+  }
+  if (selected || driving() || learned || plan_here) out.push_back({style.cusp, "cusp", true});
+  if (driving() || selected) out.push_back({palette::kDanger, "car touching an obstacle", true});
   const bool others = !driving() && static_cast<int>(doc_.demos.size()) > (selected ? 1 : 0);
   if (others) out.push_back({kFaintPath, selected ? "other demonstrations" : "demonstrations"});
   if (learned) out.push_back({kLearnedCar, "plan at the timeline's iteration", true});
@@ -177,7 +205,7 @@ std::string ParkingTask::StatusText() const {
 }
 
 std::vector<std::pair<std::string, std::string>> ParkingTask::KeyHelp() const {
-  return {{"↑ / W, ↓ / S", "throttle, brake (driving)"},
+  return {{"↑ / W, ↓ / S", "throttle, brake (driving; ↑ or ↓ starts a drive)"},
           {"← → / A D", "steer (driving)"},
           {"R", "reverse gear on / off (driving)"},
           {"Enter, Esc", "end the drive, cancel it; close an island"},

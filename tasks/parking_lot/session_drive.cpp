@@ -26,6 +26,12 @@ void ParkingTask::Keys(const KeyInput& keys, double dt) {
     }
     return;
   }
+  // ↑ or ↓ starts a drive at once (issue 20: nothing happened until "Drive a demonstration"); the
+  // held key then drives from the first frame
+  if (tool_ != Tool::kIsland && (keys.Pressed(engine::keys::kUp) || keys.Pressed(engine::keys::kDown))) {
+    if (Status s = BeginDrive(); !s) Say(s.error().message, true);
+    return;
+  }
   static const std::pair<int, Tool> kToolKeys[] = {{'V', Tool::kSelect}, {'C', Tool::kCar},   {'I', Tool::kIsland},
                                                    {'N', Tool::kLane},   {'T', Tool::kStart}, {'G', Tool::kGoal}};
   for (const auto& [key, t] : kToolKeys)
@@ -84,8 +90,11 @@ void ParkingTask::Tick(double dt) {
     Drive& d = *drive_;
     // the keys set the controls (environment.h: the same mapping as ParkingHumanControl's)
     ApplyHeldDriveKeys(held_, dt, &d.controls);
+    // the clock starts when the car does: standing at the start before the first throttle is no
+    // part of the demonstration (its duration, its features)
+    const bool standing = d.demo.samples.size() == 1 && d.sim->speed() == 0.0 && d.controls.throttle <= 0.0;
     // the physics runs at its fixed step whatever the frame rate (an accumulator, at most 0.25 s a frame)
-    d.accumulator += std::min(dt, 0.25);
+    if (!standing) d.accumulator += std::min(dt, 0.25);
     while (d.accumulator >= d.sim->dt() - 1e-9) {  // the tolerance: 60 frames of 1/60 s are 60 steps
       d.sim->Step(d.controls);
       d.accumulator -= d.sim->dt();
@@ -111,7 +120,7 @@ Eigen::VectorXd ParkingTask::DriveFeatures() const {
 }
 
 Status ParkingTask::EndDrive() {
-  if (!drive_) return Error{"not driving: press \"Drive a demonstration\" first"};
+  if (!drive_) return Error{"not driving: press ↑ (or \"Drive a demonstration\") first"};
   if (drive_->demo.samples.size() < 2) return Error{"drive a little first (hold ↑ or W)"};
   if (drive_->demo.Collided() || drive_->sim->ever_collided()) {
     drive_->ended = true;

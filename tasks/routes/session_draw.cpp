@@ -11,6 +11,7 @@
 
 #include "tasks/routes/learning.h"
 #include "tasks/routes/session.h"
+#include "engine/palette.h"
 #include "engine/plural.h"
 
 namespace apprentice::tasks::routes {
@@ -19,10 +20,10 @@ namespace {
 
 using engine::Vec2;
 
-constexpr uint32_t kTripColor = 0xffd07010;      // blue
-constexpr uint32_t kLastTripColor = 0x90d07010;
-constexpr uint32_t kPredictedColor = 0xffb02890; // purple
-constexpr uint32_t kDestinationColor = 0xd00090ff; // orange
+constexpr uint32_t kTripColor = engine::palette::kDemonstration;
+constexpr uint32_t kLastTripColor = engine::palette::kDemonstrationFaint;
+constexpr uint32_t kPredictedColor = engine::palette::kLearner;
+constexpr uint32_t kDestinationColor = (engine::palette::kLearnerReverse & 0x00ffffffu) | 0xd0000000u;  // predicted: the learner's family
 constexpr double kOffset = 9.0;  // metres: a road's direction drawn to its right
 // World units of the scene: 10 m each (the camera's zoom range fits a city of ~20 km across)
 constexpr double kUnit = 10.0;

@@ -1,5 +1,7 @@
 #include "tasks/terrain/quadruped.h"
 
+#include "engine/palette.h"
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -162,7 +164,7 @@ void DrawQuadruped(const QuadrupedParams& q, const HeightMap& map, const BodyPos
     out->segments.push_back({ToCells(map, HipPosition(q, pose, leg)), ToCells(map, feet[static_cast<size_t>(leg)]),
                              engine::PackRgba(30, 30, 30), 3.0f});
     out->discs.push_back({ToCells(map, feet[static_cast<size_t>(leg)]), foot_r,
-                          bad[static_cast<size_t>(leg)] ? engine::PackRgba(220, 40, 40) : engine::PackRgba(40, 200, 60),
+                          bad[static_cast<size_t>(leg)] ? engine::palette::kDanger : engine::palette::kRobot,
                           engine::PackRgba(0, 0, 0), 1.0f});
   }
 }

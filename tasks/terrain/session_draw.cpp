@@ -2,6 +2,7 @@
 // animation (session.h).
 
 #include "tasks/terrain/session.h"
+#include "engine/palette.h"
 
 #include "tasks/terrain/session_internal.h"
 
@@ -45,13 +46,13 @@ void TerrainTask::Draw(engine::DrawList* out) {
   const float r_foot = static_cast<float>(0.03 / map_.cell_size);
   // the demonstration: body path, and each label's nominal (white) → chosen (orange) foothold
   if (show_demo_ && !labeling_ && !demo_.body_path.empty()) {
-    tr::DrawBodyPath(map_, demo_.body_path, PackRgba(255, 60, 200), out);
-    for (const tr::Point& p : demo_.body_path) out->discs.push_back({ToWorld(p), 2.2f, PackRgba(255, 60, 200), PackRgba(0, 0, 0), 1.0f});
+    tr::DrawBodyPath(map_, demo_.body_path, engine::palette::kDemonstration, out);
+    for (const tr::Point& p : demo_.body_path) out->discs.push_back({ToWorld(p), 2.2f, engine::palette::kDemonstration, PackRgba(0, 0, 0), 1.0f});
     for (const tr::FootstepLabel& l : demo_.labels) {
       const Vec2 n{l.nominal.i + 0.5f, l.nominal.j + 0.5f}, c{l.chosen.i + 0.5f, l.chosen.j + 0.5f};
       out->segments.push_back({n, c, PackRgba(0, 0, 0), 2.0f});
       out->discs.push_back({n, r_foot * 0.7f, PackRgba(255, 255, 255), PackRgba(0, 0, 0), 1.0f});
-      out->discs.push_back({c, r_foot, PackRgba(255, 140, 0), PackRgba(0, 0, 0), 1.5f});
+      out->discs.push_back({c, r_foot, engine::palette::kDemonstration, PackRgba(0, 0, 0), 1.5f});
     }
   }
   // the robot at one nominal step, the stepping leg on `foot`
@@ -70,10 +71,10 @@ void TerrainTask::Draw(engine::DrawList* out) {
     }
   }
   if (labeling_) {
-    tr::DrawBodyPath(map_, demo_.body_path, PackRgba(255, 60, 200), out);
+    tr::DrawBodyPath(map_, demo_.body_path, engine::palette::kDemonstration, out);
     const tr::Demonstration so_far = labeling_->ToDemonstration(map_.name);
     for (const tr::FootstepLabel& l : so_far.labels)
-      out->discs.push_back({{l.chosen.i + 0.5f, l.chosen.j + 0.5f}, r_foot, PackRgba(255, 140, 0), PackRgba(0, 0, 0), 1.5f});
+      out->discs.push_back({{l.chosen.i + 0.5f, l.chosen.j + 0.5f}, r_foot, engine::palette::kDemonstration, PackRgba(0, 0, 0), 1.5f});
     if (!labeling_->Finished()) {
       const tr::NominalStep& s = labeling_->Current();
       robot_at(s, s.nominal);
@@ -88,7 +89,7 @@ void TerrainTask::Draw(engine::DrawList* out) {
     tr::DrawBodyPath(map_, e.body_path, PackRgba(255, 150, 30, 230), out);
     for (const tr::ExecutedStep& ex : e.steps)
       out->discs.push_back({{ex.foot.i + 0.5f, ex.foot.j + 0.5f}, r_foot * (ex.verdict.bad ? 0.8f : 0.5f),
-                            ex.verdict.bad ? PackRgba(230, 30, 30) : PackRgba(255, 150, 30), PackRgba(0, 0, 0),
+                            ex.verdict.bad ? engine::palette::kDanger : PackRgba(255, 150, 30), PackRgba(0, 0, 0),
                             ex.verdict.bad ? 1.5f : 0.5f});
   }
   if (crossing_) {
@@ -100,7 +101,7 @@ void TerrainTask::Draw(engine::DrawList* out) {
       for (size_t j = 0; j <= k && j < n; ++j) {
         const tr::ExecutedStep& ex = c.execution.steps[j];
         out->discs.push_back({{ex.foot.i + 0.5f, ex.foot.j + 0.5f}, r_foot * 0.8f,
-                              ex.verdict.bad ? PackRgba(230, 30, 30) : PackRgba(60, 140, 255), PackRgba(0, 0, 0), 1.0f});
+                              ex.verdict.bad ? engine::palette::kDanger : engine::palette::kLearner, PackRgba(0, 0, 0), 1.0f});
       }
       tr::DrawExecution(*model_, q_, c.execution, k, out);
     }
@@ -108,8 +109,8 @@ void TerrainTask::Draw(engine::DrawList* out) {
   if (tool_ == TerrainTool::kCross || CrossingCurrent()) {
     std::optional<tr::Point> s = cross_start_, g = cross_goal_;
     if (CrossingCurrent()) s = crossing_->start, g = crossing_->goal;
-    if (s) out->discs.push_back({ToWorld(*s), 3.0f, PackRgba(40, 200, 60), PackRgba(0, 0, 0), 2.0f});
-    if (g) out->discs.push_back({ToWorld(*g), 3.0f, PackRgba(230, 40, 40), PackRgba(0, 0, 0), 2.0f});
+    if (s) out->discs.push_back({ToWorld(*s), 3.0f, engine::palette::kStart, PackRgba(0, 0, 0), 2.0f});
+    if (g) out->discs.push_back({ToWorld(*g), 3.0f, engine::palette::kGoal, PackRgba(0, 0, 0), 2.0f});
   }
   // tool previews
   if (hover_ && IsBrush(tool_))
@@ -122,10 +123,18 @@ void TerrainTask::Draw(engine::DrawList* out) {
 
 std::vector<LegendEntry> TerrainTask::Legend(bool learned) const {
   std::vector<LegendEntry> out;
-  if ((show_demo_ || labeling_) && !demo_.body_path.empty()) out.push_back({PackRgba(255, 60, 200), "body path"});
+  // the height field's ends (DrawHeightField's ramp: green lowland … grey-white heights) and contours
+  {
+    const auto [lo, hi] = map_.Range();
+    out.push_back({PackRgba(38, 89, 55), "low " + Fixed(lo, 2) + " m", true});
+    out.push_back({PackRgba(230, 230, 225), "high " + Fixed(hi, 2) + " m", true});
+    if (contours_) out.push_back({PackRgba(40, 30, 20, 200), "contour"});
+  }
+  if (replay_ >= 0 || (labeling_ && !labeling_->Finished())) out.push_back({engine::palette::kRobot, "robot's foot", true});
+  if ((show_demo_ || labeling_) && !demo_.body_path.empty()) out.push_back({engine::palette::kDemonstration, "body path"});
   if (show_demo_ && !labeling_ && !demo_.labels.empty()) {
     out.push_back({PackRgba(255, 255, 255), "nominal foot", true});
-    out.push_back({PackRgba(255, 140, 0), "labelled foothold", true});
+    out.push_back({engine::palette::kDemonstration, "labelled foothold", true});
   }
   if (labeling_) out.push_back({PackRgba(255, 220, 0), "search area"});
   // "learned (hal, 40 iterations on training)" → "learned crossing"
@@ -139,13 +148,13 @@ std::vector<LegendEntry> TerrainTask::Legend(bool learned) const {
   }
   else if (crossing) out.push_back({PackRgba(255, 255, 255), name(*crossing_)});
   if (crossing) {
-    out.push_back({PackRgba(60, 140, 255), "foothold", true});
-    out.push_back({PackRgba(230, 30, 30), "bad foothold", true});
+    out.push_back({engine::palette::kLearner, "foothold", true});
+    out.push_back({engine::palette::kDanger, "bad foothold", true});
   }
-  if (previous_ && previous_->map_version == map_version_) out.push_back({PackRgba(255, 150, 30), name(*previous_)});
+  if (previous_ && previous_->map_version == map_version_) out.push_back({PackRgba(255, 150, 30), name(*previous_)});  // the Cross tab says "in orange"
   if (crossing || tool_ == TerrainTool::kCross) {
-    out.push_back({PackRgba(40, 200, 60), "start", true});
-    out.push_back({PackRgba(230, 40, 40), "goal", true});
+    out.push_back({engine::palette::kStart, "start", true});
+    out.push_back({engine::palette::kGoal, "goal", true});
   }
   return out;
 }

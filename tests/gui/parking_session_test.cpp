@@ -380,3 +380,26 @@ TEST(ParkingSession, ScriptCommandsAndExpectations) {
 
 }  // namespace
 }  // namespace apprentice::gui
+
+namespace apprentice::gui {
+namespace {
+
+// issue 20, "Driving": ↑ starts a drive without the Edit tab's button, and the clock waits for the car
+TEST(ParkingSession, AnArrowStartsADriveAndTheClockWaitsForTheCar) {
+  ParkingTask s;
+  ASSERT_FALSE(s.driving());
+  engine::KeyInput press_up;
+  press_up.pressed = {engine::keys::kUp};
+  s.Keys(press_up, 1.0 / 60);
+  ASSERT_TRUE(s.driving());
+  DriveFor(s, 2.0, {});  // standing at the start, no key held
+  EXPECT_EQ(s.drive()->sim->time(), 0.0);
+  EXPECT_EQ(s.drive()->demo.samples.size(), 1u);
+  engine::KeyInput up;
+  up.up = true;
+  DriveFor(s, 0.5, up);
+  EXPECT_NEAR(s.drive()->sim->time(), 0.5, 0.02);
+}
+
+}  // namespace
+}  // namespace apprentice::gui

@@ -6,8 +6,11 @@
 #include <gtest/gtest.h>
 #include <imgui.h>
 
+#include "engine/palette.h"
 #include "gui/embedded_font.h"
+#include "gui/imitation.h"
 #include "gui/task_views.h"
+#include "gui/views/learner_label.h"
 #include "gui/views/view.h"
 #include "tasks/registry.h"
 #include "tests/gui/gridworld_of.h"
@@ -141,6 +144,76 @@ TEST(Views, EveryTasksViewsRunOnTheNullBackend) {
     }
   }
   ImGui::DestroyContext();
+}
+
+}  // namespace
+}  // namespace apprentice::gui
+
+namespace apprentice::gui {
+namespace {
+
+// issue 20: at 1024 × 768 the Learn tab's combo read "Maximum entropy IRL (Ziebart et" — a label
+// that does not fit drops its citation (kept whole in the tooltip), never cut mid-word
+TEST(Views, LearnerLabelTooWideForTheComboDropsItsCitation) {
+  NullBackend();
+  ImGui::NewFrame();
+  const std::string label = "Maximum entropy IRL (Ziebart et al. 2008)";
+  const float whole = ImGui::CalcTextSize(label.c_str()).x;
+  EXPECT_EQ(FittingLearnerLabel(label, whole + 1.0f), label);
+  EXPECT_EQ(FittingLearnerLabel(label, whole * 0.7f), "Maximum entropy IRL");
+  EXPECT_EQ(FittingLearnerLabel("Projection", 10.0f), "Projection");  // nothing to drop: ImGui clips
+  ImGui::EndFrame();
+  ImGui::DestroyContext();
+}
+
+}  // namespace
+}  // namespace apprentice::gui
+
+namespace apprentice::gui {
+namespace {
+
+namespace palette = engine::palette;
+
+uint32_t Rgb(uint32_t c) { return c & 0x00ffffffu; }
+
+// issue 20, "Colours and legends": one meaning per colour — the demonstrations amber in every task's
+// scene and legend, what was learned blue, the imitation actors and Compare's runs by the same roles
+TEST(Palette, OneMeaningPerColourAcrossTasksAndViews) {
+  for (int k = 0; k < 6; ++k) EXPECT_NE(Rgb(palette::CompareColor(k)), Rgb(palette::kDemonstration)) << k;
+  EXPECT_EQ(ActorColor(imitation::Actor::kExpert), palette::kDemonstration);
+  EXPECT_EQ(ActorColor(imitation::Actor::kRobot), palette::kLearner);
+  EXPECT_EQ(ActorColor(imitation::Actor::kPerson), palette::kPerson);
+  const std::vector<uint32_t> demo = {Rgb(palette::kDemonstration), Rgb(palette::kDemonstrationReverse)};
+  const std::vector<uint32_t> learned = {Rgb(palette::kLearner), Rgb(palette::kLearnerReverse)};
+  auto in = [](const std::vector<uint32_t>& set, uint32_t c) { return std::find(set.begin(), set.end(), Rgb(c)) != set.end(); };
+  int checked = 0;
+  for (const tasks::TaskInfo& info : tasks::Tasks()) {
+    SCOPED_TRACE(info.id);
+    std::unique_ptr<tasks::Task> task = info.make();
+    for (bool shown : {false, true})
+      for (const tasks::LegendEntry& e : task->Legend(shown)) {
+        const bool names_demo = e.label.find("demonstrat") != std::string::npos || e.label.find("teacher") != std::string::npos;
+        const bool names_learned = e.label.find("learned") != std::string::npos;
+        if (names_demo) {
+          EXPECT_TRUE(in(demo, e.color)) << e.label;
+          ++checked;
+        } else if (names_learned) {
+          EXPECT_TRUE(in(learned, e.color)) << e.label;
+          ++checked;
+        }
+      }
+  }
+  EXPECT_GE(checked, 4);  // the highway's and the helicopter's legends name both at least
+  // the gridworld's demonstrations: amber in its scene, never a hue a learned path uses
+  Workspace ws;
+  ASSERT_TRUE(Grid(ws).AddExpertDemo().ok());
+  const engine::DrawList layer = Grid(ws).DynamicLayer();
+  bool amber = false;
+  for (const engine::Polyline& l : layer.polylines) {
+    amber = amber || l.color == palette::kDemonstration;
+    for (int k = 0; k < 6; ++k) EXPECT_NE(l.color, palette::CompareColor(k));
+  }
+  EXPECT_TRUE(amber);
 }
 
 }  // namespace

@@ -7,8 +7,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cfloat>
 #include <cstdio>
 
+#include "engine/palette.h"
 #include "gui/task_views.h"
 #include "gui/views/learning_plots.h"
 #include "gui/views/view.h"
@@ -89,10 +91,66 @@ ImRect DrawLegend(const GridworldTask& grid, const ImVec2& lo, const ImVec2& hi)
   return ImRect(p, ImVec2(p.x + size.x, p.y + size.y));
 }
 
+// The marks of the scene that the cell legend does not name, each drawn as the scene draws it
+struct Mark {
+  enum class Kind { kLine, kStart, kGoal, kSquare } kind;
+  ImU32 color;
+  std::string label;
+};
+
+std::vector<Mark> SceneMarks(const GridworldTask& grid) {
+  std::vector<Mark> out;
+  if (grid.overlays().demos && !grid.doc().demos.trajectories.empty())
+    out.push_back({Mark::Kind::kLine, engine::palette::kDemonstration,
+                   grid.doc().demos.trajectories.size() == 1 ? "demonstration" : "demonstrations"});
+  if (!grid.recorder().Empty()) out.push_back({Mark::Kind::kLine, engine::palette::kRecording, "recording"});
+  if (!grid.world().starts.empty()) out.push_back({Mark::Kind::kStart, engine::palette::kStart, "start"});
+  if (grid.world().goal) out.push_back({Mark::Kind::kGoal, engine::palette::kGoal, "goal"});
+  if (grid.hovered()) out.push_back({Mark::Kind::kSquare, engine::palette::kHover, "cell under the pointer"});
+  return out;
+}
+
+// a mark's swatch, font-sized, its left edge at x and centred on cy
+void DrawMarkSwatch(ImDrawList* dl, const Mark& m, float x, float cy, float font) {
+  const ImU32 ink = engine::palette::kInk;
+  const float w = font * 1.6f, r = font * 0.45f;
+  const ImVec2 c(x + w * 0.5f, cy);
+  switch (m.kind) {
+    case Mark::Kind::kLine:
+      dl->AddLine(ImVec2(x, cy), ImVec2(x + w, cy), m.color == ink ? IM_COL32(255, 255, 255, 255) : ink, 7.0f);
+      dl->AddLine(ImVec2(x, cy), ImVec2(x + w, cy), m.color, 4.0f);
+      break;
+    case Mark::Kind::kStart: {
+      dl->AddCircleFilled(c, r, m.color);
+      dl->AddCircle(c, r, ink, 0, 1.5f);
+      const float s = font * 0.65f;
+      const ImVec2 ts = ImGui::GetFont()->CalcTextSizeA(s, FLT_MAX, 0.0f, "S");
+      dl->AddText(ImGui::GetFont(), s, ImVec2(c.x - ts.x * 0.5f, c.y - ts.y * 0.5f), ink, "S");
+      break;
+    }
+    case Mark::Kind::kGoal: {
+      ImVec2 pts[10];
+      for (int i = 0; i < 10; ++i) {
+        const float a = static_cast<float>(-M_PI / 2 + i * M_PI / 5), rr = (i % 2 == 0) ? r * 1.15f : r * 0.5f;
+        pts[i] = ImVec2(c.x + rr * std::cos(a), c.y + rr * std::sin(a));
+      }
+      for (int i = 0; i < 10; ++i) dl->AddTriangleFilled(c, pts[i], pts[(i + 1) % 10], m.color);
+      dl->AddPolyline(pts, 10, IM_COL32(60, 40, 0, 255), ImDrawFlags_Closed, 1.5f);
+      break;
+    }
+    case Mark::Kind::kSquare:
+      dl->AddRectFilled(ImVec2(c.x - r, cy - r), ImVec2(c.x + r, cy + r), IM_COL32(150, 150, 150, 255));
+      dl->AddRect(ImVec2(c.x - r, cy - r), ImVec2(c.x + r, cy + r), m.color, 0.0f, 0, 2.0f);
+      break;
+  }
+}
+
 // Learned paths over the world: the main run's at the timeline's iteration ("learned path"
-// overlay, black-outlined amber), then Compare's rollouts, each compared learner's path in its Compare
-// colour (shifted a few pixels per learner so coinciding paths stay apart), and a legend naming them
-// at the bottom right — above the cell legend `taken` when both would not fit side by side
+// overlay, black-outlined, in the learner's blue), then Compare's rollouts, each compared learner's
+// path in its Compare colour (shifted a few pixels per learner so coinciding paths stay apart), and
+// a legend naming them and every other mark of the scene (demonstrations, the recording, the start,
+// the goal, the pointer's cell) at the bottom right — above the cell legend `taken` when both would
+// not fit side by side
 void DrawRollouts(const ViewContext& ctx, const GridworldTask& grid, const ImVec2& lo, const ImVec2& hi,
                   const ImRect& taken) {
   const Workspace& ws = ctx.ws;
@@ -111,7 +169,7 @@ void DrawRollouts(const ViewContext& ctx, const GridworldTask& grid, const ImVec
   };
   const Learning& L = ws.learning();
   if (ws.overlays().learned_path && L.run() && current(*L.run()) && !L.SelectedPath().states.empty())
-    entries.push_back({&L.SelectedPath(), IM_COL32(255, 204, 0, 255), "learned"});
+    entries.push_back({&L.SelectedPath(), engine::palette::kLearner, "learned"});
   if (grid.overlays().rollouts) {
     const auto& runs = L.compare();
     for (int i = 0; i < static_cast<int>(runs.size()); ++i) {
@@ -119,7 +177,8 @@ void DrawRollouts(const ViewContext& ctx, const GridworldTask& grid, const ImVec
       if (run.path_done && current(run)) entries.push_back({&run.path, SeriesColor(i), run.learner_id});
     }
   }
-  if (entries.empty()) return;
+  const std::vector<Mark> marks = SceneMarks(grid);
+  if (entries.empty() && marks.empty()) return;
   ImDrawList* dl = ImGui::GetWindowDrawList();
   const Camera2D& camera = ctx.ws.camera();
   const float font = ImGui::GetFontSize(), pad = font * 0.5f;
@@ -161,8 +220,21 @@ void DrawRollouts(const ViewContext& ctx, const GridworldTask& grid, const ImVec
     w = std::max(w, font * 1.6f + pad + PlotText(nullptr, ImVec2(0, 0), 0, row));
     rows.push_back(std::move(row));
   }
+  // the marks flow in rows as wide as the room beside the cell legend (the whole scene when too little)
+  const float beside = taken.GetWidth() > 0 ? hi.x - taken.Max.x - 3 * pad : hi.x - lo.x - 2 * pad;
+  const float room = std::max(beside >= font * 12.0f ? beside : hi.x - lo.x - 2 * pad, w) - 2 * pad;
+  std::vector<std::vector<size_t>> mark_rows;
+  float row_w = 0.0f;
+  for (size_t i = 0; i < marks.size(); ++i) {
+    const float mw = font * 1.6f + pad * 0.6f + ImGui::CalcTextSize(marks[i].label.c_str()).x + pad * 1.2f;
+    if (mark_rows.empty() || (row_w + mw > room + pad * 1.2f && !mark_rows.back().empty())) mark_rows.emplace_back(), row_w = 0.0f;
+    mark_rows.back().push_back(i);
+    row_w += mw;
+    w = std::max(w, row_w - pad * 1.2f);
+  }
   const float line = font * 1.25f;
-  const ImVec2 size(w + 2 * pad, line * static_cast<float>(rows.size()) + 2 * pad - (line - font));
+  const size_t n_rows = rows.size() + mark_rows.size();
+  const ImVec2 size(w + 2 * pad, line * static_cast<float>(n_rows) + 2 * pad - (line - font));
   float bottom = hi.y - pad;
   if (taken.GetWidth() > 0 && hi.x - pad - size.x < taken.Max.x + pad) bottom = taken.Min.y - pad;
   const ImVec2 p(std::max(lo.x + pad, hi.x - pad - size.x), bottom - size.y);
@@ -173,6 +245,16 @@ void DrawRollouts(const ViewContext& ctx, const GridworldTask& grid, const ImVec
     dl->AddLine(ImVec2(p.x + pad, cy), ImVec2(p.x + pad + font * 1.6f, cy), outline, 6.0f);
     dl->AddLine(ImVec2(p.x + pad, cy), ImVec2(p.x + pad + font * 1.6f, cy), entries[j].color, 3.5f);
     PlotText(dl, ImVec2(p.x + 2 * pad + font * 1.6f, y), fg, rows[j]);  // μ_E as a subscript
+  }
+  for (size_t r = 0; r < mark_rows.size(); ++r) {
+    const float y = p.y + pad + line * static_cast<float>(rows.size() + r);
+    float x = p.x + pad;
+    for (size_t i : mark_rows[r]) {
+      DrawMarkSwatch(dl, marks[i], x, y + font * 0.5f, font);
+      x += font * 1.6f + pad * 0.6f;
+      dl->AddText(ImVec2(x, y), fg, marks[i].label.c_str());
+      x += ImGui::CalcTextSize(marks[i].label.c_str()).x + pad * 1.2f;
+    }
   }
 }
 

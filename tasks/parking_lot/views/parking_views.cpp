@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <string>
 
+#include "engine/palette.h"
 #include "engine/plural.h"
 #include "gui/task_views.h"
 #include "gui/views/view.h"
@@ -31,16 +32,16 @@ void Report(ViewContext& ctx, const Status& s) {
   if (!s) ctx.Fail(s.error().message);
 }
 
-// what the scene's colours mean (lot_draw.h's path colours, the session's cars)
+// what the scene's colours mean: the roles of engine/palette.h, as the scene's legend
 void Legend() {
-  ImGui::TextColored(ImVec4(30 / 255.f, 100 / 255.f, 220 / 255.f, 1), "forward");
+  namespace palette = engine::palette;
+  const auto col = [](uint32_t c) { return ImGui::ColorConvertU32ToFloat4(c); };
+  ImGui::TextColored(col(palette::kDemonstration), "demonstration");
   ImGui::SameLine();
-  ImGui::TextColored(ImVec4(220 / 255.f, 60 / 255.f, 40 / 255.f, 1), "reverse");
+  ImGui::TextColored(col(palette::kDemonstrationReverse), "(reverse)");
+  ImGui::TextColored(col(palette::kLearner), "learned plan, its car");
   ImGui::SameLine();
-  ImGui::TextColored(ImVec4(200 / 255.f, 150 / 255.f, 0, 1), "● cusp");
-  ImGui::TextColored(ImVec4(130 / 255.f, 40 / 255.f, 170 / 255.f, 1), "iteration's car");
-  ImGui::SameLine();
-  ImGui::TextColored(ImVec4(0, 130 / 255.f, 120 / 255.f, 1), "plan's car");
+  ImGui::TextColored(col(palette::kLearnerReverse), "(reverse)");
 }
 
 void SessionMessage(const ParkingTask& s) {
@@ -369,7 +370,7 @@ class ParkingFeaturesView final : public View {
         columns.push_back(col);
         phis.push_back(b->planned.mu);
         refs.push_back(here);
-        ImGui::TextWrapped("Iteration %d planned %zu path(s) (purple car): its features beside the demonstrations'.",
+        ImGui::TextWrapped("Iteration %d planned %zu path(s) (blue car): its features beside the demonstrations'.",
                            record->iteration, b->planned.plans.size());
       } else {
         ImGui::TextDisabled("iteration %d: its plan is not published yet", record->iteration);
@@ -405,7 +406,7 @@ class ParkingFeaturesView final : public View {
         columns.push_back("plan here");
         phis.push_back(p->result->mu);
         refs.push_back(here);
-        ImGui::TextWrapped("%s: planned with the cost learned from the %s demonstrations (teal car)", p->lot_name.c_str(),
+        ImGui::TextWrapped("%s: planned with the cost learned from the %s demonstrations (blue car)", p->lot_name.c_str(),
                            p->style.c_str());
       }
     }

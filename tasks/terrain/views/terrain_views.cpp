@@ -220,7 +220,7 @@ class DemonstrateView final : public TerrainView {
       }
     }
     ImGui::Spacing();
-    ImGui::TextWrapped("Scene: magenta = body path, white dot = nominal foothold, orange = the foothold chosen. "
+    ImGui::TextWrapped("Scene: amber = body path, white dot = nominal foothold, amber disc = the foothold chosen. "
                        "File ▸ demonstrations open and save the path with its labels.");
     const TerrainTask::Message& m = s.last_message();
     if (!m.text.empty()) {
