@@ -11,6 +11,7 @@
 
 #include "tasks/routes/learning.h"
 #include "tasks/routes/session.h"
+#include "engine/palette.h"
 #include "engine/plural.h"
 
 namespace apprentice::tasks::routes {
@@ -19,11 +20,13 @@ namespace {
 
 using engine::Vec2;
 
-constexpr uint32_t kTripColor = 0xffd07010;      // blue
-constexpr uint32_t kLastTripColor = 0xff8a3a0a;   // dark blue, on a white casing
-constexpr uint32_t kCasingColor = 0xffffffff;
-constexpr uint32_t kPredictedColor = 0xffb02890; // purple
-constexpr uint32_t kDestinationColor = 0xd00090ff; // orange
+constexpr uint32_t kTripColor = engine::palette::kDemonstration;
+// the last trip: a demonstration, on a dark casing so that it stands out on any cost colour (the
+// cost ramp's yellow end included)
+constexpr uint32_t kLastTripColor = engine::palette::kDemonstration;
+constexpr uint32_t kCasingColor = engine::palette::kInk;
+constexpr uint32_t kPredictedColor = engine::palette::kLearner;
+constexpr uint32_t kDestinationColor = (engine::palette::kLearnerReverse & 0x00ffffffu) | 0xd0000000u;  // predicted: the learner's family
 constexpr double kOffset = 9.0;  // metres: a road's direction drawn to its right
 // World units of the scene: 10 m each (the camera's zoom range fits a city of ~20 km across)
 constexpr double kUnit = 10.0;
@@ -143,7 +146,7 @@ void RoutesTask::Draw(engine::DrawList* out) {
   }
   *out = roads_layer_;
   if (!doc_.trips.empty() && demo_.empty() && predicted_.empty()) {
-    // the last trip on a white casing, so that it stands out on any cost colour; its ends marked
+    // the last trip on its casing, so that it stands out on any cost colour; its ends marked
     const std::vector<int>& last = doc_.trips.back().roads;
     out->polylines.push_back(RouteLine(g, last, kCasingColor, 10.0f));
     out->polylines.push_back(RouteLine(g, last, kLastTripColor, 5.0f));
