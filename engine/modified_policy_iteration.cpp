@@ -16,24 +16,12 @@
 #include <optional>
 
 #include "engine/assert.h"
+#include "engine/bellman_backup.h"
 #include "engine/numeric.h"
 #include "engine/solvers.h"
 
 namespace apprentice::engine {
 namespace {
-
-// Q(s, ·) = R(s, ·) + γ Σ_j P(s_j | s, ·) V(s_j) for a non-terminal state
-void StateQ(const TabularMdp& mdp, const Reward& r, const Eigen::VectorXd& v, StateId s, double* q) {
-  const auto succ = mdp.transitions.Successors(s);
-  const int n = static_cast<int>(succ.size());
-  const int A = mdp.num_actions();
-  const double* block = mdp.transitions.Block(s);
-  for (int a = 0; a < A; ++a) {
-    double acc = 0.0;
-    for (int j = 0; j < n; ++j) acc += block[a * n + j] * v[succ[j]];
-    q[a] = r.At(s, a, A) + mdp.gamma * acc;
-  }
-}
 
 // I − γP_π on a pattern fixed for the whole solve: the diagonal plus every successor of every
 // state (zeros where π does not go), column-major for SparseLU. `slot` maps (s, j) to the value
@@ -177,7 +165,7 @@ ModifiedPolicyIterationResult SolveModifiedPolicyIteration(const TabularMdp& mdp
       if (mdp.IsTerminal(s)) {
         q.row(s).setConstant(reward.state[s]);
       } else {
-        StateQ(mdp, reward, v, s, q.row(s).data());
+        BackupStateQ(mdp, reward, v, s, q.row(s).data());
       }
       tv[s] = q.row(s).maxCoeff();
     }

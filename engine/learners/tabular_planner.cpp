@@ -5,6 +5,7 @@
 
 #include "engine/learners/linear_solve.h"
 #include "engine/learners/mmp.h"
+#include "engine/bellman_backup.h"
 #include "engine/numeric.h"
 
 #include "engine/rng.h"
@@ -13,20 +14,6 @@
 
 namespace apprentice::learners {
 namespace {
-
-// Q(s, a) = R(s, a) + γ Σ P V for one non-terminal state
-void StateQ(const engine::TabularMdp& mdp, const engine::Reward& r, const Eigen::VectorXd& v,
-            engine::StateId s, double* q) {
-  const auto succ = mdp.transitions.Successors(s);
-  const int n = static_cast<int>(succ.size());
-  const int A = mdp.num_actions();
-  const double* block = mdp.transitions.Block(s);
-  for (int a = 0; a < A; ++a) {
-    double acc = 0.0;
-    for (int j = 0; j < n; ++j) acc += block[a * n + j] * v[succ[j]];
-    q[a] = r.At(s, a, A) + mdp.gamma * acc;
-  }
-}
 
 struct PolicyIterationResult {
   std::vector<engine::ActionId> policy;
@@ -67,7 +54,7 @@ Result<PolicyIterationResult> PolicyIteration(const engine::TabularMdp& mdp, con
     double residual = 0.0;
     for (engine::StateId s = 0; s < S; ++s) {
       if (mdp.IsTerminal(s)) continue;
-      StateQ(mdp, r, v, s, q.data());
+      engine::BackupStateQ(mdp, r, v, s, q.data());
       const double best = *std::max_element(q.begin(), q.end());
       residual = std::max(residual, best - v[s]);
       if (q[pi[s]] < best - tie) {
@@ -87,7 +74,7 @@ Result<PolicyIterationResult> PolicyIteration(const engine::TabularMdp& mdp, con
       // the convention of every planner: the lowest action id within `tie` of the best
       for (engine::StateId s = 0; s < S; ++s) {
         if (mdp.IsTerminal(s)) continue;
-        StateQ(mdp, r, v, s, q.data());
+        engine::BackupStateQ(mdp, r, v, s, q.data());
         pi[s] = engine::TieBrokenArgmax(Eigen::Map<const Eigen::VectorXd>(q.data(), A), tie);
       }
       out.policy = std::move(pi);
