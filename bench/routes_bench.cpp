@@ -46,11 +46,8 @@ void BM_RoutesMaxEntGradient(benchmark::State& state) {
 }
 BENCHMARK(BM_RoutesMaxEntGradient)->Unit(benchmark::kMillisecond)->UseRealTime();
 
-// a trip started at the city's south-west corner, then one click 600 m north-east: the click is
-// what is timed (its fastest leg, the posterior, the predicted rest)
-void BM_RoutesPredictionAfterClick(benchmark::State& state) {
-  RoutesTask task;
-  const int origin = task.NearestNode({0.0f, 0.0f}), next = task.NearestNode({600.0f, 600.0f});
+// times the second click of a trip (origin, then next), the first one untimed
+void TimeSecondClicks(benchmark::State& state, RoutesTask& task, int origin, int next) {
   for (auto _ : state) {
     state.PauseTiming();
     (void)task.FinishTrip(false);
@@ -59,6 +56,14 @@ void BM_RoutesPredictionAfterClick(benchmark::State& state) {
     if (!task.AddWaypoint(next)) state.SkipWithError("the click was refused");
     benchmark::DoNotOptimize(task.posterior().data());
   }
+}
+
+// a trip started at the city's south-west corner, then one click 600 m north-east: the click is
+// what is timed (its fastest leg, the posterior, the predicted rest)
+void BM_RoutesPredictionAfterClick(benchmark::State& state) {
+  RoutesTask task;
+  const int origin = task.NearestNode({0.0f, 0.0f}), next = task.NearestNode({600.0f, 600.0f});
+  TimeSecondClicks(state, task, origin, next);
   state.counters["candidates"] = static_cast<double>(task.candidates().size());
 }
 BENCHMARK(BM_RoutesPredictionAfterClick)->Unit(benchmark::kMillisecond);
@@ -90,14 +95,7 @@ RoutesTask& BigTask(int* origin, int* next) {
 void BM_RoutesPredictionAfterClickBigCity(benchmark::State& state) {
   int origin = 0, next = 0;
   RoutesTask& task = BigTask(&origin, &next);
-  for (auto _ : state) {
-    state.PauseTiming();
-    (void)task.FinishTrip(false);
-    (void)task.AddWaypoint(origin);
-    state.ResumeTiming();
-    if (!task.AddWaypoint(next)) state.SkipWithError("the click was refused");
-    benchmark::DoNotOptimize(task.posterior().data());
-  }
+  TimeSecondClicks(state, task, origin, next);
   state.counters["roads"] = static_cast<double>(task.graph().roads.size());
   state.counters["candidates"] = static_cast<double>(task.candidates().size());
 }
