@@ -4,6 +4,7 @@
 #include <cmath>
 #include <string>
 
+#include "engine/learners/linear_solve.h"
 #include "engine/solvers.h"
 #include "engine/visitation.h"
 
@@ -17,6 +18,24 @@ constexpr double kSolverTolerance = 1e-10;
 constexpr double kMinQTolerance = 1e-8;
 
 std::string Size(Eigen::Index n) { return std::to_string(static_cast<long long>(n)); }
+
+// Above this many states the discounted occupancy (I − γP_πᵀ) d = D is solved by BiCGSTAB to a
+// relative residual of 1e-13, as the planners do (linear_solve.h), not by the sparse LU of
+// engine::DiscountedStateVisitation: on the highway's 29,376 states the LU fills in (the traffic
+// couples the lanes) and a report's metrics of five policies took about a minute. Below it, the
+// LU stays: exact to round-off on the small worlds the tests derive by hand.
+constexpr int kIterativeAboveStates = 20000;
+
+Result<Eigen::VectorXd> Occupancy(const engine::TabularMdp& mdp, const engine::Policy& policy) {
+  if (mdp.num_states() <= kIterativeAboveStates) return engine::DiscountedStateVisitation(mdp, policy);
+  return SolveSparse(PolicySystem(mdp, policy), mdp.initial, Eigen::VectorXd(), 1e-13, /*transpose=*/true);
+}
+
+Result<Eigen::VectorXd> Mu(const engine::TabularMdp& mdp, const engine::Policy& policy) {
+  Result<Eigen::VectorXd> d = Occupancy(mdp, policy);
+  if (!d) return d.error();
+  return engine::FeatureExpectationsFromVisitation(mdp, *d, policy);
+}
 
 }  // namespace
 
@@ -52,7 +71,7 @@ Result<LearnedMetrics> ComputeMetrics(const engine::TabularMdp& mdp, const Eigen
   for (size_t j = 0; j < n; ++j) {
     const double lambda = learned.lambda[static_cast<Eigen::Index>(j)];
     if (lambda == 0.0) continue;
-    auto mu = engine::FeatureExpectations(mdp, *learned.policies[j]);
+    auto mu = Mu(mdp, *learned.policies[j]);
     if (!mu.ok()) return Error{"evaluating learned policy " + std::to_string(j) + ": " + mu.error().message};
     mu_mix += lambda * scale * *mu;
   }
@@ -69,7 +88,7 @@ Result<LearnedMetrics> ComputeMetrics(const engine::TabularMdp& mdp, const Eigen
   const engine::Reward reward = engine::LinearReward(mdp, true_weights);
   const engine::ValueIterationResult opt = engine::SolveValueIteration(mdp, reward, vo);
   if (!opt.converged) return Error{"value iteration under the true weights did not converge"};
-  auto mu_opt = engine::FeatureExpectations(mdp, opt.greedy);
+  auto mu_opt = Mu(mdp, opt.greedy);
   if (!mu_opt.ok()) return Error{"evaluating the optimal policy: " + mu_opt.error().message};
   m.has_truth = true;
   m.mu_optimal = scale * *mu_opt;
@@ -81,7 +100,7 @@ Result<LearnedMetrics> ComputeMetrics(const engine::TabularMdp& mdp, const Eigen
   // action drawn from π_j(·|s)) takes an action that is optimal under w* within τ, at a state
   // drawn from the expert's normalised discounted visitation; terminal states (nothing to
   // choose) are left out
-  auto visitation = engine::DiscountedStateVisitation(mdp, opt.greedy);
+  auto visitation = Occupancy(mdp, opt.greedy);
   if (!visitation.ok()) return Error{"the expert's state visitation: " + visitation.error().message};
   const double tau = std::max(kMinQTolerance, 4.0 * opt.error_bound);
   double mass = 0.0, agree = 0.0;

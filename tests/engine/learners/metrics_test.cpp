@@ -14,7 +14,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <memory>
+
+#include "engine/rng.h"
+#include "engine/solvers.h"
+#include "engine/visitation.h"
 
 #include "tests/engine/test_mdps.h"
 
@@ -114,6 +119,45 @@ TEST(Metrics, TiesCountAsOptimalAndUnknownWeightsGiveDistancesOnly) {
   EXPECT_NEAR(none->mu_distance_linf, 1.0, 1e-12);
   EXPECT_EQ(none->value_difference, 0.0);
   EXPECT_EQ(none->policy_agreement, 0.0);
+}
+
+// Above 20,000 states ComputeMetrics solves the occupancy by BiCGSTAB (the highway's 29,376 states
+// fill in under a sparse LU); on a 25,000-state chain, where the LU is cheap, its μ and values
+// agree with the LU's (engine::FeatureExpectations) to 1e-9 relative.
+TEST(Metrics, LargeMdpsMatchTheSparseLuReference) {
+  constexpr int S = 25'000;
+  engine::TransitionsBuilder b(S, 2);
+  engine::Rng rng(7);
+  for (int s = 0; s < S; ++s) {
+    const int left = std::max(s - 1, 0), right = std::min(s + 1, S - 1);
+    const double stay = 0.1 + 0.3 * rng.Uniform();
+    b.Add(s, 0, left, 1.0 - stay), b.Add(s, 0, s, stay);
+    b.Add(s, 1, right, 0.8 - stay / 2), b.Add(s, 1, left, 0.2 - stay / 2), b.Add(s, 1, s, stay);
+  }
+  engine::TabularMdp mdp;
+  mdp.transitions = std::move(b).Build().value();
+  mdp.state_features.resize(S, 3);
+  for (int s = 0; s < S; ++s) mdp.state_features.insert(s, s % 3) = 1.0;
+  mdp.state_features.makeCompressed();
+  mdp.initial = Eigen::VectorXd::Zero(S);
+  mdp.initial.head(10).setConstant(0.1);
+  mdp.gamma = 0.95;
+  std::vector<engine::ActionId> actions(S);
+  for (int s = 0; s < S; ++s) actions[s] = (s / 7) % 2;
+  const auto policy = Actions(actions);
+  const Eigen::Vector3d w(0.2, -0.5, 1.0);
+  auto m = ComputeMetrics(mdp, Eigen::Vector3d(1, 1, 1), Single(policy), w, /*scaled=*/false);
+  ASSERT_TRUE(m.ok()) << m.error().message;
+  const Eigen::VectorXd mu_lu = engine::FeatureExpectations(mdp, *policy).value();
+  EXPECT_LT((m->mu_mix - mu_lu).norm(), 1e-9 * mu_lu.norm());
+  EXPECT_NEAR(m->value_learned, w.dot(mu_lu), 1e-9 * mu_lu.norm());
+  ASSERT_EQ(m->mu_optimal.size(), 3);
+  engine::ValueIterationOptions vo;
+  vo.tolerance = 1e-10;
+  const engine::ValueIterationResult opt = engine::SolveValueIteration(mdp, engine::LinearReward(mdp, w), vo);
+  const Eigen::VectorXd mu_opt_lu = engine::FeatureExpectations(mdp, opt.greedy).value();
+  EXPECT_LT((m->mu_optimal - mu_opt_lu).norm(), 1e-9 * mu_opt_lu.norm());
+  EXPECT_GT(m->value_difference, 0.0);
 }
 
 TEST(Metrics, BadInputsAreClearErrors) {
