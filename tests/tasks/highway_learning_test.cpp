@@ -8,7 +8,10 @@
 #include <algorithm>
 #include <cmath>
 
+#include "engine/numeric.h"
+#include "engine/solvers.h"
 #include "engine/trajectory.h"
+#include "engine/visitation.h"
 #include "tasks/highway/drivers.h"
 #include "tasks/highway/environment.h"
 #include "tasks/highway/learning.h"
@@ -114,6 +117,42 @@ TEST(HighwayLearning, MaxEntAndMaxCausalEntLearnTheCollisionWeightOfAStyle) {
   ASSERT_EQ(nice.weights.size(), kNumFeatures);
   EXPECT_LT(nice.weights[kCollisionFeature], -0.1) << nice.weights.transpose();
   EXPECT_GT(nice.weights[3], nice.weights[1]) << "nice prefers the right lane to the left: " << nice.weights.transpose();
+}
+
+// The planner's policy iteration (BiCGSTAB with the symmetric Gauss–Seidel preconditioner,
+// linear_solve.cpp) against an independent solver: the engine's modified policy iteration with
+// BiCGSTAB and the diagonal preconditioner on its own matrix, value iteration's stopping rule at
+// 1e-11 (values within 1e-9 of V*), started from the planner's policy, its greedy pick redone with
+// the planner's tie band 1e-10·(1 + ‖V‖∞). Same policy, the same values and μ within 1e-9.
+TEST(HighwayLearning, PlannerSolveEqualsModifiedPolicyIteration) {
+  const engine::TabularMdp& mdp = *SharedMdp();
+  const Eigen::VectorXd w = StyleWeights("nice");
+  HighwayPlanner planner(mdp);
+  const ln::BestResponse best = planner.Solve(w, {}).value();
+  engine::ModifiedPolicyIterationOptions o;
+  o.evaluation = engine::PolicyEvaluation::kIterative;
+  o.tolerance = 1e-11;
+  o.initial_policy.resize(static_cast<size_t>(mdp.num_states()));
+  for (int s = 0; s < mdp.num_states(); ++s) o.initial_policy[static_cast<size_t>(s)] = best.policy->Action(s);
+  const engine::Reward r = engine::LinearReward(mdp, w / w.norm());  // the planner normalises w
+  const engine::ModifiedPolicyIterationResult ref = engine::SolveModifiedPolicyIteration(mdp, r, o);
+  ASSERT_TRUE(ref.converged);
+  const double tie = 1e-10 * (1.0 + ref.values.cwiseAbs().maxCoeff());
+  std::vector<engine::ActionId> actions(static_cast<size_t>(mdp.num_states()));
+  int differ = 0;
+  for (int s = 0; s < mdp.num_states(); ++s) {
+    actions[static_cast<size_t>(s)] = engine::TieBrokenArgmax(ref.q.row(s), tie);
+    differ += actions[static_cast<size_t>(s)] != best.policy->Action(s);
+  }
+  EXPECT_EQ(differ, 0);
+  const engine::Policy greedy = engine::Policy::Deterministic(std::move(actions), mdp.num_actions());
+  // V(start) = w·μ/(1−γ) unscaled; the planner reports it scaled by (1−γ) and w un-normalised
+  EXPECT_NEAR(best.value, mdp.initial.dot(ref.values) * (1.0 - kGamma) * w.norm(), 1e-9 * w.norm());
+  // μ from the occupancy's fixed-point iteration d ← D + γP_πᵀd (L1 error ≤ γ·1e-12/(1−γ))
+  engine::VisitationOptions vo;
+  vo.method = engine::VisitationMethod::kIterative;
+  const Eigen::VectorXd mu_ref = engine::FeatureExpectations(mdp, greedy, vo).value() * (1.0 - kGamma);
+  EXPECT_LT((best.mu - mu_ref).lpNorm<Eigen::Infinity>(), 1e-9);
 }
 
 TEST(HighwayLearning, PlannerEvaluateAgreesWithMonteCarloRolloutsInTheMdp) {
