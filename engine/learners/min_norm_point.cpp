@@ -2,19 +2,28 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
+#include <limits>
 #include <vector>
 
 namespace apprentice::learners {
 namespace {
 
-// Affine minimiser of the points in the corral: α = argmin ‖Q α‖ s.t. Σα = 1. With
-// u = (QᵀQ + 11ᵀ)⁻¹ 1, α = u / Σu (Wolfe's step 2, solved by a rank-revealing QR).
+// Affine minimiser of the points in the corral: α = argmin ‖Q α‖ s.t. Σα = 1 (Wolfe's step 2).
+// Written as q₀ + D β with D = [q_i − q₀] and solved by a complete orthogonal decomposition, which
+// gives the least-norm β when the corral is (numerically) affinely dependent instead of the
+// arbitrary answer a singular normal-equation solve gives; α = (1 − Σβ, β).
 Eigen::VectorXd AffineMinimizer(const Eigen::MatrixXd& q) {
   const Eigen::Index m = q.cols();
-  Eigen::MatrixXd g = q.transpose() * q;
-  g.array() += 1.0;
-  const Eigen::VectorXd u = g.colPivHouseholderQr().solve(Eigen::VectorXd::Ones(m));
-  return u / u.sum();
+  Eigen::VectorXd alpha(m);
+  if (m == 1) {
+    alpha[0] = 1.0;
+    return alpha;
+  }
+  const Eigen::MatrixXd d = q.rightCols(m - 1).colwise() - q.col(0);
+  const Eigen::VectorXd beta = d.completeOrthogonalDecomposition().solve(-q.col(0));
+  alpha[0] = 1.0 - beta.sum();
+  alpha.tail(m - 1) = beta;
+  return alpha;
 }
 
 }  // namespace
@@ -41,15 +50,26 @@ Result<MinNormPointResult> MinNormPoint(const Eigen::MatrixXd& points,
     return q;
   };
 
+  // ‖x‖² at the start of the previous major cycle: Wolfe's method lowers it strictly in every
+  // major cycle in exact arithmetic. In floating point a new point can come out of the minor
+  // cycles with weight ≤ 0 (a corral that is affinely dependent to round-off) and be dropped
+  // again, leaving x where it was, and the next major cycle picks the same point: the loop that
+  // used to run into the guard (Fig. 4's world 1). A major cycle that does not lower ‖x‖² by more
+  // than the optimality tolerance ends the search; x is then optimal to that tolerance up to the
+  // round-off of the corral, and `gap` reports how far (tests compare it with a slow reference).
+  double previous_norm = std::numeric_limits<double>::infinity();
   while (true) {
     if (++out.iterations > options.max_iterations)
       return Error{"min-norm point: no convergence within the iteration guard"};
     // step 1: the point most opposed to x; stop when x is (numerically) optimal
     Eigen::Index j = 0;
     (points.transpose() * x).minCoeff(&j);
-    const double gap = x.squaredNorm() - x.dot(points.col(j));
-    if (gap <= options.tolerance * scale) break;
+    const double norm = x.squaredNorm();
+    out.gap = (norm - x.dot(points.col(j))) / scale;
+    if (out.gap <= options.tolerance) break;
     if (std::find(corral.begin(), corral.end(), j) != corral.end()) break;  // degenerate: optimal
+    if (previous_norm - norm <= options.tolerance * scale) break;           // no progress: round-off
+    previous_norm = norm;
     corral.push_back(j);
     lambda.conservativeResize(lambda.size() + 1);
     lambda[lambda.size() - 1] = 0.0;

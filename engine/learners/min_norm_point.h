@@ -23,6 +23,9 @@ struct MinNormPointResult {
   Eigen::VectorXd point;    ///< x
   Eigen::VectorXd weights;  ///< λ (one per column of the input), λ ≥ 0, Σ λ = 1
   int iterations = 0;       ///< major + minor cycles used
+  /// (‖x‖² − min_j x·p_j) / max_j ‖p_j‖² at the end: ≤ tolerance, or a little above it when the
+  /// search stopped because round-off left no progress (see min_norm_point.cpp)
+  double gap = 0.0;
 };
 
 /// The min-norm point of the convex hull of the columns of `points` (k × n, n ≥ 1). Fails on an

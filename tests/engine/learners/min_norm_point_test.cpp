@@ -70,6 +70,45 @@ TEST(MinNormPoint, MatchesBruteForceOnRandomSets) {
   }
 }
 
+// Rank-deficient sets with near-duplicate points, as the mixing step of Abbeel & Ng meets them
+// when two iterations' policies have (almost) the same μ: the old loop re-added a point that the
+// minor cycles dropped again and ran into the iteration guard on 9 % of such sets (seeds 69, 70
+// and 77 among the first hundred), which stopped Fig. 4's world 1.
+Eigen::MatrixXd DegenerateSet(uint64_t seed) {
+  engine::Rng rng(seed);
+  const int k = 3 + static_cast<int>(rng.UniformInt(6));
+  const int n = 4 + static_cast<int>(rng.UniformInt(8));
+  const int rank = 1 + static_cast<int>(rng.UniformInt(k - 1));  // of the affine hull
+  Eigen::MatrixXd basis(k, rank);
+  for (int i = 0; i < k; ++i)
+    for (int c = 0; c < rank; ++c) basis(i, c) = rng.Uniform() * 2.0 - 1.0;
+  Eigen::VectorXd offset(k);
+  for (int i = 0; i < k; ++i) offset[i] = rng.Uniform() * 2.0 - 1.0;
+  Eigen::MatrixXd p(k, n);
+  for (int j = 0; j < n; ++j) {
+    Eigen::VectorXd c(rank);
+    for (int a = 0; a < rank; ++a) c[a] = rng.Uniform() * 2.0 - 1.0;
+    p.col(j) = offset + basis * c;
+    if (j > 0 && rng.UniformInt(3) == 0) {  // a near-duplicate of an earlier point
+      p.col(j) = p.col(rng.UniformInt(j));
+      for (int i = 0; i < k; ++i) p(i, j) += 1e-12 * (rng.Uniform() * 2.0 - 1.0);
+    }
+  }
+  return p;
+}
+
+TEST(MinNormPoint, DegenerateSetsReachTheBruteForceMinimum) {
+  for (uint64_t seed = 0; seed < 100; ++seed) {
+    SCOPED_TRACE(seed);
+    const Eigen::MatrixXd p = DegenerateSet(seed);
+    const Result<MinNormPointResult> r = MinNormPoint(p);
+    ASSERT_TRUE(r.ok()) << r.error().message;
+    ExpectValid(p, *r);
+    EXPECT_LE(r->gap, 1e-12);
+    EXPECT_NEAR(r->point.norm(), BruteForceMinNorm(p), 1e-9);
+  }
+}
+
 TEST(MinNormPoint, HandDerivedCases) {
   // segment from (1, 1) to (1, −1): nearest point (1, 0), weights ½, ½
   Eigen::MatrixXd seg(2, 2);
