@@ -251,7 +251,11 @@ class LearnerView final : public View {
 
     const int budget = L.run() ? L.run()->budget : static_cast<int>(L.params().count("iterations") ? L.params().at("iterations") : 0);
     char progress[64];
-    std::snprintf(progress, sizeof progress, "%d of %s", L.IterationsDone(), engine::Count(budget, "iteration").c_str());
+    // a learner without an iteration budget (behavioural cloning fits once) has no "n of N" to show
+    if (budget > 0)
+      std::snprintf(progress, sizeof progress, "%d of %s", L.IterationsDone(), engine::Count(budget, "iteration").c_str());
+    else
+      std::snprintf(progress, sizeof progress, "%s", L.IterationsDone() > 0 ? "fitted" : "one fit, no iterations");
     ImGui::ProgressBar(L.Progress(), ImVec2(-1, 0), progress);
     Tooltip("Iterations done out of the number this run may take (Abbeel & Ng count the first policy, π(0), as iteration 0).");
     const std::string status = L.StatusLine();

@@ -237,7 +237,8 @@ std::string HelicopterTask::StatusText() const {
     const auto [fraction, stage] = LearningProgress();
     return "learning: " + stage + Fmt(" (%.0f %%); Escape cancels", 100.0 * fraction);
   }
-  return message_.empty() ? "F: fly with the keyboard" : message_;
+  // the last message is the host's (Say hands it on), shown beside this text: not repeated here
+  return view_ == View::kAligned ? "V: back to the flight view · F: fly with the keyboard" : "F: fly with the keyboard · V: aligned view";
 }
 
 }  // namespace apprentice::tasks::helicopter

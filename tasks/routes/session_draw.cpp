@@ -169,10 +169,13 @@ void RoutesTask::Draw(engine::DrawList* out) {
   for (size_t c = 0; c < candidates_.size() && c < posterior_.size(); ++c) {
     if (posterior_[c] < 0.005) continue;
     const Vec2 at = Middle(g, candidates_[c]);
-    out->discs.push_back({at, R(15.0 + 90.0 * std::sqrt(posterior_[c])), kDestinationColor, 0xff000000, 1.5f});
+    const float radius = R(15.0 + 90.0 * std::sqrt(posterior_[c]));
+    out->discs.push_back({at, radius, kDestinationColor, 0xff000000, 1.5f});
     char label[32];
     std::snprintf(label, sizeof label, "%.0f%%", 100 * posterior_[c]);
-    out->texts.push_back({at, label, 0xff000000, 1.1f, true});
+    // beside the disc, its top-left corner at the disc's lower right (a label centred on a small
+    // disc covered its outline and could not be read)
+    out->texts.push_back({{at.x + 0.8f * radius, at.y - 0.8f * radius}, label, 0xff000000, 1.1f, false});
   }
   if (!continuation_.empty()) out->polylines.push_back(RouteLine(g, continuation_, kPredictedColor, 3.0f));
   if (!demo_.empty()) out->polylines.push_back(RouteLine(g, demo_, kTripColor, 6.0f));
