@@ -385,40 +385,47 @@ const imitation::HumanControl* HelicopterTask::Human() const { return Capability
 
 // ---- scripts and the report ----
 
+CommandTable HelicopterTask::BuildCommandTable() {
+  CommandTable t;
+  t.set_unknown_hint(" (docs/helicopter.md)");
+  t.Add({"manoeuvre", {ArgSpec::Choice("NAME", ManoeuvreNames())}, "open the teacher's flights of a manoeuvre",
+         [this](const CommandArgs& a) { return SetManoeuvre(a.Word("NAME")); }});
+  t.Add({"replay-step", {ArgSpec::Int("STEP", 0, 100000)}, "show step STEP of the learned flight (waits for the learning)",
+         [this](const CommandArgs& a) -> Status {
+           // a script's step is on the learned clock: wait for the learning, so frames repeat exactly
+           if (const Result<Apprenticeship>& learned = Learned(); !learned) return learned.error();
+           SetReplayStep(a.Int("STEP"));
+           AdvanceLive();
+           return Status::Ok();
+         }});
+  t.Add({"view", {ArgSpec::Choice("VIEW", {"airfield", "aligned"})}, "the airfield, or x, z and θ against time as flown and aligned",
+         [this](const CommandArgs& a) {
+           view_ = a.Word("VIEW") == "aligned" ? View::kAligned : View::kAirfield;
+           return Status::Ok();
+         }});
+  // two names, not "learn start|cancel": the host's own "learn …" commands (learn rate, …) stay its own
+  t.Add({"learn start", {}, "learn the manoeuvre again on the worker", [this](const CommandArgs&) {
+           StartLearning();
+           return Status::Ok();
+         }});
+  t.Add({"learn cancel", {}, "cancel the learning on the worker", [this](const CommandArgs&) -> Status {
+           if (!Learning()) return Error{"learn cancel: the helicopter is not learning"};
+           CancelLearning();
+           return Status::Ok();
+         }});
+  t.Add({"teacher-flight", {ArgSpec::Int("SEED", 0, 1000000000)}, "add a flight of the scripted teacher, its gusts drawn from SEED",
+         [this](const CommandArgs& a) { return AddTeacherFlight(static_cast<uint64_t>(a.Int("SEED"))); }});
+  return t;
+}
+
+const CommandTable* HelicopterTask::Commands() const {
+  if (!commands_) commands_ = std::make_unique<CommandTable>(const_cast<HelicopterTask*>(this)->BuildCommandTable());
+  return commands_.get();
+}
+
 std::optional<Status> HelicopterTask::Command(const std::vector<std::string>& words, const CommandPaths& paths) {
-  (void)paths;
-  if (words.empty()) return std::nullopt;
-  if (words[0] == "manoeuvre" && words.size() == 2) return SetManoeuvre(words[1]);
-  if (words[0] == "replay-step" && words.size() == 2) {
-    Result<double> t = ParseNumber(words[1]);
-    if (!t) return Status(t.error());
-    if (*t < 0 || *t > 100000) return Status(Error{"replay-step: a step from 0 to 100000"});
-    // a script's step is on the learned clock: wait for the learning, so frames repeat exactly
-    if (const Result<Apprenticeship>& a = Learned(); !a) return Status(a.error());
-    SetReplayStep(static_cast<int>(*t));
-    AdvanceLive();
-    return Status::Ok();
-  }
-  if (words[0] == "view" && words.size() == 2 && (words[1] == "airfield" || words[1] == "aligned")) {
-    view_ = words[1] == "aligned" ? View::kAligned : View::kAirfield;
-    return Status::Ok();
-  }
-  if (words[0] == "learn" && words.size() == 2 && (words[1] == "cancel" || words[1] == "start")) {
-    if (words[1] == "cancel") {
-      if (!Learning()) return Status(Error{"learn cancel: the helicopter is not learning"});
-      CancelLearning();
-    } else {
-      StartLearning();
-    }
-    return Status::Ok();
-  }
-  if (words[0] == "teacher-flight" && words.size() == 2) {
-    Result<double> s = ParseNumber(words[1]);
-    if (!s) return Status(s.error());
-    if (*s < 0 || *s > 1e9) return Status(Error{"teacher-flight: a seed from 0 to 10⁹"});
-    return AddTeacherFlight(static_cast<uint64_t>(*s));
-  }
-  return std::nullopt;
+  if (!Commands()->Find(words)) return std::nullopt;
+  return Commands()->Dispatch(words, paths);
 }
 
 std::optional<std::string> HelicopterTask::ExpectValue(const std::string& what) const {

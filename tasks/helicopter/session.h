@@ -88,6 +88,7 @@ class HelicopterTask final : public Task {
   std::unique_ptr<imitation::Expert> MakeExpert() const override;
   const imitation::HumanControl* Human() const override;
   std::optional<Status> Command(const std::vector<std::string>& words, const CommandPaths& paths) override;
+  const CommandTable* Commands() const override;
   std::optional<std::string> ExpectValue(const std::string& what) const override;
   engine::Json Report() const override;
 
@@ -179,6 +180,8 @@ class HelicopterTask final : public Task {
   HelicopterHumanControl human_;
   // last: destroyed first, cancelling and joining the job (which holds only its own copies)
   mutable engine::LatestWorker<LearnedDoc> worker_;
+  CommandTable BuildCommandTable();
+  mutable std::unique_ptr<CommandTable> commands_;  // built on first use (its handlers capture this)
 };
 
 }  // namespace apprentice::tasks::helicopter

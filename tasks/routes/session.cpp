@@ -248,97 +248,98 @@ void RoutesTask::ShowLearning(const learners::LearnerRun* run, const learners::R
   learned_ = true;
 }
 
-std::optional<Status> RoutesTask::Command(const std::vector<std::string>& words, const CommandPaths& paths) {
-  (void)paths;
-  if (words.empty()) return std::nullopt;
-  const std::string& c = words[0];
-  auto node = [&](size_t i) -> Result<int> {
-    // "X Y" in metres: the nearest intersection
-    if (words.size() < i + 2) return Error{c + ": expected X Y (metres)"};
-    char *e1 = nullptr, *e2 = nullptr;
-    const double x = std::strtod(words[i].c_str(), &e1), y = std::strtod(words[i + 1].c_str(), &e2);
-    if (*e1 != '\0' || *e2 != '\0' || !std::isfinite(x) || !std::isfinite(y) || std::abs(x) > 1e8 || std::abs(y) > 1e8)
-      return Error{c + ": X and Y must be numbers (metres)"};
-    const int n = NearestNode({static_cast<float>(x), static_cast<float>(y)});
-    if (n < 0) return Error{c + ": the graph has no intersections"};
+// Points are in metres; an intersection argument is the one nearest the point, a road one the
+// road within 50 m of it (the drawing commands are in session_edit.cpp).
+CommandTable RoutesTask::BuildCommandTable() {
+  CommandTable t;
+  t.set_unknown_hint(" (docs/routes.md)");
+  const ArgSpec x = ArgSpec::Number("X", -1e8, 1e8), y = ArgSpec::Number("Y", -1e8, 1e8);
+  auto node = [this](const CommandArgs& a, const std::string& xn, const std::string& yn) -> Result<int> {
+    const int n = NearestNode({static_cast<float>(a.Number(xn)), static_cast<float>(a.Number(yn))});
+    if (n < 0) return Error{a.spec().name + ": the graph has no intersections"};
     return n;
   };
-  if (c == "routes-waypoint" || c == "routes-predict") {
-    Result<int> n = node(1);
-    if (!n) return Status{n.error()};
-    return c == "routes-waypoint" ? AddWaypoint(*n) : PredictFrom(*n);
-  }
-  // drawing the map (session_edit.cpp): points in metres; a road is the one nearest the point
-  auto number = [&](size_t i, double* out) {
-    char* e = nullptr;
-    *out = i < words.size() ? std::strtod(words[i].c_str(), &e) : NAN;
-    return i < words.size() && *e == '\0' && std::isfinite(*out) && std::abs(*out) <= 1e8;
-  };
-  auto road_at = [&](size_t i) -> Result<int> {
-    double x = 0, y = 0;
-    if (!number(i, &x) || !number(i + 1, &y)) return Error{c + ": expected X Y (metres)"};
-    const int r = NearestRoad({static_cast<float>(x), static_cast<float>(y)}, 50.0);
-    if (r < 0) return Error{c + ": no road within 50 m of (" + words[i] + ", " + words[i + 1] + ")"};
+  auto road = [this](const CommandArgs& a) -> Result<int> {
+    const int r = NearestRoad({static_cast<float>(a.Number("X")), static_cast<float>(a.Number("Y"))}, 50.0);
+    if (r < 0) return Error{a.spec().name + ": no road within 50 m of (" + a.Word("X") + ", " + a.Word("Y") + ")"};
     return r;
   };
-  if (c == "routes-draw") {
-    if (words.size() != 2 || (words[1] != "on" && words[1] != "off")) return Status{Error{"routes-draw on|off"}};
-    return SetDrawing(words[1] == "on"), Status::Ok();
-  }
-  if (c == "routes-node") {
-    double x = 0, y = 0;
-    if (words.size() != 3 || !number(1, &x) || !number(2, &y)) return Status{Error{"routes-node X Y (metres)"}};
-    return AddIntersection(x, y);
-  }
-  if (c == "routes-road") {
-    if (words.size() != 5 && !(words.size() == 6 && words[5] == "one-way")) return Status{Error{"routes-road X1 Y1 X2 Y2 [one-way]"}};
-    Result<int> a = node(1), b = node(3);
-    if (!a) return Status{a.error()};
-    if (!b) return Status{b.error()};
-    return AddRoad(*a, *b, words.size() == 6);
-  }
-  if (c == "routes-set") {
-    Result<int> r = road_at(1);
-    if (!r) return Status{r.error()};
-    double v = 0;
-    if (words.size() != 5) return Status{Error{"routes-set X Y type highway|arterial|street|ramp | speed KMH | lanes N"}};
-    if (words[3] == "type") {
-      RoadType t;
-      if (!RoadTypeFromName(words[4], &t)) return Status{Error{"routes-set: type highway, arterial, street or ramp"}};
-      return SetRoad(*r, t, std::nullopt, std::nullopt);
-    }
-    if (words[3] == "speed" && number(4, &v)) return SetRoad(*r, std::nullopt, v, std::nullopt);
-    if (words[3] == "lanes" && number(4, &v) && v == std::floor(v)) return SetRoad(*r, std::nullopt, std::nullopt, static_cast<int>(v));
-    return Status{Error{"routes-set X Y type T | speed KMH | lanes N"}};
-  }
-  if (c == "routes-one-way" || c == "routes-delete-road") {
-    Result<int> r = road_at(1);
-    if (!r) return Status{r.error()};
-    if (c == "routes-one-way") return ToggleOneWay(*r);
-    std::vector<int> both = {*r};
-    if (const int twin = TwinOf(*r); twin >= 0) both.push_back(twin);
-    return DeleteRoads(both, "delete road " + std::to_string(*r));
-  }
-  if (c == "routes-finish") {
-    if (words.size() > 1 && words[1] == "discard") return FinishTrip(false);
-    return FinishTrip(true);
-  }
-  if (c == "routes-weights") {
-    const std::string w = words.size() > 1 ? words[1] : "";
-    if (w == "hidden") return SetWeights(HiddenWeights(), "the drivers' hidden weights"), Status::Ok();
-    if (w == "time") return SetWeights(TimeWeights(), "time-based"), Status::Ok();
-    if (w == "learn") {
-      if (doc_.trips.empty()) return Status{Error{"routes-weights learn: no trips"}};
-      auto learner = MakeRouteLearner("routes-maxent", {}, Model(), doc_.trips, kHorizon);
-      if (!learner) return Status{learner.error()};
-      if (Status s = learners::RunToCompletion(**learner, std::stop_token()); !s) return s;
-      SetWeights((*learner)->Learned().weights, "routes-maxent (learned)");
-      learned_ = true;
-      return Status::Ok();
-    }
-    return Status{Error{"routes-weights hidden|time|learn"}};
-  }
-  return std::nullopt;
+  t.Add({"routes-waypoint", {x, y}, "extend the trip being demonstrated to the intersection nearest (X, Y)",
+         [node, this](const CommandArgs& a) -> Status {
+           Result<int> n = node(a, "X", "Y");
+           return n ? AddWaypoint(*n) : Status{n.error()};
+         }});
+  t.Add({"routes-predict", {x, y}, "predict the routes from the intersection nearest (X, Y)", [node, this](const CommandArgs& a) -> Status {
+           Result<int> n = node(a, "X", "Y");
+           return n ? PredictFrom(*n) : Status{n.error()};
+         }});
+  t.Add({"routes-finish", {ArgSpec::Choice("END", {"keep", "discard"}).Optional("keep")}, "end the trip being demonstrated",
+         [this](const CommandArgs& a) { return FinishTrip(a.Word("END") == "keep"); }});
+  t.Add({"routes-weights", {ArgSpec::Choice("WEIGHTS", {"hidden", "time", "learn"})},
+         "colour the roads by the drivers' hidden weights, travel time, or weights learned now from the trips",
+         [this](const CommandArgs& a) -> Status {
+           const std::string& w = a.Word("WEIGHTS");
+           if (w == "hidden") return SetWeights(HiddenWeights(), "the drivers' hidden weights"), Status::Ok();
+           if (w == "time") return SetWeights(TimeWeights(), "time-based"), Status::Ok();
+           if (doc_.trips.empty()) return Error{"routes-weights learn: no trips"};
+           auto learner = MakeRouteLearner("routes-maxent", {}, Model(), doc_.trips, kHorizon);
+           if (!learner) return learner.error();
+           if (Status s = learners::RunToCompletion(**learner, std::stop_token()); !s) return s;
+           SetWeights((*learner)->Learned().weights, "routes-maxent (learned)");
+           learned_ = true;
+           return Status::Ok();
+         }});
+  t.Add({"routes-draw", {ArgSpec::OnOff()}, "drawing mode: click adds an intersection, drag a road",
+         [this](const CommandArgs& a) { return SetDrawing(a.On("on|off")), Status::Ok(); }});
+  t.Add({"routes-node", {x, y}, "add an intersection at (X, Y)",
+         [this](const CommandArgs& a) { return AddIntersection(a.Number("X"), a.Number("Y")); }});
+  t.Add({"routes-road",
+         {ArgSpec::Number("X1", -1e8, 1e8), ArgSpec::Number("Y1", -1e8, 1e8), ArgSpec::Number("X2", -1e8, 1e8),
+          ArgSpec::Number("Y2", -1e8, 1e8), ArgSpec::Choice("WAY", {"two-way", "one-way"}).Optional("two-way")},
+         "add a road between the intersections nearest the two points", [node, this](const CommandArgs& a) -> Status {
+           Result<int> from = node(a, "X1", "Y1"), to = node(a, "X2", "Y2");
+           if (!from) return from.error();
+           if (!to) return to.error();
+           return AddRoad(*from, *to, a.Word("WAY") == "one-way");
+         }});
+  t.Add({"routes-set", {x, y, ArgSpec::Choice("PROPERTY", {"type", "speed", "lanes"}), ArgSpec::Word("VALUE")},
+         "set the type (highway|arterial|street|ramp), speed (km/h) or lanes of the road nearest (X, Y)",
+         [road, this](const CommandArgs& a) -> Status {
+           Result<int> r = road(a);
+           if (!r) return r.error();
+           const std::string& property = a.Word("PROPERTY");
+           if (property == "type") {
+             RoadType type;
+             if (!RoadTypeFromName(a.Word("VALUE"), &type)) return Error{"routes-set: type highway, arterial, street or ramp"};
+             return SetRoad(*r, type, std::nullopt, std::nullopt);
+           }
+           Result<ArgValue> v = ParseArg(property == "speed" ? ArgSpec::Positive("speed") : ArgSpec::Int("lanes", 1, 16), a.Word("VALUE"));
+           if (!v) return Error{"routes-set: " + v.error().message};
+           if (property == "speed") return SetRoad(*r, std::nullopt, v->number, std::nullopt);
+           return SetRoad(*r, std::nullopt, std::nullopt, v->integer);
+         }});
+  t.Add({"routes-one-way", {x, y}, "make the road nearest (X, Y) one-way, or two-way again", [road, this](const CommandArgs& a) -> Status {
+           Result<int> r = road(a);
+           return r ? ToggleOneWay(*r) : Status{r.error()};
+         }});
+  t.Add({"routes-delete-road", {x, y}, "delete the road nearest (X, Y), both directions", [road, this](const CommandArgs& a) -> Status {
+           Result<int> r = road(a);
+           if (!r) return r.error();
+           std::vector<int> both = {*r};
+           if (const int twin = TwinOf(*r); twin >= 0) both.push_back(twin);
+           return DeleteRoads(both, "delete road " + std::to_string(*r));
+         }});
+  return t;
+}
+
+const CommandTable* RoutesTask::Commands() const {
+  if (!commands_) commands_ = std::make_unique<CommandTable>(const_cast<RoutesTask*>(this)->BuildCommandTable());
+  return commands_.get();
+}
+
+std::optional<Status> RoutesTask::Command(const std::vector<std::string>& words, const CommandPaths& paths) {
+  if (!Commands()->Find(words)) return std::nullopt;
+  return Commands()->Dispatch(words, paths);
 }
 
 std::optional<std::string> RoutesTask::ExpectValue(const std::string& what) const {

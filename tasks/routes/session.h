@@ -77,6 +77,7 @@ class RoutesTask final : public Task {
                     bool refresh) override;
   bool LearningStarted(bool, bool) override { return false; }  // the map's colours show it
   std::optional<Status> Command(const std::vector<std::string>& words, const CommandPaths& paths) override;
+  const CommandTable* Commands() const override;
   std::optional<std::string> ExpectValue(const std::string& what) const override;
   engine::Json Report() const override;
 
@@ -173,6 +174,8 @@ class RoutesTask final : public Task {
   // the roads leaving each intersection (CSR) for the fastest leg, per model
   mutable std::shared_ptr<const PathModel> out_model_;
   mutable std::vector<int> out_offsets_, out_roads_;
+  CommandTable BuildCommandTable();
+  mutable std::unique_ptr<CommandTable> commands_;  // built on first use (its handlers capture this)
   // drawing the map
   bool drawing_ = false;
   int drag_from_ = -1, drag_road_ = -1;  // the intersection a press took, or the road it hit

@@ -135,14 +135,6 @@ std::vector<std::string> UntabledCommands(const std::string& id) {
             "highway-drive keep", "highway-drive discard", "highway-steer left", "highway-steer right",
             "highway-replay 1", "highway-replay 7", "highway-learned same", "highway-learned unseen", "highway-advance 5",
             "highway-stop"};
-  if (id == "routes")
-    return {"routes-draw on", "routes-draw off", "routes-node 100 100", "routes-road 0 0 300 300",
-            "routes-set 100 100 type highway", "routes-set 100 100 lanes 3", "routes-one-way 100 100",
-            "routes-delete-road 200 0", "routes-waypoint 200 200", "routes-predict 50 50", "routes-finish",
-            "routes-finish discard", "routes-weights hidden", "routes-weights time"};
-  if (id == "helicopter")
-    return {"manoeuvre flip", "manoeuvre loop", "manoeuvre tumble", "manoeuvre nose-in-funnel", "replay-step 50",
-            "manoeuvre tail-in-funnel", "teacher-flight 3"};
   return {};
 }
 
