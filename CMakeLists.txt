@@ -131,6 +131,7 @@ add_library(apprentice_cli STATIC
   cli/commands.cpp
   cli/learn_commands.cpp
   cli/reproduce_command.cpp
+  cli/sweep_shard.cpp
   cli/imitate_command.cpp
   cli/fleet_command.cpp
   cli/task_commands.cpp

@@ -17,6 +17,7 @@
 
 #include "cli/learn_commands.h"
 #include "cli/png_plot.h"
+#include "cli/sweep_shard.h"
 #include "engine/json_io.h"
 #include "engine/learners/abbeel_ng.h"
 #include "engine/learners/tabular_planner.h"
@@ -140,93 +141,130 @@ MeanSe Summarise(const std::vector<double>& v) {
 constexpr const char* kFig3Keys[4] = {"max_margin_t", "max_margin_mix", "projection_t", "projection_mix"};
 constexpr const char* kFig4Keys[5] = {"irl_projection", "irl_nonzero", "mimic", "macro_majority", "macro_stochastic"};
 
-int ReproduceAbbeelNg(const Args& a, std::ostream& out, std::ostream& err) {
-  if (a.Positional().size() != 1 || a.Positional()[0] != "abbeel-ng")
-    throw CommandError{"reproduce needs an experiment: apprentice reproduce abbeel-ng [options]", 2};
-  const int size = static_cast<int>(Unwrap(a.GetInt("size", 4, 4096)));
-  const int macro = static_cast<int>(Unwrap(a.GetInt("macro", 1, size)));
-  const int runs = static_cast<int>(Unwrap(a.GetInt("runs", 0, 1000)));
-  const int iterations = static_cast<int>(Unwrap(a.GetInt("iterations", 1, 1000)));
-  const uint64_t seed = static_cast<uint64_t>(Unwrap(a.GetInt("seed", 0, INT64_MAX)));
-  const std::vector<int> counts = a.Get("trajectories") == "none" ? std::vector<int>{}
-                                                                   : ParseList(a.Get("trajectories"), "trajectories");
-  const int fig4_runs = static_cast<int>(Unwrap(a.GetInt("fig4-runs", 1, 1000)));
-  const std::string clamp_text = a.Get("clamp");
-  if (clamp_text != "on" && clamp_text != "off") throw CommandError{"--clamp must be on or off (got \"" + clamp_text + "\")", 2};
-  const bool clamp = clamp_text == "on";
-  const std::filesystem::path dir = a.Get("out");
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec) throw CommandError{dir.string() + ": cannot create the folder (" + ec.message() + ")"};
-  const auto t0 = std::chrono::steady_clock::now();
+// The sweep's arguments, resolved (the shard manifest's identity of the sweep)
+struct Params {
+  int size = 0, macro = 0, runs = 0, iterations = 0, fig4_runs = 0;
+  uint64_t seed = 0;
+  std::vector<int> counts;
+  bool clamp = false;
+  int Items() const { return std::max(runs, counts.empty() ? 0 : fig4_runs); }  // the worlds
+  Json ToJson() const {
+    return Json{{"size", size},           {"macro", macro},          {"runs", runs},
+                {"iterations", iterations}, {"trajectories", counts}, {"fig4_runs", fig4_runs},
+                {"clamp", clamp},         {"seed", seed}};
+  }
+  static Params FromJson(const Json& j) {
+    Params p;
+    p.size = j.at("size").get<int>();
+    p.macro = j.at("macro").get<int>();
+    p.runs = j.at("runs").get<int>();
+    p.iterations = j.at("iterations").get<int>();
+    p.counts = j.at("trajectories").get<std::vector<int>>();
+    p.fig4_runs = j.at("fig4_runs").get<int>();
+    p.clamp = j.at("clamp").get<bool>();
+    p.seed = j.at("seed").get<uint64_t>();
+    return p;
+  }
+};
 
+// one row of fig3_distance.csv / fig4_value_ratio.csv: what every world contributes
+struct Fig3Row {
+  std::string method;
+  int run = 0, iteration = 0;
+  double t = 0.0, mix_distance = 0.0, planner_seconds = 0.0;
+};
+struct Fig4Row {
+  int run = 0, trajectories = 0;
+  std::string method;
+  double value_ratio = 0.0;
+};
+constexpr const char* kFig3Header = "method,run,iteration,t,mix_distance,planner_seconds";
+constexpr const char* kFig4Header = "run,trajectories,method,value_ratio";
+
+// one world (item `run` of the sweep): Fig. 3's two learners, Fig. 4's demonstration counts
+void RunWorld(const Params& p, int run, std::vector<Fig3Row>& fig3, std::vector<Fig4Row>& fig4, std::ostream& err) {
+  const gw::GridWorld world = gw::AbbeelNgWorld(p.seed + static_cast<uint64_t>(run), p.size, p.macro);
+  const engine::TabularMdp mdp = Unwrap(gw::BuildMdp(world));
+  const engine::Reward r_star = engine::LinearReward(mdp, world.true_weights);
+  const engine::PolicyIterationResult expert = Unwrap(engine::SolvePolicyIteration(mdp, r_star));
+  const Eigen::VectorXd mu_e = Unwrap(engine::FeatureExpectations(mdp, expert.greedy)) * (1.0 - mdp.gamma);
+  const double expert_value = TrueValue(mdp, r_star, expert.greedy);
   // Fig. 3: distance to μ_E against iterations, exact μ_E, both methods
-  std::ostringstream fig3;  // written atomically with the others at the end
-  fig3 << "method,run,iteration,t,mix_distance,planner_seconds\n";
-  std::map<std::string, std::vector<std::vector<double>>> curves;  // kFig3Keys → runs → iterations
-  std::ostringstream fig4;
-  fig4 << "run,trajectories,method,value_ratio\n";
-  std::map<std::pair<int, std::string>, std::vector<double>> ratios;
-  const int max_runs = std::max(runs, counts.empty() ? 0 : fig4_runs);
-  for (int run = 0; run < max_runs; ++run) {
-    const gw::GridWorld world = gw::AbbeelNgWorld(seed + static_cast<uint64_t>(run), size, macro);
-    const engine::TabularMdp mdp = Unwrap(gw::BuildMdp(world));
-    const engine::Reward r_star = engine::LinearReward(mdp, world.true_weights);
-    const engine::PolicyIterationResult expert = Unwrap(engine::SolvePolicyIteration(mdp, r_star));
-    const Eigen::VectorXd mu_e = Unwrap(engine::FeatureExpectations(mdp, expert.greedy)) * (1.0 - mdp.gamma);
-    const double expert_value = TrueValue(mdp, r_star, expert.greedy);
-    if (run < runs) {
-      for (const std::string method : {"max-margin", "projection"}) {
-        ln::TabularPlanner planner(mdp);
-        ln::AbbeelNgOptions o;
-        o.method = method == "max-margin" ? ln::AbbeelNgMethod::kMaxMargin : ln::AbbeelNgMethod::kProjection;
-        o.epsilon = 1e-12;
-        o.max_iterations = iterations;
-        o.seed = seed + 1000 + static_cast<uint64_t>(run);
-        o.clamp_step = clamp;
-        auto learner = Unwrap(ln::AbbeelNgLearner::Create(planner, mu_e, o));
-        Check(ln::RunToCompletion(*learner, {}));
-        std::vector<double> ts, mixes;
-        for (const auto& rec : learner->History()) {
-          fig3 << method << "," << run << "," << rec->iteration << "," << rec->objective << ","
-               << rec->Extra("mix_distance") << "," << rec->planner.seconds << "\n";
-          ts.push_back(rec->objective);
-          mixes.push_back(rec->Extra("mix_distance"));
-        }
-        const std::string key = method == "max-margin" ? "max_margin" : "projection";
-        curves[key + "_t"].push_back(ts);
-        curves[key + "_mix"].push_back(mixes);
-        err << "fig3 run " << run << " " << method << ": t(" << iterations << ") = " << ts.back()
-            << ", mixture distance " << mixes.back() << "\n";
-      }
-    }
-    // Fig. 4: value of the learned mixture / the expert's, against the number of demonstrations
-    if (run < fig4_runs) {
-      std::vector<int> nonzero;
-      for (int j = 0; j < mdp.num_features(); ++j)
-        if (world.true_weights[j] != 0.0) nonzero.push_back(j);
-      const engine::TabularMdp mdp_nonzero = KeepFeatures(mdp, nonzero);
-      for (int m : counts) {
-        const auto demos = engine::SampleTrajectories(mdp, expert.greedy, m, engine::HorizonForTail(mdp.gamma, 0.01),
-                                                      seed + 7919 * static_cast<uint64_t>(run + 1) + static_cast<uint64_t>(m));
-        const uint64_t irl_seed = seed + 2000 + static_cast<uint64_t>(run);
-        std::vector<std::pair<std::string, double>> row{
-            {"irl_projection", IrlValue(mdp, mdp, r_star, demos, iterations, clamp, irl_seed) / expert_value},
-            {"irl_nonzero", IrlValue(mdp_nonzero, mdp, r_star, demos, iterations, clamp, irl_seed) / expert_value}};
-        for (const std::string kind : {"mimic", "macro-majority", "macro-stochastic"}) {
-          std::string key = kind;
-          std::replace(key.begin(), key.end(), '-', '_');
-          row.emplace_back(key, TrueValue(mdp, r_star, Baseline(world, mdp, demos, kind)) / expert_value);
-        }
-        for (const auto& [method, ratio] : row) {
-          fig4 << run << "," << m << "," << method << "," << ratio << "\n";
-          ratios[{m, method}].push_back(ratio);
-        }
-        err << "fig4 run " << run << " m = " << m << ": irl " << row[0].second << ", irl non-zero " << row[1].second
-            << ", mimic " << row[2].second << ", majority " << row[3].second << ", stochastic " << row[4].second << "\n";
-      }
+  if (run < p.runs) {
+    for (const std::string method : {"max-margin", "projection"}) {
+      ln::TabularPlanner planner(mdp);
+      ln::AbbeelNgOptions o;
+      o.method = method == "max-margin" ? ln::AbbeelNgMethod::kMaxMargin : ln::AbbeelNgMethod::kProjection;
+      o.epsilon = 1e-12;
+      o.max_iterations = p.iterations;
+      o.seed = p.seed + 1000 + static_cast<uint64_t>(run);
+      o.clamp_step = p.clamp;
+      auto learner = Unwrap(ln::AbbeelNgLearner::Create(planner, mu_e, o));
+      Check(ln::RunToCompletion(*learner, {}));
+      for (const auto& rec : learner->History())
+        fig3.push_back({method, run, rec->iteration, rec->objective, rec->Extra("mix_distance"), rec->planner.seconds});
+      err << "fig3 run " << run << " " << method << ": t(" << p.iterations << ") = " << fig3.back().t
+          << ", mixture distance " << fig3.back().mix_distance << "\n";
     }
   }
+  // Fig. 4: value of the learned mixture / the expert's, against the number of demonstrations
+  if (run < p.fig4_runs) {
+    std::vector<int> nonzero;
+    for (int j = 0; j < mdp.num_features(); ++j)
+      if (world.true_weights[j] != 0.0) nonzero.push_back(j);
+    const engine::TabularMdp mdp_nonzero = KeepFeatures(mdp, nonzero);
+    for (int m : p.counts) {
+      const auto demos = engine::SampleTrajectories(mdp, expert.greedy, m, engine::HorizonForTail(mdp.gamma, 0.01),
+                                                    p.seed + 7919 * static_cast<uint64_t>(run + 1) + static_cast<uint64_t>(m));
+      const uint64_t irl_seed = p.seed + 2000 + static_cast<uint64_t>(run);
+      std::vector<std::pair<std::string, double>> row{
+          {"irl_projection", IrlValue(mdp, mdp, r_star, demos, p.iterations, p.clamp, irl_seed) / expert_value},
+          {"irl_nonzero", IrlValue(mdp_nonzero, mdp, r_star, demos, p.iterations, p.clamp, irl_seed) / expert_value}};
+      for (const std::string kind : {"mimic", "macro-majority", "macro-stochastic"}) {
+        std::string key = kind;
+        std::replace(key.begin(), key.end(), '-', '_');
+        row.emplace_back(key, TrueValue(mdp, r_star, Baseline(world, mdp, demos, kind)) / expert_value);
+      }
+      for (const auto& [method, ratio] : row) fig4.push_back({run, m, method, ratio});
+      err << "fig4 run " << run << " m = " << m << ": irl " << row[0].second << ", irl non-zero " << row[1].second
+          << ", mimic " << row[2].second << ", majority " << row[3].second << ", stochastic " << row[4].second << "\n";
+    }
+  }
+}
+
+// the per-world rows as CSV, every number in its shortest exact form, so a merge reads back the
+// very doubles the means below were computed from
+void WriteRows(const std::filesystem::path& dir, const std::vector<Fig3Row>& fig3, const std::vector<Fig4Row>& fig4) {
+  std::string a = std::string(kFig3Header) + "\n", b = std::string(kFig4Header) + "\n";
+  for (const Fig3Row& r : fig3)
+    a += r.method + "," + std::to_string(r.run) + "," + std::to_string(r.iteration) + "," + ExactNumber(r.t) + "," +
+         ExactNumber(r.mix_distance) + "," + ExactNumber(r.planner_seconds) + "\n";
+  for (const Fig4Row& r : fig4)
+    b += std::to_string(r.run) + "," + std::to_string(r.trajectories) + "," + r.method + "," +
+         ExactNumber(r.value_ratio) + "\n";
+  // every CSV atomically (engine::WriteFileAtomic): a failed write keeps the old file, names the reason
+  Check(engine::WriteFileAtomic((dir / "fig3_distance.csv").string(), a));
+  Check(engine::WriteFileAtomic((dir / "fig4_value_ratio.csv").string(), b));
+}
+
+// everything the unsharded run writes, from the rows of all the worlds in run order: the rows,
+// the means and standard errors over the worlds, the figures and summary.json (printed on `out`)
+void WriteResults(const Params& p, const std::vector<Fig3Row>& fig3_rows, const std::vector<Fig4Row>& fig4_rows,
+                  double seconds, const std::filesystem::path& dir, std::ostream& out) {
+  WriteRows(dir, fig3_rows, fig4_rows);
+  const int size = p.size, runs = p.runs, iterations = p.iterations, fig4_runs = p.fig4_runs;
+  const std::vector<int>& counts = p.counts;
+  // kFig3Keys → runs (in run order) → iterations; {m, method} → one ratio per run
+  std::map<std::pair<std::string, int>, std::vector<double>> by_run;
+  for (const Fig3Row& r : fig3_rows) {
+    const std::string key = r.method == "max-margin" ? "max_margin" : "projection";
+    by_run[{key + "_t", r.run}].push_back(r.t);
+    by_run[{key + "_mix", r.run}].push_back(r.mix_distance);
+  }
+  std::map<std::string, std::vector<std::vector<double>>> curves;
+  for (auto& [key_run, curve] : by_run) curves[key_run.first].push_back(std::move(curve));
+  std::map<std::pair<int, std::string>, std::vector<double>> ratios;
+  for (const Fig4Row& r : fig4_rows) ratios[{r.trajectories, r.method}].push_back(r.value_ratio);
 
   // means and standard errors over the worlds
   std::ostringstream fig3_mean;
@@ -310,27 +348,104 @@ int ReproduceAbbeelNg(const Args& a, std::ostream& out, std::ostream& err) {
     }
     Check(WritePlotPng((dir / "fig4.png").string(), p4));
   }
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   Json summary{{"experiment", "abbeel-ng"},
                {"size", size},
-               {"macro", macro},
+               {"macro", p.macro},
                {"runs", runs},
                {"fig4_runs", fig4_runs},
                {"iterations", iterations},
-               {"seed", seed},
+               {"seed", p.seed},
                {"scaled", true},
                {"expert", "policy iteration, ties within 1e-10 of the value scale to the lowest action"},
-               {"projection_clamp", clamp},
+               {"projection_clamp", p.clamp},
                {"seconds", seconds},
                {"fig3", fig3_json},
                {"fig4", fig4_json}};
-  // every CSV atomically (engine::WriteFileAtomic): a failed write keeps the old file, names the reason
-  for (const auto& [name, text] : {std::pair{"fig3_distance.csv", &fig3}, {"fig4_value_ratio.csv", &fig4},
-                                   {"fig3_mean.csv", &fig3_mean}, {"fig4_mean.csv", &fig4_mean}})
+  for (const auto& [name, text] : {std::pair{"fig3_mean.csv", &fig3_mean}, {"fig4_mean.csv", &fig4_mean}})
     Check(engine::WriteFileAtomic((dir / name).string(), text->str()));
   Check(engine::SaveJson((dir / "summary.json").string(), summary));
   out << engine::DumpJson(summary) << "\n";
+}
+
+constexpr const char* kSweepName = "reproduce abbeel-ng";
+
+int ReproduceAbbeelNg(const Args& a, std::ostream& out, std::ostream& err) {
+  if (a.Positional().size() != 1 || a.Positional()[0] != "abbeel-ng")
+    throw CommandError{"reproduce needs an experiment: apprentice reproduce abbeel-ng [options]", 2};
+  Params p;
+  p.size = static_cast<int>(Unwrap(a.GetInt("size", 4, 4096)));
+  p.macro = static_cast<int>(Unwrap(a.GetInt("macro", 1, p.size)));
+  p.runs = static_cast<int>(Unwrap(a.GetInt("runs", 0, 1000)));
+  p.iterations = static_cast<int>(Unwrap(a.GetInt("iterations", 1, 1000)));
+  p.seed = static_cast<uint64_t>(Unwrap(a.GetInt("seed", 0, INT64_MAX)));
+  if (a.Get("trajectories") != "none") p.counts = ParseList(a.Get("trajectories"), "trajectories");
+  p.fig4_runs = static_cast<int>(Unwrap(a.GetInt("fig4-runs", 1, 1000)));
+  const std::string clamp_text = a.Get("clamp");
+  if (clamp_text != "on" && clamp_text != "off") throw CommandError{"--clamp must be on or off (got \"" + clamp_text + "\")", 2};
+  p.clamp = clamp_text == "on";
+  const bool sharded = a.Has("shard");
+  const ShardSpec shard = sharded ? ParseShard(a.Get("shard")) : ShardSpec{};
+  const std::filesystem::path dir = a.Get("out");
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw CommandError{dir.string() + ": cannot create the folder (" + ec.message() + ")"};
+  const auto t0 = std::chrono::steady_clock::now();
+  std::vector<Fig3Row> fig3;
+  std::vector<Fig4Row> fig4;
+  for (int run : shard.Items(p.Items())) RunWorld(p, run, fig3, fig4, err);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (!sharded) {
+    WriteResults(p, fig3, fig4, seconds, dir, out);
+    return 0;
+  }
+  // a shard: its worlds' rows and the manifest; `apprentice merge` writes the means and figures
+  WriteRows(dir, fig3, fig4);
+  WriteShardManifest(dir.string(), kSweepName, p.ToJson(), p.Items(), shard,
+                     {"fig3_distance.csv", "fig4_value_ratio.csv"}, seconds);
+  out << engine::DumpJson(Json{{"shard", shard.Text()}, {"items", shard.Items(p.Items())}, {"out", dir.string()}})
+      << "\n";
   return 0;
+}
+
+// `apprentice merge` for this sweep: the shards' rows, checked against their items, in run order
+void MergeAbbeelNg(const std::vector<ShardInput>& shards, const std::string& out_dir, std::ostream& out,
+                   std::ostream& err) {
+  Params p;
+  try {
+    p = Params::FromJson(shards.front().arguments);
+  } catch (const Json::exception& e) {
+    throw CommandError{shards.front().dir + "/" + kShardManifest + ": sweep.arguments: " + e.what()};
+  }
+  std::map<int, std::pair<std::vector<Fig3Row>, std::vector<Fig4Row>>> by_run;  // ordered by run
+  double seconds = 0.0;
+  for (const ShardInput& s : shards) {
+    seconds += s.seconds;
+    auto owned = [&](const CsvTable& t, const CsvTable::Row& row) {
+      const int run = t.Integer(row, t.header[0] == "run" ? 0 : 1);
+      if (!s.Owns(run) || run >= s.item_count)
+        throw CommandError{t.path + ":" + std::to_string(row.line) + ": run " + std::to_string(run) +
+                           " is not one of shard " + s.shard.Text() + "'s worlds"};
+      return run;
+    };
+    const auto dir = std::filesystem::path(s.dir);
+    const CsvTable t3 = CsvTable::Read((dir / "fig3_distance.csv").string(), kFig3Header);
+    for (const auto& row : t3.rows)
+      by_run[owned(t3, row)].first.push_back(
+          {row.fields[0], owned(t3, row), t3.Integer(row, 2), t3.Number(row, 3), t3.Number(row, 4), t3.Number(row, 5)});
+    const CsvTable t4 = CsvTable::Read((dir / "fig4_value_ratio.csv").string(), kFig4Header);
+    for (const auto& row : t4.rows)
+      by_run[owned(t4, row)].second.push_back({owned(t4, row), t4.Integer(row, 1), row.fields[2], t4.Number(row, 3)});
+  }
+  std::vector<Fig3Row> fig3;
+  std::vector<Fig4Row> fig4;
+  for (auto& [run, rows] : by_run) {
+    fig3.insert(fig3.end(), rows.first.begin(), rows.first.end());
+    fig4.insert(fig4.end(), rows.second.begin(), rows.second.end());
+  }
+  for (int run = 0; run < p.Items(); ++run)  // a shard that stopped early leaves a world without rows
+    if (!by_run.count(run)) throw CommandError{"no rows for world " + std::to_string(run) + " in its shard's CSV files"};
+  err << "merge: " << fig3.size() << " Fig. 3 rows, " << fig4.size() << " Fig. 4 rows\n";
+  WriteResults(p, fig3, fig4, seconds, out_dir, out);
 }
 
 }  // namespace
@@ -355,8 +470,11 @@ void AddReproduceCommand(std::map<std::string, Command>& commands) {
                            {"fig4-runs", "R4", "random worlds for Fig. 4 (the paper: 20)", "3"},
                            {"clamp", "on|off", "projection: clamp its step c to [0, 1] (the paper does not)", "off"},
                            {"seed", "S", "first world seed", "0"},
+                           {"shard", "K/N", "run only the worlds i with i mod N = K-1 and write their rows and "
+                            "shard.json; `apprentice merge` combines the N folders (docs/sweeps.md)", ""},
                            {"out", "DIR", "output folder", "", true}}),
               ReproduceAbbeelNg});
+  AddMergeCommand(commands, {{kSweepName, MergeAbbeelNg}});
 }
 
 }  // namespace apprentice::cli

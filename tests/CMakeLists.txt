@@ -49,6 +49,7 @@ gtest_discover_tests(task_tests DISCOVERY_TIMEOUT 60)
 add_executable(cli_tests cli/cli_test.cpp cli/learn_cli_test.cpp cli/parking_cli_test.cpp cli/task_cli_test.cpp
   cli/imitate_cli_test.cpp
   cli/fleet_cli_test.cpp
+  cli/shard_cli_test.cpp  # issue 18: --shard K/N and apprentice merge
   cli/robustness_cli_test.cpp)  # issue 19: bounded reads, full disks, bad UTF-8, a bare file argument
 target_link_libraries(cli_tests PRIVATE apprentice_cli GTest::gtest_main)
 target_compile_definitions(cli_tests PRIVATE
