@@ -232,9 +232,9 @@ void RunWorld(const Params& p, int run, std::vector<Fig3Row>& fig3, std::vector<
   }
 }
 
-// the per-world rows as CSV, every number in its shortest exact form, so a merge reads back the
-// very doubles the means below were computed from
-void WriteRows(const std::filesystem::path& dir, const std::vector<Fig3Row>& fig3, const std::vector<Fig4Row>& fig4) {
+// the per-world rows as CSV (fig3_distance.csv, fig4_value_ratio.csv), every number in its
+// shortest exact form, so a merge reads back the very doubles the means were computed from
+std::pair<std::string, std::string> RowsCsv(const std::vector<Fig3Row>& fig3, const std::vector<Fig4Row>& fig4) {
   std::string a = std::string(kFig3Header) + "\n", b = std::string(kFig4Header) + "\n";
   for (const Fig3Row& r : fig3)
     a += r.method + "," + std::to_string(r.run) + "," + std::to_string(r.iteration) + "," + ExactNumber(r.t) + "," +
@@ -242,16 +242,13 @@ void WriteRows(const std::filesystem::path& dir, const std::vector<Fig3Row>& fig
   for (const Fig4Row& r : fig4)
     b += std::to_string(r.run) + "," + std::to_string(r.trajectories) + "," + r.method + "," +
          ExactNumber(r.value_ratio) + "\n";
-  // every CSV atomically (engine::WriteFileAtomic): a failed write keeps the old file, names the reason
-  Check(engine::WriteFileAtomic((dir / "fig3_distance.csv").string(), a));
-  Check(engine::WriteFileAtomic((dir / "fig4_value_ratio.csv").string(), b));
+  return {a, b};
 }
 
 // everything the unsharded run writes, from the rows of all the worlds in run order: the rows,
 // the means and standard errors over the worlds, the figures and summary.json (printed on `out`)
 void WriteResults(const Params& p, const std::vector<Fig3Row>& fig3_rows, const std::vector<Fig4Row>& fig4_rows,
                   double seconds, const std::filesystem::path& dir, std::ostream& out) {
-  WriteRows(dir, fig3_rows, fig4_rows);
   const int size = p.size, runs = p.runs, iterations = p.iterations, fig4_runs = p.fig4_runs;
   const std::vector<int>& counts = p.counts;
   // kFig3Keys → runs (in run order) → iterations; {m, method} → one ratio per run
@@ -361,8 +358,12 @@ void WriteResults(const Params& p, const std::vector<Fig3Row>& fig3_rows, const 
                {"seconds", seconds},
                {"fig3", fig3_json},
                {"fig4", fig4_json}};
-  for (const auto& [name, text] : {std::pair{"fig3_mean.csv", &fig3_mean}, {"fig4_mean.csv", &fig4_mean}})
-    Check(engine::WriteFileAtomic((dir / name).string(), text->str()));
+  // every CSV atomically (engine::WriteFileAtomic), after the figures: a failed write keeps the
+  // old file and names the reason
+  const auto [fig3_csv, fig4_csv] = RowsCsv(fig3_rows, fig4_rows);
+  for (const auto& [name, text] : {std::pair{"fig3_distance.csv", fig3_csv}, {"fig4_value_ratio.csv", fig4_csv},
+                                   {"fig3_mean.csv", fig3_mean.str()}, {"fig4_mean.csv", fig4_mean.str()}})
+    Check(engine::WriteFileAtomic((dir / name).string(), text));
   Check(engine::SaveJson((dir / "summary.json").string(), summary));
   out << engine::DumpJson(summary) << "\n";
 }
@@ -389,6 +390,8 @@ int ReproduceAbbeelNg(const Args& a, std::ostream& out, std::ostream& err) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec) throw CommandError{dir.string() + ": cannot create the folder (" + ec.message() + ")"};
+  // a shard killed half-way must not leave an earlier run's manifest beside its new rows
+  if (sharded) std::filesystem::remove(dir / kShardManifest, ec);
   const auto t0 = std::chrono::steady_clock::now();
   std::vector<Fig3Row> fig3;
   std::vector<Fig4Row> fig4;
@@ -399,7 +402,9 @@ int ReproduceAbbeelNg(const Args& a, std::ostream& out, std::ostream& err) {
     return 0;
   }
   // a shard: its worlds' rows and the manifest; `apprentice merge` writes the means and figures
-  WriteRows(dir, fig3, fig4);
+  const auto [fig3_csv, fig4_csv] = RowsCsv(fig3, fig4);
+  Check(engine::WriteFileAtomic((dir / "fig3_distance.csv").string(), fig3_csv));
+  Check(engine::WriteFileAtomic((dir / "fig4_value_ratio.csv").string(), fig4_csv));
   WriteShardManifest(dir.string(), kSweepName, p.ToJson(), p.Items(), shard,
                      {"fig3_distance.csv", "fig4_value_ratio.csv"}, seconds);
   out << engine::DumpJson(Json{{"shard", shard.Text()}, {"items", shard.Items(p.Items())}, {"out", dir.string()}})
