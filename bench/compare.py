@@ -16,7 +16,8 @@ for b in ours["benchmarks"]:
     rows.setdefault(int(n), {})[name.replace("BM_", "")] = b
 
 def ms(b):
-    return b["real_time"] if b["time_unit"] == "ms" else b["real_time"] / 1e6
+    scale = {"ns": 1e-6, "us": 1e-3, "ms": 1.0, "s": 1e3}[b["time_unit"]]
+    return b["real_time"] * scale
 
 print("Value iteration, GW-slip world (4 actions, slip 0.3, gamma 0.99, residual 1e-6, V0 = 0)")
 print(f"{'N^2':>6} {'sweeps':>6} {'ref_irl.py':>11} {'Jacobi 1T':>10} {'x':>5} {'Jacobi 2T':>10} {'x':>5}"
@@ -43,3 +44,42 @@ for n in sorted(rows):
     per = lambda b: ms(b) / b["sweeps"] if b else float("nan")
     print(f"{n:>4}^2 {ref_sweep:13.4f} {per(one):9.4f} {ref_sweep / per(one):5.1f} "
           f"{per(two):10.4f} {ref_sweep / per(two):5.1f}")
+
+# one table of the figures (README "Speed"), when run.sh passes the learner benchmarks and
+# the machine's description: Apprentice beside the baseline of the same run, and their ratio
+if len(sys.argv) > 4:
+    learners = {b["run_name"].replace("BM_", ""): b for b in json.load(open(sys.argv[3]))["benchmarks"]
+                if b.get("run_type", "iteration") == "iteration" and "error_occurred" not in b}
+    print()
+    print("Summary (" + "; ".join(line.strip() for line in open(sys.argv[4]) if line.strip()) + ")")
+    table = []
+    def row(work, ours, base, note=""):
+        fmt = lambda t: "-" if t is None else (f"{t / 1e3:.2f} s" if t >= 1e3 else f"{t:.3g} ms")
+        ratio = f"{base / ours:.1f}x" if (ours and base) else "-"
+        table.append((work, fmt(ours), fmt(base), ratio, note))
+    r128, vi = rows.get(128, {}), ref_vi.get(128)
+    base_vi = vi["t_vi"] * 1e3 if vi else None
+    for name, label in (("ValueIterationJacobi", "1 thread"), ("ValueIterationJacobi2Threads", "2 threads")):
+        if name in r128:
+            row(f"value iteration 128^2, gamma 0.99, residual 1e-6 ({label})", ms(r128[name]), base_vi, "ref: value iteration")
+    if "PolicyIterationSparseLU" in r128:
+        row("policy iteration (sparse LU), 128^2, same stopping rule", ms(r128["PolicyIterationSparseLU"]), base_vi,
+            "ref: value iteration")
+    soft = ref_soft.get(128)
+    base_sweep = soft["t_backward"] / soft["sweeps_mean"] * 1e3 if soft else None
+    for name, label in (("SoftValueIteration", "1 thread"), ("SoftValueIteration2Threads", "2 threads")):
+        if name in r128:
+            row(f"soft value iteration per sweep, 128^2 ({label})", ms(r128[name]) / r128[name]["sweeps"], base_sweep)
+    ref_iter = learners.get("RefIrlPy_MaxEntIteration128")
+    for name, label in (("MaxEntIteration128_Cold", "cold"), ("MaxEntIteration128_Warm", "warm")):
+        if name in learners:
+            row(f"one MaxEnt iteration, 128^2 ({label})", ms(learners[name]), ms(ref_iter) if ref_iter else None)
+    if "Projection128_Run30" in learners:
+        row("30-iteration projection run, Abbeel & Ng 128^2", ms(learners["Projection128_Run30"]), None, "no baseline here")
+    if "Projection512_FirstIteration" in learners:
+        row("first projection iteration, 512^2", ms(learners["Projection512_FirstIteration"]), None, "no baseline here")
+    widths = [max(len(str(r[i])) for r in table + [("work", "Apprentice", "baseline", "ratio", "")]) for i in range(5)]
+    print("| " + " | ".join(h.ljust(w) for h, w in zip(("work", "Apprentice", "baseline", "ratio", "note"), widths)) + " |")
+    print("|" + "|".join("-" * (w + 2) for w in widths) + "|")
+    for r in table:
+        print("| " + " | ".join(str(c).ljust(w) for c, w in zip(r, widths)) + " |")
