@@ -48,7 +48,7 @@ for n in sorted(rows):
 # one table of the figures (README "Speed"), when run.sh passes the learner benchmarks and
 # the machine's description: Apprentice beside the baseline of the same run, and their ratio
 if len(sys.argv) > 4:
-    learners = {b["run_name"].replace("BM_", ""): b for b in json.load(open(sys.argv[3]))["benchmarks"]
+    learners = {b["run_name"].split("/")[0].replace("BM_", ""): b for b in json.load(open(sys.argv[3]))["benchmarks"]
                 if b.get("run_type", "iteration") == "iteration" and "error_occurred" not in b}
     print()
     print("Summary (" + "; ".join(line.strip() for line in open(sys.argv[4]) if line.strip()) + ")")
@@ -78,7 +78,7 @@ if len(sys.argv) > 4:
         row("30-iteration projection run, Abbeel & Ng 128^2", ms(learners["Projection128_Run30"]), None, "no baseline here")
     if "Projection512_FirstIteration" in learners:
         row("first projection iteration, 512^2", ms(learners["Projection512_FirstIteration"]), None, "no baseline here")
-    widths = [max(len(str(r[i])) for r in table + [("work", "Apprentice", "baseline", "ratio", "")]) for i in range(5)]
+    widths = [max(len(str(r[i])) for r in table + [("work", "Apprentice", "baseline", "ratio", "note")]) for i in range(5)]
     print("| " + " | ".join(h.ljust(w) for h, w in zip(("work", "Apprentice", "baseline", "ratio", "note"), widths)) + " |")
     print("|" + "|".join("-" * (w + 2) for w in widths) + "|")
     for r in table:
