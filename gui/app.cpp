@@ -292,21 +292,38 @@ void App::BuildUi() {
   const float status_h = ImGui::GetFrameHeightWithSpacing();
   const float ui_scale = platform_.ContentScale() * settings_.font_scale;
   const float spacing = ImGui::GetStyle().ItemSpacing.x;
-  // Present mode: the plots take the side panel's place, wider (present_view.h)
-  // the side panel: at least as wide as its tabs' labels (no tab truncated), at most 62 % of the
-  // window; past that (large text on a small screen) the tabs scroll, labels whole
+  const float W = io.DisplaySize.x;
+  // the side panel: as wide as its tabs' labels (no tab truncated) and a third of the window where
+  // it can, but at most 45 % of it: large text on a small screen leaves the scene the larger share,
+  // the tabs scroll (labels whole) and the panel's text wraps and scrolls.
+  // Present mode (present_view.h): the plots take the panel's place, 36-42 % of the window beside
+  // the scene, or under it in a window taller than wide; the scene keeps at least 58 %.
   float tabs_w = ImGui::GetStyle().WindowPadding.x * 2.0f + ImGui::GetStyle().ScrollbarSize + 8.0f;
   for (const auto& view : panels_)
     tabs_w += ImGui::CalcTextSize(view->Title()).x + ImGui::GetStyle().FramePadding.x * 2.0f + ImGui::GetStyle().ItemInnerSpacing.x;
-  const float panel_w = settings_.present ? std::round(std::max(io.DisplaySize.x * 0.45f, std::min(io.DisplaySize.x * 0.5f, 420.0f * ui_scale)))
-                                          : std::round(std::min(std::max(std::clamp(io.DisplaySize.x * 0.34f, 340.0f * ui_scale, 620.0f * ui_scale), tabs_w),
-                                                                io.DisplaySize.x * 0.62f));
+  const bool plots_under = settings_.present && avail.y - status_h > avail.x;
+  const float panel_w = !settings_.present ? std::round(std::min(std::max(std::clamp(W * 0.34f, 340.0f * ui_scale, 620.0f * ui_scale), tabs_w), W * 0.45f))
+                        : plots_under      ? avail.x
+                                           : std::round(std::min(W * 0.42f, std::max(W * 0.36f, 420.0f * ui_scale)));
+  const float pane_h = avail.y - status_h;
+  const ImVec2 scene_size = plots_under ? ImVec2(avail.x, std::round(pane_h * 0.58f))
+                                        : ImVec2(avail.x - panel_w - spacing, pane_h);
+  const ImVec2 side_size = plots_under ? ImVec2(avail.x, pane_h - scene_size.y - ImGui::GetStyle().ItemSpacing.y)
+                                       : ImVec2(panel_w, pane_h);
   const bool tabs_scroll = tabs_w > panel_w;
+  const auto this_window = [] {
+    const ImVec2 p = ImGui::GetWindowPos(), z = ImGui::GetWindowSize();
+    return ScreenRect{p.x, p.y, z.x, z.y};
+  };
+  geometry_ = {};
+  geometry_.window = {0.0f, 0.0f, io.DisplaySize.x, io.DisplaySize.y};
+  geometry_.plots_under = plots_under;
   ImGui::PushStyleVar(ImGuiStyleVar_WindowPadding, ImVec2(0, 0));
-  ImGui::BeginChild("scene", ImVec2(avail.x - panel_w - spacing, avail.y - status_h), true,
+  ImGui::BeginChild("scene", scene_size, true,
                     ImGuiWindowFlags_NoScrollbar | ImGuiWindowFlags_NoScrollWithMouse | ImGuiWindowFlags_NoMove |
                         ImGuiWindowFlags_NoBackground);  // the scene paints its own background
   ImGui::PopStyleVar();
+  geometry_.scene_pane = this_window();
   // an imitation run: its gauges under the scene, as wide as it (the side panel is too narrow)
   const auto live = ws_.learning().stale() ? nullptr : LiveOf(ws_.learning().run());
   if (static_cast<bool>(live) != gauges_shown_) ws_.RequestFit(), gauges_shown_ = static_cast<bool>(live);  // the scene resized
@@ -325,12 +342,15 @@ void App::BuildUi() {
   } else {
     scene_.Show(ctx);
   }
+  geometry_.scene = scene_.geometry();
   ImGui::EndChild();
-  ImGui::SameLine();
+  if (!plots_under) ImGui::SameLine();
   if (settings_.present) {
     // (it scrolls only where the plots' least heights do not fit: 2× text on a small screen)
-    ImGui::BeginChild("present", ImVec2(panel_w, avail.y - status_h), true);
+    ImGui::BeginChild("present", side_size, true);
+    geometry_.plots_column = this_window();
     present_plots_.Show(ctx);
+    geometry_.plots = present_plots_.plot_rects();
     ImGui::EndChild();
     ShowStatusBar();
     ImGui::End();
@@ -339,7 +359,8 @@ void App::BuildUi() {
     ShowPopups();
     return;
   }
-  ImGui::BeginChild("panel", ImVec2(panel_w, avail.y - status_h), true);
+  ImGui::BeginChild("panel", side_size, true);
+  geometry_.panel = this_window();
   const bool force = ws_.TakeForcePanel();
   // (scrolling, the tabs out of view lie past the panel's edge: not content cut off, so the
   // panel's extent is taken back after each tab, as the Learn tab's inner bar does)

@@ -42,6 +42,17 @@ struct FrameStats {
   int64_t frames = 0;
 };
 
+/// Where the last frame put the workbench's parts, in pixels (report.json "layout").
+struct LayoutGeometry {
+  ScreenRect window;        ///< the whole frame
+  ScreenRect scene_pane;    ///< the scene's pane (with an imitation run's gauges under the scene)
+  ScreenRect panel;         ///< the side panel (empty in Present mode)
+  ScreenRect plots_column;  ///< Present mode's plot column (empty otherwise)
+  std::vector<ScreenRect> plots;  ///< its plots, each clipped to what the column shows
+  SceneGeometry scene;      ///< the scene, its world box, caption, banner and legend
+  bool plots_under = false;  ///< Present mode in a window taller than wide: the plots under the scene
+};
+
 /// See the file comment.
 class App {
  public:
@@ -91,6 +102,8 @@ class App {
   /// What the last frame's layout cut off or covered, one line each (ImGuiLayoutProblems and the
   /// scene's own): empty when everything fits. Headless tests check it at many window and text sizes.
   const std::vector<std::string>& LayoutProblems() const { return layout_problems_; }
+  /// Where the last frame put the scene, the side panel or the plots (outside Fleet mode).
+  const LayoutGeometry& Geometry() const { return geometry_; }
   /// Sets the reference time for `stats().startup_ms` (default: App construction).
   void SetStartTime(double steady_seconds) { start_seconds_ = steady_seconds; }
 
@@ -125,6 +138,7 @@ class App {
   engine::DrawList fleet_world_;  // Fleet mode's drawing of the task's world this frame
   PresentPlots present_plots_;  // Present mode's plot column
   std::vector<std::string> layout_problems_;
+  LayoutGeometry geometry_;
   bool gauges_shown_ = false;  // an imitation run's gauges were under the scene last frame
   std::vector<std::unique_ptr<View>> panels_;
   FrameStats stats_;

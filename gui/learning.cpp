@@ -148,6 +148,7 @@ void Learning::Start(std::unique_ptr<LearnerRun> run, std::unique_ptr<ln::Learne
   run_ = std::move(run);
   StartRun(*run_, std::move(learner), paused);
   stale_ = false;
+  run_content_.reset();
   selected_ = -1;
   follow_newest_ = true;
   Update();
@@ -225,6 +226,7 @@ void Learning::Reset() {
   run_.reset();
   ClearCompare();
   stale_ = false;
+  run_content_.reset();
   selected_ = -1;
   follow_newest_ = true;
   metrics_cache_.clear();
@@ -259,10 +261,19 @@ void Learning::Update() {
   }
 }
 
-void Learning::DocumentChanged(uint64_t version) {
-  if (run_ && run_->document_version != version && !stale_) {
-    run_->runner->Stop();
-    stale_ = true;
+void Learning::DocumentChanged(uint64_t version, std::optional<uint64_t> content, std::optional<uint64_t> previous) {
+  if (run_ && run_->document_version != version) {
+    if (!stale_) {
+      // paused, not stopped: an Undo back to `previous` lets Teach's Next step go on where it was
+      if (run_->runner) run_->runner->Pause();
+      playing_ = false;
+      stale_ = true;
+      run_content_ = previous;
+    } else if (content && run_content_ && *content == *run_content_) {
+      stale_ = false;
+      run_->document_version = version;
+      run_content_.reset();
+    }
   }
   for (auto& c : compare_)
     if (c->document_version != version && c->runner) c->runner->Stop();
@@ -389,7 +400,7 @@ float Learning::Progress() const {
 
 std::string Learning::StatusLine() const {
   if (!run_) return info_->id + ": not started — press Run";
-  if (stale_) return run_->learner_id + ": stale — the world or the demonstrations changed, so the run was stopped; press Run to learn again";
+  if (stale_) return run_->learner_id + ": stale — the world or the demonstrations changed, so the run is paused; Undo brings it back, Run learns again";
   std::string s = run_->learner_id + ": " + ln::RunnerStateName(state());
   if (state() == ln::RunnerState::kFailed && run_->snapshot) return s + " — " + run_->snapshot->status;
   const auto& history = records();

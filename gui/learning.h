@@ -12,6 +12,7 @@
 #include <Eigen/Core>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -103,9 +104,13 @@ class Learning {
   /// Takes every runner's newest snapshot (never blocks), moves the timeline along when it
   /// follows the newest iteration, starts the next comparison run when one is done.
   void Update();
-  /// The document changed (edit, undo, open): a run built from an older one is stopped and
-  /// marked stale.
-  void DocumentChanged(uint64_t version);
+  /// The document changed (edit, undo, open) to `version`, whose content hashes to `content`
+  /// (Task::ContentHash; nullopt: the task cannot tell) after `previous`. A current run built from
+  /// an older version is paused and marked stale (it learned on `previous`); a stale run whose
+  /// content comes back (Undo of the edit that staled it) is current again, paused where it was,
+  /// its records and the scene's learned reward valid for this version. Comparison runs stop.
+  void DocumentChanged(uint64_t version, std::optional<uint64_t> content = std::nullopt,
+                       std::optional<uint64_t> previous = std::nullopt);
 
   // ---- what the views read ----
   bool HasRun() const { return run_ != nullptr; }
@@ -138,7 +143,7 @@ class Learning {
   std::string SceneNote() const;
   /// One line for the status: "projection: running, iteration 7 of 30 — margin 0.0123".
   std::string StatusLine() const;
-  /// True when the document changed under the run (it was stopped).
+  /// True while the document differs from the one the run learned on (the run is paused).
   bool stale() const { return stale_; }
   /// Iterations done against the budget: the last record's number for a learner whose record 0 is
   /// the random π(0) before the budget's RL calls (LearnerInfo::random_first_iteration: Abbeel &
@@ -232,6 +237,7 @@ class Learning {
   int selected_ = -1;
   bool follow_newest_ = true;
   bool stale_ = false;
+  std::optional<uint64_t> run_content_;  // the content the run learned on, once it went stale (DocumentChanged)
   bool teach_ = false;
   double pace_ = 0.0;
   bool playing_ = false;

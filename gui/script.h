@@ -70,7 +70,10 @@ class ScriptRunner {
   };
   // the active task's section and the learner's state, for the report's screenshot entries
   engine::Json StateAtScreenshot() const;
+  /// The last frame's layout (App::Geometry) and what it cut off (App::LayoutProblems).
+  engine::Json LayoutJson() const;
   std::vector<Shot> shots_;
+  engine::Json layouts_ = engine::Json::array();  // `layout NAME`: the frame's layout under a name
   struct Bench {
     int frames = 0;
     double median_ms = 0, p99_ms = 0, max_ms = 0, mean_ms = 0, ui_median_ms = 0, render_median_ms = 0;

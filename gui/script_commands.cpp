@@ -384,6 +384,12 @@ CommandTable ScriptCommandTable(ScriptRunner* r) {
         if (actual != a.Word("VALUE")) return Error{"expected " + what + " " + a.Word("VALUE") + ", found " + actual};
         return Status::Ok();
       });
+  add("layout", {ArgSpec::Word("NAME")},
+      "record the last frame's layout (the scene, the world, the panel, the plots, the banner: report.json \"layouts\") as NAME",
+      [r](const CommandArgs& a) -> Status {
+        r->layouts_.push_back({{"name", a.Word("NAME")}, {"line", r->line_}, {"layout", r->LayoutJson()}});
+        return Status::Ok();
+      });
   add("expect json", {ArgSpec::Word("PATH"), ArgSpec::Choice("OP", {"==", "!=", "<", "<=", ">", ">=", "contains"}), ArgSpec::Rest("VALUE")},
       "fail unless the report's value at PATH (dotted: learner.run.iteration_count, demonstrations.0.length, "
       "demonstrations.count()) compares so with VALUE (JSON, or a bare word as a string)",

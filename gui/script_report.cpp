@@ -4,6 +4,7 @@
 
 #include <imgui.h>
 
+#include <cmath>
 #include <cstdio>
 
 #include "engine/json_io.h"
@@ -99,7 +100,26 @@ Json LearnerReport(const Workspace& ws) {
   return j;
 }
 
+Json RectJson(const ScreenRect& r) {
+  if (r.empty()) return nullptr;
+  return Json::array({std::round(r.x), std::round(r.y), std::round(r.w), std::round(r.h)});
+}
+
 }  // namespace
+
+Json ScriptRunner::LayoutJson() const {
+  const LayoutGeometry& g = app_.Geometry();
+  Json plots = Json::array();
+  for (const ScreenRect& p : g.plots) plots.push_back(RectJson(p));
+  const SceneGeometry& s = g.scene;
+  return Json{{"window", RectJson(g.window)}, {"scene_pane", RectJson(g.scene_pane)}, {"panel", RectJson(g.panel)},
+              {"plots_column", RectJson(g.plots_column)}, {"plots", plots}, {"plots_under", g.plots_under},
+              {"scene", RectJson(s.scene)}, {"world", RectJson(s.world)}, {"caption", RectJson(s.caption)},
+              {"banner", RectJson(s.banner)}, {"legend", RectJson(s.legend)}, {"scene_font", s.font},
+              {"font", ImGui::GetCurrentContext() ? ImGui::GetFontSize() : 0.0f},
+              {"present", app_.settings().present}, {"font_scale", app_.settings().font_scale},
+              {"problems", app_.LayoutProblems()}};
+}
 
 Json ScriptRunner::StateAtScreenshot() const {
   Workspace& ws = const_cast<App&>(app_).workspace();
@@ -111,7 +131,7 @@ Json ScriptRunner::StateAtScreenshot() const {
   if (L.run()) learner["selected_iteration"] = L.selected();
   return Json{{"task", ws.TaskId()}, {"dirty", ws.Dirty()}, {"can_undo", ws.CanUndo()}, {"can_redo", ws.CanRedo()},
               {"present", app_.settings().present}, {"font_scale", app_.settings().font_scale},
-              {ws.TaskId(), section}, {"learner", learner}};
+              {ws.TaskId(), section}, {"learner", learner}, {"layout", LayoutJson()}};
 }
 
 Json ScriptRunner::Report() const {
@@ -187,6 +207,8 @@ Json ScriptRunner::Report() const {
       for (const Json& c : own->HelpJson()) r["commands"].push_back(c);
   }
   r["learner"] = LearnerReport(ws);
+  r["layout"] = LayoutJson();  // the last frame's
+  r["layouts"] = layouts_;     // `layout NAME`
   return r;
 }
 

@@ -82,6 +82,7 @@ void Workspace::Activate(Task* task) {
   learning_.Reset();
   task_ = task;
   task_version_ = task_->DocumentVersion();
+  task_content_ = task_->ContentHash();
   RefreshCatalog(true);
   learning_.SetPaths(task_);
   refresh_learning_ = true;
@@ -145,6 +146,8 @@ RunBuilder Workspace::Builder() {
       person_.SetHuman(session->Human());
       return imitation_.build(*session, info, params, ImitationHost{&person_, steps_per_second_});
     }
+    // Learning hears of every change first, so the run's content is the one it is built on
+    if (session == task_ && session->DocumentVersion() != task_version_) HearDocumentChange();
     return session->BuildRun(info, params);
   };
 }
@@ -186,10 +189,18 @@ void Workspace::RememberRecent(const std::string& path) {
 // at once, before the message of the edit that follows
 void Workspace::DocumentChanged(Task* task) {
   if (task != task_) return;
-  task_version_ = task_->DocumentVersion();
   const bool was_stale = learning_.stale();
-  learning_.DocumentChanged(task_version_);
-  if (learning_.stale() && !was_stale) Say("the world or the demonstrations changed: the learning run was stopped (press Run to learn again)");
+  HearDocumentChange();
+  if (learning_.stale() && !was_stale)
+    Say("the world or the demonstrations changed: the learning run is paused, stale (Undo brings it back; Run learns again)");
+  else if (was_stale && !learning_.stale())
+    Say("back to the document the learning run learned on: the run is current again");
+}
+
+void Workspace::HearDocumentChange() {
+  task_version_ = task_->DocumentVersion();
+  const std::optional<uint64_t> previous = std::exchange(task_content_, task_->ContentHash());
+  learning_.DocumentChanged(task_version_, task_content_, previous);
 }
 
 void Workspace::SceneTakenOver() {
@@ -206,10 +217,7 @@ bool Workspace::WaitForPlan(double seconds) {
 }
 
 void Workspace::Update() {
-  if (task_->DocumentVersion() != task_version_) {
-    task_version_ = task_->DocumentVersion();
-    learning_.DocumentChanged(task_version_);
-  }
+  if (task_->DocumentVersion() != task_version_) HearDocumentChange();
   learning_.Update();
   task_->ShowLearning(learning_.run(), learning_.SceneRecord(), learning_.scene_follows(), std::exchange(refresh_learning_, false));
 }

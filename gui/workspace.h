@@ -184,6 +184,8 @@ class Workspace {
   void Activate(Task* task);
   void Hook(Task* task);
   void DocumentChanged(Task* task);
+  // tells Learning of the active task's new version, with its content before and after (Learning::DocumentChanged)
+  void HearDocumentChange();
   void SceneTakenOver();
   void RememberRecent(const std::string& path);
   void RefreshCatalog(bool force);  // force: a new task (its entries differ even where the ids agree)
@@ -192,6 +194,7 @@ class Workspace {
   std::map<std::string, std::unique_ptr<Task>> tasks_;  // every task visited, by id
   Task* task_ = nullptr;                                 // the active one, in tasks_
   uint64_t task_version_ = 0;  // the active task's DocumentVersion() Learning last heard of
+  std::optional<uint64_t> task_content_;  // its ContentHash() then
   bool refresh_learning_ = true;  // ShowLearning's `refresh` on the next Update
   std::deque<std::string> recent_;
 

@@ -101,6 +101,11 @@ class Task {
   /// Increments whenever the world or the demonstrations change; a learning run built from an
   /// older version is stopped and marked stale (Learning::DocumentChanged).
   virtual uint64_t DocumentVersion() const = 0;
+  /// A hash of the document's content (the world and the demonstrations, what Save writes), equal
+  /// whenever the content is: an undo back to the document a learning run learned on makes the run
+  /// current again (Learning::DocumentChanged). nullopt, the default: the task cannot tell, so
+  /// every new DocumentVersion counts as another document (a run, once stale, stays stale).
+  virtual std::optional<uint64_t> ContentHash() const { return std::nullopt; }
 
   // ---- edits without a pointer (the conformance suite, fuzzers, scripts) ----
   /// The kinds of edit this task's tools make ("add-parked-car", "brush", "waypoint", …), one per

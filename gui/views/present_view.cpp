@@ -76,7 +76,22 @@ void Controls(ViewContext& ctx) {
 
 }  // namespace
 
+namespace {
+
+// the part of the rows from `top_left` down to the cursor (a plot just drawn) that the window shows
+ScreenRect VisiblePart(const ImVec2& top_left) {
+  const ImVec2 lo = ImGui::GetWindowPos(), hi(lo.x + ImGui::GetWindowSize().x, lo.y + ImGui::GetWindowSize().y);
+  const ImVec2 cursor = ImGui::GetCursorScreenPos();
+  const float x0 = std::max(top_left.x, lo.x), y0 = std::max(top_left.y, lo.y);
+  const float x1 = std::min(cursor.x + ImGui::GetContentRegionAvail().x, hi.x);
+  const float y1 = std::min(cursor.y - ImGui::GetStyle().ItemSpacing.y, hi.y);
+  return {x0, y0, std::max(0.0f, x1 - x0), std::max(0.0f, y1 - y0)};
+}
+
+}  // namespace
+
 void PresentPlots::Show(ViewContext& ctx) {
+  plot_rects_.clear();
   Learning& L = ctx.ws.learning();
   Controls(ctx);
   ImGui::Spacing();
@@ -93,10 +108,14 @@ void PresentPlots::Show(ViewContext& ctx) {
   const float avail = ImGui::GetContentRegionAvail().y - ImGui::GetStyle().ItemSpacing.y;
   const float conv_h = std::max(font * 8.0f, avail * 0.42f);
   features_.highlight = L.teach() ? Highlight(L.RunInfo(*run).step) : StepHighlight::kNone;
+  const ImVec2 features_top = ImGui::GetCursorScreenPos();
   FeatureSpacePlot("present-features", run->feature_names, run->mu_expert, L.records(), L.selected(), features_,
                    std::max(font * 6.0f, avail - conv_h));
+  plot_rects_.push_back(VisiblePart(features_top));
   std::vector<RunSeries> series{{run->learner_id, &L.records(), run->mu_expert, 0}};
+  const ImVec2 convergence_top = ImGui::GetCursorScreenPos();
   ConvergencePlot("present-convergence", series, L.selected(), convergence_, conv_h);
+  plot_rects_.push_back(VisiblePart(convergence_top));
 }
 
 }  // namespace apprentice::gui

@@ -15,8 +15,12 @@ class PresentPlots {
  public:
   /// Fills the current window's content region.
   void Show(ViewContext& ctx);
+  /// The plots the last Show drew (the feature space, the convergence curve), each clipped to the
+  /// column's visible part (it scrolls where their least heights do not fit); empty without plots.
+  const std::vector<ScreenRect>& plot_rects() const { return plot_rects_; }
 
  private:
+  std::vector<ScreenRect> plot_rects_;
   FeatureSpaceOptions features_{.controls = false};  // the canvas, not the option rows, at projector size
   ConvergenceOptions convergence_{.controls = false};
 };

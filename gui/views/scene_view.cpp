@@ -66,7 +66,8 @@ BannerText LayOutTeachBanner(const Learning& L, float scene_width, bool allow_la
 }
 
 // Draws the banner at `top`; returns false when a line (one word wider than the scene) was cut
-bool DrawTeachBanner(const BannerText& b, const ImVec2& lo, const ImVec2& hi, float top) {
+bool DrawTeachBanner(const BannerText& b, const ImVec2& lo, const ImVec2& hi, float top, ScreenRect* rect) {
+  *rect = {};
   if (b.lines.empty()) return true;
   ImDrawList* dl = ImGui::GetWindowDrawList();
   ImFontAtlas* atlas = ImGui::GetIO().Fonts;
@@ -76,6 +77,7 @@ bool DrawTeachBanner(const BannerText& b, const ImVec2& lo, const ImVec2& hi, fl
   const float bw = std::min(b.width + 2 * pad, hi.x - lo.x - 2 * pad);
   const ImVec2 p0(lo.x + std::max(pad, (hi.x - lo.x - bw) * 0.5f), top);
   const ImVec2 p1(p0.x + bw, top + b.line * static_cast<float>(b.lines.size()) + pad);
+  *rect = {p0.x, p0.y, p1.x - p0.x, p1.y - p0.y};
   dl->AddRectFilled(p0, p1, IM_COL32(15, 20, 35, 205), 6.0f);
   dl->PushClipRect(p0, p1, true);
   for (size_t j = 0; j < b.lines.size(); ++j)
@@ -183,7 +185,8 @@ SceneView::Canvas SceneView::BeginCanvas(ViewContext& ctx, Vec2 lo, Vec2 hi, flo
   camera.viewport = {pos.x, pos.y, size.x, size.y};
   const float font = ImGui::GetFontSize();
   const bool teach = ws.learning().teach();
-  if (ws.TakeFitRequest() || !fitted_ || teach != fitted_teach_ || top_extra != fitted_top_extra_ || bottom != fitted_bottom_) {
+  if (ws.TakeFitRequest() || !fitted_ || teach != fitted_teach_ || top_extra != fitted_top_extra_ || bottom != fitted_bottom_ ||
+      font != fitted_font_) {
     // leave room for the caption above the world and the legend below it, and in Teach mode for
     // the banner under the caption (two lines of 1.3× text)
     const float side = font * 0.8f;
@@ -194,6 +197,7 @@ SceneView::Canvas SceneView::BeginCanvas(ViewContext& ctx, Vec2 lo, Vec2 hi, flo
     fitted_top_extra_ = top_extra;
     fitted_bottom_ = bottom;
     fitted_teach_ = teach;
+    fitted_font_ = font;
   }
   ImGui::InvisibleButton("scene", size,
                          ImGuiButtonFlags_MouseButtonLeft | ImGuiButtonFlags_MouseButtonRight |
@@ -212,6 +216,16 @@ SceneView::Canvas SceneView::BeginCanvas(ViewContext& ctx, Vec2 lo, Vec2 hi, flo
 
 void SceneView::ShowTask(ViewContext& ctx, Task& task) {
   problems_.clear();
+  // Large text in a small scene (2× on a 1024×768 projector): the scene's caption, banner and legend
+  // grow with the text size only as far as 1/24 of the scene's height, never below the 1× size, so
+  // the world keeps most of the scene (the side panel and the plots keep the full size)
+  ImGui::SetWindowFontScale(1.0f);
+  const float ui_font = ImGui::GetFontSize();
+  const float one_x = ui_font / std::max(0.5f, ctx.settings.font_scale);
+  const float scene_font = std::max(one_x, std::min(ui_font, std::round(ImGui::GetContentRegionAvail().y / 24.0f)));
+  ImGui::SetWindowFontScale(scene_font / ui_font);
+  geometry_ = {};
+  geometry_.font = ImGui::GetFontSize();
   Workspace& ws = ctx.ws;
   ImGuiIO& io = ImGui::GetIO();
   const auto [lo, hi_world] = task.Bounds();
@@ -324,13 +338,18 @@ void SceneView::ShowTask(ViewContext& ctx, Task& task) {
                         std::to_string(static_cast<int>(std::abs(w1.y - w0.y))) + " px");
   if (pos.x + 14 + cs.x > hi.x + 1.0f) problems_.push_back("the scene's caption is cut off (a word wider than the scene)");
   if (TaskSceneOverlay overlay = FindTaskSceneOverlay(task.Id())) overlay(ctx, task, canvas.pos, canvas.hi);
-  if (!DrawTeachBanner(banner, pos, hi, caption_bottom + 6)) problems_.push_back("Teach's banner is cut off");
+  if (!DrawTeachBanner(banner, pos, hi, caption_bottom + 6, &geometry_.banner)) problems_.push_back("Teach's banner is cut off");
+  geometry_.scene = {pos.x, pos.y, hi.x - pos.x, hi.y - pos.y};
+  geometry_.world = {world_left, std::min(w0.y, w1.y), world_right - world_left, std::abs(w1.y - w0.y)};
+  geometry_.caption = {pos.x + 6, pos.y + 4, 8 + cs.x, 4 + cs.y};
+  if (legend_hi.y > legend_lo.y) geometry_.legend = {legend_lo.x, legend_lo.y, legend_hi.x - legend_lo.x, legend_hi.y - legend_lo.y};
   if (live) {
     imitation_in.caption_bottom = caption_bottom;
     imitation_in.badge_top = badge_below ? caption_bottom + badge_pad * 0.3f : pos.y + badge_pad * 0.6f;
     DrawImitationOverlay(imitation_in, pos, hi);
   }
   dl->PopClipRect();
+  ImGui::SetWindowFontScale(1.0f);
 }
 
 void SceneView::Show(ViewContext& ctx) { ShowTask(ctx, ctx.ws.active()); }

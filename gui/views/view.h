@@ -56,6 +56,17 @@ class View {
 /// The Learn tab (gui/views/learner_view.cpp).
 std::unique_ptr<View> MakeLearnerView();
 
+/// A rectangle on the screen in pixels: its top left corner and its size (empty: w or h is 0).
+struct ScreenRect {
+  float x = 0.0f, y = 0.0f, w = 0.0f, h = 0.0f;
+  bool empty() const { return w <= 0.0f || h <= 0.0f; }
+};
+/// Where the last frame put the scene's parts (report.json "layout", the headless layout tests).
+struct SceneGeometry {
+  ScreenRect scene, world, caption, banner, legend;  ///< banner, legend: empty when not shown
+  float font = 0.0f;  ///< the pixels of the scene's text (the UI's, or less in a small scene)
+};
+
 /// The scene: pan/zoom canvas, the task's drawing and overlays, tool input, legend.
 class SceneView {
  public:
@@ -64,6 +75,8 @@ class SceneView {
   /// What the last Show cut off or covered in the scene (the caption wider than the scene, the
   /// legend over the world): headless layout checks (App::LayoutProblems).
   const std::vector<std::string>& problems() const { return problems_; }
+  /// Where the last Show put the scene, the world box and the overlays.
+  const SceneGeometry& geometry() const { return geometry_; }
 
  private:
   // the scene's rectangle, the pointer over it, after fitting the camera (on request) and panning
@@ -78,7 +91,9 @@ class SceneView {
   engine::DrawList imitation_list_;  // an imitation run's data set this frame
   std::vector<const engine::DrawList*> layers_;  // or its layers (Task::DrawLayers)
   std::vector<std::string> problems_;
+  SceneGeometry geometry_;
   bool left_down_ = false;
+  float fitted_font_ = 0.0f;  // the scene's text size at the last fit
   bool fitted_ = false;
   bool fitted_teach_ = false;  // fitted with room for Teach's banner
   float fitted_top_extra_ = 0.0f;

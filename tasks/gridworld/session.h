@@ -80,6 +80,7 @@ class GridworldTask final : public Task {
   bool Undo() override;
   bool Redo() override;
   uint64_t DocumentVersion() const override { return document_version_; }
+  std::optional<uint64_t> ContentHash() const override;
   std::array<engine::Vec2, 2> Bounds() const override;
   void Draw(engine::DrawList* out) override;
   std::string Caption() const override;

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "engine/hash.h"
 #include "engine/learners/registry.h"
 #include "tasks/gridworld/learning.h"
 #include "tasks/gridworld/session.h"
@@ -108,6 +109,14 @@ std::string GridworldTask::DocumentDigest() const {
   char digest[20];
   std::snprintf(digest, sizeof digest, "%016llx", static_cast<unsigned long long>(Digest(doc_.world)));
   return digest;
+}
+
+std::optional<uint64_t> GridworldTask::ContentHash() const {
+  // what Save writes: the scenario and the demonstrations (a few kB; hashed once per change)
+  engine::Fnv1a h;
+  h.AddBytes(ScenarioToJson(doc_.world).dump());
+  h.AddBytes(DemonstrationsToJson(doc_.world, doc_.demos).dump());
+  return h.Value();
 }
 
 void GridworldTask::ShowWeights(const Eigen::VectorXd& weights) {

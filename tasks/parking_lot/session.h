@@ -164,6 +164,7 @@ class ParkingTask final : public Task, public engine::CachedScene {
   bool Undo() override;
   bool Redo() override;
   uint64_t DocumentVersion() const override { return versions_.version(); }
+  std::optional<uint64_t> ContentHash() const override;
   /// add-parked-car, move-start, add-goal, choose-style (the shipped demonstrations of a style),
   /// delete-demonstration (session_edit.cpp).
   std::vector<std::string> EditKinds() const override;

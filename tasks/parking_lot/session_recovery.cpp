@@ -5,6 +5,7 @@
 
 #include "tasks/parking_lot/session.h"
 
+#include "engine/hash.h"
 #include "tasks/parking_lot/session_internal.h"
 
 namespace apprentice::tasks::parking {
@@ -22,6 +23,14 @@ uint64_t ParkingTask::RecoveryVersion() const {
   // the document's version, and how far the drive in progress got (its samples only grow)
   const uint64_t drive = drive_ ? static_cast<uint64_t>(drive_->demo.samples.size()) + 1 : 0;
   return versions_.version() + (drive << 32);
+}
+
+std::optional<uint64_t> ParkingTask::ContentHash() const {
+  // what Save writes, the lot and its demonstrations (the drive in progress is not the document yet)
+  engine::Fnv1a h;
+  h.AddBytes(pk::LotToJson(doc_.lot).dump());
+  h.AddBytes(pk::DemonstrationsToJson(doc_.lot.name, doc_.demos).dump());
+  return h.Value();
 }
 
 Status ParkingTask::WriteRecoveryCopy(const std::string& world_path, const std::string& demos_path) const {

@@ -49,6 +49,7 @@ target_compile_definitions(gui_imitation_tests PRIVATE
   APPRENTICE_TEST_OUT="${CMAKE_CURRENT_BINARY_DIR}/out")
 gtest_discover_tests(gui_imitation_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 target_sources(gui_headless_tests PRIVATE robustness_headless_test.cpp)
+target_sources(gui_headless_tests PRIVATE layout_headless_test.cpp)  # issue 20: every window size × text size
 target_sources(gui_headless_tests PRIVATE test_engineer_headless_test.cpp)  # issue 20: assertions, report, traps, image-diff  # issue 19 in the workbench
 # crash recovery with the real executable: SIGKILL after edits in every task, damaged autosaves
 target_sources(gui_headless_tests PRIVATE recovery_headless_test.cpp)

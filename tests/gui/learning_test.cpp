@@ -256,10 +256,10 @@ TEST(Learning, LearnsOnTheToyWorldAndGoesStaleWhenTheDocumentChanges) {
   ws.Update();
   EXPECT_EQ(L.selected(), 1);
   EXPECT_FALSE(L.follows_newest());
-  // an edit under the run stops it and marks it stale; its records stay
+  // an edit under the run pauses it and marks it stale; its records stay
   ASSERT_TRUE(Grid(ws).AddExpertDemo().ok());
   EXPECT_TRUE(L.stale());
-  EXPECT_EQ(L.state(), ln::RunnerState::kStopped);
+  EXPECT_EQ(L.state(), ln::RunnerState::kPaused);
   EXPECT_EQ(L.records().size(), 5u);
   EXPECT_NE(L.StatusLine().find("stale"), std::string::npos);
   // Run starts afresh on the new document
@@ -271,6 +271,57 @@ TEST(Learning, LearnsOnTheToyWorldAndGoesStaleWhenTheDocumentChanges) {
   EXPECT_TRUE(L.stale());
   EXPECT_TRUE(L.scene_follows());
   EXPECT_EQ(Grid(ws).WeightsSource(), "the what-if weights");  // the old run's weights do not fit this world
+}
+
+// Issue 20: a stray click in Teach staled the run, and Undo did not bring it back. The run is stale
+// only while the document's content differs from the one it learned on (Task::ContentHash): Undo
+// makes it current again, paused where it was, so Next step goes on; Reset forgets it and the scene
+// shows the what-if weights again, not the old learned reward
+TEST(Learning, UndoOfTheEditThatStaledARunMakesItCurrentAgainAndResetClearsTheScene) {
+  Workspace ws;
+  GridworldTask& grid = Grid(ws);
+  ASSERT_TRUE(grid.AddExpertDemo().ok());
+  const Eigen::VectorXd what_if = grid.weights();
+  Learning& L = ws.learning();
+  ASSERT_TRUE(L.SelectLearner("projection").ok());
+  L.SetTeach(true);
+  ASSERT_TRUE(ws.LearnIterations(3, 60.0).ok());
+  ASSERT_EQ(L.records().size(), 3u);
+  EXPECT_EQ(grid.WeightsSource(), "the weights of iteration 2");
+  // a stray click with the brush paints a cell: the run is stale
+  grid.SetTool(Tool::kBrush);
+  grid.SetBrushTerrain((grid.world().TerrainAt({5, 5}) + 1) % static_cast<int>(grid.world().terrains.size()));
+  grid.PointerDown({5, 5});
+  grid.PointerUp({5, 5});
+  ws.Update();
+  ASSERT_TRUE(L.stale());
+  // Undo: the document the run learned on, current again with its records and its scene
+  ASSERT_TRUE(ws.Undo());
+  ws.Update();
+  EXPECT_FALSE(L.stale());
+  EXPECT_EQ(L.run()->document_version, ws.document_version()) << "the scene draws the learned path of a current run";
+  EXPECT_EQ(L.state(), ln::RunnerState::kPaused);
+  EXPECT_EQ(L.records().size(), 3u);
+  EXPECT_EQ(grid.WeightsSource(), "the weights of iteration 2");
+  // Next step goes on from iteration 3 rather than starting afresh
+  ASSERT_TRUE(ws.LearnIterations(1, 60.0).ok());
+  ASSERT_EQ(L.records().size(), 4u);
+  EXPECT_EQ(L.records().back()->iteration, 3);
+  // Redo is the other document again; so is any different edit, and Undo twice does not count
+  ASSERT_TRUE(ws.Redo());
+  ws.Update();
+  EXPECT_TRUE(L.stale());
+  ASSERT_TRUE(ws.Undo());
+  ws.Update();
+  EXPECT_FALSE(L.stale());
+  ASSERT_TRUE(grid.AddExpertDemo().ok());
+  ws.Update();
+  EXPECT_TRUE(L.stale());
+  // Reset forgets the run: the scene shows the what-if weights it had before, not the learned reward
+  L.Reset();
+  ws.Update();
+  EXPECT_EQ(grid.WeightsSource(), "the what-if weights");
+  EXPECT_TRUE(grid.weights().isApprox(what_if)) << grid.weights().transpose() << " vs " << what_if.transpose();
 }
 
 TEST(Learning, TheLearnedPathFollowsTheTimeline) {

@@ -170,6 +170,7 @@ AssertionResult CheckUndo(const TaskInfo& info, const TempDir& dir) {
       Saved a, b, c;
       if (AssertionResult r = SaveAll(*t, dir, "undo-a", &a); !r) return AssertionFailure() << where << ": " << r.message();
       const uint64_t v0 = t->DocumentVersion();
+      const std::optional<uint64_t> h0 = t->ContentHash();  // (tasks that hash their content)
       if (Status s = t->ApplyEdit(kind, 1); !s) {
         refusals += "\n  " + setup.Name() + ": " + s.error().message;
         if (t->DocumentVersion() != v0 || t->Dirty()) return AssertionFailure() << where << ": refused, yet changed the document";
@@ -180,7 +181,12 @@ AssertionResult CheckUndo(const TaskInfo& info, const TempDir& dir) {
       if (t->DocumentVersion() == v0) return AssertionFailure() << where << ": DocumentVersion unchanged";
       if (!t->CanUndo() || t->UndoLabel().empty()) return AssertionFailure() << where << ": no labelled undo step";
       const std::string label = t->UndoLabel();
+      const std::optional<uint64_t> h1 = t->ContentHash();
+      if (h0.has_value() != h1.has_value()) return AssertionFailure() << where << ": ContentHash known only sometimes";
+      if (h0 && *h1 == *h0) return AssertionFailure() << where << ": ContentHash unchanged by the edit";
       if (!t->Undo()) return AssertionFailure() << where << ": Undo refused";
+      // the undone document is the one before: a learning run of it is current again (Learning::DocumentChanged)
+      if (h0 && t->ContentHash() != h0) return AssertionFailure() << where << ": Undo does not restore ContentHash";
       if (t->Dirty()) return AssertionFailure() << where << ": Dirty after undoing back to the saved state";
       if (!t->CanRedo() || t->RedoLabel() != label)
         return AssertionFailure() << where << ": redo label \"" << t->RedoLabel() << "\", expected \"" << label << "\"";
@@ -188,6 +194,7 @@ AssertionResult CheckUndo(const TaskInfo& info, const TempDir& dir) {
       if (!(a == b)) return AssertionFailure() << where << ": Undo (\"" << label << "\") does not restore the saved bytes";
       const uint64_t v1 = t->DocumentVersion();
       if (!t->Redo()) return AssertionFailure() << where << ": Redo refused";
+      if (h1 && t->ContentHash() != h1) return AssertionFailure() << where << ": Redo does not restore the edit's ContentHash";
       if (!t->Dirty() || t->DocumentVersion() == v1) return AssertionFailure() << where << ": Redo changed nothing";
       if (!t->Undo()) return AssertionFailure() << where << ": Undo after Redo refused";
       if (AssertionResult r = SaveAll(*t, dir, "undo-c", &c); !r) return AssertionFailure() << where << ": " << r.message();
