@@ -101,7 +101,7 @@ Json LearnerReport(const Workspace& ws) {
 }
 
 Json RectJson(const ScreenRect& r) {
-  if (r.empty()) return nullptr;
+  if (r.w <= 0.0f || r.h <= 0.0f) return nullptr;  // not shown
   return Json::array({std::round(r.x), std::round(r.y), std::round(r.w), std::round(r.h)});
 }
 

@@ -56,12 +56,8 @@ class View {
 /// The Learn tab (gui/views/learner_view.cpp).
 std::unique_ptr<View> MakeLearnerView();
 
-/// A rectangle on the screen in pixels: its top left corner and its size (empty: w or h is 0).
-struct ScreenRect {
-  float x = 0.0f, y = 0.0f, w = 0.0f, h = 0.0f;
-  bool empty() const { return w <= 0.0f || h <= 0.0f; }
-};
-/// Where the last frame put the scene's parts (report.json "layout", the headless layout tests).
+/// Where the last frame put the scene's parts (report.json "layout", the headless layout tests),
+/// each a ScreenRect (gui/render/camera.h); a part not shown has w = h = 0.
 struct SceneGeometry {
   ScreenRect scene, world, caption, banner, legend;  ///< banner, legend: empty when not shown
   float font = 0.0f;  ///< the pixels of the scene's text (the UI's, or less in a small scene)

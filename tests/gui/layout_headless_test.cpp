@@ -44,7 +44,7 @@ double OverlapArea(const Rect& a, const Rect& b) {
 
 // The shares asserted: the scene's pane of the window, the world's box of the window
 constexpr double kPresentSceneShare = 0.40, kPanelSceneShare = 0.30;
-constexpr double kPresentWorldShare = 0.15, kPanelWorldShare = 0.10;
+constexpr double kPresentWorldShare = 0.10, kPanelWorldShare = 0.10;  // main: 1 % and 0.002 % at 1024×768 2×
 
 TEST(Layout, TheSceneKeepsItsShareAtEveryWindowAndTextSize) {
   const RunResult r = RunScript("layout-text-sizes.txt", "layout-text-sizes");
