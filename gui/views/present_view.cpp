@@ -103,14 +103,15 @@ void PresentPlots::Show(ViewContext& ctx) {
                              "space, and the learner's margin, gradient or loss against iteration below.");
     return;
   }
-  // the feature space takes the larger share (its option rows and legend sit above its canvas);
-  // the convergence curve keeps at least 12 lines, so it has several y ticks
+  // the feature space takes the larger share (its legend, three rows at 2× text, sits above its
+  // canvas); each keeps room for a canvas of several lines under its legend, so large text scrolls
+  // the column rather than squeezing a plot to a strip
   const float avail = ImGui::GetContentRegionAvail().y - ImGui::GetStyle().ItemSpacing.y;
-  const float conv_h = std::max(font * 8.0f, avail * 0.42f);
+  const float conv_h = std::max(font * 10.0f, avail * 0.42f);
   features_.highlight = L.teach() ? Highlight(L.RunInfo(*run).step) : StepHighlight::kNone;
   const ImVec2 features_top = ImGui::GetCursorScreenPos();
   FeatureSpacePlot("present-features", run->feature_names, run->mu_expert, L.records(), L.selected(), features_,
-                   std::max(font * 6.0f, avail - conv_h));
+                   std::max(font * 12.0f, avail - conv_h));
   plot_rects_.push_back(VisiblePart(features_top));
   std::vector<RunSeries> series{{run->learner_id, &L.records(), run->mu_expert, 0}};
   const ImVec2 convergence_top = ImGui::GetCursorScreenPos();
