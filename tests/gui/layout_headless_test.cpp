@@ -81,7 +81,9 @@ TEST(Layout, TheSceneKeepsItsShareAtEveryWindowAndTextSize) {
     // the overlays above the world, the legend under it: none covers it
     EXPECT_EQ(OverlapArea(banner, world), 0.0) << "the banner covers the world";
     EXPECT_EQ(OverlapArea(caption, world), 0.0) << "the caption covers the world";
-    if (!g["legend"].is_null()) EXPECT_EQ(OverlapArea(RectOf(g["legend"]), world), 0.0) << "the legend covers the world";
+    if (!g["legend"].is_null()) {
+      EXPECT_EQ(OverlapArea(RectOf(g["legend"]), world), 0.0) << "the legend covers the world";
+    }
     // the scene, the side panel or the plot column, and the plots do not overlap
     if (present) {
       ASSERT_TRUE(g["panel"].is_null());
