@@ -96,6 +96,7 @@ add_executable(parking_lot_tests
   tasks/parking_lot_draw_test.cpp
   tasks/parking_lot_registry_test.cpp
   tasks/parking_lot_environment_test.cpp
+  tasks/parking_lot_styles_test.cpp
 )
 target_link_libraries(parking_lot_tests PRIVATE apprentice_parking_lot GTest::gtest_main)
 target_compile_definitions(parking_lot_tests PRIVATE APPRENTICE_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")

@@ -11,6 +11,7 @@ add_library(apprentice_parking_lot STATIC
   car.cpp
   learning.cpp
   lot_draw.cpp
+  style_grid.cpp
   environment.cpp
   expert.cpp
   session.cpp

@@ -1,9 +1,11 @@
 #include "tasks/parking_lot/commands.h"
 
 #include <cstdio>
+#include <memory>
 
 #include "engine/json_io.h"
 #include "tasks/parking_lot/learning.h"
+#include "tasks/parking_lot/style_grid.h"
 
 namespace apprentice::tasks::parking {
 namespace {
@@ -63,6 +65,7 @@ int Record(const Args& args, std::ostream& out, std::ostream& err) {
   opt.iterations = static_cast<int>(IntArg(args, "iterations", 1, 1000000));
   PlannerArgs(args, &opt);
   opt.lattice.steers = static_cast<int>(IntArg(args, "steers", 3, 15));
+  opt.either_end = true;  // as the style experiment plans: a spot may be parked rear first
   Json written = Json::array();
   for (const std::string& style : pk::StyleNames()) {
     const auto demos = Unwrap(pk::RecordStyle(margin > 0 ? planning : planner, style, opt, &lot));
@@ -153,6 +156,83 @@ int Learn(const Args& args, std::ostream& out, std::ostream& err) {
   return 0;
 }
 
+// the style grid: each style learned by MMP across both training lots (or the initial weights),
+// each test lot planned under it; a markdown table on stdout, the grid picture with --png
+int Styles(const Args& args, std::ostream& out, std::ostream& err) {
+  const std::string dir = args.Get("assets");
+  const bool initial = args.Get("initial") == "true";
+  std::vector<std::unique_ptr<pk::LotPlanner>> train, tests;
+  for (const char* name : {"training", "training-2"})
+    train.push_back(std::make_unique<pk::LotPlanner>(Unwrap(pk::LoadLot(dir + "/" + name + ".json"))));
+  for (const char* name : {"test-behind", "test-aisle", "test-angled"})
+    tests.push_back(std::make_unique<pk::LotPlanner>(Unwrap(pk::LoadLot(dir + "/" + name + ".json"))));
+  std::vector<const pk::LotPlanner*> test_ptrs;
+  for (const auto& t : tests) test_ptrs.push_back(t.get());
+  pk::StyleExperimentOptions opt;
+  opt.learner = pk::StyleLearner::kMmp;
+  opt.learner_iterations = static_cast<int>(IntArg(args, "iterations", 1, 10000));
+  opt.mmp_rate = DoubleArg(args, "rate");
+  opt.mmp_loss = DoubleArg(args, "loss");
+  if (!(opt.mmp_rate > 0) || !(opt.mmp_loss >= 0)) throw CommandError{"--rate must be > 0 and --loss >= 0", 2};
+  PlannerArgs(args, &opt.learn_planner);
+  opt.test_planner = opt.learn_planner;
+  const Eigen::VectorXd w0 = pk::MmpFeasibleRewards(opt.mmp_loss)(Eigen::VectorXd::Zero(pk::kNumFeatures));
+  out << "| style | weights | lot | length (m) | reverse | cusps | against-lane | min clearance (m) | parks |\n"
+      << "|---|---|---|---|---|---|---|---|---|\n";
+  std::vector<pk::StyleGridTile> tiles;
+  std::vector<std::string> weight_lines;
+  for (const std::string& style : pk::StyleNames()) {
+    Eigen::VectorXd w = w0;
+    if (!initial) {
+      std::vector<pk::TrainingLot> lots;
+      for (const auto& t : train)
+        lots.push_back({t.get(), LoadCheckedDemos(DemoFile(dir, t->lot().name, style), *t)});
+      const pk::StyleReport r = Unwrap(pk::LearnStyleMmp(lots, style, {}, opt));
+      w = r.weights;
+      err << style << ": " << r.iterations << " MMP steps, " << r.seconds << " s\n";
+    }
+    char wl[256];
+    std::snprintf(wl, sizeof wl, "%s: w = (%.3f, %.3f, %.3f, %.3f, %.3f, %.3f, %.3f, %.3f)", style.c_str(), w[0], w[1],
+                  w[2], w[3], w[4], w[5], w[6], w[7]);
+    weight_lines.push_back(wl);
+    const Eigen::VectorXd c = pk::CostFromReward(w);
+    for (const auto& t : tests) {
+      pk::ParkingLotPlanner planner(*t, opt.test_planner);
+      const pk::PlannedBehaviour b = Unwrap(planner.PlanAll(c));
+      pk::StyleGridTile tile;
+      tile.lot = &t->lot();
+      for (size_t g = 0; g < b.plans.size(); ++g) {
+        const pk::PlanResult& p = b.plans[g];
+        const pk::PathSummary s = pk::Summarise(t->features(), p.path, t->lot().goals[g].pose);
+        char row[320];
+        std::snprintf(row, sizeof row, "| %s | %s | %s | %.1f | %.0f %% | %d | %.2f | %.2f | %s |\n", style.c_str(),
+                      initial ? "initial" : "learned", t->lot().name.c_str(), s.length, 100 * s.reverse_share, s.cusps,
+                      s.against_share, s.min_clearance, s.rear_first ? "rear first" : "nose first");
+        out << row;
+        char cap[160];
+        std::snprintf(cap, sizeof cap, "%.0f m, %.0f%% reverse, %.0f%% against", s.length, 100 * s.reverse_share,
+                      100 * s.against_share);
+        tile.caption = cap;
+        tile.paths.push_back(p.path);
+      }
+      tiles.push_back(std::move(tile));
+    }
+  }
+  out << "\n";
+  for (const std::string& l : weight_lines) out << l << "  \n";
+  if (!args.Get("png").empty()) {
+    std::vector<std::string> cols;
+    for (const auto& t : tests) cols.push_back(t->lot().name);
+    const std::vector<std::string> rows{"nice", "sloppy", "reverse"};
+    Check(pk::WriteStyleGridPng(args.Get("png"),
+                                std::string("Three styles in lots never seen in training (") +
+                                    (initial ? "initial weights" : "learned by MMP") + ")",
+                                rows, cols, tiles));
+    err << "wrote " << args.Get("png") << "\n";
+  }
+  return 0;
+}
+
 // a lot (and optionally demonstrations) checked the way the planner and the learners need them
 int CheckLot(const Args& args, std::ostream& out, std::ostream& /*err*/) {
   if (args.Get("lot").empty()) throw CommandError{"--lot FILE is required", 2};
@@ -230,6 +310,24 @@ std::vector<batch::TaskCommand> BatchCommands() {
                            {"plan-iterations", "N", "BIT* iterations per goal while learning", "1500"},
                            {"test-iterations", "N", "BIT* iterations per goal in the test lots", "4000"}}),
               Learn}});
+  commands.push_back(batch::TaskCommand{
+      "parking-styles", "learn the three styles by MMP, plan every test lot, print the table and draw the grid",
+      Command{CommandSpec("apprentice parking-styles [--assets DIR] [--iterations N] [--rate R] [--loss L] "
+                          "[--expansions N] [--initial true] [--png FILE]",
+                          "Learns each style by Maximum Margin Planning across training and training-2 "
+                          "(or keeps the initial, length-only weights with --initial true), plans "
+                          "test-behind, test-aisle and test-angled under it, prints a markdown table "
+                          "(length, reverse share, cusps, against-lane share, minimum clearance, which "
+                          "end parks first) and the weights, and with --png draws the 3 styles x 3 lots grid.",
+                          {{"assets", "DIR", "folder of the parking-lot presets", "assets/parking_lot"},
+                           {"iterations", "N", "MMP steps", "20"},
+                           {"rate", "R", "MMP step size r in a_t = r/sqrt(t)", "1"},
+                           {"loss", "L", "MMP loss per normalised metre off the demonstration", "0.1"},
+                           {"planner", "P", "bitstar or hybrid-astar", "hybrid-astar"},
+                           {"expansions", "N", "hybrid-A* expansions per goal", "5000"},
+                           {"initial", "B", "true: the initial weights instead of learned ones", "false"},
+                           {"png", "FILE", "write the grid picture here", ""}}),
+              Styles}});
   return commands;
 }
 

@@ -147,6 +147,9 @@ Result<PlanResult> PlanHybridAStar(const LotPlanner& planner, const Eigen::Vecto
   const double length_weight = (c[kLength] - loss_weight) / features.scales().length;
   const Pose start = lot.start;
   const Pose goal = lot.goals[static_cast<size_t>(options.goal)].pose;
+  // the poses that park in the spot: nose first, and (either_end) rear first
+  std::vector<Pose> goal_poses{goal};
+  if (options.either_end) goal_poses.push_back({goal.x, goal.y, WrapAngle(goal.theta + std::numbers::pi)});
   const CentreDistanceGrid& grid = planner.GoalDistance(options.goal);
   const ReedsSheppCurves curves(rho);
   const double step = options.sample_step;
@@ -171,7 +174,11 @@ Result<PlanResult> PlanHybridAStar(const LotPlanner& planner, const Eigen::Vecto
   const double rs_radius = opt.rs_heuristic_radius;
   auto heuristic = [&](const Pose& p) {
     double bound = grid.LowerBound(p.Position());
-    if (bound < rs_radius) bound = std::max(bound, curves.Length(p, goal));
+    if (bound < rs_radius) {
+      double rs = kInf;  // the nearer of the parking poses
+      for (const Pose& g : goal_poses) rs = std::min(rs, curves.Length(p, g));
+      bound = std::max(bound, rs);
+    }
     return length_weight * bound;
   };
 
@@ -238,12 +245,14 @@ Result<PlanResult> PlanHybridAStar(const LotPlanner& planner, const Eigen::Vecto
   auto try_shot = [&](int n) {
     const Node& node = nodes[static_cast<size_t>(n)];
     if (node.g + node.h >= best) return;
-    Path shot = curves.Sample(node.pose, goal, step);
-    const double cost = node.g + edge_cost(node, shot, nullptr, nullptr);
-    if (cost >= best || !planner.PathIsFree(shot)) return;
-    best = cost;
-    best_node = n;
-    best_shot = std::move(shot);
+    for (const Pose& g : goal_poses) {
+      Path shot = curves.Sample(node.pose, g, step);
+      const double cost = node.g + edge_cost(node, shot, nullptr, nullptr);
+      if (cost >= best || !planner.PathIsFree(shot)) continue;
+      best = cost;
+      best_node = n;
+      best_shot = std::move(shot);
+    }
   };
 
   while (true) {

@@ -12,15 +12,21 @@ const std::vector<std::string>& StyleNames() {
   return kNames;
 }
 
+PlannerOptions StylePlannerOptions() {
+  PlannerOptions o;
+  o.either_end = true;
+  return o;
+}
+
 Eigen::VectorXd StyleCost(const std::string& style) {
   // length, reverse_length, cusps, curvature, curvature_change, proximity, misalignment, against_lane
   Eigen::VectorXd c(kNumFeatures);
   if (style == "nice") {
     c << 1.0, 20.0, 2.0, 0.3, 0.3, 2.0, 2.0, 4.0;
   } else if (style == "sloppy") {
-    c << 1.0, 3.0, 0.5, 0.0, 0.0, 0.0, 0.0, 0.0;
+    c << 1.0, 5.0, 0.2, 0.0, 0.0, 0.3, 0.0, 0.0;
   } else if (style == "reverse") {
-    c << 1.0, 0.2, 0.2, 0.2, 0.2, 3.0, 1.0, 0.0;
+    c << 1.0, 0.0, 0.3, 0.2, 0.2, 1.5, 0.5, 0.0;
   } else {
     return {};
   }

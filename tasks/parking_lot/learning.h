@@ -111,13 +111,17 @@ namespace apprentice::tasks::parking {
 /// The learner of the style experiment.
 enum class StyleLearner { kProjection, kMmp };
 
+/// The style experiment's planner: hybrid A* with the defaults, every spot parked either way round
+/// (PlannerOptions::either_end), so a style may back into a spot.
+PlannerOptions StylePlannerOptions();
+
 /// The style experiment's budget. Thread contract: a value.
 struct StyleExperimentOptions {
   StyleLearner learner = StyleLearner::kProjection;
   int learner_iterations = 20;     ///< Abbeel & Ng projection iterations after π(0); MMP steps
   double epsilon = 1e-3;           ///< the projection method's stopping margin
-  PlannerOptions learn_planner;    ///< the RL step's budget in the training lot
-  PlannerOptions test_planner;     ///< planning in the test lots
+  PlannerOptions learn_planner = StylePlannerOptions();  ///< the RL step's budget in the training lot
+  PlannerOptions test_planner = StylePlannerOptions();   ///< planning in the test lots
   uint64_t seed = 1;               ///< π(0)'s random cost
   double mmp_rate = 1.0;           ///< MMP: α_t = rate/√t
   double mmp_regularization = 0.01;  ///< MMP: λ

@@ -116,6 +116,25 @@ void DrawCar(const CarShape& car, const Pose& pose, uint32_t color, engine::Draw
       wheel.fill = style.wheel;
       out->polygons.push_back(std::move(wheel));
     }
+  // which end is the front, at a glance: a dark windscreen across the front third (a trapezoid
+  // narrowing towards the nose) and two headlights at the front corners
+  const double half_l = 0.5 * car.length, half_w = 0.5 * car.width;
+  const Vec2 o = pose.Position();
+  auto at = [&](double a, double c) { return V(o + a * f + c * left); };
+  engine::Polygon screen;  // counter-clockwise: rear-right, front-right, front-left, rear-left
+  screen.points = {at(0.12 * half_l, -0.8 * half_w), at(0.45 * half_l, -0.65 * half_w),
+                   at(0.45 * half_l, 0.65 * half_w), at(0.12 * half_l, 0.8 * half_w)};
+  screen.fill = style.windscreen;
+  out->polygons.push_back(std::move(screen));
+  for (int side = -1; side <= 1; side += 2) {
+    engine::Polygon light;
+    for (const Vec2& p : BoxOutline({o + (half_l - 0.15) * f + side * (half_w - 0.35) * left, pose.theta, 0.3, 0.45}))
+      light.points.push_back(V(p));
+    light.fill = style.headlight;
+    light.outline = style.outline;
+    light.outline_width = 1.0f;
+    out->polygons.push_back(std::move(light));
+  }
   out->segments.push_back({V(pose.Position()), V(pose.Position() + 0.5 * car.length * f), style.outline, 2.0f});
 }
 

@@ -7,6 +7,7 @@
 #include <cstdint>
 
 #include "engine/draw_list.h"
+#include "engine/palette.h"
 #include "tasks/parking_lot/features.h"
 #include "tasks/parking_lot/lot.h"
 
@@ -26,6 +27,8 @@ struct LotDrawStyle {
   uint32_t forward = engine::PackRgba(30, 100, 220);
   uint32_t reverse = engine::PackRgba(220, 60, 40);
   uint32_t cusp = engine::PackRgba(250, 200, 0);
+  uint32_t windscreen = engine::palette::kInk;  ///< marks the car's front third
+  uint32_t headlight = engine::palette::kGoal;  ///< the two lights on the front bumper
 };
 
 /// The lot: the ground (the boundary triangulated) and its outline, every obstacle (triangles,
@@ -35,8 +38,9 @@ struct LotDrawStyle {
 void DrawLot(const Lot& lot, engine::DrawList* out, const LotDrawStyle& style = {});
 
 /// The car at `pose`: the body (one polygon, the footprint), four wheels (small polygons at the
-/// corners of the wheelbase, the front ones turned by `steer` · 30°), a heading segment from the
-/// centre to the front bumper.
+/// corners of the wheelbase, the front ones turned by `steer` · 30°), the front marked by a
+/// windscreen (a dark trapezoid in the front half) and two headlights on the front bumper, and a
+/// heading segment from the centre to the front bumper.
 void DrawCar(const CarShape& car, const Pose& pose, uint32_t color, engine::DrawList* out, double steer = 0.0,
              const LotDrawStyle& style = {});
 

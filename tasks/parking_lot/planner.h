@@ -64,6 +64,10 @@ struct PlannerOptions {
   double check_step = 0.1;      ///< metres between collision checks along an edge; > 0
   bool shortcut = true;         ///< the whole-path-cost shortcut pass (both planners)
   int goal = 0;                 ///< which goal spot of the lot
+  /// Hybrid A* only: the spot may be parked either way round, nose first (the goal pose) or rear
+  /// first (the goal pose turned by π), as a driver parks (and as the workbench's "reached the
+  /// goal" check counts it). Off: nose first only, the goal pose exactly. BIT* ignores it.
+  bool either_end = false;
   /// Maximum Margin Planning's loss-augmented planning: minimise c·φ − loss_weight·loss(path)
   /// (the plan prefers to leave the demonstration). nullptr: no loss. Must outlive the call.
   const DemonstrationLoss* loss = nullptr;

@@ -76,8 +76,9 @@ engine::Policy PublishingPlanner::RandomBehaviour(uint64_t seed) const {
 
 pk::PlannerOptions ParkingLearnOptions() {
   // the style experiment's learn_planner (tasks/parking_lot/README.md "Hybrid A*"): hybrid A*,
-  // 5000 expansions and up to 3 more without any path, no clock, so a run is reproducible
-  return pk::PlannerOptions{};
+  // 5000 expansions and up to 3 more without any path, no clock, so a run is reproducible; spots
+  // parked either way round
+  return pk::StylePlannerOptions();
 }
 
 // ---- the session ----

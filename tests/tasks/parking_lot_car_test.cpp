@@ -224,10 +224,11 @@ TEST(ParkingLearning, PlannerInterfaceMatchesDirectPlanning) {
   EXPECT_FALSE(planner.SolveLossAugmented(w, Eigen::VectorXd(), stop.get_token()).ok());
 }
 
-// the claim, with the README run's budget (`apprentice parking-learn` defaults): a style
-// learned from "don't mind reverse" reverses in the test lot where the one learned from "nice"
-// drives a forward lap (8 learner iterations are not enough for "nice": it still reverses)
-TEST(ParkingLearning, ReverseStyleReversesWhereNiceDoesNot) {
+// projection (Abbeel & Ng) with the README run's budget: learned from "nice", the plan in
+// test-behind drives the forward lap; the length-only cost (what a learner starts from) reverses
+// there, so the check fails without learning. The other styles are checked through MMP in
+// parking_lot_styles_test.cpp.
+TEST(ParkingLearning, NiceStyleDrivesTheLapWhereLengthOnlyReverses) {
   const Lot training_lot = *LoadLot(kAssets + "training.json");
   const LotPlanner training(training_lot);
   const LotPlanner behind(*LoadLot(kAssets + "test-behind.json"));
@@ -237,23 +238,22 @@ TEST(ParkingLearning, ReverseStyleReversesWhereNiceDoesNot) {
   opt.learner_iterations = 20;
   opt.learn_planner.iterations = 1500;
   opt.test_planner.iterations = 4000;
-  std::map<std::string, StyleReport> reports;
-  for (const std::string style : {"nice", "reverse"}) {
-    const auto demos = LoadDemonstrations(kAssets + "demos-" + style + ".json", training_lot);
-    ASSERT_TRUE(demos.ok());
-    Result<StyleReport> r = LearnStyle(training, style, *demos, {&behind}, opt);
-    ASSERT_TRUE(r.ok()) << r.error().message;
-    ASSERT_EQ(r->tests.size(), 1u);
-    ASSERT_TRUE(r->tests[0].learned.ok()) << r->tests[0].learned.error().message;
-    EXPECT_EQ(r->iterations, 20);
-    EXPECT_LT(r->distance, 0.5);
-    reports.emplace(style, *r);
-  }
-  const Eigen::VectorXd nice = reports.at("nice").tests[0].learned->mu;
-  const Eigen::VectorXd rev = reports.at("reverse").tests[0].learned->mu;
+  const auto demos = LoadDemonstrations(kAssets + "demos-nice.json", training_lot);
+  ASSERT_TRUE(demos.ok());
+  Result<StyleReport> r = LearnStyle(training, "nice", *demos, {&behind}, opt);
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  ASSERT_EQ(r->tests.size(), 1u);
+  ASSERT_TRUE(r->tests[0].learned.ok()) << r->tests[0].learned.error().message;
+  EXPECT_EQ(r->iterations, 20);
+  const Eigen::VectorXd nice = r->tests[0].learned->mu;
   EXPECT_EQ(nice[kReverseLength], 0.0);
-  EXPECT_GT(rev[kReverseLength] / rev[kLength], 0.3);
-  EXPECT_GT(nice[kLength], 2 * rev[kLength]);
+  Eigen::VectorXd length_only = Eigen::VectorXd::Zero(kNumFeatures);
+  length_only[kLength] = 1.0;
+  ParkingLotPlanner tp(behind, opt.test_planner);
+  Result<PlannedBehaviour> initial = tp.PlanAll(length_only);
+  ASSERT_TRUE(initial.ok()) << initial.error().message;
+  EXPECT_GT(initial->mu[kReverseLength] / initial->mu[kLength], 0.3);
+  EXPECT_GT(nice[kLength], 2 * initial->mu[kLength]);
 }
 
 }  // namespace

@@ -62,7 +62,15 @@ TEST(ParkingDraw, CarBodyWheelsAndHeading) {
   const CarShape car;  // 4.5 × 1.9
   engine::DrawList d;
   DrawCar(car, {10, 5, std::numbers::pi / 2}, 0xff0000ff, &d, 1.0);
-  ASSERT_EQ(d.polygons.size(), 5u);  // body + 4 wheels
+  ASSERT_EQ(d.polygons.size(), 8u);  // body + 4 wheels + windscreen + 2 headlights
+  // the front is marked: the windscreen and both headlights lie in the front (northern) half
+  const LotDrawStyle style;
+  for (size_t k = 5; k < 8; ++k)
+    for (const auto& q : d.polygons[k].points) EXPECT_GT(q.y, 5.0f) << "polygon " << k;
+  EXPECT_EQ(d.polygons[5].fill, style.windscreen);
+  EXPECT_EQ(d.polygons[6].fill, style.headlight);
+  EXPECT_EQ(d.polygons[7].fill, style.headlight);
+  EXPECT_NEAR(d.polygons[6].points[2].y, 7.25f, 1e-5f);  // a headlight's front edge is the bumper
   const auto& body = d.polygons[0];
   ASSERT_EQ(body.points.size(), 4u);
   EXPECT_EQ(body.fill, 0xff0000ffu);

@@ -248,31 +248,6 @@ TEST(ParkingMmp, LossAugmentedPlanLeavesTheDemonstration) {
   EXPECT_FALSE(planner.SolveLossAugmented(w, Eigen::VectorXd::Ones(3), stop.get_token()).ok());
 }
 
-// Maximum Margin Planning across the two training lots (a short run): every hinge is ≥ 0, the
-// learned weights are feasible costs, and the behaviour learned from "don't mind reverse" backs
-// into the spot behind the start in test-behind
-TEST(ParkingMmp, LearnsAcrossTwoLotsAndReversesBehind) {
-  const LotPlanner training(Load("training"));
-  const LotPlanner training2(Load("training-2"));
-  const LotPlanner behind(Load("test-behind"));
-  auto d1 = LoadDemonstrations(kAssets + "demos-reverse.json", training.lot());
-  auto d2 = LoadDemonstrations(kAssets + "demos-reverse-training-2.json", training2.lot());
-  ASSERT_TRUE(d1.ok() && d2.ok());
-  StyleExperimentOptions opt;
-  opt.learner = StyleLearner::kMmp;
-  opt.learner_iterations = 2;
-  opt.learn_planner.lattice.expansions = 4000;  // a small budget keeps the test short
-  Result<StyleReport> r = LearnStyleMmp({{&training, *d1}, {&training2, *d2}}, "reverse", {&behind}, opt);
-  ASSERT_TRUE(r.ok()) << r.error().message;
-  EXPECT_EQ(r->iterations, 2);
-  EXPECT_LE(r->weights.maxCoeff(), 0.0);
-  EXPECT_LE(r->weights[kLength], -opt.mmp_loss - 1e-3 + 1e-12);
-  ASSERT_TRUE(r->tests[0].learned.ok()) << r->tests[0].learned.error().message;
-  const Eigen::VectorXd& mu = r->tests[0].learned->mu;
-  EXPECT_GT(mu[kReverseLength] / mu[kLength], 0.3);
-  EXPECT_LT(r->distance, 0.5);
-}
-
 // bad input: each a one-line message naming the element and what is wrong
 TEST(ParkingBadInput, LotsGoalsAndDemonstrations) {
   Lot empty = EmptyLot();
