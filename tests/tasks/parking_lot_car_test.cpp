@@ -158,11 +158,15 @@ TEST(ParkingDemonstrations, ShippedStylesLoadAndDiffer) {
 // shipped recording bit for bit
 TEST(ParkingDemonstrations, ShippedRecordingRegeneratesBitIdentically) {
   const Lot lot = *LoadLot(kAssets + "training.json");
-  const LotPlanner planner(lot);
+  // the README's recording: hybrid A*, 3 steers, 20000 expansions, the car grown by 0.3 m for
+  // planning, spots either way round, driven in the real lot
+  const LotPlanner planner(WithCarMargin(lot, 0.3));
   PlannerOptions opt;
-  opt.algorithm = PlannerAlgorithm::kBitStar;
-  opt.iterations = 4000;  // parking-record's default
-  Result<std::vector<Demonstration>> fresh = RecordStyle(planner, "reverse", opt);
+  opt.algorithm = PlannerAlgorithm::kHybridAStar;
+  opt.lattice.steers = 3;
+  opt.lattice.expansions = 20000;
+  opt.either_end = true;
+  Result<std::vector<Demonstration>> fresh = RecordStyle(planner, "reverse", opt, &lot);
   ASSERT_TRUE(fresh.ok()) << fresh.error().message;
   const auto shipped = LoadDemonstrations(kAssets + "demos-reverse.json", lot);
   ASSERT_TRUE(shipped.ok());
