@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # Apprentice's one entry point on a fresh Debian 12 machine:
 #   ./build.sh run    install packages, build (Release), run the workbench (or the headless demo)
-#   ./build.sh test   install packages, build, run every test through ctest, then the
-#                     non-GUI tests again under AddressSanitizer + UndefinedBehaviorSanitizer
-#                     and the learner-thread tests under ThreadSanitizer
+#   ./build.sh test   install packages, build, run every test through ctest, then again under
+#                     AddressSanitizer + UndefinedBehaviorSanitizer (the workbench's headless EGL
+#                     tests and the fuzz corpora through the workbench included) and the
+#                     learner-thread tests under ThreadSanitizer
 #   ./build.sh bench  install packages, build, run the benchmarks (see README "Speed")
 #   ./build.sh fuzz [SECONDS]  build the libFuzzer harnesses (fuzz/, clang-14, ASan + UBSan) into
 #                     build-fuzz/ and run each for SECONDS (default 60) from its corpus
@@ -115,13 +116,16 @@ case "$cmd" in
     main_build
     say "running the test suite"
     ctest --test-dir build --output-on-failure -j"$(nproc)"
+    # with the workbench (APPRENTICE_GUI=ON): its headless tests draw through EGL with llvmpipe
     build_dir build-asan "${SANITIZER_FLAGS[@]}" -DAPPRENTICE_SANITIZE=ON \
-      -DAPPRENTICE_GUI=OFF -DAPPRENTICE_BENCHMARKS=OFF
-    say "running the non-GUI tests under AddressSanitizer + UndefinedBehaviorSanitizer"
+      -DAPPRENTICE_GUI=ON -DAPPRENTICE_BENCHMARKS=OFF
+    say "running every test under AddressSanitizer + UndefinedBehaviorSanitizer (the workbench's headless ones too)"
     # left out there: the two learning-outcome tests that took longest under ASan (118 s and 35 s
     # on 2 cores). What they check (what a learner learns) the Release run above checks; the code
     # they run, the conformance suite runs under ASan on every task with every learner.
+    # lsan.supp: the leaks of the GL loader, Mesa's EGL and llvmpipe (never Apprentice's own)
     ASAN_OPTIONS=detect_leaks=1:abort_on_error=0 UBSAN_OPTIONS=print_stacktrace=1 \
+      LSAN_OPTIONS="suppressions=$PWD/lsan.supp:print_suppressions=0" \
       ctest --test-dir build-asan --output-on-failure -j"$(nproc)" \
       -E '^(HighwayLearning\.LearnedDriversReproduceTheirStyle|ParkingLearning\.ReverseStyleReversesWhereNiceDoesNot)'
     if [ ! -f build-tsan/CMakeCache.txt ]; then
