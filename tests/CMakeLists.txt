@@ -1,6 +1,24 @@
 find_package(GTest 1.11 REQUIRED)
 include(GoogleTest)
 
+# Unity builds (CMake's UNITY_BUILD): each test executable named in APPRENTICE_UNITY_TESTS compiles
+# its files in batches of 8 per translation unit, so GoogleTest's and Eigen's templates are
+# instantiated once a batch instead of once a file (docs/architecture.md, "Build time"). A target's
+# files must then not define the same name twice, even in an anonymous namespace: the CLI tests'
+# shared helpers live in cli/cli_test_helpers.h. A file added to a listed target is batched with
+# no new line here; APPRENTICE_UNITY_TESTS=OFF (or "") compiles file by file.
+set(APPRENTICE_UNITY_TESTS "cli_tests;engine_tests" CACHE STRING
+    "Test executables compiled as unity builds (batches of 8 files)")
+function(apprentice_unity_tests)
+  foreach(target IN LISTS APPRENTICE_UNITY_TESTS)
+    if(TARGET ${target})
+      set_target_properties(${target} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
+    endif()
+  endforeach()
+endfunction()
+# at the end of this folder, when every target (tests/gui's too) and all its sources exist
+cmake_language(DEFER CALL apprentice_unity_tests)
+
 # engine and task tests: no GL anywhere
 add_executable(engine_tests
   engine/mdp_test.cpp

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include "cli_test_helpers.h"
+
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -16,17 +18,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct ExecResult {
-  int code = -1;
-  std::string out, err;
-};
-
-std::string Slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using apprentice::cli_test::ExecResult;
+using apprentice::cli_test::Slurp;
 
 class FleetCli : public ::testing::Test {
  protected:

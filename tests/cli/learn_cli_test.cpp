@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "cli_test_helpers.h"
+
 #include <algorithm>
 #include <cstdio>
 #include <cmath>
@@ -17,18 +19,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct ExecResult {
-  int code = -1;
-  std::string out;
-  std::string err;
-};
-
-std::string Slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using apprentice::cli_test::ExecResult;
+using apprentice::cli_test::Slurp;
+using apprentice::cli_test::CountLines;
 
 class LearnCli : public ::testing::Test {
  protected:
@@ -62,14 +55,6 @@ class LearnCli : public ::testing::Test {
 
   fs::path dir_;
 };
-
-int CountLines(const std::string& text, const std::string& needle) {
-  int n = 0;
-  std::istringstream is(text);
-  for (std::string line; std::getline(is, line);)
-    if (line.find(needle) != std::string::npos) ++n;
-  return n;
-}
 
 // --expert exact: μ_E is the expert's own (no sampling error), close to the mean of many sampled
 // demonstrations' μ̂_E and closer than 10 demonstrations' (independent: the sampled estimate)

@@ -18,7 +18,7 @@ namespace {
 namespace fs = std::filesystem;
 using Json = nlohmann::json;
 
-const std::string kAssets = std::string(APPRENTICE_ASSETS_DIR) + "/parking_lot/";
+const std::string kLots = std::string(APPRENTICE_ASSETS_DIR) + "/parking_lot/";
 
 class ParkingCli : public ::testing::Test {
  protected:
@@ -64,24 +64,24 @@ class ParkingCli : public ::testing::Test {
 
 TEST_F(ParkingCli, GoodLotAndDemonstrationsPass) {
   std::string err;
-  EXPECT_EQ(Run("parking-check --lot " + kAssets + "training.json --demos " + kAssets + "demos-nice.json", &err), 0)
+  EXPECT_EQ(Run("parking-check --lot " + kLots + "training.json --demos " + kLots + "demos-nice.json", &err), 0)
       << err;
 }
 
 TEST_F(ParkingCli, GoalInsideAnObstacle) {
-  Json lot = Read(kAssets + "training.json");
+  Json lot = Read(kLots + "training.json");
   lot["lot"]["goals"][0]["pose"] = {20.0, 15.0, 0.0};  // on the island
   ExpectOneLineError("parking-check --lot " + Write("goal.json", lot), "goal 0 \"north-6\" at (20.00, 15.00) is inside obstacle");
 }
 
 TEST_F(ParkingCli, EmptyLot) {
-  Json lot = Read(kAssets + "training.json");
+  Json lot = Read(kLots + "training.json");
   lot["lot"]["boundary"] = {{0, 0}, {20, 0}, {40, 0}};
   ExpectOneLineError("parking-check --lot " + Write("empty.json", lot), "the lot is empty: its boundary encloses no area");
 }
 
 TEST_F(ParkingCli, UnreachableGoal) {
-  Json lot = Read(kAssets + "training.json");
+  Json lot = Read(kLots + "training.json");
   // a barrier across the north spot's open end
   lot["lot"]["obstacles"].push_back(
       {{"kind", "barrier"}, {"box", {{"center", {21.8, 24.5}}, {"heading", 0.0}, {"length", 6.0}, {"width", 0.4}}}});
@@ -89,17 +89,17 @@ TEST_F(ParkingCli, UnreachableGoal) {
 }
 
 TEST_F(ParkingCli, DemonstrationLeavesTheLotOrCollides) {
-  Json demos = Read(kAssets + "demos-sloppy.json");
+  Json demos = Read(kLots + "demos-sloppy.json");
   Json off = demos;
   off["demonstrations"][0]["samples"][5][1] = 0.5;  // x: the car half off the west edge
   off["demonstrations"][0]["samples"][5][2] = 15.0;
   off["demonstrations"][0]["samples"][5][3] = 1.5707963267948966;
-  ExpectOneLineError("parking-check --lot " + kAssets + "training.json --demos " + Write("off.json", off),
+  ExpectOneLineError("parking-check --lot " + kLots + "training.json --demos " + Write("off.json", off),
                      "demonstration 0 (sloppy, goal 0): sample 5 at t = 0.50 s, car at (0.50, 15.00) leaves the lot");
   Json hit = demos;
   hit["demonstrations"][1]["samples"][7][1] = 20.0;  // on the island
   hit["demonstrations"][1]["samples"][7][2] = 15.0;
-  ExpectOneLineError("parking-check --lot " + kAssets + "training.json --demos " + Write("hit.json", hit),
+  ExpectOneLineError("parking-check --lot " + kLots + "training.json --demos " + Write("hit.json", hit),
                      "demonstration 1 (sloppy, goal 1): sample 7 at t = 0.70 s, car at (20.00, 15.00) collides: the car "
                      "overlaps obstacle");
 }

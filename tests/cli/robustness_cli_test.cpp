@@ -2,6 +2,8 @@
 // on a full disk (a file-size limit: `ulimit -f`, with SIGXFSZ ignored, fails writes as a full disk
 // does, even as root) keep the old file and leave no temporary file; `apprentice FILE.json`.
 #include <gtest/gtest.h>
+
+#include "cli_test_helpers.h"
 #include <sys/wait.h>
 
 #include <cstdio>
@@ -54,7 +56,7 @@ class Robustness : public ::testing::Test {
   fs::path dir_;
 };
 
-const std::string kAssets = APPRENTICE_ASSETS_DIR;
+using apprentice::cli_test::kAssets;
 
 TEST_F(Robustness, LoadersRefuseDevZeroAndDirectoriesWithAMessage) {
   Outcome r = Apprentice("solve --scenario /dev/zero");

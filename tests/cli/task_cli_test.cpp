@@ -3,6 +3,8 @@
 // the workbench's Learn tab runs). Budgets are a few iterations: CI has two cores.
 
 #include <gtest/gtest.h>
+
+#include "cli_test_helpers.h"
 #include <sys/wait.h>
 
 #include <algorithm>
@@ -21,26 +23,11 @@ namespace {
 namespace fs = std::filesystem;
 using Json = nlohmann::json;
 
-const std::string kAssets = APPRENTICE_ASSETS_DIR;
+using apprentice::cli_test::kAssets;
 
-struct ExecResult {
-  int code = -1;
-  std::string out, err;
-};
-
-std::string Slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-int CountLines(const std::string& text, const std::string& needle) {
-  int n = 0;
-  std::istringstream is(text);
-  for (std::string line; std::getline(is, line);) n += line.find(needle) != std::string::npos;
-  return n;
-}
+using apprentice::cli_test::ExecResult;
+using apprentice::cli_test::Slurp;
+using apprentice::cli_test::CountLines;
 
 class TaskCli : public ::testing::Test {
  protected:

@@ -11,13 +11,13 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct TempDir {
+struct JsonTempDir {
   fs::path path;
-  TempDir() {
+  JsonTempDir() {
     std::string tmpl = (fs::temp_directory_path() / "apprentice-json-XXXXXX").string();
     path = mkdtemp(tmpl.data());
   }
-  ~TempDir() { fs::remove_all(path); }
+  ~JsonTempDir() { fs::remove_all(path); }
 };
 
 // a tiny document type: {"format": "test.doc", "version": 1, "items": [{"n": int 0..9}]}
@@ -109,7 +109,7 @@ TEST(LoadJsonDocument, MissingFileIsAnError) {
 }
 
 TEST(WriteFileAtomic, ReplacesTheFileAndLeavesNoTemporary) {
-  TempDir dir;
+  JsonTempDir dir;
   const std::string path = (dir.path / "a.json").string();
   ASSERT_TRUE(WriteFileAtomic(path, "old").ok());
   ASSERT_TRUE(WriteFileAtomic(path, "new contents").ok());
@@ -122,7 +122,7 @@ TEST(WriteFileAtomic, ReplacesTheFileAndLeavesNoTemporary) {
 }
 
 TEST(WriteFileAtomic, FailureKeepsTheOldFile) {
-  TempDir dir;
+  JsonTempDir dir;
   const std::string path = (dir.path / "keep.json").string();
   ASSERT_TRUE(WriteFileAtomic(path, "precious").ok());
   // a folder where the file should go cannot be replaced by rename

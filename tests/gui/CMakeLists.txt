@@ -62,3 +62,14 @@ target_compile_definitions(gui_soak_tests PRIVATE
   APPRENTICE_TEST_OUT="${CMAKE_CURRENT_BINARY_DIR}/out")
 add_dependencies(gui_soak_tests apprentice)
 gtest_discover_tests(gui_soak_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS soak)
+# issue 19: the fuzz harnesses' seed corpora (fuzz/corpus/) opened through the workbench, headless,
+# each refused file with a message naming it and the document kept (also under ASan: build.sh test)
+add_executable(gui_corpus_tests corpus_replay_test.cpp run_script.cpp)
+target_link_libraries(gui_corpus_tests PRIVATE apprentice_workbench GTest::gtest_main)
+target_compile_definitions(gui_corpus_tests PRIVATE
+  APPRENTICE_EXE="$<TARGET_FILE:apprentice>"
+  APPRENTICE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  APPRENTICE_TEST_SCRIPTS="${CMAKE_CURRENT_SOURCE_DIR}/scripts"
+  APPRENTICE_TEST_OUT="${CMAKE_CURRENT_BINARY_DIR}/out")
+add_dependencies(gui_corpus_tests apprentice)
+gtest_discover_tests(gui_corpus_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
