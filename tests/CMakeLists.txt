@@ -1,16 +1,19 @@
 find_package(GTest 1.11 REQUIRED)
 include(GoogleTest)
 
-# Unity builds (CMake's UNITY_BUILD): each test executable named in APPRENTICE_UNITY_TESTS compiles
-# its files in batches of 8 per translation unit, so GoogleTest's and Eigen's templates are
-# instantiated once a batch instead of once a file (docs/architecture.md, "Build time"). A target's
-# files must then not define the same name twice, even in an anonymous namespace: the CLI tests'
-# shared helpers live in cli/cli_test_helpers.h. A file added to a listed target is batched with
-# no new line here; APPRENTICE_UNITY_TESTS=OFF (or "") compiles file by file.
-set(APPRENTICE_UNITY_TESTS "cli_tests;engine_tests" CACHE STRING
-    "Test executables compiled as unity builds (batches of 8 files)")
+# Unity builds (CMake's UNITY_BUILD): each test executable listed here compiles its files in
+# batches of 8 per translation unit, so GoogleTest's and Eigen's templates are instantiated once a
+# batch instead of once a file (docs/architecture.md, "CI"). A listed target's files must then not
+# define the same name twice, even in an anonymous namespace: the CLI tests' shared helpers live in
+# cli/cli_test_helpers.h. A file added to a listed target is batched with no new line here;
+# -DAPPRENTICE_UNITY_BUILD_TESTS=OFF compiles file by file.
+option(APPRENTICE_UNITY_BUILD_TESTS "Compile the test executables' files in batches (unity builds)" ON)
+set(APPRENTICE_UNITY_TEST_TARGETS cli_tests engine_tests imitation_tests imitation_learner_tests task_tests)
 function(apprentice_unity_tests)
-  foreach(target IN LISTS APPRENTICE_UNITY_TESTS)
+  if(NOT APPRENTICE_UNITY_BUILD_TESTS)
+    return()
+  endif()
+  foreach(target IN LISTS APPRENTICE_UNITY_TEST_TARGETS)
     if(TARGET ${target})
       set_target_properties(${target} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
     endif()
