@@ -8,7 +8,8 @@ include(GoogleTest)
 # cli/cli_test_helpers.h. A file added to a listed target is batched with no new line here;
 # -DAPPRENTICE_UNITY_BUILD_TESTS=OFF compiles file by file.
 option(APPRENTICE_UNITY_BUILD_TESTS "Compile the test executables' files in batches (unity builds)" ON)
-set(APPRENTICE_UNITY_TEST_TARGETS cli_tests engine_tests imitation_tests imitation_learner_tests task_tests)
+set(APPRENTICE_UNITY_TEST_TARGETS cli_tests engine_tests imitation_tests imitation_learner_tests task_tests
+    learner_tests helicopter_tests highway_tests routes_tests)
 function(apprentice_unity_tests)
   if(NOT APPRENTICE_UNITY_BUILD_TESTS)
     return()
