@@ -1,6 +1,28 @@
 find_package(GTest 1.11 REQUIRED)
 include(GoogleTest)
 
+# Unity builds (CMake's UNITY_BUILD): each test executable listed here compiles its files in
+# batches of 8 per translation unit, so GoogleTest's and Eigen's templates are instantiated once a
+# batch instead of once a file (docs/architecture.md, "CI"). A listed target's files must then not
+# define the same name twice, even in an anonymous namespace: the CLI tests' shared helpers live in
+# cli/cli_test_helpers.h. A file added to a listed target is batched with no new line here;
+# -DAPPRENTICE_UNITY_BUILD_TESTS=OFF compiles file by file.
+option(APPRENTICE_UNITY_BUILD_TESTS "Compile the test executables' files in batches (unity builds)" ON)
+set(APPRENTICE_UNITY_TEST_TARGETS cli_tests engine_tests imitation_tests imitation_learner_tests task_tests
+    learner_tests helicopter_tests highway_tests routes_tests)
+function(apprentice_unity_tests)
+  if(NOT APPRENTICE_UNITY_BUILD_TESTS)
+    return()
+  endif()
+  foreach(target IN LISTS APPRENTICE_UNITY_TEST_TARGETS)
+    if(TARGET ${target})
+      set_target_properties(${target} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
+    endif()
+  endforeach()
+endfunction()
+# at the end of this folder, when every target (tests/gui's too) and all its sources exist
+cmake_language(DEFER CALL apprentice_unity_tests)
+
 # engine and task tests: no GL anywhere
 add_executable(engine_tests
   engine/mdp_test.cpp
