@@ -101,6 +101,9 @@ class HighwayTask final : public Task {
   Status BeginDrive();
   /// Ends the drive: keeps what was driven as a demonstration (one undo step) when `keep`.
   Status EndDrive(bool keep);
+  /// Backspace: takes back the last `steps` steps of the drive (30: 3 s), replaying the kept ones
+  /// in the same traffic, so the car, its trail and its μ are as they were then (issue 20).
+  Status RewindDrive(int steps = 30);
   /// The keyboard's input path: ← (−1) or → (+1) moves the target lane (what Keys does).
   void SteerKeys(int delta);
   Status Replay(int i);

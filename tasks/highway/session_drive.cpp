@@ -38,7 +38,7 @@ Status HighwayTask::BeginDrive() {
   recording_.traffic = doc_.road.traffic;
   drive_steps_ = doc_.road.demo_steps;
   Say("driving: \u2190 \u2192 change lanes; " + std::to_string(drive_steps_) + " steps (" +
-      std::to_string(drive_steps_ / 10) + " s); Enter keeps it, Escape discards it");
+      std::to_string(drive_steps_ / 10) + " s); Backspace rewinds 3 s, Enter keeps it, Escape discards it");
   return Status::Ok();
 }
 
@@ -56,6 +56,24 @@ Status HighwayTask::EndDrive(bool keep) {
   const size_t samples = demo.actions.size();
   doc_.demos.push_back(std::move(demo));
   Commit(std::move(before), "keep a keyboard demonstration (" + std::to_string(samples) + " samples)", false, true);
+  return Status::Ok();
+}
+
+Status HighwayTask::RewindDrive(int steps) {
+  if (mode_ != Mode::kDriving) return Error{"not driving: nothing to rewind"};
+  if (recording_.actions.empty()) return Error{"nothing driven yet to rewind"};
+  std::vector<int> kept = std::move(recording_.actions);
+  kept.resize(kept.size() > static_cast<size_t>(steps) ? kept.size() - static_cast<size_t>(steps) : 0);
+  // the traffic is the seed's: the kept actions on a fresh simulator give back the same road
+  StartSim(recording_.traffic, recording_.seed, Mode::kDriving);
+  recording_.actions.clear();
+  for (const int a : kept) {
+    steer_target_ = a;
+    StepSim();
+  }
+  if (!kept.empty()) steer_target_ = kept.back();
+  Say("rewound to " + std::to_string(kept.size()) + " steps (" + std::to_string(kept.size() / 10) + "." +
+      std::to_string(kept.size() % 10) + " s)");
   return Status::Ok();
 }
 
@@ -126,8 +144,17 @@ void HighwayTask::Keys(const KeyInput& keys, double dt) {
   (void)dt;
   if (mode_ == Mode::kDriving) {
     if (const std::optional<int> t = TargetFromKeys(keys, steer_target_)) SteerKeys(*t - steer_target_);
+    if (keys.Pressed(k::kBackspace)) {
+      if (Status s = RewindDrive(); !s) Say(s.error().message, true);
+    }
     if (keys.Pressed(k::kEnter)) (void)EndDrive(true);
     else if (keys.Pressed(k::kEscape)) (void)EndDrive(false);
+    return;
+  }
+  // ← or → starts a drive at once and steers it (issue 20: the arrow keys start a drive)
+  if (TargetFromKeys(keys, 2)) {
+    if (Status s = BeginDrive(); !s) return Say(s.error().message, true);
+    if (const std::optional<int> t = TargetFromKeys(keys, steer_target_)) SteerKeys(*t - steer_target_);
     return;
   }
   if (keys.Pressed(k::kEnter)) (void)BeginDrive();
@@ -148,7 +175,8 @@ void HighwayTask::Tick(double dt) {
 
 std::vector<std::pair<std::string, std::string>> HighwayTask::KeyHelp() const {
   return {{"Enter", "start a keyboard demonstration / keep it"},
-          {"\u2190 \u2192", "target lane left / right (off-road included)"},
+          {"\u2190 \u2192", "target lane left / right (off-road included); starts a drive"},
+          {"Backspace", "rewind the drive 3 s"},
           {"Esc", "discard the drive / stop"},
           {"P", "replay the last demonstration"},
           {"T / U", "the learned driver in the same / unseen traffic"}};
@@ -192,7 +220,8 @@ std::optional<Status> HighwayTask::Command(const std::vector<std::string>& words
     if (arg(1) == "start") return BeginDrive();
     if (arg(1) == "keep") return EndDrive(true);
     if (arg(1) == "discard") return EndDrive(false);
-    return Status{Error{"highway-drive start|keep|discard"}};
+    if (arg(1) == "rewind") return RewindDrive();
+    return Status{Error{"highway-drive start|keep|discard|rewind"}};
   }
   if (c == "highway-steer") {
     KeyInput keys;

@@ -131,7 +131,13 @@ class ParkingTask final : public Task, public engine::CachedScene {
     double next_sample = 0.0;
     bool touched_since_sample = false;
     bool ended = false;  ///< Enter pressed on a drive that collided: waiting for keep / discard
+    /// The controls of every physics step so far: a rewind replays the kept ones on a fresh car
+    /// (Box2D is deterministic for the same steps), which restores the car, its contacts and its
+    /// collision flag exactly as they were.
+    std::vector<pk::CarControls> step_controls;
   };
+  /// How far Backspace rewinds a drive (issue 20: undo a touch instead of flagging the whole drive).
+  static constexpr double kRewindSeconds = 3.0;
   /// The plan on the current lot under the last learned cost.
   struct LearnedPlan {
     std::string lot_name;
@@ -255,6 +261,10 @@ class ParkingTask final : public Task, public engine::CachedScene {
   /// Enter: keeps a clean drive; a drive that collided waits for KeepDrive / DiscardDrive.
   Status EndDrive();
   Status KeepDrive();  ///< keeps it with the collision flagged
+  /// Backspace: takes back the last `seconds` of the drive (at least to the start): the car, the
+  /// trail and the samples as they were then, so a touch can be undone by rewinding past it; an
+  /// ended drive that collided drives on. Fails when not driving or nothing was driven yet.
+  Status RewindDrive(double seconds = kRewindSeconds);
   void DiscardDrive();
   void CancelDrive();
   bool awaiting_keep() const { return drive_ && drive_->ended; }

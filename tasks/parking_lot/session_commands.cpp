@@ -34,13 +34,14 @@ CommandTable ParkingTask::BuildCommandTable() {
       [this](const CommandArgs& a) {
         return a.Word("WHAT") == "lot" ? Save(a.Path("FILE")) : SaveDemonstrations(a.Path("FILE"));
       });
-  add("drive", {ArgSpec::Choice("STEP", {"begin", "end", "keep", "discard", "cancel"})},
-      "drive (end = Enter; keep / discard answer a collision)", [this](const CommandArgs& a) -> Status {
+  add("drive", {ArgSpec::Choice("STEP", {"begin", "end", "keep", "discard", "cancel", "rewind"})},
+      "drive (end = Enter; keep / discard answer a collision; rewind = Backspace, 3 s back)", [this](const CommandArgs& a) -> Status {
         const std::string& step = a.Word("STEP");
         if (step == "begin") return BeginDrive();
         if (step == "end") return EndDrive();
         if (step == "keep") return KeepDrive();
         if (step == "discard") return DiscardDrive(), Status::Ok();
+        if (step == "rewind") return RewindDrive();
         return CancelDrive(), Status::Ok();
       });
   add("gear", {ArgSpec::Choice("GEAR", {"reverse", "forward"})}, "the gear while driving (R toggles it)",

@@ -229,6 +229,7 @@ std::vector<std::pair<std::string, std::string>> ParkingTask::KeyHelp() const {
   return {{"↑ / W, ↓ / S", "throttle, brake (driving; ↑ or ↓ starts a drive)"},
           {"← → / A D", "steer (driving)"},
           {"R", "reverse gear on / off (driving)"},
+          {"Backspace", "rewind the drive 3 s (undo a touch)"},
           {"Enter, Esc", "end the drive, cancel it; close an island"},
           {"V C I N T G", "tools: select, car, island, lane, start, goal"},
           {"Q / E", "rotate the selection by 15°"},

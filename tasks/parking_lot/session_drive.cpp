@@ -17,6 +17,10 @@ void ParkingTask::Keys(const KeyInput& keys, double dt) {
   held_ = keys;
   if (driving()) {
     ApplyGearKey(keys, &drive_->controls);  // R
+    if (keys.Pressed(engine::keys::kBackspace)) {
+      if (Status s = RewindDrive(); !s) Say(s.error().message, true);
+      return;
+    }
     if (keys.Pressed(engine::keys::kEnter) || keys.Pressed(engine::keys::kKeypadEnter)) {
       if (Status s = EndDrive(); !s) Say(s.error().message, true);
     }
@@ -63,7 +67,7 @@ Status ParkingTask::BeginDrive() {
   drive_->demo.rate = kSampleRate;
   playing_ = false;
   SampleDrive(false);
-  Say("driving: ↑/W throttle, ↓/S brake, ←/→ or A/D steer, R reverse gear, Enter ends, Escape cancels");
+  Say("driving: ↑/W throttle, ↓/S brake, ←/→ or A/D steer, R reverse gear, Backspace rewinds 3 s, Enter ends, Escape cancels");
   return Status::Ok();
 }
 
@@ -97,6 +101,7 @@ void ParkingTask::Tick(double dt) {
     if (!standing) d.accumulator += std::min(dt, 0.25);
     while (d.accumulator >= d.sim->dt() - 1e-9) {  // the tolerance: 60 frames of 1/60 s are 60 steps
       d.sim->Step(d.controls);
+      d.step_controls.push_back(d.controls);
       d.accumulator -= d.sim->dt();
       d.touched_since_sample = d.touched_since_sample || d.sim->touching();
       if (d.sim->time() + 1e-9 >= d.next_sample) {
@@ -124,7 +129,8 @@ Status ParkingTask::EndDrive() {
   if (drive_->demo.samples.size() < 2) return Error{"drive a little first (hold ↑ or W)"};
   if (drive_->demo.Collided() || drive_->sim->ever_collided()) {
     drive_->ended = true;
-    Say("the car touched something: keep the drive with the collision flagged, or discard it", true);
+    Say("the car touched something: Backspace rewinds past the touch, or keep the drive with the collision flagged, or "
+        "discard it", true);
     return Status::Ok();
   }
   FinishDrive(true);
@@ -135,6 +141,30 @@ Status ParkingTask::KeepDrive() {
   if (!drive_) return Error{"not driving"};
   if (drive_->demo.samples.size() < 2) return Error{"drive a little first (hold ↑ or W)"};
   FinishDrive(true);
+  return Status::Ok();
+}
+
+Status ParkingTask::RewindDrive(double seconds) {
+  if (!drive_) return Error{"not driving: nothing to rewind"};
+  Drive& d = *drive_;
+  if (d.step_controls.empty()) return Error{"nothing driven yet to rewind"};
+  // keep the samples up to `seconds` before now (the first, at the start, always)
+  const double keep_until = std::max(0.0, d.sim->time() - seconds);
+  size_t kept = 1;
+  while (kept < d.demo.samples.size() && d.demo.samples[kept].t <= keep_until + 1e-9) ++kept;
+  d.demo.samples.resize(kept);
+  // the physics steps up to the last kept sample, replayed on a fresh car
+  const auto steps = std::min(d.step_controls.size(), static_cast<size_t>(std::lround(d.demo.samples.back().t / d.sim->dt())));
+  d.step_controls.resize(steps);
+  d.sim = std::make_unique<pk::CarSim>(doc_.lot);
+  for (const pk::CarControls& c : d.step_controls) d.sim->Step(c);
+  d.controls = d.demo.samples.back().controls;
+  d.controls.throttle = 0.0;  // the car rolls on only when a key says so
+  d.accumulator = 0.0;
+  d.next_sample = static_cast<double>(kept) / kSampleRate;
+  d.touched_since_sample = false;
+  d.ended = false;
+  Say("rewound to " + Fixed(d.sim->time()) + " s" + (d.sim->ever_collided() ? " (still after a touch)" : ""));
   return Status::Ok();
 }
 

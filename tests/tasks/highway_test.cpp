@@ -202,6 +202,48 @@ TEST(HighwayKeyboard, ArrowKeysThroughTheTasksInputRecordADemonstrationThatSaves
   EXPECT_EQ(task.sim()->steps(), 300);
 }
 
+// issue 20: an arrow key starts the drive; Backspace takes back the last 3 s (30 steps): the car,
+// its collisions, μ and the recorded actions are those of the drive 30 steps earlier
+TEST(HighwayKeyboard, AnArrowStartsADriveAndBackspaceRewindsItsLastThreeSeconds) {
+  HighwayTask task;
+  ASSERT_TRUE(task.OpenPreset("empty"));
+  KeyInput right;
+  right.pressed.push_back(engine::keys::kRight);
+  task.Keys(right, 0.0);
+  ASSERT_EQ(task.mode(), HighwayTask::Mode::kDriving);
+  EXPECT_EQ(task.sim()->steps(), 0);
+  struct Then {
+    double ego_x = 0;
+    int collisions = 0, target = 0;
+    Eigen::VectorXd mu;
+  } then;
+  std::vector<int> actions;
+  for (int t = 0; t < 80; ++t) {
+    if (t == 50) then = {task.sim()->ego_x(), task.sim()->collisions(), task.sim()->target(), task.drive_mu()};
+    const int want = *StyleAction("nasty", *task.sim());
+    KeyInput keys;
+    if (want < task.sim()->target()) keys.pressed.push_back(engine::keys::kLeft);
+    if (want > task.sim()->target()) keys.pressed.push_back(engine::keys::kRight);
+    task.Keys(keys, 0.1);
+    task.Tick(0.1);
+  }
+  ASSERT_EQ(task.sim()->steps(), 80);
+  KeyInput back;
+  back.pressed.push_back(engine::keys::kBackspace);
+  task.Keys(back, 0.0);
+  ASSERT_EQ(task.mode(), HighwayTask::Mode::kDriving);
+  EXPECT_EQ(task.sim()->steps(), 50);
+  EXPECT_EQ(task.sim()->ego_x(), then.ego_x);
+  EXPECT_EQ(task.sim()->collisions(), then.collisions);
+  EXPECT_EQ(task.drive_mu(), then.mu);
+  KeyInput enter;
+  enter.pressed.push_back(engine::keys::kEnter);
+  task.Keys(enter, 0.0);
+  ASSERT_EQ(task.demos().size(), 1u);
+  EXPECT_EQ(task.demos()[0].actions.size(), 50u);
+  EXPECT_EQ(Drive(task.demos()[0]).collisions, then.collisions);
+}
+
 TEST(HighwayEnvironment, HumanControlMovesTheTargetLaneOneLanePerArrow) {
   HighwayEnvironment env(TrafficSettings{}, 1200);
   env.Reset(1);

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 
 #include "tasks/parking_lot/session.h"
 #include "parking_lot_test_util.h"
@@ -171,6 +172,58 @@ TEST(ParkingHumanControl, KeysGiveTheSessionsDriveControls) {
       EXPECT_EQ((*env)->controls(), DriveControlsFromKeys(k, before, 0.1));
     }
   }
+}
+
+// issue 20: a drive into the wall, Backspace rewinds the last 3 s past the touch, Enter keeps a
+// clean demonstration that ends where the rewind put the car; the clock stands while the car does
+TEST(ParkingDrive, RewindUndoesATouchAndTheClockWaitsForTheFirstMove) {
+  const std::string path = (std::filesystem::temp_directory_path() / "parking_rewind_wall.json").string();
+  ASSERT_TRUE(SaveLot(path, WallLot()).ok());
+  ParkingTask task;
+  ASSERT_TRUE(task.Open(path).ok());
+  const double dt = 1.0 / 60.0;
+  KeyInput none;
+  task.Keys(KeyInput{.pressed = {engine::keys::kUp}}, dt);  // ↑ starts the drive
+  ASSERT_NE(task.drive(), nullptr);
+  for (int i = 0; i < 60; ++i) task.Keys(none, dt), task.Tick(dt);  // a second standing still
+  EXPECT_EQ(task.drive()->sim->time(), 0.0);
+  EXPECT_EQ(task.drive()->demo.samples.size(), 1u);
+  KeyInput up;
+  up.up = true;
+  int frames = 0;
+  while (!task.drive()->sim->ever_collided() && frames < 60 * 30) task.Keys(up, dt), task.Tick(dt), ++frames;
+  ASSERT_TRUE(task.drive()->sim->ever_collided()) << "the car never reached the wall";
+  const double touched_at = task.drive()->sim->time();
+  ASSERT_GT(touched_at, 3.5);  // the rewind lands on a drive, not on the start
+  EXPECT_NEAR(touched_at, frames * dt, 1e-6);  // the standing second was not counted
+  for (int i = 0; i < 6; ++i) task.Keys(none, dt), task.Tick(dt);  // pressed against the wall
+  const double now = task.drive()->sim->time();
+  // what the drive was at the kept sample (sample k at t ≈ k/10 s)
+  const std::vector<DemoSample> before = task.drive()->demo.samples;
+  task.Keys(KeyInput{.pressed = {engine::keys::kBackspace}}, dt);
+  const ParkingTask::Drive& d = *task.drive();
+  ASSERT_FALSE(d.sim->ever_collided());
+  ASSERT_GE(d.demo.samples.size(), 2u);
+  const DemoSample& last = d.demo.samples.back();
+  EXPECT_LE(last.t, now - 3.0 + 1e-9);
+  EXPECT_GT(last.t, now - 3.0 - 0.1 - dt);
+  ASSERT_LT(d.demo.samples.size(), before.size());
+  // the car is where it was at that sample, exactly (the kept steps replayed)
+  const DemoSample& then = before[d.demo.samples.size() - 1];
+  EXPECT_EQ(last.t, then.t);
+  EXPECT_NEAR(d.sim->time(), then.t, 1e-9);
+  EXPECT_NEAR(d.sim->pose().x, then.pose.x, 1e-9);
+  EXPECT_NEAR(d.sim->pose().theta, then.pose.theta, 1e-9);
+  EXPECT_NEAR(d.sim->speed(), then.speed, 1e-9);
+  const size_t kept = d.demo.samples.size();
+  task.Keys(KeyInput{.pressed = {engine::keys::kEnter}}, dt);  // Enter: a clean drive is kept at once
+  ASSERT_EQ(task.drive(), nullptr);
+  ASSERT_EQ(task.demos().size(), 1u);
+  const Demonstration& demo = task.demos().back();
+  EXPECT_FALSE(demo.Collided());
+  EXPECT_EQ(demo.samples.size(), kept);
+  EXPECT_EQ(demo.samples.back().t, then.t);
+  std::filesystem::remove(path);
 }
 
 TEST(ParkingTask, OffersTheImitationCapabilities) {
