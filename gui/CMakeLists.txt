@@ -23,7 +23,10 @@ add_library(apprentice_gui STATIC
   app.cpp
   app_help.cpp
   layout_check.cpp
+  app_files.cpp
   app_recovery.cpp
+  desktop_chooser.cpp
+  file_browser.cpp
   autosave.cpp
   recovery_info.cpp
   imitation.cpp

@@ -158,6 +158,7 @@ bool App::Frame(const ScriptedInput* input) {
     }
   }
   ImGuiIO& io = ImGui::GetIO();
+  scripted_ = input != nullptr;
   if (!input) NoteInput();
   if (input) {
     io.MousePos = ImVec2(input->mouse_x, input->mouse_y);
@@ -205,11 +206,15 @@ bool App::Frame(const ScriptedInput* input) {
   platform_.EndFrame();
   const double t_render = NowSeconds();
   for (const std::string& path : platform_.TakeDroppedFiles()) {
-    ConfirmDiscard("open " + path, [this, path] {
-      if (Status r = path.find(".demos") != std::string::npos ? ws_.OpenDemonstrations(path) : ws_.OpenScenario(path); !r)
-        ReportError(r.error().message);
-    });
+    if (path.find(".demos") != std::string::npos) {
+      ConfirmDiscard("open " + path, [this, path] {
+        if (Status r = ws_.OpenDemonstrations(path); !r) ReportError(r.error().message);
+      });
+    } else {
+      OpenScenarioChecked(path);
+    }
   }
+  PollDesktopChooser();
   for (auto& action : std::exchange(deferred_, {})) action();
   if (autosaver_ && recoveries_.empty()) {  // every visited task's work, once the recovery questions are answered
     if (Status s = autosaver_->Tick(ws_, NowSeconds()); !s) ws_.Say(s.error().message, true);
@@ -391,12 +396,7 @@ void App::ShowMenuBar() {
     if (ImGui::MenuItem("Open scenario…", "Ctrl+O")) pending_popup_ = "Open scenario";
     if (ImGui::BeginMenu("Open recent", !ws_.recent().empty())) {
       for (const std::string& path : ws_.recent()) {
-        if (ImGui::MenuItem(path.c_str())) {
-          const std::string p = path;
-          ConfirmDiscard("open " + p, [this, p] {
-            if (Status s = ws_.OpenScenario(p); !s) ReportError(s.error().message);
-          });
-        }
+        if (ImGui::MenuItem(path.c_str())) OpenScenarioChecked(path);
       }
       ImGui::EndMenu();
     }
@@ -544,15 +544,9 @@ Status App::SwitchTask(const std::string& id) {
 
 void App::ShowPopups() {
   if (!pending_popup_.empty()) {
-    if (pending_popup_.rfind("Open", 0) == 0 || pending_popup_.rfind("Save", 0) == 0 || pending_popup_.rfind("Export", 0) == 0) {
-      path_input_ = pending_popup_ == "Export screenshot" ? ws_.DocumentName() + ".png"
-                  : pending_popup_ == "Export iteration records" ? ws_.DocumentName() + ".iterations.csv"
-                  : pending_popup_ == "Save learning result" ? ws_.DocumentName() + ".result.json"
-                  : pending_popup_ == "Save scenario as" ? (ws_.path().empty() ? ws_.DocumentName() + ".json" : ws_.path())
-                  : pending_popup_ == "Save demonstrations as" ? (ws_.demos_path().empty() ? ws_.DocumentName() + ".demos.json" : ws_.demos_path())
-                                                                : std::string();
-      error_text_.clear();
-    }
+    if (BeginFileDialog(pending_popup_)) pending_popup_.clear();  // the desktop's chooser took it
+  }
+  if (!pending_popup_.empty()) {
     ImGui::OpenPopup(pending_popup_.c_str());
     pending_popup_.clear();
   }
@@ -589,67 +583,7 @@ void App::ShowPopups() {
   }
   centered();
   ShowRecoveryPopup();  // app_recovery.cpp
-  for (const char* name : {"Open scenario", "Save scenario as", "Open demonstrations", "Save demonstrations as",
-                           "Export screenshot", "Export iteration records", "Save learning result"}) {
-    centered();
-    if (!ImGui::BeginPopupModal(name, nullptr, ImGuiWindowFlags_NoSavedSettings)) continue;
-    popup_open_ = true;
-    const std::string n = name;
-    ImGui::TextUnformatted(n == "Export screenshot" ? "File (PNG):" : n == "Export iteration records" ? "File (CSV):" : "File (JSON):");
-    ImGui::SetNextItemWidth(-1);
-    if (ImGui::IsWindowAppearing()) ImGui::SetKeyboardFocusHere();
-    const bool enter = ImGui::InputText("##path", &path_input_, ImGuiInputTextFlags_EnterReturnsTrue);
-    if (n == "Open scenario" && !ws_.recent().empty()) {
-      ImGui::TextDisabled("Recent:");
-      for (const std::string& r : ws_.recent())
-        if (ImGui::Selectable(r.c_str())) path_input_ = r;
-    }
-    if (!error_text_.empty()) {
-      ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(0.8f, 0.05f, 0.05f, 1.0f));
-      ImGui::TextWrapped("%s", error_text_.c_str());
-      ImGui::PopStyleColor();
-    }
-    const bool ok = ImGui::Button(n.rfind("Open", 0) == 0 ? "Open" : "Save", ImVec2(120, 0)) || enter;
-    ImGui::SameLine();
-    if (ImGui::Button("Cancel", ImVec2(120, 0)) || ImGui::IsKeyPressed(keys::kEscape)) ImGui::CloseCurrentPopup();
-    if (ok) {
-      Status s;
-      if (n == "Open scenario") {
-        if (ws_.Dirty()) {
-          const std::string p = path_input_;
-          ImGui::CloseCurrentPopup();
-          ConfirmDiscard("open " + p, [this, p] {
-            if (Status r = ws_.OpenScenario(p); !r) ReportError(r.error().message);
-          });
-          ImGui::EndPopup();
-          continue;
-        }
-        s = ws_.OpenScenario(path_input_);
-      } else if (n == "Save scenario as") {
-        s = ws_.SaveScenario(path_input_);
-      } else if (n == "Export screenshot") {
-        export_path_ = path_input_;  // written after the next frame is rendered, without this dialog
-      } else if (n == "Export iteration records") {
-        s = ws_.ExportIterations(path_input_);
-        if (s) ws_.Say("exported the iteration records to " + path_input_);
-      } else if (n == "Save learning result") {
-        s = ws_.SaveLearningResult(path_input_);
-        if (s) ws_.Say("saved the learning result to " + path_input_);
-      } else if (n == "Open demonstrations") {
-        s = ws_.OpenDemonstrations(path_input_);
-      } else {
-        s = ws_.SaveDemonstrations(path_input_);
-      }
-      if (s) {
-        ImGui::CloseCurrentPopup();
-      } else {
-        error_text_ = s.error().message;  // the popup stays open: nothing is lost
-        ws_.Say(error_text_, true);
-        last_error_ = error_text_;
-      }
-    }
-    ImGui::EndPopup();
-  }
+  ShowFileDialogs();  // app_files.cpp
 }
 
 }  // namespace apprentice::gui

@@ -13,6 +13,8 @@
 
 #include "engine/result.h"
 #include "gui/autosave.h"
+#include "gui/desktop_chooser.h"
+#include "gui/file_browser.h"
 #include "gui/platform/platform.h"
 #include "gui/render/draw_list_renderer.h"
 #include "gui/views/present_view.h"
@@ -72,8 +74,22 @@ class App {
   /// Runs `action` between frames (after EndFrame), at once or after the user confirmed discarding
   /// unsaved work, so a frame never switches worlds half-way.
   void ConfirmDiscard(const std::string& what, std::function<void()> action);
+  /// Opens the file dialog `name` ("Open scenario", "Save scenario as", "Open demonstrations",
+  /// "Save demonstrations as", "Export screenshot", "Export iteration records", "Save learning
+  /// result") next frame: the desktop's chooser where there is one (an interactive window), else
+  /// the workbench's own browser (app_files.cpp).
+  void OpenFileDialog(const std::string& name) { pending_popup_ = name; }
+  /// The workbench's own file browser (scripts drive it: `dialog …`).
+  FileBrowser& file_browser() { return browser_; }
+  /// What the "Unsaved changes" question waits to do ("open /path/x.json"), "" when it is not asked.
+  std::string asking() const { return confirm_action_ ? confirm_what_ : std::string(); }
+  /// The name of the open file dialog ("" when none is open).
+  const std::string& file_dialog() const { return file_dialog_; }
+  /// Opens the scenario at `path`, first checking it when there is unsaved work: a bad file shows
+  /// its error and discards nothing; a good one asks before discarding (app_files.cpp).
+  void OpenScenarioChecked(const std::string& path);
   /// True while a modal popup (error, confirm, file path) is open.
-  bool ModalOpen() const { return !pending_popup_.empty() || popup_open_; }
+  bool ModalOpen() const { return !pending_popup_.empty() || popup_open_ || desktop_chooser_.Running(); }
   /// Turns autosave on (interactive runs): every visited task's unsaved work, every
   /// `interval_seconds` at most, into `dir` (gui/autosave.h); the autosaves left there by a crash
   /// are offered for recovery, one task after the other, from the next frame; damaged ones are
@@ -104,6 +120,12 @@ class App {
     ws_.RequestFit();  // the scene changed width
   }
   void ShowPopups();
+  // app_files.cpp: the file dialogs
+  bool BeginFileDialog(const std::string& name);  // false: not a file dialog
+  void ShowFileDialogs();
+  void PollDesktopChooser();
+  Status FileChosen(const std::string& name, const std::string& path, bool* closes);
+  Status CheckScenario(const std::string& path) const;
   void ShowRecoveryPopup();
   void HandleShortcuts();
   void HandleLearnKeys();
@@ -137,7 +159,10 @@ class App {
   std::string error_text_;
   std::string confirm_what_;
   std::function<void()> confirm_action_;
-  std::string path_input_;
+  FileBrowser browser_;
+  std::string file_dialog_;       // the file dialog open (the browser's or the desktop's)
+  DesktopChooser desktop_chooser_;
+  bool scripted_ = false;         // the last frame's input came from a script: no desktop chooser
   std::string export_path_;  // "Export screenshot": written once the dialog is gone
   std::vector<std::function<void()>> deferred_;  // run after EndFrame: world switches, loads
   bool quit_requested_ = false;

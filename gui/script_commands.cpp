@@ -75,6 +75,35 @@ CommandTable ScriptCommandTable(ScriptRunner* r) {
   add("save result", {ArgSpec::PathOut()}, "save the run as a learning-result file",
       [ws](const CommandArgs& a) { return ws().SaveLearningResult(a.Path("FILE")); });
 
+  // ---- the file dialogs: the workbench's own browser (scripts never get the desktop's) ----
+  add("dialog open", {ArgSpec::Choice("WHICH", {"scenario", "demos", "save-scenario", "save-demos", "screenshot"})},
+      "open a file dialog as the File menu does (the workbench's own browser)", [r](const CommandArgs& a) -> Status {
+        const std::string& w = a.Word("WHICH");
+        r->app_.OpenFileDialog(w == "scenario" ? "Open scenario" : w == "demos" ? "Open demonstrations"
+                               : w == "save-scenario" ? "Save scenario as" : w == "save-demos" ? "Save demonstrations as"
+                                                                          : "Export screenshot");
+        return r->Frames(2);
+      });
+  add("dialog type", {ArgSpec::PathIn()}, "put FILE (resolved as `open scenario` does) in the open dialog's path field",
+      [r](const CommandArgs& a) -> Status {
+        if (r->app_.file_dialog().empty()) return a.Fail("no file dialog is open (dialog open …)");
+        r->app_.file_browser().SetField(a.Path("FILE"));
+        return r->Frames(1);
+      });
+  add("dialog folder", {ArgSpec::PathIn("DIR")}, "list DIR in the open dialog", [r](const CommandArgs& a) -> Status {
+    if (r->app_.file_dialog().empty()) return a.Fail("no file dialog is open (dialog open …)");
+    if (Status s = r->app_.file_browser().SetFolder(a.Path("DIR")); !s) return s;
+    return r->Frames(1);
+  });
+  add("dialog enter", {}, "press Enter in the open dialog (opens the folder or file named, or saves)",
+      [r](const CommandArgs& a) -> Status {
+        if (r->app_.file_dialog().empty()) return a.Fail("no file dialog is open (dialog open …)");
+        r->input_.keys[keys::kEnter] = true;
+        r->Advance(1);
+        r->input_.keys[keys::kEnter] = false;
+        return r->Frames(2);
+      });
+
   // ---- editing ----
   add("edit", {ArgSpec::Word("KIND"), ArgSpec::Int("SEED", 0, 1000000000).Optional("0")},
       "one edit of KIND as the active task's tool makes it (Task::EditKinds), at a place SEED picks",

@@ -156,6 +156,16 @@ Json ScriptRunner::Report() const {
   r["overlays"]["path"] = ws.overlays().learned_path;
   r["message"] = ws.message().text;
   r["last_error"] = app.last_error();
+  r["asking"] = app.asking();
+  if (!app.file_dialog().empty()) {
+    FileBrowser& b = app.file_browser();
+    Json entries = Json::array();
+    for (const FileEntry& e : b.entries()) entries.push_back(e.folder ? e.name + "/" : e.name);
+    r["file_dialog"] = {{"name", app.file_dialog()}, {"folder", b.folder()}, {"field", b.field()},
+                        {"error", b.error()}, {"replacing", b.replacing()}, {"entries", entries}};
+  } else {
+    r["file_dialog"] = nullptr;
+  }
   // a menu or dialog open after the last frame (ImGui's popup stack outlives the frame)
   r["popup_open"] = ImGui::GetCurrentContext() && ImGui::IsPopupOpen("", ImGuiPopupFlags_AnyPopupId | ImGuiPopupFlags_AnyPopupLevel);
   r["tried_failures"] = tried_failures_;

@@ -92,6 +92,12 @@ class Task {
   virtual Status Save(const std::string& path) = 0;
   virtual Status OpenDemonstrations(const std::string& path) = 0;
   virtual Status SaveDemonstrations(const std::string& path) = 0;
+  /// The endings of the files Open (`demonstrations` false) or OpenDemonstrations takes and the
+  /// saves write, e.g. {".json"}: what a file chooser lists for this task.
+  virtual std::vector<std::string> FileExtensions(bool demonstrations) const {
+    (void)demonstrations;
+    return {".json"};
+  }
   virtual bool CanUndo() const = 0;
   virtual bool CanRedo() const = 0;
   virtual std::string UndoLabel() const = 0;

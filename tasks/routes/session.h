@@ -44,6 +44,10 @@ class RoutesTask final : public Task {
   Status Save(const std::string& path) override;
   Status OpenDemonstrations(const std::string& path) override;
   Status SaveDemonstrations(const std::string& path) override;
+  /// A road graph (.json) or an OpenStreetMap extract to import (.osm); trips are .json.
+  std::vector<std::string> FileExtensions(bool demonstrations) const override {
+    return demonstrations ? std::vector<std::string>{".json"} : std::vector<std::string>{".json", ".osm"};
+  }
   bool CanUndo() const override { return undo_.CanUndo(); }
   bool CanRedo() const override { return undo_.CanRedo(); }
   std::string UndoLabel() const override { return undo_.UndoLabel(); }

@@ -3,7 +3,11 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <filesystem>
+#include <fstream>
 
+#include "gui/desktop_chooser.h"
+#include "gui/file_browser.h"
 #include "gui/image_io.h"
 #include "tasks/gridworld/plan_worker.h"
 #include "gui/render/camera.h"
@@ -24,6 +28,51 @@ TEST(Script, ParsesWordsQuotesAndComments) {
   auto bad = ParseScript("ok\ntext \"open\n", "s.txt");
   ASSERT_FALSE(bad.ok());
   EXPECT_NE(bad.error().message.find("s.txt:2"), std::string::npos);
+}
+
+// the workbench's own file chooser without ImGui: listing, filter, navigation, Open and Save
+TEST(FileBrowser, ListsFoldersFirstFiltersByEndingAndAsksBeforeReplacing) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::path(::testing::TempDir()) / "file-browser-unit";
+  fs::remove_all(dir);
+  fs::create_directories(dir / "zeta");
+  fs::create_directories(dir / "alpha");
+  for (const char* name : {"b.json", "a.demos.JSON", "c.txt", ".hidden.json"}) std::ofstream(dir / name) << "{}";
+  FileBrowser b;
+  b.Begin({FileBrowser::Mode::kOpen, {".json"}, dir.string(), {}});
+  ASSERT_EQ(b.folder(), fs::weakly_canonical(dir).string());
+  std::vector<std::string> names;
+  for (const FileEntry& e : b.entries()) names.push_back(e.name + (e.folder ? "/" : ""));
+  EXPECT_EQ(names, (std::vector<std::string>{"alpha/", "zeta/", "a.demos.JSON", "b.json"}));
+  b.Move(+1);  // the first entry: a folder; Enter opens it
+  EXPECT_EQ(b.field(), "alpha/");
+  EXPECT_FALSE(b.Enter().has_value());
+  EXPECT_EQ(fs::path(b.folder()).filename(), "alpha");
+  ASSERT_TRUE(b.Parent().ok());
+  b.SetField("missing.json");
+  EXPECT_FALSE(b.Enter().has_value());
+  EXPECT_NE(b.error().find("no file"), std::string::npos);
+  b.Select(3);
+  EXPECT_EQ(b.Enter(), (fs::weakly_canonical(dir) / "b.json").string());
+  // Save: a new name is the answer at once, an existing file only after ConfirmReplace
+  b.Begin({FileBrowser::Mode::kSave, {".json"}, (dir / "new.json").string(), {}});
+  EXPECT_EQ(b.field(), "new.json");
+  EXPECT_EQ(b.Enter(), (fs::weakly_canonical(dir) / "new.json").string());
+  b.SetField("b.json");
+  EXPECT_FALSE(b.Enter().has_value());
+  EXPECT_EQ(b.replacing(), (fs::weakly_canonical(dir) / "b.json").string());
+  b.CancelReplace();
+  EXPECT_TRUE(b.replacing().empty());
+  EXPECT_FALSE(b.Enter().has_value());
+  EXPECT_EQ(b.ConfirmReplace(), (fs::weakly_canonical(dir) / "b.json").string());
+  fs::remove_all(dir);
+}
+
+TEST(DesktopChooser, ZenityArgumentsFilterSaveAndStart) {
+  const std::vector<std::string> args = ZenityArguments("Save scenario as", true, {".json", ".osm"}, "/tmp/x.json");
+  EXPECT_EQ(args, (std::vector<std::string>{"zenity", "--file-selection", "--title=Save scenario as", "--save",
+                                            "--confirm-overwrite", "--filename=/tmp/x.json",
+                                            "--file-filter=*.json *.osm | *.json *.osm", "--file-filter=All files | *"}));
 }
 
 TEST(Script, Percentiles) {

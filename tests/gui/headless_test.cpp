@@ -313,6 +313,24 @@ TEST(Scripts, FileErrorsAndConfirm) {
   for (const json& shot : r.report["screenshots"]) ExpectMatchesGolden(shot["file"], shot["name"]);
 }
 
+// issue 20: the workbench's own file chooser (the script drives it as a person's keys do)
+TEST(Scripts, FileBrowserOpensChecksAndAsks) {
+  const fs::path dir = "/tmp/apprentice-file-browser";  // fixed: its path shows in the golden
+  fs::remove_all(dir);
+  fs::create_directories(dir / "lots");
+  fs::create_directories(dir / "runs");
+  for (const char* name : {"a.json", "b.demos.json", "notes.txt", ".hidden.json"}) std::ofstream(dir / name) << "{}\n";
+  const RunResult r = RunScript("file-browser.txt", "file-browser", "", "--headless", "1024x768");
+  ASSERT_EQ(r.rc, 0) << r.stderr_text;
+  // the Save over a.json replaced it with the gridworld scenario
+  auto saved = nlohmann::json::parse(Slurp((dir / "a.json").string()), nullptr, false);
+  ASSERT_TRUE(saved.is_object());
+  EXPECT_FALSE(saved.empty());
+  EXPECT_EQ(r.report["world"]["name"], "abbeel-ng-32-seed1");
+  for (const json& shot : r.report["screenshots"]) ExpectMatchesGolden(shot["file"], shot["name"]);
+  fs::remove_all(dir);
+}
+
 TEST(Scripts, ExportScreenshotFromTheMenu) {
   const RunResult r = RunScript("export.txt", "export");
   ASSERT_EQ(r.rc, 0) << r.stderr_text;
