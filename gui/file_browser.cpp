@@ -238,7 +238,8 @@ std::optional<std::string> FileBrowser::Draw(bool* cancelled) {
   const bool ok = ImGui::Button(open_mode ? "Open" : "Save", ImVec2(8 * em, 0));
   ImGui::SameLine();
   if (ImGui::Button("Cancel", ImVec2(8 * em, 0))) *cancelled = true;
-  if (ok || typed_enter || open_selected || (modal_top && !ImGui::IsAnyItemActive() && ImGui::IsKeyPressed(keys::kEnter))) {
+  // Enter also when the field did not take it (inactive, or activated only this frame)
+  if (ok || typed_enter || open_selected || (modal_top && ImGui::IsKeyPressed(keys::kEnter))) {
     chosen = Enter();
     if (!chosen) refocus_ = true;
   }

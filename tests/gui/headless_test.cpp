@@ -305,7 +305,10 @@ TEST(Scripts, DemonstrateAndReplan) {
 }
 
 TEST(Scripts, FileErrorsAndConfirm) {
+  fs::remove_all("/tmp/apprentice-files-test");  // the Save dialog lists it (empty): fixed, it shows in the golden
+  fs::create_directories("/tmp/apprentice-files-test");
   const RunResult r = RunScript("files.txt", "files");
+  fs::remove_all("/tmp/apprentice-files-test");
   ASSERT_EQ(r.rc, 0) << r.stderr_text;
   EXPECT_NE(r.report["last_error"].get<std::string>().find("/nonexistent-folder/toy.json"), std::string::npos);
   EXPECT_EQ(r.report["world"]["name"], "abbeel-ng-32-seed1");  // discarded after confirming
@@ -326,7 +329,7 @@ TEST(Scripts, FileBrowserOpensChecksAndAsks) {
   auto saved = nlohmann::json::parse(Slurp((dir / "a.json").string()), nullptr, false);
   ASSERT_TRUE(saved.is_object());
   EXPECT_FALSE(saved.empty());
-  EXPECT_EQ(r.report["world"]["name"], "abbeel-ng-32-seed1");
+  EXPECT_EQ(r.report["world"]["name"], "toy-navigation");  // opened through the browser, kept over the question
   for (const json& shot : r.report["screenshots"]) ExpectMatchesGolden(shot["file"], shot["name"]);
   fs::remove_all(dir);
 }

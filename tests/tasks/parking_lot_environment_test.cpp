@@ -178,7 +178,10 @@ TEST(ParkingHumanControl, KeysGiveTheSessionsDriveControls) {
 // clean demonstration that ends where the rewind put the car; the clock stands while the car does
 TEST(ParkingDrive, RewindUndoesATouchAndTheClockWaitsForTheFirstMove) {
   const std::string path = (std::filesystem::temp_directory_path() / "parking_rewind_wall.json").string();
-  ASSERT_TRUE(SaveLot(path, WallLot()).ok());
+  Lot lot = WallLot();  // stretched: the wall 37.75 m ahead, more than 3 s of throttle
+  lot.boundary = {{0, 0}, {60, 0}, {60, 20}, {0, 20}};
+  lot.obstacles[0].box = {Vec2(51, 10), 0.0, 2.0, 10.0};
+  ASSERT_TRUE(SaveLot(path, lot).ok());
   ParkingTask task;
   ASSERT_TRUE(task.Open(path).ok());
   const double dt = 1.0 / 60.0;
