@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include "cli_test_helpers.h"
+
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -15,17 +17,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct ExecResult {
-  int code = -1;
-  std::string out, err;
-};
-
-std::string Slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using apprentice::cli_test::ExecResult;
+using apprentice::cli_test::Slurp;
 
 // fig3_distance.csv without its last column (planner_seconds: wall time, differs between any two runs)
 std::string WithoutLastColumn(const std::string& csv) {
