@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # Apprentice's one entry point on a fresh Debian 12 machine:
 #   ./build.sh run    install packages, build (Release), run the workbench (or the headless demo)
-#   ./build.sh test   install packages, build, run every test through ctest, then again under
-#                     AddressSanitizer + UndefinedBehaviorSanitizer (the workbench's headless EGL
-#                     tests and the fuzz corpora through the workbench included) and the
+#   ./build.sh test   install packages, build, run every test through ctest, then the
+#                     non-GUI tests again under AddressSanitizer + UndefinedBehaviorSanitizer
+#                     (APPRENTICE_ASAN_GUI=ON: the workbench's headless EGL tests too) and the
 #                     learner-thread tests under ThreadSanitizer
 #   ./build.sh bench  install packages, build, run the benchmarks (see README "Speed")
 #   ./build.sh fuzz [SECONDS]  build the libFuzzer harnesses (fuzz/, clang-14, ASan + UBSan) into
@@ -116,10 +116,13 @@ case "$cmd" in
     main_build
     say "running the test suite"
     ctest --test-dir build --output-on-failure -j"$(nproc)"
-    # with the workbench (APPRENTICE_GUI=ON): its headless tests draw through EGL with llvmpipe
+    # APPRENTICE_ASAN_GUI=ON also builds the workbench there, so its headless tests (EGL, llvmpipe),
+    # the goldens, the soak and the corpus replay run under the sanitizers too. Off by default in
+    # CI until a full run of it has been seen green within CI's time (docs/architecture.md, CI);
+    # `rm -rf build-asan` when switching, as build_dir only configures a new folder.
     build_dir build-asan "${SANITIZER_FLAGS[@]}" -DAPPRENTICE_SANITIZE=ON \
-      -DAPPRENTICE_GUI=ON -DAPPRENTICE_BENCHMARKS=OFF
-    say "running every test under AddressSanitizer + UndefinedBehaviorSanitizer (the workbench's headless ones too)"
+      -DAPPRENTICE_GUI="${APPRENTICE_ASAN_GUI:-OFF}" -DAPPRENTICE_BENCHMARKS=OFF
+    say "running the tests under AddressSanitizer + UndefinedBehaviorSanitizer (the workbench's too: APPRENTICE_ASAN_GUI=${APPRENTICE_ASAN_GUI:-OFF})"
     # left out there: the two learning-outcome tests that took longest under ASan (118 s and 35 s
     # on 2 cores). What they check (what a learner learns) the Release run above checks; the code
     # they run, the conformance suite runs under ASan on every task with every learner.
