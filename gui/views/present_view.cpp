@@ -93,6 +93,15 @@ ScreenRect VisiblePart(const ImVec2& top_left) {
 void PresentPlots::Show(ViewContext& ctx) {
   plot_rects_.clear();
   Learning& L = ctx.ws.learning();
+  // Large text in a short column (2× on a 1024×768 projector): the column's text grows with the
+  // text size only as far as both plots and the controls still fit its height (≈ 34 lines: the
+  // controls, the feature space's legend and 12-line canvas, the convergence plot's 10), never
+  // below the 1× size, as the scene's overlays do (scene_view.cpp); taller windows get the full size
+  ImGui::SetWindowFontScale(1.0f);
+  const float ui_font = ImGui::GetFontSize();
+  const float one_x = ui_font / std::max(0.5f, ctx.settings.font_scale);
+  const float column_font = std::max(one_x, std::min(ui_font, std::floor(ImGui::GetContentRegionAvail().y / 34.0f)));
+  ImGui::SetWindowFontScale(column_font / ui_font);
   Controls(ctx);
   ImGui::Spacing();
   const LearnerRun* run = L.run();
