@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 
+#include "engine/hash.h"
 #include "tasks/helicopter/pilot.h"
 #include "tasks/imitation_run.h"
 
@@ -454,6 +455,14 @@ engine::Json HelicopterTask::Report() const {
   out["view"] = view_ == View::kAligned ? "aligned" : "airfield";
   out["best_demonstration_aligned_rms"] = Json{{"position_m", a->best_aligned.position}, {"pitch_rad", a->best_aligned.pitch}};
   return out;
+}
+
+std::optional<uint64_t> HelicopterTask::ContentHash() const {
+  // what Save and SaveDemonstrations write (an airfield and a few flights: small)
+  engine::Fnv1a h;
+  h.AddBytes(AirfieldToJson(doc_.airfield).dump());
+  h.AddBytes(FlightsToJson(doc_.flights).dump());
+  return h.Value();
 }
 
 }  // namespace apprentice::tasks::helicopter

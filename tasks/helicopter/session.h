@@ -64,6 +64,7 @@ class HelicopterTask final : public Task {
   bool Undo() override { return Restore(true); }
   bool Redo() override { return Restore(false); }
   uint64_t DocumentVersion() const override { return versions_.version(); }
+  std::optional<uint64_t> ContentHash() const override;
   /// add-teacher-flight (seed picks the pilot's flaws and gusts), delete-flight, gust (±0.2 m/s)
   std::vector<std::string> EditKinds() const override { return {"add-teacher-flight", "delete-flight", "gust"}; }
   Status ApplyEdit(const std::string& kind, uint64_t seed) override;

@@ -6,6 +6,7 @@
 
 #include <filesystem>
 
+#include "engine/hash.h"
 #include "tasks/highway/drivers.h"
 #include "tasks/imitation_run.h"
 #include "tasks/highway/mdp.h"
@@ -255,6 +256,14 @@ engine::Json HighwayTask::Report() const {
   out["mode"] = kModes[static_cast<int>(mode_)];
   if (sim_) out["drive"] = Json{{"steps", sim_->steps()}, {"collisions", sim_->collisions()}, {"lane", LaneNames()[static_cast<size_t>(sim_->lane())]}};
   return out;
+}
+
+std::optional<uint64_t> HighwayTask::ContentHash() const {
+  // what Save and SaveDemonstrations write (a road and a few 1,200-step drives: small)
+  engine::Fnv1a h;
+  h.AddBytes(RoadToJson(doc_.road).dump());
+  h.AddBytes(DemosToJson(doc_.demos, doc_.road.name).dump());
+  return h.Value();
 }
 
 }  // namespace apprentice::tasks::highway

@@ -59,6 +59,7 @@ class HighwayTask final : public Task {
   bool Undo() override { return Restore(true); }
   bool Redo() override { return Restore(false); }
   uint64_t DocumentVersion() const override { return versions_.version(); }
+  std::optional<uint64_t> ContentHash() const override;
   /// add-style-demonstration (seed picks the style), delete-demonstration, traffic-spacing
   /// (session.cpp).
   std::vector<std::string> EditKinds() const override;

@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <limits>
 
+#include "engine/hash.h"
 #include "tasks/routes/learning.h"
 
 namespace apprentice::tasks::routes {
@@ -367,6 +368,34 @@ engine::Json RoutesTask::Report() const {
   }
   if (!predicted_.empty()) out["predicted"] = predicted_;
   return out;
+}
+
+std::optional<uint64_t> RoutesTask::ContentHash() const {
+  // what Save and SaveDemonstrations write, field by field (a city of 10^5 roads would take
+  // a noticeable time to serialise on every edit)
+  engine::Fnv1a h;
+  const RoadGraph& g = doc_.graph;
+  h.AddBytes(g.name);
+  h.AddWord(g.nodes.size());
+  for (const Intersection& n : g.nodes) h.AddDouble(n.x), h.AddDouble(n.y);
+  h.AddWord(g.roads.size());
+  for (const Road& r : g.roads) {
+    h.AddWord(static_cast<uint64_t>(r.from)), h.AddWord(static_cast<uint64_t>(r.to));
+    h.AddWord(static_cast<uint64_t>(r.type)), h.AddDouble(r.length), h.AddDouble(r.speed);
+    h.AddWord(static_cast<uint64_t>(r.lanes)), h.AddWord(static_cast<uint64_t>(r.accidents));
+    h.AddWord(r.construction), h.AddDouble(r.congestion), h.AddDouble(r.rush_hour);
+    h.AddWord(r.shape.size());
+    for (const Intersection& p : r.shape) h.AddDouble(p.x), h.AddDouble(p.y);
+  }
+  h.AddWord(g.banned_turns.size());
+  for (const auto& [a, b] : g.banned_turns) h.AddWord(static_cast<uint64_t>(a)), h.AddWord(static_cast<uint64_t>(b));
+  h.AddWord(doc_.trips.size());
+  for (const Trip& t : doc_.trips) {
+    h.AddBytes(t.driver);
+    h.AddWord(t.roads.size());
+    for (int r : t.roads) h.AddWord(static_cast<uint64_t>(r));
+  }
+  return h.Value();
 }
 
 }  // namespace apprentice::tasks::routes

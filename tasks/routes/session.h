@@ -55,6 +55,7 @@ class RoutesTask final : public Task {
   bool Undo() override { return Restore(true); }
   bool Redo() override { return Restore(false); }
   uint64_t DocumentVersion() const override { return versions_.version(); }
+  std::optional<uint64_t> ContentHash() const override;
   /// add-simulated-trip (seed: the driver), delete-trip, toggle-construction (seed: the road).
   std::vector<std::string> EditKinds() const override;
   Status ApplyEdit(const std::string& kind, uint64_t seed) override;

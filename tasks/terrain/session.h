@@ -115,6 +115,7 @@ class TerrainTask final : public Task {
   bool Undo() override;
   bool Redo() override;
   uint64_t DocumentVersion() const override { return version_; }
+  std::optional<uint64_t> ContentHash() const override;
   /// brush, primitive, waypoint, footstep-label (session_edit.cpp).
   std::vector<std::string> EditKinds() const override;
   Status ApplyEdit(const std::string& kind, uint64_t seed) override;

@@ -4,6 +4,7 @@
 
 #include "tasks/terrain/session.h"
 
+#include "engine/hash.h"
 #include "engine/json_io.h"
 #include "tasks/terrain/session_internal.h"
 
@@ -60,6 +61,18 @@ std::string TerrainTask::Summary() const {
   const tr::Demonstration& d = demo_;
   return map_.name + " · " + std::to_string(d.body_path.size()) + " waypoint(s), " + std::to_string(d.labels.size()) +
          " footstep label(s)";
+}
+
+std::optional<uint64_t> TerrainTask::ContentHash() const {
+  // what Save writes, the map and the demonstration: the heights by their bits (a brush stroke
+  // changes the document every frame; serialising a large map each time would cost milliseconds)
+  engine::Fnv1a h;
+  h.AddBytes(map_.name);
+  h.AddWord(static_cast<uint64_t>(map_.width)), h.AddWord(static_cast<uint64_t>(map_.height));
+  h.AddDouble(map_.cell_size);
+  for (float z : map_.heights) h.AddDouble(z);
+  h.AddBytes(tr::SerializeDemonstration(demo_));
+  return h.Value();
 }
 
 }  // namespace apprentice::tasks::terrain
