@@ -52,6 +52,19 @@ void WrappedText(const std::string& text) {
   if (!line.empty()) ImGui::TextUnformatted(line.c_str());
 }
 
+// A checkbox whose label wraps at the panel's edge (2× text in a narrow panel cut "Scene shows
+// learned weights" off); a click on the label toggles it too, as on a checkbox's own label
+bool WrappedCheckbox(const char* id, const std::string& label, bool* value) {
+  bool changed = ImGui::Checkbox(id, value);
+  ImGui::SameLine(0.0f, ImGui::GetStyle().ItemInnerSpacing.x);  // where the checkbox's own label goes
+  ImGui::BeginGroup();
+  ImGui::AlignTextToFramePadding();
+  WrappedText(label);
+  ImGui::EndGroup();
+  if (ImGui::IsItemClicked()) *value = !*value, changed = true;
+  return changed;
+}
+
 // SameLine when a button labelled `label` still fits on this row, else a new row (large text in a
 // narrow panel: Reset is never cut off)
 void SameLineIfFits(const char* label) {
@@ -244,7 +257,7 @@ class LearnerView final : public View {
     // and the row is left to the success plot at 1024×768
     if (!ImitationChosen(L)) {
       bool follow = L.scene_follows();
-      if (ImGui::Checkbox("Scene shows learned weights", &follow)) ws.SetSceneFollowsLearner(follow);
+      if (WrappedCheckbox("##scene-follows", "Scene shows learned weights", &follow)) ws.SetSceneFollowsLearner(follow);
       Tooltip("On: the reward heatmap and the policy arrows show the learned weights of the timeline's iteration.\n"
               "Off: they show the what-if weights of the Weights tab (moving a what-if slider turns this off).");
     }
