@@ -300,7 +300,7 @@ void App::BuildUi() {
   const float W = io.DisplaySize.x;
   // the side panel: as wide as its tabs' labels (no tab truncated) and a third of the window where
   // it can, but at most 45 % of it: large text on a small screen leaves the scene the larger share,
-  // the tabs scroll (labels whole) and the panel's text wraps and scrolls.
+  // the tabs become a list of the pages (labels whole) and the panel's text wraps and scrolls.
   // Present mode (present_view.h): the plots take the panel's place, 36-42 % of the window beside
   // the scene, or under it in a window taller than wide; the scene keeps at least 58 %.
   float tabs_w = ImGui::GetStyle().WindowPadding.x * 2.0f + ImGui::GetStyle().ScrollbarSize + 8.0f;
@@ -366,17 +366,33 @@ void App::BuildUi() {
   }
   ImGui::BeginChild("panel", side_size, true);
   geometry_.panel = this_window();
-  const bool force = ws_.TakeForcePanel();
-  // (scrolling, the tabs out of view lie past the panel's edge: not content cut off, so the
-  // panel's extent is taken back after each tab, as the Learn tab's inner bar does)
-  ImGuiWindow* panel = ImGui::GetCurrentWindow();
-  const float extent_x = std::max(panel->DC.CursorMaxPos.x, panel->WorkRect.Max.x);
-  if (ImGui::BeginTabBar("tabs", tabs_scroll ? ImGuiTabBarFlags_FittingPolicyScroll : ImGuiTabBarFlags_None)) {
+  const bool asked = ws_.TakeForcePanel();             // a script or a command chose a page
+  const bool switched = tabs_scroll != pages_listed_;  // tabs <-> list: the page shown stays
+  pages_listed_ = tabs_scroll;
+  if (asked || !shown_tab_) shown_tab_ = ws_.panel();
+  if (tabs_scroll) {
+    // the tabs do not fit (large text in a narrow panel): a list of the panel's pages instead, whose
+    // closed form names the page shown in full (ImGui's scrolled tab strip could leave the shown
+    // tab out of view, with the scroll arrows over it)
+    View* shown = panels_.front().get();
+    for (auto& view : panels_)
+      if (view->Tab() == *shown_tab_) shown = view.get();
+    ImGui::SetNextItemWidth(-1);
+    if (ImGui::BeginCombo("##panel-page", shown->Title())) {
+      for (auto& view : panels_)
+        if (ImGui::Selectable(view->Title(), view.get() == shown)) shown_tab_ = view->Tab(), shown = view.get();
+      ImGui::EndCombo();
+    }
+    ImGui::Separator();
+    ImGui::PushTextWrapPos(0.0f);
+    shown->Show(ctx);
+    ImGui::PopTextWrapPos();
+  } else if (ImGui::BeginTabBar("tabs")) {
+    const PanelTab wanted = *shown_tab_;  // (shown_tab_ follows the open tab below)
     for (auto& view : panels_) {
-      const ImGuiTabItemFlags flags = force && view->Tab() == ws_.panel() ? ImGuiTabItemFlags_SetSelected : 0;
-      const bool open = ImGui::BeginTabItem(view->Title(), nullptr, flags);
-      panel->DC.CursorMaxPos.x = std::min(panel->DC.CursorMaxPos.x, extent_x);
-      if (open) {
+      const ImGuiTabItemFlags flags = (asked || switched) && view->Tab() == wanted ? ImGuiTabItemFlags_SetSelected : 0;
+      if (ImGui::BeginTabItem(view->Title(), nullptr, flags)) {
+        shown_tab_ = view->Tab();
         // every line of text wraps at the panel's edge (a cut-off sentence cannot be read, and
         // larger text or a narrower window would cut more)
         ImGui::PushTextWrapPos(0.0f);

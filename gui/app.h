@@ -162,6 +162,10 @@ class App {
   std::vector<std::string> layout_problems_;
   LayoutGeometry geometry_;
   bool gauges_shown_ = false;  // an imitation run's gauges were under the scene last frame
+  // the side panel's page shown (the tab open, or the list's choice when the tabs do not fit), and
+  // whether the pages were a list last frame
+  std::optional<PanelTab> shown_tab_;
+  bool pages_listed_ = false;
   std::vector<std::unique_ptr<View>> panels_;
   FrameStats stats_;
   double start_seconds_ = 0.0;
