@@ -43,6 +43,7 @@ add_library(apprentice_engine STATIC
   engine/modified_policy_iteration.cpp
   engine/trajectory.cpp
   engine/visitation.cpp
+  engine/linear_solve.cpp
 )
 target_include_directories(apprentice_engine PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(apprentice_engine PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads)
@@ -52,7 +53,6 @@ add_library(apprentice_learners STATIC
   engine/learners/learner.cpp
   engine/learners/learner_runner.cpp
   engine/learners/min_norm_point.cpp
-  engine/learners/linear_solve.cpp
   engine/learners/tabular_planner.cpp
   engine/learners/abbeel_ng.cpp
   engine/learners/results_io.cpp

@@ -156,7 +156,11 @@ case "$cmd" in
     run_fuzzers "${2:-60}"
     ;;
   bench)
+    # UMFPACK, only measured against the engine's own sparse solves (bench/solvers_bench.cpp)
+    PACKAGES+=(libsuitesparse-dev)
     install_packages
+    # a tree configured before the package was there looks for it again
+    [ -f build/CMakeCache.txt ] && cmake -S . -B build >/dev/null
     main_build
     shift
     exec bench/run.sh "$@"

@@ -1,6 +1,15 @@
 find_package(benchmark REQUIRED)
 add_executable(apprentice_bench solvers_bench.cpp)
 target_link_libraries(apprentice_bench PRIVATE apprentice_gridworld benchmark::benchmark)
+# SuiteSparse's UMFPACK, measured against the engine's solves when libsuitesparse-dev is installed
+# (./build.sh bench installs it); the product does not use it (docs/solvers.md)
+find_path(APPRENTICE_UMFPACK_INCLUDE umfpack.h PATH_SUFFIXES suitesparse)
+find_library(APPRENTICE_UMFPACK_LIBRARY umfpack)
+if(APPRENTICE_UMFPACK_INCLUDE AND APPRENTICE_UMFPACK_LIBRARY)
+  target_include_directories(apprentice_bench PRIVATE ${APPRENTICE_UMFPACK_INCLUDE})
+  target_link_libraries(apprentice_bench PRIVATE ${APPRENTICE_UMFPACK_LIBRARY})
+  target_compile_definitions(apprentice_bench PRIVATE APPRENTICE_BENCH_UMFPACK)
+endif()
 
 add_executable(learners_bench learners_bench.cpp)
 target_link_libraries(learners_bench PRIVATE apprentice_learners apprentice_gridworld benchmark::benchmark)

@@ -8,7 +8,7 @@
 
 #include <Eigen/IterativeLinearSolvers>
 
-#include "engine/learners/linear_solve.h"
+#include "engine/linear_solve.h"
 #include "engine/learners/tabular_planner.h"
 #include "engine/solvers.h"
 #include "tasks/highway/drivers.h"
@@ -80,7 +80,7 @@ const EvaluationSystem& NiceDriverSystem() {
     ln::TabularPlanner planner(mdp);
     const ln::BestResponse best = planner.Solve(w, {}).value();
     const apprentice::engine::Reward r = apprentice::engine::LinearReward(mdp, w);
-    EvaluationSystem out{ln::PolicySystem(mdp, *best.policy), Eigen::VectorXd(mdp.num_states()), mdp.initial};
+    EvaluationSystem out{apprentice::engine::PolicySystem(mdp, *best.policy), Eigen::VectorXd(mdp.num_states()), mdp.initial};
     for (int s = 0; s < mdp.num_states(); ++s) out.reward[s] = r.At(s, best.policy->Action(s), kNumActions);
     return out;
   }();
@@ -112,15 +112,15 @@ BENCHMARK(BM_HighwayPolicyEvaluation<Eigen::DiagonalPreconditioner<double>>)->Un
 BENCHMARK(BM_HighwayPolicyEvaluation<Eigen::IncompleteLUT<double>>)->Unit(benchmark::kMillisecond);
 
 // the same evaluation (and, with argument 1, the transposed occupancy system (I − γP_πᵀ)d = D)
-// by the planners' own solver, ln::SolveSparse: BiCGSTAB split-preconditioned by symmetric
+// by the planners' own solver, apprentice::engine::SolveSparse: BiCGSTAB split-preconditioned by symmetric
 // Gauss–Seidel in Eisenstat's form, stopped on the true residual (engine/learners/linear_solve.cpp)
 void BM_HighwayPolicyEvaluationSolveSparse(benchmark::State& state) {
   const bool transpose = state.range(0) != 0;
   const EvaluationSystem& system = NiceDriverSystem();
   const Eigen::VectorXd& rhs = transpose ? system.start : system.reward;
-  ln::SparseSolveStats stats;
+  apprentice::engine::SparseSolveStats stats;
   for (auto _ : state) {
-    Eigen::VectorXd v = ln::SolveSparse(system.m, rhs, Eigen::VectorXd(), 1e-13, transpose, &stats).value();
+    Eigen::VectorXd v = apprentice::engine::SolveSparse(system.m, rhs, Eigen::VectorXd(), 1e-13, transpose, &stats).value();
     benchmark::DoNotOptimize(v.data());
   }
   state.counters["bicgstab_iterations"] = stats.iterations;

@@ -5,9 +5,14 @@
 
 #include <benchmark/benchmark.h>
 
+#include <Eigen/SparseLU>
 #include <map>
 #include <memory>
+#ifdef APPRENTICE_BENCH_UMFPACK
+#include <Eigen/UmfPackSupport>
+#endif
 
+#include "engine/linear_solve.h"
 #include "engine/solvers.h"
 #include "engine/visitation.h"
 #include "tasks/gridworld/gridworld.h"
@@ -106,6 +111,71 @@ void BM_PolicyIterationSparseLU(benchmark::State& s) { PolicyIteration(s, engine
 void BM_PolicyIterationBiCGSTAB(benchmark::State& s) { PolicyIteration(s, engine::PolicyEvaluation::kIterative); }
 void BM_ModifiedPolicyIteration(benchmark::State& s) { PolicyIteration(s, engine::PolicyEvaluation::kSweeps); }
 
+// One exact policy evaluation (I − γP_π) V = R_π of value iteration's greedy policy (residual
+// 1e-4) on GW-slip: Eigen's sparse LU (COLAMD, what EvaluatePolicy used before 2026-12-22),
+// SuiteSparse's UMFPACK when the bench was built with it (libsuitesparse-dev; not a dependency of
+// the product), and SolveSparse (BiCGSTAB–SGS to 1e-14 or round-off, what EvaluatePolicy uses).
+struct Evaluation {
+  Eigen::SparseMatrix<double, Eigen::RowMajor> system;
+  Eigen::VectorXd rhs;
+};
+const Evaluation& GetEvaluation(int n) {
+  static std::map<int, std::unique_ptr<Evaluation>> cache;
+  auto& slot = cache[n];
+  if (!slot) {
+    const Problem& p = GetProblem(n);
+    engine::ValueIterationOptions o;
+    o.tolerance = 1e-4;
+    o.threads = 2;
+    const engine::Policy greedy = engine::SolveValueIteration(p.mdp, p.reward, o).greedy;
+    slot = std::make_unique<Evaluation>(Evaluation{engine::PolicySystem(p.mdp, greedy), p.reward.state});
+  }
+  return *slot;
+}
+void BM_PolicyEvaluationSparseLU(benchmark::State& state) {
+  const Evaluation& e = GetEvaluation(static_cast<int>(state.range(0)));
+  const Eigen::SparseMatrix<double> m = e.system;
+  for (auto _ : state) {
+    Eigen::SparseLU<Eigen::SparseMatrix<double>, Eigen::COLAMDOrdering<int>> lu(m);
+    Eigen::VectorXd v = lu.solve(e.rhs);
+    benchmark::DoNotOptimize(v.data());
+  }
+}
+#ifdef APPRENTICE_BENCH_UMFPACK
+void BM_PolicyEvaluationUmfPack(benchmark::State& state) {
+  const Evaluation& e = GetEvaluation(static_cast<int>(state.range(0)));
+  const Eigen::SparseMatrix<double> m = e.system;
+  for (auto _ : state) {
+    Eigen::UmfPackLU<Eigen::SparseMatrix<double>> lu(m);
+    Eigen::VectorXd v = lu.solve(e.rhs);
+    benchmark::DoNotOptimize(v.data());
+  }
+}
+#endif
+void BM_PolicyEvaluationSolveSparse(benchmark::State& state) {
+  const Evaluation& e = GetEvaluation(static_cast<int>(state.range(0)));
+  engine::SparseSolveStats stats;
+  for (auto _ : state) {
+    Eigen::VectorXd v = engine::SolveSparse(e.system, e.rhs, Eigen::VectorXd(), 1e-14, false, &stats).value();
+    benchmark::DoNotOptimize(v.data());
+  }
+  state.counters["iterations"] = stats.iterations;
+  state.counters["direct"] = stats.direct;
+}
+
+// the certified expert of `learn --expert exact` and `reproduce`: policy iteration from value
+// iteration's greedy policy, every evaluation to round-off
+void BM_CertifiedPolicyIteration(benchmark::State& state) {
+  const Problem& p = GetProblem(static_cast<int>(state.range(0)));
+  int improvements = 0;
+  for (auto _ : state) {
+    auto pi = engine::SolvePolicyIteration(p.mdp, p.reward).value();
+    improvements = pi.improvements;
+    benchmark::DoNotOptimize(pi.values.data());
+  }
+  state.counters["improvements"] = improvements;
+}
+
 // the forward pass of MaxEnt IRL: 2N steps of D_{t+1} = P_πᵀ D_t under a stochastic policy
 void BM_FiniteHorizonVisitation(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
@@ -118,7 +188,7 @@ void BM_FiniteHorizonVisitation(benchmark::State& state) {
   state.counters["steps"] = 2 * n;
 }
 
-// exact discounted occupancy (sparse LU) of the greedy policy: μ(π) for the learners
+// exact discounted occupancy (SolveSparse to round-off) of the greedy policy: μ(π) for the learners
 void BM_DiscountedVisitationExact(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
   const Problem& p = GetProblem(n);
@@ -148,12 +218,21 @@ BENCHMARK(BM_SoftValueIteration2Threads)->GRID_SIZES->Unit(benchmark::kMilliseco
 BENCHMARK(BM_PolicyIterationSparseLU)->Arg(32)->Arg(64)->Arg(128)->Arg(256)->Unit(benchmark::kMillisecond)->MinTime(0.5);
 BENCHMARK(BM_PolicyIterationBiCGSTAB)->Arg(32)->Arg(64)->Arg(128)->Arg(256)->Unit(benchmark::kMillisecond)->MinTime(0.5);
 BENCHMARK(BM_ModifiedPolicyIteration)->Arg(32)->Arg(64)->Arg(128)->Arg(256)->Unit(benchmark::kMillisecond)->MinTime(0.5);
-// issue 19's documented maximum, 4096² (16.8 M states): run alone, it takes minutes
-//   build/bench/apprentice_bench --benchmark_filter='Iteration.*/4096'
-BENCHMARK(BM_ValueIterationJacobi2Threads)->Arg(4096)->Unit(benchmark::kMillisecond)->Iterations(1)->UseRealTime();
-BENCHMARK(BM_ModifiedPolicyIteration)->Arg(4096)->Unit(benchmark::kMillisecond)->Iterations(1)->UseRealTime();
+// the largest world a scenario may hold, 1024² (2²⁰ states; issue 19): run alone, about a minute
+//   build/bench/apprentice_bench --benchmark_filter='/1024'
+BENCHMARK(BM_ValueIterationJacobi2Threads)->Arg(1024)->Unit(benchmark::kMillisecond)->Iterations(1)->UseRealTime();
+BENCHMARK(BM_PolicyEvaluationSparseLU)->Arg(128)->Arg(256)->Arg(512)->Unit(benchmark::kMillisecond)->MinTime(0.5);
+BENCHMARK(BM_PolicyEvaluationSparseLU)->Arg(1024)->Unit(benchmark::kMillisecond)->Iterations(1);
+#ifdef APPRENTICE_BENCH_UMFPACK
+BENCHMARK(BM_PolicyEvaluationUmfPack)->Arg(128)->Arg(256)->Arg(512)->Unit(benchmark::kMillisecond)->MinTime(0.5);
+BENCHMARK(BM_PolicyEvaluationUmfPack)->Arg(1024)->Unit(benchmark::kMillisecond)->Iterations(1);
+#endif
+BENCHMARK(BM_PolicyEvaluationSolveSparse)->Arg(128)->Arg(256)->Arg(512)->Unit(benchmark::kMillisecond)->MinTime(0.5);
+BENCHMARK(BM_PolicyEvaluationSolveSparse)->Arg(1024)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_CertifiedPolicyIteration)->Arg(128)->Arg(256)->Unit(benchmark::kMillisecond)->MinTime(0.5);
+BENCHMARK(BM_CertifiedPolicyIteration)->Arg(1024)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_FiniteHorizonVisitation)->GRID_SIZES->Unit(benchmark::kMillisecond)->MinTime(0.5);
-BENCHMARK(BM_DiscountedVisitationExact)->Arg(32)->Arg(64)->Arg(128)->Arg(256)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_DiscountedVisitationExact)->Arg(32)->Arg(64)->Arg(128)->Arg(256)->Arg(1024)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_BuildGridworldMdp)->Arg(128)->Arg(512)->Unit(benchmark::kMillisecond);
 
 }  // namespace

@@ -2,8 +2,9 @@
 // reproduce to round-off (issue: value iteration's greedy ties, broken within twice its error
 // bound, moved μ_E by 1e-4 to 1e-3 between runs and solver settings).
 //
-// Warm start: value iteration's greedy policy at a 1e-8 residual. Then repeat: evaluate π exactly
-// (sparse LU, EvaluatePolicy), improve only where some action beats π(s) by more than the band,
+// Warm start: value iteration's greedy policy at a 1e-8 residual (a looser one, 1e-6 or 1e-4, cost
+// more improvements than it saved sweeps on the 256² Abbeel & Ng world). Then repeat: evaluate π
+// to round-off (EvaluatePolicy, from the previous values), improve only where some action beats π(s) by more than the band,
 // until nothing changes (a policy whose exact values no action improves on by more than the band
 // is optimal to within band/(1−γ)). Finally the canonical tie break: in every state the lowest
 // action id whose Q lies within the band of the best, against the exact values.
@@ -55,7 +56,8 @@ Result<PolicyIterationResult> SolvePolicyIteration(const TabularMdp& mdp, const 
     if (out.improvements > options.max_improvements)
       return Error{"policy iteration did not settle in " + std::to_string(options.max_improvements) + " improvements"};
     const Policy pi = Policy::Deterministic(actions, A);
-    Result<Eigen::VectorXd> v = EvaluatePolicy(mdp, reward, pi);
+    // warm: value iteration's values first, then the previous policy's (each differs little)
+    Result<Eigen::VectorXd> v = EvaluatePolicy(mdp, reward, pi, out.improvements == 0 ? warm.values : out.values);
     if (!v) return v.error();
     const double scale = std::max(1.0, v->cwiseAbs().maxCoeff());
     out.band = options.relative_band * scale;

@@ -1,6 +1,5 @@
 #include "engine/solvers.h"
 
-#include <Eigen/SparseLU>
 #include <algorithm>
 #include <cmath>
 #include <barrier>
@@ -9,6 +8,7 @@
 #include <unordered_map>
 
 #include "engine/assert.h"
+#include "engine/linear_solve.h"
 #include "engine/numeric.h"
 
 namespace apprentice::engine {
@@ -609,44 +609,28 @@ FiniteHorizonResult SolveFiniteHorizon(const TabularMdp& mdp, const Reward& rewa
 }
 
 Result<Eigen::VectorXd> EvaluatePolicy(const TabularMdp& mdp, const Reward& reward,
-                                       const Policy& policy) {
+                                       const Policy& policy, const Eigen::VectorXd& guess) {
   CheckInputs(mdp, reward);
   const int S = mdp.num_states();
   const int A = mdp.num_actions();
   if (policy.num_states() != S || policy.num_actions() != A)
     return Error{"the policy does not match the MDP's states and actions"};
-  const Transitions& t = mdp.transitions;
-  std::vector<Eigen::Triplet<double>> triplets;
-  triplets.reserve(static_cast<size_t>(t.NonZeros()) + S);
   Eigen::VectorXd b(S);
   for (StateId s = 0; s < S; ++s) {
-    triplets.emplace_back(s, s, 1.0);
     if (mdp.IsTerminal(s)) {
       b[s] = reward.state[s];
       continue;
     }
-    const auto succ = t.Successors(s);
-    const int n = static_cast<int>(succ.size());
-    const double* block = t.Block(s);
     double rhs = 0.0;
-    for (int a = 0; a < A; ++a) {
-      const double pa = policy.Probability(s, a);
-      if (pa == 0.0) continue;
-      rhs += pa * reward.At(s, a, A);
-      for (int j = 0; j < n; ++j)
-        if (block[a * n + j] != 0.0) triplets.emplace_back(s, succ[j], -mdp.gamma * pa * block[a * n + j]);
-    }
+    for (int a = 0; a < A; ++a)
+      if (const double pa = policy.Probability(s, a); pa != 0.0) rhs += pa * reward.At(s, a, A);
     b[s] = rhs;
   }
-  Eigen::SparseMatrix<double> m(S, S);
-  m.setFromTriplets(triplets.begin(), triplets.end());
-  Eigen::SparseLU<Eigen::SparseMatrix<double>, Eigen::COLAMDOrdering<int>> lu;
-  lu.compute(m);
-  if (lu.info() != Eigen::Success)
-    return Error{"policy evaluation: I − γP_π is singular (γ = 1 with a cycle that never ends?)"};
-  Eigen::VectorXd v = lu.solve(b);
-  if (lu.info() != Eigen::Success || !v.allFinite())
-    return Error{"policy evaluation: the linear solve failed"};
+  // (I − γP_π) V = b to round-off (a relative residual of 1e-14, or the floor of computing it) by
+  // BiCGSTAB–SGS, sparse LU where that fails: LU's fill-in on a 1024² grid costs 15 s and 2 GB
+  // per evaluation (docs/solvers.md, "Exact solves of large worlds")
+  Result<Eigen::VectorXd> v = SolveSparse(PolicySystem(mdp, policy), b, guess, 1e-14);
+  if (!v) return Error{"policy evaluation: I − γP_π is singular (γ = 1 with a cycle that never ends?)"};
   return v;
 }
 

@@ -77,10 +77,12 @@ struct FiniteHorizonResult {
 FiniteHorizonResult SolveFiniteHorizon(const TabularMdp& mdp, const Reward& reward, int horizon,
                                        Backup backup, double discount = 1.0);
 
-/// Exact policy evaluation: solves (I − γ P_π) V = R_π with a sparse LU factorisation
-/// (terminal rows: V(s) = r(s)). Requires γ < 1 or every policy path to end at a terminal.
+/// Exact policy evaluation: solves (I − γ P_π) V = R_π to round-off (a relative residual of 1e-14
+/// or its round-off floor; SolveSparse in engine/linear_solve.h, sparse LU where BiCGSTAB fails),
+/// from `guess` when it has S entries (terminal rows: V(s) = r(s)). Requires γ < 1 or every
+/// policy path to end at a terminal.
 Result<Eigen::VectorXd> EvaluatePolicy(const TabularMdp& mdp, const Reward& reward,
-                                       const Policy& policy);
+                                       const Policy& policy, const Eigen::VectorXd& guess = {});
 
 struct PolicyIterationOptions {
   /// Ties: actions whose Q lies within relative_band × max(1, ‖V‖∞) of the best are equal (the

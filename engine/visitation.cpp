@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "engine/assert.h"
+#include "engine/linear_solve.h"
 
 namespace apprentice::engine {
 
@@ -60,7 +61,16 @@ Result<Eigen::VectorXd> DiscountedStateVisitation(const TabularMdp& mdp, const P
     return Error{"visitation did not converge within the sweep budget"};
   }
 
-  // (I − γ P_πᵀ) d = D; terminal states have no outgoing mass
+  if (options.method == VisitationMethod::kExact) {
+    // BiCGSTAB–SGS scales where sparse LU's fill-in does not (docs/solvers.md, "Exact solves of
+    // large worlds"); 1e-14 asks for round-off, where the solver's floor rule stops it
+    Result<Eigen::VectorXd> d = SolveSparse(PolicySystem(mdp, policy), start, Eigen::VectorXd(), 1e-14,
+                                            /*transpose=*/true);
+    if (!d) return Error{"visitation: " + d.error().message};
+    return d;
+  }
+
+  // kDirect: (I − γ P_πᵀ) d = D by sparse LU; terminal states have no outgoing mass
   const Transitions& t = mdp.transitions;
   std::vector<Eigen::Triplet<double>> triplets;
   triplets.reserve(static_cast<size_t>(t.NonZeros()) + S);

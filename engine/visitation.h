@@ -16,7 +16,9 @@
 namespace apprentice::engine {
 
 enum class VisitationMethod {
-  kExact,      ///< sparse LU of (I − γ P_πᵀ)
+  kExact,      ///< (I − γ P_πᵀ) d = D to round-off: SolveSparse (engine/linear_solve.h) to a relative
+               ///< residual of 1e-14 or its round-off floor; sparse LU where that fails
+  kDirect,     ///< sparse LU of (I − γ P_πᵀ) (COLAMD); fill-in makes it slow and large past ~10⁵ states
   kIterative,  ///< d ← D + γ P_πᵀ d until the L1 change is below tolerance (error ≤ γ·change/(1−γ))
 };
 

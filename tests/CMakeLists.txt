@@ -29,6 +29,7 @@ add_executable(engine_tests
   engine/solvers_test.cpp
   engine/modified_policy_iteration_test.cpp
   engine/visitation_test.cpp
+  engine/linear_solve_test.cpp  # the policy systems' iterative solve against sparse LU
   engine/trajectory_test.cpp
   engine/json_io_test.cpp
   engine/file_io_test.cpp
@@ -88,7 +89,6 @@ add_executable(learner_tests
   engine/learners/mmp_test.cpp
   engine/learners/mwal_test.cpp
   engine/learners/tabular_planner_test.cpp
-  engine/learners/linear_solve_test.cpp  # the policy systems' iterative solve against sparse LU
   engine/learners/registry_test.cpp
 )
 target_link_libraries(learner_tests PRIVATE apprentice_learners apprentice_gridworld GTest::gtest_main)

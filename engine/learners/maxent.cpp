@@ -6,7 +6,7 @@
 #include <limits>
 
 #include "engine/assert.h"
-#include "engine/learners/linear_solve.h"
+#include "engine/linear_solve.h"
 #include "engine/numeric.h"
 #include "engine/solvers.h"
 #include "engine/visitation.h"
@@ -41,7 +41,7 @@ double LogExpectExp(const engine::Transitions& t, engine::StateId s, int a, cons
 // highway's 29,376 states); SolveSparse falls back to LU when BiCGSTAB fails
 Result<Eigen::VectorXd> Occupancy(const engine::TabularMdp& mdp, const engine::Policy& policy,
                                   const Eigen::VectorXd& start) {
-  return SolveSparse(PolicySystem(mdp, policy), start, Eigen::VectorXd(), 1e-13, /*transpose=*/true);
+  return engine::SolveSparse(engine::PolicySystem(mdp, policy), start, Eigen::VectorXd(), 1e-13, /*transpose=*/true);
 }
 
 // log Σ_j p_j exp(z_j) for every action of s at once, from ez = exp(z − shift) computed once per
@@ -131,7 +131,7 @@ Result<SoftSolution> SoftPolicyIteration(const engine::TabularMdp& mdp, const en
     // 0.1·residual/(1 + ‖V‖∞), within [1e-15, 1e-3]); the stopping test below checks the V the
     // solve returned, so looseness costs rounds, never correctness
     const double rel = std::clamp(0.1 * std::min(last_residual, 1.0) / (1.0 + v.cwiseAbs().maxCoeff()), 1e-15, 1e-3);
-    Result<Eigen::VectorXd> sol = SolveSparse(PolicySystem(mdp, pi), b, v, rel);
+    Result<Eigen::VectorXd> sol = engine::SolveSparse(engine::PolicySystem(mdp, pi), b, v, rel);
     if (!sol) return sol.error();
     v = std::move(*sol);
     ++out.sweeps;
@@ -266,7 +266,7 @@ Result<MaxEntPass> MaxEntLearner::Pass(const Eigen::VectorXd& theta, const Eigen
     out.log_partition = soft.values;
     if (options_.visitation_horizon > 0) {
       // Σ_{t<L} D_t with D_{t+1} = P_πᵀ D_t (terminal rows of P_π are empty), as sparse products
-      const Eigen::SparseMatrix<double, Eigen::RowMajor> p = PolicyTransitions(mdp_, soft.policy);
+      const Eigen::SparseMatrix<double, Eigen::RowMajor> p = engine::PolicyTransitions(mdp_, soft.policy);
       Eigen::VectorXd dt = start_;
       out.visitation = Eigen::VectorXd::Zero(S);
       for (int t = 0; t < options_.visitation_horizon; ++t) {

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <string>
 
-#include "engine/learners/linear_solve.h"
+#include "engine/linear_solve.h"
 #include "engine/solvers.h"
 #include "engine/visitation.h"
 
@@ -28,7 +28,7 @@ constexpr int kIterativeAboveStates = 20000;
 
 Result<Eigen::VectorXd> Occupancy(const engine::TabularMdp& mdp, const engine::Policy& policy) {
   if (mdp.num_states() <= kIterativeAboveStates) return engine::DiscountedStateVisitation(mdp, policy);
-  return SolveSparse(PolicySystem(mdp, policy), mdp.initial, Eigen::VectorXd(), 1e-13, /*transpose=*/true);
+  return engine::SolveSparse(engine::PolicySystem(mdp, policy), mdp.initial, Eigen::VectorXd(), 1e-13, /*transpose=*/true);
 }
 
 Result<Eigen::VectorXd> Mu(const engine::TabularMdp& mdp, const engine::Policy& policy) {

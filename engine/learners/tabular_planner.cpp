@@ -3,7 +3,7 @@
 #include <chrono>
 #include <cmath>
 
-#include "engine/learners/linear_solve.h"
+#include "engine/linear_solve.h"
 #include "engine/learners/mmp.h"
 #include "engine/bellman_backup.h"
 #include "engine/numeric.h"
@@ -43,7 +43,7 @@ Result<PolicyIterationResult> PolicyIteration(const engine::TabularMdp& mdp, con
     if (stop.stop_requested()) return Error{"cancelled"};
     for (engine::StateId s = 0; s < S; ++s) rpi[s] = mdp.IsTerminal(s) ? r.state[s] : r.At(s, pi[s], A);
     Result<Eigen::VectorXd> sol =
-        SolveSparse(PolicySystem(mdp, engine::Policy::Deterministic(pi, A)), rpi, v,
+        engine::SolveSparse(engine::PolicySystem(mdp, engine::Policy::Deterministic(pi, A)), rpi, v,
                     exact ? 1e-13 : (many_changes ? 1e-3 : 1e-7));
     if (!sol) return sol.error();
     v = std::move(*sol);
@@ -165,7 +165,7 @@ Result<BestResponse> TabularPlanner::SolveWith(const Eigen::VectorXd& w,
 
   // occupancy: (I − γP_πᵀ) d = D
   Result<Eigen::VectorXd> d =
-      SolveSparse(PolicySystem(mdp_, greedy), mdp_.initial, options_.warm_start ? warm_d_ : Eigen::VectorXd(), 1e-13, true);
+      engine::SolveSparse(engine::PolicySystem(mdp_, greedy), mdp_.initial, options_.warm_start ? warm_d_ : Eigen::VectorXd(), 1e-13, true);
   if (!d) return d.error();
   warm_d_ = *d;
   const double s = options_.scale ? 1.0 - mdp_.gamma : 1.0;

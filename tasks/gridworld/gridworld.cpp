@@ -18,6 +18,10 @@ constexpr const char* kScenarioFormat = "apprentice.scenario";
 constexpr const char* kDemoFormat = "apprentice.demonstrations";
 constexpr int kVersion = 1;
 constexpr int kMaxSide = 4096;
+// 2²⁰ states: a 1024² world solves exactly in ≈ 3 min and learns at ≈ 1 min an iteration in
+// 0.8 GB; 4096² (16.8 M states) needed 7 GB and did not finish value iteration in 12 min
+// (docs/solvers.md, "Exact solves of large worlds")
+constexpr int64_t kMaxCells = int64_t{1} << 20;
 // what a demonstrations file may hold (docs/file-formats.md, Limits)
 constexpr size_t kMaxDemonstrations = 10000;
 constexpr size_t kMaxDemonstrationSteps = 100000;
@@ -59,6 +63,10 @@ Status GridWorld::Validate() const {
   if (width < 1 || height < 1 || width > kMaxSide || height > kMaxSide)
     return Error{"the grid must be between 1×1 and " + std::to_string(kMaxSide) + "×" +
                  std::to_string(kMaxSide) + " cells"};
+  if (int64_t{width} * height > kMaxCells)
+    return Error{"the grid may have at most " + std::to_string(kMaxCells) + " cells (1024×1024); " +
+                 std::to_string(width) + "×" + std::to_string(height) + " has " +
+                 std::to_string(int64_t{width} * height)};
   if (num_actions != 4 && num_actions != 5) return Error{"a gridworld has 4 or 5 actions"};
   if (!(slip >= 0.0 && slip <= 1.0)) return Error{"slip must lie in [0, 1]"};
   if (!(gamma >= 0.0 && gamma < 1.0)) return Error{"gamma must lie in [0, 1)"};
@@ -280,6 +288,10 @@ GridWorld ScenarioFromJson(const JsonCursor& root) {
   const JsonCursor w = root["world"];
   world.width = static_cast<int>(w["width"].Int(1, kMaxSide));
   world.height = static_cast<int>(w["height"].Int(1, kMaxSide));
+  if (int64_t{world.width} * world.height > kMaxCells)
+    w["height"].Fail("at most " + std::to_string(kMaxCells) + " cells in all (1024×1024); width " +
+                     std::to_string(world.width) + " allows a height up to " +
+                     std::to_string(kMaxCells / world.width));
   world.num_actions = static_cast<int>(w["actions"].Int(4, 5));
   world.slip = w["slip"].Number(0.0, 1.0);
   world.gamma = w["gamma"].Number(0.0, 0.999999999);

@@ -46,6 +46,35 @@ TEST(DiscountedVisitation, ExactAndIterativeAgree) {
   EXPECT_LT((*a - *b).lpNorm<1>(), 1e-10);
 }
 
+// kExact is iterative (BiCGSTAB–SGS to round-off); kDirect is sparse LU, nothing shared but the MDP
+TEST(DiscountedVisitation, ExactMatchesTheDirectSolveToRoundOff) {
+  for (const double gamma : {0.9, 0.99, 0.999}) {
+    TabularMdp mdp = RandomMdp(600, 4, 3, 2, gamma, 21);
+    mdp.terminal.assign(600, 0);
+    for (StateId s = 0; s < 600; s += 37) mdp.terminal[static_cast<size_t>(s)] = 1;
+    const Policy stochastic = RandomStochasticPolicy(600, 4, 22);
+    std::vector<ActionId> actions(600);
+    for (int s = 0; s < 600; ++s) actions[static_cast<size_t>(s)] = static_cast<ActionId>(s % 4);
+    const Policy deterministic = Policy::Deterministic(actions, 4);
+    for (const Policy* pi : {&stochastic, &deterministic}) {
+      SCOPED_TRACE(::testing::Message() << "gamma " << gamma << (pi == &stochastic ? " stochastic" : " deterministic"));
+      VisitationOptions direct;
+      direct.method = VisitationMethod::kDirect;
+      const auto exact = DiscountedStateVisitation(mdp, *pi);
+      const auto lu = DiscountedStateVisitation(mdp, *pi, direct);
+      ASSERT_TRUE(exact.ok() && lu.ok());
+      EXPECT_LT((*exact - *lu).norm() / lu->norm(), 1e-12);
+      // and policy evaluation (the same solver on the transposed system) against LU's occupancy:
+      // D·V^π = w·μ(π)
+      const Eigen::VectorXd w = RandomVector(2, 23);
+      const auto v = EvaluatePolicy(mdp, LinearReward(mdp, w), *pi);
+      ASSERT_TRUE(v.ok());
+      const double by_occupancy = w.dot(FeatureExpectationsFromVisitation(mdp, *lu, *pi));
+      EXPECT_NEAR(mdp.initial.dot(*v), by_occupancy, 1e-11 * std::max(1.0, std::abs(by_occupancy)));
+    }
+  }
+}
+
 TEST(FeatureExpectations, ValueIsWeightsDotMu) {
   // V_w(π) = D·V^π = w·μ(π): policy evaluation and visitation are independent computations
   TabularMdp mdp = RandomMdp(60, 3, 3, 4, 0.95, 5);

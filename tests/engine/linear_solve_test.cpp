@@ -1,4 +1,4 @@
-#include "engine/learners/linear_solve.h"
+#include "engine/linear_solve.h"
 
 #include <gtest/gtest.h>
 
@@ -7,7 +7,7 @@
 #include "engine/rng.h"
 #include "tests/engine/test_mdps.h"
 
-namespace apprentice::learners {
+namespace apprentice::engine {
 namespace {
 
 using RowMajor = Eigen::SparseMatrix<double, Eigen::RowMajor>;
@@ -27,11 +27,11 @@ double RelativeResidual(const RowMajor& m, const Eigen::VectorXd& x, const Eigen
   return (b - mx).norm() / b.norm();
 }
 
-engine::Policy RandomDeterministic(int S, int A, uint64_t seed) {
-  engine::Rng rng(seed);
+Policy RandomDeterministic(int S, int A, uint64_t seed) {
+  Rng rng(seed);
   std::vector<engine::ActionId> actions(static_cast<size_t>(S));
   for (auto& a : actions) a = static_cast<engine::ActionId>(rng.UniformInt(A));
-  return engine::Policy::Deterministic(std::move(actions), A);
+  return Policy::Deterministic(std::move(actions), A);
 }
 
 // (I − γP_π) x = b and its transpose, deterministic and stochastic policies, terminal rows, from
@@ -41,12 +41,12 @@ TEST(SolveSparse, PolicySystemsMatchTheDirectSolveToTheTolerance) {
     engine::TabularMdp mdp = engine::testing::RandomMdp(400, 4, 3, 2, gamma, 7);
     mdp.terminal.assign(400, 0);
     for (int s = 0; s < 400; s += 37) mdp.terminal[static_cast<size_t>(s)] = 1;
-    const engine::Policy deterministic = RandomDeterministic(400, 4, 11);
-    const engine::Policy uniform = engine::Policy::Uniform(400, 4);
-    for (const engine::Policy* policy : {&deterministic, &uniform}) {
+    const Policy deterministic = RandomDeterministic(400, 4, 11);
+    const Policy uniform = Policy::Uniform(400, 4);
+    for (const Policy* policy : {&deterministic, &uniform}) {
       const RowMajor m = PolicySystem(mdp, *policy);
       for (const bool transpose : {false, true}) {
-        SCOPED_TRACE(testing::Message() << "gamma " << gamma << (policy == &uniform ? " uniform" : " deterministic")
+        SCOPED_TRACE(::testing::Message() << "gamma " << gamma << (policy == &uniform ? " uniform" : " deterministic")
                                         << (transpose ? " transposed" : ""));
         const Eigen::VectorXd b = engine::testing::RandomVector(400, 3);
         const Eigen::VectorXd reference = DirectSolve(m, b, transpose);
@@ -126,4 +126,4 @@ TEST(SolveSparse, AZeroDiagonalFallsBackAndASingularSystemFails) {
 }
 
 }  // namespace
-}  // namespace apprentice::learners
+}  // namespace apprentice::engine

@@ -1,4 +1,4 @@
-#include "engine/learners/linear_solve.h"
+#include "engine/linear_solve.h"
 
 #include <Eigen/SparseLU>
 #include <algorithm>
@@ -7,7 +7,7 @@
 #include <optional>
 #include <vector>
 
-namespace apprentice::learners {
+namespace apprentice::engine {
 namespace {
 
 // BiCGSTAB (van der Vorst 1992) on m x = b with the symmetric Gauss–Seidel preconditioner
@@ -218,8 +218,8 @@ Result<Eigen::VectorXd> Solve(const Eigen::SparseMatrix<double, Eigen::RowMajor>
 
 }  // namespace
 
-Eigen::SparseMatrix<double, Eigen::RowMajor> PolicyTransitions(const engine::TabularMdp& mdp,
-                                                               const engine::Policy& policy,
+Eigen::SparseMatrix<double, Eigen::RowMajor> PolicyTransitions(const TabularMdp& mdp,
+                                                               const Policy& policy,
                                                                double diagonal, double scale) {
   const int S = mdp.num_states();
   const int A = mdp.num_actions();
@@ -268,8 +268,8 @@ Eigen::SparseMatrix<double, Eigen::RowMajor> PolicyTransitions(const engine::Tab
   return m;
 }
 
-Eigen::SparseMatrix<double, Eigen::RowMajor> PolicySystem(const engine::TabularMdp& mdp,
-                                                          const engine::Policy& policy) {
+Eigen::SparseMatrix<double, Eigen::RowMajor> PolicySystem(const TabularMdp& mdp,
+                                                          const Policy& policy) {
   return PolicyTransitions(mdp, policy, 1.0, -mdp.gamma);
 }
 
@@ -283,4 +283,4 @@ Result<Eigen::VectorXd> SolveSparse(const Eigen::SparseMatrix<double, Eigen::Row
   return Solve(m, b, guess, tolerance, out);
 }
 
-}  // namespace apprentice::learners
+}  // namespace apprentice::engine

@@ -1,7 +1,7 @@
 #pragma once
-// Sparse linear systems of a policy, shared by the planners: (I − γP_π) V = b (evaluation) and
-// (I − γP_πᵀ) d = D (occupancy), solved by BiCGSTAB warm-started from a guess, with a sparse LU
-// fallback. Terminal rows are the identity (V(s) = b(s); occupancy stops there).
+// Sparse linear systems of a policy: (I − γP_π) V = b (evaluation) and (I − γP_πᵀ) d = D
+// (occupancy), solved by BiCGSTAB warm-started from a guess, with a sparse LU fallback. Shared by
+// the engine's exact evaluation (solvers.h) and occupancy (visitation.h) and the learners' planners. Terminal rows are the identity (V(s) = b(s); occupancy stops there).
 
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
@@ -10,18 +10,18 @@
 #include "engine/policy.h"
 #include "engine/result.h"
 
-namespace apprentice::learners {
+namespace apprentice::engine {
 
 /// diagonal·I + scale·P_π, row-major (terminal rows: P_π = 0, so diagonal·I there); P_π alone
 /// with (0, 1).
-Eigen::SparseMatrix<double, Eigen::RowMajor> PolicyTransitions(const engine::TabularMdp& mdp,
-                                                               const engine::Policy& policy,
+Eigen::SparseMatrix<double, Eigen::RowMajor> PolicyTransitions(const TabularMdp& mdp,
+                                                               const Policy& policy,
                                                                double diagonal = 0.0,
                                                                double scale = 1.0);
 
 /// I − γ P_π, row-major; `policy` may be deterministic or stochastic.
-Eigen::SparseMatrix<double, Eigen::RowMajor> PolicySystem(const engine::TabularMdp& mdp,
-                                                          const engine::Policy& policy);
+Eigen::SparseMatrix<double, Eigen::RowMajor> PolicySystem(const TabularMdp& mdp,
+                                                          const Policy& policy);
 
 /// How a solve went: BiCGSTAB's iterations, or the direct (sparse LU) fallback.
 struct SparseSolveStats {
@@ -39,4 +39,4 @@ Result<Eigen::VectorXd> SolveSparse(const Eigen::SparseMatrix<double, Eigen::Row
                                     double tolerance, bool transpose = false,
                                     SparseSolveStats* stats = nullptr);
 
-}  // namespace apprentice::learners
+}  // namespace apprentice::engine
