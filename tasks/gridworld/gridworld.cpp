@@ -64,9 +64,8 @@ Status GridWorld::Validate() const {
     return Error{"the grid must be between 1×1 and " + std::to_string(kMaxSide) + "×" +
                  std::to_string(kMaxSide) + " cells"};
   if (int64_t{width} * height > kMaxCells)
-    return Error{"the grid may have at most " + std::to_string(kMaxCells) + " cells (1024×1024); " +
-                 std::to_string(width) + "×" + std::to_string(height) + " has " +
-                 std::to_string(int64_t{width} * height)};
+    return Error{"the grid has " + std::to_string(width) + " × " + std::to_string(height) +
+                 " cells, more than the limit of " + std::to_string(kMaxCells) + " (1024 × 1024)"};
   if (num_actions != 4 && num_actions != 5) return Error{"a gridworld has 4 or 5 actions"};
   if (!(slip >= 0.0 && slip <= 1.0)) return Error{"slip must lie in [0, 1]"};
   if (!(gamma >= 0.0 && gamma < 1.0)) return Error{"gamma must lie in [0, 1)"};
@@ -289,9 +288,9 @@ GridWorld ScenarioFromJson(const JsonCursor& root) {
   world.width = static_cast<int>(w["width"].Int(1, kMaxSide));
   world.height = static_cast<int>(w["height"].Int(1, kMaxSide));
   if (int64_t{world.width} * world.height > kMaxCells)
-    w["height"].Fail("at most " + std::to_string(kMaxCells) + " cells in all (1024×1024); width " +
-                     std::to_string(world.width) + " allows a height up to " +
-                     std::to_string(kMaxCells / world.width));
+    throw engine::JsonFormatError{w.pointer(), std::to_string(world.width) + " × " + std::to_string(world.height) +
+                                                   " cells, more than the limit of " + std::to_string(kMaxCells) +
+                                                   " (1024 × 1024; docs/file-formats.md, Limits)"};
   world.num_actions = static_cast<int>(w["actions"].Int(4, 5));
   world.slip = w["slip"].Number(0.0, 1.0);
   world.gamma = w["gamma"].Number(0.0, 0.999999999);

@@ -55,6 +55,38 @@ TEST(Limits, ParkingLotCountsAndExtentAreCheckedFirst) {
   EXPECT_NE(lot.error().message.find("more than the limit of 500 m a side"), std::string::npos) << lot.error().message;
 }
 
+// a 4096² world (16.8 M states) took 7 GB and did not finish value iteration in 12 min; 1024²
+// solves exactly in minutes (docs/solvers.md), so a scenario holds at most 2²⁰ cells
+TEST(Limits, AGridworldHoldsAtMostAMillionCells) {
+  const fs::path dir = fs::path(::testing::TempDir()) / "limits_gridworld";
+  fs::create_directories(dir);
+  gw::GridWorld world;
+  world.name = "wide";
+  world.width = 1024;
+  world.height = 1024;
+  ASSERT_TRUE(world.Validate().ok());
+  world.width = 2048;
+  world.height = 513;
+  world.terrain.assign(static_cast<size_t>(world.width) * world.height, 0);
+  ASSERT_FALSE(world.Validate().ok());
+  EXPECT_EQ(world.Validate().error().message, "the grid has 2048 × 513 cells, more than the limit of 1048576 (1024 × 1024)");
+  // a file that says so is refused before its 1 M terrain entries are read
+  const std::string path = (dir / "2048x513.json").string();
+  {
+    std::ofstream out(path);
+    out << R"({"format": "apprentice.scenario", "version": 1, "task": "gridworld", "world": {"width": 2048, "height": 513, "actions": 4, "slip": 0, "gamma": 0.9, "terrains": [{"name": "grass"}], "terrain": []}})";
+  }
+  Result<gw::GridWorld> loaded = gw::LoadScenario(path);
+  ASSERT_FALSE(loaded.ok());
+  EXPECT_EQ(loaded.error().message,
+            path + ": at /world: 2048 × 513 cells, more than the limit of 1048576 (1024 × 1024; docs/file-formats.md, Limits)");
+  // 4096 × 256 has 2²⁰ cells: a long corridor is as large as a square
+  world.width = 4096;
+  world.height = 256;
+  world.terrain.assign(static_cast<size_t>(world.width) * world.height, 0);
+  EXPECT_TRUE(world.Validate().ok()) << world.Validate().error().message;
+}
+
 TEST(Limits, AnEditedLotPastTheLimitsIsRefusedQuickly) {
   Result<pk::Lot> shipped = pk::LoadLot(kAssets + "/parking_lot/training.json");
   ASSERT_TRUE(shipped.ok()) << shipped.error().message;
