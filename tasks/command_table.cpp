@@ -4,9 +4,10 @@
 #include "tasks/command_table.h"
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
-#include <stdexcept>
+#include <cstdlib>
 
 #include "engine/assert.h"
 #include "engine/file_io.h"
@@ -58,14 +59,16 @@ std::string RangeText(const ArgSpec& a, bool integer) {
 }  // namespace
 
 Result<double> ParseNumber(const std::string& word) {
-  try {
-    size_t used = 0;
-    const double v = std::stod(word, &used);
-    if (used != word.size() || !std::isfinite(v)) throw std::invalid_argument(word);
-    return v;
-  } catch (...) {
+  // strtod, not std::stod: stod reports a word that is no number by throwing, and such words are
+  // common (every script word is tried against its command's numeric arguments); under ASan the
+  // throws made the script harness run at ≈ 150 inputs a second
+  const char* begin = word.c_str();
+  char* end = nullptr;
+  errno = 0;
+  const double v = std::strtod(begin, &end);
+  if (word.empty() || end != begin + word.size() || errno == ERANGE || !std::isfinite(v))
     return Error{"expected a number, got \"" + word + "\""};
-  }
+  return v;
 }
 
 // ---- ArgSpec ----

@@ -205,6 +205,9 @@ TEST(CommandTable, ParseNumberTakesTheWholeWordAndFiniteValuesOnly) {
   EXPECT_FALSE(ParseNumber(""));
   EXPECT_FALSE(ParseNumber("inf"));
   EXPECT_FALSE(ParseNumber("1e400"));
+  EXPECT_FALSE(ParseNumber("1e-400"));  // underflow is refused too, as std::stod did
+  EXPECT_FALSE(ParseNumber(std::string("1\0" "2", 3)));  // a NUL inside a word
+  EXPECT_EQ(*ParseNumber("0x10"), 16.0);
   EXPECT_EQ(ParseNumber("x").error().message, "expected a number, got \"x\"");
 }
 
