@@ -176,6 +176,20 @@ void BM_CertifiedPolicyIteration(benchmark::State& state) {
   state.counters["improvements"] = improvements;
 }
 
+// the same on the Abbeel & Ng world of that size (seed 0, 16-cell macro cells, the CLI's defaults)
+void BM_CertifiedPolicyIterationAbbeelNg(benchmark::State& state) {
+  const tasks::gridworld::GridWorld world = tasks::gridworld::AbbeelNgWorld(0, static_cast<int>(state.range(0)));
+  const engine::TabularMdp mdp = tasks::gridworld::BuildMdp(world).value();
+  const engine::Reward reward = engine::LinearReward(mdp, world.true_weights);
+  int improvements = 0;
+  for (auto _ : state) {
+    auto pi = engine::SolvePolicyIteration(mdp, reward).value();
+    improvements = pi.improvements;
+    benchmark::DoNotOptimize(pi.values.data());
+  }
+  state.counters["improvements"] = improvements;
+}
+
 // the forward pass of MaxEnt IRL: 2N steps of D_{t+1} = P_πᵀ D_t under a stochastic policy
 void BM_FiniteHorizonVisitation(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
@@ -231,6 +245,8 @@ BENCHMARK(BM_PolicyEvaluationSolveSparse)->Arg(128)->Arg(256)->Arg(512)->Unit(be
 BENCHMARK(BM_PolicyEvaluationSolveSparse)->Arg(1024)->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK(BM_CertifiedPolicyIteration)->Arg(128)->Arg(256)->Unit(benchmark::kMillisecond)->MinTime(0.5);
 BENCHMARK(BM_CertifiedPolicyIteration)->Arg(1024)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_CertifiedPolicyIterationAbbeelNg)->Arg(128)->Arg(256)->Unit(benchmark::kMillisecond)->MinTime(0.5);
+BENCHMARK(BM_CertifiedPolicyIterationAbbeelNg)->Arg(1024)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_FiniteHorizonVisitation)->GRID_SIZES->Unit(benchmark::kMillisecond)->MinTime(0.5);
 BENCHMARK(BM_DiscountedVisitationExact)->Arg(32)->Arg(64)->Arg(128)->Arg(256)->Arg(1024)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_BuildGridworldMdp)->Arg(128)->Arg(512)->Unit(benchmark::kMillisecond);
