@@ -4,8 +4,8 @@
 //
 // Warm start: value iteration's greedy policy at a 1e-8 residual (a looser one, 1e-6 or 1e-4, cost
 // more improvements than it saved sweeps on the 256² Abbeel & Ng world). Then repeat: evaluate π
-// to round-off (EvaluatePolicy, from the previous values), improve only where some action beats π(s) by more than the band,
-// until nothing changes (a policy whose exact values no action improves on by more than the band
+// to round-off (EvaluatePolicy, from the previous values), improve only where some action beats
+// π(s) by more than the band, until nothing changes (a policy whose exact values no action improves on by more than the band
 // is optimal to within band/(1−γ)). Finally the canonical tie break: in every state the lowest
 // action id whose Q lies within the band of the best, against the exact values.
 

@@ -627,8 +627,8 @@ Result<Eigen::VectorXd> EvaluatePolicy(const TabularMdp& mdp, const Reward& rewa
     b[s] = rhs;
   }
   // (I − γP_π) V = b to round-off (a relative residual of 1e-14, or the floor of computing it) by
-  // BiCGSTAB–SGS, sparse LU where that fails: LU's fill-in on a 1024² grid costs 15 s and 2 GB
-  // per evaluation (docs/solvers.md, "Exact solves of large worlds")
+  // BiCGSTAB–SGS, sparse LU where that fails: with LU's fill-in one evaluation of a 1024² grid
+  // took 18 s, against 4 s (docs/solvers.md, "Exact solves of large worlds")
   Result<Eigen::VectorXd> v = SolveSparse(PolicySystem(mdp, policy), b, guess, 1e-14);
   if (!v) return Error{"policy evaluation: I − γP_π is singular (γ = 1 with a cycle that never ends?)"};
   return v;
