@@ -91,7 +91,9 @@ Status WritePlotPng(const std::string& path, const PlotSpec& spec) {
   }
   if (spec.y_min < spec.y_max) y_lo = ty(spec.y_min), y_hi = ty(spec.y_max);
 
-  Canvas c(spec.width, spec.height);
+  // the legend's size first: below the axes it makes the image taller
+  const int box_h = static_cast<int>(spec.series.size()) * 22 + 12;
+  Canvas c(spec.width, spec.height + (spec.legend_below ? box_h + 10 : 0));
   const int left = 110, right = spec.width - 30, top = 50, bottom = spec.height - 70;
   auto px = [&](double v) { return left + (tx(v) - x_lo) / (x_hi - x_lo) * (right - left); };
   auto py = [&](double v) { return bottom - (ty(v) - y_lo) / (y_hi - y_lo) * (bottom - top); };
@@ -140,16 +142,25 @@ Status WritePlotPng(const std::string& path, const PlotSpec& spec) {
       if (!std::isfinite(s.x[i]) || !std::isfinite(s.y[i]) || (spec.log_x && s.x[i] <= 0) || (spec.log_y && s.y[i] <= 0))
         continue;
       const double x = px(s.x[i]), y = py(s.y[i]);
+      if (i < s.error.size() && std::isfinite(s.error[i]) && s.error[i] > 0) {
+        // ± error, clipped to the axes (and, on a log axis, to positive values)
+        const double hi = s.y[i] + s.error[i], lo = s.y[i] - s.error[i];
+        const double y_hi = std::max<double>(top, py(hi));
+        const double y_lo = spec.log_y && lo <= 0 ? bottom : std::min<double>(bottom, py(lo));
+        c.Line(x, y_lo, x, y_hi, s.rgb, 1);
+        c.Line(x - 4, y_hi, x + 4, y_hi, s.rgb, 1), c.Line(x - 4, y_lo, x + 4, y_lo, s.rgb, 1);
+      }
       if (have) c.Line(lx, ly, x, y, s.rgb, 3);
       c.Rect(static_cast<int>(x) - 3, static_cast<int>(y) - 3, static_cast<int>(x) + 4, static_cast<int>(y) + 4, s.rgb);
       lx = x, ly = y, have = true;
     }
   }
-  // the legend in a boxed corner (bottom right, or top right when `legend_top`)
+  // the legend in a boxed corner (bottom right, or top right when `legend_top`), or under the axes
   int widest = 0;
   for (const PlotSeries& s : spec.series) widest = std::max(widest, c.TextWidth(s.label));
-  const int box_w = widest + 60, box_h = static_cast<int>(spec.series.size()) * 22 + 12;
-  const int bx = right - box_w - 10, by = spec.legend_top ? top + 10 : bottom - box_h - 10;
+  const int box_w = widest + 60;
+  const int bx = spec.legend_below ? left : right - box_w - 10;
+  const int by = spec.legend_below ? spec.height : spec.legend_top ? top + 10 : bottom - box_h - 10;
   c.Rect(bx, by, bx + box_w, by + box_h, 0xffffff);
   c.Line(bx, by, bx + box_w, by, grid, 1), c.Line(bx, by + box_h, bx + box_w, by + box_h, grid, 1);
   c.Line(bx, by, bx, by + box_h, grid, 1), c.Line(bx + box_w, by, bx + box_w, by + box_h, grid, 1);

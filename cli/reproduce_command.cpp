@@ -304,7 +304,7 @@ void WriteResults(const Params& p, const std::vector<Fig3Row>& fig3_rows, const 
   if (runs > 0) {
     PlotSpec p3;
     p3.title = "Abbeel & Ng Fig. 3: distance to mu_E (" + std::to_string(size) + "x" + std::to_string(size) +
-               ", mean of " + std::to_string(runs) + " worlds, scaled)";
+               ", " + std::to_string(runs) + " worlds, s.e. bars, scaled)";
     p3.x_label = "iteration i";
     p3.y_label = "||mu_E - mu||_2";
     p3.log_y = true;
@@ -319,6 +319,7 @@ void WriteResults(const Params& p, const std::vector<Fig3Row>& fig3_rows, const 
       for (const auto& row : fig3_json) {
         ser.x.push_back(row["iteration"].get<double>());
         ser.y.push_back(row[kFig3Keys[k]].get<double>());
+        ser.error.push_back(row[std::string(kFig3Keys[k]) + "_se"].get<double>());
       }
       p3.series.push_back(ser);
     }
@@ -326,12 +327,13 @@ void WriteResults(const Params& p, const std::vector<Fig3Row>& fig3_rows, const 
   }
   if (!counts.empty()) {
     PlotSpec p4;
-    p4.title = "Abbeel & Ng Fig. 4: value / expert value (mean of " + std::to_string(fig4_runs) + " worlds)";
+    p4.title = "Abbeel & Ng Fig. 4: value / expert value (mean of " + std::to_string(fig4_runs) + " worlds, s.e. bars)";
     p4.x_label = "number of expert trajectories m";
     p4.y_label = "value ratio";
     p4.log_x = true;
     p4.y_min = 0.0;
     p4.y_max = 1.05;
+    p4.legend_below = true;  // every corner of the axes has curves in it
     const char* labels[5] = {"IRL, all features (projection + mixing)", "IRL, only the non-zero weight features",
                              "mimic the expert", "macro-cell majority", "macro-cell stochastic"};
     const uint32_t colors[5] = {0x1f77b4, 0x17becf, 0x2ca02c, 0xd62728, 0x9467bd};
@@ -340,6 +342,7 @@ void WriteResults(const Params& p, const std::vector<Fig3Row>& fig3_rows, const 
       for (const auto& row : fig4_json) {
         ser.x.push_back(row["trajectories"].get<double>());
         ser.y.push_back(row[kFig4Keys[k]].get<double>());
+        ser.error.push_back(row[std::string(kFig4Keys[k]) + "_se"].get<double>());
       }
       p4.series.push_back(ser);
     }
