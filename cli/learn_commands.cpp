@@ -121,9 +121,15 @@ std::string ProgressLine(const std::string& algo, const ln::IterationRecord& r) 
 // (1−γ) μ(π*) of the optimal policy under `weights`: policy iteration to a certified fixed point,
 // ties within 1e-10 of the value scale to the lowest action (engine/solvers.h), so a re-run
 // reproduces μ_E to round-off
-Eigen::VectorXd ExactExpertFeatures(const engine::TabularMdp& mdp, const Eigen::VectorXd& weights) {
+Eigen::VectorXd ExactExpertFeatures(const engine::TabularMdp& mdp, const Eigen::VectorXd& weights,
+                                    std::ostream& err) {
+  // a line before and after: on a 1024² world this takes about a minute (docs/solvers.md)
+  err << "expert: policy iteration to a certified optimum over " << mdp.num_states() << " states\n" << std::flush;
+  const auto t0 = std::chrono::steady_clock::now();
   const engine::PolicyIterationResult expert =
       Unwrap(engine::SolvePolicyIteration(mdp, engine::LinearReward(mdp, weights)));
+  err << "expert: " << expert.improvements << " improvements, "
+      << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() << " s\n";
   return Unwrap(engine::FeatureExpectations(mdp, expert.greedy)) * (1.0 - mdp.gamma);
 }
 
@@ -163,7 +169,7 @@ int Learn(const Args& a, std::ostream& out, std::ostream& err) {
     const std::string algo = a.Get("algo");
     if (s.demos.trajectories.empty() && (algo == "mmp" || algo == "maxent" || algo == "maxcausalent"))
       throw CommandError{"--algo " + algo + " learns from state sequences: give --demos D as well as --expert exact"};
-    s.estimate.mu = ExactExpertFeatures(s.mdp, s.world.true_weights);
+    s.estimate.mu = ExactExpertFeatures(s.mdp, s.world.true_weights, err);
     s.estimate.scaled = true;
     demonstrations_json = {{"expert", "exact"}, {"solver", "policy iteration, ties within 1e-10 of the value scale"}};
     if (!demos_path.empty()) demonstrations_json["file"] = demos_path;
