@@ -113,7 +113,7 @@ BENCHMARK(BM_HighwayPolicyEvaluation<Eigen::IncompleteLUT<double>>)->Unit(benchm
 
 // the same evaluation (and, with argument 1, the transposed occupancy system (I − γP_πᵀ)d = D)
 // by the planners' own solver, apprentice::engine::SolveSparse: BiCGSTAB split-preconditioned by symmetric
-// Gauss–Seidel in Eisenstat's form, stopped on the true residual (engine/learners/linear_solve.cpp)
+// Gauss–Seidel in Eisenstat's form, stopped on the true residual (engine/linear_solve.cpp)
 void BM_HighwayPolicyEvaluationSolveSparse(benchmark::State& state) {
   const bool transpose = state.range(0) != 0;
   const EvaluationSystem& system = NiceDriverSystem();
