@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <filesystem>
@@ -38,7 +39,12 @@ RunResult RunText(const std::string& name, const std::string& text) {
 
 // `apprentice ARGS`: its exit status and stdout+stderr
 int RunApprentice(const std::string& args, std::string* output) {
-  const std::string out = (fs::path(APPRENTICE_TEST_OUT) / "image-diff.txt").string();
+  // one file per process and call: ctest -j runs this executable's tests side by side, and a
+  // shared name let one test read another's output (seen in CI: image-diff's "same:" line
+  // replaced by the --help text)
+  static int calls = 0;
+  const std::string out = (fs::path(APPRENTICE_TEST_OUT) / ("run-apprentice-" + std::to_string(getpid()) + "-" +
+                                                             std::to_string(++calls) + ".txt")).string();
   const int status = std::system(("'" + kExe + "' " + args + " >'" + out + "' 2>&1").c_str());
   *output = Slurp(out);
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
