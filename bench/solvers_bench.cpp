@@ -165,22 +165,7 @@ void BM_PolicyEvaluationSolveSparse(benchmark::State& state) {
 
 // the certified expert of `learn --expert exact` and `reproduce`: policy iteration from value
 // iteration's greedy policy, every evaluation to round-off
-void BM_CertifiedPolicyIteration(benchmark::State& state) {
-  const Problem& p = GetProblem(static_cast<int>(state.range(0)));
-  int improvements = 0;
-  for (auto _ : state) {
-    auto pi = engine::SolvePolicyIteration(p.mdp, p.reward).value();
-    improvements = pi.improvements;
-    benchmark::DoNotOptimize(pi.values.data());
-  }
-  state.counters["improvements"] = improvements;
-}
-
-// the same on the Abbeel & Ng world of that size (seed 0, 16-cell macro cells, the CLI's defaults)
-void BM_CertifiedPolicyIterationAbbeelNg(benchmark::State& state) {
-  const tasks::gridworld::GridWorld world = tasks::gridworld::AbbeelNgWorld(0, static_cast<int>(state.range(0)));
-  const engine::TabularMdp mdp = tasks::gridworld::BuildMdp(world).value();
-  const engine::Reward reward = engine::LinearReward(mdp, world.true_weights);
+void CertifiedPolicyIteration(benchmark::State& state, const engine::TabularMdp& mdp, const engine::Reward& reward) {
   int improvements = 0;
   for (auto _ : state) {
     auto pi = engine::SolvePolicyIteration(mdp, reward).value();
@@ -188,6 +173,16 @@ void BM_CertifiedPolicyIterationAbbeelNg(benchmark::State& state) {
     benchmark::DoNotOptimize(pi.values.data());
   }
   state.counters["improvements"] = improvements;
+}
+void BM_CertifiedPolicyIteration(benchmark::State& state) {
+  const Problem& p = GetProblem(static_cast<int>(state.range(0)));
+  CertifiedPolicyIteration(state, p.mdp, p.reward);
+}
+// the same on the Abbeel & Ng world of that size (seed 0, 16-cell macro cells, the CLI's defaults)
+void BM_CertifiedPolicyIterationAbbeelNg(benchmark::State& state) {
+  const tasks::gridworld::GridWorld world = tasks::gridworld::AbbeelNgWorld(0, static_cast<int>(state.range(0)));
+  const engine::TabularMdp mdp = tasks::gridworld::BuildMdp(world).value();
+  CertifiedPolicyIteration(state, mdp, engine::LinearReward(mdp, world.true_weights));
 }
 
 // the forward pass of MaxEnt IRL: 2N steps of D_{t+1} = P_πᵀ D_t under a stochastic policy
