@@ -121,7 +121,7 @@ int Generate(const Args& a, std::ostream& out, std::ostream& err) {
   const std::string preset = a.Get("preset");
   gw::GridWorld world;
   if (preset == "abbeel-ng") {
-    const long long size = IntArg(a, "size", 2, 1024);
+    const long long size = IntArg(a, "size", 2, gw::kMaxSquareSide);
     const long long macro = IntArg(a, "macro", 1, size);
     world = gw::AbbeelNgWorld(static_cast<uint64_t>(IntArg(a, "seed", 0, INT64_MAX)),
                               static_cast<int>(size), static_cast<int>(macro),
@@ -130,7 +130,7 @@ int Generate(const Args& a, std::ostream& out, std::ostream& err) {
     world = gw::ToyNavigationWorld();
   } else if (preset == "empty") {
     world.name = "empty";
-    world.width = static_cast<int>(IntArg(a, "size", 1, 1024));
+    world.width = static_cast<int>(IntArg(a, "size", 1, gw::kMaxSquareSide));
     world.height = world.width;
     world.slip = DoubleArg(a, "slip");
     world.gamma = DoubleArg(a, "gamma");

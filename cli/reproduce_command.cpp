@@ -377,7 +377,7 @@ int ReproduceAbbeelNg(const Args& a, std::ostream& out, std::ostream& err) {
   if (a.Positional().size() != 1 || a.Positional()[0] != "abbeel-ng")
     throw CommandError{"reproduce needs an experiment: apprentice reproduce abbeel-ng [options]", 2};
   Params p;
-  p.size = static_cast<int>(Unwrap(a.GetInt("size", 4, 1024)));
+  p.size = static_cast<int>(Unwrap(a.GetInt("size", 4, gw::kMaxSquareSide)));
   p.macro = static_cast<int>(Unwrap(a.GetInt("macro", 1, p.size)));
   p.runs = static_cast<int>(Unwrap(a.GetInt("runs", 0, 1000)));
   p.iterations = static_cast<int>(Unwrap(a.GetInt("iterations", 1, 1000)));

@@ -18,10 +18,10 @@ constexpr const char* kScenarioFormat = "apprentice.scenario";
 constexpr const char* kDemoFormat = "apprentice.demonstrations";
 constexpr int kVersion = 1;
 constexpr int kMaxSide = 4096;
-// 2²⁰ states: the 1024² Abbeel & Ng world solves exactly in ≈ 1 min and learns at ≈ 1 min an
-// iteration in 0.8 GB; 4096² (16.8 M states) needed 7 GB and did not finish value iteration in
-// 12 min (docs/solvers.md, "Exact solves of large worlds")
-constexpr int64_t kMaxCells = int64_t{1} << 20;
+// kMaxCells (gridworld.h), 2²⁰ states: the 1024² Abbeel & Ng world solves exactly in ≈ 1 min and
+// learns at ≈ 1 min an iteration in 0.8 GB; 4096² (16.8 M states) needed 7 GB and did not finish
+// value iteration in 12 min (docs/solvers.md, "Exact solves of large worlds")
+static_assert(int64_t{kMaxSquareSide} * kMaxSquareSide == kMaxCells);
 // what a demonstrations file may hold (docs/file-formats.md, Limits)
 constexpr size_t kMaxDemonstrations = 10000;
 constexpr size_t kMaxDemonstrationSteps = 100000;

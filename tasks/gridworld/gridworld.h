@@ -36,6 +36,11 @@ struct TerrainType {
 };
 
 /// The editable world. Thread contract: a value.
+/// A scenario holds at most this many cells (2²⁰: docs/file-formats.md, Limits); a square world at
+/// most kMaxSquareSide a side.
+inline constexpr int64_t kMaxCells = int64_t{1} << 20;
+inline constexpr int kMaxSquareSide = 1024;
+
 struct GridWorld {
   std::string name = "untitled";
   std::string description;
