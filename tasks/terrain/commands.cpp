@@ -31,6 +31,12 @@ Result<tr::HeightMap> LoadAny(const std::string& path) {
   return tr::LoadTerrain(path);
 }
 
+tr::Protocol ProtocolArg(const Args& args) {
+  const std::string name = args.Get("protocol");
+  if (auto p = tr::ParseProtocol(name)) return *p;
+  throw CommandError{"--protocol: '" + name + "' is not one of lecture, worst-labels", 2};
+}
+
 tr::HalVariant ParseVariant(const std::string& s) {
   for (tr::HalVariant v : {tr::HalVariant::kHierarchical, tr::HalVariant::kFootstepsOnly, tr::HalVariant::kBodyOnly,
                            tr::HalVariant::kFlat})
@@ -50,8 +56,9 @@ int Learn(const Args& args, std::ostream& out, std::ostream& err) {
   const std::string dir = args.Get("assets");
   const tr::HalVariant variant = ParseVariant(args.Get("variant"));
   const int iterations = static_cast<int>(IntArg(args, "iterations", 1, 100000));
-  const tr::TerrainModel model = tr::TerrainModel::Build(Unwrap(LoadAny(args.Get("terrain").empty() ? dir + "/training.json" : args.Get("terrain"))));
-  const std::string demo_path = args.Get("demo").empty() ? dir + "/training-demo.json" : args.Get("demo");
+  const std::string board = tr::TrainingBoardOf(ProtocolArg(args));
+  const tr::TerrainModel model = tr::TerrainModel::Build(Unwrap(LoadAny(args.Get("terrain").empty() ? dir + "/" + board + ".json" : args.Get("terrain"))));
+  const std::string demo_path = args.Get("demo").empty() ? dir + "/" + tr::DemonstrationFileOf(board) : args.Get("demo");
   const tr::Demonstration demo = Unwrap(tr::LoadDemonstration(demo_path, model.map));
   Json records = Json::array();
   Eigen::VectorXd w = tr::FlatWeights();
@@ -86,33 +93,76 @@ std::string Percent(int a, int b) {
   return buf;
 }
 
+// One row of the table summed over the runs, and how many runs crossed all of their pairs.
+struct SummedRow {
+  tr::EvaluationRow sum;
+  int runs_all_crossed = 0;
+};
+
 int Evaluate(const Args& args, std::ostream& out, std::ostream& err) {
   const std::string dir = args.Get("assets");
-  const int iterations = static_cast<int>(IntArg(args, "iterations", 1, 100000));
+  const tr::Protocol protocol = ProtocolArg(args);
+  tr::EvaluationOptions options;
+  options.iterations = static_cast<int>(IntArg(args, "iterations", 1, 100000));
+  options.body_weight = DoubleArg(args, "body-weight");
+  options.footstep_weight = DoubleArg(args, "footstep-weight");
+  for (double c : {options.body_weight, options.footstep_weight})
+    if (!(c >= 0 && c <= 1e6)) throw CommandError{"--body-weight and --footstep-weight are in [0, 1e6]", 2};
+  if (options.body_weight + options.footstep_weight <= 0)
+    throw CommandError{"--body-weight and --footstep-weight cannot both be 0", 2};
+  const int seeds = static_cast<int>(IntArg(args, "seeds", 1, 1000));
   const auto t0 = std::chrono::steady_clock::now();
-  const tr::TerrainModel training = tr::TerrainModel::Build(Unwrap(tr::LoadTerrain(dir + "/training.json")));
-  const tr::Demonstration demo = Unwrap(tr::LoadDemonstration(dir + "/training-demo.json", training.map));
   std::vector<tr::TerrainModel> tests;
   for (const std::string& name : tr::TestPresetNames()) tests.push_back(tr::TerrainModel::Build(Unwrap(tr::LoadTerrain(dir + "/" + name + ".json"))));
   std::vector<const tr::TerrainModel*> ptrs;
   for (const auto& t : tests) ptrs.push_back(&t);
-  const tr::EvaluationReport report = Unwrap(tr::EvaluateVariants(training, demo, ptrs, iterations));
+  const std::string board = tr::TrainingBoardOf(protocol);
+  std::vector<SummedRow> summed;
+  Json runs = Json::array();
+  for (int seed = 1; seed <= seeds; ++seed) {
+    // run 1: the shipped board and demonstration (DIR); run k: a board and a teacher drawn with seed k
+    tr::HeightMap map = seed == 1 ? Unwrap(tr::LoadTerrain(dir + "/" + board + ".json")) : Unwrap(tr::MakeTrainingBoard(protocol, static_cast<uint64_t>(seed)));
+    const tr::TerrainModel training = tr::TerrainModel::Build(std::move(map));
+    const tr::Demonstration demo = seed == 1 ? Unwrap(tr::LoadDemonstration(dir + "/" + tr::DemonstrationFileOf(board), training.map))
+                                             : Unwrap(tr::MakeTrainingDemonstration(protocol, training.map, static_cast<uint64_t>(seed)));
+    const tr::EvaluationReport report = Unwrap(tr::EvaluateVariants(training, demo, ptrs, options));
+    Json rows = Json::array();
+    summed.resize(report.rows.size());
+    for (size_t k = 0; k < report.rows.size(); ++k) {
+      const tr::EvaluationRow& r = report.rows[k];
+      rows.push_back(Json{{"terrain", r.terrain}, {"variant", r.variant}, {"crossings", r.crossings}, {"successes", r.successes},
+                          {"bad_footholds", r.bad_footholds}, {"falls", r.falls}, {"steps", r.steps}});
+      tr::EvaluationRow& s = summed[k].sum;
+      s.terrain = r.terrain, s.variant = r.variant;
+      s.crossings += r.crossings, s.successes += r.successes, s.bad_footholds += r.bad_footholds, s.falls += r.falls, s.steps += r.steps;
+      summed[k].runs_all_crossed += r.successes == r.crossings ? 1 : 0;
+    }
+    Json weights = Json::object();
+    for (const auto& [name, w] : report.weights) weights[name] = WeightsJson(w);
+    runs.push_back(Json{{"seed", seed}, {"labels", demo.labels.size()}, {"rows", rows}, {"weights", weights}});
+    if (seeds > 1) err << "run " << seed << " of " << seeds << " done\n";
+  }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   Json rows = Json::array();
   std::ostringstream md;
-  md << "| terrain | variant | crossed | bad footholds | falls | steps |\n|---|---|---|---|---|---|\n";
-  for (const tr::EvaluationRow& r : report.rows) {
+  md << "| terrain | variant | crossed | bad footholds | falls | steps | runs that crossed 5/5 |\n|---|---|---|---|---|---|---|\n";
+  for (const SummedRow& row : summed) {
+    const tr::EvaluationRow& r = row.sum;
     rows.push_back(Json{{"terrain", r.terrain}, {"variant", r.variant}, {"crossings", r.crossings},
                         {"successes", r.successes}, {"success_rate", r.crossings ? double(r.successes) / r.crossings : 0.0},
-                        {"bad_footholds", r.bad_footholds}, {"falls", r.falls}, {"steps", r.steps}});
+                        {"bad_footholds", r.bad_footholds}, {"falls", r.falls}, {"steps", r.steps},
+                        {"runs_all_crossed", row.runs_all_crossed}});
     md << "| " << r.terrain << " | " << r.variant << " | " << Percent(r.successes, r.crossings) << " | " << r.bad_footholds
-       << " | " << r.falls << " | " << r.steps << " |\n";
+       << " | " << r.falls << " | " << r.steps << " | " << row.runs_all_crossed << "/" << seeds << " |\n";
   }
-  Json weights = Json::object();
-  for (const auto& [name, w] : report.weights) weights[name] = WeightsJson(w);
-  err << md.str() << "(" << seconds << " s)\n";
+  err << "protocol " << tr::ProtocolName(protocol) << ", " << seeds << (seeds == 1 ? " run" : " runs") << " (seeds 1.."
+      << seeds << "), " << options.iterations << " iterations, hierarchical C_b " << options.body_weight << " C_f "
+      << options.footstep_weight << "; sums over the runs:\n"
+      << md.str() << "(" << seconds << " s)\n";
   out << engine::FormatJson(Json{{"format", "apprentice.report"}, {"version", 1}, {"task", "terrain"},
-                                 {"iterations", iterations}, {"rows", rows}, {"weights", weights},
+                                 {"protocol", tr::ProtocolName(protocol)}, {"seeds", seeds},
+                                 {"iterations", options.iterations}, {"body_weight", options.body_weight},
+                                 {"footstep_weight", options.footstep_weight}, {"rows", rows}, {"runs", runs},
                                  {"markdown", md.str()}})
       << "\n";
   return 0;
@@ -138,34 +188,45 @@ std::vector<batch::TaskCommand> BatchCommands() {
   using batch::CommandSpec;
   std::vector<batch::TaskCommand> commands;
   commands.push_back(batch::TaskCommand{
-      "terrain-generate", "write the terrain presets and the training demonstration",
+      "terrain-generate", "write the terrain presets and the training demonstrations",
       Command{CommandSpec("apprentice terrain-generate [--out DIR]",
-                          "Writes the terrain presets (training board, test terrains) and the "
-                          "training board's demonstration (the hidden teacher's body path and 20 "
+                          "Writes the terrain presets (the two training boards, the test terrains) and "
+                          "each training board's demonstration (the hidden teacher's body path and 20 "
                           "footstep labels) into DIR, deterministically.",
                           {{"out", "DIR", "output folder", "assets/terrain"}}),
               Generate}});
   commands.push_back(batch::TaskCommand{
       "terrain-learn", "hierarchical apprenticeship learning on one terrain",
-      Command{CommandSpec("apprentice terrain-learn [--assets DIR] [--terrain FILE] [--demo FILE] [--variant V] "
-                          "[--iterations N] [--out FILE]",
+      Command{CommandSpec("apprentice terrain-learn [--assets DIR] [--protocol P] [--terrain FILE] [--demo FILE] "
+                          "[--variant V] [--iterations N] [--out FILE]",
                           "Hierarchical apprenticeship learning on a terrain from a body path and footstep "
                           "labels; prints the weights and the hinge history as JSON.",
                           {{"assets", "DIR", "folder of the terrain presets", "assets/terrain"},
-                           {"terrain", "FILE", "terrain (.json or 16-bit .png); default DIR/training.json"},
-                           {"demo", "FILE", "demonstration; default DIR/training-demo.json"},
+                           {"protocol", "P", "lecture (board training-lecture) or worst-labels (board training): "
+                                             "the default terrain and demonstration", "lecture"},
+                           {"terrain", "FILE", "terrain (.json or 16-bit .png); default DIR/<board>.json"},
+                           {"demo", "FILE", "demonstration; default DIR/<board>-demo.json"},
                            {"variant", "V", "hierarchical, footsteps-only, body-only or flat", "hierarchical"},
                            {"iterations", "N", "subgradient iterations", "150"},
                            {"out", "FILE", "also save the weights file here"}}),
               Learn}});
   commands.push_back(batch::TaskCommand{
       "terrain-evaluate", "learn the four variants and cross every test terrain with each",
-      Command{CommandSpec("apprentice terrain-evaluate [--assets DIR] [--iterations N]",
+      Command{CommandSpec("apprentice terrain-evaluate [--assets DIR] [--protocol P] [--seeds N] [--iterations N] "
+                          "[--body-weight C] [--footstep-weight C]",
                           "Learns the four variants (hierarchical, footsteps-only, body-only, flat) on the "
-                          "training board and crosses every test terrain at five start/goal pairs with each; "
-                          "prints JSON (with the markdown table) on stdout and the table on stderr.",
+                          "protocol's training board and crosses every test terrain at five start/goal pairs with "
+                          "each, for N runs: run 1 on the shipped board and demonstration, run k on a board and a "
+                          "teacher drawn with seed k; prints JSON (with the markdown table of the sums) on stdout "
+                          "and the table on stderr (docs/terrain.md).",
                           {{"assets", "DIR", "folder of the terrain presets", "assets/terrain"},
-                           {"iterations", "N", "subgradient iterations per learned variant", "150"}}),
+                           {"protocol", "P", "lecture (labels at fixed spacing along a straight walk, a simple "
+                                             "board) or worst-labels (labels at the worst nominal footholds of "
+                                             "the body path, a busier board)", "lecture"},
+                           {"seeds", "N", "runs (seeds 1..N)", "1"},
+                           {"iterations", "N", "subgradient iterations per learned variant", "150"},
+                           {"body-weight", "C", "C_b, the body level's weight in the hierarchical variant", "1"},
+                           {"footstep-weight", "C", "C_f, the footstep level's weight in the hierarchical variant", "1"}}),
               Evaluate}});
   commands.push_back(batch::TaskCommand{
       "terrain-convert", "convert a height map between terrain JSON and 16-bit PNG",

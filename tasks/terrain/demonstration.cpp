@@ -45,6 +45,18 @@ std::string PointProblem(Point p, const HeightMap& map) {
   return "";
 }
 
+std::vector<Point> ReadWaypoints(const JsonCursor& path, const HeightMap& map) {
+  std::vector<Point> out;
+  for (size_t k = 0; k < path.ArraySize(); ++k) {
+    const JsonCursor p = path.At(k);
+    if (p.ArraySize() != 2) p.Fail("a waypoint [x, y] in metres");
+    const Point pt{p.At(0).Number(), p.At(1).Number()};
+    if (const std::string why = PointProblem(pt, map); !why.empty()) p.Fail("a waypoint on the map; " + why);
+    out.push_back(pt);
+  }
+  return out;
+}
+
 void ReadDemo(const JsonCursor& root, const HeightMap& map, Demonstration* d) {
   engine::CheckHeader(root, kFormat, 1);
   if (auto t = root.Find("terrain")) d->terrain = t->String();
@@ -52,12 +64,11 @@ void ReadDemo(const JsonCursor& root, const HeightMap& map, Demonstration* d) {
   const JsonCursor path = root["body_path"];
   // counts bounded before anything is read: labelling and the features grow with them
   if (path.ArraySizeAtMost(kMaxWaypoints, "waypoints") < 2) path.Fail("at least 2 waypoints [x, y] in metres");
-  for (size_t k = 0; k < path.ArraySize(); ++k) {
-    const JsonCursor p = path.At(k);
-    if (p.ArraySize() != 2) p.Fail("a waypoint [x, y] in metres");
-    const Point pt{p.At(0).Number(), p.At(1).Number()};
-    if (const std::string why = PointProblem(pt, map); !why.empty()) p.Fail("a waypoint on the map; " + why);
-    d->body_path.push_back(pt);
+  d->body_path = ReadWaypoints(path, map);
+  if (auto walk = root.Find("label_path")) {
+    walk->ArraySizeAtMost(kMaxWaypoints, "waypoints");
+    if (walk->ArraySize() == 1) walk->Fail("no waypoint (the body path) or at least 2 waypoints [x, y] in metres");
+    d->label_path = ReadWaypoints(*walk, map);
   }
   const JsonCursor labels = root["labels"];
   labels.ArraySizeAtMost(kMaxLabels, "labels");
@@ -83,6 +94,10 @@ Status ValidateDemonstration(const Demonstration& demo, const HeightMap& map) {
   for (size_t k = 0; k < demo.body_path.size(); ++k)
     if (const std::string why = PointProblem(demo.body_path[k], map); !why.empty())
       return Error{"demonstration: body path waypoint " + std::to_string(k) + " " + why};
+  if (demo.label_path.size() == 1) return Error{"demonstration: the label path needs no waypoint or at least 2"};
+  for (size_t k = 0; k < demo.label_path.size(); ++k)
+    if (const std::string why = PointProblem(demo.label_path[k], map); !why.empty())
+      return Error{"demonstration: label path waypoint " + std::to_string(k) + " " + why};
   if (demo.search_radius < 1 || demo.search_radius > 32) return Error{"demonstration: search radius must be 1..32 cells"};
   for (size_t k = 0; k < demo.labels.size(); ++k)
     if (const std::string why = LabelProblem(demo.labels[k], demo.search_radius, map); !why.empty())
@@ -104,9 +119,16 @@ Result<Demonstration> LoadDemonstration(const std::string& path, const HeightMap
   return d;
 }
 
+const std::vector<Point>& LabelWalk(const Demonstration& demo) {
+  return demo.label_path.empty() ? demo.body_path : demo.label_path;
+}
+
 std::string SerializeDemonstration(const Demonstration& d) {
-  Json path = Json::array();
-  for (const Point& p : d.body_path) path.push_back({std::round(p.x * 1e4) / 1e4, std::round(p.y * 1e4) / 1e4});
+  auto waypoints = [](const std::vector<Point>& points) {
+    Json path = Json::array();
+    for (const Point& p : points) path.push_back({std::round(p.x * 1e4) / 1e4, std::round(p.y * 1e4) / 1e4});
+    return path;
+  };
   Json labels = Json::array();
   for (const FootstepLabel& l : d.labels)
     labels.push_back(Json{{"step", l.step},
@@ -114,12 +136,11 @@ std::string SerializeDemonstration(const Demonstration& d) {
                           {"leg_name", LegName(l.leg)},
                           {"nominal", {l.nominal.i, l.nominal.j}},
                           {"chosen", {l.chosen.i, l.chosen.j}}});
-  return engine::FormatJson(Json{{"format", kFormat},
-                                 {"version", 1},
-                                 {"terrain", d.terrain},
-                                 {"search_radius", d.search_radius},
-                                 {"body_path", path},
-                                 {"labels", labels}});
+  Json doc{{"format", kFormat}, {"version", 1}, {"terrain", d.terrain}, {"search_radius", d.search_radius},
+           {"body_path", waypoints(d.body_path)}};
+  if (!d.label_path.empty()) doc["label_path"] = waypoints(d.label_path);
+  doc["labels"] = labels;
+  return engine::FormatJson(doc);
 }
 
 Status SaveDemonstration(const std::string& path, const Demonstration& demo, const HeightMap& map) {
@@ -220,17 +241,34 @@ Result<Demonstration> TeacherDemonstration(const QuadrupedParams& q, const Heigh
   d.search_radius = q.search_radius;
   for (size_t k = 0; k < plan->path.size(); k += 4) d.body_path.push_back(grid.CenterOf(plan->path[k]));
   if ((plan->path.size() - 1) % 4 != 0) d.body_path.push_back(grid.CenterOf(plan->path.back()));
-  // footstep level: the teacher labels the steps whose nominal foothold is worst (by the judge;
-  // the others it skips), then picks the best foothold of each area (judge score + noise)
-  const std::vector<NominalStep> steps = SteppingSequence(q, map, BodyPath(d.body_path));
-  std::vector<std::pair<double, size_t>> worst;
-  for (size_t k = 0; k < steps.size(); ++k)
-    worst.push_back({-JudgeFoothold(q, map, steps[k].pose, steps[k].leg, steps[k].nominal).score, k});
-  std::stable_sort(worst.begin(), worst.end());
-  worst.resize(std::min<size_t>(worst.size(), static_cast<size_t>(std::max(0, options.num_labels))));
+  // footstep level: the steps to label, then the best foothold of each area (judge score + noise)
+  const size_t num_labels = static_cast<size_t>(std::max(0, options.num_labels));
   std::vector<size_t> chosen_steps;
-  for (const auto& [score, k] : worst) chosen_steps.push_back(k);
-  std::sort(chosen_steps.begin(), chosen_steps.end());
+  std::vector<NominalStep> steps;
+  if (options.placement == LabelPlacement::kFixedSpacing) {
+    // a straight walk with fixed-spaced foot placements: every `spacing`-th step, centred on the
+    // walk (the last four steps, the feet closing up at the goal, left out); a spacing that is not
+    // a multiple of the gait's 4 steps, so the labels go round all four legs
+    d.label_path = {start, goal};
+    steps = SteppingSequence(q, map, BodyPath(d.label_path));
+    const size_t walking = steps.size() > 4 ? steps.size() - 4 : steps.size();
+    const size_t n = std::min(num_labels, walking);
+    size_t spacing = n > 1 ? (walking - 1) / (n - 1) : 1;
+    if (spacing % 4 == 0) --spacing;
+    spacing = std::max<size_t>(spacing, 1);
+    const size_t first = n > 0 ? (walking - 1 - spacing * (n - 1)) / 2 : 0;
+    for (size_t m = 0; m < n; ++m) chosen_steps.push_back(first + m * spacing);
+  } else {
+    // the steps of the body path whose nominal foothold the judge scores worst; the others are skipped
+    steps = SteppingSequence(q, map, BodyPath(d.body_path));
+    std::vector<std::pair<double, size_t>> worst;
+    for (size_t k = 0; k < steps.size(); ++k)
+      worst.push_back({-JudgeFoothold(q, map, steps[k].pose, steps[k].leg, steps[k].nominal).score, k});
+    std::stable_sort(worst.begin(), worst.end());
+    worst.resize(std::min(worst.size(), num_labels));
+    for (const auto& [score, k] : worst) chosen_steps.push_back(k);
+    std::sort(chosen_steps.begin(), chosen_steps.end());
+  }
   engine::Rng rng(options.seed);
   for (size_t k : chosen_steps) {
     const NominalStep& st = steps[k];

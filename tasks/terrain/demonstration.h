@@ -32,9 +32,15 @@ constexpr size_t kMaxLabels = 10000;
 struct Demonstration {
   std::string terrain;            ///< the terrain's name (informational)
   std::vector<Point> body_path;   ///< waypoints in metres, start to goal
+  /// The walk the labels were made along when it is not the body path (the lecture's protocol:
+  /// labels at fixed spacing along a straight walk across the board); empty: the body path.
+  std::vector<Point> label_path;
   int search_radius = 4;          ///< cells
   std::vector<FootstepLabel> labels;
 };
+
+/// The walk whose stepping sequence the labels' `step` indexes: label_path, else the body path.
+const std::vector<Point>& LabelWalk(const Demonstration& demo);
 
 /// Checks the path (≥ 2 points, all on the map) and the labels (nominal on the map, chosen within
 /// its area, leg 0..3); the message names the first bad entry.
@@ -77,19 +83,29 @@ class LabelSession {
   size_t index_ = 0;
 };
 
-/// The hidden teacher that labels the training board (documented in the README):
+/// Where the teacher puts its footstep labels.
+enum class LabelPlacement {
+  /// the `num_labels` steps of the body path's stepping sequence whose nominal foothold the judge
+  /// scores worst (the others are skipped)
+  kWorstNominal,
+  /// the lecture's protocol: the robot walks straight from start to goal with fixed-spaced foot
+  /// placements, and `num_labels` of its steps, evenly spaced along the walk, are labelled whatever
+  /// their nominal foothold is (the demonstration's label_path is that straight walk)
+  kFixedSpacing,
+};
+
+/// The hidden teacher that labels a training board (documented in the README):
 /// - body path: A* on the body lattice under cost per metre 1 + 4 · (mean judge score over the
 ///   body footprint), the judge score taken with the ground under a level body (a 31-cell window
 ///   mean); then thinned to waypoints every 4 lattice cells;
-/// - labels: the teacher skips the steps whose nominal foothold is fine and labels the
-///   `num_labels` steps of the stepping sequence whose nominal foothold the judge scores worst;
-///   for each, the cell of the search area minimising judge score + uniform noise in [0, noise)
-///   (seeded), among cells in reach.
+/// - labels: at the steps `placement` picks; for each, the cell of the search area minimising
+///   judge score + uniform noise in [0, noise) (seeded), among cells in reach.
 /// The learner never sees the judge, only this output.
 struct TeacherOptions {
   int num_labels = 20;
   double noise = 0.3;
   uint64_t seed = 7;
+  LabelPlacement placement = LabelPlacement::kWorstNominal;
 };
 Result<Demonstration> TeacherDemonstration(const QuadrupedParams& q, const HeightMap& map, const BodyGrid& grid,
                                            Point start, Point goal, const TeacherOptions& options);

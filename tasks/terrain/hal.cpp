@@ -109,10 +109,15 @@ Result<HalLearner::Evaluation> HalLearner::Evaluate(const Eigen::VectorXd& w) co
     e.plan_phi = PathFeatures(g, plan->path);
     e.body_hinge = std::max(0.0, e.demo_cost - e.plan_cost) / problem_.demo_length;
     e.objective += options_.body_weight * e.body_hinge;
-    if (e.body_hinge > 0) e.gradient += options_.body_weight * (problem_.demo_phi - e.plan_phi) / problem_.demo_length;
+    if (e.body_hinge > 0) {
+      const Eigen::VectorXd g_body = options_.body_weight * (problem_.demo_phi - e.plan_phi) / problem_.demo_length;
+      e.body_gradient_norm = g_body.norm();
+      e.gradient += g_body;
+    }
   }
   if (options_.footstep_weight > 0 && !problem_.labels.empty()) {
     const double scale = options_.footstep_weight / static_cast<double>(problem_.labels.size());
+    Eigen::VectorXd g_foot = Eigen::VectorXd::Zero(kNumWeights);
     for (const LabelCandidates& l : problem_.labels) {
       // one constraint (and slack) per candidate: w·ψ(label) + ℓ(j) ≤ w·ψ(j) + ξ_j, averaged over the area
       const double label_cost = w.dot(l.label);
@@ -125,12 +130,14 @@ Result<HalLearner::Evaluation> HalLearner::Evaluate(const Eigen::VectorXd& w) co
         if (costs[j] < label_cost - 1e-12) ++cheaper;
         if (margin <= 0) continue;
         hinge += margin / m;
-        e.gradient += (scale / m) * (l.label - l.candidates.col(j));
+        g_foot += (scale / m) * (l.label - l.candidates.col(j));
       }
       e.footstep_hinge += hinge / static_cast<double>(problem_.labels.size());
       if (cheaper > 0.1 * m) ++e.footstep_violations;
     }
     e.objective += options_.footstep_weight * e.footstep_hinge;
+    e.footstep_gradient_norm = g_foot.norm();
+    e.gradient += g_foot;
   }
   return e;
 }
@@ -154,6 +161,8 @@ Result<std::shared_ptr<const learners::IterationRecord>> HalLearner::Step(std::s
                  {"footstep_violations", ev->footstep_violations},
                  {"alpha", alpha},
                  {"grad_norm", ev->gradient.norm()},
+                 {"body_grad_norm", ev->body_gradient_norm},
+                 {"footstep_grad_norm", ev->footstep_gradient_norm},
                  {"demo_cost", ev->demo_cost},
                  {"plan_cost", ev->plan_cost},
                  {"expanded", static_cast<double>(ev->expanded)}};
@@ -176,17 +185,22 @@ learners::LearnedResult HalLearner::Learned() const {
   return learners::SinglePolicyResult(best_w_, done_, nullptr, Eigen::VectorXd());
 }
 
-Result<Eigen::VectorXd> LearnVariant(const TerrainModel& training, const Demonstration& demo, HalVariant variant,
-                                     int iterations) {
+Result<Eigen::VectorXd> LearnWithOptions(const TerrainModel& training, const Demonstration& demo, HalVariant variant,
+                                         const HalOptions& o) {
   if (variant == HalVariant::kFlat) return FlatWeights();
-  HalOptions o = HalOptions::For(variant);
-  o.iterations = iterations;
   Result<HalProblem> p = BuildProblem(training, demo, o.path_loss);
   if (!p) return p.error();
   Result<std::unique_ptr<HalLearner>> l = HalLearner::Create(std::move(p).value(), o);
   if (!l) return l.error();
   if (Status st = learners::RunToCompletion(**l, std::stop_token{}); !st) return st.error();
   return (*l)->BestWeights();
+}
+
+Result<Eigen::VectorXd> LearnVariant(const TerrainModel& training, const Demonstration& demo, HalVariant variant,
+                                     int iterations) {
+  HalOptions o = HalOptions::For(variant);
+  o.iterations = iterations;
+  return LearnWithOptions(training, demo, variant, o);
 }
 
 // ---- execution ----
@@ -303,11 +317,17 @@ std::vector<std::pair<Point, Point>> EvaluationPairs(const HeightMap& map) {
 }
 
 Result<EvaluationReport> EvaluateVariants(const TerrainModel& training, const Demonstration& demo,
-                                          const std::vector<const TerrainModel*>& tests, int iterations) {
+                                          const std::vector<const TerrainModel*>& tests, const EvaluationOptions& options) {
   EvaluationReport report;
   const QuadrupedParams q;
   for (HalVariant v : {HalVariant::kHierarchical, HalVariant::kFootstepsOnly, HalVariant::kBodyOnly, HalVariant::kFlat}) {
-    Result<Eigen::VectorXd> w = LearnVariant(training, demo, v, iterations);
+    HalOptions o = HalOptions::For(v);
+    o.iterations = options.iterations;
+    if (v == HalVariant::kHierarchical) {
+      o.body_weight = options.body_weight;
+      o.footstep_weight = options.footstep_weight;
+    }
+    Result<Eigen::VectorXd> w = LearnWithOptions(training, demo, v, o);
     if (!w) return Error{std::string(VariantName(v)) + ": " + w.error().message};
     report.weights.push_back({VariantName(v), *w});
   }

@@ -82,7 +82,9 @@ Result<HalProblem> BuildProblem(const TerrainModel& model, const Demonstration& 
 
 /// Record: weights w_t (before the step), mu Φ(P*) / L (the loss-augmented plan's features per
 /// metre), objective "hinge" J(w_t), extras {"body_hinge", "footstep_hinge", "footstep_violations"
-/// (labels with more than 10% of their area strictly cheaper than the label), "alpha", "grad_norm", "demo_cost", "plan_cost", "expanded"}.
+/// (labels with more than 10% of their area strictly cheaper than the label), "alpha", "grad_norm",
+/// "body_grad_norm", "footstep_grad_norm" (each level's part of the subgradient), "demo_cost",
+/// "plan_cost", "expanded"}.
 /// Thread contract: Learner's.
 class HalLearner final : public learners::Learner {
  public:
@@ -101,6 +103,8 @@ class HalLearner final : public learners::Learner {
     double objective = 0, body_hinge = 0, footstep_hinge = 0;
     int footstep_violations = 0;
     double demo_cost = 0, plan_cost = 0;
+    /// ‖C_b ∂(body hinge)‖ and ‖C_f ∂(footstep hinge)‖: how hard each level pulls on w
+    double body_gradient_norm = 0, footstep_gradient_norm = 0;
     int64_t expanded = 0;
     Eigen::VectorXd gradient, plan_phi;
   };
@@ -119,6 +123,9 @@ class HalLearner final : public learners::Learner {
 /// Learns a variant's weights (kFlat: FlatWeights()).
 Result<Eigen::VectorXd> LearnVariant(const TerrainModel& training, const Demonstration& demo, HalVariant variant,
                                      int iterations);
+/// The same with the options given (C_b, C_f, λ, ...; kFlat: FlatWeights()).
+Result<Eigen::VectorXd> LearnWithOptions(const TerrainModel& training, const Demonstration& demo, HalVariant variant,
+                                         const HalOptions& options);
 
 // ---- execution ----
 
@@ -176,9 +183,16 @@ struct EvaluationReport {
   std::vector<std::pair<std::string, Eigen::VectorXd>> weights;  ///< per variant
   std::vector<EvaluationRow> rows;
 };
+/// What EvaluateVariants learns with: the iteration count of (a)–(c), and the level weights of the
+/// hierarchical variant (a) (the single-level variants keep C = 1 on their one level).
+struct EvaluationOptions {
+  int iterations = 150;
+  double body_weight = 1.0;      ///< C_b of (a)
+  double footstep_weight = 1.0;  ///< C_f of (a)
+};
 /// Learns (a)–(c) on the training model from `demo`, sets (d), and crosses every test terrain at
 /// its EvaluationPairs with each.
 Result<EvaluationReport> EvaluateVariants(const TerrainModel& training, const Demonstration& demo,
-                                          const std::vector<const TerrainModel*>& tests, int iterations);
+                                          const std::vector<const TerrainModel*>& tests, const EvaluationOptions& options);
 
 }  // namespace apprentice::tasks::terrain

@@ -66,25 +66,70 @@ Primitive Stairs(double x0, double y0, double x1, double y1, int count, double h
 }  // namespace
 
 const std::vector<std::string>& PresetNames() {
-  static const std::vector<std::string> kNames = {"training", "test-rocks", "test-stairs", "test-gaps", "test-mixed",
-                                                    "test-corridor"};
+  static const std::vector<std::string> kNames = {"training-lecture", "training",   "test-rocks",   "test-stairs",
+                                                    "test-gaps",        "test-mixed", "test-corridor"};
   return kNames;
 }
 
-std::vector<std::string> TestPresetNames() { return {PresetNames().begin() + 1, PresetNames().end()}; }
+std::vector<std::string> TrainingPresetNames() { return {PresetNames().begin(), PresetNames().begin() + 2}; }
+std::vector<std::string> TestPresetNames() { return {PresetNames().begin() + 2, PresetNames().end()}; }
+
+std::string DemonstrationFileOf(const std::string& board) { return board + "-demo.json"; }
+
+const char* ProtocolName(Protocol p) { return p == Protocol::kLecture ? "lecture" : "worst-labels"; }
+
+std::optional<Protocol> ParseProtocol(const std::string& name) {
+  for (Protocol p : {Protocol::kLecture, Protocol::kWorstLabels})
+    if (name == ProtocolName(p)) return p;
+  return std::nullopt;
+}
+
+std::string TrainingBoardOf(Protocol p) { return p == Protocol::kLecture ? "training-lecture" : "training"; }
+
+Result<HeightMap> MakeTrainingBoard(Protocol p, uint64_t seed) {
+  if (seed < 1) return Error{"a training board's seed is 1 or more (1: the shipped board)"};
+  HeightMap m = HeightMap::Flat(kSize, kSize, kCell);
+  m.name = TrainingBoardOf(p);
+  // seed 1 is the shipped board; seed k moves every random part (undulation, rocks) to new draws
+  const uint64_t s = 1000 * (seed - 1);
+  if (p == Protocol::kLecture) {
+    // the lecture's "fairly simple board": gentle undulation, a scattering of small rocks, a few
+    // fist-sized ones, one 5 cm step across the eastern part and one narrow trench across the board
+    Undulate(&m, 61 + s, 0.008);
+    ApplyPrimitive(&m, Rocks(0.7, 0.0, 4.5, kSide, 40, 0.05, 0.07, 62 + s));
+    ApplyPrimitive(&m, Rocks(0.7, 0.0, 4.5, kSide, 8, 0.10, 0.10, 63 + s));
+    ApplyPrimitive(&m, Rect(PrimitiveKind::kStep, 3.4, 0.0, kSide, kSide, 0.05));
+    ApplyPrimitive(&m, Rect(PrimitiveKind::kGap, 1.8, 0.0, 1.86, kSide, 0.25));
+  } else {
+    // a busier board: gentle undulation, a cluster of boulders in the middle, small rocks
+    // scattered over the board, a 5 cm step over its southern half and one narrow trench across it
+    Undulate(&m, 11 + s, 0.008);
+    ApplyPrimitive(&m, Rocks(2.1, 2.0, 3.0, 3.2, 14, 0.16, 0.16, 21 + s));
+    ApplyPrimitive(&m, Rocks(0.7, 0.0, 4.5, kSide, 60, 0.06, 0.07, 22 + s));
+    ApplyPrimitive(&m, Rect(PrimitiveKind::kStep, 3.6, 0.0, kSide, 2.45, 0.05));
+    ApplyPrimitive(&m, Rect(PrimitiveKind::kGap, 1.4, 0.0, 1.46, kSide, 0.25));
+  }
+  Quantise(&m);
+  return m;
+}
+
+Result<Demonstration> MakeTrainingDemonstration(Protocol p, const HeightMap& board, uint64_t seed) {
+  if (seed < 1) return Error{"a demonstration's seed is 1 or more (1: the shipped demonstration)"};
+  const QuadrupedParams q;
+  const FootholdFeatures f = ComputeFootholdFeatures(board);
+  const BodyGrid g = ComputeBodyGrid(board, f);
+  TeacherOptions o;
+  o.seed = 6 + seed;  // the shipped demonstrations' teacher noise is seed 7
+  o.placement = p == Protocol::kLecture ? LabelPlacement::kFixedSpacing : LabelPlacement::kWorstNominal;
+  return TeacherDemonstration(q, board, g, {0.3, kSide / 2}, {kSide - 0.3, kSide / 2}, o);
+}
 
 Result<HeightMap> MakePreset(const std::string& name) {
   HeightMap m = HeightMap::Flat(kSize, kSize, kCell);
   m.name = name;
-  if (name == "training") {
-    // a fairly simple board: gentle undulation, a cluster of boulders in the middle, small rocks
-    // scattered over the board, a 5 cm step over its southern half and one narrow trench across it
-    Undulate(&m, 11, 0.008);
-    ApplyPrimitive(&m, Rocks(2.1, 2.0, 3.0, 3.2, 14, 0.16, 0.16, 21));
-    ApplyPrimitive(&m, Rocks(0.7, 0.0, 4.5, kSide, 60, 0.06, 0.07, 22));
-    ApplyPrimitive(&m, Rect(PrimitiveKind::kStep, 3.6, 0.0, kSide, 2.45, 0.05));
-    ApplyPrimitive(&m, Rect(PrimitiveKind::kGap, 1.4, 0.0, 1.46, kSide, 0.25));
-  } else if (name == "test-rocks") {
+  for (Protocol p : {Protocol::kLecture, Protocol::kWorstLabels})
+    if (name == TrainingBoardOf(p)) return MakeTrainingBoard(p, 1);
+  if (name == "test-rocks") {
     // a boulder field across the whole board, big and small rocks
     Undulate(&m, 12, 0.008);
     ApplyPrimitive(&m, Rocks(0.9, 0.0, 4.3, kSide, 60, 0.14, 0.14, 31));
@@ -117,17 +162,12 @@ Result<HeightMap> MakePreset(const std::string& name) {
     ApplyPrimitive(&m, Rocks(1.4, 0.0, 3.7, 3.7, 220, 0.20, 0.16, 51));
     ApplyPrimitive(&m, Rocks(1.4, 4.5, 3.7, kSide, 40, 0.20, 0.16, 52));
   } else {
-    return Error{"unknown terrain preset '" + name + "' (training, test-rocks, test-stairs, test-gaps, test-mixed, test-corridor)"};
+    std::string all;
+    for (const std::string& n : PresetNames()) all += (all.empty() ? "" : ", ") + n;
+    return Error{"unknown terrain preset '" + name + "' (" + all + ")"};
   }
   Quantise(&m);
   return m;
-}
-
-Result<Demonstration> MakeTrainingDemonstration(const HeightMap& training) {
-  const QuadrupedParams q;
-  const FootholdFeatures f = ComputeFootholdFeatures(training);
-  const BodyGrid g = ComputeBodyGrid(training, f);
-  return TeacherDemonstration(q, training, g, {0.3, 2.56}, {kSide - 0.3, 2.56}, TeacherOptions{});
 }
 
 Result<std::vector<std::string>> WritePresets(const std::string& dir) {
@@ -138,10 +178,11 @@ Result<std::vector<std::string>> WritePresets(const std::string& dir) {
     const std::string path = dir + "/" + name + ".json";
     if (Status st = SaveTerrain(path, *m); !st) return st.error();
     written.push_back(path);
-    if (name == "training") {
-      Result<Demonstration> d = MakeTrainingDemonstration(*m);
+    for (Protocol p : {Protocol::kLecture, Protocol::kWorstLabels}) {
+      if (name != TrainingBoardOf(p)) continue;
+      Result<Demonstration> d = MakeTrainingDemonstration(p, *m, 1);
       if (!d) return d.error();
-      const std::string dpath = dir + "/training-demo.json";
+      const std::string dpath = dir + "/" + DemonstrationFileOf(name);
       if (Status st = SaveDemonstration(dpath, *d, *m); !st) return st.error();
       written.push_back(dpath);
     }

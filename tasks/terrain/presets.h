@@ -3,6 +3,8 @@
 // from the editor's own primitives and brushes, so `apprentice terrain-generate` rewrites the
 // files byte for byte and a test checks that the shipped files equal its output.
 
+#include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -12,19 +14,41 @@
 
 namespace apprentice::tasks::terrain {
 
-/// "training", "test-rocks", "test-stairs", "test-gaps", "test-mixed", "test-corridor".
+/// "training-lecture", "training", "test-rocks", "test-stairs", "test-gaps", "test-mixed",
+/// "test-corridor".
 const std::vector<std::string>& PresetNames();
-/// The test terrains only (every preset but "training").
+/// The two training boards: "training-lecture" (the lecture's protocol) and "training" (the
+/// worst-labels protocol). Each ships with its demonstration, DemonstrationFileOf(board).
+std::vector<std::string> TrainingPresetNames();
+/// The test terrains only (never seen while learning).
 std::vector<std::string> TestPresetNames();
+/// "<board>-demo.json".
+std::string DemonstrationFileOf(const std::string& board);
 
 /// Generates a preset (256 × 256 cells of 2 cm; heights quantised to the file's 0.1 mm).
 Result<HeightMap> MakePreset(const std::string& name);
 
-/// The training board's demonstration: the hidden teacher (TeacherDemonstration) walking from
-/// (0.3 m, 2.56 m) to (4.82 m, 2.56 m), 20 labels.
-Result<Demonstration> MakeTrainingDemonstration(const HeightMap& training);
+/// The two training protocols of the evaluation (docs/terrain.md):
+/// - kLecture (the default): the lecture's — a fairly simple board; the teacher's best body path,
+///   and footstep labels at 20 fixed-spaced foot placements of a straight walk across the board;
+/// - kWorstLabels: a busier board (a boulder cluster, a trench); labels at the 20 steps of the
+///   teacher's body path whose nominal foothold is worst.
+enum class Protocol { kLecture, kWorstLabels };
+const char* ProtocolName(Protocol p);  ///< "lecture", "worst-labels"
+std::optional<Protocol> ParseProtocol(const std::string& name);
+/// The protocol's training board's preset name ("training-lecture", "training").
+std::string TrainingBoardOf(Protocol p);
 
-/// Writes every preset (DIR/<name>.json) and DIR/training-demo.json; returns the paths written.
+/// The protocol's training board. Seed 1 is the shipped preset; another seed draws every random
+/// part (undulation, rocks) anew, for runs over several boards.
+Result<HeightMap> MakeTrainingBoard(Protocol p, uint64_t seed);
+/// The protocol's demonstration on `board`: the hidden teacher (TeacherDemonstration) walking from
+/// (0.3 m, 2.56 m) to (4.82 m, 2.56 m), 20 labels placed as the protocol says, its noise drawn
+/// from `seed` (1: the shipped demonstration, whose teacher seed is 7).
+Result<Demonstration> MakeTrainingDemonstration(Protocol p, const HeightMap& board, uint64_t seed);
+
+/// Writes every preset (DIR/<name>.json) and each training board's demonstration; returns the
+/// paths written.
 Result<std::vector<std::string>> WritePresets(const std::string& dir);
 
 }  // namespace apprentice::tasks::terrain

@@ -82,10 +82,10 @@ Status TerrainTask::OpenPreset(const std::string& id) {
   }
   Result<tr::HeightMap> map = tr::LoadTerrain(AssetPath("terrain/" + id + ".json"));
   if (!map) return map.error();
-  // the training board comes with the shipped demonstration (the hidden teacher's path and labels)
+  // a training board comes with its shipped demonstration (the hidden teacher's path and labels)
   std::optional<tr::Demonstration> demo;
-  if (id == "training") {
-    const std::string demo_file = AssetPath("terrain/training-demo.json");
+  if (const auto boards = tr::TrainingPresetNames(); std::find(boards.begin(), boards.end(), id) != boards.end()) {
+    const std::string demo_file = AssetPath("terrain/" + tr::DemonstrationFileOf(id));
     Result<tr::Demonstration> d = tr::LoadDemonstration(demo_file, *map);
     if (!d) return d.error();
     demo = std::move(*d);

@@ -46,6 +46,8 @@ void TerrainTask::Draw(engine::DrawList* out) {
   const float r_foot = static_cast<float>(0.03 / map_.cell_size);
   // the demonstration: body path, and each label's nominal (white) → chosen (orange) foothold
   if (show_demo_ && !labeling_ && !demo_.body_path.empty()) {
+    // the straight walk the labels were made along (lecture protocol), faint under the body path
+    if (!demo_.label_path.empty()) tr::DrawBodyPath(map_, demo_.label_path, engine::palette::kDemonstrationFaint, out);
     tr::DrawBodyPath(map_, demo_.body_path, engine::palette::kDemonstration, out);
     for (const tr::Point& p : demo_.body_path) out->discs.push_back({ToWorld(p), 2.2f, engine::palette::kDemonstration, PackRgba(0, 0, 0), 1.0f});
     for (const tr::FootstepLabel& l : demo_.labels) {

@@ -162,6 +162,7 @@ bool TerrainTask::RemoveLastWaypoint() {
   tr::Demonstration d = demo_;
   d.body_path.pop_back();
   d.labels.clear();
+  d.label_path.clear();
   EditDemo("remove waypoint", d);
   return true;
 }
@@ -172,6 +173,7 @@ void TerrainTask::ClearPath() {
   tr::Demonstration d = demo_;
   d.body_path.clear();
   d.labels.clear();
+  d.label_path.clear();
   EditDemo("clear body path", d);
 }
 
@@ -255,7 +257,9 @@ const std::vector<tr::NominalStep>& TerrainTask::DemoSteps() {
   if (demo_steps_version_ != version_) {
     demo_steps_version_ = version_;
     demo_steps_.clear();
-    if (demo_.body_path.size() >= 2) demo_steps_ = tr::SteppingSequence(q_, map_, tr::BodyPath(demo_.body_path));
+    // the walk the labels index (the lecture's straight walk, or the body path)
+    if (const auto& walk = tr::LabelWalk(demo_); walk.size() >= 2)
+      demo_steps_ = tr::SteppingSequence(q_, map_, tr::BodyPath(walk));
   }
   return demo_steps_;
 }

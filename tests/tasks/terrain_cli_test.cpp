@@ -2,6 +2,8 @@
 // `terrain-generate` reproducing the shipped assets byte for byte.
 
 #include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
 #include <sys/wait.h>
 
 #include <cstdlib>
@@ -62,7 +64,27 @@ TEST(TerrainCli, GenerateReproducesTheShippedAssets) {
     ++files;
     EXPECT_EQ(Slurp(dir / entry.path().filename()), Slurp(entry.path())) << entry.path();
   }
-  EXPECT_EQ(files, 7);  // six terrains and the training demonstration
+  EXPECT_EQ(files, 9);  // seven terrains and the two training boards' demonstrations
+}
+
+TEST(TerrainCli, EvaluateSumsSeveralRunsOfAProtocol) {
+  const CliRun r = Apprentice("terrain-evaluate --seeds 2 --iterations 5 --assets " APPRENTICE_ASSETS_DIR "/terrain");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto doc = nlohmann::json::parse(r.out);
+  EXPECT_EQ(doc["protocol"], "lecture");
+  EXPECT_EQ(doc["seeds"], 2);
+  ASSERT_EQ(doc["runs"].size(), 2u);
+  EXPECT_EQ(doc["runs"][1]["labels"], 20);
+  ASSERT_EQ(doc["rows"].size(), 20u);  // five test terrains × four variants
+  for (const auto& row : doc["rows"]) EXPECT_EQ(row["crossings"], 10);  // 5 pairs × 2 runs
+  EXPECT_NE(r.err.find("runs that crossed 5/5"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("2 runs (seeds 1..2)"), std::string::npos) << r.err;
+  // the two runs learned on two different boards
+  EXPECT_NE(doc["runs"][0]["weights"]["hierarchical"], doc["runs"][1]["weights"]["hierarchical"]);
+  const CliRun bad = Apprentice("terrain-evaluate --protocol sideways");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("lecture, worst-labels"), std::string::npos) << bad.err;
+  EXPECT_EQ(Apprentice("terrain-evaluate --body-weight 0 --footstep-weight 0").code, 2);
 }
 
 TEST(TerrainCli, LearnPrintsWeightsAndHistory) {

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <fstream>
@@ -340,13 +341,84 @@ TEST(TerrainPresets, ShippedFilesEqualTheGenerator) {
     ASSERT_TRUE(generated);
     EXPECT_EQ(shipped->width, 256);
     EXPECT_EQ(shipped->heights, generated->heights);
-    if (name == "training") {
-      std::ifstream in(kAssets + "/training-demo.json");
+    for (Protocol p : {Protocol::kLecture, Protocol::kWorstLabels}) {
+      if (name != TrainingBoardOf(p)) continue;
+      std::ifstream in(kAssets + "/" + DemonstrationFileOf(name));
       const std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-      EXPECT_EQ(SerializeDemonstration(*MakeTrainingDemonstration(*generated)), text);
+      EXPECT_EQ(SerializeDemonstration(*MakeTrainingDemonstration(p, *generated, 1)), text);
     }
   }
   EXPECT_FALSE(MakePreset("moon"));
+  EXPECT_EQ(TrainingPresetNames().size() + TestPresetNames().size(), PresetNames().size());
+  // another seed draws another board
+  EXPECT_NE(MakeTrainingBoard(Protocol::kLecture, 2)->heights, MakePreset("training-lecture")->heights);
+  EXPECT_FALSE(MakeTrainingBoard(Protocol::kLecture, 0));
+}
+
+// The lecture's protocol (Kolter, Abbeel & Ng 2007; the lecture's "Experimental setup"): the robot
+// walks straight across the board with fixed-spaced foot placements and about 20 of them are
+// labelled, whatever their nominal foothold is; the body path is the teacher's best.
+TEST(LectureProtocol, LabelsSitAtFixedSpacingAlongAStraightWalk) {
+  const HeightMap board = *LoadTerrain(kAssets + "/training-lecture.json");
+  const Demonstration demo = *LoadDemonstration(kAssets + "/training-lecture-demo.json", board);
+  ASSERT_EQ(demo.labels.size(), 20u);
+  ASSERT_EQ(demo.label_path.size(), 2u);
+  EXPECT_EQ(demo.label_path[0].y, demo.label_path[1].y);  // straight across, west to east
+  EXPECT_LT(demo.label_path[0].x, 0.5);
+  EXPECT_GT(demo.label_path[1].x, 4.6);
+  // the labels index the straight walk's stepping sequence, every 3rd step (75 walking steps), so
+  // they go round the four legs
+  const QuadrupedParams q;
+  const auto steps = SteppingSequence(q, board, BodyPath(LabelWalk(demo)));
+  std::array<int, 4> per_leg{};
+  for (size_t n = 0; n < demo.labels.size(); ++n) {
+    const FootstepLabel& l = demo.labels[n];
+    ASSERT_LT(static_cast<size_t>(l.step), steps.size());
+    EXPECT_EQ(steps[static_cast<size_t>(l.step)].nominal, l.nominal);
+    EXPECT_EQ(steps[static_cast<size_t>(l.step)].leg, l.leg);
+    ++per_leg[static_cast<size_t>(l.leg)];
+    if (n > 0) EXPECT_EQ(l.step - demo.labels[n - 1].step, 3);
+  }
+  for (int count : per_leg) EXPECT_EQ(count, 5);
+  // unlike the worst-labels protocol, most labelled nominal footholds are fine already
+  int nominal_bad = 0;
+  for (const FootstepLabel& l : demo.labels) {
+    const NominalStep& st = steps[static_cast<size_t>(l.step)];
+    nominal_bad += JudgeFoothold(q, board, st.pose, st.leg, st.nominal).bad ? 1 : 0;
+  }
+  EXPECT_LT(nominal_bad, 10);
+  // the body path is the teacher's own, not the straight walk
+  EXPECT_GT(demo.body_path.size(), 2u);
+  // and survives a save and a load (label_path is optional in the file)
+  const Result<Demonstration> again = ParseDemonstration(SerializeDemonstration(demo), "again.json", board);
+  ASSERT_TRUE(again) << again.error().message;
+  EXPECT_EQ(again->label_path.size(), 2u);
+  Demonstration bad = demo;
+  bad.label_path = {{1.0, 1.0}};
+  EXPECT_FALSE(ValidateDemonstration(bad, board));
+  bad.label_path = {{1.0, 1.0}, {99.0, 1.0}};
+  EXPECT_FALSE(ValidateDemonstration(bad, board));
+}
+
+// What the lecture's labels teach: learned on the simple board, the hierarchical weights cross the
+// boulder field of test-rocks, where the flat weights' nominal footholds land on rock flanks.
+TEST(LectureProtocol, HierarchicalWeightsCrossRocksWhereFlatWeightsDoNot) {
+  const TerrainModel board = TerrainModel::Build(*LoadTerrain(kAssets + "/training-lecture.json"));
+  const Demonstration demo = *LoadDemonstration(kAssets + "/training-lecture-demo.json", board.map);
+  const Eigen::VectorXd w = *LearnVariant(board, demo, HalVariant::kHierarchical, 60);
+  const TerrainModel rocks = TerrainModel::Build(*LoadTerrain(kAssets + "/test-rocks.json"));
+  const QuadrupedParams q;
+  int learned_bad = 0, flat_bad = 0;
+  for (const auto& [start, goal] : EvaluationPairs(rocks.map)) {
+    const Execution learned = Execute(rocks, q, w, start, goal);
+    EXPECT_TRUE(learned.success) << learned.failure;
+    learned_bad += learned.bad_footholds;
+    const Execution flat = Execute(rocks, q, FlatWeights(), start, goal);
+    EXPECT_FALSE(flat.success);
+    flat_bad += flat.bad_footholds;
+  }
+  EXPECT_LE(learned_bad, 5);
+  EXPECT_GE(flat_bad, 50);
 }
 
 // HAL as registry entries: three variants with the workbench's parameters, each explaining its
