@@ -134,6 +134,8 @@ std::vector<LegendEntry> TerrainTask::Legend(bool learned) const {
   }
   if (replay_ >= 0 || (labeling_ && !labeling_->Finished())) out.push_back({engine::palette::kRobot, "robot's foot", true});
   if ((show_demo_ || labeling_) && !demo_.body_path.empty()) out.push_back({engine::palette::kDemonstration, "body path"});
+  if (show_demo_ && !labeling_ && !demo_.label_path.empty())
+    out.push_back({engine::palette::kDemonstrationFaint, "walk the labels were made on"});
   if (show_demo_ && !labeling_ && !demo_.labels.empty()) {
     out.push_back({PackRgba(255, 255, 255), "nominal foot", true});
     out.push_back({engine::palette::kDemonstration, "labelled foothold", true});

@@ -366,7 +366,7 @@ TEST(LectureProtocol, LabelsSitAtFixedSpacingAlongAStraightWalk) {
   EXPECT_EQ(demo.label_path[0].y, demo.label_path[1].y);  // straight across, west to east
   EXPECT_LT(demo.label_path[0].x, 0.5);
   EXPECT_GT(demo.label_path[1].x, 4.6);
-  // the labels index the straight walk's stepping sequence, every 3rd step (75 walking steps), so
+  // the labels index the straight walk's stepping sequence, every 3rd step (76 walking steps), so
   // they go round the four legs
   const QuadrupedParams q;
   const auto steps = SteppingSequence(q, board, BodyPath(LabelWalk(demo)));

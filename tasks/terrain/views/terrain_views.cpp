@@ -219,6 +219,9 @@ class DemonstrateView final : public TerrainView {
                     l.nominal.j, l.chosen.i, l.chosen.j);
       }
     }
+    if (!d.label_path.empty())
+      ImGui::TextWrapped("These labels were made along a straight walk across the board (faint amber), with "
+                         "fixed-spaced foot placements: the lecture's protocol. The body path is the teacher's own.");
     ImGui::Spacing();
     ImGui::TextWrapped("Scene: amber = body path, white dot = nominal foothold, amber disc = the foothold chosen. "
                        "File ▸ demonstrations open and save the path with its labels.");
@@ -430,7 +433,7 @@ class CrossView final : public TerrainView {
       int k = static_cast<int>(c->position);
       if (ImGui::SliderInt("##step", &k, 0, static_cast<int>(c->execution.steps.size()), "step %d")) s.SetCrossingPosition(k);
       ImGui::TextWrapped("Scene: white = the planned body path, blue = footholds the judge accepts, red = bad "
-                         "ones; green and red discs = start and goal.");
+                         "ones; white and yellow discs = start and goal.");
     }
 
     if (have) {
