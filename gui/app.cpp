@@ -181,6 +181,7 @@ bool App::Frame(const ScriptedInput* input) {
   ImGui::Render();
   layout_problems_ = ImGuiLayoutProblems();
   layout_problems_.insert(layout_problems_.end(), scene_.problems().begin(), scene_.problems().end());
+  if (!status_problem_.empty()) layout_problems_.push_back(status_problem_);
   const double t_ui = NowSeconds();
   const Int2 fb = platform_.FramebufferSize();
   glViewport(0, 0, fb.x, fb.y);
@@ -509,13 +510,37 @@ void App::ShowStatusBar() {
   if (ws_.Dirty()) left += "  ·  unsaved";
   ImGui::AlignTextToFramePadding();
   ImGui::TextUnformatted(left.c_str());
+  // the main window has a menu bar, which ImGuiLayoutProblems leaves out: the bar checks itself
+  status_problem_.clear();
+  const auto check_fits = [this] {
+    const float past = ImGui::GetItemRectMax().x - ImGui::GetWindowPos().x - ImGui::GetWindowWidth();
+    if (past > 1.5f) status_problem_ = "status bar text cut off on the right by " + std::to_string(static_cast<int>(past)) + " px";
+  };
+  check_fits();
   const Message& m = ws_.message();
   if (!m.text.empty()) {
     ImGui::SameLine(0, 30);
+    // a message longer than the bar ends in "…" (the whole of it in the tooltip) instead of being
+    // cut at the window's edge: at 1024 × 768 a crossing's verdict did not fit
+    const float room = ImGui::GetContentRegionAvail().x;
+    std::string shown = m.text;
+    if (ImGui::CalcTextSize(shown.c_str()).x > room) {
+      const std::string ellipsis = "…";
+      while (!shown.empty() && ImGui::CalcTextSize((shown + ellipsis).c_str()).x > room) {
+        unsigned char last;  // drop one whole UTF-8 character: its continuation bytes, then its lead
+        do {
+          last = static_cast<unsigned char>(shown.back());
+          shown.pop_back();
+        } while (!shown.empty() && (last & 0xC0) == 0x80);
+      }
+      shown += ellipsis;
+    }
     if (m.error)
-      ImGui::TextColored(ImVec4(0.8f, 0.05f, 0.05f, 1.0f), "%s", m.text.c_str());
+      ImGui::TextColored(ImVec4(0.8f, 0.05f, 0.05f, 1.0f), "%s", shown.c_str());
     else
-      ImGui::TextUnformatted(m.text.c_str());
+      ImGui::TextUnformatted(shown.c_str());
+    check_fits();
+    if (shown != m.text && ImGui::IsItemHovered()) ImGui::SetTooltip("%s", m.text.c_str());
   }
 }
 

@@ -160,6 +160,8 @@ class App {
   engine::DrawList fleet_world_;  // Fleet mode's drawing of the task's world this frame
   PresentPlots present_plots_;  // Present mode's plot column
   std::vector<std::string> layout_problems_;
+  std::string status_problem_;  ///< the status bar's text past the window's right edge, or ""
+
   LayoutGeometry geometry_;
   bool gauges_shown_ = false;  // an imitation run's gauges were under the scene last frame
   // the side panel's page shown (the tab open, or the list's choice when the tabs do not fit), and

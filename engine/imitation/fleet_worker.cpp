@@ -60,7 +60,7 @@ void FleetWorker::Loop(std::stop_token stop) {
   Clock::time_point next_due = Clock::now();
   bool was_live = false;
   while (!stop.stop_requested()) {
-    bool tick = false, owed = false;
+    bool owed = false;  // a requested tick (else a live one, due by the clock)
     {
       std::unique_lock lock(mutex_);
       const auto ready = [&] { return !failed_ && !latest_->done && (owed_ > 0 || live_); };
@@ -69,7 +69,6 @@ void FleetWorker::Loop(std::stop_token stop) {
       if (owed_ > 0) {
         // counted off only once its snapshot is published: WaitIdle must not return mid-tick
         owed = true;
-        tick = true;
       } else {
         // live: at the fleet's rate by the wall clock, catching up at most 5 ticks
         const Clock::time_point now = Clock::now();
@@ -78,7 +77,6 @@ void FleetWorker::Loop(std::stop_token stop) {
         next_due = std::max(next_due, now - 5 * period);
         if (now >= next_due) {
           next_due += period;
-          tick = true;
         } else {
           changed_.wait_until(lock, stop, next_due, [&] { return owed_ > 0 || !live_; });
           if (!live_) was_live = false;

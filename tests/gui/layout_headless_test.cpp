@@ -110,3 +110,16 @@ TEST(Layout, TheSceneKeepsItsShareAtEveryWindowAndTextSize) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(Layout, ALongStatusMessageEndsInAnEllipsis) {
+  const RunResult r = RunScript("layout-status-bar.txt", "layout-status-bar");
+  ASSERT_EQ(r.rc, 0) << r.stderr_text;
+  // the message itself stays whole (the report has it); only the bar shows it shortened
+  const std::string message = r.report["message"];
+  EXPECT_EQ(message.rfind("crossing with the learned (hal, 5 iterations on training-lecture) weights: ", 0), 0u) << message;
+  EXPECT_GT(message.size(), 110u) << message;  // longer than the bar holds at 1024 px
+}
+
+}  // namespace
