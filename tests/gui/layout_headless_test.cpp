@@ -123,3 +123,12 @@ TEST(Layout, ALongStatusMessageEndsInAnEllipsis) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(Layout, TheTerrainPanelFitsWithTwiceTheText) {
+  const RunResult r = RunScript("layout-terrain-2x.txt", "layout-terrain-2x");
+  EXPECT_EQ(r.rc, 0) << r.stderr_text;  // each tab's `expect layout fits`
+}
+
+}  // namespace

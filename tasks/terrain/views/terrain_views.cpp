@@ -9,6 +9,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <utility>
+#include <vector>
 
 #include "engine/plural.h"
 #include "gui/task_views.h"
@@ -58,28 +60,77 @@ bool ToolButton(TerrainTask& s, TerrainTool t, const char* label, float width, c
   return pressed;
 }
 
+struct ToolChoice {
+  TerrainTool t;
+  const char* label;
+  const char* help;
+};
+
+// Buttons in a grid of up to three a row: fewer where the widest label does not fit a column (2×
+// text on a 1024 px screen), so no label is cut. Returns {columns, width}.
+std::pair<int, float> ButtonGrid(const std::vector<const char*>& labels) {
+  const ImGuiStyle& style = ImGui::GetStyle();
+  float widest = 0;
+  for (const char* l : labels) widest = std::max(widest, ImGui::CalcTextSize(l).x + 2 * style.FramePadding.x);
+  const float avail = ImGui::GetContentRegionAvail().x;
+  int columns = 3;
+  while (columns > 1 && (avail - (columns - 1) * style.ItemSpacing.x) / columns < widest) --columns;
+  return {columns, (avail - (columns - 1) * style.ItemSpacing.x) / columns};
+}
+
+template <size_t N>
+void ToolGrid(TerrainTask& s, const ToolChoice (&tools)[N]) {
+  std::vector<const char*> labels;
+  for (const ToolChoice& t : tools) labels.push_back(t.label);
+  const auto [columns, width] = ButtonGrid(labels);
+  int i = 0;
+  for (const ToolChoice& t : tools) {
+    if (i++ % columns) ImGui::SameLine();
+    ToolButton(s, t.t, t.label, width, t.help);
+  }
+}
+
+// Sliders keep their default width unless it leaves no room for the longest label beside them
+class SliderWidth {
+ public:
+  explicit SliderWidth(const char* longest_label) {
+    const float label = ImGui::CalcTextSize(longest_label).x + ImGui::GetStyle().ItemInnerSpacing.x;
+    const float room = ImGui::GetContentRegionAvail().x - label;
+    pushed_ = ImGui::CalcItemWidth() > room;
+    if (pushed_) ImGui::PushItemWidth(std::max(room, ImGui::GetFontSize() * 3));
+  }
+  ~SliderWidth() {
+    if (pushed_) ImGui::PopItemWidth();
+  }
+  SliderWidth(const SliderWidth&) = delete;
+  SliderWidth& operator=(const SliderWidth&) = delete;
+
+ private:
+  bool pushed_ = false;
+};
+
+// Whether a radio button or a checkbox labelled `label` fits to the right of the last item (else it goes under it)
+bool ToggleFitsBeside(const char* label) {
+  const ImGuiStyle& style = ImGui::GetStyle();
+  const float needed = ImGui::GetFrameHeight() + style.ItemInnerSpacing.x + ImGui::CalcTextSize(label).x;
+  const float right_edge = ImGui::GetWindowPos().x + ImGui::GetWindowContentRegionMax().x;
+  return ImGui::GetItemRectMax().x + style.ItemSpacing.x + needed <= right_edge;
+}
+
 class EditView final : public TerrainView {
  public:
   const char* Title() const override { return "Edit"; }
   PanelTab Tab() const override { return PanelTab::kEdit; }
   void ShowTerrain(ViewContext& ctx, TerrainTask& s) override {
-    const float third = (ImGui::GetContentRegionAvail().x - 2 * ImGui::GetStyle().ItemSpacing.x) / 3.0f;
+    const SliderWidth sliders("strength (cm)");
     Heading("Brushes (a drag is one undo step)");
-    struct B {
-      TerrainTool t;
-      const char* label;
-      const char* help;
-    };
+    using B = ToolChoice;
     const B brushes[] = {{TerrainTool::kRaise, "Raise (R)", "Raise the ground under the brush."},
                          {TerrainTool::kLower, "Lower (E)", "Lower the ground under the brush."},
                          {TerrainTool::kFlatten, "Flatten (F)", "Blend towards the height where the drag started."},
                          {TerrainTool::kSmooth, "Smooth (M)", "Blend towards the mean of the neighbours."},
                          {TerrainTool::kNoise, "Noise (O)", "Add seeded roughness."}};
-    int i = 0;
-    for (const B& b : brushes) {
-      if (i++ % 3) ImGui::SameLine();
-      ToolButton(s, b.t, b.label, third, b.help);
-    }
+    ToolGrid(s, brushes);
     TerrainTask::BrushSettings& br = s.brush();
     float radius = static_cast<float>(br.radius * 100), strength = static_cast<float>(br.strength * 100),
           blend = static_cast<float>(br.blend);
@@ -96,26 +147,22 @@ class EditView final : public TerrainView {
                        {TerrainTool::kRamp, "Ramp (U)", "Rise linearly by the height along the direction."},
                        {TerrainTool::kRocks, "Rocks (B)", "Count boulders up to the height and radius."},
                        {TerrainTool::kGap, "Gap (G)", "A trench: the height below the rectangle's lowest cell."}};
-    i = 0;
-    for (const B& b : prims) {
-      if (i++ % 3) ImGui::SameLine();
-      ToolButton(s, b.t, b.label, third, b.help);
-    }
+    ToolGrid(s, prims);
     TerrainTask::PrimitiveSettings& p = s.primitive();
     float height = static_cast<float>(p.height * 100), prad = static_cast<float>(p.radius * 100);
     if (ImGui::SliderFloat("height (cm)", &height, 1, 40, "%.0f")) p.height = height / 100.0;
     ImGui::SliderInt("count", &p.count, 1, 200);
     Tooltip("Stairs: the number of steps. Rocks: the number of boulders.");
     ImGui::TextUnformatted("direction");
-    ImGui::SameLine();
+    if (ToggleFitsBeside("along x (east)")) ImGui::SameLine();
     ImGui::RadioButton("along x (east)", &p.direction, 0);
-    ImGui::SameLine();
+    if (ToggleFitsBeside("along y (north)")) ImGui::SameLine();
     ImGui::RadioButton("along y (north)", &p.direction, 1);
     if (ImGui::SliderFloat("rock radius", &prad, 2, 50, "%.0f")) p.radius = prad / 100.0;
 
     Heading("Display");
     ImGui::Checkbox("Contour lines (C)", &s.contours());
-    ImGui::SameLine();
+    if (ToggleFitsBeside("Demonstration")) ImGui::SameLine();
     ImGui::Checkbox("Demonstration", &s.show_demonstration());
 
     Heading("16-bit PNG height maps");
@@ -359,12 +406,15 @@ class CrossView final : public TerrainView {
 
     Heading("A terrain never seen");
     const bool dirty = s.Dirty();
-    const float third = (ImGui::GetContentRegionAvail().x - 2 * ImGui::GetStyle().ItemSpacing.x) / 3.0f;
+    const std::vector<std::string> tests = tr::TestPresetNames();
+    std::vector<const char*> labels;
+    for (const std::string& name : tests) labels.push_back(name.c_str());
+    const auto [columns, width] = ButtonGrid(labels);
     int i = 0;
-    for (const std::string& name : tr::TestPresetNames()) {
-      if (i++ % 3) ImGui::SameLine();
+    for (const std::string& name : tests) {
+      if (i++ % columns) ImGui::SameLine();
       ImGui::BeginDisabled(dirty);
-      if (ImGui::Button(name.c_str(), ImVec2(third, 0))) {
+      if (ImGui::Button(name.c_str(), ImVec2(width, 0))) {
         if (Status st = ctx.ws.OpenPreset(name); !st) ctx.ws.Say(st.error().message, true);
       }
       ImGui::EndDisabled();
@@ -378,7 +428,8 @@ class CrossView final : public TerrainView {
       ImGui::SameLine();
       if (ImGui::SmallButton("clear")) s.ClearCrossEnds();
     } else {
-      ImGui::SetNextItemWidth(half);
+      const float label = ImGui::CalcTextSize("evaluation pair").x + ImGui::GetStyle().ItemInnerSpacing.x;
+      ImGui::SetNextItemWidth(std::min(half, ImGui::GetContentRegionAvail().x - label));
       ImGui::SliderInt("evaluation pair", &pair_, 0, 4);
       Tooltip("The evaluation's start/goal pairs: west edge to east edge at five heights.");
       ToolButton(s, TerrainTool::kCross, "Or click a start and a goal (X)", -1, "Click the start, then the goal.");
