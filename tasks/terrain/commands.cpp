@@ -111,6 +111,7 @@ int Evaluate(const Args& args, std::ostream& out, std::ostream& err) {
   if (options.body_weight + options.footstep_weight <= 0)
     throw CommandError{"--body-weight and --footstep-weight cannot both be 0", 2};
   const int seeds = static_cast<int>(IntArg(args, "seeds", 1, 1000));
+  options.explain_falls = args.Has("explain-falls");
   const auto t0 = std::chrono::steady_clock::now();
   std::vector<tr::TerrainModel> tests;
   for (const std::string& name : tr::TestPresetNames()) tests.push_back(tr::TerrainModel::Build(Unwrap(tr::LoadTerrain(dir + "/" + name + ".json"))));
@@ -139,7 +140,25 @@ int Evaluate(const Args& args, std::ostream& out, std::ostream& err) {
     }
     Json weights = Json::object();
     for (const auto& [name, w] : report.weights) weights[name] = WeightsJson(w);
-    runs.push_back(Json{{"seed", seed}, {"labels", demo.labels.size()}, {"rows", rows}, {"weights", weights}});
+    Json run{{"seed", seed}, {"labels", demo.labels.size()}, {"rows", rows}, {"weights", weights}};
+    if (options.explain_falls) {
+      Json falls = Json::array();
+      for (const tr::ExplainedFall& f : report.falls) {
+        Json why{{"terrain", f.terrain}, {"variant", f.variant}, {"pair", f.pair}, {"step", f.why.step},
+                 {"leg", tr::LegName(f.why.leg)}, {"chosen", {f.why.chosen.i, f.why.chosen.j}},
+                 {"chosen_cost", f.why.chosen_cost}};
+        if (f.why.has_good) {
+          why["best_accepted"] = {f.why.best_good.i, f.why.best_good.j};
+          why["best_accepted_cost"] = f.why.good_cost;
+          Json parts = Json::object();
+          for (const auto& [feature, part] : f.why.contributions) parts[feature] = std::round(part * 1e4) / 1e4;
+          why["difference_by_feature"] = parts;
+        }
+        falls.push_back(why);
+      }
+      run["falls"] = falls;
+    }
+    runs.push_back(run);
     if (seeds > 1) err << "run " << seed << " of " << seeds << " done\n";
   }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -213,7 +232,7 @@ std::vector<batch::TaskCommand> BatchCommands() {
   commands.push_back(batch::TaskCommand{
       "terrain-evaluate", "learn the four variants and cross every test terrain with each",
       Command{CommandSpec("apprentice terrain-evaluate [--assets DIR] [--protocol P] [--seeds N] [--iterations N] "
-                          "[--body-weight C] [--footstep-weight C]",
+                          "[--body-weight C] [--footstep-weight C] [--explain-falls]",
                           "Learns the four variants (hierarchical, footsteps-only, body-only, flat) on the "
                           "protocol's training board and crosses every test terrain at five start/goal pairs with "
                           "each, for N runs: run 1 on the shipped board and demonstration, run k on a board and a "
@@ -226,7 +245,9 @@ std::vector<batch::TaskCommand> BatchCommands() {
                            {"seeds", "N", "runs (seeds 1..N)", "1"},
                            {"iterations", "N", "subgradient iterations per learned variant", "150"},
                            {"body-weight", "C", "C_b, the body level's weight in the hierarchical variant", "1"},
-                           {"footstep-weight", "C", "C_f, the footstep level's weight in the hierarchical variant", "1"}}),
+                           {"footstep-weight", "C", "C_f, the footstep level's weight in the hierarchical variant", "1"},
+                           {"explain-falls", "", "for every fall: the hole's learned cost against the cheapest accepted "
+                                                "foothold in reach, by feature (JSON runs[].falls)"}}),
               Evaluate}});
   commands.push_back(batch::TaskCommand{
       "terrain-convert", "convert a height map between terrain JSON and 16-bit PNG",

@@ -264,6 +264,41 @@ Execution Execute(const TerrainModel& model, const QuadrupedParams& q, const Eig
   return e;
 }
 
+std::optional<FallExplanation> ExplainFall(const TerrainModel& model, const QuadrupedParams& q, const Eigen::VectorXd& w,
+                                           const Execution& e) {
+  if (!e.fell || e.steps.empty()) return std::nullopt;
+  const ExecutedStep& fall = e.steps.back();
+  const Eigen::VectorXd wf = w.head(kNumFootFeatures);
+  auto psi = [&](CellIndex c) { return model.features.psi.col(c.i + model.map.width * c.j).cast<double>().eval(); };
+  FallExplanation x;
+  x.step = fall.step.index;
+  x.leg = fall.step.leg;
+  x.chosen = fall.foot;
+  x.chosen_cost = psi(fall.foot).dot(wf);
+  // the candidates ChooseFoothold weighed (the area, in reach), restricted to those the judge accepts
+  const Point hip = HipPosition(q, fall.step.pose, fall.step.leg);
+  const int r = q.search_radius;
+  for (int dj = -r; dj <= r; ++dj)
+    for (int di = -r; di <= r; ++di) {
+      const CellIndex c{fall.step.nominal.i + di, fall.step.nominal.j + dj};
+      if (!model.map.Inside(c.i, c.j)) continue;
+      const Point p = model.map.CenterOf(c);
+      if (std::hypot(p.x - hip.x, p.y - hip.y) > q.max_reach) continue;
+      const FootholdVerdict v = JudgeFoothold(q, model.map, fall.step.pose, fall.step.leg, c);
+      if (v.bad || v.fall) continue;
+      const double cost = psi(c).dot(wf);
+      if (!x.has_good || cost < x.good_cost) x.has_good = true, x.good_cost = cost, x.best_good = c;
+    }
+  if (x.has_good) {
+    const Eigen::VectorXd d = wf.cwiseProduct(psi(x.chosen) - psi(x.best_good));
+    for (int k = 0; k < kNumFootFeatures; ++k)
+      if (std::abs(d[k]) >= 0.01) x.contributions.push_back({FeatureNames()[static_cast<size_t>(k)], d[k]});
+    std::sort(x.contributions.begin(), x.contributions.end(),
+              [](const auto& a, const auto& b) { return std::abs(a.second) > std::abs(b.second); });
+  }
+  return x;
+}
+
 void DrawExecution(const TerrainModel& model, const QuadrupedParams& q, const Execution& e, size_t k,
                    engine::DrawList* out) {
   DrawBodyPath(model.map, e.body_path, engine::PackRgba(255, 255, 255, 220), out);
@@ -336,8 +371,11 @@ Result<EvaluationReport> EvaluateVariants(const TerrainModel& training, const De
       EvaluationRow row;
       row.terrain = t->map.name;
       row.variant = name;
-      for (const auto& [start, goal] : EvaluationPairs(t->map)) {
-        const Execution e = Execute(*t, q, w, start, goal);
+      const auto pairs = EvaluationPairs(t->map);
+      for (size_t k = 0; k < pairs.size(); ++k) {
+        const Execution e = Execute(*t, q, w, pairs[k].first, pairs[k].second);
+        if (options.explain_falls)
+          if (auto why = ExplainFall(*t, q, w, e)) report.falls.push_back({t->map.name, name, static_cast<int>(k), *why});
         ++row.crossings;
         row.successes += e.success ? 1 : 0;
         row.bad_footholds += e.bad_footholds;

@@ -21,6 +21,7 @@
 
 #include <Eigen/Core>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -157,6 +158,21 @@ struct Execution {
 Execution Execute(const TerrainModel& model, const QuadrupedParams& q, const Eigen::VectorXd& w, Point start,
                   Point goal, int bad_limit = 2);
 
+/// Why a walk fell: the learned cost w·ψ of the foothold it chose (the hole) against the cheapest
+/// foothold of the same search area that is in reach and that the judge accepts, and the features
+/// that made the difference. Thread contract: a value.
+struct FallExplanation {
+  int step = 0, leg = 0;
+  CellIndex chosen, best_good;
+  bool has_good = false;  ///< false: no cell of the area in reach was acceptable
+  double chosen_cost = 0, good_cost = 0;
+  /// w_k (ψ_k(chosen) − ψ_k(best_good)) of each foothold feature with |·| ≥ 0.01, largest |·| first
+  std::vector<std::pair<std::string, double>> contributions;
+};
+/// nullopt when `e` did not fall.
+std::optional<FallExplanation> ExplainFall(const TerrainModel& model, const QuadrupedParams& q, const Eigen::VectorXd& w,
+                                           const Execution& e);
+
 /// Draws an execution at step `k` (the robot there, footholds so far coloured by the judge).
 void DrawExecution(const TerrainModel& model, const QuadrupedParams& q, const Execution& e, size_t k,
                    engine::DrawList* out);
@@ -179,9 +195,16 @@ struct EvaluationRow {
   int falls = 0;
   int steps = 0;
 };
+/// A fall of the evaluation, explained (EvaluationOptions::explain_falls).
+struct ExplainedFall {
+  std::string terrain, variant;
+  int pair = 0;  ///< index into EvaluationPairs
+  FallExplanation why;
+};
 struct EvaluationReport {
   std::vector<std::pair<std::string, Eigen::VectorXd>> weights;  ///< per variant
   std::vector<EvaluationRow> rows;
+  std::vector<ExplainedFall> falls;  ///< with explain_falls only
 };
 /// What EvaluateVariants learns with: the iteration count of (a)–(c), and the level weights of the
 /// hierarchical variant (a) (the single-level variants keep C = 1 on their one level).
@@ -189,6 +212,7 @@ struct EvaluationOptions {
   int iterations = 150;
   double body_weight = 1.0;      ///< C_b of (a)
   double footstep_weight = 1.0;  ///< C_f of (a)
+  bool explain_falls = false;    ///< fill EvaluationReport::falls
 };
 /// Learns (a)–(c) on the training model from `demo`, sets (d), and crosses every test terrain at
 /// its EvaluationPairs with each.

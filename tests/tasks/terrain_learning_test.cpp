@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <cmath>
@@ -297,6 +298,42 @@ TEST_F(TrainingBoard, HierarchicalCrossesGapsWhereFlatWeightsFall) {
   EXPECT_EQ(dl.polygons.size(), 1u);
   EXPECT_EQ(dl.polylines.size(), 1u);
   EXPECT_GE(dl.discs.size(), learned.steps.size() / 2);
+}
+
+// ExplainFall (terrain-evaluate --explain-falls): the hole's learned cost against the cheapest
+// foothold of the area that the judge accepts, feature by feature
+TEST_F(TrainingBoard, AFallIsExplainedByTheFeaturesThatMadeTheHoleCheaper) {
+  const TerrainModel gaps = TerrainModel::Build(*LoadTerrain(kAssets + "/test-gaps.json"));
+  const QuadrupedParams q;
+  const auto pair = EvaluationPairs(gaps.map)[2];
+  // flat weights: every foothold costs the same, so the nominal cell is taken, and it is in a trench
+  const Execution flat = Execute(gaps, q, FlatWeights(), pair.first, pair.second);
+  ASSERT_TRUE(flat.fell);
+  const auto why = ExplainFall(gaps, q, FlatWeights(), flat);
+  ASSERT_TRUE(why);
+  EXPECT_EQ(why->chosen, flat.steps.back().step.nominal);
+  ASSERT_TRUE(why->has_good);  // a firm cell was within reach
+  EXPECT_FALSE(JudgeFoothold(q, gaps.map, flat.steps.back().step.pose, why->leg, why->best_good).bad);
+  EXPECT_DOUBLE_EQ(why->chosen_cost, why->good_cost);  // a tie, broken towards the nominal
+  EXPECT_TRUE(why->contributions.empty());
+  // a walk that did not fall has nothing to explain
+  const Eigen::VectorXd w = *LearnVariant(*training_, *demo_, HalVariant::kHierarchical, 60);
+  EXPECT_FALSE(ExplainFall(gaps, q, w, Execute(gaps, q, w, pair.first, pair.second)));
+  // a learned fall: the hole was the cheapest cell in reach, and the parts add up to the difference
+  Eigen::VectorXd tilted = w;
+  tilted[static_cast<Eigen::Index>(std::find(FeatureNames().begin(), FeatureNames().end(), "below_body") - FeatureNames().begin())] = 0;
+  tilted[static_cast<Eigen::Index>(std::find(FeatureNames().begin(), FeatureNames().end(), "drop_r5") - FeatureNames().begin())] += 2.0;
+  const Execution fell = Execute(gaps, q, tilted, pair.first, pair.second);
+  ASSERT_TRUE(fell.fell) << "standing above a drop made dearer than the trench floor";
+  const auto x = ExplainFall(gaps, q, tilted, fell);
+  ASSERT_TRUE(x && x->has_good);
+  EXPECT_LE(x->chosen_cost, x->good_cost + 1e-12);
+  double sum = 0;
+  for (const auto& [name, part] : x->contributions) sum += part;
+  EXPECT_NEAR(sum, x->chosen_cost - x->good_cost, 0.01 * kNumFootFeatures);
+  ASSERT_FALSE(x->contributions.empty());
+  EXPECT_EQ(x->contributions.front().first, "drop_r5");  // the largest part
+  EXPECT_LT(x->contributions.front().second, 0.0);       // the firm cell is the one above a drop
 }
 
 TEST_F(TrainingBoard, RunsOnTheLearnerThreadForTheLiveViews) {
