@@ -165,6 +165,7 @@ def main():
     common("terrain", json.dumps(small).encode())
 
     copy("terrain_demonstration", A / "terrain/training-demo.json")
+    copy("terrain_demonstration", A / "terrain/training-lecture-demo.json")  # with a label_path
     tdemo = (A / "terrain/training-demo.json").read_bytes()
     common("terrain_demonstration", tdemo)
     d = json.loads(tdemo)
