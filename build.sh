@@ -123,18 +123,19 @@ case "$cmd" in
     build_dir build-asan "${SANITIZER_FLAGS[@]}" -DAPPRENTICE_SANITIZE=ON \
       -DAPPRENTICE_GUI="${APPRENTICE_ASAN_GUI:-ON}" -DAPPRENTICE_BENCHMARKS=OFF
     say "running the tests under AddressSanitizer + UndefinedBehaviorSanitizer (the workbench's too: APPRENTICE_ASAN_GUI=${APPRENTICE_ASAN_GUI:-ON})"
-    # left out there: the two learning-outcome tests that took longest under ASan (118 s and 35 s
-    # on 2 cores). What they check (what a learner learns) the Release run above checks; the code
+    # left out there: the learning-outcome tests that take longest under ASan (118 s and 35 s on 2
+    # cores; the parking styles' MMP runs 4 min in Release). What they check (what a learner learns) the Release run above checks; the code
     # they run, the conformance suite runs under ASan on every task with every learner.
     # lsan.supp: the leaks of the GL loader, Mesa's EGL and llvmpipe (never Apprentice's own)
     ASAN_OPTIONS=detect_leaks=1:abort_on_error=0 UBSAN_OPTIONS=print_stacktrace=1 \
       LSAN_OPTIONS="suppressions=$PWD/lsan.supp:print_suppressions=0" \
       ctest --test-dir build-asan --output-on-failure -j"$(nproc)" \
-      -E '^(HighwayLearning\.LearnedDriversReproduceTheirStyle|ParkingLearning\.ReverseStyleReversesWhereNiceDoesNot|Imitation\.SpaceHandsTheCarToThePersonAndBack)$'
+      -E '^(HighwayLearning\.LearnedDriversReproduceTheirStyle|ParkingLearning\.ReverseStyleReversesWhereNiceDoesNot|ParkingStyles\.MmpLearnsEachStyleTheInitialWeightsDoNotShow|Imitation\.SpaceHandsTheCarToThePersonAndBack)$'
     # this one, under ctest, made LeakSanitizer's tracer fault at exit on a bogus dynamic-TLS range
     # of the main thread ("DTLS 10 at 0x1dcc-0x1800002ece", "Tracer caught signal 11"): it runs
     # without ASan's __tls_get_addr interception, so the leak check does not walk dynamic TLS.
-    # That can only add leak reports, never hide one (docs/architecture.md, CI)
+    # That can only add leak reports, never hide one. Most likely the sanitizer runtime's own
+    # __tls_get_addr bug up to GCC 13 / LLVM 16 (docs/robustness.md, "Still open")
     ASAN_OPTIONS=detect_leaks=1:intercept_tls_get_addr=0:abort_on_error=0 UBSAN_OPTIONS=print_stacktrace=1 \
       LSAN_OPTIONS="suppressions=$PWD/lsan.supp:print_suppressions=0" \
       ctest --test-dir build-asan --output-on-failure -R '^Imitation\.SpaceHandsTheCarToThePersonAndBack$'

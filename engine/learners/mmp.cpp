@@ -114,7 +114,13 @@ Result<std::shared_ptr<const IterationRecord>> MmpLearner::Step(std::stop_token 
     best_objective_ = objective;
     margins_met_ = all_met;
   }
-  w_ -= alpha * g;
+  if (options_.per_feature_steps) {
+    if (g_squared_.size() != g.size()) g_squared_ = Eigen::VectorXd::Zero(g.size());
+    g_squared_ += g.cwiseAbs2();
+    w_ -= options_.rate * g.cwiseQuotient((g_squared_.array() + 1e-12).sqrt().matrix());
+  } else {
+    w_ -= alpha * g;
+  }
   if (options_.projection) w_ = options_.projection(w_);
   done_ = finishing;
   rec->converged = all_met;

@@ -48,6 +48,10 @@ struct MmpOptions {
   double rate = 0.1;             ///< r in α_t = r/√t; > 0
   int max_iterations = 100;      ///< > 0
   Eigen::VectorXd initial_weights;  ///< empty: zeros
+  /// AdaGrad's per-feature steps (Duchi, Hazan & Singer 2011): w_j ← w_j − rate·g_j / √(Σ_s g_{s,j}²),
+  /// so a feature whose subgradient is much larger than the others' does not own every step
+  /// (the parking lot's curvature change). false: the plain α_t = rate/√t step of the paper.
+  bool per_feature_steps = false;
   /// Optional projection onto the feasible weights, applied to the initial weights and after
   /// every step (the paper's step 3, e.g. non-positive rewards for features that are costs).
   /// Empty: none.
@@ -73,6 +77,7 @@ class MmpLearner final : public Learner {
 
  private:
   MmpLearner(std::vector<MmpWorld> worlds, MmpOptions options);
+  Eigen::VectorXd g_squared_;  ///< Σ_s g_s², per feature (per_feature_steps)
   std::vector<MmpWorld> worlds_;
   MmpOptions options_;
   Eigen::VectorXd w_, best_w_;

@@ -174,8 +174,11 @@ int Styles(const Args& args, std::ostream& out, std::ostream& err) {
   opt.mmp_rate = DoubleArg(args, "rate");
   opt.mmp_loss = DoubleArg(args, "loss");
   if (!(opt.mmp_rate > 0) || !(opt.mmp_loss >= 0)) throw CommandError{"--rate must be > 0 and --loss >= 0", 2};
+  opt.mmp_per_feature_steps = args.Has("per-feature-steps");
   PlannerArgs(args, &opt.learn_planner);
   opt.test_planner = opt.learn_planner;
+  if (!args.Get("learn-expansions").empty())
+    opt.learn_planner.lattice.expansions = static_cast<int>(IntArg(args, "learn-expansions", 1, 100000000));
   const Eigen::VectorXd w0 = pk::MmpFeasibleRewards(opt.mmp_loss)(Eigen::VectorXd::Zero(pk::kNumFeatures));
   out << "| style | weights | lot | length (m) | reverse | cusps | against-lane | min clearance (m) | parks |\n"
       << "|---|---|---|---|---|---|---|---|---|\n";
@@ -313,7 +316,7 @@ std::vector<batch::TaskCommand> BatchCommands() {
   commands.push_back(batch::TaskCommand{
       "parking-styles", "learn the three styles by MMP, plan every test lot, print the table and draw the grid",
       Command{CommandSpec("apprentice parking-styles [--assets DIR] [--iterations N] [--rate R] [--loss L] "
-                          "[--expansions N] [--initial true] [--png FILE]",
+                          "[--expansions N] [--learn-expansions N] [--per-feature-steps] [--initial true] [--png FILE]",
                           "Learns each style by Maximum Margin Planning across training and training-2 "
                           "(or keeps the initial, length-only weights with --initial true), plans "
                           "test-behind, test-aisle and test-angled under it, prints a markdown table "
@@ -325,6 +328,9 @@ std::vector<batch::TaskCommand> BatchCommands() {
                            {"loss", "L", "MMP loss per normalised metre off the demonstration", "0.1"},
                            {"planner", "P", "bitstar or hybrid-astar", "hybrid-astar"},
                            {"expansions", "N", "hybrid-A* expansions per goal", "5000"},
+                           {"learn-expansions", "N", "the learner's own budget in the training lots; default --expansions"},
+                           {"per-feature-steps", "", "AdaGrad's per-feature MMP steps, w_j -= r g_j / sqrt(sum of g_j^2), "
+                                                    "instead of a_t = r/sqrt(t) (docs/workbench-parking.md)"},
                            {"initial", "B", "true: the initial weights instead of learned ones", "false"},
                            {"png", "FILE", "write the grid picture here", ""}}),
               Styles}});

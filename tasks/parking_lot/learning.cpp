@@ -355,8 +355,9 @@ Result<StyleReport> LearnStyleMmp(const std::vector<TrainingLot>& training, cons
     worlds.push_back(world);
   }
   report.mu_demo = worlds[0].mu_expert;
-  const learners::MmpOptions mo =
+  learners::MmpOptions mo =
       ParkingMmpOptions(options.mmp_rate, options.mmp_regularization, options.learner_iterations, options.mmp_loss);
+  mo.per_feature_steps = options.mmp_per_feature_steps;
   auto learner = learners::MmpLearner::Create(worlds, mo);
   if (!learner) return Error{style + ": " + learner.error().message};
   std::stop_source never;

@@ -127,6 +127,7 @@ struct StyleExperimentOptions {
   double mmp_regularization = 0.01;  ///< MMP: λ
   double mmp_loss = 0.1;           ///< MMP: ℓ, loss per normalised metre off the demonstration
   double mmp_band = 1.5;           ///< MMP: the demonstration band's half width (m)
+  bool mmp_per_feature_steps = false;  ///< MMP: AdaGrad's per-feature steps (MmpOptions::per_feature_steps)
 };
 
 /// One test lot's plan under the learned cost, beside the hidden style cost's own plan there.

@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include "engine/imitation/dataset.h"
+#include "engine/imitation/policy_parts.h"
 #include "engine/json_io.h"
 
 namespace apprentice::imitation {
@@ -222,6 +223,14 @@ TEST(ImitationDataset, MalformedJsonNamesFileAndPlace) {
   ExpectLoadFails("space.json", Edited([](J& r) { r["actions"]["names"] = J::array({"a"}); }), "/actions/names");
   ExpectLoadFails("nosamples.json", Edited([](J& r) { r.erase("samples"); }), "samples");
   ExpectLoadFails("truncated.json", ValidJson().substr(0, 80), "line ");
+  // more observation names than a policy takes (kMaxObservationSize, docs/file-formats.md), refused
+  // before any sample is read: the fuzz corpus's huge-observation.json
+  ExpectLoadFails("names.json", Edited([](J& r) {
+                    J names = J::array();
+                    for (int i = 0; i <= imitation::detail::kMaxObservationSize; ++i) names.push_back("o" + std::to_string(i));
+                    r["observation_names"] = names;
+                  }),
+                  "/observation_names");
 }
 
 TEST(ImitationDataset, MalformedBinaryNamesFileAndPlace) {

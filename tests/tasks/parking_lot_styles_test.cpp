@@ -92,14 +92,18 @@ TEST(ParkingStyles, GridPictureIsOnePng) {
   std::filesystem::remove(path);
 }
 
-// Maximum Margin Planning across both training lots (a short run with a small budget) learns each
-// style so that its plan in test-behind (the spot behind the start, a one-way loop) shows the
-// style: nice drives the forward lap with the lanes, sloppy turns round and drives against the
-// loop, reverse backs into the spot. The initial weights (length only, the projection of 0) are
-// run through the same check, and must NOT show it: learning, not the prior, makes the style.
+// Maximum Margin Planning across both training lots learns each style so that its plan in
+// test-behind (the spot behind the start, a one-way loop) shows the style: nice drives the forward
+// lap with the lanes, sloppy turns round with cusps and drives against the loop, reverse backs into
+// the spot keeping its distance from the parked cars. The initial weights (length only, the
+// projection of 0) go through the same check and must NOT pass it, so learning makes the style, not
+// the prior. They back into the spot too, but they scrape a parked car (0.04 m), which the reverse
+// style's hidden cost does not do. AdaGrad's per-feature steps (MmpOptions::per_feature_steps):
+// with the plain α_t = r/√t step, the curvature-change feature owns the first large step and MMP
+// keeps w₀ (docs/workbench-parking.md). Runs about 4 minutes in Release; left out under ASan.
 struct StyleCheck {
-  double reverse_share, against_share;
-  bool rear_first;
+  double reverse_share = 0, against_share = 0, min_clearance = 0;
+  bool rear_first = false;
 };
 
 StyleCheck PlanBehind(const LotPlanner& behind, const Eigen::VectorXd& w, const StyleExperimentOptions& opt) {
@@ -108,25 +112,31 @@ StyleCheck PlanBehind(const LotPlanner& behind, const Eigen::VectorXd& w, const 
   EXPECT_TRUE(b.ok()) << b.error().message;
   if (!b.ok()) return {};
   const PathSummary s = Summarise(behind.features(), b->plans[0].path, behind.lot().goals[0].pose);
-  return {s.reverse_share, s.against_share, s.rear_first};
+  return {s.reverse_share, s.against_share, s.min_clearance, s.rear_first};
 }
 
 bool ShowsStyle(const std::string& style, const StyleCheck& c) {
-  if (style == "nice") return c.reverse_share == 0.0 && c.against_share < 0.05;
+  // nice: forward with the lanes; a jog of under 2 % of the path in reverse (the lattice's way round
+  // a tight corner) is still forward driving
+  if (style == "nice") return c.reverse_share < 0.02 && c.against_share < 0.05;
   if (style == "sloppy") return c.against_share > 0.3 && c.reverse_share < 0.5;
-  return c.rear_first && c.reverse_share > 0.7;  // reverse
+  return c.rear_first && c.reverse_share > 0.7 && c.min_clearance >= 0.25;  // reverse
 }
 
-TEST(ParkingStyles, DISABLED_MmpLearnsEachStyleTheInitialWeightsDoNotShow) {
+TEST(ParkingStyles, MmpLearnsEachStyleTheInitialWeightsDoNotShow) {
   const LotPlanner training(Load("training"));
   const LotPlanner training2(Load("training-2"));
   const LotPlanner behind(Load("test-behind"));
   StyleExperimentOptions opt;
   opt.learner = StyleLearner::kMmp;
-  opt.learner_iterations = 3;
-  opt.learn_planner.lattice.expansions = 3000;  // a small budget keeps the test short
-  opt.mmp_rate = 5.0;
+  opt.learner_iterations = 40;
+  opt.learn_planner.lattice.expansions = 3000;  // the learner's budget; test-behind is planned with 5000
+  opt.mmp_rate = 0.3;
+  opt.mmp_per_feature_steps = true;
   const Eigen::VectorXd w0 = MmpFeasibleRewards(opt.mmp_loss)(Eigen::VectorXd::Zero(kNumFeatures));
+  const StyleCheck initial = PlanBehind(behind, w0, opt);
+  EXPECT_TRUE(initial.rear_first);         // the initial weights back in too ...
+  EXPECT_LT(initial.min_clearance, 0.1);   // ... scraping a parked car
   for (const std::string style : {"nice", "sloppy", "reverse"}) {
     SCOPED_TRACE(style);
     auto d1 = LoadDemonstrations(kAssets + "demos-" + style + ".json", training.lot());
@@ -134,10 +144,13 @@ TEST(ParkingStyles, DISABLED_MmpLearnsEachStyleTheInitialWeightsDoNotShow) {
     ASSERT_TRUE(d1.ok() && d2.ok());
     Result<StyleReport> r = LearnStyleMmp({{&training, *d1}, {&training2, *d2}}, style, {}, opt);
     ASSERT_TRUE(r.ok()) << r.error().message;
-    EXPECT_LE(r->weights.maxCoeff(), 0.0);  // feasible: every feature a cost
+    EXPECT_LE(r->weights.maxCoeff(), 0.0);      // feasible: every feature a cost
     EXPECT_GT((r->weights - w0).norm(), 0.05);  // MMP moved w
-    EXPECT_FALSE(ShowsStyle(style, PlanBehind(behind, w0, opt))) << "the initial weights already show it";
-    EXPECT_TRUE(ShowsStyle(style, PlanBehind(behind, r->weights, opt))) << "w = " << r->weights.transpose();
+    EXPECT_FALSE(ShowsStyle(style, initial)) << "the initial weights already show it";
+    const StyleCheck learned = PlanBehind(behind, r->weights, opt);
+    EXPECT_TRUE(ShowsStyle(style, learned)) << "w = " << r->weights.transpose() << "; reverse " << learned.reverse_share
+                                            << ", against " << learned.against_share << ", clearance "
+                                            << learned.min_clearance << (learned.rear_first ? ", rear first" : ", nose first");
   }
 }
 

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "engine/learners/tabular_planner.h"
 #include "engine/rng.h"
 #include "engine/solvers.h"
@@ -138,6 +140,62 @@ TEST(Mmp, LearnedCostsMakeTheDemonstratedPathsOptimalOnceTheMarginIsMet) {
     if (h[i]->objective < h[best]->objective) best = i;
   EXPECT_EQ(learned.weights, h[best]->weights);
   ASSERT_EQ(learned.policies.size(), 1u);
+}
+
+// Per-feature (AdaGrad) steps, by hand: w_1 = w_0 − r·g_0/|g_0| per feature (each moves by exactly r
+// against its subgradient's sign, whatever its scale), w_2 = w_1 − r·g_1/√(g_0² + g_1²); g_t = λw_t +
+// μ(π*_t) − μ_E with one world of β = 1 and no projection.
+TEST(Mmp, PerFeatureStepsFollowAdaGradsRule) {
+  const Map m = MakeMap(1);
+  TabularPlanner planner(m.mdp);
+  MmpOptions o;
+  o.regularization = 1e-3;
+  o.rate = 0.3;
+  o.max_iterations = 3;
+  o.per_feature_steps = true;
+  auto learner = MmpLearner::Create({{&planner, m.mu, OffPathLoss(36, {m.demo}), 1.0}}, o).value();
+  ASSERT_TRUE(RunToCompletion(*learner, {}).ok());
+  const auto& h = learner->History();
+  ASSERT_EQ(h.size(), 3u);
+  const Eigen::VectorXd g0 = o.regularization * h[0]->weights + h[0]->mu - m.mu;
+  const Eigen::VectorXd g1 = o.regularization * h[1]->weights + h[1]->mu - m.mu;
+  for (int j = 0; j < g0.size(); ++j) {
+    SCOPED_TRACE(j);
+    const double step0 = std::abs(g0[j]) > 1e-9 ? o.rate * g0[j] / std::abs(g0[j]) : 0.0;
+    EXPECT_NEAR(h[1]->weights[j], h[0]->weights[j] - step0, 1e-9);
+    const double norm = std::sqrt(g0[j] * g0[j] + g1[j] * g1[j] + 1e-12);
+    EXPECT_NEAR(h[2]->weights[j], h[1]->weights[j] - o.rate * g1[j] / norm, 1e-9);
+  }
+  // the plain rule moves each feature by α·g instead: not by the same amount
+  o.per_feature_steps = false;
+  auto plain = MmpLearner::Create({{&planner, m.mu, OffPathLoss(36, {m.demo}), 1.0}}, o).value();
+  ASSERT_TRUE(RunToCompletion(*plain, {}).ok());
+  EXPECT_NEAR((plain->History()[1]->weights - h[0]->weights - (-o.rate * g0)).norm(), 0.0, 1e-9);
+}
+
+// and they learn: the two maps' margins are met, with per-feature steps of rate 1 (each feature's
+// first step is 1, the size of the true weights)
+TEST(Mmp, PerFeatureStepsMeetTheMargins) {
+  std::vector<Map> maps;
+  for (uint64_t seed : {1, 2}) maps.push_back(MakeMap(seed));
+  std::vector<std::unique_ptr<TabularPlanner>> planners;
+  std::vector<MmpWorld> worlds;
+  for (const Map& m : maps) {
+    planners.push_back(std::make_unique<TabularPlanner>(m.mdp));
+    worlds.push_back({planners.back().get(), m.mu, OffPathLoss(36, {m.demo}), 1.0});
+  }
+  MmpOptions o;
+  o.regularization = 1e-3;
+  o.rate = 1.0;
+  o.max_iterations = 500;
+  o.per_feature_steps = true;
+  auto learner = MmpLearner::Create(worlds, o).value();
+  ASSERT_TRUE(RunToCompletion(*learner, {}).ok());
+  const auto& h = learner->History();
+  bool met = false;
+  for (const auto& r : h) met = met || r->Extra("margins_met") == 1.0;
+  EXPECT_TRUE(met) << "hinge at the end " << h.back()->Extra("hinge");
+  EXPECT_LT(learner->History().back()->objective, 0.1 * h.front()->objective);
 }
 
 TEST(Mmp, RejectsBadInput) {
