@@ -522,19 +522,7 @@ void App::ShowStatusBar() {
     ImGui::SameLine(0, 30);
     // a message longer than the bar ends in "…" (the whole of it in the tooltip) instead of being
     // cut at the window's edge: at 1024 × 768 a crossing's verdict did not fit
-    const float room = ImGui::GetContentRegionAvail().x;
-    std::string shown = m.text;
-    if (ImGui::CalcTextSize(shown.c_str()).x > room) {
-      const std::string ellipsis = "…";
-      while (!shown.empty() && ImGui::CalcTextSize((shown + ellipsis).c_str()).x > room) {
-        unsigned char last;  // drop one whole UTF-8 character: its continuation bytes, then its lead
-        do {
-          last = static_cast<unsigned char>(shown.back());
-          shown.pop_back();
-        } while (!shown.empty() && (last & 0xC0) == 0x80);
-      }
-      shown += ellipsis;
-    }
+    const std::string shown = ShortenToWidth(m.text, ImGui::GetContentRegionAvail().x);
     if (m.error)
       ImGui::TextColored(ImVec4(0.8f, 0.05f, 0.05f, 1.0f), "%s", shown.c_str());
     else

@@ -358,6 +358,20 @@ void Tooltip(const char* text) {
   if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", text);
 }
 
+std::string ShortenToWidth(const std::string& text, float width) {
+  if (ImGui::CalcTextSize(text.c_str()).x <= width) return text;
+  const std::string ellipsis = "…";
+  std::string shown = text;
+  while (!shown.empty() && ImGui::CalcTextSize((shown + ellipsis).c_str()).x > width) {
+    unsigned char last;  // drop one whole UTF-8 character: its continuation bytes, then its lead
+    do {
+      last = static_cast<unsigned char>(shown.back());
+      shown.pop_back();
+    } while (!shown.empty() && (last & 0xC0) == 0x80);
+  }
+  return shown + ellipsis;
+}
+
 void Heading(const char* text) {
   ImGui::Spacing();
   ImGui::TextColored(ImGui::GetStyleColorVec4(ImGuiCol_ButtonActive), "%s", text);

@@ -100,5 +100,8 @@ class SceneView {
 void Tooltip(const char* text);
 /// A section heading in a side-panel tab: the text in the accent colour over a separator.
 void Heading(const char* text);
+/// `text` as it fits `width` pixels in the current font: whole, or cut at a UTF-8 character and
+/// ended with "…".
+std::string ShortenToWidth(const std::string& text, float width);
 
 }  // namespace apprentice::gui

@@ -96,20 +96,28 @@ TEST(Mmp, StateActionLossAugmentedPlanReportsItsLossUnderItsOccupancy) {
   EXPECT_FALSE(planner.SolveLossAugmented(w, Eigen::VectorXd::Zero(37), {}).ok());  // neither S nor S·A
 }
 
-TEST(Mmp, LearnedCostsMakeTheDemonstratedPathsOptimalOnceTheMarginIsMet) {
+// The two maps of the learning tests, each a world with its planner and its off-path loss.
+struct TwoMaps {
   std::vector<Map> maps;
-  for (uint64_t seed : {1, 2}) maps.push_back(MakeMap(seed));
   std::vector<std::unique_ptr<TabularPlanner>> planners;
   std::vector<MmpWorld> worlds;
-  for (const Map& m : maps) {
-    planners.push_back(std::make_unique<TabularPlanner>(m.mdp));
-    worlds.push_back({planners.back().get(), m.mu, OffPathLoss(36, {m.demo}), 1.0});
+  TwoMaps() {
+    for (uint64_t seed : {1, 2}) maps.push_back(MakeMap(seed));
+    for (const Map& m : maps) {
+      planners.push_back(std::make_unique<TabularPlanner>(m.mdp));
+      worlds.push_back({planners.back().get(), m.mu, OffPathLoss(36, {m.demo}), 1.0});
+    }
   }
+};
+
+TEST(Mmp, LearnedCostsMakeTheDemonstratedPathsOptimalOnceTheMarginIsMet) {
+  const TwoMaps two;
+  const std::vector<Map>& maps = two.maps;
   MmpOptions o;
   o.regularization = 1e-3;
   o.rate = 50.0;
   o.max_iterations = 500;
-  auto learner = MmpLearner::Create(worlds, o).value();
+  auto learner = MmpLearner::Create(two.worlds, o).value();
   ASSERT_TRUE(RunToCompletion(*learner, {}).ok());
   const auto& h = learner->History();
 
@@ -176,20 +184,13 @@ TEST(Mmp, PerFeatureStepsFollowAdaGradsRule) {
 // and they learn: the two maps' margins are met, with per-feature steps of rate 1 (each feature's
 // first step is 1, the size of the true weights)
 TEST(Mmp, PerFeatureStepsMeetTheMargins) {
-  std::vector<Map> maps;
-  for (uint64_t seed : {1, 2}) maps.push_back(MakeMap(seed));
-  std::vector<std::unique_ptr<TabularPlanner>> planners;
-  std::vector<MmpWorld> worlds;
-  for (const Map& m : maps) {
-    planners.push_back(std::make_unique<TabularPlanner>(m.mdp));
-    worlds.push_back({planners.back().get(), m.mu, OffPathLoss(36, {m.demo}), 1.0});
-  }
+  const TwoMaps two;
   MmpOptions o;
   o.regularization = 1e-3;
   o.rate = 1.0;
   o.max_iterations = 500;
   o.per_feature_steps = true;
-  auto learner = MmpLearner::Create(worlds, o).value();
+  auto learner = MmpLearner::Create(two.worlds, o).value();
   ASSERT_TRUE(RunToCompletion(*learner, {}).ok());
   const auto& h = learner->History();
   bool met = false;
